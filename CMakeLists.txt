@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.22)
+project(hyselam VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
+
+option(HYSELAM_WERROR "Treat warnings as errors" OFF)
+option(HYSELAM_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(HYSELAM_TESTS "Build the tests" ON)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(HYSELAM_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(Protobuf REQUIRED)
+find_package(gRPC CONFIG REQUIRED)
+find_package(absl CONFIG REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(octomap REQUIRED)
+find_package(OpenCVParts REQUIRED)
+
+include_directories(${CMAKE_SOURCE_DIR})
+
+add_subdirectory(proto)
+add_subdirectory(server)
+add_subdirectory(storage)
+add_subdirectory(clients)
+
+if(HYSELAM_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+add_subdirectory(bench)

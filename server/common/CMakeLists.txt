@@ -1,0 +1,9 @@
+add_library(hyselam_common STATIC
+  geometry.cc
+  ids.cc
+  logging.cc
+  text.cc
+  time_util.cc
+)
+target_link_libraries(hyselam_common PUBLIC
+  absl::status absl::statusor absl::strings protobuf::libprotobuf)

@@ -1,0 +1,7 @@
+add_library(hyselam_core STATIC
+  map_registry.cc
+  options.cc
+  robot_registry.cc
+)
+target_link_libraries(hyselam_core PUBLIC
+  hyselam_map hyselam_storage hyselam_proto hyselam_common)

@@ -1,0 +1,158 @@
+#include "server/core/map_registry.h"
+
+#include "absl/strings/str_cat.h"
+#include "server/common/ids.h"
+#include "server/common/status_macros.h"
+#include "server/common/text.h"
+#include "server/common/time_util.h"
+#include "server/map/edits.h"
+
+namespace hyselam::core {
+
+MapRegistry::MapRegistry(storage::Store* store) : store_(store) {}
+
+absl::StatusOr<SnapshotPtr> MapRegistry::BuildSnapshot(
+    storage::MapContents contents) const {
+  std::shared_ptr<const map::TopologyData> topology;
+  if (contents.topology.has_value()) {
+    ASSIGN_OR_RETURN(topology, map::DecodeTopology(std::move(*contents.topology)));
+  }
+  return std::make_shared<const MapSnapshot>(
+      std::move(contents.info), std::move(contents.places),
+      std::move(contents.connections), std::move(contents.objects),
+      std::move(topology));
+}
+
+absl::Status MapRegistry::LoadAll() {
+  ASSIGN_OR_RETURN(std::vector<v1::MapInfo> maps, store_->ListMaps());
+  std::unique_lock<std::shared_mutex> lock(mutex_);
+  for (const v1::MapInfo& info : maps) {
+    ASSIGN_OR_RETURN(storage::MapContents contents, store_->LoadMap(info.id()));
+    ASSIGN_OR_RETURN(SnapshotPtr snapshot, BuildSnapshot(std::move(contents)));
+    auto entry = std::make_shared<Entry>();
+    entry->snapshot = std::move(snapshot);
+    by_id_[info.id()] = entry;
+    id_by_name_[info.name()] = info.id();
+  }
+  return absl::OkStatus();
+}
+
+void MapRegistry::AddListener(Listener listener) {
+  std::unique_lock<std::shared_mutex> lock(mutex_);
+  listeners_.push_back(std::move(listener));
+}
+
+absl::StatusOr<SnapshotPtr> MapRegistry::Create(const std::string& name,
+                                                const std::string& description) {
+  RETURN_IF_ERROR(ValidateName(name, "the map name"));
+  RETURN_IF_ERROR(ValidateText(description, "the map description"));
+  v1::MapInfo info;
+  info.set_id(NewId(kMapIdPrefix));
+  info.set_name(CollapseSpaces(name));
+  info.set_description(description);
+  info.set_version(1);
+  *info.mutable_created() = NowTimestamp();
+  *info.mutable_updated() = info.created();
+  // Holding the registry lock across the insert keeps two creates of one
+  // name from racing; creating maps is rare.
+  std::unique_lock<std::shared_mutex> lock(mutex_);
+  if (id_by_name_.count(info.name()) > 0) {
+    return absl::AlreadyExistsError(
+        absl::StrCat("a map named '", info.name(), "' already exists"));
+  }
+  RETURN_IF_ERROR(store_->CreateMap(info));
+  auto entry = std::make_shared<Entry>();
+  entry->snapshot = std::make_shared<const MapSnapshot>(
+      info, std::vector<v1::Place>{}, std::vector<v1::Connection>{},
+      std::vector<v1::ObjectInstance>{}, nullptr);
+  by_id_[info.id()] = entry;
+  id_by_name_[info.name()] = info.id();
+  return entry->snapshot;
+}
+
+std::vector<SnapshotPtr> MapRegistry::List() const {
+  std::shared_lock<std::shared_mutex> lock(mutex_);
+  std::vector<SnapshotPtr> maps;
+  for (const auto& [name, id] : id_by_name_) {
+    maps.push_back(by_id_.at(id)->Current());
+  }
+  return maps;
+}
+
+std::shared_ptr<MapRegistry::Entry> MapRegistry::FindEntry(
+    absl::string_view ref) const {
+  std::shared_lock<std::shared_mutex> lock(mutex_);
+  auto it = by_id_.find(std::string(ref));
+  if (it != by_id_.end()) return it->second;
+  auto named = id_by_name_.find(CollapseSpaces(ref));
+  if (named != id_by_name_.end()) return by_id_.at(named->second);
+  return nullptr;
+}
+
+absl::StatusOr<SnapshotPtr> MapRegistry::Get(absl::string_view ref) const {
+  std::shared_ptr<Entry> entry = FindEntry(ref);
+  if (entry == nullptr) {
+    return absl::NotFoundError(absl::StrCat("unknown map '", ref, "'"));
+  }
+  return entry->Current();
+}
+
+absl::Status MapRegistry::Delete(absl::string_view ref) {
+  std::shared_ptr<Entry> entry = FindEntry(ref);
+  if (entry == nullptr) {
+    return absl::NotFoundError(absl::StrCat("unknown map '", ref, "'"));
+  }
+  std::lock_guard<std::mutex> write(entry->write_mutex);
+  if (entry->deleted) {
+    return absl::NotFoundError(absl::StrCat("unknown map '", ref, "'"));
+  }
+  const SnapshotPtr snapshot = entry->Current();
+  RETURN_IF_ERROR(store_->DeleteMap(snapshot->id()));
+  entry->deleted = true;
+  std::unique_lock<std::shared_mutex> lock(mutex_);
+  by_id_.erase(snapshot->id());
+  // The name may already belong to the same map only.
+  auto named = id_by_name_.find(snapshot->info().name());
+  if (named != id_by_name_.end() && named->second == snapshot->id()) {
+    id_by_name_.erase(named);
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<SnapshotPtr> MapRegistry::Mutate(absl::string_view ref,
+                                                const Mutation& mutation) {
+  std::shared_ptr<Entry> entry = FindEntry(ref);
+  if (entry == nullptr) {
+    return absl::NotFoundError(absl::StrCat("unknown map '", ref, "'"));
+  }
+  std::lock_guard<std::mutex> write(entry->write_mutex);
+  if (entry->deleted) {
+    return absl::NotFoundError(absl::StrCat("unknown map '", ref, "'"));
+  }
+  const SnapshotPtr current = entry->Current();
+  ASSIGN_OR_RETURN(storage::MapChange change, mutation(*current));
+  if (map::IsEmpty(change)) return current;
+  change.base_version = current->version();
+  std::shared_ptr<const map::TopologyData> topology;
+  if (change.topology.has_value()) {
+    // Decoded before the commit: a topology that cannot be read back is
+    // refused rather than stored.
+    ASSIGN_OR_RETURN(topology, map::DecodeTopology(*change.topology));
+  }
+  ASSIGN_OR_RETURN(v1::MapDelta delta,
+                   store_->CommitMapChange(current->id(), std::move(change)));
+  SnapshotPtr next = current->Apply(delta, std::move(topology));
+  {
+    std::lock_guard<std::mutex> lock(entry->snapshot_mutex);
+    entry->snapshot = next;
+  }
+  std::vector<Listener> listeners;
+  {
+    std::shared_lock<std::shared_mutex> lock(mutex_);
+    listeners = listeners_;
+  }
+  for (const Listener& listener : listeners) listener(next, delta);
+  return next;
+}
+
+}  // namespace hyselam::core

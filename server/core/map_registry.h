@@ -1,0 +1,86 @@
+// The maps the server holds: their current snapshots in memory, and the one
+// way to change them (Mutate), which commits to the store and publishes the
+// new snapshot atomically.
+//
+// Thread-safety: all methods are thread-safe. Writers of one map are
+// serialised by that map's write lock; readers never wait for writers: they
+// take the current snapshot and keep it as long as they like.
+#ifndef HYSELAM_SERVER_CORE_MAP_REGISTRY_H_
+#define HYSELAM_SERVER_CORE_MAP_REGISTRY_H_
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <shared_mutex>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "server/map/map_snapshot.h"
+#include "storage/store.h"
+
+namespace hyselam::core {
+
+using map::MapSnapshot;
+using SnapshotPtr = std::shared_ptr<const MapSnapshot>;
+
+class MapRegistry {
+ public:
+  // Called after every committed change, in version order per map, with the
+  // new snapshot and the delta as written. Must not call Mutate.
+  using Listener = std::function<void(const SnapshotPtr&, const v1::MapDelta&)>;
+  // Computes a change on the current snapshot; an empty change commits
+  // nothing.
+  using Mutation = std::function<absl::StatusOr<storage::MapChange>(const MapSnapshot&)>;
+
+  // REQUIRES: `store` outlives the registry.
+  explicit MapRegistry(storage::Store* store);
+
+  // Loads every stored map. Call once, before serving.
+  absl::Status LoadAll();
+
+  void AddListener(Listener listener);
+
+  // ALREADY_EXISTS when the name is taken; INVALID_ARGUMENT for a bad name.
+  absl::StatusOr<SnapshotPtr> Create(const std::string& name,
+                                     const std::string& description);
+  // Every map, by name.
+  std::vector<SnapshotPtr> List() const;
+  // By id or name. NOT_FOUND otherwise.
+  absl::StatusOr<SnapshotPtr> Get(absl::string_view ref) const;
+  absl::Status Delete(absl::string_view ref);
+
+  // Runs `mutation` on the map's current snapshot under its write lock,
+  // commits the change in one transaction and publishes the new snapshot.
+  // Returns the snapshot after the change (the current one when the change
+  // was empty). On error nothing changed.
+  absl::StatusOr<SnapshotPtr> Mutate(absl::string_view ref, const Mutation& mutation);
+
+ private:
+  struct Entry {
+    std::mutex write_mutex;  // serialises Mutate and Delete of this map
+    mutable std::mutex snapshot_mutex;
+    SnapshotPtr snapshot;  // GUARDED_BY(snapshot_mutex)
+    bool deleted = false;  // GUARDED_BY(write_mutex)
+
+    SnapshotPtr Current() const {
+      std::lock_guard<std::mutex> lock(snapshot_mutex);
+      return snapshot;
+    }
+  };
+
+  std::shared_ptr<Entry> FindEntry(absl::string_view ref) const;
+  absl::StatusOr<SnapshotPtr> BuildSnapshot(storage::MapContents contents) const;
+
+  storage::Store* const store_;
+  mutable std::shared_mutex mutex_;
+  std::map<std::string, std::shared_ptr<Entry>> by_id_;  // GUARDED_BY(mutex_)
+  std::map<std::string, std::string> id_by_name_;        // GUARDED_BY(mutex_)
+  std::vector<Listener> listeners_;                      // GUARDED_BY(mutex_)
+};
+
+}  // namespace hyselam::core
+
+#endif  // HYSELAM_SERVER_CORE_MAP_REGISTRY_H_

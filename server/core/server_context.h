@@ -1,0 +1,23 @@
+// What every handler reaches: the options, the store and the registries.
+#ifndef HYSELAM_SERVER_CORE_SERVER_CONTEXT_H_
+#define HYSELAM_SERVER_CORE_SERVER_CONTEXT_H_
+
+#include "hyselam/config/options.pb.h"
+#include "server/core/map_registry.h"
+#include "server/core/robot_registry.h"
+#include "storage/store.h"
+
+namespace hyselam::core {
+
+// Thread-safety: the members are thread-safe; the struct is built once and
+// not changed while serving.
+struct ServerContext {
+  config::ServerConfig config;  // with defaults filled in
+  storage::Store* store = nullptr;
+  MapRegistry* maps = nullptr;
+  RobotRegistry* robots = nullptr;
+};
+
+}  // namespace hyselam::core
+
+#endif  // HYSELAM_SERVER_CORE_SERVER_CONTEXT_H_

@@ -1,0 +1,187 @@
+#include "server/handlers/map_handlers.h"
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "absl/strings/str_cat.h"
+#include "server/common/status_macros.h"
+#include "server/common/time_util.h"
+#include "server/gr2to/decode.h"
+#include "server/gr2to/options.h"
+
+namespace hyselam::handlers {
+namespace {
+
+v1::GridmapFormat ApiFormat(gr2to::GridmapFormat format) {
+  switch (format) {
+    case gr2to::GridmapFormat::kRosYaml: return v1::GRIDMAP_FORMAT_ROS_YAML;
+    case gr2to::GridmapFormat::kPgm:
+    case gr2to::GridmapFormat::kPng: return v1::GRIDMAP_FORMAT_IMAGE;
+    case gr2to::GridmapFormat::kOctomapBinary: return v1::GRIDMAP_FORMAT_OCTOMAP_BT;
+    case gr2to::GridmapFormat::kOctomapFull: return v1::GRIDMAP_FORMAT_OCTOMAP_OT;
+    case gr2to::GridmapFormat::kOccupancyArray: return v1::GRIDMAP_FORMAT_OCCUPANCY_ARRAY;
+  }
+  return v1::GRIDMAP_FORMAT_UNSPECIFIED;
+}
+
+v1::GridmapInfo DescribeGridmap(const gr2to::DecodedGridmap& decoded,
+                                const GridmapUpload& upload, int revision) {
+  v1::GridmapInfo info;
+  info.set_format(ApiFormat(decoded.format));
+  info.set_image_encoding(decoded.image_encoding);
+  info.set_file_name(upload.header.file_name());
+  info.set_image_file_name(upload.header.image_file_name());
+  const GridFrame& frame = decoded.grid.frame;
+  info.set_resolution(frame.resolution);
+  info.mutable_origin()->set_x(frame.origin_x);
+  info.mutable_origin()->set_y(frame.origin_y);
+  info.mutable_origin()->set_yaw(frame.origin_yaw);
+  info.set_width(frame.width);
+  info.set_height(frame.height);
+  if (decoded.format == gr2to::GridmapFormat::kRosYaml) {
+    info.set_negate(decoded.yaml.negate);
+    info.set_occupied_thresh(decoded.yaml.occupied_thresh);
+    info.set_free_thresh(decoded.yaml.free_thresh);
+    info.set_mode(decoded.yaml.mode);
+  }
+  info.set_size_bytes(static_cast<int64_t>(upload.data.size() + upload.header.yaml().size()));
+  info.set_revision(revision);
+  *info.mutable_uploaded() = NowTimestamp();
+  if (decoded.octree_resolution > 0) {
+    info.set_octree_resolution(decoded.octree_resolution);
+    auto set = [](v1::Point3* p, const double* v) {
+      p->set_x(v[0]);
+      p->set_y(v[1]);
+      p->set_z(v[2]);
+    };
+    set(info.mutable_octree_min(), decoded.octree_min);
+    set(info.mutable_octree_max(), decoded.octree_max);
+  }
+  return info;
+}
+
+v1::UploadProgress Progress(const char* stage, double percent, std::string message = "") {
+  v1::UploadProgress progress;
+  progress.set_stage(stage);
+  progress.set_percent(percent);
+  progress.set_message(std::move(message));
+  return progress;
+}
+
+}  // namespace
+
+absl::StatusOr<v1::CreateMapResponse> HandleCreateMap(ServerContext& context,
+                                                      const v1::CreateMapRequest& request) {
+  ASSIGN_OR_RETURN(core::SnapshotPtr snapshot,
+                   context.maps->Create(request.name(), request.description()));
+  v1::CreateMapResponse response;
+  *response.mutable_map() = snapshot->info();
+  return response;
+}
+
+absl::StatusOr<v1::ListMapsResponse> HandleListMaps(ServerContext& context,
+                                                    const v1::ListMapsRequest&) {
+  v1::ListMapsResponse response;
+  for (const core::SnapshotPtr& snapshot : context.maps->List()) {
+    *response.add_maps() = snapshot->info();
+  }
+  return response;
+}
+
+absl::StatusOr<v1::GetMapResponse> HandleGetMap(ServerContext& context,
+                                                const v1::GetMapRequest& request) {
+  ASSIGN_OR_RETURN(core::SnapshotPtr snapshot, context.maps->Get(request.map()));
+  v1::GetMapResponse response;
+  *response.mutable_map() = snapshot->info();
+  if (request.include_contents()) {
+    v1::MapSnapshot* contents = response.mutable_contents();
+    *contents->mutable_info() = snapshot->info();
+    for (const auto& [id, place] : snapshot->places()) *contents->add_places() = place;
+    for (const auto& [id, c] : snapshot->connections()) *contents->add_connections() = c;
+    for (const auto& [id, o] : snapshot->objects()) *contents->add_objects() = o;
+  }
+  return response;
+}
+
+absl::StatusOr<v1::DeleteMapResponse> HandleDeleteMap(ServerContext& context,
+                                                      const v1::DeleteMapRequest& request) {
+  RETURN_IF_ERROR(context.maps->Delete(request.map()));
+  return v1::DeleteMapResponse();
+}
+
+absl::StatusOr<v1::UploadResult> HandleUploadGridmap(ServerContext& context,
+                                                     const GridmapUpload& upload,
+                                                     const UploadProgressFn& progress) {
+  const v1::UploadHeader& header = upload.header;
+  ASSIGN_OR_RETURN(core::SnapshotPtr before, context.maps->Get(header.map()));
+  progress(Progress("decoding", 5));
+  gr2to::GridmapSource source;
+  source.yaml = header.yaml();
+  source.data = upload.data;
+  source.occupancy_array = header.format() == v1::GRIDMAP_FORMAT_OCCUPANCY_ARRAY;
+  source.width = header.width();
+  source.height = header.height();
+  source.resolution = header.resolution();
+  source.origin_x = header.origin().x();
+  source.origin_y = header.origin().y();
+  source.origin_yaw = header.origin().yaw();
+  const config::Gr2ToOptions options = gr2to::WithDefaults(context.config.gr2to());
+  ASSIGN_OR_RETURN(gr2to::DecodedGridmap decoded, gr2to::DecodeGridmap(source, options));
+
+  progress(Progress("storing", 95));
+  v1::UploadResult result;
+  ASSIGN_OR_RETURN(
+      core::SnapshotPtr after,
+      context.maps->Mutate(before->id(), [&](const core::MapSnapshot& snapshot)
+                                             -> absl::StatusOr<storage::MapChange> {
+        storage::MapChange change;
+        change.delta.set_cause("upload");
+        storage::GridmapBlob blob;
+        const int revision = snapshot.info().gridmap().revision() + 1;
+        blob.info = DescribeGridmap(decoded, upload, revision);
+        blob.yaml = header.yaml();
+        blob.data = upload.data;
+        change.gridmap = std::move(blob);
+        return change;
+      }));
+  *result.mutable_map() = after->info();
+  // The snapshot keeps map info only; the gridmap info comes from the store.
+  ASSIGN_OR_RETURN(storage::GridmapBlob stored, context.store->LoadGridmap(after->id()));
+  *result.mutable_map()->mutable_gridmap() = stored.info;
+  result.set_places(static_cast<int>(after->places().size()));
+  result.set_doors(static_cast<int>(after->connections().size()));
+  progress(Progress("done", 100));
+  return result;
+}
+
+absl::StatusOr<storage::GridmapBlob> HandleDownloadGridmap(
+    ServerContext& context, const v1::DownloadGridmapRequest& request) {
+  ASSIGN_OR_RETURN(core::SnapshotPtr snapshot, context.maps->Get(request.map()));
+  return context.store->LoadGridmap(snapshot->id());
+}
+
+absl::StatusOr<v1::GetTopologyResponse> HandleGetTopology(
+    ServerContext& context, const v1::GetTopologyRequest& request) {
+  ASSIGN_OR_RETURN(core::SnapshotPtr snapshot, context.maps->Get(request.map()));
+  const map::TopologyData* topology = snapshot->topology();
+  if (topology == nullptr) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "map ", snapshot->info().name(), " has no topological map yet: upload a gridmap"));
+  }
+  v1::GetTopologyResponse response;
+  *response.mutable_topology() = topology->topology;
+  if (!request.omit_labels()) {
+    cv::Mat labels(topology->frame.height, topology->frame.width, CV_16U,
+                   const_cast<uint16_t*>(topology->labels.data()));
+    std::vector<uint8_t> png;
+    cv::imencode(".png", labels, png, {cv::IMWRITE_PNG_COMPRESSION, 1});
+    response.mutable_topology()->set_labels_png(png.data(), png.size());
+  }
+  return response;
+}
+
+absl::StatusOr<v1::RenderMapResponse> HandleRenderMap(ServerContext&,
+                                                      const v1::RenderMapRequest&) {
+  return absl::UnimplementedError("rendering maps is not implemented yet");
+}
+
+}  // namespace hyselam::handlers

@@ -1,0 +1,9 @@
+add_library(hyselam_map STATIC
+  edits.cc
+  map_snapshot.cc
+  routing.cc
+  words.cc
+)
+target_link_libraries(hyselam_map PUBLIC
+  hyselam_proto hyselam_common hyselam_storage OpenCVParts::OpenCVParts
+  absl::status absl::statusor absl::strings)

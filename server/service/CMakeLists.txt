@@ -1,0 +1,7 @@
+add_library(hyselam_service STATIC
+  grpc_status.cc
+  server.cc
+  services.cc
+)
+target_link_libraries(hyselam_service PUBLIC
+  hyselam_handlers hyselam_core hyselam_proto gRPC::grpc++ gRPC::grpc++_reflection)

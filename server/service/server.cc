@@ -1,0 +1,104 @@
+#include "server/service/server.h"
+
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/health_check_service_interface.h>
+#include <grpcpp/security/server_credentials.h>
+#include <grpcpp/server_builder.h>
+
+#include <chrono>
+#include <filesystem>
+
+#include "absl/strings/str_cat.h"
+#include "server/common/logging.h"
+#include "server/common/status_macros.h"
+#include "server/service/services.h"
+
+namespace hyselam::service {
+
+struct HyselamServer::Parts {
+  std::unique_ptr<storage::Store> store;
+  std::unique_ptr<core::MapRegistry> maps;
+  std::unique_ptr<core::RobotRegistry> robots;
+  std::unique_ptr<MapServiceImpl> map_service;
+  std::unique_ptr<PlaceServiceImpl> place_service;
+  std::unique_ptr<RobotServiceImpl> robot_service;
+  std::unique_ptr<ConversationServiceImpl> conversation_service;
+  std::unique_ptr<ObjectServiceImpl> object_service;
+  std::unique_ptr<LocalizationServiceImpl> localization_service;
+};
+
+absl::StatusOr<std::unique_ptr<HyselamServer>> HyselamServer::Start(
+    config::ServerConfig config) {
+  std::unique_ptr<HyselamServer> server(new HyselamServer());
+  server->parts_ = std::make_unique<Parts>();
+  Parts& parts = *server->parts_;
+
+  const std::filesystem::path db_path(config.db());
+  if (db_path.has_parent_path()) {
+    std::error_code error;
+    std::filesystem::create_directories(db_path.parent_path(), error);
+  }
+  ASSIGN_OR_RETURN(parts.store, storage::OpenSqliteStore(config.db()));
+  parts.maps = std::make_unique<core::MapRegistry>(parts.store.get());
+  RETURN_IF_ERROR(parts.maps->LoadAll());
+  parts.robots = std::make_unique<core::RobotRegistry>(parts.store.get(), parts.maps.get());
+  RETURN_IF_ERROR(parts.robots->LoadAll());
+
+  server->context_ = std::make_unique<core::ServerContext>();
+  core::ServerContext& context = *server->context_;
+  context.config = config;
+  context.store = parts.store.get();
+  context.maps = parts.maps.get();
+  context.robots = parts.robots.get();
+
+  parts.map_service = std::make_unique<MapServiceImpl>(&context);
+  parts.place_service = std::make_unique<PlaceServiceImpl>(&context);
+  parts.robot_service = std::make_unique<RobotServiceImpl>(&context);
+  parts.conversation_service = std::make_unique<ConversationServiceImpl>();
+  parts.object_service = std::make_unique<ObjectServiceImpl>();
+  parts.localization_service = std::make_unique<LocalizationServiceImpl>();
+
+  grpc::EnableDefaultHealthCheckService(true);
+  if (config.reflection()) grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort(config.listen(), grpc::InsecureServerCredentials(),
+                           &server->port_);
+  const int max_message = static_cast<int>(config.limits().max_message_bytes());
+  builder.SetMaxReceiveMessageSize(max_message);
+  builder.SetMaxSendMessageSize(max_message);
+  builder.RegisterService(parts.map_service.get());
+  builder.RegisterService(parts.place_service.get());
+  builder.RegisterService(parts.robot_service.get());
+  builder.RegisterService(parts.conversation_service.get());
+  builder.RegisterService(parts.object_service.get());
+  builder.RegisterService(parts.localization_service.get());
+  server->server_ = builder.BuildAndStart();
+  if (server->server_ == nullptr || server->port_ == 0) {
+    return absl::UnavailableError(absl::StrCat("cannot listen on ", config.listen()));
+  }
+  server->server_->GetHealthCheckService()->SetServingStatus(true);
+  LOG_INFO << "hyselamd serving on port " << server->port_ << " with database "
+           << config.db();
+  return server;
+}
+
+void HyselamServer::Shutdown() {
+  if (shut_down_) return;
+  shut_down_ = true;
+  server_->GetHealthCheckService()->SetServingStatus(false);
+  const auto grace = std::chrono::duration_cast<std::chrono::milliseconds>(
+      std::chrono::duration<double>(context_->config.shutdown_grace_seconds()));
+  server_->Shutdown(std::chrono::system_clock::now() + grace);
+  server_->Wait();
+  // Registries before the store they write to.
+  parts_->robots.reset();
+  parts_->maps.reset();
+  parts_->store.reset();
+  LOG_INFO << "hyselamd stopped";
+}
+
+HyselamServer::~HyselamServer() {
+  if (server_ != nullptr) Shutdown();
+}
+
+}  // namespace hyselam::service

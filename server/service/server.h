@@ -1,0 +1,47 @@
+// The daemon's gRPC server with everything it serves: the store, the
+// registries and the services. Used by hyselamd and by tests.
+#ifndef HYSELAM_SERVER_SERVICE_SERVER_H_
+#define HYSELAM_SERVER_SERVICE_SERVER_H_
+
+#include <grpcpp/server.h>
+
+#include <memory>
+
+#include "absl/status/statusor.h"
+#include "hyselam/config/options.pb.h"
+#include "server/core/server_context.h"
+
+namespace hyselam::service {
+
+class HyselamServer {
+ public:
+  // Opens config.db() (creating it and its folder when missing), loads the
+  // maps and robots, and starts listening on config.listen() (a port of 0
+  // picks a free one). REQUIRES: config has defaults filled in.
+  static absl::StatusOr<std::unique_ptr<HyselamServer>> Start(config::ServerConfig config);
+
+  ~HyselamServer();
+
+  // The port actually bound.
+  int port() const { return port_; }
+  core::ServerContext& context() { return *context_; }
+
+  // Reports NOT_SERVING on the health service, lets calls in flight finish
+  // for up to the configured grace period, cancels the rest, and closes the
+  // database. Idempotent.
+  void Shutdown();
+
+ private:
+  HyselamServer() = default;
+
+  struct Parts;
+  std::unique_ptr<Parts> parts_;
+  std::unique_ptr<core::ServerContext> context_;
+  std::unique_ptr<grpc::Server> server_;
+  int port_ = 0;
+  bool shut_down_ = false;
+};
+
+}  // namespace hyselam::service
+
+#endif  // HYSELAM_SERVER_SERVICE_SERVER_H_

@@ -1,0 +1,193 @@
+#include "server/service/services.h"
+
+#include <chrono>
+
+#include "absl/strings/str_cat.h"
+#include "server/common/logging.h"
+#include "server/handlers/map_handlers.h"
+#include "server/handlers/place_handlers.h"
+#include "server/handlers/robot_handlers.h"
+#include "server/service/grpc_status.h"
+
+namespace hyselam::service {
+namespace {
+
+// Logs the outcome of one call: failures the client caused at debug level,
+// server faults as errors.
+void LogOutcome(const char* rpc, const absl::Status& status,
+                std::chrono::steady_clock::time_point start) {
+  const double millis = std::chrono::duration<double, std::milli>(
+                            std::chrono::steady_clock::now() - start)
+                            .count();
+  if (status.ok()) {
+    LOG_DEBUG << rpc << " ok in " << millis << " ms";
+    return;
+  }
+  switch (status.code()) {
+    case absl::StatusCode::kInternal:
+    case absl::StatusCode::kDataLoss:
+    case absl::StatusCode::kUnknown:
+      LOG_ERROR << rpc << " failed: " << status;
+      break;
+    default:
+      LOG_DEBUG << rpc << " refused in " << millis << " ms: " << status;
+  }
+}
+
+template <typename Request, typename Response, typename Handler>
+grpc::Status Unary(const char* rpc, grpc::ServerContext* call, ServerContext* context,
+                   Handler handler, const Request& request, Response* response) {
+  const auto start = std::chrono::steady_clock::now();
+  if (call->IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled");
+  absl::StatusOr<Response> result = handler(*context, request);
+  LogOutcome(rpc, result.status(), start);
+  if (!result.ok()) return ToGrpcStatus(result.status());
+  *response = std::move(*result);
+  return grpc::Status::OK;
+}
+
+#define HYSELAM_UNARY(Service, Rpc)                                              \
+  grpc::Status Service::Rpc(grpc::ServerContext* call, const v1::Rpc##Request* request, \
+                            v1::Rpc##Response* response) {                       \
+    return Unary(#Rpc, call, context_, handlers::Handle##Rpc, *request, response); \
+  }
+
+}  // namespace
+
+// --- MapService ------------------------------------------------------------
+
+HYSELAM_UNARY(MapServiceImpl, CreateMap)
+HYSELAM_UNARY(MapServiceImpl, ListMaps)
+HYSELAM_UNARY(MapServiceImpl, GetMap)
+HYSELAM_UNARY(MapServiceImpl, DeleteMap)
+HYSELAM_UNARY(MapServiceImpl, GetTopology)
+HYSELAM_UNARY(MapServiceImpl, RenderMap)
+
+grpc::Status MapServiceImpl::UploadGridmap(
+    grpc::ServerContext* call,
+    grpc::ServerReaderWriter<v1::UploadGridmapResponse, v1::UploadGridmapRequest>* stream) {
+  const auto start = std::chrono::steady_clock::now();
+  const int64_t limit = context_->config.limits().max_upload_bytes();
+  handlers::GridmapUpload upload;
+  v1::UploadGridmapRequest request;
+  if (!stream->Read(&request) || !request.has_header()) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                        "an upload must start with its header");
+  }
+  upload.header = request.header();
+  const int64_t expected = upload.header.total_bytes();
+  if (expected > limit) {
+    return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                        absl::StrCat("the upload of ", expected,
+                                     " bytes is over the limit of ", limit, " bytes"));
+  }
+  if (expected > 0) upload.data.reserve(static_cast<size_t>(expected));
+  int last_reported = 0;
+  while (stream->Read(&request)) {
+    if (!request.has_chunk() && request.part_case() != v1::UploadGridmapRequest::kChunk) {
+      return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                          "only data chunks may follow the upload header");
+    }
+    if (static_cast<int64_t>(upload.data.size() + request.chunk().size()) > limit) {
+      return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                          absl::StrCat("the upload is over the limit of ", limit, " bytes"));
+    }
+    upload.data.append(request.chunk());
+    if (expected > 0) {
+      const int percent = static_cast<int>(5.0 * upload.data.size() / expected);
+      if (percent > last_reported) {
+        last_reported = percent;
+        v1::UploadGridmapResponse progress;
+        progress.mutable_progress()->set_stage("receiving");
+        progress.mutable_progress()->set_percent(percent);
+        stream->Write(progress);
+      }
+    }
+  }
+  if (call->IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled");
+  absl::StatusOr<v1::UploadResult> result = handlers::HandleUploadGridmap(
+      *context_, upload, [stream](const v1::UploadProgress& progress) {
+        v1::UploadGridmapResponse message;
+        *message.mutable_progress() = progress;
+        stream->Write(message);
+      });
+  LogOutcome("UploadGridmap", result.status(), start);
+  if (!result.ok()) return ToGrpcStatus(result.status());
+  v1::UploadGridmapResponse message;
+  *message.mutable_result() = std::move(*result);
+  stream->Write(message);
+  return grpc::Status::OK;
+}
+
+grpc::Status MapServiceImpl::DownloadGridmap(
+    grpc::ServerContext*, const v1::DownloadGridmapRequest* request,
+    grpc::ServerWriter<v1::DownloadGridmapResponse>* writer) {
+  const auto start = std::chrono::steady_clock::now();
+  absl::StatusOr<storage::GridmapBlob> blob =
+      handlers::HandleDownloadGridmap(*context_, *request);
+  LogOutcome("DownloadGridmap", blob.status(), start);
+  if (!blob.ok()) return ToGrpcStatus(blob.status());
+  v1::DownloadGridmapResponse message;
+  *message.mutable_info() = blob->info;
+  writer->Write(message);
+  if (!blob->yaml.empty()) {
+    message.set_yaml(blob->yaml);
+    writer->Write(message);
+  }
+  constexpr size_t kChunk = 1 << 20;
+  for (size_t at = 0; at < blob->data.size(); at += kChunk) {
+    message.set_chunk(blob->data.substr(at, kChunk));
+    if (!writer->Write(message)) break;
+  }
+  return grpc::Status::OK;
+}
+
+// --- PlaceService ----------------------------------------------------------
+
+HYSELAM_UNARY(PlaceServiceImpl, AddPlace)
+HYSELAM_UNARY(PlaceServiceImpl, GetPlace)
+HYSELAM_UNARY(PlaceServiceImpl, ListPlaces)
+HYSELAM_UNARY(PlaceServiceImpl, FindPlaces)
+HYSELAM_UNARY(PlaceServiceImpl, PlaceAt)
+HYSELAM_UNARY(PlaceServiceImpl, RenamePlace)
+HYSELAM_UNARY(PlaceServiceImpl, AddName)
+HYSELAM_UNARY(PlaceServiceImpl, RemoveName)
+HYSELAM_UNARY(PlaceServiceImpl, ConfirmName)
+HYSELAM_UNARY(PlaceServiceImpl, DeletePlace)
+HYSELAM_UNARY(PlaceServiceImpl, SplitPlace)
+HYSELAM_UNARY(PlaceServiceImpl, Connect)
+HYSELAM_UNARY(PlaceServiceImpl, Disconnect)
+HYSELAM_UNARY(PlaceServiceImpl, SetDoorState)
+HYSELAM_UNARY(PlaceServiceImpl, Neighbours)
+HYSELAM_UNARY(PlaceServiceImpl, Route)
+HYSELAM_UNARY(PlaceServiceImpl, ListUnnamed)
+
+// --- RobotService ----------------------------------------------------------
+
+HYSELAM_UNARY(RobotServiceImpl, RegisterRobot)
+HYSELAM_UNARY(RobotServiceImpl, GetRobot)
+HYSELAM_UNARY(RobotServiceImpl, ListRobots)
+HYSELAM_UNARY(RobotServiceImpl, ReportPose)
+HYSELAM_UNARY(RobotServiceImpl, ListVisits)
+HYSELAM_UNARY(RobotServiceImpl, WhereWas)
+HYSELAM_UNARY(RobotServiceImpl, RobotsInPlace)
+
+grpc::Status RobotServiceImpl::StreamPoses(grpc::ServerContext*,
+                                           grpc::ServerReader<v1::ReportPoseRequest>* reader,
+                                           v1::StreamPosesResponse* response) {
+  v1::ReportPoseRequest request;
+  while (reader->Read(&request)) {
+    absl::StatusOr<v1::ReportPoseResponse> result =
+        handlers::HandleReportPose(*context_, request);
+    if (!result.ok()) {
+      return ToGrpcStatus(absl::Status(
+          result.status().code(),
+          absl::StrCat("pose ", response->accepted() + 1, ": ", result.status().message())));
+    }
+    response->set_accepted(response->accepted() + 1);
+    *response->mutable_last() = result->pose();
+  }
+  return grpc::Status::OK;
+}
+
+}  // namespace hyselam::service
