@@ -139,9 +139,12 @@ absl::StatusOr<SnapshotPtr> MapRegistry::Mutate(absl::string_view ref,
     // refused rather than stored.
     ASSIGN_OR_RETURN(topology, map::DecodeTopology(*change.topology));
   }
+  std::optional<v1::GridmapInfo> gridmap;
+  if (change.gridmap.has_value()) gridmap = change.gridmap->info;
   ASSIGN_OR_RETURN(v1::MapDelta delta,
                    store_->CommitMapChange(current->id(), std::move(change)));
-  SnapshotPtr next = current->Apply(delta, std::move(topology));
+  SnapshotPtr next =
+      current->Apply(delta, std::move(topology), gridmap ? &*gridmap : nullptr);
   {
     std::lock_guard<std::mutex> lock(entry->snapshot_mutex);
     entry->snapshot = next;

@@ -144,9 +144,6 @@ absl::StatusOr<v1::UploadResult> HandleUploadGridmap(ServerContext& context,
         return change;
       }));
   *result.mutable_map() = after->info();
-  // The snapshot keeps map info only; the gridmap info comes from the store.
-  ASSIGN_OR_RETURN(storage::GridmapBlob stored, context.store->LoadGridmap(after->id()));
-  *result.mutable_map()->mutable_gridmap() = stored.info;
   result.set_places(static_cast<int>(after->places().size()));
   result.set_doors(static_cast<int>(after->connections().size()));
   progress(Progress("done", 100));

@@ -83,8 +83,8 @@ MapSnapshot::MapSnapshot(v1::MapInfo info, std::vector<v1::Place> places,
 }
 
 std::shared_ptr<const MapSnapshot> MapSnapshot::Apply(
-    const v1::MapDelta& delta,
-    std::shared_ptr<const TopologyData> topology) const {
+    const v1::MapDelta& delta, std::shared_ptr<const TopologyData> topology,
+    const v1::GridmapInfo* gridmap) const {
   auto next = std::shared_ptr<MapSnapshot>(new MapSnapshot(*this));
   for (const std::string& id : delta.objects_removed()) next->objects_.erase(id);
   for (const std::string& id : delta.connections_removed()) {
@@ -101,6 +101,7 @@ std::shared_ptr<const MapSnapshot> MapSnapshot::Apply(
     next->objects_[o.id()] = o;
   }
   if (topology != nullptr) next->topology_ = std::move(topology);
+  if (gridmap != nullptr) *next->info_.mutable_gridmap() = *gridmap;
   next->info_.set_version(delta.version());
   *next->info_.mutable_updated() = delta.time();
   next->info_.set_has_topology(next->topology_ != nullptr);

@@ -51,10 +51,11 @@ class MapSnapshot {
               std::shared_ptr<const TopologyData> topology);
 
   // A new snapshot: this one with `delta` applied (delta.version becomes
-  // the version). `topology` replaces the topology when given.
+  // the version). `topology` and `gridmap` replace the topology and the
+  // gridmap's info when given.
   std::shared_ptr<const MapSnapshot> Apply(
-      const v1::MapDelta& delta,
-      std::shared_ptr<const TopologyData> topology) const;
+      const v1::MapDelta& delta, std::shared_ptr<const TopologyData> topology,
+      const v1::GridmapInfo* gridmap = nullptr) const;
 
   // The info with up-to-date version and counts.
   const v1::MapInfo& info() const { return info_; }

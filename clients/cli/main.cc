@@ -1,0 +1,140 @@
+// hyselam: the command-line client of the HySeLAM server.
+//
+//   hyselam [--server ADDR] [--json] COMMAND ...
+//
+// The global options may come anywhere; negative numbers are arguments.
+
+#include <cstdio>
+#include <iostream>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "clients/cli/cli.h"
+
+namespace hyselam::cli {
+namespace {
+
+void PrintUsage() {
+  std::cerr << "usage: hyselam [--server ADDR] [--json] COMMAND ...\n\n"
+               "  --server ADDR  the server (default 127.0.0.1:50051)\n"
+               "  --json         print the response as one JSON document\n\ncommands:\n";
+  for (const Command& command : Registry()) {
+    std::fprintf(stderr, "  %-22s %s\n", command.path.c_str(), command.help.c_str());
+  }
+  std::cerr << "\n'hyselam COMMAND --help' shows a command's arguments; docs/cli.md has "
+               "examples.\n";
+}
+
+void PrintCommandUsage(const Command& command) {
+  std::cerr << "usage: hyselam " << command.path << " " << command.usage << "\n  "
+            << command.help << "\n";
+}
+
+bool IsOption(const std::string& token) {
+  return token.size() > 2 && token[0] == '-' && token[1] == '-';
+}
+
+int Main(int argc, char** argv) {
+  std::string server = "127.0.0.1:50051";
+  bool json = false, help = false;
+  std::vector<std::string> tokens;
+  for (int i = 1; i < argc; ++i) {
+    const std::string token = argv[i];
+    if (token == "--server") {
+      if (i + 1 >= argc) {
+        std::cerr << "error: --server needs an address\n";
+        return kUsage;
+      }
+      server = argv[++i];
+    } else if (token.rfind("--server=", 0) == 0) {
+      server = token.substr(9);
+    } else if (token == "--json") {
+      json = true;
+    } else if (token == "--help" || token == "-h") {
+      help = true;
+    } else {
+      tokens.push_back(token);
+    }
+  }
+  // The longest command path made of the leading words.
+  const Command* command = nullptr;
+  size_t words = 0;
+  for (const Command& candidate : Registry()) {
+    std::vector<std::string> path;
+    for (size_t start = 0, end; start <= candidate.path.size(); start = end + 1) {
+      end = candidate.path.find(' ', start);
+      if (end == std::string::npos) end = candidate.path.size();
+      path.push_back(candidate.path.substr(start, end - start));
+    }
+    if (path.size() > tokens.size() || path.size() <= words) continue;
+    bool match = true;
+    for (size_t k = 0; k < path.size(); ++k) match &= tokens[k] == path[k];
+    if (match) {
+      command = &candidate;
+      words = path.size();
+    }
+  }
+  if (command == nullptr) {
+    if (!tokens.empty() && !help) std::cerr << "error: unknown command '" << tokens[0] << "'\n";
+    PrintUsage();
+    return tokens.empty() && help ? kOk : kUsage;
+  }
+  if (help) {
+    PrintCommandUsage(*command);
+    return kOk;
+  }
+  Args args;
+  const std::set<std::string> values(command->value_options.begin(),
+                                     command->value_options.end());
+  const std::set<std::string> flags(command->flag_options.begin(), command->flag_options.end());
+  for (size_t i = words; i < tokens.size(); ++i) {
+    const std::string& token = tokens[i];
+    if (token == "--") {
+      for (++i; i < tokens.size(); ++i) args.positional.push_back(tokens[i]);
+      break;
+    }
+    if (!IsOption(token)) {
+      args.positional.push_back(token);
+      continue;
+    }
+    std::string name = token.substr(2), value;
+    const size_t equals = name.find('=');
+    const bool inline_value = equals != std::string::npos;
+    if (inline_value) {
+      value = name.substr(equals + 1);
+      name = name.substr(0, equals);
+    }
+    if (flags.count(name) > 0 && !inline_value) {
+      args.flags[name] = true;
+    } else if (values.count(name) > 0) {
+      if (!inline_value) {
+        if (i + 1 >= tokens.size()) {
+          std::cerr << "error: --" << name << " needs a value\n";
+          return kUsage;
+        }
+        value = tokens[++i];
+      }
+      args.options[name].push_back(value);
+    } else {
+      std::cerr << "error: unknown option --" << name << " for '" << command->path << "'\n";
+      PrintCommandUsage(*command);
+      return kUsage;
+    }
+  }
+  args.flags["json"] = json;
+  const int count = static_cast<int>(args.positional.size());
+  if (count < command->min_positional ||
+      (command->max_positional >= 0 && count > command->max_positional)) {
+    std::cerr << "error: wrong number of arguments for '" << command->path << "'\n";
+    PrintCommandUsage(*command);
+    return kUsage;
+  }
+  Cli cli(server, json);
+  return command->run(cli, args);
+}
+
+}  // namespace
+}  // namespace hyselam::cli
+
+int main(int argc, char** argv) { return hyselam::cli::Main(argc, argv); }
