@@ -34,15 +34,28 @@ find_package(OpenCVParts REQUIRED)
 
 include_directories(${CMAKE_SOURCE_DIR})
 
-add_subdirectory(proto)
-add_subdirectory(server)
-add_subdirectory(storage)
-add_subdirectory(clients)
-
 if(HYSELAM_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  add_subdirectory(tests)
 endif()
+
+# hyselam_test(NAME SOURCES... LIBS ...): a GoogleTest program whose tests
+# ctest runs one by one (so `ctest -j` spreads them over the cores).
+function(hyselam_test name)
+  if(NOT HYSELAM_TESTS)
+    return()
+  endif()
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gmock GTest::gtest_main)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+add_subdirectory(proto)
+add_subdirectory(server)
+add_subdirectory(storage)
+add_subdirectory(clients)
+add_subdirectory(tests)
 add_subdirectory(bench)

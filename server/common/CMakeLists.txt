@@ -7,3 +7,7 @@ add_library(hyselam_common STATIC
 )
 target_link_libraries(hyselam_common PUBLIC
   absl::status absl::statusor absl::strings protobuf::libprotobuf)
+
+hyselam_test(common_test
+  SOURCES geometry_test.cc text_test.cc
+  LIBS hyselam_common)

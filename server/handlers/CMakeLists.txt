@@ -5,3 +5,7 @@ add_library(hyselam_handlers STATIC
 )
 target_link_libraries(hyselam_handlers PUBLIC
   hyselam_core hyselam_gr2to hyselam_map absl::str_format)
+
+hyselam_test(handlers_test
+  SOURCES handlers_test.cc
+  LIBS hyselam_handlers hyselam_testing)

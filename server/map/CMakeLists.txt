@@ -7,3 +7,7 @@ add_library(hyselam_map STATIC
 target_link_libraries(hyselam_map PUBLIC
   hyselam_proto hyselam_common hyselam_storage OpenCVParts::OpenCVParts
   absl::status absl::statusor absl::strings)
+
+hyselam_test(map_test
+  SOURCES map_snapshot_test.cc routing_test.cc
+  LIBS hyselam_map)

@@ -1,0 +1,9 @@
+add_library(hyselam_testing STATIC
+  process.cc
+  temp_dir.cc
+  test_context.cc
+)
+target_link_libraries(hyselam_testing PUBLIC hyselam_core GTest::gtest)
+target_compile_definitions(hyselam_testing PRIVATE
+  HYSELAMD_PATH="$<TARGET_FILE:hyselamd>"
+  HYSELAM_CLI_PATH="$<TARGET_FILE:hyselam>")

@@ -1,0 +1,34 @@
+#include "tests/testing/test_context.h"
+
+#include <stdexcept>
+
+#include "server/core/options.h"
+
+namespace hyselam::testing {
+
+TestContext::TestContext() { Open(); }
+TestContext::~TestContext() = default;
+
+void TestContext::Open() {
+  auto store = storage::OpenSqliteStore(dir_.File("test.db"));
+  if (!store.ok()) throw std::runtime_error(std::string(store.status().message()));
+  store_ = std::move(*store);
+  maps_ = std::make_unique<core::MapRegistry>(store_.get());
+  robots_ = std::make_unique<core::RobotRegistry>(store_.get(), maps_.get());
+  if (!maps_->LoadAll().ok() || !robots_->LoadAll().ok()) {
+    throw std::runtime_error("cannot load the test database");
+  }
+  context_.config = core::WithDefaults(config::ServerConfig());
+  context_.store = store_.get();
+  context_.maps = maps_.get();
+  context_.robots = robots_.get();
+}
+
+void TestContext::Restart() {
+  robots_.reset();
+  maps_.reset();
+  store_.reset();
+  Open();
+}
+
+}  // namespace hyselam::testing
