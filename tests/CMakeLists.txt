@@ -7,3 +7,8 @@ add_subdirectory(testing)
 hyselam_test(sqlite_store_test
   SOURCES sqlite_store_test.cc store_suite.cc
   LIBS hyselam_storage hyselam_testing)
+
+hyselam_test(cli_integration_test
+  SOURCES integration/cli_test.cc
+  LIBS hyselam_testing hyselam_proto)
+add_dependencies(cli_integration_test hyselamd hyselam)

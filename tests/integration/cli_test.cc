@@ -1,0 +1,150 @@
+// End to end through the real binaries: hyselamd on 127.0.0.1:0 with a real
+// SQLite file, driven by the real hyselam CLI.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "google/protobuf/util/json_util.h"
+#include "hyselam/v1/map_service.pb.h"
+#include "hyselam/v1/place_service.pb.h"
+#include "hyselam/v1/robot_service.pb.h"
+#include "tests/testing/process.h"
+#include "tests/testing/temp_dir.h"
+
+namespace hyselam::testing {
+namespace {
+
+using ::testing::HasSubstr;
+
+// Parses the CLI's --json output back into the response message: this
+// checks stdout is exactly one JSON document of that message.
+template <typename Message>
+Message FromJson(const RunResult& result) {
+  Message message;
+  auto status = google::protobuf::util::JsonStringToMessage(result.out, &message);
+  EXPECT_TRUE(status.ok()) << status << "\nstdout was:\n" << result.out;
+  return message;
+}
+
+// A 60x40-cell floor at 0.05 m: two rooms side by side with a door.
+void WriteFloor(const std::string& dir) {
+  const int width = 60, height = 40;
+  std::string pixels(width * height, static_cast<char>(254));
+  for (int r = 0; r < height; ++r) {
+    for (int c = 0; c < width; ++c) {
+      const bool border = r == 0 || c == 0 || r == height - 1 || c == width - 1;
+      const bool wall = c == 30 && !(r >= 15 && r < 25);
+      if (border || wall) pixels[r * width + c] = 0;
+    }
+  }
+  std::ofstream(dir + "/floor.pgm", std::ios::binary)
+      << "P5\n" << width << " " << height << "\n255\n" << pixels;
+  std::ofstream(dir + "/floor.yaml")
+      << "image: floor.pgm\nresolution: 0.05\norigin: [-1.0, 2.0, 0.0]\nnegate: 0\n"
+         "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override { daemon_ = std::make_unique<Daemon>(db(), dir_.path()); }
+  std::string db() const { return dir_.File("var/hyselam.db"); }
+  RunResult Hy(const std::vector<std::string>& args) { return Cli(*daemon_, args); }
+
+  TempDir dir_;
+  std::unique_ptr<Daemon> daemon_;
+};
+
+TEST_F(CliTest, CreateUploadQueryRestartAndReadBackUnchanged) {
+  WriteFloor(dir_.path());
+  ASSERT_EQ(Hy({"map", "create", "office"}).exit_code, 0);
+  RunResult upload =
+      Hy({"map", "upload", "office", dir_.File("floor.yaml"), "--no-segment", "--json"});
+  ASSERT_EQ(upload.exit_code, 0) << upload.err;
+  auto uploaded = FromJson<v1::UploadResult>(upload);
+  EXPECT_EQ(uploaded.map().gridmap().width(), 60);
+  EXPECT_EQ(uploaded.map().gridmap().format(), v1::GRIDMAP_FORMAT_ROS_YAML);
+  EXPECT_DOUBLE_EQ(uploaded.map().gridmap().origin().x(), -1.0);
+
+  RunResult add = Hy({"--json", "place", "add", "office", "--name", "Room 204", "--polygon",
+                      "-1,2;0.5,2;0.5,4;-1,4", "--alias", "John's office"});
+  ASSERT_EQ(add.exit_code, 0) << add.err;
+  auto room = FromJson<v1::AddPlaceResponse>(add).place();
+  ASSERT_EQ(room.words_size(), 2);
+  EXPECT_EQ(room.words(1).text(), "John's office");
+  EXPECT_TRUE(room.words(1).confirmed());
+  ASSERT_EQ(Hy({"place", "add", "office", "--name", "lab", "--polygon",
+                "0.5,2;2,2;2,4;0.5,4"}).exit_code, 0);
+  ASSERT_EQ(Hy({"connect", "office", "room 204", "lab", "--door", "0.5,3"}).exit_code, 0);
+
+  // Global options may come after the command; negative numbers are
+  // arguments.
+  RunResult at = Hy({"place", "at", "office", "-0.5", "3", "--json"});
+  ASSERT_EQ(at.exit_code, 0) << at.err;
+  EXPECT_EQ(FromJson<v1::PlaceAtResponse>(at).place().id(), room.id());
+  RunResult nowhere = Hy({"place", "at", "office", "-9", "-9"});
+  EXPECT_EQ(nowhere.exit_code, 1);
+  EXPECT_THAT(nowhere.err, HasSubstr("no place at (-9, -9)"));
+
+  RunResult find = Hy({"--json", "place", "find", "office", "the JOHN'S OFFICE"});
+  ASSERT_EQ(find.exit_code, 0);
+  EXPECT_EQ(FromJson<v1::FindPlacesResponse>(find).places(0).id(), room.id());
+  RunResult route = Hy({"--json", "route", "office", "Room 204", "lab"});
+  ASSERT_EQ(route.exit_code, 0) << route.err;
+  EXPECT_EQ(FromJson<v1::RouteResponse>(route).steps_size(), 2);
+
+  RunResult pose = Hy({"--json", "robot", "pose", "office", "r1", "1.2", "3.1", "-1.57"});
+  ASSERT_EQ(pose.exit_code, 0) << pose.err;
+  EXPECT_EQ(FromJson<v1::ReportPoseResponse>(pose).place().words(0).text(), "lab");
+
+  RunResult before = Hy({"--json", "map", "show", "office", "--contents"});
+  ASSERT_EQ(before.exit_code, 0);
+  RunResult robot_before = Hy({"--json", "robot", "show", "r1"});
+
+  EXPECT_EQ(daemon_->Stop(), 0) << daemon_->Log();
+  daemon_ = std::make_unique<Daemon>(db(), dir_.path());
+
+  RunResult after = Hy({"--json", "map", "show", "office", "--contents"});
+  ASSERT_EQ(after.exit_code, 0);
+  EXPECT_EQ(after.out, before.out);
+  EXPECT_EQ(Hy({"--json", "robot", "show", "r1"}).out, robot_before.out);
+  RunResult download = Hy({"map", "download", "office", dir_.File("back.yaml")});
+  ASSERT_EQ(download.exit_code, 0) << download.err;
+  std::ifstream original(dir_.File("floor.pgm"), std::ios::binary);
+  std::ifstream back(dir_.File("back.pgm"), std::ios::binary);
+  std::string a((std::istreambuf_iterator<char>(original)), {});
+  std::string b((std::istreambuf_iterator<char>(back)), {});
+  EXPECT_EQ(a, b);
+}
+
+TEST_F(CliTest, ErrorsPrintTheServersMessageAndExitNonZero) {
+  RunResult missing = Hy({"map", "show", "nowhere"});
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_THAT(missing.err, HasSubstr("unknown map 'nowhere'"));
+  ASSERT_EQ(Hy({"map", "create", "office"}).exit_code, 0);
+  RunResult twice = Hy({"map", "create", "office"});
+  EXPECT_EQ(twice.exit_code, 1);
+  EXPECT_THAT(twice.err, HasSubstr("already exists"));
+  RunResult bad_polygon =
+      Hy({"place", "add", "office", "--name", "x", "--polygon", "0,0;2,2;2,0;0,3"});
+  EXPECT_EQ(bad_polygon.exit_code, 1);
+  EXPECT_THAT(bad_polygon.err, HasSubstr("intersects itself"));
+  RunResult nan = Hy({"robot", "pose", "office", "r1", "nan", "0", "0"});
+  EXPECT_EQ(nan.exit_code, 1);
+  EXPECT_THAT(nan.err, HasSubstr("finite"));
+  EXPECT_EQ(Hy({"place", "at", "office", "1"}).exit_code, 2) << "usage error";
+  EXPECT_EQ(Hy({"frobnicate"}).exit_code, 2);
+  RunResult unknown_robot = Hy({"robot", "show", "r404"});
+  EXPECT_EQ(unknown_robot.exit_code, 1);
+  EXPECT_THAT(unknown_robot.err, HasSubstr("unknown robot"));
+}
+
+TEST_F(CliTest, DaemonStopsCleanlyOnSigterm) {
+  EXPECT_EQ(Hy({"health"}).exit_code, 0);
+  EXPECT_EQ(daemon_->Stop(), 0);
+  EXPECT_THAT(daemon_->Log(), HasSubstr("stopped"));
+}
+
+}  // namespace
+}  // namespace hyselam::testing
