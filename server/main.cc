@@ -74,12 +74,6 @@ int main(int argc, char** argv) {
   if (!log_level.empty()) config.set_log_level(log_level);
   if (reflection) config.set_reflection(true);
   config = hyselam::core::WithDefaults(config);
-  hyselam::LogLevel level;
-  if (!hyselam::ParseLogLevel(config.log_level(), &level)) {
-    std::fprintf(stderr, "hyselamd: unknown log level '%s'\n", config.log_level().c_str());
-    return 2;
-  }
-  hyselam::SetLogLevel(level);
 
   // Block the stop signals in every thread; this one waits for them.
   sigset_t signals;

@@ -29,6 +29,12 @@ struct HyselamServer::Parts {
 
 absl::StatusOr<std::unique_ptr<HyselamServer>> HyselamServer::Start(
     config::ServerConfig config) {
+  LogLevel level;
+  if (!ParseLogLevel(config.log_level(), &level)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("unknown log level '", config.log_level(), "'"));
+  }
+  SetLogLevel(level);
   std::unique_ptr<HyselamServer> server(new HyselamServer());
   server->parts_ = std::make_unique<Parts>();
   Parts& parts = *server->parts_;

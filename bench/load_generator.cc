@@ -1,0 +1,216 @@
+// Query load against a real server on loopback.
+//
+//   load_generator [--clients N] [--seconds T] [--places P] [--server ADDR]
+//
+// Starts hyselamd in-process on 127.0.0.1:0 with a temporary database (or
+// uses --server), creates a map of P places (a grid of rooms with doors),
+// then runs N client threads for T seconds each phase:
+//   1. the server's own health check (the floor of what any RPC costs),
+//   2. PlaceAt and FindPlaces alternately, at random positions and names.
+// Prints QPS and p50/p99 latency per phase and the ratio of query QPS to
+// health-check QPS.
+
+#include <grpcpp/grpcpp.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "grpc/health/v1/health.grpc.pb.h"
+#include "hyselam/v1/map_service.grpc.pb.h"
+#include "hyselam/v1/place_service.grpc.pb.h"
+#include "server/core/options.h"
+#include "server/service/server.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Phase {
+  double qps = 0;
+  double p50_ms = 0;
+  double p99_ms = 0;
+  int64_t calls = 0;
+  int64_t errors = 0;
+};
+
+template <typename Call>
+Phase RunPhase(int clients, double seconds, const std::string& address, Call call) {
+  std::vector<std::vector<double>> latencies(clients);
+  std::vector<int64_t> errors(clients, 0);
+  std::atomic<bool> start{false};
+  std::vector<std::thread> threads;
+  const auto begin = Clock::now();
+  const auto end = begin + std::chrono::milliseconds(static_cast<int64_t>(seconds * 1000));
+  for (int i = 0; i < clients; ++i) {
+    threads.emplace_back([&, i] {
+      // One channel per client, as separate processes would have.
+      grpc::ChannelArguments arguments;
+      arguments.SetInt("grpc.use_local_subchannel_pool", 1);
+      auto channel = grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(),
+                                               arguments);
+      std::mt19937 random(1234 + i);
+      while (!start) std::this_thread::yield();
+      while (Clock::now() < end) {
+        const auto t0 = Clock::now();
+        const bool ok = call(channel, random);
+        latencies[i].push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+        if (!ok) ++errors[i];
+      }
+    });
+  }
+  start = true;
+  for (auto& t : threads) t.join();
+  const double elapsed = std::chrono::duration<double>(Clock::now() - begin).count();
+  std::vector<double> all;
+  Phase phase;
+  for (int i = 0; i < clients; ++i) {
+    all.insert(all.end(), latencies[i].begin(), latencies[i].end());
+    phase.errors += errors[i];
+  }
+  std::sort(all.begin(), all.end());
+  phase.calls = static_cast<int64_t>(all.size());
+  phase.qps = phase.calls / elapsed;
+  if (!all.empty()) {
+    phase.p50_ms = all[all.size() / 2];
+    phase.p99_ms = all[std::min(all.size() - 1, all.size() * 99 / 100)];
+  }
+  return phase;
+}
+
+bool Check(const grpc::Status& status, const char* what) {
+  if (status.ok()) return true;
+  std::fprintf(stderr, "%s failed: %s\n", what, status.error_message().c_str());
+  return false;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int clients = 4, places = 200;
+  double seconds = 5;
+  std::string server_address;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string flag = argv[i];
+    if (flag == "--clients") clients = std::atoi(argv[i + 1]);
+    else if (flag == "--seconds") seconds = std::atof(argv[i + 1]);
+    else if (flag == "--places") places = std::atoi(argv[i + 1]);
+    else if (flag == "--server") server_address = argv[i + 1];
+    else {
+      std::fprintf(stderr, "unknown flag %s\n", flag.c_str());
+      return 2;
+    }
+  }
+  clients = std::max(1, clients);
+  seconds = std::min(std::max(0.5, seconds), 120.0);  // bounded in time
+
+  std::unique_ptr<hyselam::service::HyselamServer> server;
+  std::filesystem::path dir;
+  if (server_address.empty()) {
+    dir = std::filesystem::temp_directory_path() /
+          ("hyselam-bench-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    hyselam::config::ServerConfig config;
+    config.set_listen("127.0.0.1:0");
+    config.set_db((dir / "bench.db").string());
+    config.set_log_level("warning");
+    auto started = hyselam::service::HyselamServer::Start(hyselam::core::WithDefaults(config));
+    if (!started.ok()) {
+      std::fprintf(stderr, "cannot start the server: %s\n",
+                   std::string(started.status().message()).c_str());
+      return 1;
+    }
+    server = std::move(*started);
+    server_address = "127.0.0.1:" + std::to_string(server->port());
+  }
+
+  // A map of `places` rooms, 4 m squares on a grid, each connected to its
+  // right and upper neighbours.
+  auto channel = grpc::CreateChannel(server_address, grpc::InsecureChannelCredentials());
+  auto maps = hyselam::v1::MapService::NewStub(channel);
+  auto place_stub = hyselam::v1::PlaceService::NewStub(channel);
+  const std::string map_name = "bench-" + std::to_string(::getpid());
+  {
+    grpc::ClientContext context;
+    hyselam::v1::CreateMapRequest request;
+    request.set_name(map_name);
+    hyselam::v1::CreateMapResponse response;
+    if (!Check(maps->CreateMap(&context, request, &response), "CreateMap")) return 1;
+  }
+  const int side = static_cast<int>(std::ceil(std::sqrt(places)));
+  for (int k = 0; k < places; ++k) {
+    const double x = 4.0 * (k % side), y = 4.0 * (k / side);
+    grpc::ClientContext context;
+    hyselam::v1::AddPlaceRequest request;
+    request.set_map(map_name);
+    request.set_name("room " + std::to_string(k));
+    for (auto [px, py] : std::vector<std::pair<double, double>>{
+             {x, y}, {x + 4, y}, {x + 4, y + 4}, {x, y + 4}}) {
+      auto* p = request.mutable_polygon()->add_points();
+      p->set_x(px);
+      p->set_y(py);
+    }
+    hyselam::v1::AddPlaceResponse response;
+    if (!Check(place_stub->AddPlace(&context, request, &response), "AddPlace")) return 1;
+  }
+  const double extent = 4.0 * side;
+
+  std::printf("server %s, map of %d places, %d clients, %.1f s per phase\n",
+              server_address.c_str(), places, clients, seconds);
+  const Phase health = RunPhase(
+      clients, seconds, server_address,
+      [](const std::shared_ptr<grpc::Channel>& ch, std::mt19937&) {
+        static thread_local auto stub = grpc::health::v1::Health::NewStub(ch);
+        grpc::ClientContext context;
+        grpc::health::v1::HealthCheckResponse response;
+        return stub->Check(&context, grpc::health::v1::HealthCheckRequest(), &response).ok();
+      });
+  const Phase queries = RunPhase(
+      clients, seconds, server_address,
+      [&](const std::shared_ptr<grpc::Channel>& ch, std::mt19937& random) {
+        static thread_local auto stub = hyselam::v1::PlaceService::NewStub(ch);
+        static thread_local int64_t n = 0;
+        grpc::ClientContext context;
+        if (n++ % 2 == 0) {
+          std::uniform_real_distribution<double> coordinate(0, extent);
+          hyselam::v1::PlaceAtRequest request;
+          request.set_map(map_name);
+          request.set_x(coordinate(random));
+          request.set_y(coordinate(random));
+          hyselam::v1::PlaceAtResponse response;
+          grpc::Status status = stub->PlaceAt(&context, request, &response);
+          return status.ok() || status.error_code() == grpc::StatusCode::NOT_FOUND;
+        }
+        std::uniform_int_distribution<int> pick(0, places - 1);
+        hyselam::v1::FindPlacesRequest request;
+        request.set_map(map_name);
+        request.set_name("Room " + std::to_string(pick(random)));
+        hyselam::v1::FindPlacesResponse response;
+        return stub->FindPlaces(&context, request, &response).ok() &&
+               response.places_size() == 1;
+      });
+
+  auto print = [](const char* name, const Phase& p) {
+    std::printf("%-22s %9.0f QPS   p50 %6.3f ms   p99 %6.3f ms   (%lld calls, %lld errors)\n",
+                name, p.qps, p.p50_ms, p.p99_ms, static_cast<long long>(p.calls),
+                static_cast<long long>(p.errors));
+  };
+  print("health check", health);
+  print("PlaceAt + FindPlaces", queries);
+  const double ratio = health.qps > 0 ? queries.qps / health.qps : 0;
+  std::printf("ratio query/health QPS: %.2f (goal >= 0.50); query p99 %.3f ms (goal < 5 ms)\n",
+              ratio, queries.p99_ms);
+  if (server != nullptr) {
+    server->Shutdown();
+    std::error_code error;
+    std::filesystem::remove_all(dir, error);
+  }
+  return (queries.errors == 0 && health.errors == 0) ? 0 : 1;
+}
