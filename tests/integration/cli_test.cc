@@ -140,6 +140,25 @@ TEST_F(CliTest, ErrorsPrintTheServersMessageAndExitNonZero) {
   EXPECT_THAT(unknown_robot.err, HasSubstr("unknown robot"));
 }
 
+TEST(DaemonConfigTest, LimitsComeFromTheConfigFileAndUnknownFieldsAreErrors) {
+  TempDir dir;
+  std::ofstream(dir.File("small.conf")) << "limits { max_upload_bytes: 1000 }\n";
+  Daemon daemon(dir.File("a.db"), dir.path(), {"--config", dir.File("small.conf")});
+  ASSERT_EQ(Cli(daemon, {"map", "create", "office"}).exit_code, 0);
+  std::ofstream(dir.File("big.pgm"), std::ios::binary)
+      << "P5\n100 100\n255\n" << std::string(10000, static_cast<char>(254));
+  RunResult upload = Cli(daemon, {"map", "upload", "office", dir.File("big.pgm")});
+  EXPECT_EQ(upload.exit_code, 1);
+  EXPECT_THAT(upload.err, HasSubstr("over the limit of 1000 bytes"));
+  RunResult show = Cli(daemon, {"--json", "map", "show", "office"});
+  EXPECT_FALSE(FromJson<v1::GetMapResponse>(show).map().has_gridmap()) << "nothing stored";
+
+  std::ofstream(dir.File("bad.conf")) << "limits { max_upload_bites: 1000 }\n";
+  RunResult bad = ::hyselam::testing::Run({DaemonPath(), "--db", dir.File("b.db"), "--config", dir.File("bad.conf")});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("max_upload_bites"));
+}
+
 TEST_F(CliTest, DaemonStopsCleanlyOnSigterm) {
   EXPECT_EQ(Hy({"health"}).exit_code, 0);
   EXPECT_EQ(daemon_->Stop(), 0);
