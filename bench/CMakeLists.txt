@@ -6,3 +6,13 @@ add_executable(load_generator EXCLUDE_FROM_ALL load_generator.cc)
 target_link_libraries(load_generator PRIVATE hyselam_service)
 set_target_properties(load_generator PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 add_dependencies(benchmarks load_generator)
+
+add_library(hyselam_segmentation_metric STATIC segmentation_metric.cc)
+target_link_libraries(hyselam_segmentation_metric PUBLIC OpenCVParts::imgcodecs)
+
+add_executable(segmentation EXCLUDE_FROM_ALL segmentation.cc)
+target_link_libraries(segmentation PRIVATE hyselam_segmentation_metric)
+target_compile_definitions(segmentation PRIVATE HYSELAM_CLI_PATH="$<TARGET_FILE:hyselam>")
+set_target_properties(segmentation PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+add_dependencies(segmentation hyselam)
+add_dependencies(benchmarks segmentation)

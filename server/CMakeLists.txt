@@ -1,4 +1,5 @@
 add_subdirectory(common)
+add_subdirectory(imaging)
 add_subdirectory(map)
 add_subdirectory(gr2to)
 add_subdirectory(core)

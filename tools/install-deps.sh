@@ -6,7 +6,7 @@ set -eu
 PACKAGES="
   build-essential cmake pkg-config
   protobuf-compiler libprotobuf-dev protobuf-compiler-grpc libgrpc++-dev
-  libabsl-dev libeigen3-dev liboctomap-dev libsqlite3-dev
+  libabsl-dev libeigen3-dev liboctomap-dev libsqlite3-dev libpng-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libopencv-ml-dev libgtest-dev libgmock-dev
 "

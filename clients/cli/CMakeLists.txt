@@ -3,7 +3,8 @@ add_executable(hyselam
   commands_map.cc
   commands_place.cc
   commands_robot.cc
+  commands_segment.cc
   format.cc
   main.cc
 )
-target_link_libraries(hyselam PRIVATE hyselam_proto absl::strings absl::str_format gRPC::grpc++)
+target_link_libraries(hyselam PRIVATE hyselam_proto hyselam_gr2to absl::strings absl::str_format gRPC::grpc++)

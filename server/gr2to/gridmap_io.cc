@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <cstring>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <vector>
@@ -17,6 +16,7 @@
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
 #include "server/common/status_macros.h"
+#include "server/imaging/png_codec.h"
 
 namespace hyselam::gr2to {
 namespace {
@@ -193,21 +193,7 @@ absl::StatusOr<GridmapFormat> DetectFormat(absl::string_view bytes) {
 }
 
 absl::StatusOr<std::pair<int, int>> ImageSize(absl::string_view bytes) {
-  if (absl::StartsWith(bytes, kPngMagic)) {
-    if (bytes.size() < 24 || bytes.substr(12, 4) != "IHDR") {
-      return absl::InvalidArgumentError("the PNG image is truncated or corrupt");
-    }
-    auto be32 = [&](size_t at) {
-      return (uint32_t(uint8_t(bytes[at])) << 24) | (uint32_t(uint8_t(bytes[at + 1])) << 16) |
-             (uint32_t(uint8_t(bytes[at + 2])) << 8) | uint32_t(uint8_t(bytes[at + 3]));
-    };
-    const uint32_t width = be32(16), height = be32(20);
-    if (width == 0 || height == 0 || width > 1'000'000 || height > 1'000'000) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("the PNG image has a bad size ", width, "x", height));
-    }
-    return std::make_pair(static_cast<int>(width), static_cast<int>(height));
-  }
+  if (absl::StartsWith(bytes, kPngMagic)) return imaging::PngSize(bytes);
   if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == '5' || bytes[1] == '2')) {
     size_t at = 2;
     int64_t width = 0, height = 0, maxval = 0;
@@ -236,31 +222,36 @@ absl::StatusOr<std::pair<int, int>> ImageSize(absl::string_view bytes) {
 absl::StatusOr<cv::Mat> DecodeGreyImage(absl::string_view bytes, int64_t max_cells) {
   ASSIGN_OR_RETURN(auto size, ImageSize(bytes));
   RETURN_IF_ERROR(CheckCells(size.first, size.second, max_cells, "the image"));
-  const cv::Mat buffer(1, static_cast<int>(bytes.size()), CV_8U,
-                       const_cast<char*>(bytes.data()));
-  cv::Mat image;
-  try {
-    image = cv::imdecode(buffer, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    return absl::InvalidArgumentError(absl::StrCat("cannot decode the image: ", e.what()));
-  }
-  if (image.empty()) {
-    return absl::InvalidArgumentError("the image is truncated or corrupt");
-  }
-  if (image.cols != size.first || image.rows != size.second) {
-    return absl::InvalidArgumentError("the image does not match its header");
-  }
-  if (image.depth() == CV_16U) image.convertTo(image, CV_8U, 1.0 / 257.0);
-  if (image.depth() != CV_8U) {
-    return absl::InvalidArgumentError("unsupported image sample depth");
-  }
-  cv::Mat grey;
-  switch (image.channels()) {
-    case 1: grey = image; break;
-    case 2: cv::extractChannel(image, grey, 0); break;
-    case 3: cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY); break;
-    case 4: cv::cvtColor(image, grey, cv::COLOR_BGRA2GRAY); break;
-    default: return absl::InvalidArgumentError("unsupported number of image channels");
+  if (absl::StartsWith(bytes, kPngMagic)) return imaging::DecodePngGrey8(bytes, max_cells);
+  // PGM: the header was checked by ImageSize.
+  size_t at = 2;
+  int64_t width = 0, height = 0, maxval = 0;
+  PgmToken(bytes, &at, &width);
+  PgmToken(bytes, &at, &height);
+  PgmToken(bytes, &at, &maxval);
+  cv::Mat grey(static_cast<int>(height), static_cast<int>(width), CV_8U);
+  if (bytes[1] == '5') {
+    ++at;  // the single whitespace after maxval
+    const uint8_t* pixels = reinterpret_cast<const uint8_t*>(bytes.data()) + at;
+    for (int r = 0; r < grey.rows; ++r) {
+      uint8_t* out = grey.ptr<uint8_t>(r);
+      for (int c = 0; c < grey.cols; ++c) {
+        const int64_t i = int64_t{r} * width + c;
+        const int v = maxval > 255 ? (pixels[2 * i] << 8) | pixels[2 * i + 1] : pixels[i];
+        out[c] = static_cast<uint8_t>(maxval == 255 ? v : (v * 255 + maxval / 2) / maxval);
+      }
+    }
+  } else {
+    for (int r = 0; r < grey.rows; ++r) {
+      uint8_t* out = grey.ptr<uint8_t>(r);
+      for (int c = 0; c < grey.cols; ++c) {
+        int64_t v = 0;
+        if (!PgmToken(bytes, &at, &v) || v > maxval) {
+          return absl::InvalidArgumentError("the PGM image is truncated or corrupt");
+        }
+        out[c] = static_cast<uint8_t>((v * 255 + maxval / 2) / maxval);
+      }
+    }
   }
   return grey;
 }

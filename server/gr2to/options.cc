@@ -15,6 +15,8 @@ config::Gr2ToOptions WithDefaults(config::Gr2ToOptions o) {
   if (o.speckle_area() == 0) o.set_speckle_area(0.02);
   if (o.min_place_area() == 0) o.set_min_place_area(1.0);
   if (o.max_cells() == 0) o.set_max_cells(100'000'000);
+  if (o.clutter_area() == 0) o.set_clutter_area(2.0);
+  if (o.clutter_extent() == 0) o.set_clutter_extent(2.5);
   return o;
 }
 

@@ -1,12 +1,12 @@
 #include "server/handlers/map_handlers.h"
 
-#include <opencv2/imgcodecs.hpp>
 
 #include "absl/strings/str_cat.h"
 #include "server/common/status_macros.h"
 #include "server/common/time_util.h"
 #include "server/gr2to/decode.h"
 #include "server/gr2to/options.h"
+#include "server/imaging/png_codec.h"
 
 namespace hyselam::handlers {
 namespace {
@@ -169,9 +169,7 @@ absl::StatusOr<v1::GetTopologyResponse> HandleGetTopology(
   if (!request.omit_labels()) {
     cv::Mat labels(topology->frame.height, topology->frame.width, CV_16U,
                    const_cast<uint16_t*>(topology->labels.data()));
-    std::vector<uint8_t> png;
-    cv::imencode(".png", labels, png, {cv::IMWRITE_PNG_COMPRESSION, 1});
-    response.mutable_topology()->set_labels_png(png.data(), png.size());
+    response.mutable_topology()->set_labels_png(imaging::EncodePng(labels));
   }
   return response;
 }

@@ -5,7 +5,7 @@ add_library(hyselam_map STATIC
   words.cc
 )
 target_link_libraries(hyselam_map PUBLIC
-  hyselam_proto hyselam_common hyselam_storage OpenCVParts::OpenCVParts
+  hyselam_proto hyselam_common hyselam_storage hyselam_imaging
   absl::status absl::statusor absl::strings)
 
 hyselam_test(map_test

@@ -1,12 +1,12 @@
 #include "server/map/map_snapshot.h"
 
 #include <algorithm>
-#include <opencv2/imgcodecs.hpp>
 #include <set>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "server/common/text.h"
+#include "server/imaging/png_codec.h"
 
 namespace hyselam::map {
 
@@ -50,14 +50,14 @@ absl::StatusOr<std::shared_ptr<const TopologyData>> DecodeTopology(
   data->frame.origin_yaw = topology.origin().yaw();
   const std::string& png = topology.labels_png();
   if (!png.empty()) {
-    const cv::Mat buffer(1, static_cast<int>(png.size()), CV_8U,
-                         const_cast<char*>(png.data()));
-    const cv::Mat labels = cv::imdecode(buffer, cv::IMREAD_UNCHANGED);
-    if (labels.empty() || labels.type() != CV_16U ||
-        labels.cols != topology.width() || labels.rows != topology.height()) {
+    absl::StatusOr<cv::Mat> decoded = imaging::DecodePngGrey16(
+        png, int64_t{topology.width()} * topology.height());
+    if (!decoded.ok() || decoded->cols != topology.width() ||
+        decoded->rows != topology.height()) {
       return absl::InvalidArgumentError(
           "the topology's label image is corrupt or does not match its size");
     }
+    const cv::Mat& labels = *decoded;
     data->labels.resize(static_cast<size_t>(labels.rows) * labels.cols);
     for (int r = 0; r < labels.rows; ++r) {
       const uint16_t* row = labels.ptr<uint16_t>(r);

@@ -1,0 +1,110 @@
+// Doors: the thesis' candidate test, and the geometry of a neck.
+
+#include <cmath>
+
+#include "server/gr2to/internal.h"
+
+namespace hyselam::gr2to::internal {
+namespace {
+
+bool IsOpen(const cv::Mat& open, double x, double y) {
+  const int c = static_cast<int>(std::floor(x)), r = static_cast<int>(std::floor(y));
+  return r >= 0 && c >= 0 && r < open.rows && c < open.cols && open.at<uint8_t>(r, c) != 0;
+}
+
+// Distance (cells) from (x, y) along (dx, dy) to the first cell that is not
+// open, up to `limit`.
+double Ray(const cv::Mat& open, double x, double y, double dx, double dy, double limit) {
+  constexpr double kStep = 0.5;
+  for (double t = kStep; t < limit; t += kStep) {
+    if (!IsOpen(open, x + t * dx, y + t * dy)) return t;
+  }
+  return limit;
+}
+
+}  // namespace
+
+Neck MeasureNeck(const cv::Mat& open, cv::Point cell, double clearance,
+                 const config::Gr2ToOptions& options, double resolution) {
+  Neck neck;
+  const double x = cell.x + 0.5, y = cell.y + 0.5;
+  // The jambs: two obstacle points, roughly opposite, nearest to the cell.
+  constexpr int kRays = 48;
+  const double reach = clearance * 1.6 + 4;
+  double hit[kRays];
+  for (int i = 0; i < kRays; ++i) {
+    const double angle = 2 * M_PI * i / kRays;
+    hit[i] = Ray(open, x, y, std::cos(angle), std::sin(angle), reach);
+  }
+  double best = INFINITY;
+  int best_i = -1, best_j = -1;
+  for (int i = 0; i < kRays; ++i) {
+    if (hit[i] >= reach) continue;
+    // Opposite within +-40 degrees.
+    for (int k = -kRays / 9; k <= kRays / 9; ++k) {
+      const int j = (i + kRays / 2 + k + kRays) % kRays;
+      if (hit[j] >= reach) continue;
+      const double sum = hit[i] + hit[j];
+      if (sum < best) {
+        best = sum;
+        best_i = i;
+        best_j = j;
+      }
+    }
+  }
+  if (best_i < 0) return neck;
+  auto point = [&](int i) {
+    const double angle = 2 * M_PI * i / kRays;
+    return cv::Point2f(static_cast<float>(x + hit[i] * std::cos(angle)),
+                       static_cast<float>(y + hit[i] * std::sin(angle)));
+  };
+  neck.found = true;
+  neck.jamb_a = point(best_i);
+  neck.jamb_b = point(best_j);
+  const double ux = neck.jamb_b.x - neck.jamb_a.x, uy = neck.jamb_b.y - neck.jamb_a.y;
+  neck.width = std::hypot(ux, uy);
+  if (neck.width <= 0) return neck;
+  const double dx = ux / neck.width, dy = uy / neck.width;  // along the door line
+  const double nx = -dy, ny = dx;                           // through the door
+
+  // Space opens out on a side when, a little past the wall, the free chord
+  // parallel to the door line is clearly longer than the door.
+  const double needed = neck.width + std::max(0.4 / resolution, 0.4 * neck.width);
+  const double chord_limit = needed + 2;
+  auto opens_out = [&](double side) {
+    for (double metres : {0.35, 0.6, 0.9, 1.2}) {
+      const double t = metres / resolution;
+      const double qx = x + side * t * nx, qy = y + side * t * ny;
+      if (!IsOpen(open, qx, qy)) continue;
+      const double chord = Ray(open, qx, qy, dx, dy, chord_limit) +
+                           Ray(open, qx, qy, -dx, -dy, chord_limit);
+      if (chord >= needed) return true;
+    }
+    return false;
+  };
+  neck.opens_out = opens_out(1) && opens_out(-1);
+  (void)options;
+  return neck;
+}
+
+bool IsDoorCandidate(const cv::Mat& distance, cv::Point cell, double d_min, double d_max) {
+  const float d = distance.at<float>(cell);
+  if (!(d > d_min && d < d_max)) return false;
+  bool above[8];
+  for (int i = 0; i < 8; ++i) {
+    const double angle = 2 * M_PI * i / 8;
+    const int c = static_cast<int>(std::lround(cell.x + d_min * std::cos(angle)));
+    const int r = static_cast<int>(std::lround(cell.y + d_min * std::sin(angle)));
+    above[i] = r >= 0 && c >= 0 && r < distance.rows && c < distance.cols &&
+               distance.at<float>(r, c) > d;
+  }
+  for (int i = 0; i < 8; ++i) {
+    if (!above[i]) continue;
+    for (int k = 3; k <= 5; ++k) {
+      if (above[(i + k) % 8]) return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace hyselam::gr2to::internal

@@ -1,0 +1,42 @@
+// Pictures of segmented maps: each place coloured, doors and walls drawn,
+// names written where known.
+#ifndef HYSELAM_SERVER_GR2TO_RENDER_H_
+#define HYSELAM_SERVER_GR2TO_RENDER_H_
+
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "server/gr2to/gr2to.h"
+
+namespace hyselam::gr2to {
+
+struct RenderPlace {
+  int index = 0;  // the label k of its cells (a place may have several)
+  std::vector<int> labels;
+  std::string name;
+  Vec2 center;
+  std::vector<WallSegment> walls;
+};
+
+struct RenderInput {
+  const OccupancyGrid* grid = nullptr;
+  const cv::Mat* labels = nullptr;  // CV_16U
+  std::vector<RenderPlace> places;
+  std::vector<Door> doors;
+  const VoronoiGraph* voronoi = nullptr;
+};
+
+// A BGR picture, scaled up for small maps so that names stay readable.
+cv::Mat Render(const RenderInput& input);
+
+// The render input of a fresh segmentation (places unnamed, "k" shown).
+RenderInput RenderInputOf(const OccupancyGrid& grid, const Result& result, bool voronoi);
+
+// PNG bytes with fast compression.
+std::string EncodePng(const cv::Mat& image);
+
+}  // namespace hyselam::gr2to
+
+#endif  // HYSELAM_SERVER_GR2TO_RENDER_H_
