@@ -16,3 +16,8 @@ target_compile_definitions(segmentation PRIVATE HYSELAM_CLI_PATH="$<TARGET_FILE:
 set_target_properties(segmentation PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 add_dependencies(segmentation hyselam)
 add_dependencies(benchmarks segmentation)
+
+add_executable(segmentation_view EXCLUDE_FROM_ALL segmentation_view.cc)
+target_link_libraries(segmentation_view PRIVATE OpenCVParts::imgcodecs)
+set_target_properties(segmentation_view PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+add_dependencies(benchmarks segmentation_view)

@@ -1,6 +1,6 @@
 // Gr2To against human room segmentations.
 //
-//   segmentation [--data DIR] [--cli PATH] [--out DIR] [--runs N]
+//   segmentation [--data DIR] [--cli PATH] [--out DIR] [--runs N] [--options TEXT]
 //
 // For every map of DIR (default ../shared/data/room_segmentation/ipa), plain
 // and furnished, runs the whole command
@@ -63,12 +63,14 @@ int main(int argc, char** argv) {
   std::string cli = HYSELAM_CLI_PATH;
   std::string out = (fs::temp_directory_path() / "hyselam-segmentation-bench").string();
   int runs = 3;
+  std::string options;  // Gr2ToOptions in text format, for experiments
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
     if (flag == "--data") data = argv[i + 1];
     else if (flag == "--cli") cli = argv[i + 1];
     else if (flag == "--out") out = argv[i + 1];
     else if (flag == "--runs") runs = std::max(1, std::atoi(argv[i + 1]));
+    else if (flag == "--options") options = argv[i + 1];
     else {
       std::fprintf(stderr, "unknown flag %s\n", flag.c_str());
       return 2;
@@ -100,8 +102,10 @@ int main(int argc, char** argv) {
       std::vector<double> times;
       for (int run = 0; run < runs; ++run) {
         const auto start = std::chrono::steady_clock::now();
-        const int code = Run({cli, "segment", map.string(), "--resolution", "0.05", "--labels",
-                              labels});
+        std::vector<std::string> command = {cli, "segment", map.string(), "--resolution", "0.05",
+                                            "--labels", labels};
+        if (!options.empty()) command.insert(command.end(), {"--options", options});
+        const int code = Run(command);
         times.push_back(
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
         if (code != 0) {

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <cstdio>
 #include <iostream>
 
 #include "clients/cli/cli.h"
@@ -57,6 +58,11 @@ int Segment(Cli& cli, const Args& args) {
   auto result = gr2to::Segment(decoded->grid, options, wanted);
   if (!result.ok()) return cli.Fail(std::string(result.status().message()));
 
+  if (args.Flag("timing")) {
+    for (const auto& [stage, seconds] : result->timings) {
+      std::fprintf(stderr, "%-10s %7.1f ms\n", stage.c_str(), 1000 * seconds);
+    }
+  }
   if (labels_path) {
     if (!WriteFile(*labels_path, gr2to::EncodePng(result->labels))) return kFailed;
   }
@@ -81,7 +87,7 @@ const RegisterCommand kCommands[] = {
                      "FILE [--resolution R] [--labels OUT.png] [--render OUT.png] [--json] "
                      "[--voronoi] [--options TEXT]",
                      "turn a gridmap file into places and doors (offline)", 1, 1,
-                     {"resolution", "labels", "render", "options"}, {"json", "voronoi"}, Segment, true}),
+                     {"resolution", "labels", "render", "options"}, {"json", "voronoi", "timing"}, Segment, true}),
 };
 
 }  // namespace

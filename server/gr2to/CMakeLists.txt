@@ -5,6 +5,7 @@ add_library(hyselam_gr2to STATIC
   doors.cc
   filtering.cc
   gridmap_io.cc
+  openings.cc
   options.cc
   render.cc
   segmentation.cc

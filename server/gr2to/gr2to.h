@@ -93,6 +93,8 @@ struct Result {
   // Cells passing the door-candidate test of stage 2 (when walls or the
   // Voronoi graph were asked for), for rendering and debugging.
   std::vector<Vec2> door_candidates;
+  // Seconds spent per stage, in order.
+  std::vector<std::pair<std::string, double>> timings;
 };
 
 // What to compute beyond the labels and the places' areas and centres.

@@ -28,6 +28,19 @@ struct Neck {
   bool opens_out = false;      // free space widens on both sides
 };
 
+// A line across free space that separates two places: a door between its
+// jambs, or an opening in a wall. Cell coordinates.
+struct Cut {
+  enum Kind { kDoor, kNarrow, kOpening };
+  cv::Point2f a, b;
+  double length = 0;
+  Kind kind = kDoor;
+};
+
+// Openings in straight walls (see openings.cc).
+std::vector<Cut> OpeningCuts(const cv::Mat& open, const config::Gr2ToOptions& options,
+                             double resolution);
+
 // Looks for the two obstacle points bounding a passage at `cell` (the
 // door's jambs) and checks that free space opens out on both sides of the
 // line between them. `open` is the free space (255) the passage is in.

@@ -1,6 +1,7 @@
 // Gr2To's driver: stages 1 to 5 (see gr2to.h).
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
@@ -51,7 +52,6 @@ uint64_t PairKey(int a, int b) {
 }
 
 struct Basins {
-  cv::Mat id;  // CV_32S: basin of each open cell (after Find), -1 elsewhere
   std::vector<float> peak;
   std::vector<int> peak_cell;
   DisjointSets sets;
@@ -63,82 +63,73 @@ struct Basins {
 // of one space and are joined as they meet.
 Basins Flood(const cv::Mat& open, const cv::Mat& distance, float persistence) {
   const int rows = open.rows, cols = open.cols;
-  Basins basins;
-  basins.id = cv::Mat(rows, cols, CV_32S, cv::Scalar(-1));
+  // A one-cell border of -1 spares the bounds checks.
+  const int stride = cols + 2;
+  std::vector<int> id(static_cast<size_t>(rows + 2) * stride, -1);
+  const int offsets[8] = {-stride - 1, -stride, -stride + 1, -1, 1, stride - 1, stride, stride + 1};
+
   // Counting sort of the open cells by distance, 1/16 cell levels, highest
   // first; ties in scan order, so the result is deterministic.
   double max_distance = 0;
   cv::minMaxLoc(distance, nullptr, &max_distance);
   const int levels = static_cast<int>(max_distance * 16) + 2;
-  std::vector<int> count(levels + 1, 0);
+  std::vector<int> start(levels + 1, 0);
   for (int r = 0; r < rows; ++r) {
     const uint8_t* o = open.ptr<uint8_t>(r);
     const float* d = distance.ptr<float>(r);
     for (int c = 0; c < cols; ++c) {
-      if (o[c]) ++count[levels - 1 - static_cast<int>(d[c] * 16)];
+      if (o[c]) ++start[levels - static_cast<int>(d[c] * 16)];
     }
   }
-  std::vector<int> start(levels + 1, 0);
-  for (int l = 0; l < levels; ++l) start[l + 1] = start[l] + count[l];
+  for (int l = 0; l < levels; ++l) start[l + 1] += start[l];
   std::vector<int> order(start[levels]);
   for (int r = 0; r < rows; ++r) {
     const uint8_t* o = open.ptr<uint8_t>(r);
     const float* d = distance.ptr<float>(r);
     for (int c = 0; c < cols; ++c) {
-      if (o[c]) order[start[levels - 1 - static_cast<int>(d[c] * 16)]++] = r * cols + c;
+      if (o[c]) order[start[levels - 1 - static_cast<int>(d[c] * 16)]++] = (r + 1) * stride + c + 1;
     }
   }
 
-  int* id = basins.id.ptr<int>();
-  const float* dist = distance.ptr<float>();
+  Basins basins;
   int roots[8];
-  for (int cell : order) {
-    const int r = cell / cols, c = cell % cols;
-    const float d = dist[cell];
-    int n = 0;
-    for (int dr = -1; dr <= 1; ++dr) {
-      const int rr = r + dr;
-      if (rr < 0 || rr >= rows) continue;
-      for (int dc = -1; dc <= 1; ++dc) {
-        const int cc = c + dc;
-        if ((dr == 0 && dc == 0) || cc < 0 || cc >= cols) continue;
-        const int neighbour = id[rr * cols + cc];
-        if (neighbour < 0) continue;
-        const int root = basins.sets.Find(neighbour);
-        if (std::find(roots, roots + n, root) == roots + n) roots[n++] = root;
-      }
+  for (const int cell : order) {
+    const int r = cell / stride - 1, c = cell % stride - 1;
+    const float d = distance.at<float>(r, c);
+    int n = 0, last = -1;
+    for (int k = 0; k < 8; ++k) {
+      const int neighbour = id[cell + offsets[k]];
+      if (neighbour < 0 || neighbour == last) continue;
+      last = neighbour;
+      const int root = basins.sets.Find(neighbour);
+      bool seen = false;
+      for (int i = 0; i < n; ++i) seen |= roots[i] == root;
+      if (!seen) roots[n++] = root;
     }
     if (n == 0) {
       id[cell] = basins.sets.Add();
       basins.peak.push_back(d);
-      basins.peak_cell.push_back(cell);
+      basins.peak_cell.push_back(r * cols + c);
       continue;
     }
     // The highest basin takes the cell; the others meet it here.
-    for (int i = 1; i < n; ++i) {  // insertion sort: at most 8
-      for (int j = i; j > 0; --j) {
-        const int a = roots[j - 1], b = roots[j];
-        const bool before = basins.peak[b] != basins.peak[a] ? basins.peak[b] > basins.peak[a]
-                                                             : b < a;
-        if (!before) break;
-        std::swap(roots[j - 1], roots[j]);
-      }
-    }
     int owner = roots[0];
-    for (int k = 1; k < n; ++k) {
-      const int a = basins.sets.Find(owner), b = basins.sets.Find(roots[k]);
+    for (int i = 1; i < n; ++i) {
+      const float po = basins.peak[owner], pi = basins.peak[roots[i]];
+      if (pi > po || (pi == po && roots[i] < owner)) owner = roots[i];
+    }
+    for (int i = 0; i < n; ++i) {
+      const int a = basins.sets.Find(owner), b = basins.sets.Find(roots[i]);
       if (a == b) continue;
-      const float lower_peak = std::min(basins.peak[a], basins.peak[b]);
-      if (lower_peak - d < persistence) {
-        const int high = basins.peak[a] >= basins.peak[b] ? a : b;
-        basins.sets.Join(high, high == a ? b : a);
-        owner = high;
+      if (std::min(basins.peak[a], basins.peak[b]) - d < persistence) {
+        // a is the owner's root, the higher peak.
+        basins.sets.Join(a, b);
         continue;
       }
       Contact& contact = basins.contacts[PairKey(a, b)];
       if (d > contact.saddle) {
         contact.saddle = d;
-        contact.cell = cell;
+        contact.cell = r * cols + c;
       }
       ++contact.length;
     }
@@ -159,25 +150,32 @@ Basins Flood(const cv::Mat& open, const cv::Mat& distance, float persistence) {
     into.length += contact.length;
   }
   basins.contacts = std::move(merged);
-  for (int k = 0, total = rows * cols; k < total; ++k) {
-    if (id[k] >= 0) id[k] = basins.sets.Find(id[k]);
-  }
   return basins;
 }
 
-struct Edge {
-  int a = 0, b = 0;
-  Contact contact;
-  bool door = false;
-  bool apart = false;  // too narrow to pass: neither joined nor a door
-  internal::Neck neck;
-};
+// Draws a cut as a barrier, one cell past each end so that it meets the
+// obstacles it joins.
+void DrawCut(const internal::Cut& cut, cv::Mat& barrier) {
+  const cv::Point2f along = (cut.b - cut.a) / static_cast<float>(std::max(1e-6, cut.length));
+  const cv::Point2f a = cut.a - along * 1.5f, b = cut.b + along * 1.5f;
+  cv::line(barrier, cv::Point(cvFloor(a.x), cvFloor(a.y)), cv::Point(cvFloor(b.x), cvFloor(b.y)),
+           cv::Scalar(0), 1, cv::LINE_8);
+}
 
 }  // namespace
 
 absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOptions& options,
                                const Wanted& wanted, const ProgressFn& progress) {
+  auto clock = std::chrono::steady_clock::now();
+  std::vector<std::pair<std::string, double>> timings;
+  const char* current = "filtering";
   auto report = [&](const char* stage, double fraction) {
+    const auto now = std::chrono::steady_clock::now();
+    if (stage != current) {
+      timings.emplace_back(current, std::chrono::duration<double>(now - clock).count());
+      clock = now;
+      current = stage;
+    }
     if (progress) progress(stage, fraction);
   };
   if (grid.cells.empty() || grid.cells.type() != CV_8U) {
@@ -197,145 +195,225 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
     return absl::InvalidArgumentError("the map has no free space: nothing to segment");
   }
 
-  // Stage 2: the distance map.
+  // Stage 2: the distance map; doors are necks of it between basins.
   report("doors", 0.15);
   cv::Mat distance;
   cv::distanceTransform(filtered.open, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
   const double door_min = options.door_min() / res;  // cells
   const double door_max = options.door_max() / res;
-
-  // Stage 4: basins, then the necks between them that are doors.
-  report("places", 0.3);
   const float persistence = static_cast<float>(std::max(1.5, 0.1 / res));
   Basins basins = Flood(filtered.open, distance, persistence);
-  std::vector<Edge> edges;
-  edges.reserve(basins.contacts.size());
-  for (const auto& [key, contact] : basins.contacts) {
-    Edge edge;
-    edge.a = static_cast<int>(key >> 32);
-    edge.b = static_cast<int>(key & 0xffffffffu);
-    edge.contact = contact;
-    edges.push_back(edge);
-  }
-  std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) {
-    if (x.contact.saddle != y.contact.saddle) return x.contact.saddle > y.contact.saddle;
-    return x.contact.cell < y.contact.cell;
+  std::vector<std::pair<uint64_t, Contact>> contacts(basins.contacts.begin(),
+                                                     basins.contacts.end());
+  std::sort(contacts.begin(), contacts.end(), [](const auto& x, const auto& y) {
+    if (x.second.saddle != y.second.saddle) return x.second.saddle > y.second.saddle;
+    return x.second.cell < y.second.cell;
   });
-  DisjointSets regions;
-  for (int k = 0; k < basins.sets.size(); ++k) regions.Add();
-  for (Edge& edge : edges) {
-    // A neck narrower than any door is no way through (two walls nearly
-    // meeting): the places on either side stay apart, without a door.
-    const double width = 2 * edge.contact.saddle;
+  std::vector<internal::Cut> cuts;
+  for (const auto& [key, contact] : contacts) {
+    const double width = 2 * contact.saddle;
+    if (width > door_max * 1.05) continue;  // too wide for a door: one space
+    const cv::Point cell(contact.cell % cols, contact.cell / cols);
+    const internal::Neck neck =
+        internal::MeasureNeck(filtered.open, cell, contact.saddle, options, res);
+    if (!neck.found) continue;
+    internal::Cut cut;
+    cut.a = neck.jamb_a;
+    cut.b = neck.jamb_b;
+    cut.length = neck.width;
     if (width <= door_min) {
-      edge.apart = true;
-      continue;
+      // Narrower than any door: two walls nearly meeting, no way through.
+      cut.kind = internal::Cut::kNarrow;
+    } else if (neck.opens_out && neck.width >= door_min * 0.85 && neck.width <= door_max * 1.1) {
+      cut.kind = internal::Cut::kDoor;
+    } else {
+      continue;  // a narrowing of one space
     }
-    if (width <= door_max * 1.05) {
-      const cv::Point cell(edge.contact.cell % cols, edge.contact.cell / cols);
-      edge.neck = internal::MeasureNeck(filtered.open, cell, edge.contact.saddle, options, res);
-      edge.door = edge.neck.found && edge.neck.opens_out && edge.neck.width >= door_min * 0.85 &&
-                  edge.neck.width <= door_max * 1.1;
-    }
-    if (getenv("GR2TO_DEBUG")) fprintf(stderr, "edge %d-%d saddle %.1f at (%d,%d) peaks %.1f %.1f len %d found %d width %.1f open %d door %d\n", edge.a, edge.b, edge.contact.saddle, edge.contact.cell % cols, edge.contact.cell / cols, basins.peak[edge.a], basins.peak[edge.b], edge.contact.length, edge.neck.found, edge.neck.width, edge.neck.opens_out, edge.door);
-    if (!edge.door) regions.Join(edge.a, edge.b);
+    cuts.push_back(cut);
   }
-
-  // Areas of the regions, to fold places too small to be one into their
-  // best-connected neighbour.
-  int* basin_of = basins.id.ptr<int>();
-  std::vector<int64_t> area(basins.sets.size(), 0);
-  for (int k = 0, total = rows * cols; k < total; ++k) {
-    if (basin_of[k] >= 0) ++area[regions.Find(basin_of[k])];
-  }
-  const int64_t min_cells = static_cast<int64_t>(options.min_place_area() / (res * res));
-  for (bool changed = true; changed;) {
-    changed = false;
-    for (const Edge& edge : edges) {
-      const int a = regions.Find(edge.a), b = regions.Find(edge.b);
-      if (a == b) continue;
-      if (area[a] < min_cells || area[b] < min_cells) {
-        const int big = area[a] >= area[b] ? a : b, small = big == a ? b : a;
-        regions.Join(big, small);
-        area[big] += area[small];
-        area[small] = 0;
-        changed = true;
+  // Openings in straight walls, unless a door already closes them.
+  for (const internal::Cut& opening : internal::OpeningCuts(filtered.open, options, res)) {
+    const cv::Point2f middle = (opening.a + opening.b) * 0.5f;
+    bool covered = false;
+    for (const internal::Cut& cut : cuts) {
+      if (cv::norm((cut.a + cut.b) * 0.5f - middle) < std::max(0.5 / res, cut.length / 2)) {
+        covered = true;
+        break;
       }
     }
+    if (!covered) cuts.push_back(opening);
   }
 
-  // Labels 1..K in scan order of the regions' first free cell.
+  // Stage 4: places are the free space the cuts leave connected.
+  report("places", 0.3);
+  cv::Mat barrier = filtered.open.clone();
+  for (const internal::Cut& cut : cuts) DrawCut(cut, barrier);
+  cv::Mat region_map;  // CV_32S: region on open cells, 0 elsewhere
+  const int components = cv::connectedComponents(barrier, region_map, 4, CV_32S);
+  // Cells under a cut join a neighbouring region.
+  {
+    std::vector<int> pending;
+    for (int r = 0; r < rows; ++r) {
+      const uint8_t* open = filtered.open.ptr<uint8_t>(r);
+      const int* region = region_map.ptr<int>(r);
+      for (int c = 0; c < cols; ++c) {
+        if (open[c] && region[c] == 0) pending.push_back(r * cols + c);
+      }
+    }
+    int* region = region_map.ptr<int>();
+    while (!pending.empty()) {
+      std::vector<int> still;
+      std::vector<std::pair<int, int>> assigned;
+      for (int cell : pending) {
+        const int r = cell / cols, c = cell % cols;
+        int found = 0;
+        if (r > 0 && region[cell - cols] > 0) found = region[cell - cols];
+        else if (c > 0 && region[cell - 1] > 0) found = region[cell - 1];
+        else if (c + 1 < cols && region[cell + 1] > 0) found = region[cell + 1];
+        else if (r + 1 < rows && region[cell + cols] > 0) found = region[cell + cols];
+        if (found > 0) assigned.emplace_back(cell, found);
+        else still.push_back(cell);
+      }
+      if (assigned.empty()) break;  // cells walled in by cuts alone
+      for (const auto& [cell, found] : assigned) region[cell] = found;
+      pending.swap(still);
+    }
+  }
+
+  // Areas and shared boundaries; regions too small to be a place join the
+  // neighbour they share the most boundary with.
+  std::vector<int64_t> area(components, 0);
+  std::unordered_map<uint64_t, int> boundary;
+  for (int r = 0; r < rows; ++r) {
+    const int* region = region_map.ptr<int>(r);
+    const int* below = r + 1 < rows ? region_map.ptr<int>(r + 1) : nullptr;
+    for (int c = 0; c < cols; ++c) {
+      const int k = region[c];
+      if (k <= 0) continue;
+      ++area[k];
+      if (c + 1 < cols && region[c + 1] > 0 && region[c + 1] != k) ++boundary[PairKey(k, region[c + 1])];
+      if (below != nullptr && below[c] > 0 && below[c] != k) ++boundary[PairKey(k, below[c])];
+    }
+  }
+  DisjointSets regions;
+  for (int k = 0; k < components; ++k) regions.Add();
+  const int64_t min_cells = static_cast<int64_t>(options.min_place_area() / (res * res));
+  std::vector<int> small;
+  for (int k = 1; k < components; ++k) {
+    if (area[k] > 0 && area[k] < min_cells) small.push_back(k);
+  }
+  std::sort(small.begin(), small.end(), [&](int a, int b) {
+    return area[a] != area[b] ? area[a] < area[b] : a < b;
+  });
+  for (int k : small) {
+    const int root = regions.Find(k);
+    if (area[root] >= min_cells) continue;
+    int best = -1, best_length = 0;
+    for (const auto& [key, length] : boundary) {
+      const int a = static_cast<int>(key >> 32), b = static_cast<int>(key & 0xffffffffu);
+      if (regions.Find(a) != root && regions.Find(b) != root) continue;
+      const int other = regions.Find(regions.Find(a) == root ? b : a);
+      if (other == root) continue;
+      if (length > best_length || (length == best_length && other < best)) {
+        best_length = length;
+        best = other;
+      }
+    }
+    if (best < 0) continue;  // an isolated scrap: no place
+    regions.Join(best, root);
+    area[best] += area[root];
+    area[root] = 0;
+  }
+
+  // Labels 1..K in scan order of the regions' first cell; with them, per
+  // place: cells, centre, the largest circle, the mean clearance.
+  report("labels", 0.55);
   Result result;
   result.frame = grid.frame;
   result.labels = cv::Mat(rows, cols, CV_16U, cv::Scalar(0));
-  std::vector<int> label_of(basins.sets.size(), -1);  // region root -> k
-  cv::Mat region_map(rows, cols, CV_32S, cv::Scalar(0));  // k on open cells
+  std::vector<int> label_of(components, -1);  // region root -> k, 0 none
   int places = 0;
+  std::vector<double> sum_x, sum_y, sum_d;
+  std::vector<int64_t> open_cells, free_cells;
+  std::vector<cv::Point> circle;
+  std::vector<float> radius;
   for (int r = 0; r < rows; ++r) {
     const uint8_t* free = filtered.free.ptr<uint8_t>(r);
-    const uint8_t* open = filtered.open.ptr<uint8_t>(r);
+    const float* d = distance.ptr<float>(r);
     uint16_t* out = result.labels.ptr<uint16_t>(r);
     int* region = region_map.ptr<int>(r);
     for (int c = 0; c < cols; ++c) {
-      if (!open[c]) continue;
-      const int root = regions.Find(basin_of[r * cols + c]);
-      if (area[root] < min_cells) continue;  // an isolated scrap of free space
-      if (label_of[root] < 0) {
-        if (places >= 65535) {
-          return absl::ResourceExhaustedError("the map has more than 65535 places");
+      const int component = region[c];
+      if (component <= 0) {
+        region[c] = 0;
+        continue;
+      }
+      if (label_of[component] < 0) {
+        const int root = regions.Find(component);
+        if (label_of[root] < 0) {
+          if (area[root] < min_cells) {
+            label_of[root] = 0;  // an isolated scrap of free space
+          } else {
+            if (places >= 65535) {
+              return absl::ResourceExhaustedError("the map has more than 65535 places");
+            }
+            label_of[root] = ++places;
+            sum_x.push_back(0);
+            sum_y.push_back(0);
+            sum_d.push_back(0);
+            open_cells.push_back(0);
+            free_cells.push_back(0);
+            circle.emplace_back(c, r);
+            radius.push_back(-1);
+          }
         }
-        label_of[root] = ++places;
+        label_of[component] = label_of[root];
       }
-      region[c] = label_of[root];
-      if (free[c]) out[c] = static_cast<uint16_t>(label_of[root]);
+      const int k = label_of[component];
+      region[c] = k;
+      if (k == 0) continue;
+      const int i = k - 1;
+      ++open_cells[i];
+      sum_d[i] += d[c];
+      if (d[c] > radius[i]) {
+        radius[i] = d[c];
+        circle[i] = {c, r};
+      }
+      if (free[c]) {
+        out[c] = static_cast<uint16_t>(k);
+        ++free_cells[i];
+        sum_x[i] += c + 0.5;
+        sum_y[i] += r + 0.5;
+      }
     }
   }
-
-  // Per place: cells, area, centre, the largest circle, clearance stats.
   result.places.resize(places);
-  std::vector<double> sum_x(places, 0), sum_y(places, 0), sum_d(places, 0);
-  std::vector<int64_t> open_cells(places, 0);
-  std::vector<cv::Point> circle(places);
-  std::vector<float> radius(places, -1);
-  for (int r = 0; r < rows; ++r) {
-    const uint16_t* label = result.labels.ptr<uint16_t>(r);
-    const int* region = region_map.ptr<int>(r);
-    const float* d = distance.ptr<float>(r);
-    for (int c = 0; c < cols; ++c) {
-      const int k = region[c] - 1;
-      if (k < 0) continue;
-      ++open_cells[k];
-      sum_d[k] += d[c];
-      if (d[c] > radius[k]) {
-        radius[k] = d[c];
-        circle[k] = {c, r};
-      }
-      if (label[c]) {
-        ++result.places[k].cells;
-        sum_x[k] += c + 0.5;
-        sum_y[k] += r + 0.5;
-      }
-    }
-  }
+  for (int i = 0; i < places; ++i) result.places[i].cells = free_cells[i];
 
-  // Doors between different places.
+  // Doors: the cuts with different places on their two sides.
   std::vector<int> doors_of(places, 0);
   {
+    auto place_at = [&](cv::Point2f p) {
+      const int c = cvFloor(p.x), r = cvFloor(p.y);
+      if (r < 0 || c < 0 || r >= rows || c >= cols) return 0;
+      return region_map.at<int>(r, c);
+    };
     std::unordered_map<uint64_t, std::vector<int>> by_pair;
-    for (const Edge& edge : edges) {
-      if (!edge.door) continue;
-      const int ra = regions.Find(edge.a), rb = regions.Find(edge.b);
-      if (ra == rb || label_of[ra] < 0 || label_of[rb] < 0) continue;
+    for (const internal::Cut& cut : cuts) {
+      const cv::Point2f along = (cut.b - cut.a) / static_cast<float>(std::max(1e-6, cut.length));
+      const cv::Point2f normal(-along.y, along.x);
+      const cv::Point2f middle = (cut.a + cut.b) * 0.5f;
+      const int side_a = place_at(middle + normal * 2.0f);
+      const int side_b = place_at(middle - normal * 2.0f);
+      if (side_a == 0 || side_b == 0 || side_a == side_b) continue;
       Door door;
-      door.place_a = std::min(label_of[ra], label_of[rb]);
-      door.place_b = std::max(label_of[ra], label_of[rb]);
-      const cv::Point cell(edge.contact.cell % cols, edge.contact.cell / cols);
-      door.center = grid.frame.CellPoint(cell.x + 0.5, cell.y + 0.5);
-      door.jamb_a = grid.frame.CellPoint(edge.neck.jamb_a.x, edge.neck.jamb_a.y);
-      door.jamb_b = grid.frame.CellPoint(edge.neck.jamb_b.x, edge.neck.jamb_b.y);
-      door.width = edge.neck.width * res;
-      door.real = true;
-      // Two necks of one doorway (a wide door seen twice) make one door.
+      door.place_a = std::min(side_a, side_b);
+      door.place_b = std::max(side_a, side_b);
+      door.center = grid.frame.CellPoint(middle.x, middle.y);
+      door.jamb_a = grid.frame.CellPoint(cut.a.x, cut.a.y);
+      door.jamb_b = grid.frame.CellPoint(cut.b.x, cut.b.y);
+      door.width = cut.length * res;
+      door.real = cut.kind != internal::Cut::kOpening || cut.length <= door_max;
       std::vector<int>& same = by_pair[PairKey(door.place_a, door.place_b)];
       bool duplicate = false;
       for (int other : same) {
@@ -397,6 +475,7 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
     result.voronoi = internal::VoronoiOf(filtered.open, distance, grid.frame);
   }
   report("done", 1);
+  result.timings = std::move(timings);
   return result;
 }
 
