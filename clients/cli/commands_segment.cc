@@ -68,7 +68,8 @@ int Segment(Cli& cli, const Args& args) {
   }
   if (render_path) {
     const cv::Mat picture =
-        gr2to::Render(gr2to::RenderInputOf(decoded->grid, *result, args.Flag("voronoi")));
+        gr2to::Render(gr2to::RenderInputOf(decoded->grid, *result, args.Flag("voronoi"),
+                                            args.Flag("cuts")));
     if (!WriteFile(*render_path, gr2to::EncodePng(picture))) return kFailed;
   }
   if (json) {
@@ -87,7 +88,7 @@ const RegisterCommand kCommands[] = {
                      "FILE [--resolution R] [--labels OUT.png] [--render OUT.png] [--json] "
                      "[--voronoi] [--options TEXT]",
                      "turn a gridmap file into places and doors (offline)", 1, 1,
-                     {"resolution", "labels", "render", "options"}, {"json", "voronoi", "timing"}, Segment, true}),
+                     {"resolution", "labels", "render", "options"}, {"json", "voronoi", "timing", "cuts"}, Segment, true}),
 };
 
 }  // namespace

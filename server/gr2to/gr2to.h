@@ -93,6 +93,9 @@ struct Result {
   // Cells passing the door-candidate test of stage 2 (when walls or the
   // Voronoi graph were asked for), for rendering and debugging.
   std::vector<Vec2> door_candidates;
+  // Every cut considered (door necks, narrow gaps, openings), also those
+  // that ended inside one place: for rendering and debugging.
+  std::vector<WallSegment> cuts;
   // Seconds spent per stage, in order.
   std::vector<std::pair<std::string, double>> timings;
 };

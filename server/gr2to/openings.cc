@@ -69,64 +69,64 @@ std::vector<Cut> OpeningCuts(const cv::Mat& open, const config::Gr2ToOptions& op
     }
   }
 
-  // Pair each end with the nearest end its wall points at, that points
-  // back; keep mutual choices.
-  std::vector<int> best(ends.size(), -1);
+  // Candidate gaps between wall ends, nearest first per end:
+  //  - in a wall line: each end's wall points at the other end;
+  //  - closing a wall: one end's wall points at the other end (an L of
+  //    walls left open at the corner);
+  //  - the mouth of a U: both walls run the same way and end side by side
+  //    (a corridor or an alcove opening into a wider space).
+  auto clear = [&](cv::Point2f from, cv::Point2f to) {
+    const cv::Point2f gap = to - from;
+    const double length = std::hypot(gap.x, gap.y);
+    const cv::Point2f along = gap / static_cast<float>(length);
+    for (double t = 2; t < length - 2; t += 1) {
+      if (!IsOpen(open, from.x + t * along.x, from.y + t * along.y)) return false;
+    }
+    return true;
+  };
+  const double cos_parallel = std::cos(15 * M_PI / 180);
+  const double sin_square = std::sin(15 * M_PI / 180);
+  struct Candidate {
+    int j = -1;
+    double length = 0;
+  };
+  std::vector<Candidate> best(ends.size());
   for (size_t i = 0; i < ends.size(); ++i) {
-    double nearest = max_length;
     for (size_t j = 0; j < ends.size(); ++j) {
       if (i == j) continue;
       const cv::Point2f gap = ends[j].at - ends[i].at;
       const double length = std::hypot(gap.x, gap.y);
-      if (length < min_length || length > nearest) continue;
+      if (length < min_length || length > max_length) continue;
+      if (best[i].j >= 0 && length >= best[i].length) continue;
       const cv::Point2f along = gap / static_cast<float>(length);
-      if (along.dot(ends[i].direction) < cos_tolerance) continue;
-      if ((-along).dot(ends[j].direction) < cos_tolerance) continue;
-      // The gap must be free space all along.
-      bool clear = true;
-      for (double t = 2; t < length - 2 && clear; t += 1) {
-        clear = IsOpen(open, ends[i].at.x + t * along.x, ends[i].at.y + t * along.y);
-      }
-      if (!clear) continue;
-      nearest = length;
-      best[i] = static_cast<int>(j);
+      const bool i_points = along.dot(ends[i].direction) >= cos_tolerance;
+      const bool j_points = (-along).dot(ends[j].direction) >= cos_tolerance;
+      const bool mouth = ends[i].direction.dot(ends[j].direction) >= cos_parallel &&
+                         std::abs(along.dot(ends[i].direction)) <= sin_square;
+      if (!i_points && !j_points && !mouth) continue;
+      if (!clear(ends[i].at, ends[j].at)) continue;
+      best[i] = {static_cast<int>(j), length};
     }
   }
   for (size_t i = 0; i < ends.size(); ++i) {
-    const int j = best[i];
-    if (j < static_cast<int>(i) || best[j] != static_cast<int>(i)) continue;
+    const int j = best[i].j;
+    if (j < 0) continue;
+    // Each gap once: from the end with the lower index, or from the only
+    // end that chose it.
+    if (best[j].j == static_cast<int>(i) && j < static_cast<int>(i)) continue;
     Cut cut;
     cut.a = ends[i].at;
     cut.b = ends[j].at;
     cut.length = cv::norm(cut.b - cut.a);
     cut.kind = Cut::kOpening;
-    // Accept the cut when space opens out on both sides, or when one side
-    // is a deep space (a hall a corridor leads into): not a junction of
-    // two corridors of the same width.
-    const cv::Point2f along = Unit(cut.b - cut.a);
-    const cv::Point2f normal(-along.y, along.x);
-    const cv::Point2f middle = (cut.a + cut.b) * 0.5f;
-    const double needed = cut.length + std::max(0.4 / resolution, 0.4 * cut.length);
-    bool opens[2];
-    double depth[2];
-    for (int side = 0; side < 2; ++side) {
-      const cv::Point2f n = side == 0 ? normal : -normal;
-      depth[side] = Ray(open, middle, n, 10 / resolution);
-      opens[side] = false;
-      for (double metres : {0.35, 0.6, 0.9, 1.2}) {
-        const cv::Point2f q = middle + n * static_cast<float>(metres / resolution);
-        if (!IsOpen(open, q.x, q.y)) continue;
-        const double chord = Ray(open, q, along, needed + 2) + Ray(open, q, -along, needed + 2);
-        if (chord >= needed) {
-          opens[side] = true;
-          break;
-        }
+    bool duplicate = false;
+    for (const Cut& other : cuts) {
+      if ((cv::norm(other.a - cut.a) < 3 && cv::norm(other.b - cut.b) < 3) ||
+          (cv::norm(other.a - cut.b) < 3 && cv::norm(other.b - cut.a) < 3)) {
+        duplicate = true;
       }
     }
-    const double deep = std::max(2.5 * cut.length, 3.0 / resolution);
-    const bool accepted = (opens[0] && opens[1]) || (opens[0] && depth[0] >= deep) ||
-                          (opens[1] && depth[1] >= deep);
-    if (accepted) cuts.push_back(cut);
+    if (!duplicate) cuts.push_back(cut);
   }
   return cuts;
 }

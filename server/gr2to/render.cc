@@ -18,7 +18,8 @@ cv::Vec3b ColourOf(int k) {
 
 }  // namespace
 
-RenderInput RenderInputOf(const OccupancyGrid& grid, const Result& result, bool voronoi) {
+RenderInput RenderInputOf(const OccupancyGrid& grid, const Result& result, bool voronoi,
+                          bool cuts) {
   RenderInput input;
   input.grid = &grid;
   input.labels = &result.labels;
@@ -33,6 +34,7 @@ RenderInput RenderInputOf(const OccupancyGrid& grid, const Result& result, bool 
   }
   input.doors = result.doors;
   if (voronoi) input.voronoi = &result.voronoi;
+  if (cuts) input.cuts = result.cuts;
   return input;
 }
 
@@ -91,6 +93,12 @@ cv::Mat Render(const RenderInput& input) {
         cv::line(image, pixel(wall.start), pixel(wall.end), {180, 80, 80}, 1, cv::LINE_AA);
       }
     }
+  }
+  for (const WallSegment& cut : input.cuts) {
+    const cv::Scalar colour = cut.existence >= 1    ? cv::Scalar(255, 0, 255)
+                              : cut.existence >= 0.5 ? cv::Scalar(0, 140, 255)
+                                                     : cv::Scalar(255, 255, 0);
+    cv::line(image, pixel(cut.start), pixel(cut.end), colour, 1, cv::LINE_AA);
   }
   for (const Door& door : input.doors) {
     cv::line(image, pixel(door.jamb_a), pixel(door.jamb_b),

@@ -26,13 +26,17 @@ struct RenderInput {
   std::vector<RenderPlace> places;
   std::vector<Door> doors;
   const VoronoiGraph* voronoi = nullptr;
+  // Debugging: every cut considered, coloured by kind (existence 1 door,
+  // 0.5 opening, 0.25 narrow gap).
+  std::vector<WallSegment> cuts;
 };
 
 // A BGR picture, scaled up for small maps so that names stay readable.
 cv::Mat Render(const RenderInput& input);
 
 // The render input of a fresh segmentation (places unnamed, "k" shown).
-RenderInput RenderInputOf(const OccupancyGrid& grid, const Result& result, bool voronoi);
+RenderInput RenderInputOf(const OccupancyGrid& grid, const Result& result, bool voronoi,
+                          bool cuts = false);
 
 // PNG bytes with fast compression.
 std::string EncodePng(const cv::Mat& image);

@@ -210,12 +210,14 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
     return x.second.cell < y.second.cell;
   });
   std::vector<internal::Cut> cuts;
+  std::vector<WallSegment> result_cuts;
   for (const auto& [key, contact] : contacts) {
     const double width = 2 * contact.saddle;
     if (width > door_max * 1.05) continue;  // too wide for a door: one space
     const cv::Point cell(contact.cell % cols, contact.cell / cols);
     const internal::Neck neck =
         internal::MeasureNeck(filtered.open, cell, contact.saddle, options, res);
+    if (getenv("GR2TO_DEBUG")) fprintf(stderr, "contact at (%d,%d) saddle %.1f found %d width %.1f opens %d\n", cell.x, cell.y, contact.saddle, neck.found, neck.width, neck.opens_out);
     if (!neck.found) continue;
     internal::Cut cut;
     cut.a = neck.jamb_a;
@@ -244,6 +246,13 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
     if (!covered) cuts.push_back(opening);
   }
 
+  for (const internal::Cut& cut : cuts) {
+    WallSegment line;
+    line.start = grid.frame.CellPoint(cut.a.x, cut.a.y);
+    line.end = grid.frame.CellPoint(cut.b.x, cut.b.y);
+    line.existence = cut.kind == internal::Cut::kOpening ? 0.5 : cut.kind == internal::Cut::kNarrow ? 0.25 : 1;
+    result_cuts.push_back(line);
+  }
   // Stage 4: places are the free space the cuts leave connected.
   report("places", 0.3);
   cv::Mat barrier = filtered.open.clone();
@@ -280,17 +289,19 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
     }
   }
 
-  // Areas and shared boundaries; regions too small to be a place join the
-  // neighbour they share the most boundary with.
+  // Areas, clearances and shared boundaries of the regions.
   std::vector<int64_t> area(components, 0);
+  std::vector<double> clearance(components, 0);
   std::unordered_map<uint64_t, int> boundary;
   for (int r = 0; r < rows; ++r) {
     const int* region = region_map.ptr<int>(r);
     const int* below = r + 1 < rows ? region_map.ptr<int>(r + 1) : nullptr;
+    const float* d = distance.ptr<float>(r);
     for (int c = 0; c < cols; ++c) {
       const int k = region[c];
       if (k <= 0) continue;
       ++area[k];
+      clearance[k] += d[c];
       if (c + 1 < cols && region[c + 1] > 0 && region[c + 1] != k) ++boundary[PairKey(k, region[c + 1])];
       if (below != nullptr && below[c] > 0 && below[c] != k) ++boundary[PairKey(k, below[c])];
     }
@@ -298,6 +309,64 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
   DisjointSets regions;
   for (int k = 0; k < components; ++k) regions.Add();
   const int64_t min_cells = static_cast<int64_t>(options.min_place_area() / (res * res));
+  auto join = [&](int into, int other) {
+    into = regions.Find(into);
+    other = regions.Find(other);
+    if (into == other) return;
+    regions.Join(into, other);
+    area[into] += area[other];
+    clearance[into] += clearance[other];
+    area[other] = 0;
+    clearance[other] = 0;
+  };
+  // A strip's mean clearance is a quarter of its width.
+  auto width_of = [&](int k) { return 4 * clearance[k] / std::max<int64_t>(1, area[k]); };
+  auto is_corridor = [&](int k) {
+    const double width = width_of(k);
+    return area[k] / std::max(1e-9, width * width) >= 3;
+  };
+
+  // Cuts judged by what they separate: none leaves a scrap too small to be
+  // a place or a sliver narrower than a door; and an opening between two
+  // corridors is a junction of one corridor network, not a boundary.
+  {
+    struct Sides {
+      int a = 0, b = 0;
+      bool opening = false;
+    };
+    std::vector<Sides> sides;
+    for (const internal::Cut& cut : cuts) {
+      const cv::Point2f along = (cut.b - cut.a) / static_cast<float>(std::max(1e-6, cut.length));
+      const cv::Point2f normal(-along.y, along.x);
+      const cv::Point2f middle = (cut.a + cut.b) * 0.5f;
+      auto at = [&](cv::Point2f p) {
+        const int c = cvFloor(p.x), r = cvFloor(p.y);
+        return r < 0 || c < 0 || r >= rows || c >= cols ? 0 : region_map.at<int>(r, c);
+      };
+      Sides side{at(middle + normal * 2.0f), at(middle - normal * 2.0f),
+                 cut.kind == internal::Cut::kOpening};
+      if (side.a > 0 && side.b > 0 && side.a != side.b) sides.push_back(side);
+    }
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (const Sides& side : sides) {
+        const int a = regions.Find(side.a), b = regions.Find(side.b);
+        if (a == b) continue;
+        bool merge = area[a] < min_cells || area[b] < min_cells;
+        if (side.opening) {
+          merge |= width_of(a) < door_min || width_of(b) < door_min;
+          merge |= is_corridor(a) && is_corridor(b);
+        }
+        if (merge) {
+          join(area[a] >= area[b] ? a : b, area[a] >= area[b] ? b : a);
+          changed = true;
+        }
+      }
+    }
+  }
+
+  // Regions still too small to be a place join the neighbour they share
+  // the most boundary with.
   std::vector<int> small;
   for (int k = 1; k < components; ++k) {
     if (area[k] > 0 && area[k] < min_cells) small.push_back(k);
@@ -320,9 +389,7 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
       }
     }
     if (best < 0) continue;  // an isolated scrap: no place
-    regions.Join(best, root);
-    area[best] += area[root];
-    area[root] = 0;
+    join(best, root);
   }
 
   // Labels 1..K in scan order of the regions' first cell; with them, per
@@ -476,6 +543,7 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
   }
   report("done", 1);
   result.timings = std::move(timings);
+  result.cuts = std::move(result_cuts);
   return result;
 }
 
