@@ -13,7 +13,7 @@ config::Gr2ToOptions WithDefaults(config::Gr2ToOptions o) {
   if (o.door_min() == 0) o.set_door_min(0.6);
   if (o.door_max() == 0) o.set_door_max(1.9);
   if (o.speckle_area() == 0) o.set_speckle_area(0.02);
-  if (o.min_place_area() == 0) o.set_min_place_area(1.0);
+  if (o.min_place_area() == 0) o.set_min_place_area(1.5);
   if (o.max_cells() == 0) o.set_max_cells(100'000'000);
   if (o.clutter_area() == 0) o.set_clutter_area(2.0);
   if (o.clutter_extent() == 0) o.set_clutter_extent(2.5);

@@ -292,6 +292,7 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
   // Areas, clearances and shared boundaries of the regions.
   std::vector<int64_t> area(components, 0);
   std::vector<double> clearance(components, 0);
+  std::vector<cv::Rect> box(components);
   std::unordered_map<uint64_t, int> boundary;
   for (int r = 0; r < rows; ++r) {
     const int* region = region_map.ptr<int>(r);
@@ -300,7 +301,8 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
     for (int c = 0; c < cols; ++c) {
       const int k = region[c];
       if (k <= 0) continue;
-      ++area[k];
+      if (area[k]++ == 0) box[k] = cv::Rect(c, r, 1, 1);
+      else box[k] |= cv::Rect(c, r, 1, 1);
       clearance[k] += d[c];
       if (c + 1 < cols && region[c + 1] > 0 && region[c + 1] != k) ++boundary[PairKey(k, region[c + 1])];
       if (below != nullptr && below[c] > 0 && below[c] != k) ++boundary[PairKey(k, below[c])];
@@ -316,6 +318,7 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
     regions.Join(into, other);
     area[into] += area[other];
     clearance[into] += clearance[other];
+    box[into] |= box[other];
     area[other] = 0;
     clearance[other] = 0;
   };
@@ -333,6 +336,8 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
     struct Sides {
       int a = 0, b = 0;
       bool opening = false;
+      double length = 0;
+      cv::Point2f along;
     };
     std::vector<Sides> sides;
     for (const internal::Cut& cut : cuts) {
@@ -344,7 +349,7 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
         return r < 0 || c < 0 || r >= rows || c >= cols ? 0 : region_map.at<int>(r, c);
       };
       Sides side{at(middle + normal * 2.0f), at(middle - normal * 2.0f),
-                 cut.kind == internal::Cut::kOpening};
+                 cut.kind == internal::Cut::kOpening, cut.length, along};
       if (side.a > 0 && side.b > 0 && side.a != side.b) sides.push_back(side);
     }
     for (bool changed = true; changed;) {
@@ -356,6 +361,13 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
         if (side.opening) {
           merge |= width_of(a) < door_min || width_of(b) < door_min;
           merge |= is_corridor(a) && is_corridor(b);
+          // An alcove: a side open along (nearly) all its length, and not
+          // long enough to be a corridor, belongs to the space it opens on.
+          for (int x : {a, b}) {
+            const double extent = box[x].width * std::abs(side.along.x) +
+                                  box[x].height * std::abs(side.along.y);
+            merge |= !is_corridor(x) && side.length >= 0.8 * extent;
+          }
         }
         if (merge) {
           join(area[a] >= area[b] ? a : b, area[a] >= area[b] ? b : a);
