@@ -83,6 +83,31 @@ Neck MeasureNeck(const cv::Mat& open, cv::Point cell, double clearance,
     return false;
   };
   neck.opens_out = opens_out(1) && opens_out(-1);
+
+  // How long the narrow part is along the passage: a door is a hole in a
+  // wall, as deep as the wall is thick; a cabinet standing against a wall
+  // makes a narrow part as long as the cabinet. The ends of the narrow
+  // part, where space widens again, are where such a passage opens out.
+  const double narrow = neck.width + std::max(0.15 / resolution, 0.15 * neck.width);
+  const double longest = 4.0 / resolution;
+  for (int side = 0; side < 2; ++side) {
+    const double sign = side == 0 ? 1 : -1;
+    double t = 0;
+    double left = 0, right = 0;
+    for (; t < longest; t += 1) {
+      const double qx = x + sign * t * nx, qy = y + sign * t * ny;
+      if (!IsOpen(open, qx, qy)) break;
+      const double l = Ray(open, qx, qy, -dx, -dy, narrow + 2);
+      const double r = Ray(open, qx, qy, dx, dy, narrow + 2);
+      if (l + r > narrow) break;
+      left = l;
+      right = r;
+    }
+    neck.depth += t;
+    const double ex = x + sign * std::max(0.0, t - 1) * nx, ey = y + sign * std::max(0.0, t - 1) * ny;
+    neck.end[side][0] = cv::Point2f(static_cast<float>(ex - left * dx), static_cast<float>(ey - left * dy));
+    neck.end[side][1] = cv::Point2f(static_cast<float>(ex + right * dx), static_cast<float>(ey + right * dy));
+  }
   (void)options;
   return neck;
 }

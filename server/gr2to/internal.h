@@ -26,6 +26,10 @@ struct Neck {
   cv::Point2f jamb_a, jamb_b;  // obstacle points on either side (cells)
   double width = 0;            // cells, between the jambs
   bool opens_out = false;      // free space widens on both sides
+  // Length of the narrow part along the passage (cells), and the chords
+  // across its two ends.
+  double depth = 0;
+  cv::Point2f end[2][2];
 };
 
 // A line across free space that separates two places: a door between its

@@ -128,6 +128,19 @@ std::vector<Cut> OpeningCuts(const cv::Mat& open, const config::Gr2ToOptions& op
     }
     if (!duplicate) cuts.push_back(cut);
   }
+  // A wall end with no other end in sight: its wall continued to the first
+  // obstacle (an opening closed against a wall that does not end there).
+  for (size_t i = 0; i < ends.size(); ++i) {
+    if (best[i].j >= 0) continue;
+    const double length = Ray(open, ends[i].at, ends[i].direction, max_length);
+    if (length >= max_length || length < min_length) continue;
+    Cut cut;
+    cut.a = ends[i].at;
+    cut.b = ends[i].at + ends[i].direction * static_cast<float>(length);
+    cut.length = length;
+    cut.kind = Cut::kOpening;
+    cuts.push_back(cut);
+  }
   return cuts;
 }
 

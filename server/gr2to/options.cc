@@ -18,6 +18,7 @@ config::Gr2ToOptions WithDefaults(config::Gr2ToOptions o) {
   if (o.clutter_area() == 0) o.set_clutter_area(2.0);
   if (o.clutter_extent() == 0) o.set_clutter_extent(2.5);
   if (o.max_opening() == 0) o.set_max_opening(3.0);
+  if (o.door_depth() == 0) o.set_door_depth(0.6);
   return o;
 }
 

@@ -217,7 +217,7 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
     const cv::Point cell(contact.cell % cols, contact.cell / cols);
     const internal::Neck neck =
         internal::MeasureNeck(filtered.open, cell, contact.saddle, options, res);
-    if (getenv("GR2TO_DEBUG")) fprintf(stderr, "contact at (%d,%d) saddle %.1f found %d width %.1f opens %d\n", cell.x, cell.y, contact.saddle, neck.found, neck.width, neck.opens_out);
+    if (getenv("GR2TO_DEBUG")) fprintf(stderr, "contact at (%d,%d) saddle %.1f found %d width %.1f opens %d depth %.1f\n", cell.x, cell.y, contact.saddle, neck.found, neck.width, neck.opens_out, neck.depth);
     if (!neck.found) continue;
     internal::Cut cut;
     cut.a = neck.jamb_a;
@@ -227,6 +227,19 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
       // Narrower than any door: two walls nearly meeting, no way through.
       cut.kind = internal::Cut::kNarrow;
     } else if (neck.opens_out && neck.width >= door_min * 0.85 && neck.width <= door_max * 1.1) {
+      if (neck.depth > options.door_depth() / res) {
+        // A narrow passage longer than a door is deep: it opens out at its
+        // two ends (or it is the side of a cabinet, and its ends fold back).
+        for (int side = 0; side < 2; ++side) {
+          internal::Cut end;
+          end.a = neck.end[side][0];
+          end.b = neck.end[side][1];
+          end.length = cv::norm(end.b - end.a);
+          end.kind = internal::Cut::kOpening;
+          if (end.length >= door_min * 0.85) cuts.push_back(end);
+        }
+        continue;
+      }
       cut.kind = internal::Cut::kDoor;
     } else {
       continue;  // a narrowing of one space
@@ -292,7 +305,38 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
   // Areas, clearances and shared boundaries of the regions.
   std::vector<int64_t> area(components, 0);
   std::vector<double> clearance(components, 0);
-  std::vector<cv::Rect> box(components);
+  // Extreme cells of each region along x, y and the two diagonals: enough
+  // to measure how far a region extends in any direction.
+  struct Extremes {
+    cv::Point lo[4], hi[4];
+    void Add(cv::Point p) {
+      const int v[4] = {p.x, p.y, p.x + p.y, p.x - p.y};
+      for (int i = 0; i < 4; ++i) {
+        const int lv[4] = {lo[i].x, lo[i].y, lo[i].x + lo[i].y, lo[i].x - lo[i].y};
+        const int hv[4] = {hi[i].x, hi[i].y, hi[i].x + hi[i].y, hi[i].x - hi[i].y};
+        if (v[i] < lv[i]) lo[i] = p;
+        if (v[i] > hv[i]) hi[i] = p;
+      }
+    }
+    void Merge(const Extremes& other) {
+      for (int i = 0; i < 4; ++i) {
+        Add(other.lo[i]);
+        Add(other.hi[i]);
+      }
+    }
+    double Extent(cv::Point2f along) const {
+      double low = INFINITY, high = -INFINITY;
+      for (int i = 0; i < 4; ++i) {
+        for (cv::Point p : {lo[i], hi[i]}) {
+          const double t = p.x * along.x + p.y * along.y;
+          low = std::min(low, t);
+          high = std::max(high, t);
+        }
+      }
+      return high - low + 1;
+    }
+  };
+  std::vector<Extremes> box(components);
   std::unordered_map<uint64_t, int> boundary;
   for (int r = 0; r < rows; ++r) {
     const int* region = region_map.ptr<int>(r);
@@ -301,8 +345,11 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
     for (int c = 0; c < cols; ++c) {
       const int k = region[c];
       if (k <= 0) continue;
-      if (area[k]++ == 0) box[k] = cv::Rect(c, r, 1, 1);
-      else box[k] |= cv::Rect(c, r, 1, 1);
+      if (area[k]++ == 0) {
+        for (int i = 0; i < 4; ++i) box[k].lo[i] = box[k].hi[i] = cv::Point(c, r);
+      } else {
+        box[k].Add(cv::Point(c, r));
+      }
       clearance[k] += d[c];
       if (c + 1 < cols && region[c + 1] > 0 && region[c + 1] != k) ++boundary[PairKey(k, region[c + 1])];
       if (below != nullptr && below[c] > 0 && below[c] != k) ++boundary[PairKey(k, below[c])];
@@ -318,7 +365,7 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
     regions.Join(into, other);
     area[into] += area[other];
     clearance[into] += clearance[other];
-    box[into] |= box[other];
+    box[into].Merge(box[other]);
     area[other] = 0;
     clearance[other] = 0;
   };
@@ -360,13 +407,13 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
         bool merge = area[a] < min_cells || area[b] < min_cells;
         if (side.opening) {
           merge |= width_of(a) < door_min || width_of(b) < door_min;
-          merge |= is_corridor(a) && is_corridor(b);
+          // Two corridors of about the same width meet at a junction.
+          merge |= is_corridor(a) && is_corridor(b) &&
+                   std::max(width_of(a), width_of(b)) <= 2 * std::min(width_of(a), width_of(b));
           // An alcove: a side open along (nearly) all its length, and not
           // long enough to be a corridor, belongs to the space it opens on.
           for (int x : {a, b}) {
-            const double extent = box[x].width * std::abs(side.along.x) +
-                                  box[x].height * std::abs(side.along.y);
-            merge |= !is_corridor(x) && side.length >= 0.8 * extent;
+            merge |= !is_corridor(x) && side.length >= 0.8 * box[x].Extent(side.along);
           }
         }
         if (merge) {
