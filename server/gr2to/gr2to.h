@@ -87,6 +87,10 @@ struct Result {
   // CV_16U, the size of the input: 0 where no place, k on the free cells of
   // place k.
   cv::Mat labels;
+  // The same, with the clutter that stage 1 took away (furniture standing in
+  // a room) labelled as the place it stands in: what a position is looked
+  // up in.
+  cv::Mat regions;
   std::vector<Place> places;  // places[k - 1].index == k
   std::vector<Door> doors;
   VoronoiGraph voronoi;

@@ -457,6 +457,7 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
   Result result;
   result.frame = grid.frame;
   result.labels = cv::Mat(rows, cols, CV_16U, cv::Scalar(0));
+  result.regions = cv::Mat(rows, cols, CV_16U, cv::Scalar(0));
   std::vector<int> label_of(components, -1);  // region root -> k, 0 none
   int places = 0;
   std::vector<double> sum_x, sum_y, sum_d;
@@ -467,6 +468,7 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
     const uint8_t* free = filtered.free.ptr<uint8_t>(r);
     const float* d = distance.ptr<float>(r);
     uint16_t* out = result.labels.ptr<uint16_t>(r);
+    uint16_t* out_region = result.regions.ptr<uint16_t>(r);
     int* region = region_map.ptr<int>(r);
     for (int c = 0; c < cols; ++c) {
       const int component = region[c];
@@ -498,6 +500,7 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
       const int k = label_of[component];
       region[c] = k;
       if (k == 0) continue;
+      out_region[c] = static_cast<uint16_t>(k);
       const int i = k - 1;
       ++open_cells[i];
       sum_d[i] += d[c];

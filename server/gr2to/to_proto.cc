@@ -74,7 +74,7 @@ v1::Topology ToTopologyProto(const Result& result, bool with_labels) {
     out->set_node_b(edge.node_b);
     out->set_length(edge.length);
   }
-  if (with_labels) topology.set_labels_png(EncodePng(result.labels));
+  if (with_labels) topology.set_labels_png(EncodePng(result.regions));
   return topology;
 }
 

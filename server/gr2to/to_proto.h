@@ -9,8 +9,8 @@ namespace hyselam::gr2to {
 
 v1::Wall ToWallProto(const WallSegment& wall);
 
-// Vertices, doors and the Voronoi graph; the 16-bit label PNG when
-// `with_labels`.
+// Vertices, doors and the Voronoi graph; when `with_labels`, the 16-bit PNG
+// of the places' regions (free cells and the clutter standing on them).
 v1::Topology ToTopologyProto(const Result& result, bool with_labels);
 
 }  // namespace hyselam::gr2to

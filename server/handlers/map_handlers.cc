@@ -2,9 +2,16 @@
 
 
 #include "absl/strings/str_cat.h"
+#include "server/common/ids.h"
 #include "server/common/status_macros.h"
 #include "server/common/time_util.h"
+#include <chrono>
+#include <optional>
+
 #include "server/gr2to/decode.h"
+#include "server/gr2to/gr2to.h"
+#include "server/gr2to/to_proto.h"
+#include "server/map/topology_places.h"
 #include "server/gr2to/options.h"
 #include "server/imaging/png_codec.h"
 
@@ -127,25 +134,52 @@ absl::StatusOr<v1::UploadResult> HandleUploadGridmap(ServerContext& context,
   const config::Gr2ToOptions options = gr2to::WithDefaults(context.config.gr2to());
   ASSIGN_OR_RETURN(gr2to::DecodedGridmap decoded, gr2to::DecodeGridmap(source, options));
 
-  progress(Progress("storing", 95));
+  // Gr2To, its stages mapped onto 10-90% of the upload.
+  std::optional<v1::Topology> topology;
+  std::shared_ptr<const map::TopologyData> decoded_topology;
+  double seconds = 0;
+  if (!header.skip_segmentation()) {
+    const auto start = std::chrono::steady_clock::now();
+    ASSIGN_OR_RETURN(gr2to::Result result,
+                     gr2to::Segment(decoded.grid, options, gr2to::Wanted(),
+                                    [&](const char* stage, double fraction) {
+                                      progress(Progress(stage, 10 + 80 * fraction));
+                                    }));
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    topology = gr2to::ToTopologyProto(result, true);
+    ASSIGN_OR_RETURN(decoded_topology, map::DecodeTopology(*topology));
+  }
+
+  progress(Progress("storing", 92));
   v1::UploadResult result;
   ASSIGN_OR_RETURN(
       core::SnapshotPtr after,
       context.maps->Mutate(before->id(), [&](const core::MapSnapshot& snapshot)
                                              -> absl::StatusOr<storage::MapChange> {
-        storage::MapChange change;
-        change.delta.set_cause("upload");
         storage::GridmapBlob blob;
         const int revision = snapshot.info().gridmap().revision() + 1;
         blob.info = DescribeGridmap(decoded, upload, revision);
         blob.yaml = header.yaml();
         blob.data = upload.data;
-        change.gridmap = std::move(blob);
-        return change;
+        if (!topology.has_value()) {
+          storage::MapChange change;
+          change.delta.set_cause("upload");
+          change.gridmap = std::move(blob);
+          return change;
+        }
+        topology->set_gridmap_revision(revision);
+        ASSIGN_OR_RETURN(map::TopologyReplacement replacement,
+                         map::ReplaceTopology(snapshot, *topology, *decoded_topology,
+                                              std::move(blob), NewId));
+        result.set_names_kept(replacement.names_kept);
+        result.clear_names_dropped();
+        for (const std::string& name : replacement.names_dropped) result.add_names_dropped(name);
+        return std::move(replacement.change);
       }));
   *result.mutable_map() = after->info();
   result.set_places(static_cast<int>(after->places().size()));
   result.set_doors(static_cast<int>(after->connections().size()));
+  result.set_segmentation_seconds(seconds);
   progress(Progress("done", 100));
   return result;
 }

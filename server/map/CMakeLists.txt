@@ -2,6 +2,7 @@ add_library(hyselam_map STATIC
   edits.cc
   map_snapshot.cc
   routing.cc
+  topology_places.cc
   words.cc
 )
 target_link_libraries(hyselam_map PUBLIC

@@ -1,6 +1,7 @@
 #include "server/map/map_snapshot.h"
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 #include "absl/strings/str_cat.h"
@@ -37,6 +38,35 @@ int TopologyData::VertexAt(Vec2 p) const {
   const GridCell cell = frame.CellAt(p);
   if (!frame.Contains(cell)) return 0;
   return labels[static_cast<size_t>(cell.row) * frame.width + cell.col];
+}
+
+int TopologyData::VertexNear(Vec2 p, double radius) const {
+  const GridCell cell = frame.CellAt(p);
+  const int reach = static_cast<int>(std::ceil(radius / frame.resolution));
+  if (cell.col < -reach || cell.row < -reach || cell.col >= frame.width + reach ||
+      cell.row >= frame.height + reach) {
+    return 0;
+  }
+  if (frame.Contains(cell)) {
+    const int k = labels[static_cast<size_t>(cell.row) * frame.width + cell.col];
+    if (k > 0) return k;
+  }
+  int best = 0;
+  int best_distance = reach * reach + 1;
+  for (int dr = -reach; dr <= reach; ++dr) {
+    for (int dc = -reach; dc <= reach; ++dc) {
+      const int distance = dr * dr + dc * dc;
+      if (distance >= best_distance) continue;
+      const GridCell near{cell.col + dc, cell.row + dr};
+      if (!frame.Contains(near)) continue;
+      const int k = labels[static_cast<size_t>(near.row) * frame.width + near.col];
+      if (k > 0) {
+        best = k;
+        best_distance = distance;
+      }
+    }
+  }
+  return best;
 }
 
 absl::StatusOr<std::shared_ptr<const TopologyData>> DecodeTopology(
@@ -207,7 +237,7 @@ const v1::Place* MapSnapshot::PlaceAt(Vec2 p) const {
     if (PointInPolygon(ToVecs(place->polygon()), p)) return place;
   }
   if (topology_ != nullptr) {
-    if (const v1::Place* place = PlaceOfVertex(topology_->VertexAt(p))) {
+    if (const v1::Place* place = PlaceOfVertex(topology_->VertexNear(p, 0.3))) {
       return place;
     }
   }

@@ -30,6 +30,9 @@ struct TopologyData {
 
   // The vertex at a point of the map frame, 0 when none.
   int VertexAt(Vec2 p) const;
+  // The vertex at p or, when p is on no vertex, the nearest one within
+  // `radius` metres; 0 when none.
+  int VertexNear(Vec2 p, double radius) const;
 };
 
 // Decodes a Topology's label image. INVALID_ARGUMENT when it is corrupt or
@@ -88,8 +91,10 @@ class MapSnapshot {
   absl::StatusOr<const v1::Place*> ResolvePlace(absl::string_view ref) const;
 
   // The place containing p: a virtual place first (they sit inside rooms),
-  // then the place holding the topology vertex under p, then a hand-drawn
-  // polygon (the smallest when several contain p). Null when none.
+  // then the place holding the topology vertex under p (or, for a point on
+  // a wall or an obstacle, the nearest within 0.3 m: poses and clicks are
+  // never that precise), then a hand-drawn polygon (the smallest when
+  // several contain p). Null when none.
   const v1::Place* PlaceAt(Vec2 p) const;
 
   // The place holding topology vertex k, or null.
