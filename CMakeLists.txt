@@ -19,6 +19,12 @@ option(HYSELAM_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(HYSELAM_TESTS "Build the tests" ON)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(HYSELAM_FUZZ)
+  # Coverage for libFuzzer and sanitizers in every library the target uses.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined)
+  add_link_options(-fsanitize=address,undefined)
+  set(HYSELAM_TESTS OFF)
+endif()
 if(HYSELAM_WERROR)
   add_compile_options(-Werror)
 endif()

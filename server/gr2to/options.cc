@@ -8,8 +8,8 @@ config::Gr2ToOptions WithDefaults(config::Gr2ToOptions o) {
     o.set_zmax(1.9);
   }
   if (o.no_min() == 0) o.set_no_min(1);
-  if (o.p_max() == 0) o.set_p_max(0.4);
-  if (o.p_min() == 0) o.set_p_min(0.6);
+  if (o.p_max() == 0) o.set_p_max(0.45);
+  if (o.p_min() == 0) o.set_p_min(0.55);
   if (o.door_min() == 0) o.set_door_min(0.6);
   if (o.door_max() == 0) o.set_door_max(1.9);
   if (o.speckle_area() == 0) o.set_speckle_area(0.02);

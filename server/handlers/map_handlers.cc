@@ -13,6 +13,7 @@
 #include "server/gr2to/to_proto.h"
 #include "server/map/topology_places.h"
 #include "server/gr2to/options.h"
+#include "server/gr2to/render.h"
 #include "server/imaging/png_codec.h"
 
 namespace hyselam::handlers {
@@ -208,9 +209,83 @@ absl::StatusOr<v1::GetTopologyResponse> HandleGetTopology(
   return response;
 }
 
-absl::StatusOr<v1::RenderMapResponse> HandleRenderMap(ServerContext&,
-                                                      const v1::RenderMapRequest&) {
-  return absl::UnimplementedError("rendering maps is not implemented yet");
+absl::StatusOr<v1::RenderMapResponse> HandleRenderMap(ServerContext& context,
+                                                      const v1::RenderMapRequest& request) {
+  ASSIGN_OR_RETURN(core::SnapshotPtr snapshot, context.maps->Get(request.map()));
+  absl::StatusOr<storage::GridmapBlob> blob = context.store->LoadGridmap(snapshot->id());
+  if (absl::IsNotFound(blob.status())) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "map ", snapshot->info().name(), " has no gridmap to draw yet: upload one"));
+  }
+  RETURN_IF_ERROR(blob.status());
+  gr2to::GridmapSource source;
+  source.yaml = blob->yaml;
+  source.data = blob->data;
+  const v1::GridmapInfo& info = blob->info;
+  source.occupancy_array = info.format() == v1::GRIDMAP_FORMAT_OCCUPANCY_ARRAY;
+  source.width = info.width();
+  source.height = info.height();
+  source.resolution = info.resolution();
+  source.origin_x = info.origin().x();
+  source.origin_y = info.origin().y();
+  source.origin_yaw = info.origin().yaw();
+  ASSIGN_OR_RETURN(gr2to::DecodedGridmap decoded,
+                   gr2to::DecodeGridmap(source, gr2to::WithDefaults(context.config.gr2to())));
+
+  gr2to::RenderInput input;
+  input.grid = &decoded.grid;
+  cv::Mat labels;
+  const map::TopologyData* topology = snapshot->topology();
+  if (topology != nullptr && topology->frame.width == decoded.grid.frame.width &&
+      topology->frame.height == decoded.grid.frame.height) {
+    labels = cv::Mat(topology->frame.height, topology->frame.width, CV_16U,
+                     const_cast<uint16_t*>(topology->labels.data()));
+    input.labels = &labels;
+  }
+  auto segment = [](const v1::Wall& wall) {
+    gr2to::WallSegment out;
+    out.start = {wall.start().x(), wall.start().y()};
+    out.end = {wall.end().x(), wall.end().y()};
+    out.existence = wall.existence();
+    return out;
+  };
+  int index = 0;
+  for (const auto& [id, place] : snapshot->places()) {
+    gr2to::RenderPlace out;
+    out.index = ++index;
+    out.labels.assign(place.vertices().begin(), place.vertices().end());
+    if (!request.hide_names()) out.name = place.words().empty() ? "" : map::DisplayName(place);
+    out.center = map::ToVec2(place.center());
+    for (const v1::Wall& wall : place.walls()) out.walls.push_back(segment(wall));
+    input.places.push_back(std::move(out));
+  }
+  for (const auto& [id, connection] : snapshot->connections()) {
+    gr2to::Door door;
+    door.center = map::ToVec2(connection.door().center());
+    door.jamb_a = map::ToVec2(connection.door().jamb_a());
+    door.jamb_b = map::ToVec2(connection.door().jamb_b());
+    if (!connection.door().has_jamb_a()) door.jamb_a = door.jamb_b = door.center;
+    door.real = connection.door().existence() >= 0.5;
+    input.doors.push_back(door);
+  }
+  gr2to::VoronoiGraph voronoi;
+  if (request.draw_voronoi() && topology != nullptr) {
+    for (const auto& node : topology->topology.voronoi().nodes()) {
+      voronoi.nodes.push_back({map::ToVec2(node.position()), node.clearance(), node.degree()});
+    }
+    for (const auto& edge : topology->topology.voronoi().edges()) {
+      if (edge.node_a() < 0 || edge.node_b() < 0 ||
+          edge.node_a() >= static_cast<int>(voronoi.nodes.size()) ||
+          edge.node_b() >= static_cast<int>(voronoi.nodes.size())) {
+        continue;
+      }
+      voronoi.edges.push_back({edge.node_a(), edge.node_b(), edge.length()});
+    }
+    input.voronoi = &voronoi;
+  }
+  v1::RenderMapResponse response;
+  response.set_png(gr2to::EncodePng(gr2to::Render(input)));
+  return response;
 }
 
 }  // namespace hyselam::handlers

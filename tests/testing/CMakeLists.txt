@@ -1,9 +1,11 @@
 add_library(hyselam_testing STATIC
   process.cc
+  synthetic_floor.cc
   temp_dir.cc
   test_context.cc
 )
-target_link_libraries(hyselam_testing PUBLIC hyselam_core GTest::gtest)
+target_link_libraries(hyselam_testing PUBLIC
+  hyselam_core OpenCVParts::OpenCVParts octomap octomath absl::str_format GTest::gtest)
 target_compile_definitions(hyselam_testing PRIVATE
   HYSELAMD_PATH="$<TARGET_FILE:hyselamd>"
   HYSELAM_CLI_PATH="$<TARGET_FILE:hyselam>")

@@ -1,0 +1,292 @@
+// Gr2To against synthetic floors whose truth the generator knows.
+
+#include "server/gr2to/gr2to.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <octomap/OcTree.h>
+
+#include <set>
+
+#include "server/gr2to/compress.h"
+#include "server/gr2to/decode.h"
+#include "server/gr2to/options.h"
+#include "tests/testing/synthetic_floor.h"
+
+namespace hyselam::gr2to {
+namespace {
+
+using testing::FloorSpec;
+using testing::MakeOfficeFloor;
+using testing::SyntheticFloor;
+
+config::Gr2ToOptions Defaults() { return WithDefaults(config::Gr2ToOptions()); }
+
+Result SegmentFloor(const SyntheticFloor& floor, Wanted wanted = {}) {
+  GridmapSource source;
+  source.yaml = floor.Yaml("floor.pgm");
+  source.data = floor.Pgm();
+  auto decoded = DecodeGridmap(source, Defaults());
+  EXPECT_TRUE(decoded.ok()) << decoded.status();
+  auto result = Segment(decoded->grid, Defaults(), wanted);
+  EXPECT_TRUE(result.ok()) << result.status();
+  return *result;
+}
+
+int LabelAt(const Result& result, Vec2 p) {
+  const GridCell cell = result.frame.CellAt(p);
+  if (!result.frame.Contains(cell)) return 0;
+  return result.regions.at<uint16_t>(cell.row, cell.col);
+}
+
+// Every room and the corridor is exactly one place, and every door is
+// found where the generator put it.
+void ExpectTruth(const SyntheticFloor& floor, const Result& result) {
+  ASSERT_EQ(result.places.size(), floor.rooms.size() + 1);
+  std::set<int> seen;
+  const int corridor = LabelAt(result, floor.corridor.Center());
+  ASSERT_GT(corridor, 0);
+  seen.insert(corridor);
+  for (const testing::Rect& room : floor.rooms) {
+    // Off the centre, where no furniture stands.
+    const Vec2 probe{room.x0 + 0.25, (room.y0 + room.y1) / 2};
+    const int k = LabelAt(result, probe);
+    EXPECT_GT(k, 0);
+    EXPECT_TRUE(seen.insert(k).second) << "two rooms share place " << k;
+    // The whole room is that place.
+    for (Vec2 corner : {Vec2{room.x0 + 0.1, room.y0 + 0.1}, Vec2{room.x1 - 0.1, room.y1 - 0.1}}) {
+      EXPECT_EQ(LabelAt(result, corner), k);
+    }
+  }
+  EXPECT_TRUE(result.places[corridor - 1].corridor);
+  ASSERT_EQ(result.doors.size(), floor.doors.size());
+  for (const testing::SyntheticDoor& truth : floor.doors) {
+    double nearest = INFINITY;
+    for (const Door& door : result.doors) nearest = std::min(nearest, Distance(door.center, truth.center));
+    EXPECT_LT(nearest, 0.3) << "door at (" << truth.center.x << ", " << truth.center.y << ")";
+  }
+}
+
+TEST(Gr2ToTest, RoomsCorridorAndDoorsOfAnOfficeFloor) {
+  FloorSpec spec;
+  spec.seed = 7;
+  const SyntheticFloor floor = MakeOfficeFloor(spec);
+  ExpectTruth(floor, SegmentFloor(floor));
+}
+
+TEST(Gr2ToTest, DoorsOfSeveralWidthsWideAndDoubleDoorsIncluded) {
+  FloorSpec spec;
+  spec.seed = 11;
+  spec.rooms_above = 4;
+  spec.rooms_below = 3;
+  spec.door_widths = {0.8, 1.2, 1.6, 1.9};
+  const SyntheticFloor floor = MakeOfficeFloor(spec);
+  const Result result = SegmentFloor(floor);
+  ExpectTruth(floor, result);
+  for (const Door& door : result.doors) {
+    EXPECT_GT(door.width, 0.6);
+    EXPECT_LT(door.width, 2.2);
+  }
+}
+
+TEST(Gr2ToTest, FurnitureSpeckleAndUnknownPatchesDoNotSplitRooms) {
+  for (uint32_t seed : {3u, 5u, 8u}) {
+    FloorSpec spec;
+    spec.seed = seed;
+    spec.furniture = true;
+    spec.speckle = true;
+    spec.unknown_border = true;
+    const SyntheticFloor floor = MakeOfficeFloor(spec);
+    SCOPED_TRACE(seed);
+    ExpectTruth(floor, SegmentFloor(floor));
+  }
+}
+
+TEST(Gr2ToTest, LabelsCarryPlacesOnFreeCellsOnly) {
+  FloorSpec spec;
+  spec.furniture = true;
+  const SyntheticFloor floor = MakeOfficeFloor(spec);
+  const Result result = SegmentFloor(floor, Wanted{false, false});
+  ASSERT_EQ(result.labels.size(), floor.pixels.size());
+  for (int r = 0; r < floor.pixels.rows; ++r) {
+    for (int c = 0; c < floor.pixels.cols; ++c) {
+      if (floor.pixels.at<uint8_t>(r, c) != 254) {
+        ASSERT_EQ(result.labels.at<uint16_t>(r, c), 0) << "cell " << c << "," << r;
+      }
+    }
+  }
+  // Places are numbered 1..K and every label is one of them.
+  double max_label = 0;
+  cv::minMaxLoc(result.labels, nullptr, &max_label);
+  EXPECT_EQ(static_cast<size_t>(max_label), result.places.size());
+  for (size_t k = 0; k < result.places.size(); ++k) EXPECT_EQ(result.places[k].index, int(k) + 1);
+}
+
+TEST(Gr2ToTest, LabelsAndCentresLineUpWithOriginAndResolution) {
+  FloorSpec spec;
+  spec.seed = 21;
+  spec.resolution = 0.1;
+  spec.origin = {-12.5, 3.25};
+  const SyntheticFloor floor = MakeOfficeFloor(spec);
+  const Result result = SegmentFloor(floor);
+  ExpectTruth(floor, result);
+  for (const testing::Rect& room : floor.rooms) {
+    const int k = LabelAt(result, room.Center());
+    ASSERT_GT(k, 0);
+    const Place& place = result.places[k - 1];
+    EXPECT_NEAR(place.center.x, room.Center().x, 0.2);
+    EXPECT_NEAR(place.center.y, room.Center().y, 0.2);
+    EXPECT_NEAR(place.area, room.Area(), 0.15 * room.Area());
+  }
+  // y grows upwards: the rooms above the corridor have larger y and lie in
+  // smaller image rows.
+  const int above = LabelAt(result, floor.rooms.front().Center());
+  const GridCell cell = result.frame.CellAt(floor.rooms.front().Center());
+  EXPECT_LT(cell.row, result.frame.CellAt(floor.corridor.Center()).row);
+  EXPECT_EQ(result.regions.at<uint16_t>(cell.row, cell.col), above);
+}
+
+TEST(Gr2ToTest, RealWallsWhereWallsAreAndVirtualOnesAcrossOpenings) {
+  FloorSpec spec;
+  spec.seed = 4;
+  spec.rooms_above = 2;
+  spec.rooms_below = 1;
+  spec.door_widths = {0.9, 2.5};  // room 1 opens on the corridor, 2.5 m wide
+  const SyntheticFloor floor = MakeOfficeFloor(spec);
+  const Result result = SegmentFloor(floor);
+  ExpectTruth(floor, result);
+  auto walls_of = [&](int room) {
+    const int k = LabelAt(result, floor.rooms[room].Center());
+    return result.places[k - 1].walls;
+  };
+  // The room with a door: its walls away from the corridor are real.
+  const testing::Rect& closed = floor.rooms[0];
+  int real_far = 0;
+  for (const WallSegment& wall : walls_of(0)) {
+    ASSERT_EQ(walls_of(0).size(), 8u);
+    const double mid_y = (wall.start.y + wall.end.y) / 2;
+    if (mid_y > closed.y1 - 0.3 && wall.existence == 1) ++real_far;
+  }
+  EXPECT_GE(real_far, 1);
+  // The open room: the polygon edge along the opening is virtual.
+  const testing::Rect& open = floor.rooms[1];
+  bool virtual_front = false;
+  for (const WallSegment& wall : walls_of(1)) {
+    const double mid_y = (wall.start.y + wall.end.y) / 2;
+    const double mid_x = (wall.start.x + wall.end.x) / 2;
+    if (mid_y < open.y0 + 0.4 && mid_x > open.x0 + 0.5 && mid_x < open.x1 - 0.5 &&
+        wall.existence == 0) {
+      virtual_front = true;
+    }
+  }
+  EXPECT_TRUE(virtual_front);
+  bool found_virtual_door = false;
+  for (const Door& door : result.doors) found_virtual_door |= !door.real && door.width > 2.2;
+  EXPECT_TRUE(found_virtual_door);
+}
+
+TEST(Gr2ToTest, SameInputSameOutput) {
+  FloorSpec spec;
+  spec.seed = 13;
+  spec.furniture = true;
+  spec.speckle = true;
+  const SyntheticFloor floor = MakeOfficeFloor(spec);
+  const Result a = SegmentFloor(floor);
+  const Result b = SegmentFloor(floor);
+  EXPECT_EQ(cv::countNonZero(a.labels != b.labels), 0);
+  ASSERT_EQ(a.places.size(), b.places.size());
+  for (size_t k = 0; k < a.places.size(); ++k) {
+    EXPECT_EQ(a.places[k].cells, b.places[k].cells);
+    EXPECT_EQ(a.places[k].center.x, b.places[k].center.x);
+  }
+  ASSERT_EQ(a.doors.size(), b.doors.size());
+  for (size_t d = 0; d < a.doors.size(); ++d) EXPECT_EQ(a.doors[d].center.x, b.doors[d].center.x);
+  EXPECT_EQ(a.voronoi.nodes.size(), b.voronoi.nodes.size());
+}
+
+TEST(Gr2ToTest, VoronoiGraphCoversTheFloor) {
+  const SyntheticFloor floor = MakeOfficeFloor(FloorSpec());
+  const Result result = SegmentFloor(floor);
+  ASSERT_FALSE(result.voronoi.nodes.empty());
+  ASSERT_FALSE(result.voronoi.edges.empty());
+  // A node in the corridor with the corridor's clearance.
+  bool in_corridor = false;
+  for (const VoronoiNode& node : result.voronoi.nodes) {
+    if (node.position.y > floor.corridor.y0 && node.position.y < floor.corridor.y1 &&
+        std::abs(node.clearance - floor.spec.corridor_width / 2) < 0.15) {
+      in_corridor = true;
+    }
+  }
+  EXPECT_TRUE(in_corridor);
+}
+
+TEST(Gr2ToTest, OctreeFloorLosesItsFurnitureAndKeepsItsRooms) {
+  FloorSpec spec;
+  spec.seed = 9;
+  spec.resolution = 0.1;
+  spec.origin = {2.0, -3.0};
+  spec.furniture = true;
+  const SyntheticFloor floor = MakeOfficeFloor(spec);
+  for (bool binary : {true, false}) {
+    SCOPED_TRACE(binary ? ".bt" : ".ot");
+    GridmapSource source;
+    source.data = floor.Octree(binary);
+    auto decoded = DecodeGridmap(source, Defaults());
+    ASSERT_TRUE(decoded.ok()) << decoded.status();
+    EXPECT_NEAR(decoded->grid.frame.resolution, 0.1, 1e-9);
+    // The furniture is below the band: its cells are free in 2D.
+    for (const testing::Furniture& f : floor.furniture) {
+      if (f.height > 1.0) continue;  // cabinets reach into the band
+      const GridCell cell = decoded->grid.frame.CellAt(f.footprint.Center());
+      ASSERT_TRUE(decoded->grid.frame.Contains(cell));
+      EXPECT_EQ(decoded->grid.cells.at<uint8_t>(cell.row, cell.col), kFree);
+    }
+    auto result = Segment(decoded->grid, Defaults());
+    ASSERT_TRUE(result.ok()) << result.status();
+    ExpectTruth(floor, *result);
+  }
+}
+
+TEST(Gr2ToTest, CompressionFollowsEquation41) {
+  // Columns at 0.1 m, three cells deep in y so that none is isolated: a
+  // wall (occupied through the band), a table (occupied up to 0.75 m, free
+  // above), free space, and a column never observed.
+  octomap::OcTree tree(0.1);
+  for (int row = 0; row < 3; ++row) {
+    const float y = 0.05f + 0.1f * row;
+    for (int col = 0; col < 8; ++col) {
+      const float x = 0.05f + 0.1f * col;
+      if (col == 7) continue;  // unobserved
+      for (int level = 0; level < 25; ++level) {
+        const float z = 0.05f + 0.1f * level;
+        const bool occupied = col < 2 || (col >= 3 && col < 5 && level <= 7);
+        tree.updateNode(octomap::point3d(x, y, z), occupied);
+      }
+    }
+  }
+  tree.updateNode(octomap::point3d(0.75f, 0.05f, 2.45f), true);  // the x extent
+  auto grid = CompressOctree(tree, Defaults());
+  ASSERT_TRUE(grid.ok()) << grid.status();
+  ASSERT_EQ(grid->cells.rows, 3);
+  ASSERT_EQ(grid->cells.cols, 8);
+  EXPECT_EQ(grid->cells.at<uint8_t>(1, 0), kOccupied);  // wall
+  EXPECT_EQ(grid->cells.at<uint8_t>(1, 3), kFree);      // table: gone
+  EXPECT_EQ(grid->cells.at<uint8_t>(1, 5), kFree);      // free
+  EXPECT_EQ(grid->cells.at<uint8_t>(1, 7), kUnknown);   // never seen
+  EXPECT_DOUBLE_EQ(grid->frame.origin_x, 0);
+  EXPECT_DOUBLE_EQ(grid->frame.origin_y, 0);
+}
+
+TEST(Gr2ToTest, EmptyOrWallOnlyGridsAreRefused) {
+  OccupancyGrid grid;
+  EXPECT_EQ(Segment(grid, Defaults()).status().code(), absl::StatusCode::kInvalidArgument);
+  grid.frame = {10, 10, 0.05, 0, 0, 0};
+  grid.cells = cv::Mat(10, 10, CV_8U, cv::Scalar(kOccupied));
+  auto result = Segment(grid, Defaults());
+  EXPECT_EQ(result.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(result.status().message()), ::testing::HasSubstr("no free space"));
+}
+
+}  // namespace
+}  // namespace hyselam::gr2to
