@@ -5,18 +5,25 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <set>
 
 #include "google/protobuf/util/json_util.h"
 #include "hyselam/v1/map_service.pb.h"
 #include "hyselam/v1/place_service.pb.h"
 #include "hyselam/v1/robot_service.pb.h"
+#include "server/imaging/png_codec.h"
 #include "tests/testing/process.h"
+#include "tests/testing/synthetic_floor.h"
 #include "tests/testing/temp_dir.h"
 
 namespace hyselam::testing {
 namespace {
 
 using ::testing::HasSubstr;
+using ::hyselam::testing::FloorSpec;
+using ::hyselam::testing::MakeOfficeFloor;
+using ::hyselam::testing::Rect;
+using ::hyselam::testing::SyntheticFloor;
 
 // Parses the CLI's --json output back into the response message: this
 // checks stdout is exactly one JSON document of that message.
@@ -138,6 +145,122 @@ TEST_F(CliTest, ErrorsPrintTheServersMessageAndExitNonZero) {
   RunResult unknown_robot = Hy({"robot", "show", "r404"});
   EXPECT_EQ(unknown_robot.exit_code, 1);
   EXPECT_THAT(unknown_robot.err, HasSubstr("unknown robot"));
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+TEST_F(CliTest, UploadedFloorBecomesNamedPlacesThatSurviveAReupload) {
+  FloorSpec spec;
+  spec.seed = 31;
+  spec.furniture = true;
+  spec.speckle = true;
+  const SyntheticFloor floor = MakeOfficeFloor(spec);
+  std::ofstream(dir_.File("floor.pgm"), std::ios::binary) << floor.Pgm();
+  std::ofstream(dir_.File("floor.yaml")) << floor.Yaml("floor.pgm");
+  ASSERT_EQ(Hy({"map", "create", "office"}).exit_code, 0);
+  RunResult upload = Hy({"map", "upload", "office", dir_.File("floor.yaml"), "--json"});
+  ASSERT_EQ(upload.exit_code, 0) << upload.err;
+  EXPECT_THAT(upload.err, HasSubstr("storing")) << "progress on stderr";
+  const auto first = FromJson<v1::UploadResult>(upload);
+  EXPECT_EQ(first.places(), static_cast<int>(floor.rooms.size()) + 1);
+  EXPECT_EQ(first.doors(), static_cast<int>(floor.doors.size()));
+
+  std::set<std::string> ids;
+  for (const Rect& room : floor.rooms) {
+    const Vec2 probe = room.Center();
+    RunResult at = Hy({"--json", "place", "at", "office", std::to_string(probe.x),
+                       std::to_string(probe.y)});
+    ASSERT_EQ(at.exit_code, 0) << at.err;
+    ids.insert(FromJson<v1::PlaceAtResponse>(at).place().id());
+  }
+  EXPECT_EQ(ids.size(), floor.rooms.size()) << "one place per room";
+  const Vec2 room0 = floor.rooms[0].Center();
+  const std::string x = std::to_string(room0.x), y = std::to_string(room0.y);
+  const std::string id =
+      FromJson<v1::PlaceAtResponse>(Hy({"--json", "place", "at", "office", x, y})).place().id();
+  ASSERT_EQ(Hy({"place", "rename", "office", id, "kitchen"}).exit_code, 0);
+
+  // The same floor seen again, a little differently: the kitchen stays.
+  FloorSpec again = spec;
+  again.speckle = false;
+  again.unknown_border = true;
+  std::ofstream(dir_.File("floor.pgm"), std::ios::binary) << MakeOfficeFloor(again).Pgm();
+  RunResult reupload = Hy({"--json", "map", "upload", "office", dir_.File("floor.yaml")});
+  ASSERT_EQ(reupload.exit_code, 0) << reupload.err;
+  EXPECT_EQ(FromJson<v1::UploadResult>(reupload).names_kept(), 1);
+  auto kitchen = FromJson<v1::PlaceAtResponse>(Hy({"--json", "place", "at", "office", x, y}));
+  ASSERT_EQ(kitchen.place().words_size(), 1);
+  EXPECT_EQ(kitchen.place().words(0).text(), "kitchen");
+  EXPECT_EQ(kitchen.place().id(), id) << "ids of places that stayed are kept";
+
+  RunResult render = Hy({"map", "render", "office", dir_.File("office.png")});
+  ASSERT_EQ(render.exit_code, 0) << render.err;
+  EXPECT_TRUE(imaging::PngSize(Slurp(dir_.File("office.png"))).ok());
+}
+
+TEST_F(CliTest, OctomapUploadsWorkEndToEnd) {
+  FloorSpec spec;
+  spec.seed = 5;
+  spec.resolution = 0.1;
+  spec.furniture = true;
+  spec.rooms_above = 2;
+  spec.rooms_below = 1;
+  const SyntheticFloor floor = MakeOfficeFloor(spec);
+  std::ofstream(dir_.File("floor.bt"), std::ios::binary) << floor.Octree(true);
+  ASSERT_EQ(Hy({"map", "create", "lab"}).exit_code, 0);
+  RunResult upload = Hy({"--json", "map", "upload", "lab", dir_.File("floor.bt")});
+  ASSERT_EQ(upload.exit_code, 0) << upload.err;
+  const auto result = FromJson<v1::UploadResult>(upload);
+  EXPECT_EQ(result.map().gridmap().format(), v1::GRIDMAP_FORMAT_OCTOMAP_BT);
+  EXPECT_EQ(result.places(), 4);
+  const Vec2 centre = floor.corridor.Center();
+  RunResult at = Hy({"--json", "place", "at", "lab", std::to_string(centre.x),
+                     std::to_string(centre.y)});
+  ASSERT_EQ(at.exit_code, 0) << at.err;
+  EXPECT_EQ(FromJson<v1::PlaceAtResponse>(at).place().kind(), v1::PLACE_KIND_CORRIDOR);
+  // A truncated tree is refused and stores nothing.
+  const std::string tree = floor.Octree(true);
+  std::ofstream(dir_.File("broken.bt"), std::ios::binary) << tree.substr(0, tree.size() / 2);
+  RunResult broken = Hy({"map", "upload", "lab", dir_.File("broken.bt")});
+  EXPECT_EQ(broken.exit_code, 1);
+  EXPECT_THAT(broken.err, HasSubstr("truncated"));
+  auto show = FromJson<v1::GetMapResponse>(Hy({"--json", "map", "show", "lab"}));
+  EXPECT_EQ(show.map().version(), result.map().version());
+}
+
+TEST(SegmentCommandTest, LabelsRenderAndJsonOffline) {
+  TempDir dir;
+  FloorSpec spec;
+  spec.seed = 17;
+  const SyntheticFloor floor = MakeOfficeFloor(spec);
+  std::ofstream(dir.File("floor.pgm"), std::ios::binary) << floor.Pgm();
+  RunResult run = ::hyselam::testing::Run({CliPath(), "segment", dir.File("floor.pgm"),
+                                           "--resolution", "0.05", "--labels",
+                                           dir.File("labels.png"), "--render",
+                                           dir.File("render.png")});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  auto labels = imaging::DecodePngGrey16(Slurp(dir.File("labels.png")), 1 << 24);
+  ASSERT_TRUE(labels.ok()) << labels.status();
+  EXPECT_EQ(labels->cols, floor.pixels.cols);
+  EXPECT_EQ(labels->rows, floor.pixels.rows);
+  EXPECT_TRUE(imaging::PngSize(Slurp(dir.File("render.png"))).ok());
+  RunResult json = ::hyselam::testing::Run({CliPath(), "segment", dir.File("floor.pgm"), "--json"});
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  auto topology = FromJson<v1::Topology>(json);
+  EXPECT_EQ(topology.vertices_size(), static_cast<int>(floor.rooms.size()) + 1);
+  EXPECT_EQ(topology.doors_size(), static_cast<int>(floor.doors.size()));
+  double max_label = 0;
+  cv::minMaxLoc(*labels, nullptr, &max_label);
+  EXPECT_EQ(static_cast<int>(max_label), topology.vertices_size());
+  RunResult missing = ::hyselam::testing::Run({CliPath(), "segment", dir.File("nope.pgm")});
+  EXPECT_NE(missing.exit_code, 0);
+  std::ofstream(dir.File("bad.yaml")) << "image: missing.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n";
+  RunResult bad = ::hyselam::testing::Run({CliPath(), "segment", dir.File("bad.yaml")});
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_THAT(bad.err, HasSubstr("missing.pgm"));
 }
 
 TEST(DaemonConfigTest, LimitsComeFromTheConfigFileAndUnknownFieldsAreErrors) {
