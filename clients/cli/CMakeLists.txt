@@ -1,5 +1,6 @@
 add_executable(hyselam
   cli.cc
+  commands_language.cc
   commands_map.cc
   commands_place.cc
   commands_robot.cc
@@ -7,4 +8,4 @@ add_executable(hyselam
   format.cc
   main.cc
 )
-target_link_libraries(hyselam PRIVATE hyselam_proto hyselam_gr2to absl::strings absl::str_format gRPC::grpc++)
+target_link_libraries(hyselam PRIVATE hyselam_proto hyselam_gr2to hyselam_language absl::strings absl::str_format gRPC::grpc++)

@@ -1,0 +1,1649 @@
+#include "server/language/parser.h"
+
+#include <cctype>
+#include <functional>
+#include <map>
+#include <optional>
+#include <set>
+#include <vector>
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
+#include "server/common/text.h"
+#include "server/language/tokenizer.h"
+
+namespace hyselam::language {
+namespace {
+
+using v1::Direction;
+using v1::RelationWord;
+
+// ---------------------------------------------------------------------------
+// Vocabulary.
+
+// Words that name a kind of place; the last word of a place's name is
+// usually one ("the living room", "John's office", "lab 3").
+const std::set<std::string>& PlaceWords() {
+  static const auto* words = new std::set<std::string>{
+      "room", "rooms", "corridor", "hallway", "hall", "corridors", "kitchen", "bathroom",
+      "toilet", "toilets", "restroom", "wc", "office", "offices", "lab", "laboratory",
+      "library", "lounge", "gym", "reception", "archive", "archives", "storage", "store",
+      "storeroom", "workshop", "garage", "garden", "lobby", "entrance", "foyer", "stairs",
+      "staircase", "stairwell", "elevator", "lift", "bedroom", "closet", "cafeteria",
+      "canteen", "studio", "classroom", "auditorium", "warehouse", "pantry", "balcony",
+      "terrace", "basement", "attic", "cellar", "den", "study", "nursery", "shower",
+      "laundry", "hangar", "atrium", "passage", "area", "place", "spot", "zone", "space",
+      "wing", "suite", "cubicle", "booth", "ward", "theatre", "theater", "bar", "shop",
+      "pharmacy", "clinic", "chapel", "dormitory"};
+  return *words;
+}
+
+// Two-word kinds, kept whole ("living room" is a kind, not a room).
+const std::set<std::string>& PlacePhrases() {
+  static const auto* phrases = new std::set<std::string>{
+      "living room", "dining room", "meeting room", "server room", "copy room", "print room",
+      "storage room", "conference room", "waiting room", "control room", "break room",
+      "class room", "rest room", "changing room", "locker room", "computer room",
+      "mail room", "board room", "boiler room", "store room", "utility room", "guest room",
+      "tea room", "coffee room", "staff room", "quiet room", "sitting room", "family room",
+      "laundry room", "charging place", "charger place", "charging station"};
+  return *phrases;
+}
+
+bool IsRoomCode(absl::string_view word) {
+  // I-109, B12, 2.14: letters and digits mixed, or a number with a dot.
+  int letters = 0, digits = 0, others = 0;
+  for (char c : word) {
+    if (std::isalpha(static_cast<unsigned char>(c))) ++letters;
+    else if (std::isdigit(static_cast<unsigned char>(c))) ++digits;
+    else if (c == '-' || c == '.') continue;
+    else ++others;
+  }
+  return others == 0 && digits > 0 && letters <= 2 && (letters > 0 || word.find_first_of("-.") != absl::string_view::npos);
+}
+
+// Words that end a noun phrase.
+const std::set<std::string>& NameStops() {
+  static const auto* words = new std::set<std::string>{
+      "and", "then", "followed", "is", "are", "was", "were", "also", "with", "which", "that",
+      "who", "where", "in", "on", "at", "to", "from", "next", "near", "beside", "behind",
+      "under", "over", "inside", "by", "of", "there", "you", "we", "it", "has", "have",
+      "measures", "measure", "lies", "lie", "stands", "connects", "connected", "leads",
+      "opens", "or", "but", "after", "before", "right", "left", "into", "onto", "for",
+      "aka", "called", "known", "as", "between", "above", "below", "beneath", "underneath",
+      "close", "opposite", "across", "sits", "can", "will", "must", "should", "if", "when",
+      "so", "plus", "a", "an", "the", "this", "these", "those", "your", "my", "our", "its",
+      "their", "his", "her", "some", "any", "now", "currently", "here", "today", "please",
+      "too", "again", "finally", "up"};
+  return *words;
+}
+
+const std::set<std::string>& Articles() {
+  static const auto* words = new std::set<std::string>{"the", "a", "an"};
+  return *words;
+}
+
+struct RelationPhrase {
+  const char* words;
+  RelationWord relation;
+};
+
+// Longest first: "on the left of" before "on".
+const std::vector<RelationPhrase>& RelationPhrases() {
+  static const auto* phrases = new std::vector<RelationPhrase>{
+      {"on the left hand side of", v1::RELATION_LEFT},
+      {"on the right hand side of", v1::RELATION_RIGHT},
+      {"on the left side of", v1::RELATION_LEFT},
+      {"on the right side of", v1::RELATION_RIGHT},
+      {"to the left of", v1::RELATION_LEFT},
+      {"to the right of", v1::RELATION_RIGHT},
+      {"on the left of", v1::RELATION_LEFT},
+      {"on the right of", v1::RELATION_RIGHT},
+      {"at the left of", v1::RELATION_LEFT},
+      {"at the right of", v1::RELATION_RIGHT},
+      {"in front of", v1::RELATION_IN_FRONT_OF},
+      {"on top of", v1::RELATION_TOP},
+      {"at the top of", v1::RELATION_TOP},
+      {"on the top of", v1::RELATION_TOP},
+      {"inside of", v1::RELATION_INSIDE},
+      {"next to", v1::RELATION_NEXT_TO},
+      {"close to", v1::RELATION_NEAR},
+      {"near to", v1::RELATION_NEAR},
+      {"left of", v1::RELATION_LEFT},
+      {"right of", v1::RELATION_RIGHT},
+      {"underneath", v1::RELATION_UNDER},
+      {"beneath", v1::RELATION_UNDER},
+      {"below", v1::RELATION_UNDER},
+      {"under", v1::RELATION_UNDER},
+      {"above", v1::RELATION_OVER},
+      {"over", v1::RELATION_OVER},
+      {"onto", v1::RELATION_ON},
+      {"on", v1::RELATION_ON},
+      {"inside", v1::RELATION_INSIDE},
+      {"within", v1::RELATION_INSIDE},
+      {"in", v1::RELATION_IN},
+      {"at", v1::RELATION_AT},
+      {"behind", v1::RELATION_BEHIND},
+      {"beside", v1::RELATION_NEXT_TO},
+      {"by", v1::RELATION_NEXT_TO},
+      {"near", v1::RELATION_NEAR},
+  };
+  return *phrases;
+}
+
+int OrdinalValue(absl::string_view word) {
+  static const auto* table = new std::map<std::string, int>{
+      {"first", 1},  {"second", 2}, {"third", 3},  {"fourth", 4}, {"fifth", 5},
+      {"sixth", 6},  {"seventh", 7}, {"eighth", 8}, {"ninth", 9},  {"tenth", 10},
+      {"1st", 1},    {"2nd", 2},    {"3rd", 3},    {"4th", 4},    {"5th", 5},
+      {"6th", 6},    {"7th", 7},    {"8th", 8},    {"9th", 9},    {"10th", 10}};
+  auto it = table->find(std::string(word));
+  return it == table->end() ? 0 : it->second;
+}
+
+std::string Singular(const std::string& word) {
+  static const std::set<std::string> kKeep = {"glass", "grass", "boss", "bus", "lens",
+                                              "series", "news", "species", "chess", "press"};
+  if (kKeep.count(word) || word.size() < 4) return word;
+  if (absl::EndsWith(word, "ies")) return word.substr(0, word.size() - 3) + "y";
+  if (absl::EndsWith(word, "ves")) return word.substr(0, word.size() - 3) + "f";
+  if (absl::EndsWith(word, "ches") || absl::EndsWith(word, "shes") ||
+      absl::EndsWith(word, "xes") || absl::EndsWith(word, "sses")) {
+    return word.substr(0, word.size() - 2);
+  }
+  if (absl::EndsWith(word, "s") && !absl::EndsWith(word, "ss") && !absl::EndsWith(word, "us")) {
+    return word.substr(0, word.size() - 1);
+  }
+  return word;
+}
+
+// ---------------------------------------------------------------------------
+// A cursor over one sentence's tokens.
+
+class Cursor {
+ public:
+  explicit Cursor(const std::vector<Token>& tokens) : tokens_(tokens) {}
+
+  size_t pos() const { return pos_; }
+  void set_pos(size_t pos) { pos_ = pos; }
+  bool AtEnd() const { return pos_ >= tokens_.size(); }
+  size_t size() const { return tokens_.size(); }
+  const Token& At(size_t i) const {
+    static const Token kNone;
+    return i < tokens_.size() ? tokens_[i] : kNone;
+  }
+  const Token& Peek(size_t k = 0) const { return At(pos_ + k); }
+
+  // True when the words of `phrase` come next; "#" matches any number.
+  bool Looking(absl::string_view phrase, size_t offset = 0) const {
+    size_t i = pos_ + offset;
+    for (absl::string_view word : absl::StrSplit(phrase, ' ', absl::SkipEmpty())) {
+      if (i >= tokens_.size()) return false;
+      if (word == "#") {
+        if (!tokens_[i].is_number) return false;
+      } else if (tokens_[i].lower != word) {
+        return false;
+      }
+      ++i;
+    }
+    return true;
+  }
+  size_t Words(absl::string_view phrase) const {
+    return static_cast<size_t>(
+        std::count_if(phrase.begin(), phrase.end(), [](char c) { return c == ' '; }) + 1);
+  }
+  bool Accept(absl::string_view phrase) {
+    if (!Looking(phrase)) return false;
+    pos_ += Words(phrase);
+    return true;
+  }
+  // The first phrase of the list that comes next; "" when none does.
+  std::string AcceptAny(std::initializer_list<absl::string_view> phrases) {
+    for (absl::string_view phrase : phrases) {
+      if (Accept(phrase)) return std::string(phrase);
+    }
+    return "";
+  }
+  bool AcceptPunctuation() {
+    if (Peek().is_punctuation) {
+      ++pos_;
+      return true;
+    }
+    return false;
+  }
+  void SkipPunctuation() {
+    while (AcceptPunctuation()) {
+    }
+  }
+  int SpanBegin(size_t from) const { return At(from).begin; }
+  int SpanEnd(size_t to) const { return to > 0 ? At(to - 1).end : 0; }
+
+ private:
+  const std::vector<Token>& tokens_;
+  size_t pos_ = 0;
+};
+
+struct Phrase {
+  std::string text;  // as said, no leading article
+  size_t begin = 0;  // token range
+  size_t end = 0;
+  std::vector<std::string> aliases;  // ", also known as ..." right after it
+};
+
+// Tidies a place name: "room room3" -> "room3", "room i-109" -> "I-109",
+// codes in upper case.
+std::string TidyPlaceName(std::vector<std::string> words) {
+  for (std::string& word : words) {
+    if (IsRoomCode(word)) word = absl::AsciiStrToUpper(word);
+  }
+  if (words.size() == 2 && absl::AsciiStrToLower(words[0]) == "room") {
+    const std::string second = absl::AsciiStrToLower(words[1]);
+    if (absl::StartsWith(second, "room") || (IsRoomCode(words[1]) && words[1].find('-') != std::string::npos)) {
+      return words[1];
+    }
+  }
+  return absl::StrJoin(words, " ");
+}
+
+// ---------------------------------------------------------------------------
+// The parser: one message, sentence by sentence, clause by clause.
+
+struct RobotStatement {
+  std::string name;
+  std::vector<std::string> aliases;
+  v1::TextSpan span;
+};
+
+class Parser {
+ public:
+  explicit Parser(absl::string_view text) : text_(text) {}
+
+  v1::ParseResult Run() {
+    std::vector<Sentence> sentences = Tokenize(text_);
+    result_.set_sentences(static_cast<int>(sentences.size()));
+    for (const Sentence& sentence : sentences) ParseSentence(sentence);
+    Finish();
+    return std::move(result_);
+  }
+
+ private:
+  // --- Sentences and clauses ---------------------------------------------
+
+  void ParseSentence(const Sentence& sentence) {
+    Cursor cursor(sentence.tokens);
+    question_ = sentence.question;
+    while (!cursor.AtEnd()) {
+      const size_t start = cursor.pos();
+      cursor.SkipPunctuation();
+      cursor.Accept("and");
+      cursor.Accept("also");
+      if (cursor.AtEnd()) break;
+      const size_t clause = cursor.pos();
+      if (!ParseClause(cursor) || cursor.pos() == clause) {
+        cursor.set_pos(clause);
+        SkipUnderstood(cursor, clause);
+      }
+      if (cursor.pos() == start) break;  // no progress: stop rather than loop
+    }
+  }
+
+  bool ParseClause(Cursor& cursor) {
+    using Rule = bool (Parser::*)(Cursor&);
+    static constexpr Rule kRules[] = {
+        &Parser::Confirmation, &Parser::Question,      &Parser::Mission,
+        &Parser::VirtualPlace, &Parser::GlassWall,     &Parser::RobotPlace,
+        &Parser::Naming,       &Parser::Count,         &Parser::Ordinal,
+        &Parser::Directions,   &Parser::ObjectsInPlace, &Parser::ObjectsAfterRelation,
+        &Parser::ThereIs,      &Parser::EndOf,         &Parser::SubjectFirst,
+    };
+    const size_t start = cursor.pos();
+    for (Rule rule : kRules) {
+      cursor.set_pos(start);
+      if ((this->*rule)(cursor)) return true;
+    }
+    cursor.set_pos(start);
+    return false;
+  }
+
+  // Records what could not be used, up to the next clause boundary.
+  void SkipUnderstood(Cursor& cursor, size_t from) {
+    size_t end = cursor.pos() + 1;
+    while (end < cursor.size()) {
+      const Token& token = cursor.At(end);
+      if (token.is_punctuation || token.lower == "and") {
+        Cursor probe = cursor;
+        probe.set_pos(end + 1);
+        if (LooksLikeClauseStart(probe)) break;
+      }
+      ++end;
+    }
+    v1::NotUnderstood* missed = result_.add_not_understood();
+    const int begin = cursor.SpanBegin(from), stop = cursor.SpanEnd(end);
+    missed->mutable_span()->set_begin(begin);
+    missed->mutable_span()->set_end(stop);
+    missed->set_text(std::string(text_.substr(begin, stop - begin)));
+    missed->set_reason(Reason(cursor, from));
+    cursor.set_pos(end);
+  }
+
+  std::string Reason(const Cursor& cursor, size_t from) const {
+    const std::string first = cursor.At(from).lower;
+    if (question_ || first == "what" || first == "where" || first == "how" || first == "which" ||
+        first == "who" || first == "why" || first == "when") {
+      return "a question I cannot answer";
+    }
+    return "not a statement about places, objects or missions that I know";
+  }
+
+  bool LooksLikeClauseStart(Cursor probe) const {
+    probe.SkipPunctuation();
+    probe.Accept("then");
+    if (IsDirectionAhead(probe)) return true;
+    static const std::initializer_list<absl::string_view> kStarts = {
+        "you are", "we are", "there is", "there are", "you have", "this is", "the first",
+        "the second", "the third", "the fourth", "the fifth", "the next", "it is",
+        "the name of", "in front of you", "behind you", "go to", "bring", "at the end of"};
+    for (absl::string_view start : kStarts) {
+      if (probe.Looking(start)) return true;
+    }
+    return false;
+  }
+
+  // --- Noun phrases ---------------------------------------------------------
+
+  // A noun phrase: an optional article, then words until a stop word or
+  // punctuation. Possessives ("John's") and numbers stay in.
+  std::optional<Phrase> ReadPhrase(Cursor& cursor, bool allow_number_start = true) {
+    const size_t start = cursor.pos();
+    while (Articles().count(cursor.Peek().lower) && !cursor.Peek().is_punctuation) cursor.Accept(cursor.Peek().lower);
+    const size_t first = cursor.pos();
+    std::vector<std::string> words;
+    while (!cursor.AtEnd()) {
+      const Token& token = cursor.Peek();
+      if (token.is_punctuation) break;
+      // "room A": a letter after a place word is its code, not an article.
+      const bool letter_code = token.lower.size() == 1 && !words.empty() &&
+                               (PlaceWords().count(absl::AsciiStrToLower(words.back())) > 0 ||
+                                std::isupper(static_cast<unsigned char>(token.text[0])));
+      if (NameStops().count(token.lower) && !letter_code &&
+          !(words.empty() && token.lower == "right")) {
+        break;
+      }
+      if (words.empty() && token.is_number && !allow_number_start) break;
+      // "the room 204 is": a number right after a place word belongs to it.
+      words.push_back(token.text);
+      cursor.set_pos(cursor.pos() + 1);
+    }
+    if (words.empty()) {
+      cursor.set_pos(start);
+      return std::nullopt;
+    }
+    Phrase phrase;
+    phrase.text = absl::StrJoin(words, " ");
+    phrase.begin = first;
+    phrase.end = cursor.pos();
+    return phrase;
+  }
+
+  std::optional<Phrase> ReadPlaceName(Cursor& cursor) {
+    std::optional<Phrase> phrase = ReadPhrase(cursor);
+    if (!phrase) return phrase;
+    std::vector<std::string> words;
+    for (size_t i = phrase->begin; i < phrase->end; ++i) words.push_back(cursor.At(i).text);
+    phrase->text = TidyPlaceName(words);
+    return phrase;
+  }
+
+  // A list of place names: "the bathroom, and then room1, room2 and room3".
+  std::vector<Phrase> ReadPlaceList(Cursor& cursor) {
+    std::vector<Phrase> names;
+    while (true) {
+      const size_t before = cursor.pos();
+      std::optional<Phrase> name = ReadPlaceName(cursor);
+      if (!name) {
+        cursor.set_pos(before);
+        break;
+      }
+      ReadAliases(cursor, &name->aliases);
+      names.push_back(*name);
+      const size_t after = cursor.pos();
+      cursor.SkipPunctuation();
+      const bool joined =
+          !cursor.AcceptAny({"and then", "and after that", "and next", "followed by", "then",
+                             "and", "as well as", "plus", "next to it", "after that"})
+               .empty();
+      cursor.SkipPunctuation();
+      if (LooksLikeClauseStart(cursor) || cursor.AtEnd() ||
+          (!joined && cursor.pos() == after)) {
+        cursor.set_pos(after);
+        break;
+      }
+      if (!joined && !cursor.At(after).is_punctuation) {
+        cursor.set_pos(after);
+        break;
+      }
+    }
+    return names;
+  }
+
+  // --- The description (human graph) -------------------------------------
+
+  v1::HumanPlace* Place(const std::string& name, size_t begin, size_t end, const Cursor& cursor) {
+    const std::string key = NameKey(name);
+    auto it = place_index_.find(key);
+    if (it == place_index_.end()) {
+      // "room I-109" and "I-109" are one place.
+      for (const std::string& other : NameKeys(name)) {
+        it = place_index_.find(other);
+        if (it != place_index_.end()) break;
+      }
+    }
+    if (it == place_index_.end()) {
+      v1::HumanPlace* place = result_.mutable_description()->add_places();
+      place->set_name(name);
+      place->set_kind(PlaceKind(name));
+      place->mutable_span()->set_begin(cursor.SpanBegin(begin));
+      place->mutable_span()->set_end(cursor.SpanEnd(end));
+      it = place_index_.emplace(key, result_.description().places_size() - 1).first;
+    }
+    return result_.mutable_description()->mutable_places(it->second);
+  }
+
+  void AddAlias(v1::HumanPlace* place, const std::string& alias) {
+    if (SameName(place->name(), alias)) return;
+    for (const std::string& existing : place->aliases()) {
+      if (SameName(existing, alias)) return;
+    }
+    place->add_aliases(alias);
+  }
+
+  void SetDirection(v1::HumanPlace* place, Direction direction, int order) {
+    place->set_direction(direction);
+    if (order > 0) place->set_order(order);
+    described_ = true;
+  }
+
+  // --- Rules ----------------------------------------------------------------
+
+  bool Confirmation(Cursor& cursor) {
+    static const std::initializer_list<absl::string_view> kYes = {
+        "yes that is right", "yes that is correct", "yes it is", "yes", "that is right",
+        "that is correct", "correct", "exactly", "yep", "yeah", "indeed", "right", "sure"};
+    static const std::initializer_list<absl::string_view> kNo = {
+        "no that is wrong", "no that is not right", "no", "that is wrong", "that is not right",
+        "wrong", "incorrect", "nope"};
+    const size_t start = cursor.pos();
+    bool affirmative;
+    std::string said = cursor.AcceptAny(kYes);
+    if (!said.empty()) {
+      affirmative = true;
+    } else {
+      said = cursor.AcceptAny(kNo);
+      if (said.empty()) return false;
+      affirmative = false;
+    }
+    // "Yes, that is right" with the comma.
+    cursor.SkipPunctuation();
+    if (affirmative) cursor.AcceptAny({"that is right", "that is correct", "it is"});
+    else cursor.AcceptAny({"that is wrong", "that is not right"});
+    // "right" alone must not eat "right of the table".
+    if (said == "right" && !cursor.AtEnd() && !cursor.Peek().is_punctuation) return false;
+    if (said == "no" && !cursor.AtEnd() && !cursor.Peek().is_punctuation &&
+        !cursor.At(cursor.pos() - 1).is_punctuation) {
+      return false;
+    }
+    v1::Confirmation* confirmation = result_.add_confirmations();
+    confirmation->set_affirmative(affirmative);
+    confirmation->mutable_span()->set_begin(cursor.SpanBegin(start));
+    confirmation->mutable_span()->set_end(cursor.SpanEnd(cursor.pos()));
+    return true;
+  }
+
+  bool Question(Cursor& cursor) {
+    const size_t start = cursor.pos();
+    v1::Question question;
+    cursor.AcceptAny({"can you tell me", "could you tell me", "tell me", "do you know"});
+    if (!cursor.AcceptAny({"where am i", "where are we", "where are you", "where is the robot",
+                           "where do you think you are", "where are you now", "where am i now"})
+             .empty()) {
+      question.set_kind(v1::Question::KIND_WHERE_AM_I);
+    } else if (!cursor.AcceptAny({"what is this place", "what place is this", "where is this",
+                                  "what is this room", "which room is this", "what room is this",
+                                  "which place is this", "what is the name of this place",
+                                  "what is this", "where are we now"})
+                    .empty()) {
+      question.set_kind(v1::Question::KIND_WHAT_IS_THIS_PLACE);
+    } else if (!cursor.AcceptAny({"which places have no name", "which places have no names",
+                                  "what places have no name", "what places have no names",
+                                  "which rooms have no name", "which rooms have no names",
+                                  "which places are unnamed", "what places are unnamed",
+                                  "which places do not have a name", "which places do not have names",
+                                  "what places do not have a name", "which rooms are unnamed",
+                                  "which places are not named", "what is still unnamed",
+                                  "which places still have no name", "list the unnamed places",
+                                  "which places lack a name"})
+                    .empty()) {
+      question.set_kind(v1::Question::KIND_UNNAMED_PLACES);
+    } else if (cursor.Accept("how many")) {
+      std::optional<Phrase> counted = ReadPhrase(cursor);
+      question.set_kind(v1::Question::KIND_COUNT_PLACES);
+      question.set_counted(counted ? absl::AsciiStrToLower(counted->text) : "rooms");
+      while (!cursor.AtEnd() && !cursor.Peek().is_punctuation) cursor.set_pos(cursor.pos() + 1);
+    } else if (!cursor.AcceptAny({"how do i get from", "how can i get from", "how do i go from",
+                                  "how to get from", "how do we get from", "what is the way from",
+                                  "how can i go from", "how do you get from"})
+                    .empty()) {
+      std::optional<Phrase> from = ReadPlaceName(cursor);
+      if (!from || !cursor.Accept("to")) return false;
+      std::optional<Phrase> to = ReadPlaceName(cursor);
+      if (!to) return false;
+      question.set_kind(v1::Question::KIND_ROUTE);
+      question.set_from(from->text);
+      question.set_to(to->text);
+    } else if (!cursor.AcceptAny({"how do i get to", "how can i get to", "how do i go to",
+                                  "how to get to", "how do we get to", "how can i reach",
+                                  "how do i reach", "which way to", "what is the way to",
+                                  "which way is", "how can i go to", "how do you get to",
+                                  "show me the way to", "how far is", "what is the route to",
+                                  "how do i find", "how can we get to", "the way to"})
+                    .empty()) {
+      std::optional<Phrase> to = ReadPlaceName(cursor);
+      if (!to) return false;
+      question.set_kind(v1::Question::KIND_ROUTE);
+      question.set_to(to->text);
+      if (cursor.Accept("from")) {
+        std::optional<Phrase> from = ReadPlaceName(cursor);
+        if (!from) return false;
+        question.set_from(from->text);
+      }
+    } else if (!cursor.AcceptAny({"what is in", "what is inside", "what is there in",
+                                  "what can i find in", "what do we have in", "what is kept in",
+                                  "what objects are in", "what things are in", "what is at",
+                                  "which objects are in", "what do you know about the contents of",
+                                  "what is stored in", "what does", "list the objects in",
+                                  "what have we got in"})
+                    .empty()) {
+      std::optional<Phrase> place = ReadPlaceName(cursor);
+      if (!place) return false;
+      cursor.AcceptAny({"contain", "have", "hold"});
+      question.set_kind(v1::Question::KIND_WHAT_IS_IN);
+      question.set_subject(place->text);
+    } else if (!cursor.AcceptAny({"where is", "where are", "where can i find", "where do i find",
+                                  "where could i find", "where would i find", "where can we find",
+                                  "where can i get", "where is there", "where did you see",
+                                  "where did i leave", "where was", "where might i find",
+                                  "where should i look for", "where do we keep", "where do you keep",
+                                  "where are the", "where will i find", "where can one find"})
+                    .empty()) {
+      const bool robot = cursor.Accept("robot");
+      std::optional<Phrase> subject = ReadPhrase(cursor);
+      if (!subject) return false;
+      cursor.AcceptAny({"is", "are", "located", "kept"});
+      question.set_kind(robot ? v1::Question::KIND_WHERE_IS_ROBOT : v1::Question::KIND_WHERE_IS);
+      question.set_subject(subject->text);
+    } else if (cursor.At(start).lower != "where" && cursor.Accept("where")) {
+      // "do you know where the stapler is"
+      std::optional<Phrase> subject = ReadPhrase(cursor);
+      if (!subject || cursor.AcceptAny({"is", "are", "is kept", "are kept"}).empty()) return false;
+      question.set_kind(v1::Question::KIND_WHERE_IS);
+      question.set_subject(subject->text);
+    } else {
+      return false;
+    }
+    cursor.AcceptAny({"now", "from here", "please"});
+    cursor.SkipPunctuation();
+    if (!cursor.AtEnd() && !LooksLikeClauseStart(cursor) && !cursor.Looking("and")) return false;
+    question.mutable_span()->set_begin(cursor.SpanBegin(start));
+    question.mutable_span()->set_end(cursor.SpanEnd(cursor.pos()));
+    *result_.add_questions() = std::move(question);
+    return true;
+  }
+
+  bool Mission(Cursor& cursor) {
+    const size_t start = cursor.pos();
+    cursor.AcceptAny({"and then", "then", "after that", "first", "now"});
+    v1::Mission mission;
+    while (true) {
+      const size_t goal_start = cursor.pos();
+      if (!MissionGoal(cursor, &mission)) {
+        cursor.set_pos(goal_start);
+        break;
+      }
+      const size_t after = cursor.pos();
+      const bool comma = cursor.AcceptPunctuation();
+      if (cursor.AcceptAny({"and then", "and after that", "then", "and", "after that"}).empty() &&
+          !comma) {
+        cursor.set_pos(after);
+        break;
+      }
+      cursor.SkipPunctuation();
+    }
+    if (mission.goals().empty()) return false;
+    mission.mutable_span()->set_begin(cursor.SpanBegin(start));
+    mission.mutable_span()->set_end(cursor.SpanEnd(cursor.pos()));
+    *result_.add_missions() = std::move(mission);
+    return true;
+  }
+
+  bool MissionGoal(Cursor& cursor, v1::Mission* mission) {
+    if (!cursor.AcceptAny({"go back to", "come back to", "go to", "move to", "drive to",
+                           "navigate to", "head to", "come to", "return to", "walk to",
+                           "proceed to", "travel to", "take me to", "lead me to", "guide me to",
+                           "get to", "go into", "enter"})
+             .empty()) {
+      std::optional<Phrase> place = ReadPlaceName(cursor);
+      if (!place) return false;
+      v1::MissionGoal* goal = mission->add_goals();
+      goal->set_action(v1::MissionGoal::ACTION_GO);
+      goal->set_target(place->text);
+      // "the Room D, which is near to C": a fact about where it is.
+      const size_t after = cursor.pos();
+      cursor.SkipPunctuation();
+      if (cursor.AcceptAny({"which is", "that is", "it is"}).size() > 0) {
+        const std::string relation =
+            cursor.AcceptAny({"near to", "near", "next to", "close to", "beside", "opposite",
+                              "across from", "behind", "in front of"});
+        std::optional<Phrase> other = relation.empty() ? std::nullopt : ReadPlaceName(cursor);
+        if (other) {
+          AddConnection(place->text, other->text, relation == "near to" ? "near" : relation,
+                        place->begin, other->end, cursor);
+          return true;
+        }
+      }
+      cursor.set_pos(after);
+      return true;
+    }
+    // "bring it to Anna": the object fetched just before.
+    if (cursor.AcceptAny({"bring it", "bring them", "take it", "take them", "give it", "give them"})
+            .size()) {
+      v1::MissionGoal* bring = mission->add_goals();
+      bring->set_action(v1::MissionGoal::ACTION_BRING);
+      bring->set_target("speaker");
+      if (cursor.AcceptAny({"to me", "back"}).empty() && cursor.Accept("to")) {
+        std::optional<Phrase> person = ReadPhrase(cursor);
+        if (person) bring->set_target(person->text);
+      }
+      return true;
+    }
+    std::string verb = cursor.AcceptAny({"bring me", "bring us", "bring", "fetch me", "fetch",
+                                         "get me", "pick up", "grab", "take", "get", "find me",
+                                         "find", "look for", "search for", "locate"});
+    if (verb.empty()) return false;
+    std::optional<Phrase> object = ReadPhrase(cursor);
+    if (!object) return false;
+    v1::MissionGoal* goal = mission->add_goals();
+    const bool find = verb == "find" || verb == "find me" || verb == "look for" ||
+                      verb == "search for" || verb == "locate";
+    goal->set_action(find ? v1::MissionGoal::ACTION_FIND : v1::MissionGoal::ACTION_FETCH);
+    goal->set_object(object->text);
+    const size_t after = cursor.pos();
+    cursor.SkipPunctuation();
+    cursor.AcceptAny({"that is", "which is", "that are", "which are", "lying", "sitting"});
+    RelationWord relation;
+    std::optional<Phrase> support;
+    if (ReadRelation(cursor, &relation) && (support = ReadPhrase(cursor))) {
+      goal->set_relation(relation);
+      goal->set_support(support->text);
+    } else {
+      cursor.set_pos(after);
+    }
+    if (absl::StartsWith(verb, "bring") || verb == "fetch me" || verb == "get me") {
+      v1::MissionGoal* bring = mission->add_goals();
+      bring->set_action(v1::MissionGoal::ACTION_BRING);
+      bring->set_target("speaker");
+      if (cursor.Accept("to")) {
+        std::optional<Phrase> person = ReadPhrase(cursor);
+        if (person) bring->set_target(person->text);
+      }
+    }
+    return true;
+  }
+
+  // "a virtual place with 1 meter of radius", "a circle of half a meter
+  // around you".
+  std::optional<double> ReadRadius(Cursor& cursor) {
+    const size_t start = cursor.pos();
+    cursor.SkipPunctuation();
+    cursor.AcceptAny({"with a radius of", "with radius", "of radius", "with", "of", "radius"});
+    if (!cursor.Peek().is_number) {
+      cursor.set_pos(start);
+      return std::nullopt;
+    }
+    double radius = cursor.Peek().value;
+    cursor.set_pos(cursor.pos() + 1);
+    const std::string unit = cursor.AcceptAny({"meters", "metres", "meter", "metre", "m",
+                                                "centimeters", "centimetres", "cm"});
+    if (unit == "centimeters" || unit == "centimetres" || unit == "cm") radius /= 100;
+    cursor.AcceptAny({"of radius", "radius", "in radius", "around you", "around here"});
+    return radius;
+  }
+
+  bool VirtualPlace(Cursor& cursor) {
+    const size_t start = cursor.pos();
+    v1::VirtualPlaceStatement statement;
+    if (!cursor.AcceptAny({"you are in", "you are at", "you are standing in", "we are in",
+                           "this is", "here is", "there is", "this spot is", "this place is"})
+             .empty()) {
+      cursor.AcceptAny({"a", "an", "the"});
+      if (cursor.AcceptAny({"virtual place", "virtual spot", "virtual area", "virtual zone",
+                            "virtual room"})
+              .empty()) {
+        // "this spot is the charging place, a circle of half a meter around
+        // you": a name, then the circle.
+        std::optional<Phrase> name = ReadPlaceName(cursor);
+        if (!name) return false;
+        cursor.SkipPunctuation();
+        if (!cursor.AcceptAny({"a circle of", "a circle with a radius of", "a virtual place of",
+                               "a spot of", "an area of"})
+                 .size()) {
+          return false;
+        }
+        std::optional<double> radius = ReadRadius(cursor);
+        if (!radius) return false;
+        statement.set_name(name->text);
+        statement.set_radius_m(*radius);
+      } else {
+        std::optional<double> radius = ReadRadius(cursor);
+        statement.set_radius_m(radius.value_or(1.0));
+        const size_t after = cursor.pos();
+        cursor.SkipPunctuation();
+        if (cursor.AcceptAny({"called", "named", "which is called", "and its name is"}).size()) {
+          std::optional<Phrase> name = ReadPlaceName(cursor);
+          if (name) statement.set_name(name->text);
+        } else {
+          cursor.set_pos(after);
+        }
+      }
+    } else {
+      return false;
+    }
+    statement.mutable_span()->set_begin(cursor.SpanBegin(start));
+    statement.mutable_span()->set_end(cursor.SpanEnd(cursor.pos()));
+    *result_.add_virtual_places() = std::move(statement);
+    return true;
+  }
+
+  // "on your left", "to the right-hand side", "in front of you", "behind you".
+  bool IsDirectionAhead(Cursor probe) const {
+    Direction direction;
+    return ReadDirection(probe, &direction);
+  }
+
+  static bool ReadDirection(Cursor& cursor, Direction* direction) {
+    const size_t start = cursor.pos();
+    if (!cursor.AcceptAny({"in front of you", "in your front", "at your front", "in front",
+                           "straight ahead of you", "straight ahead", "ahead of you", "ahead",
+                           "opposite you", "facing you", "in front of the robot"})
+             .empty()) {
+      *direction = v1::DIRECTION_FRONT;
+      return true;
+    }
+    if (!cursor.AcceptAny({"behind you", "at your back", "behind your back", "behind the robot",
+                           "behind"})
+             .empty()) {
+      // "behind the table" is an object's place, not the robot's back.
+      if (cursor.Looking("the") && cursor.At(start).lower == "behind" && cursor.pos() == start + 1) {
+        cursor.set_pos(start);
+        return false;
+      }
+      *direction = v1::DIRECTION_BEHIND;
+      return true;
+    }
+    if (cursor.AcceptAny({"on", "to", "at", "in", "by"}).empty()) return false;
+    const bool yours = !cursor.AcceptAny({"your", "the robot's", "the"}).empty() &&
+                       cursor.At(cursor.pos() - 1).lower == "your";
+    std::string side = cursor.AcceptAny({"left-hand", "right-hand", "left", "right"});
+    if (absl::EndsWith(side, "-hand")) side = side.substr(0, side.size() - 5);
+    if (side.empty()) {
+      cursor.set_pos(start);
+      return false;
+    }
+    cursor.AcceptAny({"hand side", "-hand side", "hand", "side"});
+    // "on the left of the table" relates an object, not the robot.
+    if (!yours && cursor.Looking("of")) {
+      cursor.set_pos(start);
+      return false;
+    }
+    *direction = side == "left" ? v1::DIRECTION_LEFT : v1::DIRECTION_RIGHT;
+    return true;
+  }
+
+  bool GlassWall(Cursor& cursor) {
+    const size_t start = cursor.pos();
+    Direction direction;
+    bool direction_first = ReadDirection(cursor, &direction);
+    if (direction_first) {
+      cursor.SkipPunctuation();
+      cursor.AcceptAny({"you have", "there is", "is", "there's"});
+    } else {
+      cursor.AcceptAny({"you have", "there is", "there's", "we have"});
+    }
+    cursor.AcceptAny({"a", "one", "the"});
+    if (!cursor.Accept("glass wall") && !cursor.Accept("glass window") &&
+        !cursor.Accept("glass partition")) {
+      return false;
+    }
+    if (!direction_first) {
+      if (!ReadDirection(cursor, &direction)) return false;
+    }
+    v1::GlassWallStatement wall;
+    wall.set_direction(direction);
+    wall.mutable_span()->set_begin(cursor.SpanBegin(start));
+    wall.mutable_span()->set_end(cursor.SpanEnd(cursor.pos()));
+    *result_.add_glass_walls() = std::move(wall);
+    return true;
+  }
+
+  // Aliases after a name: ", also known as John's office".
+  void ReadAliases(Cursor& cursor, std::vector<std::string>* aliases) {
+    while (true) {
+      const size_t before = cursor.pos();
+      cursor.SkipPunctuation();
+      cursor.AcceptAny({"which is", "that is"});
+      if (cursor.AcceptAny({"also known as", "is also known as", "aka", "also called",
+                            "otherwise known as", "known as", "or"})
+              .empty()) {
+        cursor.set_pos(before);
+        return;
+      }
+      std::optional<Phrase> alias = ReadPlaceName(cursor);
+      if (!alias) {
+        cursor.set_pos(before);
+        return;
+      }
+      aliases->push_back(alias->text);
+    }
+  }
+
+  bool RobotPlace(Cursor& cursor) {
+    const size_t start = cursor.pos();
+    if (cursor.AcceptAny({"you are", "we are", "the robot is", "you stand", "you find yourself"})
+            .empty()) {
+      return false;
+    }
+    cursor.AcceptAny({"now", "currently", "right now", "at the moment", "here"});
+    cursor.AcceptAny({"standing", "sitting", "located", "parked", "waiting", "situated", "placed"});
+    if (cursor.AcceptAny({"in", "on", "at", "inside", "within", "in the middle of"}).empty()) {
+      return false;
+    }
+    std::optional<Phrase> name = ReadPlaceName(cursor);
+    if (!name) return false;
+    RobotStatement statement;
+    statement.name = name->text;
+    ReadAliases(cursor, &statement.aliases);
+    cursor.AcceptAny({"now", "right now", "at the moment"});
+    statement.span.set_begin(cursor.SpanBegin(start));
+    statement.span.set_end(cursor.SpanEnd(cursor.pos()));
+    robot_statements_.push_back(std::move(statement));
+    return true;
+  }
+
+  bool Naming(Cursor& cursor) {
+    const size_t start = cursor.pos();
+    if (cursor.AcceptAny({"the name of this place is", "the name of this room is",
+                          "the name of this area is", "this place is called", "this place is named",
+                          "this room is called", "this room is named", "this place is known as",
+                          "this area is called", "this spot is called", "we call this place",
+                          "call this place", "name this place", "this place is", "this room is",
+                          "this is called", "this is", "here is", "it is called", "you can call this place",
+                          "this area is"})
+            .empty()) {
+      return false;
+    }
+    std::optional<Phrase> name = ReadPlaceName(cursor);
+    if (!name) return false;
+    v1::Naming naming;
+    naming.set_name(name->text);
+    naming.set_kind(PlaceKind(name->text));
+    std::vector<std::string> aliases;
+    ReadAliases(cursor, &aliases);
+    for (const std::string& alias : aliases) naming.add_aliases(alias);
+    naming.mutable_span()->set_begin(cursor.SpanBegin(start));
+    naming.mutable_span()->set_end(cursor.SpanEnd(cursor.pos()));
+    *result_.add_namings() = std::move(naming);
+    return true;
+  }
+
+  bool Count(Cursor& cursor) {
+    if (cursor.AcceptAny({"there are"}).size()) {
+      if (!cursor.Peek().is_number) return false;
+      const double n = cursor.Peek().value;
+      cursor.set_pos(cursor.pos() + 1);
+      if (cursor.AcceptAny({"rooms", "places", "offices"}).empty()) return false;
+      // "there are 3 rooms on your left" lists them: not a count of the floor.
+      if (IsDirectionAhead(cursor)) return false;
+      cursor.AcceptAny({"on this floor", "in this house", "here", "in total", "on the floor",
+                        "in this building"});
+      result_.mutable_description()->set_room_count(static_cast<int>(n));
+      described_ = true;
+      return true;
+    }
+    cursor.AcceptAny({"this", "the", "our"});
+    if (cursor.AcceptAny({"floor", "house", "building", "flat", "apartment", "level", "storey",
+                          "story", "place", "office", "home", "area", "department", "wing"})
+            .empty()) {
+      return false;
+    }
+    if (cursor.AcceptAny({"is divided into", "is split into", "is made of", "is made up of",
+                          "consists of", "contains", "has", "is composed of", "has got",
+                          "is organised in", "is organized in", "comprises"})
+            .empty()) {
+      return false;
+    }
+    cursor.AcceptAny({"exactly", "about", "only"});
+    if (!cursor.Peek().is_number) return false;
+    const double n = cursor.Peek().value;
+    cursor.set_pos(cursor.pos() + 1);
+    if (cursor.AcceptAny({"rooms", "places", "offices", "spaces", "areas", "room"}).empty()) {
+      return false;
+    }
+    // "... six rooms and a corridor": the corridor is not one of the rooms.
+    const size_t after = cursor.pos();
+    cursor.SkipPunctuation();
+    if (cursor.AcceptAny({"and", "plus"}).empty() ||
+        cursor.AcceptAny({"a", "one", "the", "two", "#"}).empty() ||
+        cursor.AcceptAny({"corridor", "corridors", "hallway", "hallways", "hall"}).empty()) {
+      cursor.set_pos(after);
+    }
+    result_.mutable_description()->set_room_count(static_cast<int>(n));
+    described_ = true;
+    return true;
+  }
+
+  // "the first door on your left is the copy room", "the second one is
+  // room E".
+  bool Ordinal(Cursor& cursor) {
+    int order = 0;
+    cursor.Accept("and");
+    if (cursor.Accept("the") || cursor.Accept("your")) {
+      order = OrdinalValue(cursor.Peek().lower);
+      if (order > 0) {
+        cursor.set_pos(cursor.pos() + 1);
+      } else if (cursor.Accept("next")) {
+        order = last_order_ + 1;
+      } else if (cursor.Accept("last")) {
+        order = last_order_ + 1;
+      } else {
+        return false;
+      }
+    } else if (cursor.AcceptAny({"next", "after that", "then"}).size()) {
+      order = last_order_ + 1;
+      cursor.AcceptAny({"there is", "comes", "is", "you have", "we have"});
+      std::optional<Phrase> name = ReadPlaceName(cursor);
+      if (!name || last_side_ == v1::DIRECTION_UNSPECIFIED) return false;
+      SetDirection(Place(name->text, name->begin, name->end, cursor), last_side_, order);
+      last_order_ = order;
+      return true;
+    } else {
+      return false;
+    }
+    if (cursor.AcceptAny({"door", "room", "one", "place", "entrance", "opening", "office"}).empty()) {
+      return false;
+    }
+    Direction direction = last_side_;
+    ReadDirection(cursor, &direction);
+    if (direction == v1::DIRECTION_UNSPECIFIED) return false;
+    cursor.SkipPunctuation();
+    if (cursor.AcceptAny({"is for", "leads to", "leads into", "belongs to", "opens to", "is",
+                          "goes to"})
+            .empty()) {
+      return false;
+    }
+    std::optional<Phrase> name = ReadPlaceName(cursor);
+    if (!name) return false;
+    v1::HumanPlace* place = Place(name->text, name->begin, name->end, cursor);
+    SetDirection(place, direction, order);
+    std::vector<std::string> aliases;
+    ReadAliases(cursor, &aliases);
+    for (const std::string& alias : aliases) AddAlias(place, alias);
+    last_side_ = direction;
+    last_order_ = order;
+    return true;
+  }
+
+  // "On your left you have the bathroom, and then room1", "To your right:
+  // office 14 and the lounge", "at your left there are 2 rooms, A and B".
+  bool Directions(Cursor& cursor) {
+    Direction direction;
+    if (!ReadDirection(cursor, &direction)) return false;
+    cursor.SkipPunctuation();
+    cursor.AcceptAny({"you have got", "you have", "you can see", "you will find", "you find",
+                      "you will see", "you see", "there is", "there are", "we have", "is", "are",
+                      "lies", "lie", "stands", "you can find", "there should be", "sits",
+                      "you will have"});
+    cursor.SkipPunctuation();
+    // "2 rooms, room A and room B": the number counts the list.
+    const size_t counted = cursor.pos();
+    bool has_count = false;
+    if (cursor.Peek().is_number &&
+        (cursor.Looking("rooms", 1) || cursor.Looking("doors", 1) || cursor.Looking("offices", 1) ||
+         cursor.Looking("places", 1))) {
+      has_count = true;
+      cursor.set_pos(cursor.pos() + 2);
+      cursor.SkipPunctuation();
+      cursor.AcceptAny({"namely", "which are", "they are", "called"});
+      cursor.SkipPunctuation();
+    }
+    std::vector<Phrase> names = ReadPlaceList(cursor);
+    if (names.empty()) {
+      if (!has_count) return false;
+      // Places without names are no use to the map: say so.
+      v1::NotUnderstood* missed = result_.add_not_understood();
+      const int begin = cursor.SpanBegin(counted), stop = cursor.SpanEnd(counted + 2);
+      missed->mutable_span()->set_begin(begin);
+      missed->mutable_span()->set_end(stop);
+      missed->set_text(std::string(text_.substr(begin, stop - begin)));
+      missed->set_reason("places without names: tell me what they are called");
+      cursor.set_pos(counted + 2);
+      return true;
+    }
+    int order = 0;
+    for (const Phrase& name : names) {
+      v1::HumanPlace* place = Place(name.text, name.begin, name.end, cursor);
+      SetDirection(place, direction, ++order);
+      for (const std::string& alias : name.aliases) AddAlias(place, alias);
+    }
+    last_side_ = direction;
+    last_order_ = order;
+    return true;
+  }
+
+  bool ReadRelation(Cursor& cursor, RelationWord* relation) {
+    for (const RelationPhrase& phrase : RelationPhrases()) {
+      if (cursor.Accept(phrase.words)) {
+        *relation = phrase.relation;
+        return true;
+      }
+    }
+    return false;
+  }
+
+  // An object: "a red mug", "two chairs", "one pen"; the head noun is its
+  // type, the words before it its attributes.
+  bool ReadObject(Cursor& cursor, v1::ObjectFact* fact) {
+    const size_t start = cursor.pos();
+    int count = 1;
+    if (cursor.Peek().is_number) {
+      count = static_cast<int>(cursor.Peek().value);
+      cursor.set_pos(cursor.pos() + 1);
+    } else {
+      cursor.AcceptAny({"a", "an", "the", "some", "several", "another", "many", "a few"});
+    }
+    std::optional<Phrase> phrase = ReadPhrase(cursor, false);
+    if (!phrase) {
+      cursor.set_pos(start);
+      return false;
+    }
+    std::vector<std::string> words;
+    for (size_t i = phrase->begin; i < phrase->end; ++i) words.push_back(cursor.At(i).text);
+    std::string head = absl::AsciiStrToLower(words.back());
+    if (count != 1 || words.size() == 1) head = Singular(head);
+    std::vector<std::string> name_words = words;
+    if (count != 1) name_words.back() = Singular(absl::AsciiStrToLower(words.back())) == head &&
+                                                words.back() != head
+                                            ? head
+                                            : words.back();
+    fact->set_object(absl::StrJoin(name_words, " "));
+    fact->set_type(head);
+    fact->clear_attributes();
+    for (size_t i = 0; i + 1 < words.size(); ++i) fact->add_attributes(words[i]);
+    fact->set_count(count);
+    return true;
+  }
+
+  // Objects in a list: "a PC and one pen", each with an optional "with X on
+  // top" of its own.
+  std::vector<v1::ObjectFact> ReadObjects(Cursor& cursor, std::vector<v1::ObjectFact>* nested) {
+    std::vector<v1::ObjectFact> objects;
+    while (true) {
+      v1::ObjectFact fact;
+      const size_t start = cursor.pos();
+      if (!ReadObject(cursor, &fact)) break;
+      fact.mutable_span()->set_begin(cursor.SpanBegin(start));
+      fact.mutable_span()->set_end(cursor.SpanEnd(cursor.pos()));
+      // "a table with a PC monitor on top (of it)".
+      const size_t after = cursor.pos();
+      if (cursor.Accept("with")) {
+        v1::ObjectFact inner;
+        RelationWord relation = v1::RELATION_ON;
+        if (ReadObject(cursor, &inner)) {
+          if (cursor.AcceptAny({"on top of it", "on top", "on it", "on it"}).size()) {
+            relation = cursor.At(cursor.pos() - 1).lower == "top" ||
+                               cursor.At(cursor.pos() - 2).lower == "top"
+                           ? v1::RELATION_TOP
+                           : v1::RELATION_ON;
+          } else if (cursor.AcceptAny({"in it", "inside it", "inside"}).size()) {
+            relation = v1::RELATION_INSIDE;
+          } else if (cursor.AcceptAny({"under it", "underneath"}).size()) {
+            relation = v1::RELATION_UNDER;
+          }
+          inner.set_relation(relation);
+          inner.set_target(fact.object());
+          inner.set_target_is_place(false);
+          inner.mutable_span()->set_begin(cursor.SpanBegin(after));
+          inner.mutable_span()->set_end(cursor.SpanEnd(cursor.pos()));
+          nested->push_back(inner);
+        } else {
+          cursor.set_pos(after);
+        }
+      }
+      objects.push_back(fact);
+      const size_t before_join = cursor.pos();
+      cursor.SkipPunctuation();
+      if (cursor.AcceptAny({"and", "as well as", "plus"}).empty() &&
+          !cursor.At(before_join).is_punctuation) {
+        cursor.set_pos(before_join);
+        break;
+      }
+      // A comma may also end the list ("..., and then...").
+      if (cursor.AtEnd() || LooksLikeClauseStart(cursor)) {
+        cursor.set_pos(before_join);
+        break;
+      }
+    }
+    return objects;
+  }
+
+  // The target of a relation: an object, or a place ("in the kitchen", "the
+  // door of room A").
+  bool ReadTarget(Cursor& cursor, RelationWord relation, std::string* target, bool* is_place) {
+    const size_t start = cursor.pos();
+    if (!last_object_.empty() && !cursor.AcceptAny({"it", "them"}).empty()) {
+      *target = last_object_;
+      *is_place = false;
+      return true;
+    }
+    if (cursor.Looking("the door of") || cursor.Looking("the entrance of") ||
+        cursor.Looking("the door to") || cursor.Looking("the entrance to")) {
+      cursor.set_pos(cursor.pos() + 3);
+      std::optional<Phrase> place = ReadPlaceName(cursor);
+      if (!place) {
+        cursor.set_pos(start);
+        return false;
+      }
+      *target = place->text;
+      *is_place = true;
+      return true;
+    }
+    std::optional<Phrase> phrase = ReadPhrase(cursor);
+    if (!phrase) return false;
+    std::vector<std::string> words;
+    for (size_t i = phrase->begin; i < phrase->end; ++i) words.push_back(cursor.At(i).text);
+    const std::string tidy = TidyPlaceName(words);
+    *is_place = IsPlaceLike(tidy) || place_index_.count(NameKey(tidy)) > 0 ||
+                (relation == v1::RELATION_IN && IsProperName(words));
+    *target = *is_place ? tidy : absl::StrJoin(words, " ");
+    return true;
+  }
+
+  static bool IsProperName(const std::vector<std::string>& words) {
+    for (const std::string& word : words) {
+      if (absl::EndsWith(word, "'s")) return true;
+    }
+    return false;
+  }
+
+  // Adds facts for objects related to a target, and for the target's own
+  // place when one was given.
+  void AddObjectFacts(std::vector<v1::ObjectFact> objects, const std::vector<v1::ObjectFact>& nested,
+                      RelationWord relation, const std::string& target, bool target_is_place,
+                      const std::string& place) {
+    if (!target.empty() && !target_is_place && !place.empty()) {
+      v1::ObjectFact support;
+      support.set_object(target);
+      std::vector<std::string> words = absl::StrSplit(target, ' ');
+      support.set_type(absl::AsciiStrToLower(words.back()));
+      for (size_t i = 0; i + 1 < words.size(); ++i) support.add_attributes(words[i]);
+      support.set_count(1);
+      support.set_relation(v1::RELATION_AT);
+      support.set_target(place);
+      support.set_target_is_place(true);
+      *result_.add_objects() = support;
+    }
+    for (v1::ObjectFact& fact : objects) {
+      if (!target.empty()) {
+        fact.set_relation(target_is_place ? v1::RELATION_AT : relation);
+        if (target_is_place && relation != v1::RELATION_IN && relation != v1::RELATION_INSIDE &&
+            relation != v1::RELATION_AT && relation != v1::RELATION_ON) {
+          fact.set_relation(relation);  // "next to the door of room A"
+        }
+        fact.set_target(target);
+        fact.set_target_is_place(target_is_place);
+      } else if (!place.empty()) {
+        fact.set_relation(v1::RELATION_AT);
+        fact.set_target(place);
+        fact.set_target_is_place(true);
+      }
+      *result_.add_objects() = fact;
+    }
+    for (const v1::ObjectFact& fact : nested) *result_.add_objects() = fact;
+    if (!place.empty()) object_place_ = place;
+    if (!objects.empty()) last_object_ = objects.back().object();
+  }
+
+  // Groups of objects with their own relations, all in `place` unless
+  // their relation says otherwise: "a computer on the desk and a plant by
+  // the window".
+  bool ReadObjectGroups(Cursor& cursor, const std::string& place) {
+    bool any = false;
+    while (true) {
+      const size_t start = cursor.pos();
+      std::vector<v1::ObjectFact> nested;
+      std::vector<v1::ObjectFact> objects = ReadObjects(cursor, &nested);
+      if (objects.empty()) {
+        cursor.set_pos(start);
+        break;
+      }
+      RelationWord relation = v1::RELATION_WORD_UNSPECIFIED;
+      std::string target, where = place;
+      bool target_is_place = false;
+      const size_t after = cursor.pos();
+      if (ReadRelation(cursor, &relation) &&
+          ReadTarget(cursor, relation, &target, &target_is_place)) {
+        const size_t after_target = cursor.pos();
+        if (!target_is_place && where.empty() && cursor.AcceptAny({"in", "inside", "at"}).size()) {
+          std::optional<Phrase> in = ReadPlaceName(cursor);
+          if (in) where = in->text;
+          else cursor.set_pos(after_target);
+        }
+      } else {
+        cursor.set_pos(after);
+        target.clear();
+      }
+      if (target.empty() && where.empty()) {
+        // Objects with nowhere: only if the previous sentence gave a place.
+        if (object_place_.empty()) {
+          cursor.set_pos(start);
+          break;
+        }
+        where = object_place_;
+      }
+      AddObjectFacts(objects, nested, relation, target, target_is_place, where);
+      any = true;
+      const size_t before_join = cursor.pos();
+      cursor.SkipPunctuation();
+      if (cursor.AcceptAny({"and", "as well as", "plus"}).empty() &&
+          !cursor.At(before_join).is_punctuation) {
+        cursor.set_pos(before_join);
+        break;
+      }
+      if (cursor.AtEnd() || LooksLikeClauseStart(cursor)) {
+        cursor.set_pos(before_join);
+        break;
+      }
+    }
+    return any;
+  }
+
+  // "In John's office there is a PC and one pen over the table."
+  bool ObjectsInPlace(Cursor& cursor) {
+    if (cursor.AcceptAny({"in", "inside", "at", "within"}).empty()) return false;
+    std::optional<Phrase> place = ReadPlaceName(cursor);
+    if (!place) return false;
+    cursor.SkipPunctuation();
+    if (cursor.AcceptAny({"there is", "there are", "you have", "you can find", "you will find",
+                          "we have", "you see", "you can see", "you will see", "we keep",
+                          "is", "are", "stands", "lies", "you'll find"})
+            .empty()) {
+      return false;
+    }
+    return ReadObjectGroups(cursor, place->text);
+  }
+
+  // "On the left of the table there is a chair."
+  bool ObjectsAfterRelation(Cursor& cursor) {
+    RelationWord relation;
+    if (!ReadRelation(cursor, &relation)) return false;
+    std::string target;
+    bool target_is_place = false;
+    if (!ReadTarget(cursor, relation, &target, &target_is_place)) return false;
+    cursor.SkipPunctuation();
+    if (cursor.AcceptAny({"there is", "there are", "you have", "you can find", "you will find",
+                          "we have", "you see", "you can see", "is", "are", "stands", "lies"})
+            .empty()) {
+      return false;
+    }
+    std::vector<v1::ObjectFact> nested;
+    std::vector<v1::ObjectFact> objects = ReadObjects(cursor, &nested);
+    if (objects.empty()) return false;
+    std::string place;
+    const size_t after = cursor.pos();
+    if (!target_is_place && cursor.AcceptAny({"in", "inside"}).size()) {
+      std::optional<Phrase> where = ReadPlaceName(cursor);
+      if (where) place = where->text;
+      else cursor.set_pos(after);
+    }
+    AddObjectFacts(objects, nested, relation, target, target_is_place, place);
+    return true;
+  }
+
+  // "There is a fridge in the kitchen", "there is a pen on the desk in the
+  // reception".
+  bool ThereIs(Cursor& cursor) {
+    if (cursor.AcceptAny({"there is", "there are", "you have", "we have", "you can find",
+                          "you will find"})
+            .empty()) {
+      return false;
+    }
+    cursor.AcceptAny({"also", "too"});
+    const size_t start = cursor.pos();
+    if (ReadObjectGroups(cursor, "")) return true;
+    // Objects and nowhere to put them: ask for it.
+    std::vector<v1::ObjectFact> nested;
+    if (ReadObjects(cursor, &nested).empty()) return false;
+    v1::NotUnderstood* missed = result_.add_not_understood();
+    const int begin = cursor.SpanBegin(start), stop = cursor.SpanEnd(cursor.pos());
+    missed->mutable_span()->set_begin(begin);
+    missed->mutable_span()->set_end(stop);
+    missed->set_text(std::string(text_.substr(begin, stop - begin)));
+    missed->set_reason("where is it? say which place it is in, or what it is on");
+    return true;
+  }
+
+  // "At the end of the corridor is the lab."
+  bool EndOf(Cursor& cursor) {
+    if (cursor.AcceptAny({"at the end of", "at the far end of", "at the other end of"}).empty()) {
+      return false;
+    }
+    std::optional<Phrase> first = ReadPlaceName(cursor);
+    if (!first) return false;
+    cursor.SkipPunctuation();
+    cursor.AcceptAny({"there is", "there are", "you have", "you will find", "you find", "is", "are",
+                      "lies", "you can see"});
+    std::optional<Phrase> second = ReadPlaceName(cursor);
+    if (!second) return false;
+    Place(first->text, first->begin, first->end, cursor);
+    Place(second->text, second->begin, second->end, cursor);
+    AddConnection(second->text, first->text, "at the end of", first->begin, second->end, cursor);
+    return true;
+  }
+
+  void AddConnection(const std::string& a, const std::string& b, const std::string& relation,
+                     size_t begin, size_t end, const Cursor& cursor) {
+    Place(a, begin, end, cursor);
+    Place(b, begin, end, cursor);
+    v1::HumanConnection* connection = result_.mutable_description()->add_connections();
+    connection->set_place_a(a);
+    connection->set_place_b(b);
+    connection->set_relation(relation);
+    described_ = true;
+  }
+
+  // Statements that start with what they are about: aliases, sizes,
+  // connections, "X is on your left", and objects' places. A subject may
+  // carry a relative clause: "the lab, also known as the robot room, is on
+  // your left", "the kitchen, which is 4 by 4 meters, is on your right".
+  bool SubjectFirst(Cursor& cursor) {
+    const size_t start = cursor.pos();
+    // A list of places on one side: "room A and room B are on your left".
+    std::vector<Phrase> subjects = ReadPlaceList(cursor);
+    if (subjects.empty()) return false;
+    const Phrase& subject = subjects.front();
+    bool said_something = false;
+    for (const Phrase& name : subjects) {
+      if (name.aliases.empty()) continue;
+      v1::HumanPlace* place = Place(name.text, name.begin, name.end, cursor);
+      for (const std::string& alias : name.aliases) AddAlias(place, alias);
+      described_ = said_something = true;
+    }
+    if (subjects.size() == 1) {
+      while (true) {
+        const size_t before = cursor.pos();
+        std::vector<std::string> aliases;
+        ReadAliases(cursor, &aliases);
+        if (!aliases.empty()) {
+          v1::HumanPlace* place = Place(subject.text, subject.begin, subject.end, cursor);
+          for (const std::string& alias : aliases) AddAlias(place, alias);
+          described_ = said_something = true;
+          continue;
+        }
+        cursor.SkipPunctuation();
+        if (cursor.AcceptAny({"which is", "that is", "which measures", "measuring"}).size() &&
+            Size(cursor, subject)) {
+          said_something = true;
+          continue;
+        }
+        cursor.set_pos(before);
+        break;
+      }
+      cursor.SkipPunctuation();
+      if (cursor.AcceptAny({"is also known as", "is also called", "is known as", "is called",
+                            "is also named", "is named"})
+              .size()) {
+        std::optional<Phrase> alias = ReadPlaceName(cursor);
+        if (!alias) return false;
+        v1::HumanPlace* place = Place(subject.text, subject.begin, subject.end, cursor);
+        AddAlias(place, alias->text);
+        std::vector<std::string> aliases;
+        ReadAliases(cursor, &aliases);
+        for (const std::string& more : aliases) AddAlias(place, more);
+        described_ = true;
+        return true;
+      }
+    }
+    const size_t after_subject = cursor.pos();
+    if (cursor.AcceptAny({"is", "are", "lies", "lie", "sits", "stands", "can be found"}).empty()) {
+      // Sizes and connections with other verbs.
+      if (subjects.size() == 1 && Size(cursor, subject)) return true;
+      cursor.set_pos(after_subject);
+      if (subjects.size() == 1 && Connection(cursor, subject)) return true;
+      cursor.set_pos(after_subject);
+      return said_something;
+    }
+    const size_t after_verb = cursor.pos();
+    // "X is on your left" / "X and Y are to the right".
+    Direction direction;
+    cursor.AcceptAny({"located", "situated"});
+    if (ReadDirection(cursor, &direction)) {
+      int order = 0;
+      for (const Phrase& name : subjects) {
+        SetDirection(Place(name.text, name.begin, name.end, cursor), direction,
+                     subjects.size() > 1 ? ++order : 0);
+      }
+      last_side_ = direction;
+      last_order_ = order;
+      return true;
+    }
+    if (subjects.size() != 1) return false;
+    cursor.set_pos(after_verb);
+    if (Size(cursor, subject)) return true;
+    cursor.set_pos(after_verb);
+    if (Connection(cursor, subject)) return true;
+    cursor.set_pos(after_verb);
+    // "the pen is on the table", "the printer is next to the door of room A".
+    RelationWord relation;
+    std::string target;
+    bool target_is_place = false;
+    if (!said_something && !IsPlaceLike(subject.text) &&
+        place_index_.count(NameKey(subject.text)) == 0 && ReadRelation(cursor, &relation) &&
+        ReadTarget(cursor, relation, &target, &target_is_place)) {
+      Cursor object_cursor(cursor);
+      object_cursor.set_pos(subject.begin > 0 && Articles().count(cursor.At(subject.begin - 1).lower)
+                                ? subject.begin - 1
+                                : subject.begin);
+      v1::ObjectFact fact;
+      ReadObject(object_cursor, &fact);
+      fact.mutable_span()->set_begin(cursor.SpanBegin(start));
+      fact.mutable_span()->set_end(cursor.SpanEnd(cursor.pos()));
+      std::string place;
+      const size_t after = cursor.pos();
+      if (!target_is_place && cursor.AcceptAny({"in", "inside", "at"}).size()) {
+        std::optional<Phrase> where = ReadPlaceName(cursor);
+        if (where) place = where->text;
+        else cursor.set_pos(after);
+      }
+      AddObjectFacts({fact}, {}, relation, target, target_is_place, place);
+      return true;
+    }
+    cursor.set_pos(after_subject);
+    return said_something;
+  }
+
+  // "Room2 is 6 meters by 8 meters", "the lounge measures 3 by 6 m", "the
+  // hall has about 30 square meters".
+  bool Size(Cursor& cursor, const Phrase& subject) {
+    cursor.AcceptAny({"measures", "measuring", "has a size of", "is", "has", "covers", "of"});
+    bool approximate = !cursor.AcceptAny({"about", "around", "roughly", "approximately",
+                                          "nearly", "almost", "more or less", "some"})
+                            .empty();
+    if (!cursor.Peek().is_number) return false;
+    const double first = cursor.Peek().value;
+    cursor.set_pos(cursor.pos() + 1);
+    static const std::initializer_list<absl::string_view> kUnits = {
+        "meters", "metres", "meter", "metre", "m", "meters long", "metres long"};
+    static const std::initializer_list<absl::string_view> kSquare = {
+        "square meters", "square metres", "square meter", "square metre", "sq m", "m2",
+        "sqm", "meters squared", "metres squared"};
+    v1::HumanPlace* place = nullptr;
+    if (!cursor.AcceptAny(kSquare).empty()) {
+      place = Place(subject.text, subject.begin, subject.end, cursor);
+      place->set_has_size(true);
+      place->set_area_m2(first);
+    } else {
+      cursor.AcceptAny(kUnits);
+      if (cursor.AcceptAny({"by", "x", "times", "*"}).empty()) return false;
+      if (!cursor.Peek().is_number) return false;
+      const double second = cursor.Peek().value;
+      cursor.set_pos(cursor.pos() + 1);
+      cursor.AcceptAny(kUnits);
+      place = Place(subject.text, subject.begin, subject.end, cursor);
+      place->set_has_size(true);
+      place->set_width_m(first);
+      place->set_length_m(second);
+      place->set_area_m2(first * second);
+    }
+    cursor.AcceptAny({"in size", "big", "large", "wide", "in area", "approximately", "or so"});
+    place->set_size_approximate(approximate);
+    described_ = true;
+    return true;
+  }
+
+  bool Connection(Cursor& cursor, const Phrase& subject) {
+    const std::string relation = cursor.AcceptAny(
+        {"next to", "beside", "adjacent to", "near to", "near", "close to", "opposite to",
+         "opposite", "across from", "connected to", "connects to", "connects with",
+         "linked to", "leads to", "leads into", "opens to", "opens onto", "opens into",
+         "at the end of", "between", "right next to", "just next to", "behind", "in front of",
+         "joined to", "adjoining"});
+    if (relation.empty()) return false;
+    // Objects next to things are object facts, not the floor's layout.
+    if (!IsPlaceLike(subject.text) && place_index_.count(NameKey(subject.text)) == 0) return false;
+    std::optional<Phrase> other = ReadPlaceName(cursor);
+    if (!other || !(IsPlaceLike(other->text) || place_index_.count(NameKey(other->text)))) {
+      return false;
+    }
+    std::string word = relation;
+    if (word == "near to" || word == "close to") word = "near";
+    if (word == "right next to" || word == "just next to" || word == "beside" || word == "adjoining") {
+      word = "next to";
+    }
+    if (word == "connects with" || word == "linked to" || word == "connected to" ||
+        word == "joined to") {
+      word = "connects to";
+    }
+    if (word == "opposite to" || word == "across from") word = "opposite";
+    AddConnection(subject.text, other->text, word, subject.begin, other->end, cursor);
+    if (relation == "between" && cursor.Accept("and")) {
+      std::optional<Phrase> third = ReadPlaceName(cursor);
+      if (third) AddConnection(subject.text, third->text, "next to", subject.begin, third->end, cursor);
+    }
+    return true;
+  }
+
+  // --- Wrapping up ----------------------------------------------------------
+
+  void Finish() {
+    // "You are in X" among other facts about places anchors the description;
+    // alone, it names the robot's place.
+    if (described_) {
+      for (const RobotStatement& statement : robot_statements_) {
+        v1::HumanPlace* place = Place(statement.name, 0, 0, Cursor(dummy_));
+        place->mutable_span()->set_begin(statement.span.begin());
+        place->mutable_span()->set_end(statement.span.end());
+        place->set_robot_is_here(true);
+        for (const std::string& alias : statement.aliases) AddAlias(place, alias);
+        if (result_.description().robot_place().empty()) {
+          result_.mutable_description()->set_robot_place(place->name());
+        }
+      }
+    } else {
+      for (const RobotStatement& statement : robot_statements_) {
+        v1::Naming* naming = result_.add_namings();
+        naming->set_name(statement.name);
+        naming->set_kind(PlaceKind(statement.name));
+        for (const std::string& alias : statement.aliases) naming->add_aliases(alias);
+        *naming->mutable_span() = statement.span;
+      }
+    }
+    if (!described_ && result_.description().places().empty() &&
+        result_.description().connections().empty()) {
+      result_.clear_description();
+    }
+  }
+
+  absl::string_view text_;
+  v1::ParseResult result_;
+  std::map<std::string, int> place_index_;  // NameKey -> description place
+  std::vector<RobotStatement> robot_statements_;
+  bool described_ = false;
+  bool question_ = false;
+  Direction last_side_ = v1::DIRECTION_UNSPECIFIED;
+  int last_order_ = 0;
+  std::string object_place_;
+  std::string last_object_;
+  const std::vector<Token> dummy_;
+};
+
+}  // namespace
+
+std::string PlaceKind(absl::string_view name) {
+  std::vector<std::string> words = absl::StrSplit(absl::AsciiStrToLower(name), ' ', absl::SkipEmpty());
+  if (words.empty()) return "";
+  if (words.size() == 1 && IsRoomCode(words[0])) return "room";
+  // "room 204", "lab 3", "office 12": the word before the number.
+  std::string last = words.back();
+  if ((IsRoomCode(last) || std::isdigit(static_cast<unsigned char>(last[0])) || last.size() == 1) &&
+      words.size() >= 2) {
+    words.pop_back();
+    last = words.back();
+  }
+  if (words.size() >= 2) {
+    const std::string pair = words[words.size() - 2] + " " + last;
+    if (PlacePhrases().count(pair)) return pair;
+  }
+  if (absl::StartsWith(last, "room") && last.size() > 4 &&
+      std::isdigit(static_cast<unsigned char>(last[4]))) {
+    return "room";  // "room3"
+  }
+  if (last == "hallway" || last == "hall") return last;
+  if (PlaceWords().count(last)) return Singular(last) == "archive" ? "archive" : last;
+  return "";
+}
+
+bool IsPlaceLike(absl::string_view name) {
+  const std::string kind = PlaceKind(name);
+  if (!kind.empty()) return true;
+  std::vector<std::string> words = absl::StrSplit(name, ' ', absl::SkipEmpty());
+  return words.size() == 1 && IsRoomCode(words[0]);
+}
+
+v1::ParseResult Parse(absl::string_view text) { return Parser(text).Run(); }
+
+void ClearSpans(v1::ParseResult* result) {
+  if (result->has_description()) {
+    for (v1::HumanPlace& place : *result->mutable_description()->mutable_places()) {
+      place.clear_span();
+    }
+  }
+  for (v1::Naming& naming : *result->mutable_namings()) naming.clear_span();
+  for (v1::VirtualPlaceStatement& v : *result->mutable_virtual_places()) v.clear_span();
+  for (v1::GlassWallStatement& g : *result->mutable_glass_walls()) g.clear_span();
+  for (v1::ObjectFact& o : *result->mutable_objects()) o.clear_span();
+  for (v1::Question& q : *result->mutable_questions()) q.clear_span();
+  for (v1::Mission& m : *result->mutable_missions()) m.clear_span();
+  for (v1::Confirmation& c : *result->mutable_confirmations()) c.clear_span();
+  for (v1::NotUnderstood& n : *result->mutable_not_understood()) n.clear_span();
+}
+
+}  // namespace hyselam::language

@@ -1,0 +1,98 @@
+// The parser on sentences written for these tests, each with its whole
+// expected parse; and its behaviour on spans, codes and odd input.
+
+#include "server/language/parser.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "google/protobuf/text_format.h"
+#include "google/protobuf/util/message_differencer.h"
+
+namespace hyselam::language {
+namespace {
+
+struct Case {
+  const char* text;
+  const char* expected;  // v1::ParseResult in text format
+};
+
+#include "server/language/parser_test_cases.inc"
+
+void PrintTo(const Case& c, std::ostream* out) { *out << '"' << c.text << '"'; }
+
+class ParserCaseTest : public ::testing::TestWithParam<Case> {};
+
+TEST_P(ParserCaseTest, ParsesExactly) {
+  const Case& c = GetParam();
+  v1::ParseResult expected;
+  ASSERT_TRUE(google::protobuf::TextFormat::ParseFromString(c.expected, &expected)) << c.expected;
+  v1::ParseResult actual = Parse(c.text);
+  ClearSpans(&actual);
+  std::string printed;
+  google::protobuf::TextFormat::PrintToString(actual, &printed);
+  EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(expected, actual))
+      << "text: " << c.text << "\nparse:\n" << printed;
+}
+
+INSTANTIATE_TEST_SUITE_P(Sentences, ParserCaseTest, ::testing::ValuesIn(kCases));
+
+TEST(ParserTest, HoldsAtLeastEightySentences) {
+  EXPECT_GE(sizeof(kCases) / sizeof(kCases[0]), 80u);
+}
+
+TEST(ParserTest, SpansPointAtTheWordsInTheMessage) {
+  const std::string text = "Hi robot! On your left you have the kitchen. Where is the red mug?";
+  const v1::ParseResult result = Parse(text);
+  ASSERT_EQ(result.description().places_size(), 1);
+  const v1::TextSpan& span = result.description().places(0).span();
+  EXPECT_EQ(text.substr(span.begin(), span.end() - span.begin()), "kitchen");
+  ASSERT_EQ(result.questions_size(), 1);
+  const v1::TextSpan& question = result.questions(0).span();
+  EXPECT_EQ(text.substr(question.begin(), question.end() - question.begin()),
+            "Where is the red mug");
+}
+
+TEST(ParserTest, NotUnderstoodPartsAreReportedNotDropped) {
+  const std::string text = "On your left is the lab. Flibber the jabberwock. Go to the lab.";
+  const v1::ParseResult result = Parse(text);
+  ASSERT_EQ(result.not_understood_size(), 1);
+  EXPECT_EQ(result.not_understood(0).text(), "Flibber the jabberwock");
+  const v1::TextSpan& span = result.not_understood(0).span();
+  EXPECT_EQ(text.substr(span.begin(), span.end() - span.begin()), "Flibber the jabberwock");
+  EXPECT_FALSE(result.not_understood(0).reason().empty());
+  EXPECT_EQ(result.missions_size(), 1);
+}
+
+TEST(ParserTest, EmptyAndGreetingOnlyMessagesSayNothing) {
+  EXPECT_EQ(Parse("").sentences(), 0);
+  const v1::ParseResult hello = Parse("Hi robot!");
+  EXPECT_EQ(hello.sentences(), 0);
+  EXPECT_EQ(hello.not_understood_size(), 0);
+  EXPECT_FALSE(hello.has_description());
+}
+
+TEST(ParserTest, CasePunctuationAndCurlyApostrophes) {
+  const v1::ParseResult a = Parse("ROBOT, YOU ARE IN THE KITCHEN!!!");
+  ASSERT_EQ(a.namings_size(), 1);
+  EXPECT_EQ(a.namings(0).name(), "KITCHEN");
+  const v1::ParseResult b = Parse("we\xE2\x80\x99re in John\xE2\x80\x99s office");
+  ASSERT_EQ(b.namings_size(), 1);
+  EXPECT_EQ(b.namings(0).kind(), "office");
+}
+
+TEST(PlaceWordsTest, KindsAndPlaceLikeNames) {
+  EXPECT_EQ(PlaceKind("John's office"), "office");
+  EXPECT_EQ(PlaceKind("I-109"), "room");
+  EXPECT_EQ(PlaceKind("room 204"), "room");
+  EXPECT_EQ(PlaceKind("lab 3"), "lab");
+  EXPECT_EQ(PlaceKind("the living room"), "living room");
+  EXPECT_EQ(PlaceKind("red mug"), "");
+  EXPECT_TRUE(IsPlaceLike("B-12"));
+  EXPECT_TRUE(IsPlaceLike("Sam's office"));
+  EXPECT_FALSE(IsPlaceLike("table"));
+  EXPECT_FALSE(IsPlaceLike("PC monitor"));
+}
+
+}  // namespace
+}  // namespace hyselam::language

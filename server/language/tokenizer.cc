@@ -1,0 +1,272 @@
+#include "server/language/tokenizer.h"
+
+#include <cctype>
+#include <map>
+#include <set>
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/numbers.h"
+
+namespace hyselam::language {
+namespace {
+
+bool IsWordByte(unsigned char c) {
+  return std::isalnum(c) || c == '\'' || c == '-' || c == '_' || c >= 0x80;
+}
+
+std::string Lower(absl::string_view text) {
+  std::string out = absl::AsciiStrToLower(text);
+  // U+2019 and U+2018 as straight apostrophes.
+  for (const std::string curly : {"\xE2\x80\x99", "\xE2\x80\x98"}) {
+    for (size_t at = out.find(curly); at != std::string::npos; at = out.find(curly, at)) {
+      out.replace(at, curly.size(), "'");
+    }
+  }
+  return out;
+}
+
+const std::map<std::string, std::vector<std::string>>& Contractions() {
+  static const auto* table = new std::map<std::string, std::vector<std::string>>{
+      {"you're", {"you", "are"}},     {"we're", {"we", "are"}},
+      {"they're", {"they", "are"}},   {"i'm", {"i", "am"}},
+      {"it's", {"it", "is"}},         {"that's", {"that", "is"}},
+      {"there's", {"there", "is"}},   {"here's", {"here", "is"}},
+      {"what's", {"what", "is"}},     {"where's", {"where", "is"}},
+      {"who's", {"who", "is"}},       {"how's", {"how", "is"}},
+      {"isn't", {"is", "not"}},       {"aren't", {"are", "not"}},
+      {"don't", {"do", "not"}},       {"doesn't", {"does", "not"}},
+      {"can't", {"can", "not"}},      {"cannot", {"can", "not"}},
+      {"let's", {"let", "us"}},       {"you've", {"you", "have"}},
+      {"we've", {"we", "have"}},      {"i've", {"i", "have"}},
+      {"you'll", {"you", "will"}},    {"there're", {"there", "are"}},
+      {"wasn't", {"was", "not"}},     {"haven't", {"have", "not"}},
+  };
+  return *table;
+}
+
+const std::map<std::string, double>& NumberWords() {
+  static const auto* table = new std::map<std::string, double>{
+      {"zero", 0},     {"one", 1},        {"two", 2},        {"three", 3},
+      {"four", 4},     {"five", 5},       {"six", 6},        {"seven", 7},
+      {"eight", 8},    {"nine", 9},       {"ten", 10},       {"eleven", 11},
+      {"twelve", 12},  {"thirteen", 13},  {"fourteen", 14},  {"fifteen", 15},
+      {"sixteen", 16}, {"seventeen", 17}, {"eighteen", 18},  {"nineteen", 19},
+      {"twenty", 20},  {"thirty", 30},    {"forty", 40},     {"fifty", 50},
+      {"sixty", 60},   {"seventy", 70},   {"eighty", 80},    {"ninety", 90},
+      {"hundred", 100},
+  };
+  return *table;
+}
+
+// Words a message may open with that carry no meaning.
+const std::set<std::string>& Openers() {
+  static const auto* words = new std::set<std::string>{
+      "robot", "hi", "hello", "hey", "ok", "okay", "please", "dear", "so", "well",
+      "listen", "good", "morning", "afternoon", "evening", "there", "buddy", "greetings",
+      "alright", "oh", "um", "uh", "thanks", "thank", "you", "finally", "lastly", "also",
+      "moreover", "besides", "additionally", "furthermore", "anyway", "and", "now", "then"};
+  return *words;
+}
+
+void AddWord(const std::string& word, int begin, int end, std::vector<Token>* tokens) {
+  const std::string lower = Lower(word);
+  auto contraction = Contractions().find(lower);
+  if (contraction != Contractions().end()) {
+    size_t at = 0;
+    for (const std::string& part : contraction->second) {
+      Token token;
+      // Keep the capital of the first part ("You're" -> "You").
+      token.text = at == 0 && std::isupper(static_cast<unsigned char>(word[0]))
+                       ? std::string(1, static_cast<char>(std::toupper(part[0]))) + part.substr(1)
+                       : part;
+      token.lower = part;
+      token.begin = begin;
+      token.end = end;
+      tokens->push_back(token);
+      ++at;
+    }
+    return;
+  }
+  // "6x8" is 6 by 8.
+  const size_t x = lower.find('x');
+  if (x != std::string::npos && x > 0 && x + 1 < lower.size() &&
+      std::isdigit(static_cast<unsigned char>(lower[x - 1])) &&
+      std::isdigit(static_cast<unsigned char>(lower[x + 1]))) {
+    AddWord(word.substr(0, x), begin, begin + static_cast<int>(x), tokens);
+    AddWord("x", begin + static_cast<int>(x), begin + static_cast<int>(x) + 1, tokens);
+    AddWord(word.substr(x + 1), begin + static_cast<int>(x) + 1, end, tokens);
+    return;
+  }
+  // "30m", "5m2", "6m": a number with its unit glued on.
+  size_t digits = 0;
+  while (digits < lower.size() &&
+         (std::isdigit(static_cast<unsigned char>(lower[digits])) || lower[digits] == '.')) {
+    ++digits;
+  }
+  if (digits > 0 && digits < lower.size()) {
+    const std::string unit = lower.substr(digits);
+    if (unit == "m" || unit == "m2" || unit == "m\xC2\xB2" || unit == "sqm" || unit == "cm") {
+      AddWord(word.substr(0, digits), begin, begin + static_cast<int>(digits), tokens);
+      AddWord(unit == "m\xC2\xB2" ? "m2" : unit, begin + static_cast<int>(digits), end, tokens);
+      return;
+    }
+  }
+  Token token;
+  token.text = word;
+  token.lower = lower;
+  token.begin = begin;
+  token.end = end;
+  double value = 0;
+  if (absl::SimpleAtod(lower, &value) && std::isdigit(static_cast<unsigned char>(lower[0]))) {
+    token.is_number = true;
+    token.value = value;
+  } else if (auto number = NumberWords().find(lower);
+             number != NumberWords().end()) {
+    token.is_number = true;
+    token.value = number->second;
+  }
+  tokens->push_back(token);
+}
+
+// "half a" -> 0.5, "one and a half" -> 1.5, "twenty five" -> 25.
+void JoinNumbers(std::vector<Token>* tokens) {
+  std::vector<Token> out;
+  for (size_t i = 0; i < tokens->size(); ++i) {
+    Token token = (*tokens)[i];
+    auto lower = [&](size_t k) { return k < tokens->size() ? (*tokens)[k].lower : std::string(); };
+    if (token.lower == "half" && (lower(i + 1) == "a" || lower(i + 1) == "an")) {
+      token.is_number = true;
+      token.value = 0.5;
+      token.end = (*tokens)[i + 1].end;
+      ++i;
+    } else if ((token.lower == "a" || token.lower == "an") && lower(i + 1) == "half") {
+      token.is_number = true;
+      token.value = 0.5;
+      token.end = (*tokens)[i + 1].end;
+      ++i;
+    } else if (token.is_number && lower(i + 1) == "and" && lower(i + 2) == "a" &&
+               lower(i + 3) == "half") {
+      token.value += 0.5;
+      token.end = (*tokens)[i + 3].end;
+      i += 3;
+    } else if (token.is_number && token.value >= 20 && token.value < 100 &&
+               static_cast<int>(token.value) % 10 == 0 && i + 1 < tokens->size() &&
+               (*tokens)[i + 1].is_number && (*tokens)[i + 1].value < 10 &&
+               !std::isdigit(static_cast<unsigned char>((*tokens)[i + 1].lower[0]))) {
+      token.value += (*tokens)[i + 1].value;
+      token.end = (*tokens)[i + 1].end;
+      ++i;
+    }
+    out.push_back(token);
+  }
+  *tokens = std::move(out);
+}
+
+void DropOpeners(std::vector<Token>* tokens) {
+  size_t skip = 0;
+  // "you" opens "you are..."; it is only noise in "thank you".
+  while (skip < tokens->size()) {
+    const Token& token = (*tokens)[skip];
+    if (token.is_punctuation) {
+      ++skip;
+      continue;
+    }
+    if (!Openers().count(token.lower)) break;
+    if (token.lower == "you" && !(skip > 0 && (*tokens)[skip - 1].lower == "thank")) break;
+    if (token.lower == "there" && skip + 1 < tokens->size() &&
+        ((*tokens)[skip + 1].lower == "is" || (*tokens)[skip + 1].lower == "are")) {
+      break;
+    }
+    // "now" and "then" open a sentence as fillers only before a comma.
+    if ((token.lower == "now" || token.lower == "then") &&
+        !(skip + 1 < tokens->size() && (*tokens)[skip + 1].is_punctuation)) {
+      break;
+    }
+    if (token.lower == "good" && !(skip + 1 < tokens->size() &&
+                                   ((*tokens)[skip + 1].lower == "morning" ||
+                                    (*tokens)[skip + 1].lower == "afternoon" ||
+                                    (*tokens)[skip + 1].lower == "evening"))) {
+      break;
+    }
+    ++skip;
+  }
+  tokens->erase(tokens->begin(), tokens->begin() + skip);
+  // "please" anywhere is politeness.
+  std::vector<Token> kept;
+  for (Token& token : *tokens) {
+    if (token.lower != "please") kept.push_back(std::move(token));
+  }
+  *tokens = std::move(kept);
+}
+
+bool IsAbbreviation(absl::string_view text, size_t dot) {
+  size_t start = dot;
+  while (start > 0 && std::isalpha(static_cast<unsigned char>(text[start - 1]))) --start;
+  const std::string word = absl::AsciiStrToLower(text.substr(start, dot - start));
+  static const std::set<std::string> kWords = {"dr", "mr", "mrs", "ms", "prof", "st", "no", "nr"};
+  return kWords.count(word) > 0 && dot + 1 < text.size() && text[dot + 1] == ' ';
+}
+
+}  // namespace
+
+std::vector<Sentence> Tokenize(absl::string_view text) {
+  std::vector<Sentence> sentences;
+  Sentence current;
+  current.begin = 0;
+  auto finish = [&](int end, bool question) {
+    current.end = end;
+    current.question = question;
+    JoinNumbers(&current.tokens);
+    DropOpeners(&current.tokens);
+    if (!current.tokens.empty()) sentences.push_back(std::move(current));
+    current = Sentence();
+    current.begin = end;
+  };
+  size_t i = 0;
+  while (i < text.size()) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (IsWordByte(c) || (c == '.' && i > 0 && i + 1 < text.size() &&
+                          std::isdigit(static_cast<unsigned char>(text[i - 1])) &&
+                          std::isdigit(static_cast<unsigned char>(text[i + 1])))) {
+      size_t end = i;
+      while (end < text.size()) {
+        const unsigned char d = static_cast<unsigned char>(text[end]);
+        const bool decimal = d == '.' && end > i && end + 1 < text.size() &&
+                             std::isdigit(static_cast<unsigned char>(text[end - 1])) &&
+                             std::isdigit(static_cast<unsigned char>(text[end + 1]));
+        if (!IsWordByte(d) && !decimal) break;
+        ++end;
+      }
+      std::string word(text.substr(i, end - i));
+      // Quotes and hyphens at a word's edges are not part of it.
+      size_t lead = 0;
+      while (lead < word.size() && (word[lead] == '\'' || word[lead] == '-')) ++lead;
+      size_t trail = word.size();
+      while (trail > lead && (word[trail - 1] == '\'' || word[trail - 1] == '-')) --trail;
+      // A possessive plural ("the boys'") keeps nothing of its quote.
+      if (trail > lead) {
+        AddWord(word.substr(lead, trail - lead), static_cast<int>(i + lead),
+                static_cast<int>(i + trail), &current.tokens);
+      }
+      i = end;
+      continue;
+    }
+    if (c == ',' || c == ':') {
+      Token token;
+      token.text = token.lower = std::string(1, static_cast<char>(c));
+      token.begin = static_cast<int>(i);
+      token.end = static_cast<int>(i + 1);
+      token.is_punctuation = true;
+      current.tokens.push_back(token);
+    } else if (c == '.' && IsAbbreviation(text, i)) {
+      // "Dr. Smith": the dot is part of the title.
+    } else if (c == '.' || c == '!' || c == '?' || c == ';' || c == '\n') {
+      finish(static_cast<int>(i + 1), c == '?');
+    }
+    ++i;
+  }
+  finish(static_cast<int>(text.size()), false);
+  return sentences;
+}
+
+}  // namespace hyselam::language
