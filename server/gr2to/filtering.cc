@@ -27,8 +27,8 @@ FilteredGrid FilterGrid(const OccupancyGrid& grid, const config::Gr2ToOptions& o
   const int64_t clutter_cells = static_cast<int64_t>(options.clutter_area() / cell_area);
   const int clutter_extent = static_cast<int>(options.clutter_extent() / grid.frame.resolution);
   std::vector<uint8_t> kind(n, 0);  // 0 structure, 1 speckle, 2 clutter
-  std::vector<int> candidate(n, -1);  // index into `points` of a clutter candidate
-  std::vector<std::vector<cv::Point>> points;
+  std::vector<bool> candidate(n, false);  // small enough to be clutter
+  bool any_candidate = false;
   for (int k = 1; k < n; ++k) {
     const int x = stats.at<int>(k, cv::CC_STAT_LEFT), y = stats.at<int>(k, cv::CC_STAT_TOP);
     const int w = stats.at<int>(k, cv::CC_STAT_WIDTH), h = stats.at<int>(k, cv::CC_STAT_HEIGHT);
@@ -38,27 +38,27 @@ FilteredGrid FilterGrid(const OccupancyGrid& grid, const config::Gr2ToOptions& o
     if (area <= speckle_cells) {
       kind[k] = 1;
     } else if (area <= clutter_cells && std::max(w, h) <= clutter_extent) {
-      candidate[k] = static_cast<int>(points.size());
-      points.emplace_back();
+      candidate[k] = any_candidate = true;
     }
   }
-  // A thin, long piece is a stretch of wall between two doors, not
-  // furniture: it stays structure.
-  if (!points.empty()) {
-    for (int r = 0; r < components.rows; ++r) {
-      const int* component = components.ptr<int>(r);
-      for (int c = 0; c < components.cols; ++c) {
-        const int index = candidate[component[c]];
-        if (index >= 0) points[index].emplace_back(c, r);
-      }
-    }
-    const double wall_thickness = 0.35 / grid.frame.resolution;
+  // A thin, long piece is a stretch of wall between two doors (straight,
+  // or an L or T of walls), not furniture: it stays structure. Across a
+  // strip w cells thick, the distances to its border run 1, 2, .., w/2, ..,
+  // 1, so w is about 4 * mean - 2; its length is its area over w. Bends do
+  // not make such a measure thick, unlike the piece's bounding box.
+  if (any_candidate) {
+    const double wall_thickness = 0.4 / grid.frame.resolution;
     const double wall_length = 1.0 / grid.frame.resolution;
     for (int k = 1; k < n; ++k) {
-      if (candidate[k] < 0) continue;
-      const cv::RotatedRect box = cv::minAreaRect(points[candidate[k]]);
-      const double thickness = std::min(box.size.width, box.size.height) + 1;
-      const double length = std::max(box.size.width, box.size.height) + 1;
+      if (!candidate[k]) continue;
+      const cv::Rect box(stats.at<int>(k, cv::CC_STAT_LEFT) - 1, stats.at<int>(k, cv::CC_STAT_TOP) - 1,
+                         stats.at<int>(k, cv::CC_STAT_WIDTH) + 2,
+                         stats.at<int>(k, cv::CC_STAT_HEIGHT) + 2);
+      const cv::Mat piece = components(box) == k;
+      cv::Mat inside;
+      cv::distanceTransform(piece, inside, cv::DIST_L2, cv::DIST_MASK_3);
+      const double thickness = std::max(1.0, 4 * cv::mean(inside, piece)[0] - 2);
+      const double length = stats.at<int>(k, cv::CC_STAT_AREA) / std::max(1.0, thickness);
       const bool wall_like = thickness <= wall_thickness && length >= wall_length;
       if (!wall_like) kind[k] = 2;
     }
