@@ -1,6 +1,11 @@
 // segment: Gr2To on a local file, no server needed.
 
+#include <malloc.h>
+#include <sys/mman.h>
+#include <unistd.h>
+
 #include <chrono>
+#include <cstdint>
 #include <filesystem>
 #include <cstdio>
 #include <iostream>
@@ -18,7 +23,27 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// A one-shot segmentation spends much of its time faulting in fresh pages
+// for its images (a few ms per MB on a VM). Freed image buffers stay in the
+// heap for the next image instead of being unmapped, and the heap is
+// backed by huge pages where the kernel gives them on request: one fault
+// per 2 MB instead of 512.
+void PrepareHeap() {
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  constexpr uintptr_t kPad = 64 << 20, kHuge = 2 << 20;
+  mallopt(M_TOP_PAD, kPad);
+  void* grow = malloc(1 << 20);  // the heap grows by the pad
+  const uintptr_t top = reinterpret_cast<uintptr_t>(sbrk(0));
+  const uintptr_t begin = (reinterpret_cast<uintptr_t>(grow) + kHuge - 1) & ~(kHuge - 1);
+  if (grow != nullptr && top > begin) {
+    madvise(reinterpret_cast<void*>(begin), (top - begin) & ~(kHuge - 1), MADV_HUGEPAGE);
+  }
+  free(grow);
+}
+
 int Segment(Cli& cli, const Args& args) {
+  PrepareHeap();
   const std::string& path = args.positional[0];
   gr2to::GridmapSource source;
   const std::string extension = fs::path(path).extension().string();
