@@ -108,6 +108,31 @@ Neck MeasureNeck(const cv::Mat& open, cv::Point cell, double clearance,
     neck.end[side][0] = cv::Point2f(static_cast<float>(ex - left * dx), static_cast<float>(ey - left * dy));
     neck.end[side][1] = cv::Point2f(static_cast<float>(ex + right * dx), static_cast<float>(ey + right * dy));
   }
+  // A door is a hole in a wall: past each jamb a wall runs on along the
+  // door line, with the two spaces the door joins on its two sides. A neck
+  // between a cabinet's face and a wall, or across a corridor between walls
+  // that do not line up, has a jamb on a long face instead, and past it the
+  // obstacle runs across the door line.
+  auto in_wall = [&](cv::Point2f jamb, double ux, double uy) {
+    for (double t : {0.2, 0.3, 0.4}) {
+      const double cx = jamb.x + t / resolution * ux, cy = jamb.y + t / resolution * uy;
+      bool wall = false;  // the door line, continued, is in the wall
+      for (int k = -2; k <= 2; ++k) wall |= !IsOpen(open, cx + k * nx, cy + k * ny);
+      if (!wall) continue;
+      bool sides[2] = {false, false};
+      for (int side = 0; side < 2; ++side) {
+        for (double h : {0.3, 0.45}) {
+          const double sign = side == 0 ? 1 : -1;
+          const double along = t / resolution, across = sign * h / resolution;
+          sides[side] |= IsOpen(open, jamb.x + along * ux + across * nx,
+                                jamb.y + along * uy + across * ny);
+        }
+      }
+      if (sides[0] && sides[1]) return true;
+    }
+    return false;
+  };
+  neck.in_wall = in_wall(neck.jamb_a, -dx, -dy) && in_wall(neck.jamb_b, dx, dy);
   (void)options;
   return neck;
 }

@@ -26,6 +26,7 @@ struct Neck {
   cv::Point2f jamb_a, jamb_b;  // obstacle points on either side (cells)
   double width = 0;            // cells, between the jambs
   bool opens_out = false;      // free space widens on both sides
+  bool in_wall = false;        // each jamb ends a thin wall along the door line
   // Length of the narrow part along the passage (cells), and the chords
   // across its two ends.
   double depth = 0;

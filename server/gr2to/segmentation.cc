@@ -217,7 +217,6 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
     const cv::Point cell(contact.cell % cols, contact.cell / cols);
     const internal::Neck neck =
         internal::MeasureNeck(filtered.open, cell, contact.saddle, options, res);
-    if (getenv("GR2TO_DEBUG")) fprintf(stderr, "contact at (%d,%d) saddle %.1f found %d width %.1f opens %d depth %.1f\n", cell.x, cell.y, contact.saddle, neck.found, neck.width, neck.opens_out, neck.depth);
     if (!neck.found) continue;
     internal::Cut cut;
     cut.a = neck.jamb_a;
@@ -226,7 +225,7 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
     if (width <= door_min) {
       // Narrower than any door: two walls nearly meeting, no way through.
       cut.kind = internal::Cut::kNarrow;
-    } else if (neck.opens_out && neck.width >= door_min * 0.85 && neck.width <= door_max * 1.1) {
+    } else if (neck.opens_out && neck.in_wall && neck.width >= door_min * 0.85 && neck.width <= door_max * 1.1) {
       if (neck.depth > options.door_depth() / res) {
         // A narrow passage longer than a door is deep: it opens out at its
         // two ends (or it is the side of a cabinet, and its ends fold back).
@@ -371,9 +370,19 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
   };
   // A strip's mean clearance is a quarter of its width.
   auto width_of = [&](int k) { return 4 * clearance[k] / std::max<int64_t>(1, area[k]); };
+  // A corridor is long for its width: in area, and in its extent (a room
+  // wrapped around a pillar has the area of a strip, not the length).
+  constexpr double kCorridorAspect = 3;
   auto is_corridor = [&](int k) {
-    const double width = width_of(k);
-    return area[k] / std::max(1e-9, width * width) >= 3;
+    const double width = std::max(1e-9, width_of(k));
+    if (area[k] / (width * width) < kCorridorAspect) return false;
+    double length = 0;
+    for (const cv::Point2f along : {cv::Point2f(1, 0), cv::Point2f(0, 1),
+                                    cv::Point2f(M_SQRT1_2, M_SQRT1_2),
+                                    cv::Point2f(M_SQRT1_2, -M_SQRT1_2)}) {
+      length = std::max(length, box[k].Extent(along));
+    }
+    return length >= kCorridorAspect * width;
   };
 
   // Cuts judged by what they separate: none leaves a scrap too small to be
