@@ -393,7 +393,30 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
       int a = 0, b = 0;
       bool opening = false;
       double length = 0;
-      cv::Point2f along;
+      cv::Point2f along, normal, middle;
+    };
+    // How wide region `x` (with what it was joined to) is just behind the
+    // cut on the side `sign`: its longest chord parallel to the cut, a
+    // little way in, past the jambs' corners.
+    auto chord_behind = [&](const Sides& side, int x, float sign) {
+      const int limit = static_cast<int>(3 * side.length) + 4;
+      double widest = 0;
+      for (const double offset : {0.15 / res, 0.3 / res}) {
+        const cv::Point2f from = side.middle + side.normal * static_cast<float>(sign * offset);
+        double chord = 0;
+        for (const float direction : {1.f, -1.f}) {
+          for (int t = 0; t < limit; ++t) {
+            const cv::Point2f p = from + side.along * (direction * t);
+            const int c = cvFloor(p.x), r = cvFloor(p.y);
+            if (r < 0 || c < 0 || r >= rows || c >= cols) break;
+            const int k = region_map.at<int>(r, c);
+            if (k <= 0 || regions.Find(k) != x) break;
+            chord += 1;
+          }
+        }
+        widest = std::max(widest, chord);
+      }
+      return widest;
     };
     std::vector<Sides> sides;
     for (const internal::Cut& cut : cuts) {
@@ -405,7 +428,7 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
         return r < 0 || c < 0 || r >= rows || c >= cols ? 0 : region_map.at<int>(r, c);
       };
       Sides side{at(middle + normal * 2.0f), at(middle - normal * 2.0f),
-                 cut.kind == internal::Cut::kOpening, cut.length, along};
+                 cut.kind == internal::Cut::kOpening, cut.length, along, normal, middle};
       if (side.a > 0 && side.b > 0 && side.a != side.b) sides.push_back(side);
     }
     for (bool changed = true; changed;) {
@@ -424,6 +447,10 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
           for (int x : {a, b}) {
             merge |= !is_corridor(x) && side.length >= 0.8 * box[x].Extent(side.along);
           }
+          // A narrowing of one strip (a corridor pinched by cabinets): the
+          // cut spans most of the space just behind it on both sides.
+          merge = merge || (side.length >= 0.75 * chord_behind(side, a, 1) &&
+                            side.length >= 0.75 * chord_behind(side, b, -1));
         }
         if (merge) {
           join(area[a] >= area[b] ? a : b, area[a] >= area[b] ? b : a);
