@@ -34,6 +34,32 @@ cv::Point2f Unit(cv::Point2f v) {
   return n > 0 ? v / n : v;
 }
 
+// Whether the face running from a corner along `face` (the obstacle on the
+// side of `other`) is the side of a wall or of big structure, and not of
+// furniture standing against a wall: behind the face the obstacle is thin
+// (a wall, free space beyond) or deep (the building's outside), but not
+// of a cabinet's depth with a wall behind.
+bool IsWallFace(const cv::Mat& open, cv::Point2f corner, cv::Point2f face, cv::Point2f other,
+                double resolution) {
+  cv::Point2f into = other - face * face.dot(other);
+  const float n = std::hypot(into.x, into.y);
+  if (n <= 0) return true;
+  into /= n;
+  const double thin = 0.45 / resolution, deep = 1.2 / resolution;
+  for (double t : {0.2, 0.35}) {
+    const cv::Point2f from = corner + face * static_cast<float>(t / resolution) + into;
+    double through = deep;
+    for (double s = 0.5; s < deep; s += 0.5) {
+      if (IsOpen(open, from.x + s * into.x, from.y + s * into.y)) {
+        through = s;
+        break;
+      }
+    }
+    if (through <= thin || through >= deep) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 std::vector<Cut> OpeningCuts(const cv::Mat& open, const config::Gr2ToOptions& options,
@@ -64,8 +90,12 @@ std::vector<Cut> OpeningCuts(const cv::Mat& open, const config::Gr2ToOptions& op
       const cv::Point2f inside = Unit(a + b);
       if (IsOpen(open, v.x + 0.5 + 2 * inside.x, v.y + 0.5 + 2 * inside.y)) continue;
       const cv::Point2f centre(v.x + 0.5f, v.y + 0.5f);
-      if (cv::norm(u - v) >= min_wall) ends.push_back({centre, -a});
-      if (cv::norm(w - v) >= min_wall) ends.push_back({centre, -b});
+      if (cv::norm(u - v) >= min_wall && IsWallFace(open, centre, a, b, resolution)) {
+        ends.push_back({centre, -a});
+      }
+      if (cv::norm(w - v) >= min_wall && IsWallFace(open, centre, b, a, resolution)) {
+        ends.push_back({centre, -b});
+      }
     }
   }
 
