@@ -2,7 +2,6 @@
 
 #include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -34,26 +33,6 @@ std::vector<std::string> Args::All(const std::string& name) const {
   return it == options.end() ? std::vector<std::string>{} : it->second;
 }
 
-std::shared_ptr<grpc::Channel> Cli::channel() {
-  if (channel_ == nullptr) {
-    grpc::ChannelArguments arguments;
-    arguments.SetMaxReceiveMessageSize(256 << 20);
-    arguments.SetMaxSendMessageSize(256 << 20);
-    channel_ = grpc::CreateCustomChannel(server_, grpc::InsecureChannelCredentials(),
-                                         arguments);
-  }
-  return channel_;
-}
-
-std::unique_ptr<grpc::ClientContext> Cli::Context(double seconds) const {
-  auto context = std::make_unique<grpc::ClientContext>();
-  if (seconds > 0) {
-    context->set_deadline(std::chrono::system_clock::now() +
-                          std::chrono::milliseconds(static_cast<int64_t>(seconds * 1000)));
-  }
-  return context;
-}
-
 void Cli::PrintJson(const google::protobuf::Message& message) const {
   google::protobuf::util::JsonPrintOptions options;
   options.add_whitespace = true;
@@ -62,18 +41,6 @@ void Cli::PrintJson(const google::protobuf::Message& message) const {
   (void)google::protobuf::util::MessageToJsonString(message, &out, options);
   std::cout << out;
   if (out.empty() || out.back() != '\n') std::cout << '\n';
-}
-
-int Cli::Fail(const grpc::Status& status) const {
-  if (status.error_code() == grpc::StatusCode::UNAVAILABLE) {
-    std::cerr << "error: cannot reach the server at " << server_ << ": "
-              << status.error_message() << "\n";
-  } else if (status.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED) {
-    std::cerr << "error: the server did not answer in time\n";
-  } else {
-    std::cerr << "error: " << status.error_message() << "\n";
-  }
-  return kFailed;
 }
 
 int Cli::Fail(const std::string& message) const {

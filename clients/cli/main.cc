@@ -4,6 +4,8 @@
 //
 // The global options may come anywhere; negative numbers are arguments.
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <iostream>
 #include <set>
@@ -30,6 +32,20 @@ void PrintCommandUsage(const Command& command) {
   std::cerr << "usage: hyselam " << command.path << " " << command.usage << "\n  "
             << command.help << "\n";
 }
+
+#ifdef HYSELAM_OFFLINE_ONLY
+int ExecClient(char** argv) {
+  std::string self = "/proc/self/exe";
+  char path[4096];
+  const ssize_t n = readlink(self.c_str(), path, sizeof(path) - 1);
+  std::string dir = n > 0 ? std::string(path, static_cast<size_t>(n)) : std::string(argv[0]);
+  dir = dir.substr(0, dir.find_last_of('/') + 1);
+  const std::string client = dir + "hyselam-client";
+  execv(client.c_str(), argv);
+  std::cerr << "error: cannot run " << client << "\n";
+  return kUsage;
+}
+#endif
 
 bool IsOption(const std::string& token) {
   return token.size() > 2 && token[0] == '-' && token[1] == '-';
@@ -75,7 +91,12 @@ int Main(int argc, char** argv) {
       words = path.size();
     }
   }
-  if (command == nullptr) {
+  if (command == nullptr || (help && command == nullptr)) {
+#ifdef HYSELAM_OFFLINE_ONLY
+    // Not an offline command (or a request for the whole help): the client
+    // beside this binary has them all.
+    return ExecClient(argv);
+#endif
     if (!tokens.empty() && !help) std::cerr << "error: unknown command '" << tokens[0] << "'\n";
     PrintUsage();
     return tokens.empty() && help ? kOk : kUsage;
