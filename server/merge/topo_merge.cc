@@ -1,0 +1,616 @@
+#include "server/merge/topo_merge.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <numeric>
+#include <set>
+
+#include "absl/strings/str_cat.h"
+
+namespace hyselam::merge {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ExpectedAngle(v1::Direction direction) {
+  switch (direction) {
+    case v1::DIRECTION_LEFT: return M_PI / 2;
+    case v1::DIRECTION_RIGHT: return -M_PI / 2;
+    case v1::DIRECTION_BEHIND: return M_PI;
+    default: return 0;
+  }
+}
+
+// What the fitness needs of the problem, precomputed.
+struct Model {
+  const MergeProblem* problem = nullptr;
+  int n_mt = 0;
+  int n_human = 0;
+  std::vector<std::vector<std::pair<int, int>>> adjacency;  // mt -> (mt, edge)
+  // Renormalised per-item weights: a matched place is worth `per_vertex`, a
+  // perfect area `per_area`...
+  double per_vertex = 0, per_area = 0, per_edge = 0, per_direction = 0, per_order = 0;
+  FitnessTerms weights;
+  bool use_directions = false;
+  std::vector<std::pair<int, int>> order_pairs;  // (earlier, later) on one side
+  std::vector<std::vector<int>> pairs_of;        // human -> indexes of edges/order pairs
+};
+
+Model MakeModel(const MergeProblem& problem, const config::MergeOptions& options) {
+  Model model;
+  model.problem = &problem;
+  model.n_mt = static_cast<int>(problem.mt.size());
+  model.n_human = static_cast<int>(problem.human.size());
+  model.adjacency.resize(model.n_mt);
+  for (size_t e = 0; e < problem.mt_edges.size(); ++e) {
+    const MtEdge& edge = problem.mt_edges[e];
+    if (edge.a == edge.b) continue;
+    model.adjacency[edge.a].push_back({edge.b, static_cast<int>(e)});
+    model.adjacency[edge.b].push_back({edge.a, static_cast<int>(e)});
+  }
+  model.use_directions = problem.has_pose;
+  int with_area = 0, with_direction = 0;
+  for (const HumanVertex& h : problem.human) {
+    with_area += h.has_area;
+    with_direction += model.use_directions && h.direction != v1::DIRECTION_UNSPECIFIED;
+  }
+  if (model.use_directions) {
+    for (int i = 0; i < model.n_human; ++i) {
+      for (int j = 0; j < model.n_human; ++j) {
+        const HumanVertex &a = problem.human[i], &b = problem.human[j];
+        if (i != j && a.direction != v1::DIRECTION_UNSPECIFIED && a.direction == b.direction &&
+            a.order > 0 && b.order > 0 && a.order < b.order) {
+          model.order_pairs.push_back({i, j});
+        }
+      }
+    }
+  }
+  FitnessTerms& w = model.weights;
+  w.w_vertices = model.n_human > 0 ? options.gamma_v() : 0;
+  w.w_area = with_area > 0 ? options.gamma_a() : 0;
+  w.w_connections = !problem.human_edges.empty() ? options.gamma_e() : 0;
+  w.w_directions = with_direction > 0 ? options.gamma_d() : 0;
+  w.w_order = !model.order_pairs.empty() ? options.gamma_o() : 0;
+  const double sum = w.w_vertices + w.w_area + w.w_connections + w.w_directions + w.w_order;
+  if (sum > 0) {
+    w.w_vertices /= sum;
+    w.w_area /= sum;
+    w.w_connections /= sum;
+    w.w_directions /= sum;
+    w.w_order /= sum;
+  }
+  model.per_vertex = model.n_human ? w.w_vertices / model.n_human : 0;
+  model.per_area = with_area ? w.w_area / with_area : 0;
+  model.per_edge = problem.human_edges.empty() ? 0 : w.w_connections / problem.human_edges.size();
+  model.per_direction = with_direction ? w.w_directions / with_direction : 0;
+  model.per_order = model.order_pairs.empty() ? 0 : w.w_order / model.order_pairs.size();
+  model.pairs_of.assign(model.n_human, {});
+  const int edges = static_cast<int>(problem.human_edges.size());
+  for (int e = 0; e < edges; ++e) {
+    model.pairs_of[problem.human_edges[e].a].push_back(e);
+    model.pairs_of[problem.human_edges[e].b].push_back(e);
+  }
+  for (size_t p = 0; p < model.order_pairs.size(); ++p) {
+    model.pairs_of[model.order_pairs[p].first].push_back(edges + static_cast<int>(p));
+    model.pairs_of[model.order_pairs[p].second].push_back(edges + static_cast<int>(p));
+  }
+  return model;
+}
+
+// A candidate set of Mt vertices with what it says about its place.
+struct Candidate {
+  std::vector<int> vertices;  // sorted
+  double area = 0;
+  Vec2 centroid;
+  // Relative to the robot's place (filled per anchor set): the door to it,
+  // the direction score and the position along the heading.
+  bool touches_anchor = false;
+  double direction = 0;
+  double along = 0;
+  double unary = 0;  // weighted E + A + D
+};
+
+bool Adjacent(const Model& model, const std::vector<int>& a, const std::vector<int>& b,
+              Vec2* door) {
+  for (int u : a) {
+    for (const auto& [v, e] : model.adjacency[u]) {
+      if (std::binary_search(b.begin(), b.end(), v)) {
+        if (door != nullptr) *door = model.problem->mt_edges[e].door;
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+bool Intersects(const std::vector<int>& a, const std::vector<int>& b) {
+  size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    if (a[i] == b[j]) return true;
+    if (a[i] < b[j]) ++i;
+    else ++j;
+  }
+  return false;
+}
+
+void Describe(const Model& model, Candidate* c) {
+  c->area = 0;
+  double x = 0, y = 0;
+  for (int v : c->vertices) {
+    const MtVertex& m = model.problem->mt[v];
+    c->area += m.area;
+    x += m.area * m.center.x;
+    y += m.area * m.center.y;
+  }
+  if (c->area > 0) {
+    c->centroid = {x / c->area, y / c->area};
+  } else if (!c->vertices.empty()) {
+    c->centroid = model.problem->mt[c->vertices.front()].center;
+  }
+}
+
+// Direction and position along the heading of a candidate, seen from the
+// robot's place: through the door between them when there is one (a room
+// on the left of a long corridor is on the left however far ahead its door
+// is), else from the robot to the candidate's centre.
+void Relate(const Model& model, const std::vector<int>& anchor, const HumanVertex& human,
+            Candidate* c) {
+  const MergeProblem& problem = *model.problem;
+  Vec2 door;
+  c->touches_anchor = !anchor.empty() && Adjacent(model, c->vertices, anchor, &door);
+  const Vec2 heading{std::cos(problem.heading), std::sin(problem.heading)};
+  Vec2 from = problem.robot, to = c->centroid, mark = c->centroid;
+  if (c->touches_anchor) {
+    from = door;
+    mark = door;
+  }
+  c->along = (mark.x - problem.robot.x) * heading.x + (mark.y - problem.robot.y) * heading.y;
+  c->direction = 0;
+  if (model.use_directions && human.direction != v1::DIRECTION_UNSPECIFIED) {
+    const double angle = std::atan2(to.y - from.y, to.x - from.x) - problem.heading;
+    const double difference = std::abs(NormalizeAngle(angle - ExpectedAngle(human.direction)));
+    c->direction = 1 - difference / M_PI;  // eq. 5.4
+  }
+}
+
+double AreaScore(const HumanVertex& human, double area) {
+  if (!human.has_area) return 0;
+  const double largest = std::max(human.area, area);
+  return largest > 0 ? 1 - std::abs(human.area - area) / largest : 0;  // eq. 5.3
+}
+
+double Unary(const Model& model, const HumanVertex& human, const Candidate& c) {
+  double score = model.per_vertex;
+  if (human.has_area) score += model.per_area * AreaScore(human, c.area);
+  if (model.use_directions && human.direction != v1::DIRECTION_UNSPECIFIED) {
+    score += model.per_direction * c.direction;
+  }
+  return score;
+}
+
+// Every connected set of at most `limit` Mt vertices within `allowed`, each
+// once, grown vertex by vertex from single vertices (from `must` alone when
+// it is given: every connected set holding it grows from it).
+std::vector<std::vector<int>> ConnectedSets(const Model& model, int limit, int must,
+                                            const std::vector<bool>& allowed, size_t cap) {
+  std::set<std::vector<int>> seen;
+  std::vector<std::vector<int>> queue;
+  for (int v = 0; v < model.n_mt; ++v) {
+    if ((must < 0 && allowed[v]) || v == must) {
+      queue.push_back({v});
+      seen.insert({v});
+    }
+  }
+  for (size_t q = 0; q < queue.size() && seen.size() < cap; ++q) {
+    const std::vector<int> set = queue[q];
+    if (static_cast<int>(set.size()) >= limit) continue;
+    for (int s : set) {
+      for (const auto& [u, e] : model.adjacency[s]) {
+        if (!allowed[u] || std::binary_search(set.begin(), set.end(), u)) continue;
+        std::vector<int> grown = set;
+        grown.insert(std::upper_bound(grown.begin(), grown.end(), u), u);
+        if (seen.insert(grown).second) queue.push_back(std::move(grown));
+      }
+    }
+  }
+  return queue;
+}
+
+bool Connected(const Model& model, const std::vector<int>& set) {
+  if (set.size() <= 1) return true;
+  std::vector<int> stack{set.front()};
+  std::set<int> seen{set.front()};
+  while (!stack.empty()) {
+    const int v = stack.back();
+    stack.pop_back();
+    for (const auto& [u, e] : model.adjacency[v]) {
+      if (std::binary_search(set.begin(), set.end(), u) && seen.insert(u).second) {
+        stack.push_back(u);
+      }
+    }
+  }
+  return seen.size() == set.size();
+}
+
+// The pairwise terms between two matched sets.
+double PairScore(const Model& model, int pair, const std::vector<Candidate>& chosen) {
+  const MergeProblem& problem = *model.problem;
+  const int edges = static_cast<int>(problem.human_edges.size());
+  if (pair < edges) {
+    const HumanEdge& e = problem.human_edges[pair];
+    if (chosen[e.a].vertices.empty() || chosen[e.b].vertices.empty()) return 0;
+    return Adjacent(model, chosen[e.a].vertices, chosen[e.b].vertices, nullptr) ? model.per_edge
+                                                                                  : 0;
+  }
+  const auto& [earlier, later] = model.order_pairs[pair - edges];
+  if (chosen[earlier].vertices.empty() || chosen[later].vertices.empty()) return 0;
+  return chosen[earlier].along < chosen[later].along ? model.per_order : 0;
+}
+
+int OtherEnd(const Model& model, int pair, int human) {
+  const int edges = static_cast<int>(model.problem->human_edges.size());
+  if (pair < edges) {
+    const HumanEdge& e = model.problem->human_edges[pair];
+    return e.a == human ? e.b : e.a;
+  }
+  const auto& p = model.order_pairs[pair - edges];
+  return p.first == human ? p.second : p.first;
+}
+
+double PairWeight(const Model& model, int pair) {
+  return pair < static_cast<int>(model.problem->human_edges.size()) ? model.per_edge
+                                                                    : model.per_order;
+}
+
+// Branch and bound over the human places, for one set of the robot's place.
+class Search {
+ public:
+  Search(const Model& model, const std::vector<std::vector<Candidate>>& candidates,
+         std::vector<int> order, int64_t max_nodes, Clock::time_point deadline)
+      : model_(model),
+        candidates_(candidates),
+        order_(std::move(order)),
+        max_nodes_(max_nodes),
+        deadline_(deadline) {
+    chosen_.assign(model.n_human, Candidate());
+    assigned_.assign(model.n_human, false);
+    used_.assign(model.n_mt, false);
+    best_unary_.assign(model.n_human, 0);
+    for (int i = 0; i < model.n_human; ++i) {
+      for (const Candidate& c : candidates_[i]) best_unary_[i] = std::max(best_unary_[i], c.unary);
+    }
+  }
+
+  // Fixes a place before the search (the robot's place).
+  void Fix(int human, const Candidate& c) {
+    chosen_[human] = c;
+    assigned_[human] = true;
+    for (int v : c.vertices) used_[v] = true;
+    score_ += c.unary;
+  }
+
+  // Runs the search; returns false when it ran out of budget.
+  bool Run(double* best, std::vector<Candidate>* best_chosen) {
+    best_ = best;
+    best_chosen_ = best_chosen;
+    Step(0);
+    return !stopped_;
+  }
+
+  int64_t nodes() const { return nodes_; }
+
+ private:
+  // The most that the open places can still add.
+  double Bound(size_t level) const {
+    double bound = 0;
+    for (size_t k = level; k < order_.size(); ++k) bound += best_unary_[order_[k]];
+    for (size_t k = level; k < order_.size(); ++k) {
+      const int i = order_[k];
+      for (int pair : model_.pairs_of[i]) {
+        const int j = OtherEnd(model_, pair, i);
+        // A pair of two open places is counted once, from its first end.
+        if (!assigned_[j] && j < i) continue;
+        bound += PairWeight(model_, pair);
+      }
+    }
+    return bound;
+  }
+
+  void Step(size_t level) {
+    if (stopped_) return;
+    if (++nodes_ % 4096 == 0 && (nodes_ > max_nodes_ || Clock::now() > deadline_)) {
+      stopped_ = true;
+      return;
+    }
+    if (level == order_.size()) {
+      if (score_ > *best_ + 1e-12) {
+        *best_ = score_;
+        *best_chosen_ = chosen_;
+      }
+      return;
+    }
+    if (score_ + Bound(level) <= *best_ + 1e-12) return;
+    const int i = order_[level];
+    assigned_[i] = true;
+    auto try_candidate = [&](const Candidate& c) {
+      double delta = c.unary;
+      chosen_[i] = c;
+      for (int pair : model_.pairs_of[i]) {
+        if (assigned_[OtherEnd(model_, pair, i)]) delta += PairScore(model_, pair, chosen_);
+      }
+      for (int v : c.vertices) used_[v] = true;
+      score_ += delta;
+      Step(level + 1);
+      score_ -= delta;
+      for (int v : c.vertices) used_[v] = false;
+    };
+    for (const Candidate& c : candidates_[i]) {
+      bool free = true;
+      for (int v : c.vertices) free &= !used_[v];
+      if (!free) continue;
+      try_candidate(c);
+      if (stopped_) break;
+    }
+    if (!stopped_) try_candidate(Candidate());  // the dummy: unmatched
+    chosen_[i] = Candidate();
+    assigned_[i] = false;
+  }
+
+  const Model& model_;
+  const std::vector<std::vector<Candidate>>& candidates_;
+  const std::vector<int> order_;
+  const int64_t max_nodes_;
+  const Clock::time_point deadline_;
+  std::vector<Candidate> chosen_;
+  std::vector<bool> assigned_;
+  std::vector<bool> used_;
+  std::vector<double> best_unary_;
+  double score_ = 0;
+  double* best_ = nullptr;
+  std::vector<Candidate>* best_chosen_ = nullptr;
+  int64_t nodes_ = 0;
+  bool stopped_ = false;
+};
+
+absl::Status Check(const MergeProblem& problem) {
+  const int n = static_cast<int>(problem.mt.size());
+  const int m = static_cast<int>(problem.human.size());
+  for (const MtEdge& e : problem.mt_edges) {
+    if (e.a < 0 || e.b < 0 || e.a >= n || e.b >= n) {
+      return absl::InvalidArgumentError("an Mt edge refers to a missing vertex");
+    }
+  }
+  for (const HumanEdge& e : problem.human_edges) {
+    if (e.a < 0 || e.b < 0 || e.a >= m || e.b >= m || e.a == e.b) {
+      return absl::InvalidArgumentError("a human edge refers to a missing place");
+    }
+  }
+  if ((problem.anchor_human >= 0) != (problem.anchor_mt >= 0) || problem.anchor_human >= m ||
+      problem.anchor_mt >= n) {
+    return absl::InvalidArgumentError("the a-priori pair is incomplete");
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+config::MergeOptions WithDefaults(config::MergeOptions o) {
+  if (o.gamma_v() == 0 && o.gamma_a() == 0 && o.gamma_e() == 0 && o.gamma_d() == 0 &&
+      o.gamma_o() == 0) {
+    o.set_gamma_v(0.3);
+    o.set_gamma_a(0.15);
+    o.set_gamma_e(0.15);
+    o.set_gamma_d(0.25);
+    o.set_gamma_o(0.15);
+  }
+  const double sum = o.gamma_v() + o.gamma_a() + o.gamma_e() + o.gamma_d() + o.gamma_o();
+  if (sum > 0) {
+    o.set_gamma_v(o.gamma_v() / sum);
+    o.set_gamma_a(o.gamma_a() / sum);
+    o.set_gamma_e(o.gamma_e() / sum);
+    o.set_gamma_d(o.gamma_d() / sum);
+    o.set_gamma_o(o.gamma_o() / sum);
+  }
+  if (o.max_nodes() == 0) o.set_max_nodes(2'000'000);
+  if (o.max_millis() == 0) o.set_max_millis(200);
+  return o;
+}
+
+bool IsValidMatching(const MergeProblem& problem, const std::vector<std::vector<int>>& sets) {
+  if (sets.size() != problem.human.size()) return false;
+  config::MergeOptions options = WithDefaults(config::MergeOptions());
+  const Model model = MakeModel(problem, options);
+  std::vector<bool> used(problem.mt.size(), false);
+  for (size_t i = 0; i < sets.size(); ++i) {
+    const std::vector<int>& set = sets[i];
+    const int limit = static_cast<int>(i) == problem.anchor_human ? problem.max_vertices_for_anchor
+                                                                  : problem.max_vertices_per_place;
+    if (static_cast<int>(set.size()) > limit) return false;
+    for (int v : set) {
+      if (v < 0 || v >= static_cast<int>(problem.mt.size()) || used[v]) return false;
+      used[v] = true;
+    }
+    if (!std::is_sorted(set.begin(), set.end()) || !Connected(model, set)) return false;
+  }
+  if (problem.anchor_human >= 0) {
+    const std::vector<int>& anchor = sets[problem.anchor_human];
+    if (!std::binary_search(anchor.begin(), anchor.end(), problem.anchor_mt)) return false;
+  }
+  return true;
+}
+
+FitnessTerms Fitness(const MergeProblem& problem, const std::vector<std::vector<int>>& sets,
+                     const config::MergeOptions& options) {
+  const Model model = MakeModel(problem, options);
+  FitnessTerms terms = model.weights;
+  std::vector<Candidate> chosen(problem.human.size());
+  const std::vector<int> empty;
+  const std::vector<int>& anchor = problem.anchor_human >= 0 ? sets[problem.anchor_human] : empty;
+  int matched = 0, with_area = 0, with_direction = 0;
+  double area = 0, direction = 0;
+  for (size_t i = 0; i < sets.size(); ++i) {
+    const HumanVertex& human = problem.human[i];
+    with_area += human.has_area;
+    const bool directional = model.use_directions && human.direction != v1::DIRECTION_UNSPECIFIED;
+    with_direction += directional;
+    if (sets[i].empty()) continue;
+    chosen[i].vertices = sets[i];
+    Describe(model, &chosen[i]);
+    Relate(model, static_cast<int>(i) == problem.anchor_human ? empty : anchor, human, &chosen[i]);
+    ++matched;
+    area += AreaScore(human, chosen[i].area);
+    if (directional) direction += chosen[i].direction;
+  }
+  int connections = 0;
+  for (const HumanEdge& e : problem.human_edges) {
+    connections += !chosen[e.a].vertices.empty() && !chosen[e.b].vertices.empty() &&
+                   Adjacent(model, chosen[e.a].vertices, chosen[e.b].vertices, nullptr);
+  }
+  int ordered = 0;
+  for (const auto& [earlier, later] : model.order_pairs) {
+    ordered += !chosen[earlier].vertices.empty() && !chosen[later].vertices.empty() &&
+               chosen[earlier].along < chosen[later].along;
+  }
+  terms.vertices = problem.human.empty() ? 0 : double(matched) / problem.human.size();
+  terms.area = with_area ? area / with_area : 0;
+  terms.connections = problem.human_edges.empty() ? 0 : double(connections) / problem.human_edges.size();
+  terms.directions = with_direction ? direction / with_direction : 0;
+  terms.order = model.order_pairs.empty() ? 0 : double(ordered) / model.order_pairs.size();
+  terms.total = terms.w_vertices * terms.vertices + terms.w_area * terms.area +
+                terms.w_connections * terms.connections + terms.w_directions * terms.directions +
+                terms.w_order * terms.order;
+  return terms;
+}
+
+absl::StatusOr<MergeSolution> SolveMerge(const MergeProblem& problem,
+                                         const config::MergeOptions& options) {
+  const auto start = Clock::now();
+  const auto deadline = start + std::chrono::milliseconds(options.max_millis());
+  absl::Status valid = Check(problem);
+  if (!valid.ok()) return valid;
+  const Model model = MakeModel(problem, options);
+  MergeSolution solution;
+  solution.sets.assign(model.n_human, {});
+  solution.confidence.assign(model.n_human, 0);
+  if (model.n_human == 0 || model.n_mt == 0) {
+    solution.proven_optimal = true;
+    solution.terms = Fitness(problem, solution.sets, options);
+    solution.fitness = solution.terms.total;
+    return solution;
+  }
+
+  // Vertices a place described from the robot can be: near the robot's.
+  std::vector<bool> everywhere(model.n_mt, true), near(model.n_mt, true);
+  if (problem.anchor_mt >= 0) {
+    std::vector<int> hops(model.n_mt, -1);
+    std::vector<int> queue{problem.anchor_mt};
+    hops[problem.anchor_mt] = 0;
+    for (size_t q = 0; q < queue.size(); ++q) {
+      for (const auto& [u, e] : model.adjacency[queue[q]]) {
+        if (hops[u] < 0) {
+          hops[u] = hops[queue[q]] + 1;
+          queue.push_back(u);
+        }
+      }
+    }
+    const int reach = problem.max_vertices_for_anchor + problem.max_vertices_per_place;
+    for (int v = 0; v < model.n_mt; ++v) near[v] = hops[v] >= 0 && hops[v] <= reach;
+  }
+  constexpr size_t kCap = 20000;
+  const std::vector<std::vector<int>> ordinary =
+      ConnectedSets(model, problem.max_vertices_per_place, -1, everywhere, kCap);
+  const std::vector<std::vector<int>> nearby =
+      problem.anchor_mt >= 0
+          ? ConnectedSets(model, problem.max_vertices_per_place, -1, near, kCap)
+          : ordinary;
+  std::vector<std::vector<int>> anchor_sets{{}};
+  if (problem.anchor_mt >= 0) {
+    anchor_sets = ConnectedSets(model, problem.max_vertices_for_anchor, problem.anchor_mt,
+                                everywhere, kCap);
+  }
+
+  // Human places in the order the search fixes them: the most informative
+  // first, so that the bound bites early.
+  std::vector<int> order;
+  for (int i = 0; i < model.n_human; ++i) {
+    if (i != problem.anchor_human) order.push_back(i);
+  }
+  auto weight_of = [&](int i) {
+    const HumanVertex& h = problem.human[i];
+    return model.pairs_of[i].size() + 2 * h.has_area +
+           2 * (h.direction != v1::DIRECTION_UNSPECIFIED);
+  };
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return weight_of(a) > weight_of(b); });
+
+  double best = -1;
+  std::vector<Candidate> best_chosen;
+  bool complete = true;
+  // The robot's place sets, the anchor vertex alone first.
+  std::stable_sort(anchor_sets.begin(), anchor_sets.end(),
+                   [](const auto& a, const auto& b) { return a.size() < b.size(); });
+  for (const std::vector<int>& anchor : anchor_sets) {
+    std::vector<std::vector<Candidate>> candidates(model.n_human);
+    for (int i : order) {
+      const HumanVertex& human = problem.human[i];
+      const bool directional = human.direction != v1::DIRECTION_UNSPECIFIED;
+      for (const std::vector<int>& set : directional ? nearby : ordinary) {
+        if (Intersects(set, anchor)) continue;
+        Candidate c;
+        c.vertices = set;
+        Describe(model, &c);
+        Relate(model, anchor, human, &c);
+        c.unary = Unary(model, human, c);
+        candidates[i].push_back(std::move(c));
+      }
+      std::stable_sort(candidates[i].begin(), candidates[i].end(),
+                       [](const Candidate& a, const Candidate& b) { return a.unary > b.unary; });
+    }
+    Search search(model, candidates, order, options.max_nodes() - solution.nodes, deadline);
+    if (problem.anchor_human >= 0) {
+      Candidate c;
+      c.vertices = anchor;
+      Describe(model, &c);
+      Relate(model, {}, problem.human[problem.anchor_human], &c);
+      c.unary = Unary(model, problem.human[problem.anchor_human], c);
+      search.Fix(problem.anchor_human, c);
+    }
+    complete &= search.Run(&best, &best_chosen);
+    solution.nodes += search.nodes();
+    if (!complete) break;
+  }
+  solution.proven_optimal = complete;
+  for (int i = 0; i < model.n_human; ++i) {
+    if (!best_chosen.empty()) solution.sets[i] = best_chosen[i].vertices;
+  }
+  solution.terms = Fitness(problem, solution.sets, options);
+  solution.fitness = solution.terms.total;
+
+  // Confidence: how well each place's own terms agree.
+  for (int i = 0; i < model.n_human; ++i) {
+    if (solution.sets[i].empty() || best_chosen.empty()) continue;
+    const HumanVertex& human = problem.human[i];
+    double sum = 1, count = 1;
+    if (human.has_area) {
+      sum += AreaScore(human, best_chosen[i].area);
+      ++count;
+    }
+    if (model.use_directions && human.direction != v1::DIRECTION_UNSPECIFIED) {
+      sum += best_chosen[i].direction;
+      ++count;
+    }
+    for (int pair : model.pairs_of[i]) {
+      const double weight = PairWeight(model, pair);
+      if (weight > 0) {
+        sum += PairScore(model, pair, best_chosen) / weight;
+        ++count;
+      }
+    }
+    solution.confidence[i] = sum / count;
+  }
+  solution.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  return solution;
+}
+
+}  // namespace hyselam::merge

@@ -1,0 +1,200 @@
+// TopoMerg against brute force on small random problems, and on a floor
+// whose answer is known.
+
+#include "server/merge/topo_merge.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace hyselam::merge {
+namespace {
+
+config::MergeOptions Options() { return WithDefaults(config::MergeOptions()); }
+
+// A random connected Mt graph and a random description of it.
+MergeProblem RandomProblem(std::mt19937& random, int n, int m, bool sizes, bool directions) {
+  std::uniform_real_distribution<double> unit(0, 1);
+  MergeProblem problem;
+  for (int v = 0; v < n; ++v) {
+    MtVertex vertex;
+    vertex.id = "v" + std::to_string(v);
+    vertex.area = 5 + 30 * unit(random);
+    vertex.center = {20 * unit(random), 20 * unit(random)};
+    problem.mt.push_back(vertex);
+  }
+  for (int v = 1; v < n; ++v) {
+    const int u = static_cast<int>(random() % v);
+    const Vec2 a = problem.mt[u].center, b = problem.mt[v].center;
+    problem.mt_edges.push_back({u, v, 0.5 * (a + b)});
+  }
+  for (int extra = 0; extra < n / 3; ++extra) {
+    const int u = static_cast<int>(random() % n), v = static_cast<int>(random() % n);
+    if (u != v) problem.mt_edges.push_back({u, v, 0.5 * (problem.mt[u].center + problem.mt[v].center)});
+  }
+  const v1::Direction sides[] = {v1::DIRECTION_LEFT, v1::DIRECTION_RIGHT, v1::DIRECTION_FRONT};
+  for (int i = 0; i < m; ++i) {
+    HumanVertex human;
+    human.name = "h" + std::to_string(i);
+    if (sizes && unit(random) < 0.6) {
+      human.has_area = true;
+      human.area = 5 + 40 * unit(random);
+    }
+    if (directions && i > 0 && unit(random) < 0.8) {
+      human.direction = sides[random() % 3];
+      human.order = 1 + static_cast<int>(random() % 3);
+    }
+    problem.human.push_back(human);
+  }
+  for (int i = 1; i < m; ++i) {
+    if (unit(random) < 0.7) problem.human_edges.push_back({0, i});
+  }
+  if (m > 2 && unit(random) < 0.5) problem.human_edges.push_back({1, 2});
+  if (unit(random) < 0.8) {
+    problem.anchor_human = 0;
+    problem.anchor_mt = static_cast<int>(random() % n);
+  }
+  problem.has_pose = directions;
+  problem.robot = {20 * unit(random), 20 * unit(random)};
+  problem.heading = 2 * M_PI * unit(random) - M_PI;
+  problem.max_vertices_per_place = 2;
+  problem.max_vertices_for_anchor = 3;
+  return problem;
+}
+
+// Every assignment of Mt vertices to a human place or none.
+double BruteForce(const MergeProblem& problem) {
+  const int n = static_cast<int>(problem.mt.size());
+  const int m = static_cast<int>(problem.human.size());
+  std::vector<int> owner(n, -1);
+  double best = -1;
+  const config::MergeOptions options = Options();
+  std::function<void(int)> visit = [&](int v) {
+    if (v == n) {
+      std::vector<std::vector<int>> sets(m);
+      for (int u = 0; u < n; ++u) {
+        if (owner[u] >= 0) sets[owner[u]].push_back(u);
+      }
+      if (!IsValidMatching(problem, sets)) return;
+      best = std::max(best, Fitness(problem, sets, options).total);
+      return;
+    }
+    for (int h = -1; h < m; ++h) {
+      owner[v] = h;
+      visit(v + 1);
+    }
+  };
+  visit(0);
+  return best;
+}
+
+struct Variant {
+  const char* name;
+  bool sizes;
+  bool directions;
+};
+
+TEST(TopoMergeTest, SearchFindsTheBruteForceOptimum) {
+  std::mt19937 random(2024);
+  const Variant variants[] = {{"plain", false, false},
+                              {"sizes", true, false},
+                              {"directions", false, true},
+                              {"both", true, true}};
+  for (const Variant& variant : variants) {
+    for (int round = 0; round < 40; ++round) {
+      const int n = 4 + static_cast<int>(random() % 4);  // 4..7 Mt vertices
+      const int m = 2 + static_cast<int>(random() % 2);  // 2..3 human places
+      const MergeProblem problem = RandomProblem(random, n, m, variant.sizes, variant.directions);
+      auto solution = SolveMerge(problem, Options());
+      ASSERT_TRUE(solution.ok()) << solution.status();
+      const double expected = BruteForce(problem);
+      SCOPED_TRACE(std::string(variant.name) + " round " + std::to_string(round));
+      EXPECT_TRUE(solution->proven_optimal);
+      EXPECT_TRUE(IsValidMatching(problem, solution->sets));
+      EXPECT_NEAR(solution->fitness, expected, 1e-9);
+      EXPECT_NEAR(Fitness(problem, solution->sets, Options()).total, solution->fitness, 1e-12);
+    }
+  }
+}
+
+// A corridor (split in two by Gr2To) with three rooms on its left and two
+// on its right; the robot at its west end looking east (+x).
+MergeProblem CorridorFloor() {
+  MergeProblem problem;
+  problem.mt = {
+      {"c1", 20, {5, 0}, true},    {"c2", 20, {15, 0}, true},
+      {"l1", 16, {2, 4}, false},   {"l2", 30, {9, 4}, false},  {"l3", 16, {16, 4}, false},
+      {"r1", 24, {4, -4}, false},  {"r2", 12, {14, -4}, false},
+  };
+  problem.mt_edges = {{0, 1, {10, 0}},  {0, 2, {2, 1}},   {0, 3, {8, 1}},
+                      {1, 4, {16, 1}},  {0, 5, {4, -1}},  {1, 6, {14, -1}}};
+  auto place = [](const char* name, v1::Direction side, int order, double area = 0) {
+    HumanVertex h;
+    h.name = name;
+    h.direction = side;
+    h.order = order;
+    h.has_area = area > 0;
+    h.area = area;
+    return h;
+  };
+  problem.human = {place("corridor", v1::DIRECTION_UNSPECIFIED, 0),
+                   place("kitchen", v1::DIRECTION_LEFT, 1),
+                   place("lab", v1::DIRECTION_LEFT, 2, 30),
+                   place("office", v1::DIRECTION_LEFT, 3),
+                   place("room A", v1::DIRECTION_RIGHT, 1),
+                   place("room B", v1::DIRECTION_RIGHT, 2)};
+  problem.human[0].corridor = true;
+  for (int i = 1; i < 6; ++i) problem.human_edges.push_back({0, i});
+  problem.anchor_human = 0;
+  problem.anchor_mt = 0;
+  problem.has_pose = true;
+  problem.robot = {1, 0};
+  problem.heading = 0;
+  return problem;
+}
+
+TEST(TopoMergeTest, NamesGoToTheRoomsInOrderAndTheCorridorCoversItsPieces) {
+  const MergeProblem problem = CorridorFloor();
+  auto solution = SolveMerge(problem, Options());
+  ASSERT_TRUE(solution.ok()) << solution.status();
+  EXPECT_TRUE(solution->proven_optimal);
+  EXPECT_EQ(solution->sets[0], (std::vector<int>{0, 1}));  // both corridor pieces
+  EXPECT_EQ(solution->sets[1], (std::vector<int>{2}));
+  EXPECT_EQ(solution->sets[2], (std::vector<int>{3}));
+  EXPECT_EQ(solution->sets[3], (std::vector<int>{4}));
+  EXPECT_EQ(solution->sets[4], (std::vector<int>{5}));
+  EXPECT_EQ(solution->sets[5], (std::vector<int>{6}));
+  EXPECT_GT(solution->fitness, 0.98);
+  for (double confidence : solution->confidence) EXPECT_GT(confidence, 0.9);
+}
+
+TEST(TopoMergeTest, WithoutAPoseSizesAndConnectionsStillDecide) {
+  MergeProblem problem = CorridorFloor();
+  problem.has_pose = false;
+  auto solution = SolveMerge(problem, Options());
+  ASSERT_TRUE(solution.ok());
+  EXPECT_EQ(solution->sets[2], (std::vector<int>{3})) << "the lab is the 30 m2 room";
+  EXPECT_EQ(solution->terms.w_directions, 0);
+  EXPECT_EQ(solution->terms.w_order, 0);
+}
+
+TEST(TopoMergeTest, WeightsAreRenormalisedOverTheTermsPresent) {
+  MergeProblem problem = CorridorFloor();
+  FitnessTerms terms = Fitness(problem, std::vector<std::vector<int>>(6), Options());
+  EXPECT_NEAR(terms.w_vertices + terms.w_area + terms.w_connections + terms.w_directions +
+                  terms.w_order,
+              1.0, 1e-12);
+  EXPECT_EQ(terms.total, 0) << "nothing matched";
+}
+
+TEST(TopoMergeTest, BadProblemsAreRefused) {
+  MergeProblem problem = CorridorFloor();
+  problem.human_edges.push_back({0, 9});
+  EXPECT_EQ(SolveMerge(problem, Options()).status().code(), absl::StatusCode::kInvalidArgument);
+  problem = CorridorFloor();
+  problem.anchor_mt = -1;
+  EXPECT_EQ(SolveMerge(problem, Options()).status().code(), absl::StatusCode::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace hyselam::merge
