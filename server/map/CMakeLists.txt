@@ -1,4 +1,5 @@
 add_library(hyselam_map STATIC
+  description_merge.cc
   edits.cc
   map_snapshot.cc
   routing.cc
@@ -6,7 +7,7 @@ add_library(hyselam_map STATIC
   words.cc
 )
 target_link_libraries(hyselam_map PUBLIC
-  hyselam_proto hyselam_common hyselam_storage hyselam_imaging
+  hyselam_proto hyselam_common hyselam_storage hyselam_imaging hyselam_merge
   absl::status absl::statusor absl::strings)
 
 hyselam_test(map_test

@@ -1,0 +1,3 @@
+add_library(hyselam_objects STATIC object_map.cc)
+target_link_libraries(hyselam_objects PUBLIC
+  hyselam_proto hyselam_common hyselam_map absl::status absl::statusor absl::strings)
