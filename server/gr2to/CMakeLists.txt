@@ -5,6 +5,7 @@ add_library(hyselam_gr2to STATIC
   doors.cc
   filtering.cc
   fuzz_map_decoders.cc
+  glass_wall.cc
   gridmap_io.cc
   openings.cc
   options.cc

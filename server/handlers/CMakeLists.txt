@@ -1,10 +1,13 @@
 add_library(hyselam_handlers STATIC
+  conversation_handlers.cc
   map_handlers.cc
+  object_handlers.cc
   place_handlers.cc
   robot_handlers.cc
 )
 target_link_libraries(hyselam_handlers PUBLIC
-  hyselam_core hyselam_gr2to hyselam_map absl::str_format)
+  hyselam_core hyselam_gr2to hyselam_map hyselam_language hyselam_merge
+  hyselam_objects hyselam_conversation absl::str_format)
 
 hyselam_test(handlers_test
   SOURCES handlers_test.cc

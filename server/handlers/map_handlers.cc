@@ -77,6 +77,28 @@ v1::UploadProgress Progress(const char* stage, double percent, std::string messa
 
 }  // namespace
 
+absl::StatusOr<gr2to::DecodedGridmap> LoadStoredGridmap(ServerContext& context,
+                                                        const map::MapSnapshot& snapshot) {
+  absl::StatusOr<storage::GridmapBlob> blob = context.store->LoadGridmap(snapshot.id());
+  if (absl::IsNotFound(blob.status())) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "map ", snapshot.info().name(), " has no gridmap yet: upload one"));
+  }
+  RETURN_IF_ERROR(blob.status());
+  gr2to::GridmapSource source;
+  source.yaml = blob->yaml;
+  source.data = blob->data;
+  const v1::GridmapInfo& info = blob->info;
+  source.occupancy_array = info.format() == v1::GRIDMAP_FORMAT_OCCUPANCY_ARRAY;
+  source.width = info.width();
+  source.height = info.height();
+  source.resolution = info.resolution();
+  source.origin_x = info.origin().x();
+  source.origin_y = info.origin().y();
+  source.origin_yaw = info.origin().yaw();
+  return gr2to::DecodeGridmap(source, gr2to::WithDefaults(context.config.gr2to()));
+}
+
 absl::StatusOr<v1::CreateMapResponse> HandleCreateMap(ServerContext& context,
                                                       const v1::CreateMapRequest& request) {
   ASSIGN_OR_RETURN(core::SnapshotPtr snapshot,
@@ -212,25 +234,7 @@ absl::StatusOr<v1::GetTopologyResponse> HandleGetTopology(
 absl::StatusOr<v1::RenderMapResponse> HandleRenderMap(ServerContext& context,
                                                       const v1::RenderMapRequest& request) {
   ASSIGN_OR_RETURN(core::SnapshotPtr snapshot, context.maps->Get(request.map()));
-  absl::StatusOr<storage::GridmapBlob> blob = context.store->LoadGridmap(snapshot->id());
-  if (absl::IsNotFound(blob.status())) {
-    return absl::FailedPreconditionError(absl::StrCat(
-        "map ", snapshot->info().name(), " has no gridmap to draw yet: upload one"));
-  }
-  RETURN_IF_ERROR(blob.status());
-  gr2to::GridmapSource source;
-  source.yaml = blob->yaml;
-  source.data = blob->data;
-  const v1::GridmapInfo& info = blob->info;
-  source.occupancy_array = info.format() == v1::GRIDMAP_FORMAT_OCCUPANCY_ARRAY;
-  source.width = info.width();
-  source.height = info.height();
-  source.resolution = info.resolution();
-  source.origin_x = info.origin().x();
-  source.origin_y = info.origin().y();
-  source.origin_yaw = info.origin().yaw();
-  ASSIGN_OR_RETURN(gr2to::DecodedGridmap decoded,
-                   gr2to::DecodeGridmap(source, gr2to::WithDefaults(context.config.gr2to())));
+  ASSIGN_OR_RETURN(gr2to::DecodedGridmap decoded, LoadStoredGridmap(context, *snapshot));
 
   gr2to::RenderInput input;
   input.grid = &decoded.grid;

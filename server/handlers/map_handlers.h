@@ -10,8 +10,14 @@
 #include "absl/status/statusor.h"
 #include "hyselam/v1/map_service.pb.h"
 #include "server/core/server_context.h"
+#include "server/gr2to/decode.h"
 
 namespace hyselam::handlers {
+
+// The map's stored gridmap, decoded again. FAILED_PRECONDITION when the map
+// has none.
+absl::StatusOr<gr2to::DecodedGridmap> LoadStoredGridmap(core::ServerContext& context,
+                                                        const map::MapSnapshot& snapshot);
 
 using core::ServerContext;
 

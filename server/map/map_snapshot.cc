@@ -1,6 +1,7 @@
 #include "server/map/map_snapshot.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <set>
 
@@ -283,6 +284,24 @@ std::string DisplayName(const v1::Place& place) {
   }
   if (!place.words().empty()) return place.words(0).text();
   return place.id();
+}
+
+std::string PlaceInWords(const v1::Place& place) {
+  if (place.words().empty()) {
+    const char* kind = place.kind() == v1::PLACE_KIND_CORRIDOR ? "corridor"
+                       : place.kind() == v1::PLACE_KIND_VIRTUAL ? "spot"
+                                                                : "room";
+    return absl::StrCat("the unnamed ", kind, " ", place.id());
+  }
+  const std::string name = DisplayName(place);
+  // Proper names and codes stand alone; common nouns take an article.
+  const bool proper = std::isupper(static_cast<unsigned char>(name[0])) ||
+                      name.find('\'') != std::string::npos ||
+                      std::any_of(name.begin(), name.end(), [](char c) {
+                        return std::isdigit(static_cast<unsigned char>(c)) ||
+                               std::isupper(static_cast<unsigned char>(c));
+                      });
+  return proper ? name : "the " + name;
 }
 
 }  // namespace hyselam::map

@@ -126,6 +126,11 @@ class MapSnapshot {
 // its id.
 std::string DisplayName(const v1::Place& place);
 
+// A place as a sentence names it: "John's office", "room 204", "the
+// kitchen"; an unnamed place by its kind and id ("the unnamed room
+// pl_3f2a...").
+std::string PlaceInWords(const v1::Place& place);
+
 }  // namespace hyselam::map
 
 #endif  // HYSELAM_SERVER_MAP_MAP_SNAPSHOT_H_

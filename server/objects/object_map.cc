@@ -6,6 +6,7 @@
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "server/common/text.h"
 #include "server/common/time_util.h"
@@ -61,14 +62,7 @@ bool Fixed(const std::string& type) {
   return kFixed.count(type) > 0;
 }
 
-std::string PlaceText(const v1::Place& place) {
-  const std::string name = map::DisplayName(place);
-  const bool proper = !name.empty() &&
-                      (std::isupper(static_cast<unsigned char>(name[0])) ||
-                       name.find('\'') != std::string::npos ||
-                       std::any_of(name.begin(), name.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); }));
-  return proper ? name : "the " + name;
-}
+std::string PlaceText(const v1::Place& place) { return map::PlaceInWords(place); }
 
 }  // namespace
 
@@ -389,7 +383,14 @@ FillResult FillMap(const map::MapSnapshot& snapshot, const Dictionary& dictionar
   // The place this message talks about: objects said to be in it, and the
   // supports they stand on.
   std::string context_place;
+  // Objects whose place is pending: facts relating to them wait with them.
+  std::set<std::string> waiting;
   for (const v1::ObjectFact& fact : facts) {
+    if (!fact.target_is_place() && waiting.count(Key(fact.target()))) {
+      waiting.insert(Key(fact.object()));
+      result.pending.push_back(fact);
+      continue;
+    }
     const int copies = std::clamp(fact.count(), 1, 20);
     v1::Relation relation;
     relation.set_word(fact.relation());
@@ -397,6 +398,7 @@ FillResult FillMap(const map::MapSnapshot& snapshot, const Dictionary& dictionar
     if (fact.target_is_place()) {
       std::string place_id;
       if (!resolve_place(fact.target(), &place_id)) {
+        waiting.insert(Key(fact.object()));
         result.pending.push_back(fact);
         continue;
       }
@@ -466,6 +468,93 @@ FillResult FillMap(const map::MapSnapshot& snapshot, const Dictionary& dictionar
   }
   for (auto& [id, object] : changed) result.objects.push_back(std::move(object));
   return result;
+}
+
+absl::StatusOr<const v1::ObjectInstance*> ResolveObject(const map::MapSnapshot& snapshot,
+                                                       absl::string_view ref) {
+  if (ref.empty()) return absl::InvalidArgumentError("no object given");
+  if (const v1::ObjectInstance* object = snapshot.FindObject(ref)) return object;
+  std::vector<const v1::ObjectInstance*> named;
+  for (const auto& [id, object] : snapshot.objects()) {
+    if (Key(object.name()) == Key(ref)) named.push_back(&object);
+  }
+  if (named.empty()) {
+    return absl::NotFoundError(absl::StrCat("no object '", ref, "' on map ",
+                                            snapshot.info().name()));
+  }
+  if (named.size() > 1) {
+    std::vector<std::string> candidates;
+    for (const v1::ObjectInstance* object : named) {
+      candidates.push_back(absl::StrCat(object->id(), " (", LocationOf(snapshot, *object).sentence, ")"));
+    }
+    return absl::InvalidArgumentError(absl::StrCat("'", ref, "' names ", named.size(),
+                                                   " objects: ", absl::StrJoin(candidates, ", ")));
+  }
+  return named.front();
+}
+
+std::vector<const v1::ObjectInstance*> ObjectsOfType(const map::MapSnapshot& snapshot,
+                                                     const Dictionary& dictionary,
+                                                     absl::string_view type) {
+  const std::vector<std::string> types = dictionary.TypesFor(type);
+  std::vector<const v1::ObjectInstance*> out;
+  for (const auto& [id, object] : snapshot.objects()) {
+    if (std::find(types.begin(), types.end(), object.type()) != types.end()) {
+      out.push_back(&object);
+    }
+  }
+  return out;
+}
+
+std::vector<const v1::ObjectInstance*> ObjectsNear(const map::MapSnapshot& snapshot, Vec2 p,
+                                                   double radius) {
+  std::vector<const v1::ObjectInstance*> out;
+  for (const auto& [id, object] : snapshot.objects()) {
+    bool near = false;
+    if (object.has_position()) {
+      near = Distance(map::ToVec2(object.position()), p) <= radius;
+    } else {
+      const Location location = LocationOf(snapshot, object);
+      if (location.place != nullptr) {
+        near = Distance(map::ToVec2(location.place->center()), p) <= radius ||
+               PointInPolygon(map::ToVecs(location.place->polygon()), p);
+      }
+    }
+    if (near) out.push_back(&object);
+  }
+  return out;
+}
+
+absl::Status ValidateRelations(const map::MapSnapshot& snapshot, const std::string& object_id,
+                               const std::vector<v1::Relation>& relations) {
+  for (const v1::Relation& relation : relations) {
+    if (relation.word() == v1::RELATION_WORD_UNSPECIFIED ||
+        !v1::RelationWord_IsValid(relation.word())) {
+      return absl::InvalidArgumentError("a relation has no relation word");
+    }
+    switch (relation.target_case()) {
+      case v1::Relation::kPlaceId:
+        if (snapshot.FindPlace(relation.place_id()) == nullptr) {
+          return absl::NotFoundError(absl::StrCat("unknown place ", relation.place_id()));
+        }
+        break;
+      case v1::Relation::kObjectId:
+        if (relation.object_id() == object_id) {
+          return absl::InvalidArgumentError("an object cannot be related to itself");
+        }
+        if (snapshot.FindObject(relation.object_id()) == nullptr) {
+          return absl::NotFoundError(absl::StrCat("unknown object ", relation.object_id()));
+        }
+        break;
+      default:
+        return absl::InvalidArgumentError("a relation has no target place or object");
+    }
+  }
+  if (MakesCycle(snapshot, object_id, relations)) {
+    return absl::InvalidArgumentError(
+        "those relations make a cycle: an object cannot rest, even indirectly, on itself");
+  }
+  return absl::OkStatus();
 }
 
 }  // namespace hyselam::objects

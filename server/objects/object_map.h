@@ -95,6 +95,27 @@ Location LocationOf(const map::MapSnapshot& snapshot, const v1::ObjectInstance& 
 std::vector<const v1::ObjectInstance*> ObjectsIn(const map::MapSnapshot& snapshot,
                                                  const std::string& place_id);
 
+// An object by id, or by name when exactly one object has it. NOT_FOUND, or
+// INVALID_ARGUMENT listing the candidates when the name is ambiguous.
+absl::StatusOr<const v1::ObjectInstance*> ResolveObject(const map::MapSnapshot& snapshot,
+                                                       absl::string_view ref);
+
+// The objects of a type: its synonyms and, for a category, every type in it.
+std::vector<const v1::ObjectInstance*> ObjectsOfType(const map::MapSnapshot& snapshot,
+                                                     const Dictionary& dictionary,
+                                                     absl::string_view type);
+
+// Objects within `radius` of `p`: by their position when known, else by the
+// centre of the place their chain ends in (or that place containing p).
+std::vector<const v1::ObjectInstance*> ObjectsNear(const map::MapSnapshot& snapshot, Vec2 p,
+                                                   double radius);
+
+// Checks relations given through the API: a known word, a target that is a
+// place or an object on the map (not the object itself), no support cycle.
+// INVALID_ARGUMENT or NOT_FOUND saying which relation is wrong.
+absl::Status ValidateRelations(const map::MapSnapshot& snapshot, const std::string& object_id,
+                               const std::vector<v1::Relation>& relations);
+
 // Words for a relation: "on", "next to", "in front of"...
 std::string RelationText(v1::RelationWord word);
 v1::RelationWord SupportOf(const v1::ObjectInstance& object, std::string* target_id, bool* is_place);

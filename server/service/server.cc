@@ -60,8 +60,8 @@ absl::StatusOr<std::unique_ptr<HyselamServer>> HyselamServer::Start(
   parts.map_service = std::make_unique<MapServiceImpl>(&context);
   parts.place_service = std::make_unique<PlaceServiceImpl>(&context);
   parts.robot_service = std::make_unique<RobotServiceImpl>(&context);
-  parts.conversation_service = std::make_unique<ConversationServiceImpl>();
-  parts.object_service = std::make_unique<ObjectServiceImpl>();
+  parts.conversation_service = std::make_unique<ConversationServiceImpl>(&context);
+  parts.object_service = std::make_unique<ObjectServiceImpl>(&context);
   parts.localization_service = std::make_unique<LocalizationServiceImpl>();
 
   grpc::EnableDefaultHealthCheckService(true);

@@ -4,7 +4,9 @@
 
 #include "absl/strings/str_cat.h"
 #include "server/common/logging.h"
+#include "server/handlers/conversation_handlers.h"
 #include "server/handlers/map_handlers.h"
+#include "server/handlers/object_handlers.h"
 #include "server/handlers/place_handlers.h"
 #include "server/handlers/robot_handlers.h"
 #include "server/service/grpc_status.h"
@@ -189,5 +191,24 @@ grpc::Status RobotServiceImpl::StreamPoses(grpc::ServerContext*,
   }
   return grpc::Status::OK;
 }
+
+// --- ConversationService -------------------------------------------------
+
+HYSELAM_UNARY(ConversationServiceImpl, Parse)
+HYSELAM_UNARY(ConversationServiceImpl, Converse)
+HYSELAM_UNARY(ConversationServiceImpl, UndoMerge)
+HYSELAM_UNARY(ConversationServiceImpl, ListDescriptions)
+
+// --- ObjectService ---------------------------------------------------------
+
+HYSELAM_UNARY(ObjectServiceImpl, AddObject)
+HYSELAM_UNARY(ObjectServiceImpl, GetObject)
+HYSELAM_UNARY(ObjectServiceImpl, ListObjects)
+HYSELAM_UNARY(ObjectServiceImpl, LocateObject)
+HYSELAM_UNARY(ObjectServiceImpl, ObjectsNear)
+HYSELAM_UNARY(ObjectServiceImpl, MoveObject)
+HYSELAM_UNARY(ObjectServiceImpl, RemoveObject)
+HYSELAM_UNARY(ObjectServiceImpl, ListDictionary)
+HYSELAM_UNARY(ObjectServiceImpl, PutDictionaryEntry)
 
 }  // namespace hyselam::service

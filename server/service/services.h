@@ -111,10 +111,52 @@ class RobotServiceImpl final : public v1::RobotService::Service {
   ServerContext* const context_;
 };
 
-// Services whose RPCs later issues fill in: every method answers
-// UNIMPLEMENTED through the generated base classes.
-class ConversationServiceImpl final : public v1::ConversationService::Service {};
-class ObjectServiceImpl final : public v1::ObjectService::Service {};
+class ConversationServiceImpl final : public v1::ConversationService::Service {
+ public:
+  explicit ConversationServiceImpl(ServerContext* context) : context_(context) {}
+
+  grpc::Status Parse(grpc::ServerContext*, const v1::ParseRequest*,
+                     v1::ParseResponse*) override;
+  grpc::Status Converse(grpc::ServerContext*, const v1::ConverseRequest*,
+                        v1::ConverseResponse*) override;
+  grpc::Status UndoMerge(grpc::ServerContext*, const v1::UndoMergeRequest*,
+                         v1::UndoMergeResponse*) override;
+  grpc::Status ListDescriptions(grpc::ServerContext*, const v1::ListDescriptionsRequest*,
+                                v1::ListDescriptionsResponse*) override;
+
+ private:
+  ServerContext* const context_;
+};
+
+class ObjectServiceImpl final : public v1::ObjectService::Service {
+ public:
+  explicit ObjectServiceImpl(ServerContext* context) : context_(context) {}
+
+  grpc::Status AddObject(grpc::ServerContext*, const v1::AddObjectRequest*,
+                         v1::AddObjectResponse*) override;
+  grpc::Status GetObject(grpc::ServerContext*, const v1::GetObjectRequest*,
+                         v1::GetObjectResponse*) override;
+  grpc::Status ListObjects(grpc::ServerContext*, const v1::ListObjectsRequest*,
+                           v1::ListObjectsResponse*) override;
+  grpc::Status LocateObject(grpc::ServerContext*, const v1::LocateObjectRequest*,
+                            v1::LocateObjectResponse*) override;
+  grpc::Status ObjectsNear(grpc::ServerContext*, const v1::ObjectsNearRequest*,
+                           v1::ObjectsNearResponse*) override;
+  grpc::Status MoveObject(grpc::ServerContext*, const v1::MoveObjectRequest*,
+                          v1::MoveObjectResponse*) override;
+  grpc::Status RemoveObject(grpc::ServerContext*, const v1::RemoveObjectRequest*,
+                            v1::RemoveObjectResponse*) override;
+  grpc::Status ListDictionary(grpc::ServerContext*, const v1::ListDictionaryRequest*,
+                              v1::ListDictionaryResponse*) override;
+  grpc::Status PutDictionaryEntry(grpc::ServerContext*, const v1::PutDictionaryEntryRequest*,
+                                  v1::PutDictionaryEntryResponse*) override;
+
+ private:
+  ServerContext* const context_;
+};
+
+// A service a later issue fills in: every method answers UNIMPLEMENTED
+// through the generated base class.
 class LocalizationServiceImpl final : public v1::LocalizationService::Service {};
 
 }  // namespace hyselam::service

@@ -1,0 +1,7 @@
+add_library(hyselam_conversation STATIC
+  answers.cc
+  statements.cc
+)
+target_link_libraries(hyselam_conversation PUBLIC
+  hyselam_map hyselam_objects hyselam_gr2to hyselam_storage
+  absl::strings absl::str_format)

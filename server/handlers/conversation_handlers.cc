@@ -1,0 +1,655 @@
+#include "server/handlers/conversation_handlers.h"
+
+#include <algorithm>
+#include <limits>
+#include <set>
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "server/common/ids.h"
+#include "server/common/status_macros.h"
+#include "server/common/text.h"
+#include "server/conversation/answers.h"
+#include "server/conversation/statements.h"
+#include "server/handlers/map_handlers.h"
+#include "server/handlers/object_handlers.h"
+#include "server/language/parser.h"
+#include "server/map/description_merge.h"
+#include "server/map/edits.h"
+#include "server/merge/topo_merge.h"
+#include "server/objects/object_map.h"
+
+namespace hyselam::handlers {
+namespace {
+
+using conversation::Speaker;
+using conversation::StatementResult;
+using core::SnapshotPtr;
+using map::MapSnapshot;
+
+constexpr char kMerged[] = "merged";
+constexpr char kApplied[] = "applied";
+constexpr char kPending[] = "pending";
+constexpr char kRefused[] = "refused";
+constexpr char kUndone[] = "undone";
+
+absl::Status CheckText(const ServerContext& context, const std::string& text) {
+  if (std::all_of(text.begin(), text.end(),
+                  [](char c) { return absl::ascii_isspace(static_cast<unsigned char>(c)); })) {
+    return absl::InvalidArgumentError("the text is empty");
+  }
+  const int64_t limit = context.config.limits().max_text_bytes();
+  if (static_cast<int64_t>(text.size()) > limit) {
+    return absl::ResourceExhaustedError(absl::StrFormat(
+        "the text is %d bytes; messages are limited to %d bytes", text.size(), limit));
+  }
+  return ValidateText(text, "the text");
+}
+
+v1::Effect MakeEffect(v1::Effect::Kind kind, std::string message) {
+  v1::Effect effect;
+  effect.set_kind(kind);
+  effect.set_message(std::move(message));
+  return effect;
+}
+
+storage::MapChange NoChange(const MapSnapshot& snapshot) {
+  storage::MapChange change;
+  change.base_version = snapshot.version();
+  return change;
+}
+
+// True when a description says something that can place it on the map: the
+// robot's own place, directions, sizes or connections.
+bool CanBePlaced(const v1::HumanGraph& graph) {
+  if (!graph.robot_place().empty() || graph.connections_size() > 0) return true;
+  for (const v1::HumanPlace& place : graph.places()) {
+    if (place.direction() != v1::DIRECTION_UNSPECIFIED || place.has_size() ||
+        place.robot_is_here()) {
+      return true;
+    }
+  }
+  return false;
+}
+
+std::vector<std::string> PlaceNames(const v1::HumanGraph& graph) {
+  std::vector<std::string> names;
+  for (const v1::HumanPlace& place : graph.places()) names.push_back(place.name());
+  return names;
+}
+
+// One Converse call: the speaker, the map as it evolves, and the response
+// being built.
+class Conversation {
+ public:
+  Conversation(ServerContext& context, SnapshotPtr snapshot, Speaker speaker,
+               const v1::ConverseRequest& request, v1::ConverseResponse* response)
+      : context_(context),
+        map_id_(snapshot->id()),
+        latest_(std::move(snapshot)),
+        speaker_(std::move(speaker)),
+        request_(request),
+        response_(response) {}
+
+  absl::Status Run(const v1::ParseResult& parse) {
+    if (parse.has_description() && parse.description().places_size() > 0) {
+      RETURN_IF_ERROR(Describe(parse.description()));
+    }
+    for (const v1::Naming& naming : parse.namings()) {
+      RETURN_IF_ERROR(ApplyStatement([&](const MapSnapshot& snapshot) {
+        return conversation::NameHere(snapshot, naming, speaker_);
+      }));
+    }
+    for (const v1::VirtualPlaceStatement& statement : parse.virtual_places()) {
+      const std::string id = NewId(kPlaceIdPrefix);
+      RETURN_IF_ERROR(ApplyStatement([&](const MapSnapshot& snapshot) {
+        return conversation::AddVirtualPlace(snapshot, statement, speaker_, id);
+      }));
+    }
+    for (const v1::GlassWallStatement& statement : parse.glass_walls()) {
+      RETURN_IF_ERROR(GlassWall(statement));
+    }
+    if (names_changed_) RETURN_IF_ERROR(RetryPending());
+    if (!parse.objects().empty()) {
+      RETURN_IF_ERROR(Objects({parse.objects().begin(), parse.objects().end()}));
+    }
+    for (const v1::Confirmation& confirmation : parse.confirmations()) {
+      RETURN_IF_ERROR(Confirm(confirmation));
+    }
+    if (!parse.questions().empty()) {
+      conversation::AnswerContext answers;
+      answers.snapshot = latest_.get();
+      const objects::Dictionary& dictionary = Dictionary();
+      answers.dictionary = &dictionary;
+      answers.speaker = speaker_;
+      for (const v1::RobotState& state : context_.robots->List(map_id_)) {
+        for (const v1::RobotPose& pose : state.poses()) {
+          if (pose.map_id() == map_id_) {
+            answers.robots.push_back({state.robot().id(), state.robot().name(), pose});
+          }
+        }
+      }
+      for (const v1::Question& question : parse.questions()) {
+        Add(conversation::Answer(answers, question));
+      }
+    }
+    for (const v1::Mission& mission : parse.missions()) {
+      *response_->add_missions() = mission;
+      Add(MakeEffect(v1::Effect::KIND_NOTE,
+                     absl::StrCat("I passed the mission on to the planners (",
+                                  mission.goals_size(), " goal",
+                                  mission.goals_size() == 1 ? "" : "s", ").")));
+    }
+    Reply(parse);
+    response_->set_map_version(latest_->version());
+    return absl::OkStatus();
+  }
+
+  // "No, that is wrong" and UndoMerge: restores what merge `version`
+  // changed.
+  static absl::StatusOr<v1::UndoMergeResponse> Undo(ServerContext& context,
+                                                    const std::string& map,
+                                                    int64_t version);
+
+ private:
+  void Add(v1::Effect effect) { *response_->add_effects() = std::move(effect); }
+
+  absl::Status Commit(const core::MapRegistry::Mutation& mutation) {
+    ASSIGN_OR_RETURN(latest_, context_.maps->Mutate(map_id_, mutation));
+    return absl::OkStatus();
+  }
+
+  template <typename Compute>
+  absl::Status ApplyStatement(Compute compute) {
+    StatementResult result;
+    RETURN_IF_ERROR(Commit([&](const MapSnapshot& snapshot) -> absl::StatusOr<storage::MapChange> {
+      result = compute(snapshot);
+      return result.change;
+    }));
+    if (!map::IsEmpty(result.change)) names_changed_ = true;
+    Add(std::move(result.effect));
+    return absl::OkStatus();
+  }
+
+  v1::StoredDescription NewDescription() const {
+    v1::StoredDescription told;
+    told.set_id(NewId(kDescriptionIdPrefix));
+    told.set_text(request_.text());
+    told.set_speaker(speaker_.who);
+    return told;
+  }
+
+  absl::Status Describe(const v1::HumanGraph& graph) {
+    v1::StoredDescription told = NewDescription();
+    *told.mutable_graph() = graph;
+
+    // Places the map already knows by name: only their words change.
+    std::optional<StatementResult> known;
+    RETURN_IF_ERROR(Commit([&](const MapSnapshot& snapshot) -> absl::StatusOr<storage::MapChange> {
+      if (CanBePlaced(graph) && graph.places_size() > 1) return NoChange(snapshot);
+      known = conversation::DescribeKnownPlaces(snapshot, graph, speaker_);
+      return known.has_value() ? known->change : NoChange(snapshot);
+    }));
+    if (known.has_value()) {
+      names_changed_ |= !map::IsEmpty(known->change);
+      Add(std::move(known->effect));
+      told.set_status(kApplied);
+      return context_.store->PutDescription(map_id_, told);
+    }
+    if (!CanBePlaced(graph)) {
+      const std::string reason = absl::StrCat(
+          "I do not know where ", conversation::JoinWords(PlaceNames(graph)),
+          " is on this map yet");
+      Add(MakeEffect(v1::Effect::KIND_PENDING,
+                     absl::StrCat(reason,
+                                  ": I will remember what you said and use it once a place "
+                                  "gets that name (name it where a robot stands in it, or "
+                                  "describe where it is).")));
+      told.set_status(kPending);
+      told.set_reason(reason);
+      return context_.store->PutDescription(map_id_, told);
+    }
+
+    map::MergeRequest merge_request;
+    merge_request.graph = graph;
+    merge_request.pose = speaker_.pose;
+    merge_request.speaker = speaker_.who;
+    merge_request.description_id = told.id();
+    merge_request.text = request_.text();
+    const config::MergeOptions options = merge::WithDefaults(context_.config.merge());
+    std::optional<map::DescriptionMerge> merged;
+    absl::Status refused;
+    RETURN_IF_ERROR(Commit([&](const MapSnapshot& snapshot) -> absl::StatusOr<storage::MapChange> {
+      absl::StatusOr<map::DescriptionMerge> result =
+          map::MergeDescription(snapshot, merge_request, options);
+      if (absl::IsFailedPrecondition(result.status())) {
+        refused = result.status();
+        return NoChange(snapshot);
+      }
+      RETURN_IF_ERROR(result.status());
+      merged = *std::move(result);
+      if (map::IsEmpty(merged->change)) {
+        merged->report.set_version(0);
+        return merged->change;
+      }
+      v1::StoredDescription stored = told;
+      stored.set_status(kMerged);
+      *stored.mutable_merge() = merged->report;
+      merged->change.told = std::move(stored);
+      return merged->change;
+    }));
+    if (!refused.ok()) {
+      Add(MakeEffect(v1::Effect::KIND_CONFLICT,
+                     absl::StrCat("I could not merge your description: ", refused.message(),
+                                  ".")));
+      response_->mutable_merge()->add_conflicts(std::string(refused.message()));
+      told.set_status(kRefused);
+      told.set_reason(std::string(refused.message()));
+      return context_.store->PutDescription(map_id_, told);
+    }
+    const v1::MergeReport& report = merged->report;
+    *response_->mutable_merge() = report;
+    std::vector<std::string> named;
+    v1::Effect stored = MakeEffect(v1::Effect::KIND_STORED, "");
+    for (const v1::MergeMatch& match : report.matches()) {
+      if (match.place_ids().empty()) continue;
+      named.push_back(match.human_place());
+      for (const std::string& id : match.place_ids()) stored.add_place_ids(id);
+      for (const std::string& disagreement : match.disagreements()) {
+        Add(MakeEffect(v1::Effect::KIND_NOTE,
+                       absl::StrCat("About ", match.human_place(), ": ", disagreement, ".")));
+      }
+    }
+    if (!named.empty()) {
+      names_changed_ = true;
+      stored.set_message(absl::StrCat(
+          "From your description I named ", named.size(), named.size() == 1 ? " place: " : " places: ",
+          conversation::JoinWords(named),
+          report.anchored() ? "" : " (without knowing where I stand, so with less confidence)",
+          ". Say \"yes, that is right\" to confirm."));
+      Add(std::move(stored));
+    }
+    for (const std::string& conflict : report.conflicts()) {
+      Add(MakeEffect(v1::Effect::KIND_CONFLICT, absl::StrCat(conflict, ".")));
+    }
+    if (!merged->unmatched.empty()) {
+      Add(MakeEffect(v1::Effect::KIND_PENDING,
+                     absl::StrCat("I could not find ", conversation::JoinWords(merged->unmatched),
+                                  " on the map.")));
+    }
+    if (map::IsEmpty(merged->change)) {
+      told.set_status(kPending);
+      told.set_reason("nothing of the description matched the map");
+      *told.mutable_merge() = report;
+      return context_.store->PutDescription(map_id_, told);
+    }
+    return absl::OkStatus();
+  }
+
+  absl::Status GlassWall(const v1::GlassWallStatement& statement) {
+    if (!speaker_.pose.has_value()) {
+      Add(MakeEffect(v1::Effect::KIND_CONFLICT,
+                     "I cannot place the glass wall: I do not know where I am on this map."));
+      return absl::OkStatus();
+    }
+    absl::StatusOr<gr2to::DecodedGridmap> decoded = LoadStoredGridmap(context_, *latest_);
+    if (absl::IsFailedPrecondition(decoded.status())) {
+      Add(MakeEffect(v1::Effect::KIND_CONFLICT,
+                     absl::StrCat("I cannot place the glass wall: ", decoded.status().message(),
+                                  ".")));
+      return absl::OkStatus();
+    }
+    RETURN_IF_ERROR(decoded.status());
+    const v1::Pose2D& pose = speaker_.pose->pose();
+    const v1::Place* place = latest_->PlaceAt({pose.x(), pose.y()});
+    if (place == nullptr) {
+      Add(MakeEffect(v1::Effect::KIND_CONFLICT,
+                     "I cannot place the glass wall: my pose is outside every place."));
+      return absl::OkStatus();
+    }
+    const gr2to::OccupancyGrid& grid = decoded->grid;
+    const map::TopologyData* topology = latest_->topology();
+    const std::set<int> vertices(place->vertices().begin(), place->vertices().end());
+    const std::vector<Vec2> polygon = map::ToVecs(place->polygon());
+    const bool by_labels = topology != nullptr && !vertices.empty() &&
+                           topology->frame.width == grid.frame.width &&
+                           topology->frame.height == grid.frame.height;
+    auto in_place = [&](GridCell cell) {
+      if (by_labels) {
+        return vertices.count(topology->labels[static_cast<size_t>(cell.row) * grid.frame.width +
+                                               cell.col]) > 0;
+      }
+      return PointInPolygon(polygon, grid.frame.CellCenter(cell));
+    };
+    absl::StatusOr<gr2to::GlassWall> wall = gr2to::FindGlassWall(
+        grid, in_place, {pose.x(), pose.y()},
+        conversation::BearingOf(statement.direction(), pose.yaw()));
+    if (!wall.ok()) {
+      Add(MakeEffect(v1::Effect::KIND_CONFLICT,
+                     absl::StrCat("I looked for the glass wall but ", wall.status().message(),
+                                  ".")));
+      return absl::OkStatus();
+    }
+    const std::string place_id = place->id();
+    return ApplyStatement([&](const MapSnapshot& snapshot) {
+      return conversation::AddGlassWall(snapshot, place_id, *wall);
+    });
+  }
+
+  const objects::Dictionary& Dictionary() {
+    if (!dictionary_.has_value()) dictionary_.emplace(LoadDictionary(context_));
+    return *dictionary_;
+  }
+
+  // FillMap, committed; new dictionary entries stored after the commit.
+  absl::StatusOr<objects::FillResult> FillObjects(const std::vector<v1::ObjectFact>& facts) {
+    const objects::Dictionary& dictionary = Dictionary();
+    objects::FillResult fill;
+    RETURN_IF_ERROR(Commit([&](const MapSnapshot& snapshot) -> absl::StatusOr<storage::MapChange> {
+      fill = objects::FillMap(snapshot, dictionary, facts, speaker_.who,
+                              [] { return NewId(kObjectIdPrefix); });
+      storage::MapChange change = NoChange(snapshot);
+      change.delta.set_cause("objects");
+      for (const v1::ObjectInstance& object : fill.objects) {
+        *change.delta.add_objects_changed() = object;
+      }
+      return change;
+    }));
+    for (const v1::GenericObject& entry : fill.new_entries) {
+      RETURN_IF_ERROR(context_.store->PutDictionaryEntry(entry));
+    }
+    if (!fill.new_entries.empty()) dictionary_.reset();
+    return fill;
+  }
+
+  absl::Status Objects(const std::vector<v1::ObjectFact>& facts) {
+    ASSIGN_OR_RETURN(objects::FillResult fill, FillObjects(facts));
+    if (!fill.stored.empty()) {
+      v1::Effect effect = MakeEffect(
+          v1::Effect::KIND_STORED,
+          absl::StrCat("Noted: ", conversation::JoinWords(fill.stored), "."));
+      for (const v1::ObjectInstance& object : fill.objects) effect.add_object_ids(object.id());
+      Add(std::move(effect));
+    }
+    for (const std::string& conflict : fill.conflicts) {
+      Add(MakeEffect(v1::Effect::KIND_CONFLICT, absl::StrCat("But ", conflict, ".")));
+    }
+    if (!fill.pending.empty()) {
+      std::vector<std::string> places;
+      for (const v1::ObjectFact& fact : fill.pending) {
+        if (fact.target_is_place() &&
+            std::find(places.begin(), places.end(), fact.target()) == places.end()) {
+          places.push_back(fact.target());
+        }
+      }
+      const std::string reason =
+          absl::StrCat("I know no place called ", conversation::JoinWords(places), " yet");
+      Add(MakeEffect(v1::Effect::KIND_PENDING,
+                     absl::StrCat(reason, ": I will put what is there on the map once a place "
+                                          "has that name.")));
+      v1::StoredDescription told = NewDescription();
+      told.set_status(kPending);
+      told.set_reason(reason);
+      for (const v1::ObjectFact& fact : fill.pending) *told.add_pending_objects() = fact;
+      RETURN_IF_ERROR(context_.store->PutDescription(map_id_, told));
+    }
+    return absl::OkStatus();
+  }
+
+  // Pending descriptions and object facts whose place names now exist.
+  absl::Status RetryPending() {
+    ASSIGN_OR_RETURN(std::vector<v1::StoredDescription> told,
+                     context_.store->ListDescriptions(map_id_));
+    for (v1::StoredDescription& description : told) {
+      if (description.status() != kPending) continue;
+      bool changed = false;
+      if (description.graph().places_size() > 0 && !description.has_merge()) {
+        std::optional<StatementResult> known;
+        RETURN_IF_ERROR(
+            Commit([&](const MapSnapshot& snapshot) -> absl::StatusOr<storage::MapChange> {
+              known = conversation::DescribeKnownPlaces(snapshot, description.graph(), speaker_);
+              return known.has_value() ? known->change : NoChange(snapshot);
+            }));
+        if (known.has_value()) {
+          known->effect.set_message(absl::StrCat("And from what I was told before (\"",
+                                                 description.text(), "\"): ",
+                                                 known->effect.message()));
+          Add(std::move(known->effect));
+          description.clear_graph();
+          changed = true;
+        }
+      }
+      if (!description.pending_objects().empty()) {
+        std::vector<v1::ObjectFact> facts(description.pending_objects().begin(),
+                                          description.pending_objects().end());
+        std::vector<v1::ObjectFact> resolvable;
+        for (const v1::ObjectFact& fact : facts) {
+          if (!fact.target_is_place() || !latest_->FindPlacesByName(fact.target()).empty()) {
+            resolvable.push_back(fact);
+          }
+        }
+        const bool any_place = std::any_of(resolvable.begin(), resolvable.end(),
+                                           [](const v1::ObjectFact& f) { return f.target_is_place(); });
+        if (any_place) {
+          ASSIGN_OR_RETURN(objects::FillResult fill, FillObjects(facts));
+          if (fill.pending.size() < facts.size()) {
+            changed = true;
+            description.clear_pending_objects();
+            for (const v1::ObjectFact& fact : fill.pending) *description.add_pending_objects() = fact;
+            if (!fill.stored.empty()) {
+              v1::Effect effect = MakeEffect(
+                  v1::Effect::KIND_STORED,
+                  absl::StrCat("And from what I was told before: ",
+                               conversation::JoinWords(fill.stored), "."));
+              for (const v1::ObjectInstance& object : fill.objects) {
+                effect.add_object_ids(object.id());
+              }
+              Add(std::move(effect));
+            }
+          }
+        }
+      }
+      if (!changed) continue;
+      const bool done = description.pending_objects().empty() &&
+                        description.graph().places_size() == 0;
+      if (done) {
+        description.set_status(kApplied);
+        description.clear_reason();
+      }
+      RETURN_IF_ERROR(context_.store->PutDescription(map_id_, description));
+    }
+    return absl::OkStatus();
+  }
+
+  absl::Status Confirm(const v1::Confirmation& confirmation) {
+    const int64_t version = conversation::LatestUnconfirmedMerge(*latest_);
+    if (version == 0) {
+      Add(MakeEffect(v1::Effect::KIND_NOTE, "There is nothing waiting for confirmation."));
+      return absl::OkStatus();
+    }
+    if (confirmation.affirmative()) {
+      return ApplyStatement([&](const MapSnapshot& snapshot) {
+        return conversation::ConfirmMerge(snapshot, version);
+      });
+    }
+    absl::StatusOr<v1::UndoMergeResponse> undone = Undo(context_, map_id_, version);
+    if (absl::IsFailedPrecondition(undone.status()) || absl::IsNotFound(undone.status())) {
+      Add(MakeEffect(v1::Effect::KIND_CONFLICT,
+                     absl::StrCat("I could not take the names back: ", undone.status().message(),
+                                  ".")));
+      return absl::OkStatus();
+    }
+    RETURN_IF_ERROR(undone.status());
+    ASSIGN_OR_RETURN(latest_, context_.maps->Get(map_id_));
+    v1::Effect effect = MakeEffect(
+        v1::Effect::KIND_STORED,
+        "Sorry: I took back the names of my last merge. Tell me again, or name each place "
+        "where a robot stands in it.");
+    for (const std::string& id : undone->places_restored()) effect.add_place_ids(id);
+    Add(std::move(effect));
+    return absl::OkStatus();
+  }
+
+  void Reply(const v1::ParseResult& parse) {
+    std::vector<std::string> sentences;
+    for (const v1::Effect& effect : response_->effects()) sentences.push_back(effect.message());
+    std::vector<std::string> unused;
+    for (const v1::NotUnderstood& part : parse.not_understood()) {
+      unused.push_back(absl::StrCat("\"", part.text(), "\"",
+                                    part.reason().empty() ? "" : " (" + part.reason() + ")"));
+    }
+    if (sentences.empty()) {
+      response_->set_reply(
+          unused.empty()
+              ? "Sorry, I did not understand. You can describe places (\"on your left is the "
+                "kitchen\"), name the place I am in (\"this is room 3\"), tell me where things "
+                "are, or ask me where something is."
+              : absl::StrCat("Sorry, I did not understand ", absl::StrJoin(unused, ", "), "."));
+      return;
+    }
+    if (!unused.empty()) {
+      sentences.push_back(absl::StrCat("I did not understand ", absl::StrJoin(unused, ", "), "."));
+    }
+    response_->set_reply(absl::StrJoin(sentences, " "));
+  }
+
+  ServerContext& context_;
+  const std::string map_id_;
+  SnapshotPtr latest_;
+  const Speaker speaker_;
+  const v1::ConverseRequest& request_;
+  v1::ConverseResponse* const response_;
+  std::optional<objects::Dictionary> dictionary_;
+  bool names_changed_ = false;
+};
+
+absl::StatusOr<v1::UndoMergeResponse> Conversation::Undo(ServerContext& context,
+                                                         const std::string& map,
+                                                         int64_t version) {
+  if (version <= 0) return absl::InvalidArgumentError("give the version the merge created");
+  const std::string undo_cause = absl::StrCat("undo of version ", version);
+  v1::UndoMergeResponse response;
+  std::string map_id;
+  ASSIGN_OR_RETURN(
+      SnapshotPtr after,
+      context.maps->Mutate(map, [&](const MapSnapshot& snapshot)
+                                    -> absl::StatusOr<storage::MapChange> {
+        map_id = snapshot.id();
+        if (version > snapshot.version()) {
+          return absl::NotFoundError(absl::StrCat("map ", snapshot.info().name(),
+                                                  " has no version ", version, " yet"));
+        }
+        ASSIGN_OR_RETURN(std::vector<storage::ChangeRecord> records,
+                         context.store->ListChanges(snapshot.id(), version - 1,
+                                                    std::numeric_limits<int>::max()));
+        if (records.empty() || records.front().delta.version() != version) {
+          return absl::NotFoundError(absl::StrCat(
+              "version ", version, " is no longer in the map's history: it cannot be undone"));
+        }
+        const storage::ChangeRecord& merge = records.front();
+        if (merge.delta.cause() != "merge" || !merge.undo.has_value()) {
+          return absl::FailedPreconditionError(absl::StrCat(
+              "version ", version, " was not a merge (it was a change of kind '",
+              merge.delta.cause(), "')"));
+        }
+        const std::vector<std::string> touched = map::TouchedIds(merge.delta);
+        const std::set<std::string> mine(touched.begin(), touched.end());
+        std::vector<std::string> later;
+        for (size_t i = 1; i < records.size(); ++i) {
+          if (records[i].delta.cause() == undo_cause) {
+            return absl::FailedPreconditionError(
+                absl::StrCat("the merge of version ", version, " was undone already"));
+          }
+          for (const std::string& id : map::TouchedIds(records[i].delta)) {
+            if (!mine.count(id)) continue;
+            const v1::Place* place = snapshot.FindPlace(id);
+            std::string what = place != nullptr
+                                   ? absl::StrCat(map::DisplayName(*place), " (", id, ")")
+                                   : id;
+            what += absl::StrCat(" at version ", records[i].delta.version());
+            if (std::find(later.begin(), later.end(), what) == later.end()) later.push_back(what);
+          }
+        }
+        if (!later.empty()) {
+          return absl::FailedPreconditionError(absl::StrCat(
+              "later changes touched what the merge of version ", version,
+              " changed: ", absl::StrJoin(later, ", "),
+              "; undo or edit those by hand first"));
+        }
+        storage::MapChange change;
+        change.base_version = snapshot.version();
+        change.delta = *merge.undo;
+        change.delta.set_cause(undo_cause);
+        for (const v1::Place& place : change.delta.places_changed()) {
+          response.add_places_restored(place.id());
+        }
+        return change;
+      }));
+  response.set_version(after->version());
+  // The description that made the merge is marked undone.
+  absl::StatusOr<std::vector<v1::StoredDescription>> told =
+      context.store->ListDescriptions(map_id);
+  if (told.ok()) {
+    for (v1::StoredDescription& description : *told) {
+      if (description.merge().version() != version || description.status() != kMerged) continue;
+      description.set_status(kUndone);
+      RETURN_IF_ERROR(context.store->PutDescription(map_id, description));
+    }
+  }
+  return response;
+}
+
+}  // namespace
+
+absl::StatusOr<v1::ParseResponse> HandleParse(ServerContext& context,
+                                              const v1::ParseRequest& request) {
+  RETURN_IF_ERROR(CheckText(context, request.text()));
+  v1::ParseResponse response;
+  *response.mutable_result() = language::Parse(request.text());
+  return response;
+}
+
+absl::StatusOr<v1::ConverseResponse> HandleConverse(ServerContext& context,
+                                                    const v1::ConverseRequest& request) {
+  RETURN_IF_ERROR(CheckText(context, request.text()));
+  if (request.map().empty()) return absl::InvalidArgumentError("no map given");
+  ASSIGN_OR_RETURN(SnapshotPtr snapshot, context.maps->Get(request.map()));
+  Speaker speaker;
+  if (!request.robot().empty()) {
+    ASSIGN_OR_RETURN(v1::Robot robot, context.robots->Resolve(request.robot()));
+    speaker.robot_id = robot.id();
+    speaker.robot_name = robot.name();
+    speaker.pose = context.robots->LastPose(robot.id(), *snapshot);
+  }
+  if (!request.user().empty()) RETURN_IF_ERROR(ValidateName(request.user(), "the user"));
+  speaker.who = !request.user().empty() ? request.user() : speaker.robot_name;
+
+  v1::ConverseResponse response;
+  const v1::ParseResult parse = language::Parse(request.text());
+  *response.mutable_parse() = parse;
+  Conversation conversation(context, std::move(snapshot), std::move(speaker), request, &response);
+  RETURN_IF_ERROR(conversation.Run(parse));
+  return response;
+}
+
+absl::StatusOr<v1::UndoMergeResponse> HandleUndoMerge(ServerContext& context,
+                                                      const v1::UndoMergeRequest& request) {
+  if (request.map().empty()) return absl::InvalidArgumentError("no map given");
+  return Conversation::Undo(context, request.map(), request.version());
+}
+
+absl::StatusOr<v1::ListDescriptionsResponse> HandleListDescriptions(
+    ServerContext& context, const v1::ListDescriptionsRequest& request) {
+  ASSIGN_OR_RETURN(SnapshotPtr snapshot, context.maps->Get(request.map()));
+  ASSIGN_OR_RETURN(std::vector<v1::StoredDescription> told,
+                   context.store->ListDescriptions(snapshot->id()));
+  v1::ListDescriptionsResponse response;
+  for (v1::StoredDescription& description : told) {
+    *response.add_descriptions() = std::move(description);
+  }
+  return response;
+}
+
+}  // namespace hyselam::handlers
