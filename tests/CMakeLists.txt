@@ -12,3 +12,8 @@ hyselam_test(cli_integration_test
   SOURCES integration/cli_test.cc
   LIBS hyselam_testing hyselam_proto)
 add_dependencies(cli_integration_test hyselamd hyselam)
+
+hyselam_test(converse_integration_test
+  SOURCES integration/converse_test.cc
+  LIBS hyselam_testing hyselam_proto)
+add_dependencies(converse_integration_test hyselamd hyselam)

@@ -188,7 +188,6 @@ class Conversation {
     // Places the map already knows by name: only their words change.
     std::optional<StatementResult> known;
     RETURN_IF_ERROR(Commit([&](const MapSnapshot& snapshot) -> absl::StatusOr<storage::MapChange> {
-      if (CanBePlaced(graph) && graph.places_size() > 1) return NoChange(snapshot);
       known = conversation::DescribeKnownPlaces(snapshot, graph, speaker_);
       return known.has_value() ? known->change : NoChange(snapshot);
     }));
@@ -557,19 +556,20 @@ absl::StatusOr<v1::UndoMergeResponse> Conversation::Undo(ServerContext& context,
         const std::vector<std::string> touched = map::TouchedIds(merge.delta);
         const std::set<std::string> mine(touched.begin(), touched.end());
         std::vector<std::string> later;
+        std::set<std::string> reported;
         for (size_t i = 1; i < records.size(); ++i) {
           if (records[i].delta.cause() == undo_cause) {
             return absl::FailedPreconditionError(
                 absl::StrCat("the merge of version ", version, " was undone already"));
           }
           for (const std::string& id : map::TouchedIds(records[i].delta)) {
-            if (!mine.count(id)) continue;
+            if (!mine.count(id) || !reported.insert(id).second) continue;
             const v1::Place* place = snapshot.FindPlace(id);
             std::string what = place != nullptr
                                    ? absl::StrCat(map::DisplayName(*place), " (", id, ")")
                                    : id;
             what += absl::StrCat(" at version ", records[i].delta.version());
-            if (std::find(later.begin(), later.end(), what) == later.end()) later.push_back(what);
+            later.push_back(what);
           }
         }
         if (!later.empty()) {

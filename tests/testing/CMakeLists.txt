@@ -1,5 +1,6 @@
 add_library(hyselam_testing STATIC
   process.cc
+  synthetic_description.cc
   synthetic_floor.cc
   temp_dir.cc
   test_context.cc

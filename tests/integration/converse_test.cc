@@ -1,0 +1,292 @@
+// The conversation end to end, through hyselamd and the hyselam CLI: floors
+// and descriptions generated here, uploaded, a robot's pose reported, the
+// description told, and the names read back at each room's centre.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "google/protobuf/util/json_util.h"
+#include "hyselam/v1/conversation_service.pb.h"
+#include "hyselam/v1/map_service.pb.h"
+#include "hyselam/v1/place_service.pb.h"
+#include "server/common/text.h"
+#include "tests/testing/process.h"
+#include "tests/testing/synthetic_description.h"
+#include "tests/testing/synthetic_floor.h"
+#include "tests/testing/temp_dir.h"
+
+namespace hyselam::testing {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+template <typename Message>
+Message FromJson(const RunResult& result) {
+  Message message;
+  auto status = google::protobuf::util::JsonStringToMessage(result.out, &message);
+  EXPECT_TRUE(status.ok()) << status << "\nstdout was:\n" << result.out;
+  return message;
+}
+
+bool HasWord(const v1::Place& place, const std::string& text) {
+  for (const v1::Word& word : place.words()) {
+    if (SameName(word.text(), text)) return true;
+  }
+  return false;
+}
+
+std::string Num(double value) { return std::to_string(value); }
+
+class ConverseTest : public ::testing::Test {
+ protected:
+  void SetUp() override { daemon_ = std::make_unique<Daemon>(dir_.File("h.db"), dir_.path()); }
+  RunResult Hy(const std::vector<std::string>& args) { return Cli(*daemon_, args); }
+
+  // Creates `map` from a generated floor; returns the floor.
+  SyntheticFloor Upload(const std::string& map, const FloorSpec& spec) {
+    SyntheticFloor floor = MakeOfficeFloor(spec);
+    std::ofstream(dir_.File(map + ".pgm"), std::ios::binary) << floor.Pgm();
+    std::ofstream(dir_.File(map + ".yaml")) << floor.Yaml(map + ".pgm");
+    EXPECT_EQ(Hy({"map", "create", map}).exit_code, 0);
+    RunResult upload = Hy({"map", "upload", map, dir_.File(map + ".yaml")});
+    EXPECT_EQ(upload.exit_code, 0) << upload.err;
+    return floor;
+  }
+
+  void Pose(const std::string& map, const std::string& robot, double x, double y, double yaw) {
+    RunResult pose = Hy({"robot", "pose", map, robot, Num(x), Num(y), Num(yaw)});
+    ASSERT_EQ(pose.exit_code, 0) << pose.err;
+  }
+
+  v1::ConverseResponse Tell(const std::string& map, const std::string& robot,
+                            const std::string& text) {
+    std::vector<std::string> args = {"--json", "tell", map};
+    if (!robot.empty()) args.insert(args.end(), {"--robot", robot});
+    args.push_back(text);
+    RunResult told = Hy(args);
+    EXPECT_EQ(told.exit_code, 0) << told.err;
+    return FromJson<v1::ConverseResponse>(told);
+  }
+
+  v1::Place PlaceAt(const std::string& map, Vec2 p) {
+    RunResult at = Hy({"--json", "place", "at", map, Num(p.x), Num(p.y)});
+    EXPECT_EQ(at.exit_code, 0) << at.err;
+    return FromJson<v1::PlaceAtResponse>(at).place();
+  }
+
+  int64_t Version(const std::string& map) {
+    return FromJson<v1::GetMapResponse>(Hy({"--json", "map", "show", map})).map().version();
+  }
+
+  TempDir dir_;
+  std::unique_ptr<Daemon> daemon_;
+};
+
+TEST_F(ConverseTest, GeneratedFloorsGetTheirHumanNamesOnTheRightRooms) {
+  int rooms = 0, named_right = 0;
+  for (int floor_index = 0; floor_index < 8; ++floor_index) {
+    FloorSpec spec;
+    spec.seed = 100 + floor_index;
+    spec.rooms_above = 2 + floor_index % 3;
+    spec.rooms_below = 1 + (floor_index / 2) % 3;
+    spec.furniture = floor_index % 2 == 1;
+    spec.speckle = floor_index % 3 == 2;
+    spec.door_widths = {0.8, 1.0, 0.9};
+    const std::string map = "floor" + std::to_string(floor_index);
+    const SyntheticFloor floor = Upload(map, spec);
+    const FloorDescription description =
+        DescribeFloor(floor, spec.seed, floor_index % DescriptionStyles(), floor_index >= 5);
+    Pose(map, "r1", description.x, description.y, description.yaw);
+    const v1::ConverseResponse told = Tell(map, "r1", description.text);
+    EXPECT_TRUE(told.merge().anchored()) << told.reply();
+    EXPECT_TRUE(told.merge().proven_optimal());
+
+    for (const DescribedRoom& room : description.rooms) {
+      ++rooms;
+      const v1::Place place = PlaceAt(map, room.center);
+      const bool right = HasWord(place, room.name) &&
+                         (room.alias.empty() || HasWord(place, room.alias));
+      named_right += right ? 1 : 0;
+      EXPECT_TRUE(right) << map << ": the room of " << room.name << " got "
+                         << place.ShortDebugString() << "\ntext: " << description.text
+                         << "\nreply: " << told.reply();
+    }
+    RunResult where =
+        Hy({"ask", map, "--robot", "r1", "where is the " + description.object + "?"});
+    ASSERT_EQ(where.exit_code, 0) << where.err;
+    EXPECT_THAT(where.out, HasSubstr(StripArticle(description.object_room))) << description.text;
+  }
+  EXPECT_EQ(named_right, rooms);
+}
+
+TEST_F(ConverseTest, ConfirmUndoAndTheirRefusals) {
+  FloorSpec spec;
+  spec.seed = 7;
+  const SyntheticFloor floor = Upload("office", spec);
+  const FloorDescription description = DescribeFloor(floor, 7, 0, false);
+  Pose("office", "r1", description.x, description.y, description.yaw);
+
+  // Undo restores the unnamed places; a second undo is refused.
+  const v1::ConverseResponse first = Tell("office", "r1", description.text);
+  const int64_t merged = first.merge().version();
+  ASSERT_GT(merged, 0);
+  RunResult undo = Hy({"merge", "undo", "office", std::to_string(merged)});
+  ASSERT_EQ(undo.exit_code, 0) << undo.err;
+  EXPECT_TRUE(PlaceAt("office", description.rooms[0].center).words().empty());
+  RunResult again = Hy({"merge", "undo", "office", std::to_string(merged)});
+  EXPECT_NE(again.exit_code, 0);
+  EXPECT_THAT(again.err, HasSubstr("undone already"));
+  RunResult not_a_merge = Hy({"merge", "undo", "office", "1"});
+  EXPECT_NE(not_a_merge.exit_code, 0);
+
+  // Told again and confirmed: "yes, that is right".
+  const v1::ConverseResponse second = Tell("office", "r1", description.text);
+  const v1::ConverseResponse yes = Tell("office", "r1", "Yes, that is right.");
+  EXPECT_THAT(yes.reply(), HasSubstr("confirmed"));
+  const v1::Place room = PlaceAt("office", description.rooms[0].center);
+  ASSERT_FALSE(room.words().empty());
+  for (const v1::Word& word : room.words()) EXPECT_TRUE(word.confirmed()) << word.text();
+
+  // A later change to a merged place blocks the undo, naming the place.
+  RunResult rename = Hy({"place", "rename", "office", room.id(), "the cafe"});
+  ASSERT_EQ(rename.exit_code, 0) << rename.err;
+  RunResult blocked =
+      Hy({"merge", "undo", "office", std::to_string(second.merge().version())});
+  EXPECT_NE(blocked.exit_code, 0);
+  EXPECT_THAT(blocked.err, HasSubstr(room.id()));
+  EXPECT_THAT(blocked.err, HasSubstr("FAILED_PRECONDITION"));
+}
+
+TEST_F(ConverseTest, DescriptionsWithoutAnAnchorOrAgainstThePoseAreReported) {
+  FloorSpec spec;
+  spec.seed = 9;
+  const SyntheticFloor floor = Upload("office", spec);
+  const FloorDescription description = DescribeFloor(floor, 9, 3, false);
+  const int64_t before = Version("office");
+
+  // No robot: nothing is known about left and right.
+  const v1::ConverseResponse lost = Tell("office", "", description.text);
+  EXPECT_THAT(lost.reply(), HasSubstr("do not know where I am"));
+  EXPECT_EQ(lost.map_version(), before) << "the objects wait for their room's name";
+  EXPECT_TRUE(PlaceAt("office", description.rooms[0].center).words().empty());
+
+  // The pose is in a room, the text says corridor: merged with less confidence.
+  Pose("office", "r1", floor.rooms[0].Center().x, floor.rooms[0].Center().y, 0);
+  const v1::ConverseResponse doubtful = Tell("office", "r1", description.text);
+  EXPECT_THAT(doubtful.reply(), HasSubstr("less confidence"));
+  for (const v1::MergeMatch& match : doubtful.merge().matches()) {
+    EXPECT_LE(match.confidence(), 0.5) << match.human_place();
+  }
+}
+
+TEST_F(ConverseTest, NamingsPendingObjectsVirtualPlacesAndGlassWalls) {
+  FloorSpec spec;
+  spec.seed = 11;
+  spec.rooms_above = 2;
+  spec.rooms_below = 1;
+  spec.door_widths = {0.9, 0.0, 0.9};  // room 1 opens onto the corridor
+  const SyntheticFloor floor = Upload("office", spec);
+  const Vec2 room0 = floor.rooms[0].Center();
+  Pose("office", "r1", room0.x, room0.y, 0);
+
+  // An object in a place nobody has named yet waits for the name.
+  const v1::ConverseResponse pending = Tell("office", "r1", "There is a fridge in the kitchen.");
+  ASSERT_EQ(pending.effects_size(), 1);
+  EXPECT_EQ(pending.effects(0).kind(), v1::Effect::KIND_PENDING);
+
+  const v1::ConverseResponse named = Tell("office", "r1", "This is the kitchen.");
+  EXPECT_THAT(named.reply(), HasSubstr("the fridge in the kitchen"));
+  v1::Place kitchen = PlaceAt("office", room0);
+  ASSERT_TRUE(HasWord(kitchen, "kitchen"));
+  EXPECT_TRUE(kitchen.words(0).confirmed());
+  RunResult where = Hy({"ask", "office", "where can I find the fridge"});
+  EXPECT_THAT(where.out, HasSubstr("kitchen"));
+
+  // A second name for a place with a confirmed one becomes an alias.
+  const v1::ConverseResponse second = Tell("office", "r1", "The name of this place is room 5.");
+  EXPECT_THAT(second.reply(), HasSubstr("already called kitchen"));
+  kitchen = PlaceAt("office", room0);
+  EXPECT_TRUE(HasWord(kitchen, "room 5"));
+  EXPECT_EQ(kitchen.words(0).text(), "kitchen");
+
+  // A virtual place around the robot.
+  const v1::ConverseResponse spot =
+      Tell("office", "r1", "You are in a virtual place with 1 meter of radius.");
+  EXPECT_THAT(spot.reply(), HasSubstr("virtual place"));
+  EXPECT_EQ(PlaceAt("office", room0).kind(), v1::PLACE_KIND_VIRTUAL);
+  EXPECT_EQ(PlaceAt("office", {room0.x + 1.5, room0.y}).id(), kitchen.id());
+
+  // A glass wall where room 1 opens onto the corridor: the robot stands in
+  // the room looking at the opening (rooms[1] is above the corridor: -y).
+  const Rect& open_room = floor.rooms[1];
+  Pose("office", "r1", open_room.Center().x, open_room.Center().y, -M_PI / 2);
+  const v1::ConverseResponse glass =
+      Tell("office", "r1", "You have a glass wall in front of you.");
+  EXPECT_THAT(glass.reply(), HasSubstr("glass wall"));
+  const v1::Place with_wall = PlaceAt("office", open_room.Center());
+  const v1::Wall* found = nullptr;
+  for (const v1::Wall& wall : with_wall.walls()) {
+    if (wall.existence() == 0.5) found = &wall;
+  }
+  ASSERT_NE(found, nullptr) << glass.reply();
+  const double opening = open_room.x1 - open_room.x0 - 0.6;
+  EXPECT_NEAR(found->length(), opening, 0.4);
+  EXPECT_NEAR(found->center().y(), open_room.y0, 0.4);
+}
+
+TEST_F(ConverseTest, QuestionsAreAnsweredFromTheMap) {
+  FloorSpec spec;
+  spec.seed = 13;
+  const SyntheticFloor floor = Upload("office", spec);
+  const FloorDescription description = DescribeFloor(floor, 13, 0, false);
+  Pose("office", "r1", description.x, description.y, description.yaw);
+  Tell("office", "r1", description.text);
+
+  RunResult where_am_i = Hy({"ask", "office", "--robot", "r1", "where am I"});
+  EXPECT_THAT(where_am_i.out, HasSubstr("corridor"));
+  RunResult unnamed = Hy({"ask", "office", "which places have no name?"});
+  EXPECT_THAT(unnamed.out, HasSubstr("Every place"));
+  RunResult count = Hy({"ask", "office", "how many rooms are there"});
+  EXPECT_THAT(count.out, HasSubstr(std::to_string(floor.rooms.size()) + " rooms"));
+  const std::string target = description.rooms.back().name;
+  RunResult route = Hy({"ask", "office", "--robot", "r1", "how do I get to " + target + "?"});
+  EXPECT_THAT(route.out, HasSubstr("door on your"));
+  EXPECT_THAT(route.out, HasSubstr(StripArticle(target)));
+  RunResult what = Hy({"ask", "office", "what is in " + description.object_room});
+  EXPECT_THAT(what.out, HasSubstr(description.object));
+}
+
+TEST_F(ConverseTest, BadInputGetsClearErrorsAndGibberishChangesNothing) {
+  FloorSpec spec;
+  spec.seed = 15;
+  Upload("office", spec);
+  const int64_t before = Version("office");
+
+  RunResult empty = Hy({"tell", "office", "   "});
+  EXPECT_NE(empty.exit_code, 0);
+  EXPECT_THAT(empty.err, HasSubstr("INVALID_ARGUMENT"));
+  RunResult huge = Hy({"tell", "office", std::string(70 * 1024, 'a')});
+  EXPECT_NE(huge.exit_code, 0);
+  EXPECT_THAT(huge.err, HasSubstr("RESOURCE_EXHAUSTED"));
+  RunResult control = Hy({"tell", "office", std::string("hello\x01there")});
+  EXPECT_NE(control.exit_code, 0);
+  EXPECT_THAT(control.err, HasSubstr("INVALID_ARGUMENT"));
+  RunResult unknown_map = Hy({"tell", "nowhere", "this is the kitchen"});
+  EXPECT_NE(unknown_map.exit_code, 0);
+  EXPECT_THAT(unknown_map.err, HasSubstr("NOT_FOUND"));
+  RunResult unknown_robot = Hy({"tell", "office", "--robot", "r9", "this is the kitchen"});
+  EXPECT_NE(unknown_robot.exit_code, 0);
+  EXPECT_THAT(unknown_robot.err, HasSubstr("NOT_FOUND"));
+
+  RunResult gibberish = Hy({"tell", "office", "flurb wob zizzle quark"});
+  EXPECT_EQ(gibberish.exit_code, 0) << gibberish.err;
+  EXPECT_THAT(gibberish.out, HasSubstr("did not understand"));
+  EXPECT_EQ(Version("office"), before);
+}
+
+}  // namespace
+}  // namespace hyselam::testing
