@@ -21,3 +21,17 @@ add_executable(segmentation_view EXCLUDE_FROM_ALL segmentation_view.cc)
 target_link_libraries(segmentation_view PRIVATE OpenCVParts::imgcodecs)
 set_target_properties(segmentation_view PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 add_dependencies(benchmarks segmentation_view)
+
+# Benchmarks that drive the real binaries reuse the tests' process helpers.
+if(HYSELAM_TESTS)
+  add_executable(merge_floors EXCLUDE_FROM_ALL merge_floors.cc)
+  target_link_libraries(merge_floors PRIVATE hyselam_testing hyselam_proto hyselam_common)
+  set_target_properties(merge_floors PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+  add_dependencies(merge_floors hyselamd hyselam)
+  add_dependencies(benchmarks merge_floors)
+endif()
+
+add_executable(merge_speed EXCLUDE_FROM_ALL merge_speed.cc)
+target_link_libraries(merge_speed PRIVATE hyselam_merge)
+set_target_properties(merge_speed PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+add_dependencies(benchmarks merge_speed)

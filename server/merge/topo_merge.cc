@@ -32,11 +32,21 @@ struct Model {
   // Renormalised per-item weights: a matched place is worth `per_vertex`, a
   // perfect area `per_area`...
   double per_vertex = 0, per_area = 0, per_edge = 0, per_direction = 0, per_order = 0;
+  // Each place with an order along the heading is also worth `per_rank`
+  // times how close its matched place's rank among the doors on its side
+  // comes to the order said ("the second door on your left").
+  double per_rank = 0;
+  int ranked = 0;
   FitnessTerms weights;
   bool use_directions = false;
   std::vector<std::pair<int, int>> order_pairs;  // (earlier, later) on one side
   std::vector<std::vector<int>> pairs_of;        // human -> indexes of edges/order pairs
 };
+
+bool IsRanked(const Model& model, const HumanVertex& human) {
+  return model.use_directions && human.order > 0 &&
+         (human.direction == v1::DIRECTION_LEFT || human.direction == v1::DIRECTION_RIGHT);
+}
 
 Model MakeModel(const MergeProblem& problem, const config::MergeOptions& options) {
   Model model;
@@ -55,6 +65,7 @@ Model MakeModel(const MergeProblem& problem, const config::MergeOptions& options
   for (const HumanVertex& h : problem.human) {
     with_area += h.has_area;
     with_direction += model.use_directions && h.direction != v1::DIRECTION_UNSPECIFIED;
+    model.ranked += IsRanked(model, h);
   }
   if (model.use_directions) {
     for (int i = 0; i < model.n_human; ++i) {
@@ -72,7 +83,7 @@ Model MakeModel(const MergeProblem& problem, const config::MergeOptions& options
   w.w_area = with_area > 0 ? options.gamma_a() : 0;
   w.w_connections = !problem.human_edges.empty() ? options.gamma_e() : 0;
   w.w_directions = with_direction > 0 ? options.gamma_d() : 0;
-  w.w_order = !model.order_pairs.empty() ? options.gamma_o() : 0;
+  w.w_order = model.ranked > 0 ? options.gamma_o() : 0;
   const double sum = w.w_vertices + w.w_area + w.w_connections + w.w_directions + w.w_order;
   if (sum > 0) {
     w.w_vertices /= sum;
@@ -85,7 +96,12 @@ Model MakeModel(const MergeProblem& problem, const config::MergeOptions& options
   model.per_area = with_area ? w.w_area / with_area : 0;
   model.per_edge = problem.human_edges.empty() ? 0 : w.w_connections / problem.human_edges.size();
   model.per_direction = with_direction ? w.w_directions / with_direction : 0;
-  model.per_order = model.order_pairs.empty() ? 0 : w.w_order / model.order_pairs.size();
+  // The order term: half for pairs in the right order, half for ranks
+  // (all for ranks when no side has two places).
+  const double pair_share = model.order_pairs.empty() ? 0 : 0.5;
+  model.per_order =
+      model.order_pairs.empty() ? 0 : w.w_order * pair_share / model.order_pairs.size();
+  model.per_rank = model.ranked == 0 ? 0 : w.w_order * (1 - pair_share) / model.ranked;
   model.pairs_of.assign(model.n_human, {});
   const int edges = static_cast<int>(problem.human_edges.size());
   for (int e = 0; e < edges; ++e) {
@@ -109,8 +125,35 @@ struct Candidate {
   bool touches_anchor = false;
   double direction = 0;
   double along = 0;
-  double unary = 0;  // weighted E + A + D
+  double rank = 0;   // the rank score, in [0, 1]
+  double unary = 0;  // weighted E + A + D + rank
 };
+
+// A door of the robot's place: where a neighbour opens onto it.
+struct AnchorDoor {
+  int vertex = 0;
+  double along = 0;  // along the heading from the robot
+  bool left = false;
+};
+
+// The doors of the robot's place set, for ranks along the heading.
+std::vector<AnchorDoor> AnchorDoors(const Model& model, const std::vector<int>& anchor) {
+  const MergeProblem& problem = *model.problem;
+  const Vec2 heading{std::cos(problem.heading), std::sin(problem.heading)};
+  std::vector<AnchorDoor> doors;
+  std::set<int> seen;
+  for (int a : anchor) {
+    for (const auto& [v, e] : model.adjacency[a]) {
+      if (std::binary_search(anchor.begin(), anchor.end(), v) || !seen.insert(v).second) continue;
+      const Vec2 door = problem.mt_edges[e].door;
+      const Vec2 inward = problem.mt[v].center - door;
+      doors.push_back({v,
+                       (door.x - problem.robot.x) * heading.x + (door.y - problem.robot.y) * heading.y,
+                       Cross(heading, inward) > 0});
+    }
+  }
+  return doors;
+}
 
 bool Adjacent(const Model& model, const std::vector<int>& a, const std::vector<int>& b,
               Vec2* door) {
@@ -155,8 +198,8 @@ void Describe(const Model& model, Candidate* c) {
 // robot's place: through the door between them when there is one (a room
 // on the left of a long corridor is on the left however far ahead its door
 // is), else from the robot to the candidate's centre.
-void Relate(const Model& model, const std::vector<int>& anchor, const HumanVertex& human,
-            Candidate* c) {
+void Relate(const Model& model, const std::vector<int>& anchor,
+            const std::vector<AnchorDoor>& doors, const HumanVertex& human, Candidate* c) {
   const MergeProblem& problem = *model.problem;
   Vec2 door;
   c->touches_anchor = !anchor.empty() && Adjacent(model, c->vertices, anchor, &door);
@@ -173,6 +216,22 @@ void Relate(const Model& model, const std::vector<int>& anchor, const HumanVerte
     const double difference = std::abs(NormalizeAngle(angle - ExpectedAngle(human.direction)));
     c->direction = 1 - difference / M_PI;  // eq. 5.4
   }
+  // The rank among the doors ahead on the same side: 1 for the first.
+  c->rank = 0;
+  if (IsRanked(model, human) && c->touches_anchor) {
+    const Vec2 inward = c->centroid - door;
+    const bool left = Cross(heading, inward) > 0;
+    if (left == (human.direction == v1::DIRECTION_LEFT)) {
+      constexpr double kAhead = -0.5, kSameDoor = 0.3;
+      int rank = 1;
+      for (const AnchorDoor& d : doors) {
+        if (d.left != left || d.along < kAhead || d.along >= c->along - kSameDoor) continue;
+        if (std::binary_search(c->vertices.begin(), c->vertices.end(), d.vertex)) continue;
+        ++rank;
+      }
+      c->rank = std::pow(0.5, std::abs(rank - human.order));
+    }
+  }
 }
 
 double AreaScore(const HumanVertex& human, double area) {
@@ -187,6 +246,7 @@ double Unary(const Model& model, const HumanVertex& human, const Candidate& c) {
   if (model.use_directions && human.direction != v1::DIRECTION_UNSPECIFIED) {
     score += model.per_direction * c.direction;
   }
+  if (IsRanked(model, human)) score += model.per_rank * c.rank;
   return score;
 }
 
@@ -209,6 +269,8 @@ std::vector<std::vector<int>> ConnectedSets(const Model& model, int limit, int m
     for (int s : set) {
       for (const auto& [u, e] : model.adjacency[s]) {
         if (!allowed[u] || std::binary_search(set.begin(), set.end(), u)) continue;
+        // One place is one kind: corridor pieces, or pieces of a room.
+        if (model.problem->mt[u].corridor != model.problem->mt[set.front()].corridor) continue;
         std::vector<int> grown = set;
         grown.insert(std::upper_bound(grown.begin(), grown.end(), u), u);
         if (seen.insert(grown).second) queue.push_back(std::move(grown));
@@ -268,8 +330,10 @@ double PairWeight(const Model& model, int pair) {
 class Search {
  public:
   Search(const Model& model, const std::vector<std::vector<Candidate>>& candidates,
-         std::vector<int> order, int64_t max_nodes, Clock::time_point deadline)
+         std::vector<int> order, int64_t max_nodes, Clock::time_point deadline,
+         bool first_leaf_only = false)
       : model_(model),
+        first_leaf_only_(first_leaf_only),
         candidates_(candidates),
         order_(std::move(order)),
         max_nodes_(max_nodes),
@@ -280,6 +344,29 @@ class Search {
     best_unary_.assign(model.n_human, 0);
     for (int i = 0; i < model.n_human; ++i) {
       for (const Candidate& c : candidates_[i]) best_unary_[i] = std::max(best_unary_[i], c.unary);
+    }
+    // What the pairs with an end among the places from `level` on can still
+    // add (a pair counts at the later of its ends; places fixed before the
+    // search, the robot's, come first).
+    std::vector<int> position(model.n_human, -1);
+    for (size_t k = 0; k < order_.size(); ++k) position[order_[k]] = static_cast<int>(k);
+    std::vector<double> at(order_.size() + 1, 0);
+    const int pairs = static_cast<int>(model.problem->human_edges.size() + model.order_pairs.size());
+    for (int pair = 0; pair < pairs; ++pair) {
+      int a, b;
+      if (pair < static_cast<int>(model.problem->human_edges.size())) {
+        a = model.problem->human_edges[pair].a;
+        b = model.problem->human_edges[pair].b;
+      } else {
+        a = model.order_pairs[pair - model.problem->human_edges.size()].first;
+        b = model.order_pairs[pair - model.problem->human_edges.size()].second;
+      }
+      const int later = std::max(position[a], position[b]);
+      if (later >= 0) at[later] += PairWeight(model, pair);
+    }
+    suffix_pairs_.assign(order_.size() + 1, 0);
+    for (int k = static_cast<int>(order_.size()) - 1; k >= 0; --k) {
+      suffix_pairs_[k] = suffix_pairs_[k + 1] + at[k];
     }
   }
 
@@ -302,17 +389,19 @@ class Search {
   int64_t nodes() const { return nodes_; }
 
  private:
-  // The most that the open places can still add.
+  // The most that the open places can still add: each its best candidate
+  // among those still free (candidates are sorted best first), and every
+  // pair they are part of.
   double Bound(size_t level) const {
-    double bound = 0;
-    for (size_t k = level; k < order_.size(); ++k) bound += best_unary_[order_[k]];
+    double bound = suffix_pairs_[level];
     for (size_t k = level; k < order_.size(); ++k) {
-      const int i = order_[k];
-      for (int pair : model_.pairs_of[i]) {
-        const int j = OtherEnd(model_, pair, i);
-        // A pair of two open places is counted once, from its first end.
-        if (!assigned_[j] && j < i) continue;
-        bound += PairWeight(model_, pair);
+      for (const Candidate& c : candidates_[order_[k]]) {
+        bool free = true;
+        for (int v : c.vertices) free &= !used_[v];
+        if (free) {
+          bound += std::max(0.0, c.unary);
+          break;
+        }
       }
     }
     return bound;
@@ -329,6 +418,7 @@ class Search {
         *best_ = score_;
         *best_chosen_ = chosen_;
       }
+      if (first_leaf_only_) stopped_ = true;
       return;
     }
     if (score_ + Bound(level) <= *best_ + 1e-12) return;
@@ -359,6 +449,8 @@ class Search {
   }
 
   const Model& model_;
+  // Only the first descent (best candidates first): a quick incumbent.
+  const bool first_leaf_only_;
   const std::vector<std::vector<Candidate>>& candidates_;
   const std::vector<int> order_;
   const int64_t max_nodes_;
@@ -367,6 +459,7 @@ class Search {
   std::vector<bool> assigned_;
   std::vector<bool> used_;
   std::vector<double> best_unary_;
+  std::vector<double> suffix_pairs_;
   double score_ = 0;
   double* best_ = nullptr;
   std::vector<Candidate>* best_chosen_ = nullptr;
@@ -433,10 +526,16 @@ bool IsValidMatching(const MergeProblem& problem, const std::vector<std::vector<
       used[v] = true;
     }
     if (!std::is_sorted(set.begin(), set.end()) || !Connected(model, set)) return false;
+    for (int v : set) {
+      if (problem.mt[v].corridor != problem.mt[set.front()].corridor) return false;
+    }
   }
   if (problem.anchor_human >= 0) {
     const std::vector<int>& anchor = sets[problem.anchor_human];
     if (!std::binary_search(anchor.begin(), anchor.end(), problem.anchor_mt)) return false;
+    for (int v : anchor) {
+      if (problem.mt[v].corridor != problem.mt[problem.anchor_mt].corridor) return false;
+    }
   }
   return true;
 }
@@ -448,8 +547,9 @@ FitnessTerms Fitness(const MergeProblem& problem, const std::vector<std::vector<
   std::vector<Candidate> chosen(problem.human.size());
   const std::vector<int> empty;
   const std::vector<int>& anchor = problem.anchor_human >= 0 ? sets[problem.anchor_human] : empty;
+  const std::vector<AnchorDoor> doors = AnchorDoors(model, anchor);
   int matched = 0, with_area = 0, with_direction = 0;
-  double area = 0, direction = 0;
+  double area = 0, direction = 0, rank = 0;
   for (size_t i = 0; i < sets.size(); ++i) {
     const HumanVertex& human = problem.human[i];
     with_area += human.has_area;
@@ -458,10 +558,12 @@ FitnessTerms Fitness(const MergeProblem& problem, const std::vector<std::vector<
     if (sets[i].empty()) continue;
     chosen[i].vertices = sets[i];
     Describe(model, &chosen[i]);
-    Relate(model, static_cast<int>(i) == problem.anchor_human ? empty : anchor, human, &chosen[i]);
+    Relate(model, static_cast<int>(i) == problem.anchor_human ? empty : anchor, doors, human,
+           &chosen[i]);
     ++matched;
     area += AreaScore(human, chosen[i].area);
     if (directional) direction += chosen[i].direction;
+    if (IsRanked(model, human)) rank += chosen[i].rank;
   }
   int connections = 0;
   for (const HumanEdge& e : problem.human_edges) {
@@ -477,7 +579,10 @@ FitnessTerms Fitness(const MergeProblem& problem, const std::vector<std::vector<
   terms.area = with_area ? area / with_area : 0;
   terms.connections = problem.human_edges.empty() ? 0 : double(connections) / problem.human_edges.size();
   terms.directions = with_direction ? direction / with_direction : 0;
-  terms.order = model.order_pairs.empty() ? 0 : double(ordered) / model.order_pairs.size();
+  const double pairs_in_order =
+      model.order_pairs.empty() ? 0 : double(ordered) / model.order_pairs.size();
+  const double ranks = model.ranked == 0 ? 0 : rank / model.ranked;
+  terms.order = model.order_pairs.empty() ? ranks : 0.5 * pairs_in_order + 0.5 * ranks;
   terms.total = terms.w_vertices * terms.vertices + terms.w_area * terms.area +
                 terms.w_connections * terms.connections + terms.w_directions * terms.directions +
                 terms.w_order * terms.order;
@@ -527,8 +632,14 @@ absl::StatusOr<MergeSolution> SolveMerge(const MergeProblem& problem,
           : ordinary;
   std::vector<std::vector<int>> anchor_sets{{}};
   if (problem.anchor_mt >= 0) {
+    // The robot's place grows only through vertices of its own kind: a
+    // corridor Gr2To cut in pieces, or a room it cut in pieces.
+    std::vector<bool> same_kind(model.n_mt);
+    for (int v = 0; v < model.n_mt; ++v) {
+      same_kind[v] = problem.mt[v].corridor == problem.mt[problem.anchor_mt].corridor;
+    }
     anchor_sets = ConnectedSets(model, problem.max_vertices_for_anchor, problem.anchor_mt,
-                                everywhere, kCap);
+                                same_kind, kCap);
   }
 
   // Human places in the order the search fixes them: the most informative
@@ -537,9 +648,12 @@ absl::StatusOr<MergeSolution> SolveMerge(const MergeProblem& problem,
   for (int i = 0; i < model.n_human; ++i) {
     if (i != problem.anchor_human) order.push_back(i);
   }
+  // Places with a size go first: their area term rarely matches exactly,
+  // and once their loss is in the score the bound for the rest is tight, so
+  // ties among the rest (a room and the room with its far piece) are pruned.
   auto weight_of = [&](int i) {
     const HumanVertex& h = problem.human[i];
-    return model.pairs_of[i].size() + 2 * h.has_area +
+    return 1000 * h.has_area + model.pairs_of[i].size() +
            2 * (h.direction != v1::DIRECTION_UNSPECIFIED);
   };
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return weight_of(a) > weight_of(b); });
@@ -550,8 +664,17 @@ absl::StatusOr<MergeSolution> SolveMerge(const MergeProblem& problem,
   // The robot's place sets, the anchor vertex alone first.
   std::stable_sort(anchor_sets.begin(), anchor_sets.end(),
                    [](const auto& a, const auto& b) { return a.size() < b.size(); });
+  struct AnchorChoice {
+    Candidate anchor;
+    std::vector<std::vector<Candidate>> candidates;
+    std::vector<int> order;
+    double greedy = -1;
+  };
+  std::vector<AnchorChoice> choices;
   for (const std::vector<int>& anchor : anchor_sets) {
-    std::vector<std::vector<Candidate>> candidates(model.n_human);
+    const std::vector<AnchorDoor> doors = AnchorDoors(model, anchor);
+    AnchorChoice choice;
+    choice.candidates.resize(model.n_human);
     for (int i : order) {
       const HumanVertex& human = problem.human[i];
       const bool directional = human.direction != v1::DIRECTION_UNSPECIFIED;
@@ -560,26 +683,50 @@ absl::StatusOr<MergeSolution> SolveMerge(const MergeProblem& problem,
         Candidate c;
         c.vertices = set;
         Describe(model, &c);
-        Relate(model, anchor, human, &c);
+        Relate(model, anchor, doors, human, &c);
         c.unary = Unary(model, human, c);
-        candidates[i].push_back(std::move(c));
+        choice.candidates[i].push_back(std::move(c));
       }
-      std::stable_sort(candidates[i].begin(), candidates[i].end(),
+      std::stable_sort(choice.candidates[i].begin(), choice.candidates[i].end(),
                        [](const Candidate& a, const Candidate& b) { return a.unary > b.unary; });
     }
-    Search search(model, candidates, order, options.max_nodes() - solution.nodes, deadline);
+    choice.order = order;
     if (problem.anchor_human >= 0) {
-      Candidate c;
-      c.vertices = anchor;
-      Describe(model, &c);
-      Relate(model, {}, problem.human[problem.anchor_human], &c);
-      c.unary = Unary(model, problem.human[problem.anchor_human], c);
-      search.Fix(problem.anchor_human, c);
+      choice.anchor.vertices = anchor;
+      Describe(model, &choice.anchor);
+      Relate(model, {}, {}, problem.human[problem.anchor_human], &choice.anchor);
+      choice.anchor.unary = Unary(model, problem.human[problem.anchor_human], choice.anchor);
     }
+    choices.push_back(std::move(choice));
+    if (Clock::now() > deadline) break;
+  }
+  const bool every_anchor_set = choices.size() == anchor_sets.size();
+  // A first descent on each set of the robot's place gives an incumbent;
+  // the full search then visits the most promising sets first, and the
+  // incumbent prunes the others early.
+  for (AnchorChoice& choice : choices) {
+    Search greedy(model, choice.candidates, choice.order, options.max_nodes(), deadline,
+                  /*first_leaf_only=*/true);
+    if (problem.anchor_human >= 0) greedy.Fix(problem.anchor_human, choice.anchor);
+    std::vector<Candidate> chosen;
+    greedy.Run(&choice.greedy, &chosen);
+    solution.nodes += greedy.nodes();
+    if (choice.greedy > best) {
+      best = choice.greedy;
+      best_chosen = std::move(chosen);
+    }
+  }
+  std::stable_sort(choices.begin(), choices.end(),
+                   [](const AnchorChoice& a, const AnchorChoice& b) { return a.greedy > b.greedy; });
+  for (const AnchorChoice& choice : choices) {
+    Search search(model, choice.candidates, choice.order, options.max_nodes() - solution.nodes,
+                  deadline);
+    if (problem.anchor_human >= 0) search.Fix(problem.anchor_human, choice.anchor);
     complete &= search.Run(&best, &best_chosen);
     solution.nodes += search.nodes();
     if (!complete) break;
   }
+  complete &= every_anchor_set;
   solution.proven_optimal = complete;
   for (int i = 0; i < model.n_human; ++i) {
     if (!best_chosen.empty()) solution.sets[i] = best_chosen[i].vertices;
@@ -598,6 +745,10 @@ absl::StatusOr<MergeSolution> SolveMerge(const MergeProblem& problem,
     }
     if (model.use_directions && human.direction != v1::DIRECTION_UNSPECIFIED) {
       sum += best_chosen[i].direction;
+      ++count;
+    }
+    if (IsRanked(model, human)) {
+      sum += best_chosen[i].rank;
       ++count;
     }
     for (int pair : model.pairs_of[i]) {

@@ -4,8 +4,9 @@
 // The matching h maps each human place to a connected set of Mt vertices
 // (one-to-many: Gr2To over-segments) or to none (a dummy match), the sets
 // disjoint, the place the human says the robot is in constrained to hold the
-// vertex the robot's pose is in (the a-priori pair). Its fitness is eq. 5.2
-// with a term for the order along the robot's heading:
+// vertex the robot's pose is in (the a-priori pair); every set is of one
+// kind (corridor pieces or room pieces, as Gr2To classified them). Its
+// fitness is eq. 5.2 with a term for the order along the robot's heading:
 //
 //   f = gv (1/nv) sum E(i) + ga (1/nva) sum A(i) + ge (1/Ne) sum C(i,j)
 //     + gd (1/Nd) sum D(i) + go (1/No) sum O(i,j)
@@ -16,9 +17,12 @@
 // is connected to the robot's place; explicit connections); D(i) = 1 -
 // dangle / pi (eq. 5.4) between the stated direction and the direction the
 // matched place lies in from the robot's place (through its door, relative
-// to the heading psi); O(i,j) = 1 when two places on one side are in the
-// stated order along the heading. Terms with nothing to score drop out and
-// the weights of the others are renormalised.
+// to the heading psi); the order term is half O(i,j) = 1 when two places on
+// one side are in the stated order along the heading, half R(i) =
+// 0.5^|rank - order|, the rank of the matched place's door
+// among the robot's place's doors ahead on that side ("the second door on
+// your left" has rank 2). Terms with nothing to score drop out and the
+// weights of the others are renormalised.
 //
 // The search is a branch and bound over human places, candidate vertex sets
 // ordered best first, bounded by each open place's best achievable score;
