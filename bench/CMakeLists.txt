@@ -35,3 +35,8 @@ add_executable(merge_speed EXCLUDE_FROM_ALL merge_speed.cc)
 target_link_libraries(merge_speed PRIVATE hyselam_merge)
 set_target_properties(merge_speed PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 add_dependencies(benchmarks merge_speed)
+
+add_executable(parse_facts EXCLUDE_FROM_ALL parse_facts.cc)
+target_link_libraries(parse_facts PRIVATE hyselam_language)
+set_target_properties(parse_facts PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+add_dependencies(benchmarks parse_facts)
