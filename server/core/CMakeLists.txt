@@ -1,4 +1,5 @@
 add_library(hyselam_core STATIC
+  event_hub.cc
   map_registry.cc
   options.cc
   robot_registry.cc

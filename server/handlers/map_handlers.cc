@@ -292,4 +292,59 @@ absl::StatusOr<v1::RenderMapResponse> HandleRenderMap(ServerContext& context,
   return response;
 }
 
+absl::StatusOr<WatchStart> HandleWatchStart(ServerContext& context,
+                                            const v1::WatchRequest& request) {
+  if (request.from_version() < 0) return absl::InvalidArgumentError("from_version is negative");
+  ASSIGN_OR_RETURN(core::SnapshotPtr before, context.maps->Get(request.map()));
+  WatchStart start;
+  start.map_id = before->id();
+  // Subscribe first, then read the map: nothing committed in between is lost.
+  start.subscription = context.events->Subscribe(start.map_id, request.include_poses());
+  ASSIGN_OR_RETURN(core::SnapshotPtr current, context.maps->Get(start.map_id));
+  start.version = current->version();
+  if (request.from_version() > start.version) {
+    context.events->Unsubscribe(start.subscription);
+    return absl::InvalidArgumentError(absl::StrCat("map ", current->info().name(),
+                                                   " is at version ", start.version,
+                                                   ", not ", request.from_version(), " yet"));
+  }
+  bool replayed = false;
+  if (request.from_version() > 0) {
+    absl::StatusOr<std::vector<storage::ChangeRecord>> changes = context.store->ListChanges(
+        start.map_id, request.from_version(),
+        static_cast<int>(start.version - request.from_version()));
+    if (changes.ok()) {
+      // Only a gapless history replays; a trimmed one falls back to a snapshot.
+      int64_t expected = request.from_version() + 1;
+      bool gapless = true;
+      for (const storage::ChangeRecord& change : *changes) {
+        gapless &= change.delta.version() == expected++;
+      }
+      if (gapless && expected == start.version + 1) {
+        for (const storage::ChangeRecord& change : *changes) {
+          v1::WatchResponse event;
+          *event.mutable_delta() = change.delta;
+          start.backlog.push_back(std::move(event));
+        }
+        replayed = true;
+      }
+    }
+  }
+  if (!replayed) {
+    v1::WatchResponse event;
+    v1::MapSnapshot* snapshot = event.mutable_snapshot();
+    *snapshot->mutable_info() = current->info();
+    for (const auto& [id, place] : current->places()) *snapshot->add_places() = place;
+    for (const auto& [id, c] : current->connections()) *snapshot->add_connections() = c;
+    for (const auto& [id, o] : current->objects()) *snapshot->add_objects() = o;
+    start.backlog.push_back(std::move(event));
+  }
+  for (v1::AskForName& ask : context.events->OpenAsks(start.map_id)) {
+    v1::WatchResponse event;
+    *event.mutable_ask_for_name() = std::move(ask);
+    start.backlog.push_back(std::move(event));
+  }
+  return start;
+}
+
 }  // namespace hyselam::handlers

@@ -14,6 +14,21 @@
 
 namespace hyselam::handlers {
 
+// The start of a Watch: what to send first, and the subscription the rest
+// comes from. Deltas up to `version` are in `backlog` (missed deltas, or a
+// snapshot when the history no longer holds them); the subscription's
+// deltas at or below it are duplicates to skip.
+struct WatchStart {
+  std::shared_ptr<core::EventHub::Subscription> subscription;
+  std::vector<v1::WatchResponse> backlog;
+  int64_t version = 0;
+  std::string map_id;
+};
+// NOT_FOUND for an unknown map; INVALID_ARGUMENT for a version the map has
+// not reached.
+absl::StatusOr<WatchStart> HandleWatchStart(core::ServerContext& context,
+                                            const v1::WatchRequest& request);
+
 // The map's stored gridmap, decoded again. FAILED_PRECONDITION when the map
 // has none.
 absl::StatusOr<gr2to::DecodedGridmap> LoadStoredGridmap(core::ServerContext& context,

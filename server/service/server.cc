@@ -19,6 +19,7 @@ struct HyselamServer::Parts {
   std::unique_ptr<storage::Store> store;
   std::unique_ptr<core::MapRegistry> maps;
   std::unique_ptr<core::RobotRegistry> robots;
+  std::unique_ptr<core::EventHub> events;
   std::unique_ptr<MapServiceImpl> map_service;
   std::unique_ptr<PlaceServiceImpl> place_service;
   std::unique_ptr<RobotServiceImpl> robot_service;
@@ -49,6 +50,22 @@ absl::StatusOr<std::unique_ptr<HyselamServer>> HyselamServer::Start(
   RETURN_IF_ERROR(parts.maps->LoadAll());
   parts.robots = std::make_unique<core::RobotRegistry>(parts.store.get(), parts.maps.get());
   RETURN_IF_ERROR(parts.robots->LoadAll());
+  parts.events = std::make_unique<core::EventHub>(config.limits().watch_buffer());
+  parts.events->Attach(parts.maps.get(), parts.robots.get());
+  // The history Watch replays: the last `watch_history` changes per map
+  // (merges older than that can no longer be undone either).
+  const int64_t history = config.limits().watch_history();
+  storage::Store* store = parts.store.get();
+  parts.maps->AddListener([store, history](const core::SnapshotPtr& snapshot,
+                                           const v1::MapDelta& delta) {
+    constexpr int64_t kTrimEvery = 64;
+    if (delta.version() % kTrimEvery == 0 && delta.version() > history) {
+      absl::Status trimmed = store->TrimChanges(snapshot->id(), delta.version() - history);
+      if (!trimmed.ok()) {
+        LOG_WARNING << "trimming the history failed: " << trimmed;
+      }
+    }
+  });
 
   server->context_ = std::make_unique<core::ServerContext>();
   core::ServerContext& context = *server->context_;
@@ -56,6 +73,7 @@ absl::StatusOr<std::unique_ptr<HyselamServer>> HyselamServer::Start(
   context.store = parts.store.get();
   context.maps = parts.maps.get();
   context.robots = parts.robots.get();
+  context.events = parts.events.get();
 
   parts.map_service = std::make_unique<MapServiceImpl>(&context);
   parts.place_service = std::make_unique<PlaceServiceImpl>(&context);
@@ -82,15 +100,40 @@ absl::StatusOr<std::unique_ptr<HyselamServer>> HyselamServer::Start(
   if (server->server_ == nullptr || server->port_ == 0) {
     return absl::UnavailableError(absl::StrCat("cannot listen on ", config.listen()));
   }
+  server->StartMaintenance();
   server->server_->GetHealthCheckService()->SetServingStatus(true);
   LOG_INFO << "hyselamd serving on port " << server->port_ << " with database "
            << config.db();
   return server;
 }
 
+void HyselamServer::StartMaintenance() {
+  maintenance_ = std::thread([this] {
+    const int64_t retention_nanos =
+        int64_t{context_->config.limits().visit_retention_days()} * 24 * 3600 * 1'000'000'000;
+    std::unique_lock<std::mutex> lock(maintenance_mutex_);
+    while (!stopping_) {
+      const int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                              std::chrono::system_clock::now().time_since_epoch())
+                              .count();
+      absl::Status pruned = context_->store->PruneVisits(now - retention_nanos);
+      if (!pruned.ok()) {
+        LOG_WARNING << "pruning old visits failed: " << pruned;
+      }
+      maintenance_wake_.wait_for(lock, std::chrono::minutes(10), [this] { return stopping_; });
+    }
+  });
+}
+
 void HyselamServer::Shutdown() {
   if (shut_down_) return;
   shut_down_ = true;
+  {
+    std::lock_guard<std::mutex> lock(maintenance_mutex_);
+    stopping_ = true;
+  }
+  maintenance_wake_.notify_all();
+  if (maintenance_.joinable()) maintenance_.join();
   server_->GetHealthCheckService()->SetServingStatus(false);
   const auto grace = std::chrono::duration_cast<std::chrono::milliseconds>(
       std::chrono::duration<double>(context_->config.shutdown_grace_seconds()));
@@ -99,6 +142,7 @@ void HyselamServer::Shutdown() {
   // Registries before the store they write to.
   parts_->robots.reset();
   parts_->maps.reset();
+  parts_->events.reset();
   parts_->store.reset();
   LOG_INFO << "hyselamd stopped";
 }

@@ -5,7 +5,10 @@
 
 #include <grpcpp/server.h>
 
+#include <condition_variable>
 #include <memory>
+#include <mutex>
+#include <thread>
 
 #include "absl/status/statusor.h"
 #include "hyselam/config/options.pb.h"
@@ -33,6 +36,8 @@ class HyselamServer {
 
  private:
   HyselamServer() = default;
+  // Prunes visits older than the retention now and every 10 minutes.
+  void StartMaintenance();
 
   struct Parts;
   std::unique_ptr<Parts> parts_;
@@ -40,6 +45,10 @@ class HyselamServer {
   std::unique_ptr<grpc::Server> server_;
   int port_ = 0;
   bool shut_down_ = false;
+  std::thread maintenance_;
+  std::mutex maintenance_mutex_;
+  std::condition_variable maintenance_wake_;
+  bool stopping_ = false;  // GUARDED_BY(maintenance_mutex_)
 };
 
 }  // namespace hyselam::service

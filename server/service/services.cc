@@ -144,6 +144,44 @@ grpc::Status MapServiceImpl::DownloadGridmap(
   return grpc::Status::OK;
 }
 
+grpc::Status MapServiceImpl::Watch(grpc::ServerContext* call, const v1::WatchRequest* request,
+                                  grpc::ServerWriter<v1::WatchResponse>* writer) {
+  const auto start_time = std::chrono::steady_clock::now();
+  absl::StatusOr<handlers::WatchStart> start = handlers::HandleWatchStart(*context_, *request);
+  LogOutcome("Watch", start.status(), start_time);
+  if (!start.ok()) return ToGrpcStatus(start.status());
+  core::EventHub& events = *context_->events;
+  const std::shared_ptr<core::EventHub::Subscription> subscription = start->subscription;
+  int64_t version = start->version;
+  bool open = true;
+  for (const v1::WatchResponse& event : start->backlog) {
+    if (!(open = writer->Write(event))) break;
+  }
+  // Polls so that a cancelled call or a shutdown ends the stream promptly.
+  constexpr int kPollMillis = 200;
+  grpc::Status outcome = grpc::Status::OK;
+  while (open && !call->IsCancelled()) {
+    std::optional<v1::WatchResponse> event = subscription->Next(kPollMillis);
+    if (!event.has_value()) {
+      if (subscription->dropped()) {
+        outcome = grpc::Status(
+            grpc::StatusCode::RESOURCE_EXHAUSTED,
+            absl::StrCat("the watcher fell behind and was dropped; watch again from version ",
+                         version));
+        break;
+      }
+      continue;
+    }
+    if (event->has_delta()) {
+      if (event->delta().version() <= version) continue;  // already sent
+      version = event->delta().version();
+    }
+    open = writer->Write(*event);
+  }
+  events.Unsubscribe(subscription);
+  return outcome;
+}
+
 // --- PlaceService ----------------------------------------------------------
 
 HYSELAM_UNARY(PlaceServiceImpl, AddPlace)

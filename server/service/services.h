@@ -34,6 +34,8 @@ class MapServiceImpl final : public v1::MapService::Service {
       override;
   grpc::Status DownloadGridmap(grpc::ServerContext*, const v1::DownloadGridmapRequest*,
                                grpc::ServerWriter<v1::DownloadGridmapResponse>*) override;
+  grpc::Status Watch(grpc::ServerContext*, const v1::WatchRequest*,
+                     grpc::ServerWriter<v1::WatchResponse>*) override;
   grpc::Status GetTopology(grpc::ServerContext*, const v1::GetTopologyRequest*,
                            v1::GetTopologyResponse*) override;
   grpc::Status RenderMap(grpc::ServerContext*, const v1::RenderMapRequest*,
