@@ -38,9 +38,11 @@ cv::Point2f Unit(cv::Point2f v) {
 // side of `other`) is the side of a wall or of big structure, and not of
 // furniture standing against a wall: behind the face the obstacle is thin
 // (a wall, free space beyond) or deep (the building's outside), but not
-// of a cabinet's depth with a wall behind.
-bool IsWallFace(const cv::Mat& open, cv::Point2f corner, cv::Point2f face, cv::Point2f other,
-                double resolution) {
+// of a cabinet's depth with a wall behind. A thick wall passes too when it
+// is a stub: the other face ends at a corner of the obstacle (not at a wall
+// the obstacle stands against) and the face is long for what lies behind.
+bool IsWallFace(const cv::Mat& open, cv::Point2f corner, cv::Point2f face, double face_length,
+                cv::Point2f other, bool other_ends_convex, double resolution) {
   cv::Point2f into = other - face * face.dot(other);
   const float n = std::hypot(into.x, into.y);
   if (n <= 0) return true;
@@ -56,6 +58,7 @@ bool IsWallFace(const cv::Mat& open, cv::Point2f corner, cv::Point2f face, cv::P
       }
     }
     if (through <= thin || through >= deep) return true;
+    if (other_ends_convex && face_length >= 2 * through) return true;
   }
   return false;
 }
@@ -80,8 +83,27 @@ std::vector<Cut> OpeningCuts(const cv::Mat& open, const config::Gr2ToOptions& op
     cv::approxPolyDP(contour, polygon, epsilon, true);
     const size_t n = polygon.size();
     if (n < 3) continue;
+    // Whether the outline, leaving vertex `from` for `at`, turns around
+    // the obstacle there (a convex corner of it) rather than into it;
+    // kinks of a straight face are passed over.
+    auto ends_convex = [&](size_t from, size_t at, int step) {
+      for (int hop = 0; hop < 3; ++hop) {
+        const size_t next = (at + n + step) % n;
+        const cv::Point2f p = polygon[at];
+        const cv::Point2f a = Unit(cv::Point2f(polygon[from]) - p);
+        const cv::Point2f b = Unit(cv::Point2f(polygon[next]) - p);
+        if (a.dot(b) >= std::cos(150 * M_PI / 180)) {
+          const cv::Point2f inside = Unit(a + b);
+          return !IsOpen(open, p.x + 0.5 + 2 * inside.x, p.y + 0.5 + 2 * inside.y);
+        }
+        from = at;
+        at = next;
+      }
+      return false;
+    };
     for (size_t i = 0; i < n; ++i) {
-      const cv::Point2f u = polygon[(i + n - 1) % n], v = polygon[i], w = polygon[(i + 1) % n];
+      const size_t prev = (i + n - 1) % n, next = (i + 1) % n;
+      const cv::Point2f u = polygon[prev], v = polygon[i], w = polygon[next];
       const cv::Point2f a = Unit(u - v), b = Unit(w - v);
       // A real corner, not a kink of a straight wall.
       if (a.dot(b) < std::cos(150 * M_PI / 180)) continue;
@@ -90,10 +112,13 @@ std::vector<Cut> OpeningCuts(const cv::Mat& open, const config::Gr2ToOptions& op
       const cv::Point2f inside = Unit(a + b);
       if (IsOpen(open, v.x + 0.5 + 2 * inside.x, v.y + 0.5 + 2 * inside.y)) continue;
       const cv::Point2f centre(v.x + 0.5f, v.y + 0.5f);
-      if (cv::norm(u - v) >= min_wall && IsWallFace(open, centre, a, b, resolution)) {
+      const double length_a = cv::norm(u - v), length_b = cv::norm(w - v);
+      if (length_a >= min_wall &&
+          IsWallFace(open, centre, a, length_a, b, ends_convex(i, next, 1), resolution)) {
         ends.push_back({centre, -a});
       }
-      if (cv::norm(w - v) >= min_wall && IsWallFace(open, centre, b, a, resolution)) {
+      if (length_b >= min_wall &&
+          IsWallFace(open, centre, b, length_b, a, ends_convex(i, prev, -1), resolution)) {
         ends.push_back({centre, -b});
       }
     }
