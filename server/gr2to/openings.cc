@@ -38,9 +38,11 @@ cv::Point2f Unit(cv::Point2f v) {
 // side of `other`) is the side of a wall or of big structure, and not of
 // furniture standing against a wall: behind the face the obstacle is thin
 // (a wall, free space beyond) or deep (the building's outside), but not
-// of a cabinet's depth with a wall behind. A thick wall passes too when it
-// is a stub: the other face ends at a corner of the obstacle (not at a wall
-// the obstacle stands against) and the face is long for what lies behind.
+// of a cabinet's depth with a wall behind; and a deep obstacle has a long
+// face (a short one with a wide block behind is the side of a cabinet in a
+// room's corner). A thick wall passes too when it is a stub: the other face
+// ends at a corner of the obstacle (not at a wall the obstacle stands
+// against) and the face is long for what lies behind.
 bool IsWallFace(const cv::Mat& open, cv::Point2f corner, cv::Point2f face, double face_length,
                 cv::Point2f other, bool other_ends_convex, double resolution) {
   cv::Point2f into = other - face * face.dot(other);
@@ -48,6 +50,7 @@ bool IsWallFace(const cv::Mat& open, cv::Point2f corner, cv::Point2f face, doubl
   if (n <= 0) return true;
   into /= n;
   const double thin = 0.45 / resolution, deep = 1.2 / resolution;
+  const double deep_face = 0.6 / resolution;
   for (double t : {0.2, 0.35}) {
     const cv::Point2f from = corner + face * static_cast<float>(t / resolution) + into;
     double through = deep;
@@ -57,8 +60,8 @@ bool IsWallFace(const cv::Mat& open, cv::Point2f corner, cv::Point2f face, doubl
         break;
       }
     }
-    if (through <= thin || through >= deep) return true;
-    if (other_ends_convex && face_length >= 2 * through) return true;
+    if (through <= thin || (through >= deep && face_length >= deep_face)) return true;
+    if (other_ends_convex && face_length >= 1.5 * through) return true;
   }
   return false;
 }
@@ -101,6 +104,22 @@ std::vector<Cut> OpeningCuts(const cv::Mat& open, const config::Gr2ToOptions& op
       }
       return false;
     };
+    // How far the face leaving vertex `at` towards its neighbour `step`
+    // runs on straight: the outline staying within a narrow band of its
+    // line (a jagged face is several edges, some askew).
+    auto face_length = [&](size_t at, int step) {
+      const cv::Point2f start = polygon[at];
+      const cv::Point2f direction = Unit(cv::Point2f(polygon[(at + n + step) % n]) - start);
+      double length = 0;
+      for (size_t hop = 0; hop < n; ++hop) {
+        at = (at + n + step) % n;
+        const cv::Point2f offset = cv::Point2f(polygon[at]) - start;
+        const double along = offset.dot(direction);
+        if (std::abs(offset.cross(direction)) > 2 * epsilon || along < length - 2 * epsilon) break;
+        length = std::max(length, along);
+      }
+      return length;
+    };
     for (size_t i = 0; i < n; ++i) {
       const size_t prev = (i + n - 1) % n, next = (i + 1) % n;
       const cv::Point2f u = polygon[prev], v = polygon[i], w = polygon[next];
@@ -112,13 +131,12 @@ std::vector<Cut> OpeningCuts(const cv::Mat& open, const config::Gr2ToOptions& op
       const cv::Point2f inside = Unit(a + b);
       if (IsOpen(open, v.x + 0.5 + 2 * inside.x, v.y + 0.5 + 2 * inside.y)) continue;
       const cv::Point2f centre(v.x + 0.5f, v.y + 0.5f);
-      const double length_a = cv::norm(u - v), length_b = cv::norm(w - v);
-      if (length_a >= min_wall &&
-          IsWallFace(open, centre, a, length_a, b, ends_convex(i, next, 1), resolution)) {
+      if (cv::norm(u - v) >= min_wall &&
+          IsWallFace(open, centre, a, face_length(i, -1), b, ends_convex(i, next, 1), resolution)) {
         ends.push_back({centre, -a});
       }
-      if (length_b >= min_wall &&
-          IsWallFace(open, centre, b, length_b, a, ends_convex(i, prev, -1), resolution)) {
+      if (cv::norm(w - v) >= min_wall &&
+          IsWallFace(open, centre, b, face_length(i, 1), a, ends_convex(i, prev, -1), resolution)) {
         ends.push_back({centre, -b});
       }
     }
