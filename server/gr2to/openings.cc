@@ -163,43 +163,56 @@ std::vector<Cut> OpeningCuts(const cv::Mat& open, const config::Gr2ToOptions& op
     int j = -1;
     double length = 0;
   };
-  std::vector<Candidate> best(ends.size());
+  // Per end, the nearest gap of any kind, and the nearest its own wall
+  // points at: a wall continued across a gap to another end is the best
+  // evidence of an opening, and a nearer mouth, or a wall pointing back at
+  // this end, must not hide it (a room open along its side onto a
+  // corridor, across from a wall end on the corridor's far side).
+  std::vector<Candidate> best(ends.size()), line(ends.size());
   for (size_t i = 0; i < ends.size(); ++i) {
     for (size_t j = 0; j < ends.size(); ++j) {
       if (i == j) continue;
       const cv::Point2f gap = ends[j].at - ends[i].at;
       const double length = std::hypot(gap.x, gap.y);
       if (length < min_length || length > max_length) continue;
-      if (best[i].j >= 0 && length >= best[i].length) continue;
+      const bool nearer = best[i].j < 0 || length < best[i].length;
+      const bool nearer_line = line[i].j < 0 || length < line[i].length;
+      if (!nearer && !nearer_line) continue;
       const cv::Point2f along = gap / static_cast<float>(length);
       const bool i_points = along.dot(ends[i].direction) >= cos_tolerance;
       const bool j_points = (-along).dot(ends[j].direction) >= cos_tolerance;
       const bool mouth = ends[i].direction.dot(ends[j].direction) >= cos_parallel &&
                          std::abs(along.dot(ends[i].direction)) <= sin_square;
       if (!i_points && !j_points && !mouth) continue;
+      if (!(nearer || (nearer_line && i_points))) continue;
       if (!clear(ends[i].at, ends[j].at)) continue;
-      best[i] = {static_cast<int>(j), length};
+      if (nearer) best[i] = {static_cast<int>(j), length};
+      if (nearer_line && i_points) line[i] = {static_cast<int>(j), length};
     }
   }
-  for (size_t i = 0; i < ends.size(); ++i) {
-    const int j = best[i].j;
-    if (j < 0) continue;
-    // Each gap once: from the end with the lower index, or from the only
-    // end that chose it.
-    if (best[j].j == static_cast<int>(i) && j < static_cast<int>(i)) continue;
+  auto add = [&](size_t i, int j) {
     Cut cut;
     cut.a = ends[i].at;
     cut.b = ends[j].at;
     cut.length = cv::norm(cut.b - cut.a);
     cut.kind = Cut::kOpening;
-    bool duplicate = false;
     for (const Cut& other : cuts) {
       if ((cv::norm(other.a - cut.a) < 3 && cv::norm(other.b - cut.b) < 3) ||
           (cv::norm(other.a - cut.b) < 3 && cv::norm(other.b - cut.a) < 3)) {
-        duplicate = true;
+        return;
       }
     }
-    if (!duplicate) cuts.push_back(cut);
+    cuts.push_back(cut);
+  };
+  for (size_t i = 0; i < ends.size(); ++i) {
+    const int j = best[i].j;
+    // Each gap once: from the end with the lower index, or from the only
+    // end that chose it.
+    if (j < 0 || (best[j].j == static_cast<int>(i) && j < static_cast<int>(i))) continue;
+    add(i, j);
+  }
+  for (size_t i = 0; i < ends.size(); ++i) {
+    if (line[i].j >= 0 && line[i].j != best[i].j) add(i, line[i].j);
   }
   // A wall end with no other end in sight: its wall continued to the first
   // obstacle (an opening closed against a wall that does not end there).
