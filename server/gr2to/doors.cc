@@ -24,6 +24,40 @@ double Ray(const cv::Mat& open, double x, double y, double dx, double dy, double
 
 }  // namespace
 
+bool OpensOut(const cv::Mat& open, cv::Point2f centre, cv::Point2f along, double width,
+              double resolution, const std::vector<Cut>& blockers) {
+  // Space opens out on a side when, a little past the wall, the free chord
+  // parallel to the door line is clearly longer than the door.
+  const double needed = width + std::max(0.4 / resolution, 0.4 * width);
+  const double chord_limit = needed + 2;
+  // The ray's length up to the first blocker it crosses.
+  auto limit = [&](double qx, double qy, double dx, double dy) {
+    double reach = chord_limit;
+    for (const Cut& cut : blockers) {
+      const double ex = cut.b.x - cut.a.x, ey = cut.b.y - cut.a.y;
+      const double denominator = dx * ey - dy * ex;
+      if (std::abs(denominator) < 1e-9) continue;
+      const double wx = cut.a.x - qx, wy = cut.a.y - qy;
+      const double t = (wx * ey - wy * ex) / denominator;  // along the ray
+      const double u = (wx * dy - wy * dx) / denominator;  // along the cut
+      const double slack = 1.5 / std::max(1e-6, cut.length);
+      if (t > 0 && u >= -slack && u <= 1 + slack) reach = std::min(reach, t);
+    }
+    return Ray(open, qx, qy, dx, dy, reach);
+  };
+  auto opens_out = [&](double side) {
+    for (double metres : {0.35, 0.6, 0.9, 1.2}) {
+      const double t = metres / resolution;
+      const double qx = centre.x - side * t * along.y, qy = centre.y + side * t * along.x;
+      if (!IsOpen(open, qx, qy)) continue;
+      const double chord = limit(qx, qy, along.x, along.y) + limit(qx, qy, -along.x, -along.y);
+      if (chord >= needed) return true;
+    }
+    return false;
+  };
+  return opens_out(1) && opens_out(-1);
+}
+
 Neck MeasureNeck(const cv::Mat& open, cv::Point cell, double clearance,
                  const config::Gr2ToOptions& options, double resolution) {
   Neck neck;
@@ -67,22 +101,9 @@ Neck MeasureNeck(const cv::Mat& open, cv::Point cell, double clearance,
   const double dx = ux / neck.width, dy = uy / neck.width;  // along the door line
   const double nx = -dy, ny = dx;                           // through the door
 
-  // Space opens out on a side when, a little past the wall, the free chord
-  // parallel to the door line is clearly longer than the door.
-  const double needed = neck.width + std::max(0.4 / resolution, 0.4 * neck.width);
-  const double chord_limit = needed + 2;
-  auto opens_out = [&](double side) {
-    for (double metres : {0.35, 0.6, 0.9, 1.2}) {
-      const double t = metres / resolution;
-      const double qx = x + side * t * nx, qy = y + side * t * ny;
-      if (!IsOpen(open, qx, qy)) continue;
-      const double chord = Ray(open, qx, qy, dx, dy, chord_limit) +
-                           Ray(open, qx, qy, -dx, -dy, chord_limit);
-      if (chord >= needed) return true;
-    }
-    return false;
-  };
-  neck.opens_out = opens_out(1) && opens_out(-1);
+  neck.opens_out = OpensOut(open, cv::Point2f(static_cast<float>(x), static_cast<float>(y)),
+                            cv::Point2f(static_cast<float>(dx), static_cast<float>(dy)), neck.width,
+                            resolution, {});
 
   // How long the narrow part is along the passage: a door is a hole in a
   // wall, as deep as the wall is thick; a cabinet standing against a wall

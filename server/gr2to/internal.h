@@ -52,6 +52,13 @@ std::vector<Cut> OpeningCuts(const cv::Mat& open, const config::Gr2ToOptions& op
 Neck MeasureNeck(const cv::Mat& open, cv::Point cell, double clearance,
                  const config::Gr2ToOptions& options, double resolution);
 
+// Whether free space opens out on both sides of a door line through
+// `centre` along `along` (a unit vector): a little past the wall, the free
+// chord parallel to the line, not crossing `blockers`, is clearly longer
+// than `width` (cells).
+bool OpensOut(const cv::Mat& open, cv::Point2f centre, cv::Point2f along, double width,
+              double resolution, const std::vector<Cut>& blockers);
+
 // The thesis' door-candidate test (stage 2, eq. 4.2): Door_min/(2 res) <
 // d(x, y) < Door_max/(2 res), and two roughly opposite samples of the
 // distance map at radius Door_min/(2 res) both exceed d(x, y).

@@ -246,7 +246,42 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
     cuts.push_back(cut);
   }
   // Openings in straight walls, unless a door already closes them.
-  for (const internal::Cut& opening : internal::OpeningCuts(filtered.open, options, res)) {
+  const std::vector<internal::Cut> openings = internal::OpeningCuts(filtered.open, options, res);
+  // A door joins two spaces that open out past it. Where a passage crosses
+  // a wall line between two side doors (a corridor past facing doors) the
+  // neck seems to open out only through those doors: space must open out
+  // with the cuts across the side passages at its jambs drawn in.
+  {
+    const double touch = 0.3 / res;
+    std::vector<internal::Cut> all = cuts;
+    all.insert(all.end(), openings.begin(), openings.end());
+    std::vector<internal::Cut> kept;
+    for (const internal::Cut& cut : cuts) {
+      const cv::Point2f along = (cut.b - cut.a) / static_cast<float>(std::max(1e-6, cut.length));
+      std::vector<internal::Cut> sides;
+      if (cut.kind == internal::Cut::kDoor) {
+        for (const internal::Cut& other : all) {
+          if (other.a == cut.a && other.b == cut.b) continue;
+          const cv::Point2f other_along =
+              (other.b - other.a) / static_cast<float>(std::max(1e-6, other.length));
+          double nearest = INFINITY;
+          for (const cv::Point2f p : {other.a, other.b}) {
+            for (const cv::Point2f q : {cut.a, cut.b}) {
+              nearest = std::min<double>(nearest, cv::norm(p - q));
+            }
+          }
+          // Across the door line (over 60 degrees to it), from a jamb.
+          if (nearest <= touch && std::abs(other_along.dot(along)) <= 0.5) sides.push_back(other);
+        }
+      }
+      if (sides.empty() ||
+          internal::OpensOut(filtered.open, (cut.a + cut.b) * 0.5f, along, cut.length, res, sides)) {
+        kept.push_back(cut);
+      }
+    }
+    cuts.swap(kept);
+  }
+  for (const internal::Cut& opening : openings) {
     const cv::Point2f middle = (opening.a + opening.b) * 0.5f;
     bool covered = false;
     for (const internal::Cut& cut : cuts) {
