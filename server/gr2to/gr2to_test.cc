@@ -186,6 +186,50 @@ TEST(Gr2ToTest, RealWallsWhereWallsAreAndVirtualOnesAcrossOpenings) {
   EXPECT_TRUE(found_virtual_door);
 }
 
+// A corridor crossing a wall line where four rooms have their doors at the
+// crossing: the neck across the corridor there opens out only through the
+// side doors, and the corridor stays one place.
+TEST(Gr2ToTest, CorridorPastFacingDoorsAtAWallLineStaysOnePlace) {
+  constexpr double kRes = 0.05;
+  const int size = static_cast<int>(16 / kRes);
+  OccupancyGrid grid;
+  grid.frame = {size, size, kRes, 0, 0, 0};
+  grid.cells = cv::Mat(size, size, CV_8U, cv::Scalar(kFree));
+  auto px = [&](double metres) { return static_cast<int>(std::lround(metres / kRes)); };
+  auto wall = [&](double x0, double y0, double x1, double y1) {
+    grid.cells(cv::Rect(px(x0), px(y0), px(x1) - px(x0), px(y1) - px(y0))).setTo(kOccupied);
+  };
+  // Outer walls, 0.2 m.
+  wall(0, 0, 16, 0.2);
+  wall(0, 15.8, 16, 16);
+  wall(0, 0, 0.2, 16);
+  wall(15.8, 0, 16, 16);
+  // The corridor runs from top to bottom between x 7.1 and 8.9; the wall
+  // line at y 7.9 to 8.1 separates the rooms above from those below.
+  wall(0.2, 7.9, 7.1, 8.1);
+  wall(8.9, 7.9, 15.8, 8.1);
+  // Corridor walls, with a 1.1 m door into each room next to the wall line.
+  for (const double x : {6.95, 8.9}) {
+    wall(x, 0.2, x + 0.15, 6.8);
+    wall(x, 9.2, x + 0.15, 15.8);
+  }
+  const Result result = *Segment(grid, Defaults());
+  auto label = [&](double x, double y) {
+    return static_cast<int>(result.labels.at<uint16_t>(px(y), px(x)));
+  };
+  const int corridor = label(8, 2);
+  ASSERT_GT(corridor, 0);
+  EXPECT_EQ(label(8, 8), corridor);
+  EXPECT_EQ(label(8, 14), corridor);
+  std::set<int> rooms;
+  for (const double x : {3.0, 12.0}) {
+    for (const double y : {4.0, 12.0}) rooms.insert(label(x, y));
+  }
+  EXPECT_EQ(rooms.size(), 4u);
+  EXPECT_EQ(rooms.count(corridor), 0u);
+  EXPECT_EQ(result.places.size(), 5u);
+}
+
 TEST(Gr2ToTest, SameInputSameOutput) {
   FloorSpec spec;
   spec.seed = 13;
