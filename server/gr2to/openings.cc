@@ -216,9 +216,11 @@ std::vector<Cut> OpeningCuts(const cv::Mat& open, const config::Gr2ToOptions& op
   }
   // A wall end with no other end in sight: its wall continued to the first
   // obstacle (an opening closed against a wall that does not end there).
+  std::vector<size_t> loose;  // ends whose wall runs on into open space
   for (size_t i = 0; i < ends.size(); ++i) {
     if (best[i].j >= 0) continue;
     const double length = Ray(open, ends[i].at, ends[i].direction, max_length);
+    if (length >= max_length) loose.push_back(i);
     if (length >= max_length || length < min_length) continue;
     Cut cut;
     cut.a = ends[i].at;
@@ -226,6 +228,31 @@ std::vector<Cut> OpeningCuts(const cv::Mat& open, const config::Gr2ToOptions& op
     cut.length = length;
     cut.kind = Cut::kOpening;
     cuts.push_back(cut);
+  }
+  // Two such walls at right angles, both stopping short (by 0.3 m or more)
+  // of the corner where their lines meet: the room's corner is open, closed
+  // by the line between the two ends.
+  for (size_t x = 0; x < loose.size(); ++x) {
+    for (size_t y = x + 1; y < loose.size(); ++y) {
+      const WallEnd& i = ends[loose[x]];
+      const WallEnd& j = ends[loose[y]];
+      if (std::abs(i.direction.dot(j.direction)) > sin_square) continue;
+      const cv::Point2f gap = j.at - i.at;
+      const double length = std::hypot(gap.x, gap.y);
+      if (length < min_length || length > max_length) continue;
+      const double denominator = i.direction.cross(j.direction);
+      const double ti = gap.cross(j.direction) / denominator;
+      const double tj = gap.cross(i.direction) / denominator;
+      if (ti < min_length / 2 || tj < min_length / 2) continue;
+      if (Ray(open, i.at, i.direction, ti) < ti || Ray(open, j.at, j.direction, tj) < tj) continue;
+      if (!clear(i.at, j.at)) continue;
+      Cut cut;
+      cut.a = i.at;
+      cut.b = j.at;
+      cut.length = length;
+      cut.kind = Cut::kOpening;
+      cuts.push_back(cut);
+    }
   }
   return cuts;
 }
