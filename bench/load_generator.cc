@@ -6,9 +6,13 @@
 // uses --server), creates a map of P places (a grid of rooms with doors),
 // then runs N client threads for T seconds each phase:
 //   1. the server's own health check (the floor of what any RPC costs),
-//   2. PlaceAt and FindPlaces alternately, at random positions and names.
-// Prints QPS and p50/p99 latency per phase and the ratio of query QPS to
-// health-check QPS.
+//   2. PlaceAt and FindPlaces alternately, at random positions and names,
+//   3. the same queries while R robots (default 8) report poses at H Hz
+//      (default 20) each, one client tells object facts and descriptions
+//      and another asks questions in English, all on the same map.
+// Prints QPS and p50/p99 latency per phase, the ratio of query QPS to
+// health-check QPS, and the ratio of the query p99 under load to the quiet
+// one.
 
 #include <grpcpp/grpcpp.h>
 
@@ -24,7 +28,9 @@
 #include <vector>
 
 #include "grpc/health/v1/health.grpc.pb.h"
+#include "hyselam/v1/conversation_service.grpc.pb.h"
 #include "hyselam/v1/map_service.grpc.pb.h"
+#include "hyselam/v1/robot_service.grpc.pb.h"
 #include "hyselam/v1/place_service.grpc.pb.h"
 #include "server/core/options.h"
 #include "server/service/server.h"
@@ -94,7 +100,8 @@ bool Check(const grpc::Status& status, const char* what) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int clients = 4, places = 200;
+  int clients = 4, places = 200, robots = 8;
+  double rate = 20;
   double seconds = 5;
   std::string server_address;
   for (int i = 1; i + 1 < argc; i += 2) {
@@ -103,6 +110,8 @@ int main(int argc, char** argv) {
     else if (flag == "--seconds") seconds = std::atof(argv[i + 1]);
     else if (flag == "--places") places = std::atoi(argv[i + 1]);
     else if (flag == "--server") server_address = argv[i + 1];
+    else if (flag == "--robots") robots = std::max(0, std::atoi(argv[i + 1]));
+    else if (flag == "--rate") rate = std::max(0.1, std::atof(argv[i + 1]));
     else {
       std::fprintf(stderr, "unknown flag %s\n", flag.c_str());
       return 2;
@@ -197,6 +206,96 @@ int main(int argc, char** argv) {
                response.places_size() == 1;
       });
 
+  // Phase 3: the same queries while robots move and people talk.
+  std::atomic<bool> stop{false};
+  std::atomic<int64_t> poses{0}, pose_errors{0}, talks{0}, talk_errors{0};
+  std::vector<std::thread> background;
+  for (int r = 0; r < robots; ++r) {
+    background.emplace_back([&, r] {
+      auto ch = grpc::CreateChannel(server_address, grpc::InsecureChannelCredentials());
+      auto stub = hyselam::v1::RobotService::NewStub(ch);
+      std::mt19937 random(500 + r);
+      std::uniform_real_distribution<double> coordinate(0, extent);
+      const auto period = std::chrono::microseconds(static_cast<int64_t>(1e6 / rate));
+      auto next = Clock::now();
+      while (!stop) {
+        grpc::ClientContext context;
+        hyselam::v1::ReportPoseRequest request;
+        request.set_map(map_name);
+        request.set_robot("robot" + std::to_string(r));
+        request.set_register_if_missing(true);
+        request.mutable_pose()->set_x(coordinate(random));
+        request.mutable_pose()->set_y(coordinate(random));
+        hyselam::v1::ReportPoseResponse response;
+        if (stub->ReportPose(&context, request, &response).ok()) ++poses;
+        else ++pose_errors;
+        next += period;
+        std::this_thread::sleep_until(next);
+      }
+    });
+  }
+  for (int talker = 0; talker < 2; ++talker) {
+    background.emplace_back([&, talker] {
+      auto ch = grpc::CreateChannel(server_address, grpc::InsecureChannelCredentials());
+      auto stub = hyselam::v1::ConversationService::NewStub(ch);
+      std::mt19937 random(900 + talker);
+      std::uniform_int_distribution<int> pick(0, places - 1);
+      for (int64_t n = 0; !stop; ++n) {
+        grpc::ClientContext context;
+        hyselam::v1::ConverseRequest request;
+        request.set_map(map_name);
+        if (talker == 0) {
+          // Facts, and now and then a description heard by robot 0.
+          if (n % 4 == 3) {
+            request.set_robot("robot0");
+            request.set_text("You are in room " + std::to_string(pick(random)) +
+                             ". On your left is lab " + std::to_string(n) + ".");
+          } else {
+            request.set_text("There is a mug " + std::to_string(n) + " on the table in room " +
+                             std::to_string(pick(random)) + ".");
+          }
+        } else {
+          request.set_robot("robot1");
+          request.set_text(n % 2 ? "Where is the mug?" : "Which places have no name?");
+        }
+        hyselam::v1::ConverseResponse response;
+        if (stub->Converse(&context, request, &response).ok()) ++talks;
+        else ++talk_errors;
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      }
+    });
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // robots under way
+  const auto load_start = Clock::now();
+  const Phase loaded = RunPhase(
+      clients, seconds, server_address,
+      [&](const std::shared_ptr<grpc::Channel>& ch, std::mt19937& random) {
+        static thread_local auto stub = hyselam::v1::PlaceService::NewStub(ch);
+        static thread_local int64_t n = 0;
+        grpc::ClientContext context;
+        if (n++ % 2 == 0) {
+          std::uniform_real_distribution<double> coordinate(0, extent);
+          hyselam::v1::PlaceAtRequest request;
+          request.set_map(map_name);
+          request.set_x(coordinate(random));
+          request.set_y(coordinate(random));
+          hyselam::v1::PlaceAtResponse response;
+          grpc::Status status = stub->PlaceAt(&context, request, &response);
+          return status.ok() || status.error_code() == grpc::StatusCode::NOT_FOUND;
+        }
+        std::uniform_int_distribution<int> pick(0, places - 1);
+        hyselam::v1::FindPlacesRequest request;
+        request.set_map(map_name);
+        request.set_name("Room " + std::to_string(pick(random)));
+        hyselam::v1::FindPlacesResponse response;
+        return stub->FindPlaces(&context, request, &response).ok() &&
+               response.places_size() >= 1;
+      });
+  const double load_seconds = std::chrono::duration<double>(Clock::now() - load_start).count();
+  const int64_t poses_during = poses.load();
+  stop = true;
+  for (std::thread& t : background) t.join();
+
   auto print = [](const char* name, const Phase& p) {
     std::printf("%-22s %9.0f QPS   p50 %6.3f ms   p99 %6.3f ms   (%lld calls, %lld errors)\n",
                 name, p.qps, p.p50_ms, p.p99_ms, static_cast<long long>(p.calls),
@@ -207,10 +306,21 @@ int main(int argc, char** argv) {
   const double ratio = health.qps > 0 ? queries.qps / health.qps : 0;
   std::printf("ratio query/health QPS: %.2f (goal >= 0.50); query p99 %.3f ms (goal < 5 ms)\n",
               ratio, queries.p99_ms);
+  print("queries under load", loaded);
+  std::printf("background: %d robots at %.0f Hz: %lld poses (%.0f/s, %lld errors); "
+              "%lld conversations (%lld errors)\n",
+              robots, rate, static_cast<long long>(poses.load()),
+              poses_during / (load_seconds + 0.5), static_cast<long long>(pose_errors.load()),
+              static_cast<long long>(talks.load()), static_cast<long long>(talk_errors.load()));
+  std::printf("query p99 under load %.3f ms (goal < 10 ms), %.2f x the quiet p99\n",
+              loaded.p99_ms, queries.p99_ms > 0 ? loaded.p99_ms / queries.p99_ms : 0.0);
   if (server != nullptr) {
     server->Shutdown();
     std::error_code error;
     std::filesystem::remove_all(dir, error);
   }
-  return (queries.errors == 0 && health.errors == 0) ? 0 : 1;
+  return (queries.errors == 0 && health.errors == 0 && loaded.errors == 0 && pose_errors == 0 &&
+          talk_errors == 0)
+             ? 0
+             : 1;
 }

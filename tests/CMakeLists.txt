@@ -17,3 +17,7 @@ hyselam_test(converse_integration_test
   SOURCES integration/converse_test.cc
   LIBS hyselam_testing hyselam_proto)
 add_dependencies(converse_integration_test hyselamd hyselam)
+
+hyselam_test(concurrency_test
+  SOURCES integration/concurrency_test.cc
+  LIBS hyselam_service hyselam_testing)

@@ -288,5 +288,114 @@ TEST_F(HandlersTest, UploadRefusesBadGridmapsAndStoresNothing) {
   EXPECT_EQ(Version(), version);
 }
 
+// --- Watch ---------------------------------------------------------------
+
+std::vector<int64_t> DeltaVersions(const std::vector<v1::WatchResponse>& events) {
+  std::vector<int64_t> versions;
+  for (const v1::WatchResponse& event : events) {
+    if (event.has_delta()) versions.push_back(event.delta().version());
+  }
+  return versions;
+}
+
+TEST_F(HandlersTest, WatchReplaysMissedDeltasThenFollowsTheMap) {
+  const int64_t from = Version();
+  AddSquare("a", 0, 0, 4);
+  AddSquare("b", 4, 0, 4);
+  v1::WatchRequest request;
+  request.set_map("office");
+  request.set_from_version(from);
+  auto start = HandleWatchStart(context_.context(), request);
+  ASSERT_TRUE(start.ok()) << start.status();
+  EXPECT_THAT(DeltaVersions(start->backlog), ::testing::ElementsAre(from + 1, from + 2));
+  AddSquare("c", 8, 0, 4);
+  auto next = start->subscription->Next(1000);
+  ASSERT_TRUE(next.has_value());
+  EXPECT_EQ(next->delta().version(), from + 3);
+  context_->events->Unsubscribe(start->subscription);
+
+  request.set_from_version(0);
+  auto fresh = HandleWatchStart(context_.context(), request);
+  ASSERT_TRUE(fresh.ok());
+  ASSERT_FALSE(fresh->backlog.empty());
+  EXPECT_EQ(fresh->backlog[0].snapshot().places_size(), 3) << "from 0: a snapshot first";
+  context_->events->Unsubscribe(fresh->subscription);
+
+  request.set_from_version(Version() + 5);
+  EXPECT_EQ(HandleWatchStart(context_.context(), request).status().code(),
+            absl::StatusCode::kInvalidArgument);
+  request.set_map("nowhere");
+  request.set_from_version(0);
+  EXPECT_EQ(HandleWatchStart(context_.context(), request).status().code(),
+            absl::StatusCode::kNotFound);
+}
+
+TEST_F(HandlersTest, AWatcherThatStopsReadingIsDroppedAndWritersGoOn) {
+  core::EventHub small(4);
+  small.Attach(context_->maps, context_->robots);
+  auto slow = small.Subscribe(map_id_, false);
+  for (int i = 0; i < 10; ++i) AddSquare("room " + std::to_string(i), 5.0 * i, 0, 4);
+  EXPECT_TRUE(slow->dropped());
+  EXPECT_FALSE(slow->Next(10).has_value());
+  EXPECT_EQ(Version(), 11) << "every write went through";
+}
+
+TEST_F(HandlersTest, AskForNameOncePerEntryWithdrawnWhenNamedOrLeft) {
+  const v1::Place room = AddSquare("tmp", 0, 0, 4);
+  AddSquare("hall", 4, 0, 4);
+  v1::RemoveNameRequest unname;
+  unname.set_map("office");
+  unname.set_place(room.id());
+  unname.set_text("tmp");
+  ASSERT_TRUE(HandleRemoveName(context_.context(), unname).ok());
+  auto watcher = context_->events->Subscribe(map_id_, false);
+  auto next_ask = [&]() -> std::optional<v1::AskForName> {
+    while (auto event = watcher->Next(200)) {
+      if (event->has_ask_for_name()) return event->ask_for_name();
+    }
+    return std::nullopt;
+  };
+  v1::ReportPoseRequest pose;
+  pose.set_map("office");
+  pose.set_robot("r1");
+  pose.set_register_if_missing(true);
+  pose.mutable_pose()->set_x(2);
+  pose.mutable_pose()->set_y(2);
+  ASSERT_TRUE(HandleReportPose(context_.context(), pose).ok());
+  auto ask = next_ask();
+  ASSERT_TRUE(ask.has_value());
+  EXPECT_EQ(ask->place_id(), room.id());
+  EXPECT_FALSE(ask->cancelled());
+  pose.mutable_pose()->set_x(2.5);
+  ASSERT_TRUE(HandleReportPose(context_.context(), pose).ok());
+  EXPECT_FALSE(next_ask().has_value()) << "once per entry, not per pose";
+  EXPECT_EQ(context_->events->OpenAsks(map_id_).size(), 1u);
+
+  // Leaving withdraws it; coming back asks again; a name withdraws it.
+  pose.mutable_pose()->set_x(6);
+  ASSERT_TRUE(HandleReportPose(context_.context(), pose).ok());
+  auto left = next_ask();
+  ASSERT_TRUE(left.has_value());
+  EXPECT_TRUE(left->cancelled());
+  EXPECT_THAT(left->reason(), HasSubstr("left"));
+  pose.mutable_pose()->set_x(2);
+  ASSERT_TRUE(HandleReportPose(context_.context(), pose).ok());
+  auto again = next_ask();
+  ASSERT_TRUE(again.has_value());
+  EXPECT_FALSE(again->cancelled());
+  v1::AddNameRequest name;
+  name.set_map("office");
+  name.set_place(room.id());
+  name.set_text("kitchen");
+  name.set_role(v1::WORD_ROLE_NAME);
+  ASSERT_TRUE(HandleAddName(context_.context(), name).ok());
+  auto named = next_ask();
+  ASSERT_TRUE(named.has_value());
+  EXPECT_TRUE(named->cancelled());
+  EXPECT_THAT(named->reason(), HasSubstr("name"));
+  EXPECT_TRUE(context_->events->OpenAsks(map_id_).empty());
+  context_->events->Unsubscribe(watcher);
+}
+
 }  // namespace
 }  // namespace hyselam::handlers

@@ -19,6 +19,9 @@ void TestContext::Open() {
     throw std::runtime_error("cannot load the test database");
   }
   context_.config = core::WithDefaults(config::ServerConfig());
+  events_ = std::make_unique<core::EventHub>(context_.config.limits().watch_buffer());
+  events_->Attach(maps_.get(), robots_.get());
+  context_.events = events_.get();
   context_.store = store_.get();
   context_.maps = maps_.get();
   context_.robots = robots_.get();
@@ -27,6 +30,7 @@ void TestContext::Open() {
 void TestContext::Restart() {
   robots_.reset();
   maps_.reset();
+  events_.reset();
   store_.reset();
   Open();
 }
