@@ -159,6 +159,22 @@ int PlaceUnalias(Cli& cli, const Args& args) {
   return PrintPlace(cli, stub->RemoveName(cli.Context().get(), request, &response), response);
 }
 
+int PlaceSplit(Cli& cli, const Args& args) {
+  v1::SplitPlaceRequest request;
+  request.set_map(args.positional[0]);
+  request.set_place(args.positional[1]);
+  auto stub = v1::PlaceService::NewStub(cli.channel());
+  v1::SplitPlaceResponse response;
+  grpc::Status status = stub->SplitPlace(cli.Context().get(), request, &response);
+  if (!status.ok()) return cli.Fail(status);
+  if (cli.json()) {
+    cli.PrintJson(response);
+  } else {
+    for (const v1::Place& place : response.places()) std::cout << PlaceLine(place) << "\n";
+  }
+  return kOk;
+}
+
 int PlaceDelete(Cli& cli, const Args& args) {
   v1::DeletePlaceRequest request;
   request.set_map(args.positional[0]);
@@ -307,6 +323,9 @@ const RegisterCommand kCommands[] = {
                      {}, PlaceAlias}),
     RegisterCommand({"place unalias", "MAP PLACE WORD", "remove a name or alias", 3, 3, {},
                      {}, PlaceUnalias}),
+    RegisterCommand({"place split", "MAP PLACE",
+                     "split a place a merge made of several Gr2To vertices back into them", 2,
+                     2, {}, {}, PlaceSplit}),
     RegisterCommand({"place delete", "MAP PLACE", "delete a place and its connections", 2, 2,
                      {}, {}, PlaceDelete}),
     RegisterCommand({"connect", "MAP A B [--door X,Y] [--width W] [--virtual]",

@@ -6,6 +6,7 @@
 #include "server/common/status_macros.h"
 #include "server/map/edits.h"
 #include "server/map/routing.h"
+#include "server/map/topology_places.h"
 #include "server/map/words.h"
 
 namespace hyselam::handlers {
@@ -174,9 +175,27 @@ absl::StatusOr<v1::DeletePlaceResponse> HandleDeletePlace(
   return v1::DeletePlaceResponse();
 }
 
-absl::StatusOr<v1::SplitPlaceResponse> HandleSplitPlace(ServerContext&,
-                                                        const v1::SplitPlaceRequest&) {
-  return absl::UnimplementedError("splitting places is not implemented yet");
+absl::StatusOr<v1::SplitPlaceResponse> HandleSplitPlace(ServerContext& context,
+                                                        const v1::SplitPlaceRequest& request) {
+  std::vector<std::string> pieces;
+  ASSIGN_OR_RETURN(SnapshotPtr after,
+                   context.maps->Mutate(request.map(), [&](const MapSnapshot& snapshot)
+                                                           -> absl::StatusOr<storage::MapChange> {
+                     ASSIGN_OR_RETURN(std::string id, PlaceId(snapshot, request.place()));
+                     ASSIGN_OR_RETURN(storage::MapChange change,
+                                      map::SplitPlace(snapshot, id, [](absl::string_view prefix) {
+                                        return NewId(prefix);
+                                      }));
+                     for (const v1::Place& place : change.delta.places_changed()) {
+                       pieces.push_back(place.id());
+                     }
+                     return change;
+                   }));
+  v1::SplitPlaceResponse response;
+  for (const std::string& id : pieces) {
+    if (const v1::Place* place = after->FindPlace(id)) *response.add_places() = *place;
+  }
+  return response;
 }
 
 absl::StatusOr<v1::ConnectResponse> HandleConnect(ServerContext& context,

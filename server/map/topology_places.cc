@@ -1,10 +1,12 @@
 #include "server/map/topology_places.h"
 
 #include <algorithm>
+#include <limits>
 #include <map>
 #include <set>
 #include <unordered_map>
 
+#include "absl/strings/str_cat.h"
 #include "server/common/ids.h"
 #include "server/common/time_util.h"
 
@@ -227,6 +229,97 @@ absl::StatusOr<TopologyReplacement> ReplaceTopology(
   change.topology = topology;
   change.gridmap = std::move(gridmap);
   return out;
+}
+
+absl::StatusOr<storage::MapChange> SplitPlace(
+    const MapSnapshot& snapshot, const std::string& place_id,
+    const std::function<std::string(absl::string_view)>& new_id) {
+  const v1::Place* place = snapshot.FindPlace(place_id);
+  if (place == nullptr) return absl::NotFoundError(absl::StrCat("unknown place ", place_id));
+  const TopologyData* topology = snapshot.topology();
+  if (topology == nullptr || place->vertices_size() < 2) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        DisplayName(*place), " is one Gr2To vertex: there is nothing to split"));
+  }
+  std::map<int, const v1::TopologyVertex*> vertex;
+  for (const v1::TopologyVertex& v : topology->topology.vertices()) vertex[v.index()] = &v;
+  // The largest vertex keeps the place.
+  int largest = -1;
+  for (int k : place->vertices()) {
+    auto it = vertex.find(k);
+    if (it == vertex.end()) {
+      return absl::FailedPreconditionError(
+          absl::StrCat("vertex ", k, " of ", DisplayName(*place), " is not in the topology"));
+    }
+    if (largest < 0 || it->second->area() > vertex[largest]->area()) largest = k;
+  }
+  storage::MapChange change;
+  change.base_version = snapshot.version();
+  change.delta.set_cause("split");
+  const auto now = NowTimestamp();
+  std::map<int, std::string> piece_of;
+  for (int k : place->vertices()) {
+    const v1::TopologyVertex& v = *vertex[k];
+    v1::Place piece;
+    if (k == largest) {
+      piece = *place;
+      piece.clear_vertices();
+      piece.clear_walls();
+    } else {
+      piece.set_id(new_id(kPlaceIdPrefix));
+      piece.set_map_id(place->map_id());
+      *piece.mutable_created() = now;
+    }
+    piece.add_vertices(k);
+    piece.set_kind(v.kind() == v1::PLACE_KIND_CORRIDOR ? v1::PLACE_KIND_CORRIDOR
+                                                       : v1::PLACE_KIND_ROOM);
+    piece.set_area(v.area());
+    piece.mutable_center()->set_x(v.center().x());
+    piece.mutable_center()->set_y(v.center().y());
+    *piece.mutable_polygon() = v.polygon();
+    for (const v1::Wall& wall : v.walls()) *piece.add_walls() = wall;
+    *piece.mutable_updated() = now;
+    piece_of[k] = piece.id();
+    *change.delta.add_places_changed() = std::move(piece);
+  }
+  // Connections to the place go to the piece their door is on.
+  for (const v1::Connection* connection : snapshot.ConnectionsOf(place_id)) {
+    const Vec2 door = ToVec2(connection->door().center());
+    int k = topology->VertexNear(door, 0.5);
+    if (piece_of.count(k) == 0) {
+      // The door is off every piece's cells: the piece with the nearest centre.
+      double best = std::numeric_limits<double>::infinity();
+      for (const auto& [piece, id] : piece_of) {
+        const double d = Distance(ToVec2(vertex[piece]->center()), door);
+        if (d < best) {
+          best = d;
+          k = piece;
+        }
+      }
+    }
+    v1::Connection copy = *connection;
+    if (copy.place_a() == place_id) copy.set_place_a(piece_of[k]);
+    if (copy.place_b() == place_id) copy.set_place_b(piece_of[k]);
+    *change.delta.add_connections_changed() = std::move(copy);
+  }
+  for (const v1::TopologyDoor& door : topology->topology.doors()) {
+    auto a = piece_of.find(door.vertex_a()), b = piece_of.find(door.vertex_b());
+    if (a == piece_of.end() || b == piece_of.end() || a->second == b->second) continue;
+    v1::Connection connection;
+    connection.set_id(new_id(kConnectionIdPrefix));
+    connection.set_place_a(a->second);
+    connection.set_place_b(b->second);
+    connection.set_topology_door(door.index());
+    v1::Doorway* doorway = connection.mutable_door();
+    doorway->mutable_center()->set_x(door.center().x());
+    doorway->mutable_center()->set_y(door.center().y());
+    doorway->set_width(door.width());
+    doorway->set_existence(door.existence());
+    *doorway->mutable_jamb_a() = door.jamb_a();
+    *doorway->mutable_jamb_b() = door.jamb_b();
+    *change.delta.add_connections_changed() = std::move(connection);
+  }
+  return change;
 }
 
 }  // namespace hyselam::map

@@ -38,6 +38,16 @@ absl::StatusOr<TopologyReplacement> ReplaceTopology(
     const MapSnapshot& snapshot, const v1::Topology& topology, const TopologyData& decoded,
     storage::GridmapBlob gridmap, const std::function<std::string(absl::string_view)>& new_id);
 
+// Splits a place that holds several Gr2To vertices (a merge made it one)
+// into one place per vertex: the largest keeps the id, the words and the
+// objects; the others are new and unnamed. Its connections go to the piece
+// their door lies on, and the topology's doors between the pieces become
+// connections again. FAILED_PRECONDITION when the place holds fewer than
+// two vertices or the map has no topology.
+absl::StatusOr<storage::MapChange> SplitPlace(
+    const MapSnapshot& snapshot, const std::string& place_id,
+    const std::function<std::string(absl::string_view)>& new_id);
+
 }  // namespace hyselam::map
 
 #endif  // HYSELAM_SERVER_MAP_TOPOLOGY_PLACES_H_

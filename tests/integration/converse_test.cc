@@ -238,6 +238,54 @@ TEST_F(ConverseTest, NamingsPendingObjectsVirtualPlacesAndGlassWalls) {
   EXPECT_NEAR(found->center().y(), open_room.y0, 0.4);
 }
 
+// Two rooms of 3 m x 4 m side by side with a door between them: Gr2To makes
+// two places of them, a description of one big lab makes one place of both,
+// and `place split` takes them apart again.
+TEST_F(ConverseTest, MergedPiecesBecomeOnePlaceAndSplitApartAgain) {
+  const int width = 120, height = 80;  // 6 m x 4 m at 0.05 m
+  std::string pixels(width * height, static_cast<char>(254));
+  for (int r = 0; r < height; ++r) {
+    for (int c = 0; c < width; ++c) {
+      const bool border = r < 2 || c < 2 || r >= height - 2 || c >= width - 2;
+      const bool wall = (c == 60 || c == 61) && !(r >= 30 && r < 48);
+      if (border || wall) pixels[r * width + c] = 0;
+    }
+  }
+  std::ofstream(dir_.File("two.pgm"), std::ios::binary)
+      << "P5\n" << width << " " << height << "\n255\n" << pixels;
+  std::ofstream(dir_.File("two.yaml"))
+      << "image: two.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+         "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  ASSERT_EQ(Hy({"map", "create", "lab"}).exit_code, 0);
+  RunResult upload = Hy({"--json", "map", "upload", "lab", dir_.File("two.yaml")});
+  ASSERT_EQ(upload.exit_code, 0) << upload.err;
+  ASSERT_EQ(FromJson<v1::UploadResult>(upload).places(), 2);
+  const Vec2 left{1.5, 2.0}, right{4.5, 2.0};
+  ASSERT_NE(PlaceAt("lab", left).id(), PlaceAt("lab", right).id());
+
+  Pose("lab", "r1", left.x, left.y, 0);
+  const v1::ConverseResponse told =
+      Tell("lab", "r1", "You are in the big lab. The big lab is 6 meters by 4 meters.");
+  const v1::Place joined = PlaceAt("lab", left);
+  EXPECT_EQ(PlaceAt("lab", right).id(), joined.id()) << told.reply();
+  EXPECT_EQ(joined.vertices_size(), 2);
+  EXPECT_TRUE(HasWord(joined, "big lab"));
+  RunResult unnamed = Hy({"ask", "lab", "which places have no name"});
+  EXPECT_THAT(unnamed.out, HasSubstr("Every place"));
+
+  RunResult split = Hy({"--json", "place", "split", "lab", "big lab"});
+  ASSERT_EQ(split.exit_code, 0) << split.err;
+  EXPECT_EQ(FromJson<v1::SplitPlaceResponse>(split).places_size(), 2);
+  const v1::Place a = PlaceAt("lab", left), b = PlaceAt("lab", right);
+  ASSERT_NE(a.id(), b.id());
+  EXPECT_NE(HasWord(a, "big lab"), HasWord(b, "big lab")) << "one piece keeps the name";
+  RunResult neighbours = Hy({"--json", "neighbours", "lab", a.id()});
+  EXPECT_THAT(neighbours.out, HasSubstr(b.id())) << "their door is a connection again";
+  RunResult again = Hy({"place", "split", "lab", a.id()});
+  EXPECT_NE(again.exit_code, 0);
+  EXPECT_THAT(again.err, HasSubstr("FAILED_PRECONDITION"));
+}
+
 TEST_F(ConverseTest, QuestionsAreAnsweredFromTheMap) {
   FloorSpec spec;
   spec.seed = 13;
