@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "server/handlers/map_handlers.h"
+#include "server/handlers/object_handlers.h"
 #include "server/handlers/place_handlers.h"
 #include "server/handlers/robot_handlers.h"
 #include "tests/testing/test_context.h"
@@ -395,6 +396,71 @@ TEST_F(HandlersTest, AskForNameOncePerEntryWithdrawnWhenNamedOrLeft) {
   EXPECT_THAT(named->reason(), HasSubstr("name"));
   EXPECT_TRUE(context_->events->OpenAsks(map_id_).empty());
   context_->events->Unsubscribe(watcher);
+}
+
+// --- Objects -------------------------------------------------------------
+
+TEST_F(HandlersTest, ObjectsAddLocateMoveAndRefuseCycles) {
+  const v1::Place office = AddSquare("John's office", 0, 0, 4);
+  v1::AddObjectRequest add;
+  add.set_map("office");
+  add.mutable_object()->set_name("table");
+  v1::Relation* at = add.mutable_object()->add_relations();
+  at->set_word(v1::RELATION_AT);
+  at->set_place_id(office.id());
+  auto table = HandleAddObject(context_.context(), add);
+  ASSERT_TRUE(table.ok()) << table.status();
+  EXPECT_FALSE(table->new_dictionary_entry());
+
+  add.mutable_object()->set_name("PC");
+  add.mutable_object()->clear_relations();
+  v1::Relation* on = add.mutable_object()->add_relations();
+  on->set_word(v1::RELATION_ON);
+  on->set_object_id(table->object().id());
+  auto pc = HandleAddObject(context_.context(), add);
+  ASSERT_TRUE(pc.ok()) << pc.status();
+  EXPECT_EQ(pc->object().type(), "computer");
+
+  v1::LocateObjectRequest locate;
+  locate.set_map("office");
+  locate.set_object("computer");
+  auto where = HandleLocateObject(context_.context(), locate);
+  ASSERT_TRUE(where.ok()) << where.status();
+  ASSERT_EQ(where->locations_size(), 1);
+  EXPECT_EQ(where->locations(0).sentence(), "the PC is on the table in John's office");
+  EXPECT_EQ(where->locations(0).place().id(), office.id());
+
+  // The table on the PC that stands on it: a cycle.
+  v1::MoveObjectRequest move;
+  move.set_map("office");
+  move.set_object("table");
+  v1::Relation* cycle = move.add_relations();
+  cycle->set_word(v1::RELATION_ON);
+  cycle->set_object_id(pc->object().id());
+  const int64_t version = Version();
+  EXPECT_EQ(HandleMoveObject(context_.context(), move).status().code(),
+            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(Version(), version);
+
+  add.mutable_object()->set_name("zither");
+  auto zither = HandleAddObject(context_.context(), add);
+  ASSERT_TRUE(zither.ok());
+  EXPECT_TRUE(zither->new_dictionary_entry());
+
+  v1::RemoveObjectRequest remove;
+  remove.set_map("office");
+  remove.set_object("table");
+  ASSERT_TRUE(HandleRemoveObject(context_.context(), remove).ok());
+  v1::GetObjectRequest get;
+  get.set_map("office");
+  get.set_object("PC");
+  auto orphan = HandleGetObject(context_.context(), get);
+  ASSERT_TRUE(orphan.ok());
+  ASSERT_EQ(orphan->object().relations_size(), 1) << "it stays in the office";
+  EXPECT_EQ(orphan->object().relations(0).place_id(), office.id());
+  get.set_object("table");
+  EXPECT_EQ(HandleGetObject(context_.context(), get).status().code(),
+            absl::StatusCode::kNotFound);
 }
 
 }  // namespace
