@@ -1,6 +1,7 @@
 #include "server/map/description_merge.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 
@@ -339,6 +340,44 @@ absl::StatusOr<DescriptionMerge> MergeDescription(const MapSnapshot& snapshot,
       if (score < 0.6) {
         match->add_disagreements(absl::StrFormat(
             "said %.0f m2, but the place measures %.0f m2", human.area, area));
+      }
+    }
+    if (problem.has_pose && human.direction != v1::DIRECTION_UNSPECIFIED) {
+      // Where the place lies from the robot: from the door to the robot's
+      // place when there is one, else from the robot.
+      double cx = 0, cy = 0, total = 0;
+      for (int k : set) {
+        cx += problem.mt[k].area * problem.mt[k].center.x;
+        cy += problem.mt[k].area * problem.mt[k].center.y;
+        total += problem.mt[k].area;
+      }
+      Vec2 to = total > 0 ? Vec2{cx / total, cy / total} : problem.mt[set.front()].center;
+      Vec2 from = problem.robot;
+      if (problem.anchor_mt >= 0) {
+        const std::vector<int>& anchor = solution.sets[problem.anchor_human];
+        for (const merge::MtEdge& edge : problem.mt_edges) {
+          const bool a_in = std::find(set.begin(), set.end(), edge.a) != set.end();
+          const bool b_in = std::find(set.begin(), set.end(), edge.b) != set.end();
+          const int other = a_in ? edge.b : (b_in ? edge.a : -1);
+          if (other >= 0 && std::find(anchor.begin(), anchor.end(), other) != anchor.end()) {
+            from = edge.door;
+            break;
+          }
+        }
+      }
+      const double bearing =
+          NormalizeAngle(std::atan2(to.y - from.y, to.x - from.x) - problem.heading);
+      const char* seen = std::abs(bearing) <= M_PI / 4       ? "ahead of me"
+                         : std::abs(bearing) >= 3 * M_PI / 4 ? "behind me"
+                         : bearing > 0                       ? "on my left"
+                                                             : "on my right";
+      const char* said = human.direction == v1::DIRECTION_LEFT    ? "on my left"
+                         : human.direction == v1::DIRECTION_RIGHT ? "on my right"
+                         : human.direction == v1::DIRECTION_FRONT ? "ahead of me"
+                                                                  : "behind me";
+      if (std::string(seen) != said) {
+        match->add_disagreements(absl::StrCat("you said it is ", said, ", but the place I "
+                                              "matched lies ", seen));
       }
     }
   }
