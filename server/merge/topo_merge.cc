@@ -205,11 +205,12 @@ void Relate(const Model& model, const std::vector<int>& anchor,
   c->touches_anchor = !anchor.empty() && Adjacent(model, c->vertices, anchor, &door);
   const Vec2 heading{std::cos(problem.heading), std::sin(problem.heading)};
   Vec2 from = problem.robot, to = c->centroid, mark = c->centroid;
-  if (c->touches_anchor) {
-    from = door;
-    mark = door;
-  }
+  // A door behind the robot: the place is behind it too, whichever side of
+  // the corridor it opens on, so its direction is seen from the robot.
+  constexpr double kAhead = -0.5;
+  if (c->touches_anchor) mark = door;
   c->along = (mark.x - problem.robot.x) * heading.x + (mark.y - problem.robot.y) * heading.y;
+  if (c->touches_anchor && c->along >= kAhead) from = door;
   c->direction = 0;
   if (model.use_directions && human.direction != v1::DIRECTION_UNSPECIFIED) {
     const double angle = std::atan2(to.y - from.y, to.x - from.x) - problem.heading;
@@ -221,8 +222,9 @@ void Relate(const Model& model, const std::vector<int>& anchor,
   if (IsRanked(model, human) && c->touches_anchor) {
     const Vec2 inward = c->centroid - door;
     const bool left = Cross(heading, inward) > 0;
-    if (left == (human.direction == v1::DIRECTION_LEFT)) {
-      constexpr double kAhead = -0.5, kSameDoor = 0.3;
+    // Doors are counted ahead of the robot: one behind it has no rank.
+    if (left == (human.direction == v1::DIRECTION_LEFT) && c->along >= kAhead) {
+      constexpr double kSameDoor = 0.3;
       int rank = 1;
       for (const AnchorDoor& d : doors) {
         if (d.left != left || d.along < kAhead || d.along >= c->along - kSameDoor) continue;

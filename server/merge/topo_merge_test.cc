@@ -168,6 +168,26 @@ TEST(TopoMergeTest, NamesGoToTheRoomsInOrderAndTheCorridorCoversItsPieces) {
   for (double confidence : solution->confidence) EXPECT_GT(confidence, 0.9);
 }
 
+// Only part of the floor described, from the middle of the corridor: "the
+// first room on your left" is the first door ahead, not one behind.
+TEST(TopoMergeTest, OrdersCountTheDoorsAheadOfTheRobot) {
+  MergeProblem problem = CorridorFloor();
+  problem.robot = {6, 0};  // past l1's door (x 2), before l2's (x 8)
+  auto place = [](const char* name, int order) {
+    HumanVertex h;
+    h.name = name;
+    h.direction = v1::DIRECTION_LEFT;
+    h.order = order;
+    return h;
+  };
+  problem.human = {problem.human[0], place("lab", 1), place("office", 2)};
+  problem.human_edges = {{0, 1}, {0, 2}};
+  auto solution = SolveMerge(problem, Options());
+  ASSERT_TRUE(solution.ok()) << solution.status();
+  EXPECT_EQ(solution->sets[1], (std::vector<int>{3})) << "l2, the first door ahead";
+  EXPECT_EQ(solution->sets[2], (std::vector<int>{4}));
+}
+
 TEST(TopoMergeTest, WithoutAPoseSizesAndConnectionsStillDecide) {
   MergeProblem problem = CorridorFloor();
   problem.has_pose = false;
