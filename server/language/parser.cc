@@ -294,7 +294,7 @@ class Parser {
         &Parser::Confirmation, &Parser::Question,      &Parser::Mission,
         &Parser::VirtualPlace, &Parser::GlassWall,     &Parser::RobotPlace,
         &Parser::Naming,       &Parser::Count,         &Parser::Ordinal,
-        &Parser::Directions,   &Parser::ObjectsInPlace, &Parser::ObjectsAfterRelation,
+        &Parser::SideList,     &Parser::Directions,   &Parser::ObjectsInPlace, &Parser::ObjectsAfterRelation,
         &Parser::ThereIs,      &Parser::EndOf,         &Parser::SubjectFirst,
     };
     const size_t start = cursor.pos();
@@ -397,13 +397,25 @@ class Parser {
 
   // A list of place names: "the bathroom, and then room1, room2 and room3".
   std::vector<Phrase> ReadPlaceList(Cursor& cursor) {
+    // Words that only say where in the list a name comes: "first room 1,
+    // then room 2, and finally room 3", "room 1 first".
+    static const std::initializer_list<absl::string_view> kSequence = {
+        "first of all", "firstly", "first", "finally", "lastly", "at last", "at the end",
+        "last of all", "last", "next", "then", "after that", "after it", "beyond it",
+        "further on", "further down"};
     std::vector<Phrase> names;
     while (true) {
       const size_t before = cursor.pos();
+      cursor.AcceptAny(kSequence);
       std::optional<Phrase> name = ReadPlaceName(cursor);
       if (!name) {
         cursor.set_pos(before);
         break;
+      }
+      for (absl::string_view trailing : {" first", " firstly", " last", " lastly"}) {
+        if (name->text.size() > trailing.size() + 1 && absl::EndsWith(name->text, trailing)) {
+          name->text.resize(name->text.size() - trailing.size());
+        }
       }
       ReadAliases(cursor, &name->aliases);
       names.push_back(*name);
@@ -411,7 +423,9 @@ class Parser {
       cursor.SkipPunctuation();
       const bool joined =
           !cursor.AcceptAny({"and then", "and after that", "and next", "followed by", "then",
-                             "and", "as well as", "plus", "next to it", "after that"})
+                             "and finally", "and lastly", "and last", "and at the end",
+                             "finally", "lastly", "and", "as well as", "plus", "next to it",
+                             "after that"})
                .empty();
       cursor.SkipPunctuation();
       if (LooksLikeClauseStart(cursor) || cursor.AtEnd() ||
@@ -790,9 +804,21 @@ class Parser {
       *direction = v1::DIRECTION_BEHIND;
       return true;
     }
+    // "left of you", "to the right of you", "on the left of the robot".
+    for (absl::string_view prefix : {"", "to the ", "on the ", "at the "}) {
+      for (absl::string_view side : {"left", "right"}) {
+        for (absl::string_view of : {" of you", " of the robot", " of me"}) {
+          if (cursor.Accept(absl::StrCat(prefix, side, of))) {
+            *direction = side == "left" ? v1::DIRECTION_LEFT : v1::DIRECTION_RIGHT;
+            return true;
+          }
+        }
+      }
+    }
     if (cursor.AcceptAny({"on", "to", "at", "in", "by"}).empty()) return false;
-    const bool yours = !cursor.AcceptAny({"your", "the robot's", "the"}).empty() &&
-                       cursor.At(cursor.pos() - 1).lower == "your";
+    const bool yours = !cursor.AcceptAny({"your", "its", "the robot's", "the"}).empty() &&
+                       (cursor.At(cursor.pos() - 1).lower == "your" ||
+                        cursor.At(cursor.pos() - 1).lower == "its");
     std::string side = cursor.AcceptAny({"left-hand", "right-hand", "left", "right"});
     if (absl::EndsWith(side, "-hand")) side = side.substr(0, side.size() - 5);
     if (side.empty()) {
@@ -858,6 +884,26 @@ class Parser {
 
   bool RobotPlace(Cursor& cursor) {
     const size_t start = cursor.pos();
+    cursor.AcceptAny({"now", "ok", "okay", "so", "well", "alright", "right now"});
+    cursor.SkipPunctuation();
+    // "In this corridor, the first door ..." / "Here in the hallway, ...".
+    {
+      const size_t here = cursor.pos();
+      cursor.Accept("here");
+      if (cursor.AcceptAny({"in this", "in the", "inside this", "along this"}).size()) {
+        const std::string kind = cursor.AcceptAny(
+            {"corridor", "hallway", "hall", "passage", "room", "office", "lab", "kitchen"});
+        if (!kind.empty() && (cursor.Peek().is_punctuation || cursor.AtEnd())) {
+          RobotStatement statement;
+          statement.name = kind;
+          statement.span.set_begin(cursor.SpanBegin(start));
+          statement.span.set_end(cursor.SpanEnd(cursor.pos()));
+          robot_statements_.push_back(std::move(statement));
+          return true;
+        }
+      }
+      cursor.set_pos(here);
+    }
     if (cursor.AcceptAny({"you are", "we are", "the robot is", "you stand", "you find yourself"})
             .empty()) {
       return false;
@@ -1006,6 +1052,11 @@ class Parser {
   // office 14 and the lounge", "at your left there are 2 rooms, A and B".
   bool Directions(Cursor& cursor) {
     Direction direction;
+    // "further down on the left is room 9": the side's list goes on.
+    const bool continued = !cursor.AcceptAny({"further down", "further along", "further on",
+                                              "farther down", "farther along", "beyond that",
+                                              "after that", "then", "next", "and then"})
+                                .empty();
     if (!ReadDirection(cursor, &direction)) return false;
     cursor.SkipPunctuation();
     cursor.AcceptAny({"you have got", "you have", "you can see", "you will find", "you find",
@@ -1038,6 +1089,48 @@ class Parser {
       cursor.set_pos(counted + 2);
       return true;
     }
+    int order = continued ? last_order_on_[direction] : 0;
+    for (const Phrase& name : names) {
+      v1::HumanPlace* place = Place(name.text, name.begin, name.end, cursor);
+      SetDirection(place, direction, ++order);
+      for (const std::string& alias : name.aliases) AddAlias(place, alias);
+    }
+    last_side_ = direction;
+    last_order_ = order;
+    last_order_on_[direction] = order;
+    return true;
+  }
+
+  // "The rooms on your left are, in order, room 1, room 2 and room 3", "the
+  // doors on your right open into the lab and the gym", "there is one room on
+  // the right, the archive", "there are three rooms to your left: A, B, C".
+  bool SideList(Cursor& cursor) {
+    const bool there = !cursor.AcceptAny({"there are", "there is", "you have", "we have"}).empty();
+    if (there && cursor.Peek().is_number) cursor.set_pos(cursor.pos() + 1);
+    if (there) cursor.AcceptAny({"a", "one", "the", "only one", "just one"});
+    if (!there) cursor.AcceptAny({"the", "your"});
+    if (cursor.AcceptAny({"rooms", "room", "doors", "door", "offices", "office", "places",
+                          "entrances", "ones"})
+            .empty()) {
+      return false;
+    }
+    Direction direction;
+    if (!ReadDirection(cursor, &direction)) return false;
+    cursor.SkipPunctuation();
+    if (!there) {
+      if (cursor.AcceptAny({"are", "is", "open into", "open onto", "open to", "lead to",
+                            "lead into", "belong to", "are for", "go to"})
+              .empty()) {
+        return false;
+      }
+    } else {
+      cursor.AcceptAny({"namely", "which are", "they are", "called", "that is", "which is"});
+    }
+    cursor.SkipPunctuation();
+    cursor.AcceptAny({"in order", "from first to last", "in this order", "one after another"});
+    cursor.SkipPunctuation();
+    std::vector<Phrase> names = ReadPlaceList(cursor);
+    if (names.empty()) return false;
     int order = 0;
     for (const Phrase& name : names) {
       v1::HumanPlace* place = Place(name.text, name.begin, name.end, cursor);
@@ -1046,6 +1139,7 @@ class Parser {
     }
     last_side_ = direction;
     last_order_ = order;
+    last_order_on_[direction] = order;
     return true;
   }
 
@@ -1432,6 +1526,25 @@ class Parser {
       return said_something;
     }
     const size_t after_verb = cursor.pos();
+    // "X is the first room on your left", "and Y is the second (one)".
+    if (subjects.size() == 1 && cursor.Accept("the")) {
+      int order = OrdinalValue(cursor.Peek().lower);
+      if (order == 0 && cursor.Looking("next")) order = last_order_ + 1;
+      if (order > 0) {
+        cursor.set_pos(cursor.pos() + 1);
+        cursor.AcceptAny({"door", "room", "one", "place", "office", "entrance"});
+        Direction side = last_side_;
+        const bool said_side = ReadDirection(cursor, &side);
+        if (side != v1::DIRECTION_UNSPECIFIED && (said_side || last_side_ != v1::DIRECTION_UNSPECIFIED)) {
+          SetDirection(Place(subject.text, subject.begin, subject.end, cursor), side, order);
+          last_side_ = side;
+          last_order_ = order;
+          last_order_on_[side] = std::max(last_order_on_[side], order);
+          return true;
+        }
+      }
+      cursor.set_pos(after_verb);
+    }
     // "X is on your left" / "X and Y are to the right".
     Direction direction;
     cursor.AcceptAny({"located", "situated"});
@@ -1590,6 +1703,8 @@ class Parser {
   bool question_ = false;
   Direction last_side_ = v1::DIRECTION_UNSPECIFIED;
   int last_order_ = 0;
+  // The last order given on each side, for lists that go on ("further down").
+  std::map<int, int> last_order_on_;
   std::string object_place_;
   std::string last_object_;
   const std::vector<Token> dummy_;
