@@ -519,7 +519,12 @@ class Parser {
     v1::Question question;
     cursor.AcceptAny({"can you tell me", "could you tell me", "tell me", "do you know"});
     if (!cursor.AcceptAny({"where am i", "where are we", "where are you", "where is the robot",
-                           "where do you think you are", "where are you now", "where am i now"})
+                           "where do you think you are", "where are you now", "where am i now",
+                           "which room are you in", "which place are you in",
+                           "what room are you in", "what place are you in", "which room am i in",
+                           "what room am i in", "which room are we in", "what room are we in",
+                           "which place are we in", "in which room are you",
+                           "in which room are we"})
              .empty()) {
       question.set_kind(v1::Question::KIND_WHERE_AM_I);
     } else if (!cursor.AcceptAny({"what is this place", "what place is this", "where is this",
@@ -536,13 +541,26 @@ class Parser {
                                   "what places do not have a name", "which rooms are unnamed",
                                   "which places are not named", "what is still unnamed",
                                   "which places still have no name", "list the unnamed places",
-                                  "which places lack a name"})
+                                  "which places lack a name", "are there any unnamed rooms",
+                                  "are there any unnamed places", "are there unnamed rooms",
+                                  "are there unnamed places", "are there any places without a name",
+                                  "are there any rooms without a name",
+                                  "are there places without names", "are there rooms without names",
+                                  "is there any place without a name",
+                                  "is there a place without a name", "what is unnamed",
+                                  "which places are still unnamed", "show me the unnamed places"})
                     .empty()) {
       question.set_kind(v1::Question::KIND_UNNAMED_PLACES);
     } else if (cursor.Accept("how many")) {
       std::optional<Phrase> counted = ReadPhrase(cursor);
       question.set_kind(v1::Question::KIND_COUNT_PLACES);
-      question.set_counted(counted ? absl::AsciiStrToLower(counted->text) : "rooms");
+      std::string what = counted ? absl::AsciiStrToLower(counted->text) : "rooms";
+      // "how many offices does this floor have": the noun, not the verb.
+      for (const char* verb : {" does", " do", " did", " have", " has", " can"}) {
+        const size_t at = what.find(verb);
+        if (at != std::string::npos) what.resize(at);
+      }
+      question.set_counted(what);
       while (!cursor.AtEnd() && !cursor.Peek().is_punctuation) cursor.set_pos(cursor.pos() + 1);
     } else if (!cursor.AcceptAny({"how do i get from", "how can i get from", "how do i go from",
                                   "how to get from", "how do we get from", "what is the way from",
@@ -566,7 +584,7 @@ class Parser {
       if (!to) return false;
       question.set_kind(v1::Question::KIND_ROUTE);
       question.set_to(to->text);
-      if (cursor.Accept("from")) {
+      if (cursor.Accept("from") && !cursor.Accept("here")) {
         std::optional<Phrase> from = ReadPlaceName(cursor);
         if (!from) return false;
         question.set_from(from->text);
@@ -591,6 +609,7 @@ class Parser {
                                   "where are the", "where will i find", "where can one find"})
                     .empty()) {
       const bool robot = cursor.Accept("robot");
+      cursor.AcceptAny({"my", "our", "your", "his", "her", "their"});
       std::optional<Phrase> subject = ReadPhrase(cursor);
       if (!subject) return false;
       cursor.AcceptAny({"is", "are", "located", "kept"});
@@ -598,6 +617,7 @@ class Parser {
       question.set_subject(subject->text);
     } else if (cursor.At(start).lower != "where" && cursor.Accept("where")) {
       // "do you know where the stapler is"
+      cursor.AcceptAny({"my", "our", "your", "his", "her", "their"});
       std::optional<Phrase> subject = ReadPhrase(cursor);
       if (!subject || cursor.AcceptAny({"is", "are", "is kept", "are kept"}).empty()) return false;
       question.set_kind(v1::Question::KIND_WHERE_IS);
@@ -931,6 +951,8 @@ class Parser {
                           "the name of this area is", "this place is called", "this place is named",
                           "this room is called", "this room is named", "this place is known as",
                           "this area is called", "this spot is called", "we call this place",
+                          "we call this room", "we call this", "people call this place",
+                          "people call this room", "call this room", "this room is known as",
                           "call this place", "name this place", "this place is", "this room is",
                           "this is called", "this is", "here is", "it is called", "you can call this place",
                           "this area is"})
