@@ -181,9 +181,8 @@ int main(int argc, char** argv) {
         grpc::health::v1::HealthCheckResponse response;
         return stub->Check(&context, grpc::health::v1::HealthCheckRequest(), &response).ok();
       });
-  const Phase queries = RunPhase(
-      clients, seconds, server_address,
-      [&](const std::shared_ptr<grpc::Channel>& ch, std::mt19937& random) {
+  // PlaceAt at random positions and FindPlaces of random names, in turn.
+  auto query = [&](const std::shared_ptr<grpc::Channel>& ch, std::mt19937& random) {
         static thread_local auto stub = hyselam::v1::PlaceService::NewStub(ch);
         static thread_local int64_t n = 0;
         grpc::ClientContext context;
@@ -203,8 +202,9 @@ int main(int argc, char** argv) {
         request.set_name("Room " + std::to_string(pick(random)));
         hyselam::v1::FindPlacesResponse response;
         return stub->FindPlaces(&context, request, &response).ok() &&
-               response.places_size() == 1;
-      });
+               response.places_size() >= 1;
+  };
+  const Phase queries = RunPhase(clients, seconds, server_address, query);
 
   // Phase 3: the same queries while robots move and people talk.
   std::atomic<bool> stop{false};
@@ -267,30 +267,7 @@ int main(int argc, char** argv) {
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // robots under way
   const auto load_start = Clock::now();
-  const Phase loaded = RunPhase(
-      clients, seconds, server_address,
-      [&](const std::shared_ptr<grpc::Channel>& ch, std::mt19937& random) {
-        static thread_local auto stub = hyselam::v1::PlaceService::NewStub(ch);
-        static thread_local int64_t n = 0;
-        grpc::ClientContext context;
-        if (n++ % 2 == 0) {
-          std::uniform_real_distribution<double> coordinate(0, extent);
-          hyselam::v1::PlaceAtRequest request;
-          request.set_map(map_name);
-          request.set_x(coordinate(random));
-          request.set_y(coordinate(random));
-          hyselam::v1::PlaceAtResponse response;
-          grpc::Status status = stub->PlaceAt(&context, request, &response);
-          return status.ok() || status.error_code() == grpc::StatusCode::NOT_FOUND;
-        }
-        std::uniform_int_distribution<int> pick(0, places - 1);
-        hyselam::v1::FindPlacesRequest request;
-        request.set_map(map_name);
-        request.set_name("Room " + std::to_string(pick(random)));
-        hyselam::v1::FindPlacesResponse response;
-        return stub->FindPlaces(&context, request, &response).ok() &&
-               response.places_size() >= 1;
-      });
+  const Phase loaded = RunPhase(clients, seconds, server_address, query);
   const double load_seconds = std::chrono::duration<double>(Clock::now() - load_start).count();
   const int64_t poses_during = poses.load();
   stop = true;

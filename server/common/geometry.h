@@ -43,6 +43,10 @@ absl::Status ValidatePolygon(const std::vector<Vec2>& polygon);
 absl::Status ValidateFinite(std::initializer_list<double> values,
                             const char* what);
 
+// The convex hull, counter-clockwise (Andrew's monotone chain); fewer than
+// three points come back as they are.
+std::vector<Vec2> ConvexHull(std::vector<Vec2> points);
+
 // Normalises an angle to (-pi, pi].
 double NormalizeAngle(double angle);
 

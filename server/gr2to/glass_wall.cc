@@ -86,6 +86,20 @@ absl::StatusOr<std::pair<Vec2, Vec2>> CornersAlongEdge(const OccupancyGrid& grid
   return std::make_pair(corners[0], corners[1]);
 }
 
+// The wall between two corners, facing back along the ray `d`.
+absl::StatusOr<GlassWall> WallBetween(Vec2 a, Vec2 b, Vec2 d) {
+  GlassWall wall;
+  wall.start = a;
+  wall.end = b;
+  wall.center = 0.5 * (a + b);
+  wall.normal = -1.0 * d;
+  wall.length = Distance(a, b);
+  if (wall.length < kMinLength) {
+    return absl::NotFoundError("the opening in that direction is too narrow for a wall");
+  }
+  return wall;
+}
+
 }  // namespace
 
 absl::StatusOr<GlassWall> FindGlassWall(const OccupancyGrid& grid,
@@ -126,16 +140,7 @@ absl::StatusOr<GlassWall> FindGlassWall(const OccupancyGrid& grid,
             narrowest = &it->second;
           }
         }
-        GlassWall wall;
-        wall.start = narrowest->left;
-        wall.end = narrowest->right;
-        wall.center = 0.5 * (wall.start + wall.end);
-        wall.normal = -1.0 * d;
-        wall.length = Distance(wall.start, wall.end);
-        if (wall.length < kMinLength) {
-          return absl::NotFoundError("the opening in that direction is too narrow for a wall");
-        }
-        return wall;
+        return WallBetween(narrowest->left, narrowest->right, d);
       }
     }
     widths.push_back({t, across});
@@ -144,16 +149,7 @@ absl::StatusOr<GlassWall> FindGlassWall(const OccupancyGrid& grid,
     return absl::NotFoundError("I found no edge of this place in that direction");
   }
   ASSIGN_OR_RETURN(auto corners, CornersAlongEdge(grid, *edge, d, n, max_range));
-  GlassWall wall;
-  wall.start = corners.first;
-  wall.end = corners.second;
-  wall.center = 0.5 * (corners.first + corners.second);
-  wall.normal = -1.0 * d;
-  wall.length = Distance(corners.first, corners.second);
-  if (wall.length < kMinLength) {
-    return absl::NotFoundError("the opening in that direction is too narrow for a wall");
-  }
-  return wall;
+  return WallBetween(corners.first, corners.second, d);
 }
 
 }  // namespace hyselam::gr2to

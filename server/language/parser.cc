@@ -1111,7 +1111,14 @@ class Parser {
       cursor.set_pos(counted + 2);
       return true;
     }
-    int order = continued ? last_order_on_[direction] : 0;
+    AddSideList(names, direction, continued ? last_order_on_[direction] : 0, cursor);
+    return true;
+  }
+
+  // Places listed on one side, in order along the heading after `before`.
+  void AddSideList(const std::vector<Phrase>& names, Direction direction, int before,
+                   const Cursor& cursor) {
+    int order = before;
     for (const Phrase& name : names) {
       v1::HumanPlace* place = Place(name.text, name.begin, name.end, cursor);
       SetDirection(place, direction, ++order);
@@ -1120,7 +1127,6 @@ class Parser {
     last_side_ = direction;
     last_order_ = order;
     last_order_on_[direction] = order;
-    return true;
   }
 
   // "The rooms on your left are, in order, room 1, room 2 and room 3", "the
@@ -1153,15 +1159,7 @@ class Parser {
     cursor.SkipPunctuation();
     std::vector<Phrase> names = ReadPlaceList(cursor);
     if (names.empty()) return false;
-    int order = 0;
-    for (const Phrase& name : names) {
-      v1::HumanPlace* place = Place(name.text, name.begin, name.end, cursor);
-      SetDirection(place, direction, ++order);
-      for (const std::string& alias : name.aliases) AddAlias(place, alias);
-    }
-    last_side_ = direction;
-    last_order_ = order;
-    last_order_on_[direction] = order;
+    AddSideList(names, direction, 0, cursor);
     return true;
   }
 

@@ -47,23 +47,24 @@ Overlaps Measure(const MapSnapshot& snapshot, const TopologyData& decoded, int v
 
 Vec2 Point(const v1::Point2& p) { return {p.x(), p.y()}; }
 
-std::vector<Vec2> ConvexHull(std::vector<Vec2> points) {
-  std::sort(points.begin(), points.end(),
-            [](Vec2 a, Vec2 b) { return a.x != b.x ? a.x < b.x : a.y < b.y; });
-  if (points.size() < 3) return points;
-  std::vector<Vec2> hull(2 * points.size());
-  size_t k = 0;
-  for (size_t i = 0; i < points.size(); ++i) {
-    while (k >= 2 && Cross(hull[k - 1] - hull[k - 2], points[i] - hull[k - 2]) <= 0) --k;
-    hull[k++] = points[i];
-  }
-  for (size_t i = points.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && Cross(hull[k - 1] - hull[k - 2], points[i - 1] - hull[k - 2]) <= 0) --k;
-    hull[k++] = points[i - 1];
-  }
-  hull.resize(k - 1);
-  return hull;
+// The connection a Gr2To door makes between two places.
+v1::Connection ConnectionFromDoor(const v1::TopologyDoor& door, const std::string& id,
+                                  const std::string& place_a, const std::string& place_b) {
+  v1::Connection connection;
+  connection.set_id(id);
+  connection.set_place_a(place_a);
+  connection.set_place_b(place_b);
+  connection.set_topology_door(door.index());
+  v1::Doorway* doorway = connection.mutable_door();
+  doorway->mutable_center()->set_x(door.center().x());
+  doorway->mutable_center()->set_y(door.center().y());
+  doorway->set_width(door.width());
+  doorway->set_existence(door.existence());
+  *doorway->mutable_jamb_a() = door.jamb_a();
+  *doorway->mutable_jamb_b() = door.jamb_b();
+  return connection;
 }
+
 
 }  // namespace
 
@@ -198,19 +199,8 @@ absl::StatusOr<TopologyReplacement> ReplaceTopology(
     const std::string& a = place_of_vertex[door.vertex_a()];
     const std::string& b = place_of_vertex[door.vertex_b()];
     if (a == b) continue;  // a door inside one (merged) place
-    v1::Connection connection;
-    connection.set_id(new_id(kConnectionIdPrefix));
-    connection.set_place_a(a);
-    connection.set_place_b(b);
-    connection.set_topology_door(door.index());
-    v1::Doorway* doorway = connection.mutable_door();
-    doorway->mutable_center()->set_x(door.center().x());
-    doorway->mutable_center()->set_y(door.center().y());
-    doorway->set_width(door.width());
-    doorway->set_existence(door.existence());
-    *doorway->mutable_jamb_a() = door.jamb_a();
-    *doorway->mutable_jamb_b() = door.jamb_b();
-    *change.delta.add_connections_changed() = std::move(connection);
+    *change.delta.add_connections_changed() =
+        ConnectionFromDoor(door, new_id(kConnectionIdPrefix), a, b);
     ++out.connections;
   }
   for (const auto& [id, object] : snapshot.objects()) {
@@ -305,19 +295,8 @@ absl::StatusOr<storage::MapChange> SplitPlace(
   for (const v1::TopologyDoor& door : topology->topology.doors()) {
     auto a = piece_of.find(door.vertex_a()), b = piece_of.find(door.vertex_b());
     if (a == piece_of.end() || b == piece_of.end() || a->second == b->second) continue;
-    v1::Connection connection;
-    connection.set_id(new_id(kConnectionIdPrefix));
-    connection.set_place_a(a->second);
-    connection.set_place_b(b->second);
-    connection.set_topology_door(door.index());
-    v1::Doorway* doorway = connection.mutable_door();
-    doorway->mutable_center()->set_x(door.center().x());
-    doorway->mutable_center()->set_y(door.center().y());
-    doorway->set_width(door.width());
-    doorway->set_existence(door.existence());
-    *doorway->mutable_jamb_a() = door.jamb_a();
-    *doorway->mutable_jamb_b() = door.jamb_b();
-    *change.delta.add_connections_changed() = std::move(connection);
+    *change.delta.add_connections_changed() =
+        ConnectionFromDoor(door, new_id(kConnectionIdPrefix), a->second, b->second);
   }
   return change;
 }
