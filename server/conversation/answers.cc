@@ -136,7 +136,7 @@ v1::Effect WhereIs(const AnswerContext& context, const std::string& subject) {
     if (SameName(robot.name, subject) || SameName("robot " + robot.name, subject)) {
       const v1::Place* place = snapshot.FindPlace(robot.pose.place_id());
       v1::Effect effect = AnswerEffect(absl::StrFormat(
-          "%s is %s, at (%.1f, %.1f).", robot.name,
+          "Robot %s is %s, at (%.1f, %.1f).", robot.name,
           place != nullptr ? "in " + PlaceInWords(*place) : "in no known place",
           robot.pose.pose().x(), robot.pose.pose().y()));
       if (place != nullptr) effect.add_place_ids(place->id());
@@ -267,7 +267,17 @@ v1::Effect Route(const AnswerContext& context, const v1::Question& question) {
   }
   const v1::Place* to = PlaceNamed(snapshot, question.to());
   if (to == nullptr) {
-    return AnswerEffect(absl::StrCat("I know no place called ", question.to(), "."));
+    // "How do I get to the printer?": to the place the object is in.
+    for (const objects::Location& found : objects::Locate(snapshot, *context.dictionary,
+                                                          question.to())) {
+      if (found.place != nullptr) {
+        to = found.place;
+        break;
+      }
+    }
+  }
+  if (to == nullptr) {
+    return AnswerEffect(absl::StrCat("I know no place or object called ", question.to(), "."));
   }
   v1::Effect effect;
   if (from->id() == to->id()) {
@@ -376,7 +386,24 @@ std::string RouteInWords(const MapSnapshot& snapshot, const map::Route& route,
     if (i > 0) text += ", ";
     text += steps[i];
   }
-  absl::StrAppend(&text, absl::StrFormat(" (about %.0f m)", route.length));
+  // From where the robot stands when it is in the first place, else from
+  // that place's centre.
+  double length = route.length;
+  const v1::Place* first = snapshot.FindPlace(route.legs.front().place_id);
+  if (pose.has_value() && first != nullptr && snapshot.PlaceAt(PoseXY(*pose)) == first) {
+    length = 0;
+    Vec2 at = PoseXY(*pose);
+    for (size_t i = 1; i < route.legs.size(); ++i) {
+      const v1::Connection* door = snapshot.FindConnection(route.legs[i].via_connection_id);
+      if (door == nullptr) continue;
+      length += Distance(at, map::DoorPoint(*door));
+      at = map::DoorPoint(*door);
+    }
+    if (const v1::Place* last = snapshot.FindPlace(route.legs.back().place_id)) {
+      length += Distance(at, map::ToVec2(last->center()));
+    }
+  }
+  absl::StrAppend(&text, absl::StrFormat(" (about %.0f m)", length));
   return text;
 }
 
