@@ -197,6 +197,36 @@ absl::StatusOr<DescriptionMerge> MergeDescription(const MapSnapshot& snapshot,
     }
   }
 
+  // Places the map already knows by one of the words said stay where they
+  // are: the description can add to them, not move them.
+  {
+    std::vector<int> pinned(problem.human.size(), -1);
+    std::map<int, int> pinned_to;  // Mt index -> how many human places
+    for (int i = 0; i < graph.places_size(); ++i) {
+      if (i == robot_human) continue;
+      const v1::HumanPlace& said = graph.places(i);
+      std::vector<std::string> words{said.name()};
+      words.insert(words.end(), said.aliases().begin(), said.aliases().end());
+      std::set<int> found;
+      for (const std::string& word : words) {
+        for (const v1::Place* place : snapshot.FindPlacesByName(word)) {
+          auto it = index_of.find(place->id());
+          if (it != index_of.end()) found.insert(it->second);
+        }
+      }
+      if (found.size() == 1 && *found.begin() != problem.anchor_mt) {
+        pinned[i] = *found.begin();
+        ++pinned_to[pinned[i]];
+      }
+    }
+    bool any = false;
+    for (int& pin : pinned) {
+      if (pin >= 0 && pinned_to[pin] > 1) pin = -1;  // said of two places: no pin
+      any |= pin >= 0;
+    }
+    if (any) problem.pinned = std::move(pinned);
+  }
+
   absl::StatusOr<merge::MergeSolution> solved = merge::SolveMerge(problem, options);
   if (!solved.ok()) return solved.status();
   const merge::MergeSolution& solution = *solved;

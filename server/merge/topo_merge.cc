@@ -43,6 +43,11 @@ struct Model {
   std::vector<std::vector<int>> pairs_of;        // human -> indexes of edges/order pairs
 };
 
+int PinOf(const MergeProblem& problem, int human) {
+  if (human == problem.anchor_human || human >= static_cast<int>(problem.pinned.size())) return -1;
+  return problem.pinned[human];
+}
+
 bool IsRanked(const Model& model, const HumanVertex& human) {
   return model.use_directions && human.order > 0 &&
          (human.direction == v1::DIRECTION_LEFT || human.direction == v1::DIRECTION_RIGHT);
@@ -445,7 +450,8 @@ class Search {
       try_candidate(c);
       if (stopped_) break;
     }
-    if (!stopped_) try_candidate(Candidate());  // the dummy: unmatched
+    // The dummy (unmatched), unless the place is pinned to a vertex.
+    if (!stopped_ && PinOf(*model_.problem, i) < 0) try_candidate(Candidate());
     chosen_[i] = Candidate();
     assigned_[i] = false;
   }
@@ -485,6 +491,17 @@ absl::Status Check(const MergeProblem& problem) {
   if ((problem.anchor_human >= 0) != (problem.anchor_mt >= 0) || problem.anchor_human >= m ||
       problem.anchor_mt >= n) {
     return absl::InvalidArgumentError("the a-priori pair is incomplete");
+  }
+  if (!problem.pinned.empty() && static_cast<int>(problem.pinned.size()) != m) {
+    return absl::InvalidArgumentError("pins must be given for every human place or none");
+  }
+  std::set<int> pins;
+  for (int i = 0; i < static_cast<int>(problem.pinned.size()); ++i) {
+    const int v = PinOf(problem, i);
+    if (v >= n) return absl::InvalidArgumentError("a pin refers to a missing vertex");
+    if (v >= 0 && (!pins.insert(v).second || v == problem.anchor_mt)) {
+      return absl::InvalidArgumentError("two places are pinned to one vertex");
+    }
   }
   return absl::OkStatus();
 }
@@ -531,6 +548,10 @@ bool IsValidMatching(const MergeProblem& problem, const std::vector<std::vector<
     for (int v : set) {
       if (problem.mt[v].corridor != problem.mt[set.front()].corridor) return false;
     }
+  }
+  for (size_t i = 0; i < sets.size(); ++i) {
+    const int pin = PinOf(problem, static_cast<int>(i));
+    if (pin >= 0 && !std::binary_search(sets[i].begin(), sets[i].end(), pin)) return false;
   }
   if (problem.anchor_human >= 0) {
     const std::vector<int>& anchor = sets[problem.anchor_human];
@@ -673,15 +694,34 @@ absl::StatusOr<MergeSolution> SolveMerge(const MergeProblem& problem,
     double greedy = -1;
   };
   std::vector<AnchorChoice> choices;
+  // Per human place, the vertices pinned to the others (sorted).
+  std::vector<std::vector<int>> other_pins(model.n_human);
+  for (int i = 0; i < model.n_human; ++i) {
+    for (int j = 0; j < model.n_human; ++j) {
+      if (j != i && PinOf(problem, j) >= 0) other_pins[i].push_back(PinOf(problem, j));
+    }
+    std::sort(other_pins[i].begin(), other_pins[i].end());
+  }
   for (const std::vector<int>& anchor : anchor_sets) {
+    // The robot's place may not swallow another place's pin.
+    bool takes_pin = false;
+    for (int i = 0; i < model.n_human; ++i) {
+      const int pin = PinOf(problem, i);
+      takes_pin |= pin >= 0 && std::binary_search(anchor.begin(), anchor.end(), pin);
+    }
+    if (takes_pin) continue;
     const std::vector<AnchorDoor> doors = AnchorDoors(model, anchor);
     AnchorChoice choice;
     choice.candidates.resize(model.n_human);
     for (int i : order) {
       const HumanVertex& human = problem.human[i];
       const bool directional = human.direction != v1::DIRECTION_UNSPECIFIED;
-      for (const std::vector<int>& set : directional ? nearby : ordinary) {
+      const int pin = PinOf(problem, i);
+      for (const std::vector<int>& set : directional && pin < 0 ? nearby : ordinary) {
         if (Intersects(set, anchor)) continue;
+        // A pinned place holds its vertex; nobody else may take a pin.
+        if (pin >= 0 && !std::binary_search(set.begin(), set.end(), pin)) continue;
+        if (Intersects(set, other_pins[i])) continue;
         Candidate c;
         c.vertices = set;
         Describe(model, &c);
@@ -702,7 +742,16 @@ absl::StatusOr<MergeSolution> SolveMerge(const MergeProblem& problem,
     choices.push_back(std::move(choice));
     if (Clock::now() > deadline) break;
   }
-  const bool every_anchor_set = choices.size() == anchor_sets.size();
+  size_t usable_anchor_sets = 0;
+  for (const std::vector<int>& anchor : anchor_sets) {
+    bool takes_pin = false;
+    for (int i = 0; i < model.n_human; ++i) {
+      const int pin = PinOf(problem, i);
+      takes_pin |= pin >= 0 && std::binary_search(anchor.begin(), anchor.end(), pin);
+    }
+    usable_anchor_sets += takes_pin ? 0 : 1;
+  }
+  const bool every_anchor_set = choices.size() == usable_anchor_sets;
   // A first descent on each set of the robot's place gives an incumbent;
   // the full search then visits the most promising sets first, and the
   // incumbent prunes the others early.

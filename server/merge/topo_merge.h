@@ -82,6 +82,10 @@ struct MergeProblem {
   bool has_pose = false;
   Vec2 robot;
   double heading = 0;
+  // Per human place, an Mt vertex it must hold (a place the map already
+  // knows by that name), or -1; empty means no pins. The robot's place is
+  // pinned by the anchor instead.
+  std::vector<int> pinned;
   // How many Mt vertices one human place may cover (over-segmentation).
   int max_vertices_per_place = 3;
   int max_vertices_for_anchor = 5;

@@ -13,7 +13,8 @@ namespace {
 config::MergeOptions Options() { return WithDefaults(config::MergeOptions()); }
 
 // A random connected Mt graph and a random description of it.
-MergeProblem RandomProblem(std::mt19937& random, int n, int m, bool sizes, bool directions) {
+MergeProblem RandomProblem(std::mt19937& random, int n, int m, bool sizes, bool directions,
+                           bool pins = false) {
   std::uniform_real_distribution<double> unit(0, 1);
   MergeProblem problem;
   for (int v = 0; v < n; ++v) {
@@ -21,6 +22,7 @@ MergeProblem RandomProblem(std::mt19937& random, int n, int m, bool sizes, bool 
     vertex.id = "v" + std::to_string(v);
     vertex.area = 5 + 30 * unit(random);
     vertex.center = {20 * unit(random), 20 * unit(random)};
+    vertex.corridor = unit(random) < 0.3;
     problem.mt.push_back(vertex);
   }
   for (int v = 1; v < n; ++v) {
@@ -59,6 +61,13 @@ MergeProblem RandomProblem(std::mt19937& random, int n, int m, bool sizes, bool 
   problem.heading = 2 * M_PI * unit(random) - M_PI;
   problem.max_vertices_per_place = 2;
   problem.max_vertices_for_anchor = 3;
+  if (pins) {
+    // The last human place is one the map already knows by name.
+    problem.pinned.assign(m, -1);
+    int pin = static_cast<int>(random() % n);
+    if (pin == problem.anchor_mt) pin = (pin + 1) % n;
+    problem.pinned[m - 1] = pin;
+  }
   return problem;
 }
 
@@ -92,19 +101,22 @@ struct Variant {
   const char* name;
   bool sizes;
   bool directions;
+  bool pins;
 };
 
 TEST(TopoMergeTest, SearchFindsTheBruteForceOptimum) {
   std::mt19937 random(2024);
-  const Variant variants[] = {{"plain", false, false},
-                              {"sizes", true, false},
-                              {"directions", false, true},
-                              {"both", true, true}};
+  const Variant variants[] = {{"plain", false, false, false},
+                              {"sizes", true, false, false},
+                              {"directions", false, true, false},
+                              {"both", true, true, false},
+                              {"pinned", true, true, true}};
   for (const Variant& variant : variants) {
     for (int round = 0; round < 40; ++round) {
       const int n = 4 + static_cast<int>(random() % 4);  // 4..7 Mt vertices
       const int m = 2 + static_cast<int>(random() % 2);  // 2..3 human places
-      const MergeProblem problem = RandomProblem(random, n, m, variant.sizes, variant.directions);
+      const MergeProblem problem =
+          RandomProblem(random, n, m, variant.sizes, variant.directions, variant.pins);
       auto solution = SolveMerge(problem, Options());
       ASSERT_TRUE(solution.ok()) << solution.status();
       const double expected = BruteForce(problem);

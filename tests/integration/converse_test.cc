@@ -123,6 +123,41 @@ TEST_F(ConverseTest, GeneratedFloorsGetTheirHumanNamesOnTheRightRooms) {
   EXPECT_EQ(named_right, rooms);
 }
 
+TEST_F(ConverseTest, ASecondDescriptionKeepsTheFirstOnesNames) {
+  FloorSpec spec;
+  spec.seed = 21;
+  spec.rooms_above = 4;
+  spec.rooms_below = 2;
+  const SyntheticFloor floor = Upload("office", spec);
+  const FloorDescription description = DescribeFloor(floor, 21, 0, false);
+  // The first room above the corridor is the first door on the robot's left.
+  int first_left = -1;
+  for (size_t i = 0; i < floor.rooms.size(); ++i) {
+    if (floor.room_above[i] &&
+        (first_left < 0 || floor.rooms[i].x0 < floor.rooms[first_left].x0)) {
+      first_left = static_cast<int>(i);
+    }
+  }
+  ASSERT_GE(first_left, 0);
+  Pose("office", "r1", description.x, description.y, description.yaw);
+  Tell("office", "r1",
+       "You are in the corridor. The first door on your left is " +
+           description.rooms[first_left].name + ".");
+  const std::string first_id = PlaceAt("office", description.rooms[first_left].center).id();
+
+  // Another robot, elsewhere in the corridor, describes the whole floor.
+  Pose("office", "r2", description.x + 0.5, description.y, description.yaw);
+  const v1::ConverseResponse whole = Tell("office", "r2", description.text);
+  for (const DescribedRoom& room : description.rooms) {
+    const v1::Place place = PlaceAt("office", room.center);
+    EXPECT_TRUE(HasWord(place, room.name)) << room.name << " got " << place.ShortDebugString()
+                                            << "\n" << whole.reply();
+  }
+  EXPECT_EQ(PlaceAt("office", description.rooms[first_left].center).id(), first_id);
+  RunResult found = Hy({"--json", "place", "find", "office", description.rooms[first_left].name});
+  EXPECT_EQ(FromJson<v1::FindPlacesResponse>(found).places_size(), 1) << "one place, not two";
+}
+
 TEST_F(ConverseTest, ConfirmUndoAndTheirRefusals) {
   FloorSpec spec;
   spec.seed = 7;
