@@ -1081,6 +1081,14 @@ class Parser {
                                 .empty();
     if (!ReadDirection(cursor, &direction)) return false;
     cursor.SkipPunctuation();
+    // "In front of you, at the end of the hallway, there is the lab."
+    std::optional<Phrase> end_of;
+    {
+      const size_t before = cursor.pos();
+      if (cursor.Accept("at the end of")) end_of = ReadPlaceName(cursor);
+      if (!end_of) cursor.set_pos(before);
+      cursor.SkipPunctuation();
+    }
     cursor.AcceptAny({"you have got", "you have", "you can see", "you will find", "you find",
                       "you will see", "you see", "there is", "there are", "we have", "is", "are",
                       "lies", "lie", "stands", "you can find", "there should be", "sits",
@@ -1112,6 +1120,10 @@ class Parser {
       return true;
     }
     AddSideList(names, direction, continued ? last_order_on_[direction] : 0, cursor);
+    if (end_of) {
+      AddConnection(names.back().text, end_of->text, "at the end of", end_of->begin,
+                    names.back().end, cursor);
+    }
     return true;
   }
 

@@ -292,4 +292,6 @@ const Case kCases[] = {
      "questions { kind: KIND_COUNT_PLACES counted: \"offices\" } sentences: 1"},
     {"Robot, we call this room the den.",
      "namings { name: \"den\" kind: \"den\" } sentences: 1"},
+    {"You are in the hallway. In front of you, at the end of the hallway, there is the meeting room.",
+     "description { places { name: \"meeting room\" kind: \"meeting room\" direction: DIRECTION_FRONT order: 1 } places { name: \"hallway\" kind: \"hallway\" robot_is_here: true } connections { place_a: \"meeting room\" place_b: \"hallway\" relation: \"at the end of\" } robot_place: \"hallway\" } sentences: 2"},
 };

@@ -134,6 +134,12 @@ absl::StatusOr<DescriptionMerge> MergeDescription(const MapSnapshot& snapshot,
     }
   }
   for (const v1::HumanConnection& connection : graph.connections()) {
+    // Only relations through a door are edges of Mt: rooms "next to" or
+    // "opposite" each other share a wall or a corridor, not a door.
+    static const std::set<std::string> kThroughADoor = {
+        "connects to", "leads to", "leads into", "opens to", "opens onto", "opens into",
+        "at the end of"};
+    if (kThroughADoor.count(connection.relation()) == 0) continue;
     auto a = human_index.find(NameKey(connection.place_a()));
     auto b = human_index.find(NameKey(connection.place_b()));
     if (a != human_index.end() && b != human_index.end() && a->second != b->second) {
