@@ -2,6 +2,7 @@ add_library(hyselam_testing STATIC
   process.cc
   synthetic_description.cc
   synthetic_floor.cc
+  synthetic_views.cc
   temp_dir.cc
   test_context.cc
 )

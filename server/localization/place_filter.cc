@@ -1,0 +1,154 @@
+#include "server/localization/place_filter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "absl/strings/str_cat.h"
+
+namespace hyselam::localization {
+
+absl::Status ValidateFilterOptions(const FilterOptions& options) {
+  const double stay = options.stay_probability, jump = options.jump_probability;
+  if (!(stay > 0 && stay < 1)) {
+    return absl::InvalidArgumentError("stay_probability must be in (0, 1)");
+  }
+  if (!(jump >= 0 && jump < 1 - stay)) {
+    return absl::InvalidArgumentError(
+        "jump_probability must be in [0, 1 - stay_probability)");
+  }
+  if (!(options.observation_floor >= 0 && options.observation_floor < 1)) {
+    return absl::InvalidArgumentError("observation_floor must be in [0, 1)");
+  }
+  if (options.lost_after_frames < 1) {
+    return absl::InvalidArgumentError("lost_after_frames must be at least 1");
+  }
+  return absl::OkStatus();
+}
+
+std::vector<std::pair<int, int>> StateEdges(
+    const std::vector<int>& state_of_node,
+    const std::vector<std::pair<int, int>>& node_edges) {
+  const int nodes = static_cast<int>(state_of_node.size());
+  std::vector<std::vector<int>> adjacent(nodes);
+  for (auto [a, b] : node_edges) {
+    if (a < 0 || b < 0 || a >= nodes || b >= nodes || a == b) continue;
+    adjacent[a].push_back(b);
+    adjacent[b].push_back(a);
+  }
+  std::set<std::pair<int, int>> edges;
+  for (int start = 0; start < nodes; ++start) {
+    const int from = state_of_node[start];
+    if (from < 0) continue;
+    // Search through unknown places only; stop at the first state.
+    std::vector<bool> seen(nodes, false);
+    std::vector<int> stack = {start};
+    seen[start] = true;
+    while (!stack.empty()) {
+      const int node = stack.back();
+      stack.pop_back();
+      for (int next : adjacent[node]) {
+        if (seen[next]) continue;
+        seen[next] = true;
+        const int to = state_of_node[next];
+        if (to >= 0) {
+          if (to != from) edges.insert({std::min(from, to), std::max(from, to)});
+        } else {
+          stack.push_back(next);
+        }
+      }
+    }
+  }
+  return {edges.begin(), edges.end()};
+}
+
+absl::StatusOr<TransitionModel> TransitionModel::Create(
+    int states, const std::vector<std::pair<int, int>>& edges,
+    const FilterOptions& options) {
+  if (absl::Status s = ValidateFilterOptions(options); !s.ok()) return s;
+  if (states < 1) return absl::InvalidArgumentError("a filter needs at least one place");
+  std::vector<std::set<int>> neighbours(states);
+  for (auto [a, b] : edges) {
+    if (a < 0 || b < 0 || a >= states || b >= states) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("edge (", a, ", ", b, ") names a place out of range"));
+    }
+    if (a == b) continue;
+    neighbours[a].insert(b);
+    neighbours[b].insert(a);
+  }
+  TransitionModel model;
+  model.states_ = states;
+  model.matrix_.assign(static_cast<size_t>(states) * states, 0.0);
+  if (states == 1) {
+    model.matrix_[0] = 1;
+    return model;
+  }
+  const double stay = options.stay_probability;
+  for (int i = 0; i < states; ++i) {
+    double* row = &model.matrix_[static_cast<size_t>(i) * states];
+    const int degree = static_cast<int>(neighbours[i].size());
+    const int others = states - 1 - degree;
+    const double jump =
+        degree == 0 ? 1 - stay : (others > 0 ? options.jump_probability : 0.0);
+    for (int j = 0; j < states; ++j) {
+      if (j == i) row[j] = stay;
+      else if (neighbours[i].count(j) > 0) row[j] = (1 - stay - jump) / degree;
+      else row[j] = jump / others;
+    }
+  }
+  return model;
+}
+
+void TransitionModel::Predict(absl::Span<const double> belief,
+                              std::vector<double>* out) const {
+  out->assign(states_, 0.0);
+  for (int i = 0; i < states_; ++i) {
+    const double b = belief[i];
+    if (b == 0) continue;
+    const double* row = &matrix_[static_cast<size_t>(i) * states_];
+    for (int j = 0; j < states_; ++j) (*out)[j] += b * row[j];
+  }
+}
+
+PlaceFilter::PlaceFilter(int states)
+    : belief_(std::max(states, 1), 1.0 / std::max(states, 1)) {}
+
+absl::StatusOr<FilterStep> PlaceFilter::Update(const TransitionModel& transitions,
+                                               absl::Span<const double> observation,
+                                               std::optional<int> pose_state,
+                                               const FilterOptions& options) {
+  const int n = static_cast<int>(belief_.size());
+  if (transitions.states() != n || static_cast<int>(observation.size()) != n) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "the filter has ", n, " places; the transitions have ", transitions.states(),
+        " and the observation ", observation.size()));
+  }
+  transitions.Predict(belief_, &predicted_);
+  double total = 0;
+  for (int j = 0; j < n; ++j) {
+    const double o = observation[j];
+    const double weight = std::isfinite(o) ? std::max(o, options.observation_floor) : 0.0;
+    predicted_[j] *= weight;
+    total += predicted_[j];
+  }
+  if (total > 0 && std::isfinite(total)) {
+    for (int j = 0; j < n; ++j) belief_[j] = predicted_[j] / total;
+  } else {
+    // Nothing left to believe (an all-zero observation with no floor):
+    // start again from a uniform belief.
+    std::fill(belief_.begin(), belief_.end(), 1.0 / n);
+  }
+  FilterStep step;
+  step.place = static_cast<int>(std::max_element(belief_.begin(), belief_.end()) -
+                                belief_.begin());
+  step.probability = belief_[step.place];
+  if (pose_state.has_value() && *pose_state >= 0 && *pose_state < n) {
+    disagreeing_ = *pose_state == step.place ? 0 : disagreeing_ + 1;
+  }
+  step.disagreeing_frames = disagreeing_;
+  step.lost = disagreeing_ >= options.lost_after_frames;
+  return step;
+}
+
+}  // namespace hyselam::localization

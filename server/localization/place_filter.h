@@ -1,0 +1,101 @@
+// The Markov chain filter of SeLoViS: a robot's belief over the places of a
+// topological map, moved by the map's connections and weighed by the place
+// classifier's probabilities; and the lost-robot check against the place
+// the robot's pose is in.
+//
+// Each frame: predicted(j) = sum_i belief(i) T(i, j), then
+// belief(j) ~ predicted(j) * max(observation(j), floor). The floor keeps a
+// confidently wrong frame from wiping out the belief in the true place.
+//
+// Transitions from place i: `stay` to itself; the rest of the mass to its
+// neighbours along connections, except `jump`, spread over the places that
+// are not neighbours (so a kidnapped robot's belief can follow it). A place
+// without neighbours spreads all of 1 - stay over the others.
+//
+// Thread-safety: TransitionModel is immutable; a PlaceFilter is not
+// thread-safe (one per robot, behind its lock).
+#ifndef HYSELAM_SERVER_LOCALIZATION_PLACE_FILTER_H_
+#define HYSELAM_SERVER_LOCALIZATION_PLACE_FILTER_H_
+
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "absl/types/span.h"
+
+namespace hyselam::localization {
+
+struct FilterOptions {
+  double stay_probability = 0.9;
+  double jump_probability = 0.01;
+  double observation_floor = 0.1;
+  // Consecutive frames the filtered place must disagree with the pose's
+  // place before the robot is flagged as lost.
+  int lost_after_frames = 5;
+};
+
+// INVALID_ARGUMENT unless 0 < stay < 1, 0 <= jump < 1 - stay,
+// 0 <= floor < 1 and lost_after_frames >= 1.
+absl::Status ValidateFilterOptions(const FilterOptions& options);
+
+// Edges between states of a graph whose nodes are places, only some of
+// which are states (`state_of_node[n]` is the state of node n, or -1 for a
+// place the classifier does not know): two states are neighbours when a
+// path of unknown places joins them. Each edge once, (a, b) with a < b.
+std::vector<std::pair<int, int>> StateEdges(
+    const std::vector<int>& state_of_node,
+    const std::vector<std::pair<int, int>>& node_edges);
+
+class TransitionModel {
+ public:
+  // INVALID_ARGUMENT for an edge with a state out of range or bad
+  // probabilities. Self-edges and repeated edges are ignored.
+  static absl::StatusOr<TransitionModel> Create(
+      int states, const std::vector<std::pair<int, int>>& edges,
+      const FilterOptions& options);
+
+  int states() const { return states_; }
+  // P(next place = j | place = i).
+  double operator()(int i, int j) const { return matrix_[i * states_ + j]; }
+  // out(j) = sum_i belief(i) T(i, j).
+  void Predict(absl::Span<const double> belief, std::vector<double>* out) const;
+
+ private:
+  int states_ = 0;
+  std::vector<double> matrix_;  // row-major
+};
+
+struct FilterStep {
+  int place = -1;  // the filtered state
+  double probability = 0;
+  int disagreeing_frames = 0;
+  bool lost = false;
+};
+
+class PlaceFilter {
+ public:
+  // A uniform belief over `states` places.
+  explicit PlaceFilter(int states);
+
+  // One frame. `observation` is the classifier's distribution over the
+  // states; `pose_state` the state of the place the pose is in, when
+  // known. A frame with no known pose place leaves the count of
+  // disagreeing frames as it is. INVALID_ARGUMENT when the sizes differ.
+  absl::StatusOr<FilterStep> Update(const TransitionModel& transitions,
+                                    absl::Span<const double> observation,
+                                    std::optional<int> pose_state,
+                                    const FilterOptions& options);
+
+  const std::vector<double>& belief() const { return belief_; }
+  int disagreeing_frames() const { return disagreeing_; }
+
+ private:
+  std::vector<double> belief_;
+  std::vector<double> predicted_;
+  int disagreeing_ = 0;
+};
+
+}  // namespace hyselam::localization
+
+#endif  // HYSELAM_SERVER_LOCALIZATION_PLACE_FILTER_H_
