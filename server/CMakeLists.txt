@@ -1,5 +1,6 @@
 add_subdirectory(common)
 add_subdirectory(imaging)
+add_subdirectory(localization)
 add_subdirectory(map)
 add_subdirectory(gr2to)
 add_subdirectory(language)

@@ -17,3 +17,8 @@ hyselam_test(converse_integration_test
   SOURCES integration/converse_test.cc
   LIBS hyselam_testing hyselam_proto)
 add_dependencies(converse_integration_test hyselamd hyselam)
+
+hyselam_test(selovis_integration_test
+  SOURCES integration/selovis_test.cc
+  LIBS hyselam_testing hyselam_proto OpenCVParts::imgcodecs)
+add_dependencies(selovis_integration_test hyselamd hyselam)

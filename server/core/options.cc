@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "google/protobuf/io/tokenizer.h"
 #include "google/protobuf/text_format.h"
+#include "server/localization/options.h"
 
 namespace hyselam::core {
 namespace {
@@ -50,6 +51,7 @@ config::ServerConfig WithDefaults(config::ServerConfig config) {
   Default<int32_t>(1000, &L::watch_history, &L::set_watch_history, limits);
   Default<int32_t>(1024, &L::watch_buffer, &L::set_watch_buffer, limits);
   Default<int32_t>(7, &L::visit_retention_days, &L::set_visit_retention_days, limits);
+  *config.mutable_localization() = localization::WithDefaults(config.localization());
   return config;
 }
 

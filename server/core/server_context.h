@@ -3,6 +3,7 @@
 #define HYSELAM_SERVER_CORE_SERVER_CONTEXT_H_
 
 #include "hyselam/config/options.pb.h"
+#include "server/core/localization_registry.h"
 #include "server/core/map_registry.h"
 #include "server/core/robot_registry.h"
 #include "storage/store.h"
@@ -16,6 +17,7 @@ struct ServerContext {
   storage::Store* store = nullptr;
   MapRegistry* maps = nullptr;
   RobotRegistry* robots = nullptr;
+  LocalizationRegistry* localization = nullptr;
 };
 
 }  // namespace hyselam::core

@@ -1,5 +1,6 @@
 add_library(hyselam_handlers STATIC
   conversation_handlers.cc
+  localization_handlers.cc
   map_handlers.cc
   object_handlers.cc
   place_handlers.cc
@@ -7,7 +8,8 @@ add_library(hyselam_handlers STATIC
 )
 target_link_libraries(hyselam_handlers PUBLIC
   hyselam_core hyselam_gr2to hyselam_map hyselam_language hyselam_merge
-  hyselam_objects hyselam_conversation absl::str_format)
+  hyselam_objects hyselam_conversation hyselam_localization hyselam_image_decode
+  absl::str_format)
 
 hyselam_test(handlers_test
   SOURCES handlers_test.cc

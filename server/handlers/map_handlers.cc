@@ -134,7 +134,9 @@ absl::StatusOr<v1::GetMapResponse> HandleGetMap(ServerContext& context,
 
 absl::StatusOr<v1::DeleteMapResponse> HandleDeleteMap(ServerContext& context,
                                                       const v1::DeleteMapRequest& request) {
-  RETURN_IF_ERROR(context.maps->Delete(request.map()));
+  ASSIGN_OR_RETURN(core::SnapshotPtr snapshot, context.maps->Get(request.map()));
+  RETURN_IF_ERROR(context.maps->Delete(snapshot->id()));
+  if (context.localization != nullptr) context.localization->ForgetMap(snapshot->id());
   return v1::DeleteMapResponse();
 }
 

@@ -354,9 +354,12 @@ absl::StatusOr<PlaceClassifier> PlaceClassifier::Train(
   if (!(options.c >= 0) || !(options.gamma >= 0)) {
     return absl::InvalidArgumentError("c and gamma must be >= 0");
   }
-  if (samples.empty()) {
-    return absl::FailedPreconditionError("there are no samples to train on");
-  }
+  auto too_few = [&](size_t trainable) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "training needs at least two places with ", options.min_samples_per_class,
+        " signatures each; ", trainable, " have enough"));
+  };
+  if (samples.empty()) return too_few(0);
   const size_t dimensions = samples.front().features.size();
   if (dimensions == 0) return absl::InvalidArgumentError("empty feature vectors");
   for (const Sample& sample : samples) {
@@ -392,11 +395,7 @@ absl::StatusOr<PlaceClassifier> PlaceClassifier::Train(
     labels.push_back(label);
     members.push_back(indices);
   }
-  if (labels.size() < 2) {
-    return absl::FailedPreconditionError(absl::StrCat(
-        "training needs at least two places with ", options.min_samples_per_class,
-        " signatures each; ", labels.size(), " have enough"));
-  }
+  if (labels.size() < 2) return too_few(labels.size());
   const int class_count = static_cast<int>(labels.size());
 
   // All usable samples as one matrix; the hold-out and fold of each row.

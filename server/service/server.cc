@@ -11,6 +11,7 @@
 #include "absl/strings/str_cat.h"
 #include "server/common/logging.h"
 #include "server/common/status_macros.h"
+#include "server/localization/options.h"
 #include "server/service/services.h"
 
 namespace hyselam::service {
@@ -19,6 +20,7 @@ struct HyselamServer::Parts {
   std::unique_ptr<storage::Store> store;
   std::unique_ptr<core::MapRegistry> maps;
   std::unique_ptr<core::RobotRegistry> robots;
+  std::unique_ptr<core::LocalizationRegistry> localization;
   std::unique_ptr<MapServiceImpl> map_service;
   std::unique_ptr<PlaceServiceImpl> place_service;
   std::unique_ptr<RobotServiceImpl> robot_service;
@@ -49,6 +51,9 @@ absl::StatusOr<std::unique_ptr<HyselamServer>> HyselamServer::Start(
   RETURN_IF_ERROR(parts.maps->LoadAll());
   parts.robots = std::make_unique<core::RobotRegistry>(parts.store.get(), parts.maps.get());
   RETURN_IF_ERROR(parts.robots->LoadAll());
+  ASSIGN_OR_RETURN(parts.localization,
+                   core::LocalizationRegistry::Create(
+                       parts.store.get(), localization::WithDefaults(config.localization())));
 
   server->context_ = std::make_unique<core::ServerContext>();
   core::ServerContext& context = *server->context_;
@@ -56,13 +61,14 @@ absl::StatusOr<std::unique_ptr<HyselamServer>> HyselamServer::Start(
   context.store = parts.store.get();
   context.maps = parts.maps.get();
   context.robots = parts.robots.get();
+  context.localization = parts.localization.get();
 
   parts.map_service = std::make_unique<MapServiceImpl>(&context);
   parts.place_service = std::make_unique<PlaceServiceImpl>(&context);
   parts.robot_service = std::make_unique<RobotServiceImpl>(&context);
   parts.conversation_service = std::make_unique<ConversationServiceImpl>(&context);
   parts.object_service = std::make_unique<ObjectServiceImpl>(&context);
-  parts.localization_service = std::make_unique<LocalizationServiceImpl>();
+  parts.localization_service = std::make_unique<LocalizationServiceImpl>(&context);
 
   grpc::EnableDefaultHealthCheckService(true);
   if (config.reflection()) grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -97,6 +103,7 @@ void HyselamServer::Shutdown() {
   server_->Shutdown(std::chrono::system_clock::now() + grace);
   server_->Wait();
   // Registries before the store they write to.
+  parts_->localization.reset();
   parts_->robots.reset();
   parts_->maps.reset();
   parts_->store.reset();

@@ -5,6 +5,7 @@
 #include "absl/strings/str_cat.h"
 #include "server/common/logging.h"
 #include "server/handlers/conversation_handlers.h"
+#include "server/handlers/localization_handlers.h"
 #include "server/handlers/map_handlers.h"
 #include "server/handlers/object_handlers.h"
 #include "server/handlers/place_handlers.h"
@@ -210,5 +211,37 @@ HYSELAM_UNARY(ObjectServiceImpl, MoveObject)
 HYSELAM_UNARY(ObjectServiceImpl, RemoveObject)
 HYSELAM_UNARY(ObjectServiceImpl, ListDictionary)
 HYSELAM_UNARY(ObjectServiceImpl, PutDictionaryEntry)
+
+// --- LocalizationService ---------------------------------------------------
+
+HYSELAM_UNARY(LocalizationServiceImpl, AddSignature)
+HYSELAM_UNARY(LocalizationServiceImpl, Classify)
+HYSELAM_UNARY(LocalizationServiceImpl, GetClassifier)
+
+grpc::Status LocalizationServiceImpl::Train(grpc::ServerContext* call,
+                                            const v1::TrainRequest* request,
+                                            grpc::ServerWriter<v1::TrainResponse>* writer) {
+  const auto start = std::chrono::steady_clock::now();
+  if (call->IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled");
+  // One message per stage or whole percent: enough for a progress bar.
+  std::string last_stage;
+  int last_percent = -1;
+  absl::StatusOr<v1::ClassifierInfo> result = handlers::HandleTrain(
+      *context_, *request, [&](const v1::TrainProgress& progress) {
+        const int percent = static_cast<int>(progress.percent());
+        if (progress.stage() == last_stage && percent == last_percent) return;
+        last_stage = progress.stage();
+        last_percent = percent;
+        v1::TrainResponse message;
+        *message.mutable_progress() = progress;
+        writer->Write(message);
+      });
+  LogOutcome("Train", result.status(), start);
+  if (!result.ok()) return ToGrpcStatus(result.status());
+  v1::TrainResponse message;
+  *message.mutable_result() = std::move(*result);
+  writer->Write(message);
+  return grpc::Status::OK;
+}
 
 }  // namespace hyselam::service

@@ -155,9 +155,22 @@ class ObjectServiceImpl final : public v1::ObjectService::Service {
   ServerContext* const context_;
 };
 
-// A service a later issue fills in: every method answers UNIMPLEMENTED
-// through the generated base class.
-class LocalizationServiceImpl final : public v1::LocalizationService::Service {};
+class LocalizationServiceImpl final : public v1::LocalizationService::Service {
+ public:
+  explicit LocalizationServiceImpl(ServerContext* context) : context_(context) {}
+
+  grpc::Status AddSignature(grpc::ServerContext*, const v1::AddSignatureRequest*,
+                            v1::AddSignatureResponse*) override;
+  grpc::Status Train(grpc::ServerContext*, const v1::TrainRequest*,
+                     grpc::ServerWriter<v1::TrainResponse>*) override;
+  grpc::Status Classify(grpc::ServerContext*, const v1::ClassifyRequest*,
+                        v1::ClassifyResponse*) override;
+  grpc::Status GetClassifier(grpc::ServerContext*, const v1::GetClassifierRequest*,
+                             v1::GetClassifierResponse*) override;
+
+ private:
+  ServerContext* const context_;
+};
 
 }  // namespace hyselam::service
 

@@ -19,12 +19,18 @@ void TestContext::Open() {
     throw std::runtime_error("cannot load the test database");
   }
   context_.config = core::WithDefaults(config::ServerConfig());
+  auto localization =
+      core::LocalizationRegistry::Create(store_.get(), context_.config.localization());
+  if (!localization.ok()) throw std::runtime_error("bad default localization options");
+  localization_ = std::move(*localization);
   context_.store = store_.get();
   context_.maps = maps_.get();
   context_.robots = robots_.get();
+  context_.localization = localization_.get();
 }
 
 void TestContext::Restart() {
+  localization_.reset();
   robots_.reset();
   maps_.reset();
   store_.reset();

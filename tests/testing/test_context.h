@@ -27,6 +27,7 @@ class TestContext {
   std::unique_ptr<storage::Store> store_;
   std::unique_ptr<core::MapRegistry> maps_;
   std::unique_ptr<core::RobotRegistry> robots_;
+  std::unique_ptr<core::LocalizationRegistry> localization_;
   core::ServerContext context_;
 };
 
