@@ -35,3 +35,31 @@ add_executable(merge_speed EXCLUDE_FROM_ALL merge_speed.cc)
 target_link_libraries(merge_speed PRIVATE hyselam_merge)
 set_target_properties(merge_speed PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 add_dependencies(benchmarks merge_speed)
+
+# SeLoViS: the filter on COLD's real room sequences (simulated classifier).
+add_executable(selovis_cold EXCLUDE_FROM_ALL selovis_cold.cc)
+target_link_libraries(selovis_cold PRIVATE hyselam_localization)
+set_target_properties(selovis_cold PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+add_dependencies(benchmarks selovis_cold)
+
+# SeLoViS on synthetic camera sequences: accuracy under another light, and
+# descriptor time. They draw the frames with the tests' renderer.
+if(HYSELAM_TESTS)
+  add_executable(selovis_accuracy EXCLUDE_FROM_ALL selovis_accuracy.cc)
+  target_link_libraries(selovis_accuracy PRIVATE hyselam_localization hyselam_testing)
+  set_target_properties(selovis_accuracy PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+  add_dependencies(benchmarks selovis_accuracy)
+
+  add_executable(selovis_descriptor_speed EXCLUDE_FROM_ALL selovis_descriptor_speed.cc)
+  target_link_libraries(selovis_descriptor_speed PRIVATE
+    hyselam_localization hyselam_testing OpenCVParts::imgcodecs)
+  set_target_properties(selovis_descriptor_speed PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+  add_dependencies(benchmarks selovis_descriptor_speed)
+
+  add_executable(selovis_throughput EXCLUDE_FROM_ALL selovis_throughput.cc)
+  target_link_libraries(selovis_throughput PRIVATE
+    hyselam_testing hyselam_proto OpenCVParts::imgcodecs)
+  set_target_properties(selovis_throughput PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+  add_dependencies(selovis_throughput hyselamd hyselam)
+  add_dependencies(benchmarks selovis_throughput)
+endif()

@@ -104,6 +104,10 @@ absl::Status ValidateDescriptorOptions(const DescriptorOptions& options) {
     return absl::InvalidArgumentError(absl::StrCat(
         "regions must be 1 to 8, not ", options.regions));
   }
+  if (options.bands < 1 || options.bands > 8) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "bands must be 1 to 8, not ", options.bands));
+  }
   for (double threshold : {options.black_value, options.grey_saturation,
                            options.white_value}) {
     if (!(threshold >= 0 && threshold <= 1)) {
@@ -134,7 +138,9 @@ std::string DescriptorName(const DescriptorOptions& options) {
                     std::lround(options.white_value * 100));
   }
   if (options.smoothing > 0) absl::StrAppend(&name, "/s", options.smoothing);
-  absl::StrAppend(&name, "/r", options.regions, "/",
+  absl::StrAppend(&name, "/r", options.regions);
+  if (options.bands > 1) absl::StrAppend(&name, "x", options.bands);
+  absl::StrAppend(&name, "/",
                   options.normalisation == Normalisation::kSqrt ? "sqrt"
                                                                 : "l1");
   switch (options.colour_constancy) {
@@ -173,7 +179,7 @@ int BinsPerRegion(const DescriptorOptions& options) {
 }
 
 int DescriptorSize(const DescriptorOptions& options) {
-  return BinsPerRegion(options) * options.regions +
+  return BinsPerRegion(options) * options.regions * options.bands +
          (options.heading_weight > 0 ? 2 : 0);
 }
 
@@ -291,6 +297,18 @@ void DescriptorExtractor::ChannelTables(const std::array<double, 3>& gains,
   }
 }
 
+std::vector<std::vector<uint32_t>> DescriptorExtractor::CellOffsets(int cols) const {
+  std::vector<std::vector<uint32_t>> offsets(options_.bands, std::vector<uint32_t>(cols));
+  for (int band = 0; band < options_.bands; ++band) {
+    for (int x = 0; x < cols; ++x) {
+      const int64_t region = static_cast<int64_t>(x) * options_.regions / cols;
+      offsets[band][x] = static_cast<uint32_t>(
+          (band * options_.regions + region) * bins_per_region_);
+    }
+  }
+  return offsets;
+}
+
 void DescriptorExtractor::CountLbpByColour(
     const cv::Mat& bgr, bool by_colour, const std::array<double, 3>& gains,
     std::vector<uint32_t>* histogram) const {
@@ -311,11 +329,7 @@ void DescriptorExtractor::CountLbpByColour(
   std::array<uint16_t, 256> blue{}, green{}, red{};
   if (by_colour) ChannelTables(gains, &blue, &green, &red);
   const int rows = bgr.rows, cols = bgr.cols;
-  std::vector<uint32_t> column_offset(cols);
-  for (int x = 0; x < cols; ++x) {
-    column_offset[x] = static_cast<uint32_t>(
-        (static_cast<int64_t>(x) * options_.regions / cols) * bins_per_region_);
-  }
+  const std::vector<std::vector<uint32_t>> offsets = CellOffsets(cols);
   const std::array<uint8_t, 256>& uniform = UniformLbpBins();
   std::vector<uint8_t> codes(cols);
   std::vector<uint16_t> colours(cols, 0);
@@ -326,6 +340,8 @@ void DescriptorExtractor::CountLbpByColour(
   uint32_t* const even = counts.data();
   uint32_t* const odd = counts.data() + size;
   for (int y = 1; y + 1 < rows; ++y) {
+    const uint32_t* column_offset =
+        offsets[static_cast<int64_t>(y) * options_.bands / rows].data();
     LbpCodesRow(grey.ptr<uint8_t>(y - 1), grey.ptr<uint8_t>(y),
                 grey.ptr<uint8_t>(y + 1), cols, options_.lbp_threshold,
                 codes.data());
@@ -354,13 +370,11 @@ void DescriptorExtractor::CountHsv(const cv::Mat& bgr,
   std::array<uint16_t, 256> blue{}, green{}, red{};
   ChannelTables(gains, &blue, &green, &red);
   const int cols = bgr.cols;
-  std::vector<uint32_t> column_offset(cols);
-  for (int x = 0; x < cols; ++x) {
-    column_offset[x] = static_cast<uint32_t>(
-        (static_cast<int64_t>(x) * options_.regions / cols) * bins_per_region_);
-  }
+  const std::vector<std::vector<uint32_t>> offsets = CellOffsets(cols);
   uint32_t* const counts = histogram->data();
   for (int y = 0; y < bgr.rows; ++y) {
+    const uint32_t* column_offset =
+        offsets[static_cast<int64_t>(y) * options_.bands / bgr.rows].data();
     const uint8_t* pixel = bgr.ptr<uint8_t>(y);
     for (int x = 0; x < cols; ++x) {
       const uint8_t* p = pixel + 3 * x;
@@ -385,7 +399,7 @@ absl::StatusOr<std::vector<float>> DescriptorExtractor::Compute(
     return absl::InvalidArgumentError(
         "this descriptor uses the heading: a finite yaw is needed");
   }
-  const int histogram_size = bins_per_region_ * options_.regions;
+  const int histogram_size = bins_per_region_ * options_.regions * options_.bands;
   std::vector<uint32_t> histogram(histogram_size, 0);
   cv::Mat image = bgr;
   if (options_.smoothing > 0) {

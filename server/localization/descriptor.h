@@ -72,9 +72,12 @@ struct DescriptorOptions {
   double black_value = 0.2;
   double grey_saturation = 0.2;
   double white_value = 0.75;
-  // Vertical strips with histograms of their own (1: the whole image,
-  // 2: left and right halves); 1 to 8.
+  // The image is cut into regions x bands cells, each with histograms of
+  // its own: `regions` vertical strips (2: left and right halves) and
+  // `bands` horizontal ones (2: above and below the middle row, near the
+  // vanishing point of a level camera); 1 to 8 each.
   int regions = 2;
+  int bands = 1;
   Normalisation normalisation = Normalisation::kSqrt;
   ColourConstancy colour_constancy = ColourConstancy::kPlanckianGreyWorld;
   // An LBP bit is set when the neighbour is at least the centre plus this
@@ -96,8 +99,8 @@ absl::Status ValidateDescriptorOptions(const DescriptorOptions& options);
 // same name are comparable ("lbp_hsv/h8/r2/sqrt/gw", "lbp_grey/r2/l1").
 std::string DescriptorName(const DescriptorOptions& options);
 
-// Colour classes of LBPbyHSV (hues + 3), bins per region, and the length of
-// the feature vector.
+// Colour classes of LBPbyHSV (hues + 3), bins per image cell, and the
+// length of the feature vector.
 int ColourClasses(const DescriptorOptions& options);
 int BinsPerRegion(const DescriptorOptions& options);
 int DescriptorSize(const DescriptorOptions& options);
@@ -137,6 +140,8 @@ class DescriptorExtractor {
                      std::array<uint16_t, 256>* blue,
                      std::array<uint16_t, 256>* green,
                      std::array<uint16_t, 256>* red) const;
+  // Per band (row strip), the first bin of each column's cell.
+  std::vector<std::vector<uint32_t>> CellOffsets(int cols) const;
   void CountLbpByColour(const cv::Mat& bgr, bool by_colour,
                         const std::array<double, 3>& gains,
                         std::vector<uint32_t>* histogram) const;

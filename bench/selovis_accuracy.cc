@@ -1,0 +1,241 @@
+// SeLoViS accuracy on synthetic camera sequences: train under one light,
+// test under another, LBPbyHSV beside the grey-LBP and HSV-histogram
+// baselines.
+//
+//   selovis_accuracy [--stride N] [--threads T] [--kernel rbf|linear|both]
+//                    [--no-control]
+//
+// The floor: MakeOfficeFloor (seed 3) with 3 rooms on each side of a
+// corridor; rooms share palettes in pairs and textures in pairs (see
+// tests/testing/synthetic_views.h), with furniture and people. Training: a
+// walk (seed 1) under TrainingLight (6500 K); test: another walk (seed 2,
+// other people) under TestLight (45% darker, 3800 K). Every frame is
+// 640x480. The descriptors, the classifier and the filter run with the
+// server's default options. The control column is the test walk under the
+// training light, to tell the light's share of the errors from the views'.
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+#include "server/localization/classifier.h"
+#include "server/localization/descriptor.h"
+#include "server/localization/options.h"
+#include "server/localization/place_filter.h"
+#include "tests/testing/synthetic_views.h"
+
+namespace {
+
+using namespace hyselam;
+using namespace hyselam::localization;
+using testing::CameraModel;
+using testing::Lighting;
+using testing::SyntheticScene;
+using testing::WalkFrame;
+
+constexpr int kKinds = 3;
+const char* const kKindNames[kKinds] = {"LBPbyHSV", "grey LBP", "HSV histogram"};
+
+double Seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+struct Frames {
+  std::vector<int> place;
+  std::vector<std::vector<float>> features[kKinds];
+  double mean_grey = 0;
+};
+
+// Renders the frames in `threads` threads and computes every descriptor.
+Frames Describe(const SyntheticScene& scene, const std::vector<WalkFrame>& walk, int stride,
+                const Lighting& light, uint32_t noise_seed,
+                const std::vector<DescriptorExtractor>& extractors, int threads) {
+  std::vector<size_t> indices;
+  for (size_t i = 0; i < walk.size(); i += stride) indices.push_back(i);
+  Frames frames;
+  frames.place.resize(indices.size());
+  for (auto& f : frames.features) f.resize(indices.size());
+  std::vector<double> grey(indices.size());
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    const CameraModel camera;
+    for (size_t k; (k = next++) < indices.size();) {
+      const WalkFrame& frame = walk[indices[k]];
+      const cv::Mat image = scene.Render(frame.pose, frame.time, light, camera,
+                                         noise_seed + static_cast<uint32_t>(indices[k]));
+      frames.place[k] = frame.place;
+      for (int d = 0; d < kKinds; ++d) frames.features[d][k] = *extractors[d].Compute(image);
+      cv::Mat g;
+      cv::cvtColor(image, g, cv::COLOR_BGR2GRAY);
+      grey[k] = cv::mean(g)[0];
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) pool.emplace_back(work);
+  for (std::thread& t : pool) t.join();
+  for (double g : grey) frames.mean_grey += g / grey.size();
+  return frames;
+}
+
+struct Evaluation {
+  double accuracy = 0, filtered = 0, brier = 0, ece = 0;
+};
+
+Evaluation Evaluate(const PlaceClassifier& classifier, const Frames& frames, int kind,
+                    const std::vector<std::pair<int, int>>& doors, int places,
+                    const FilterOptions& filter_options) {
+  // Classes are place numbers as text.
+  std::vector<int> state_of_place(places, -1);
+  for (size_t k = 0; k < classifier.labels().size(); ++k) {
+    state_of_place[std::stoi(classifier.labels()[k])] = static_cast<int>(k);
+  }
+  auto transitions = TransitionModel::Create(static_cast<int>(classifier.labels().size()),
+                                             StateEdges(state_of_place, doors), filter_options);
+  PlaceFilter filter(static_cast<int>(classifier.labels().size()));
+  Evaluation e;
+  std::vector<std::vector<double>> probabilities;
+  std::vector<int> truth;
+  for (size_t i = 0; i < frames.place.size(); ++i) {
+    const std::vector<double> p = *classifier.Probabilities(frames.features[kind][i]);
+    const int top = static_cast<int>(std::max_element(p.begin(), p.end()) - p.begin());
+    const auto step = filter.Update(*transitions, p, std::nullopt, filter_options);
+    const int state = state_of_place[frames.place[i]];
+    e.accuracy += top == state;
+    e.filtered += step->place == state;
+    probabilities.push_back(p);
+    truth.push_back(state);
+  }
+  e.accuracy /= frames.place.size();
+  e.filtered /= frames.place.size();
+  e.brier = BrierScore(probabilities, truth);
+  e.ece = ExpectedCalibrationError(probabilities, truth);
+  return e;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int stride = 1, threads = 2;
+  std::string kernels = "both";
+  bool control = true;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--stride" && i + 1 < argc) stride = std::max(1, std::atoi(argv[++i]));
+    else if (arg == "--threads" && i + 1 < argc) threads = std::max(1, std::atoi(argv[++i]));
+    else if (arg == "--kernel" && i + 1 < argc) kernels = argv[++i];
+    else if (arg == "--no-control") control = false;
+    else {
+      std::fprintf(stderr,
+                   "usage: selovis_accuracy [--stride N] [--threads T] "
+                   "[--kernel rbf|linear|both] [--no-control]\n");
+      return 2;
+    }
+  }
+  const config::LocalizationOptions server = WithDefaults(config::LocalizationOptions());
+  std::vector<DescriptorExtractor> extractors;
+  std::vector<DescriptorOptions> descriptors;
+  for (DescriptorKind kind :
+       {DescriptorKind::kLbpByHsv, DescriptorKind::kGreyLbp, DescriptorKind::kHsvHistogram}) {
+    DescriptorOptions options = *DescriptorOptionsFrom(server);
+    options.kind = kind;
+    descriptors.push_back(options);
+    extractors.emplace_back(options);
+  }
+  const TrainOptions train_defaults = *TrainOptionsFrom(server);
+  const FilterOptions filter_options = *FilterOptionsFrom(server);
+
+  testing::FloorSpec spec;
+  spec.seed = 3;
+  spec.rooms_above = 3;
+  spec.rooms_below = 3;
+  const testing::SyntheticFloor floor = testing::MakeOfficeFloor(spec);
+  testing::SceneOptions training_people, test_people;
+  training_people.people_seed = 1;
+  test_people.people_seed = 2;
+  const SyntheticScene training_scene(floor, training_people), test_scene(floor, test_people);
+  testing::WalkOptions training_walk, test_walk;
+  training_walk.seed = 1;
+  test_walk.seed = 2;
+  const auto training = PlanWalk(training_scene, training_walk);
+  const auto test = PlanWalk(test_scene, test_walk);
+  std::vector<std::pair<int, int>> doors;
+  for (const auto& door : training_scene.doors()) doors.push_back({door.place_a, door.place_b});
+  const int places = training_scene.place_count();
+
+  const double start = Seconds();
+  const Frames train_frames = Describe(training_scene, training, stride, testing::TrainingLight(),
+                                       1, extractors, threads);
+  const Frames test_frames =
+      Describe(test_scene, test, stride, testing::TestLight(), 1000000, extractors, threads);
+  Frames control_frames;
+  if (control) {
+    control_frames = Describe(test_scene, test, stride, testing::TrainingLight(), 1000000,
+                              extractors, threads);
+  }
+  const Lighting a = testing::TrainingLight(), b = testing::TestLight();
+  std::printf("floor: %d places; training walk %zu frames, test walk %zu frames "
+              "(stride %d), 640x480, rendered and described in %.0f s\n",
+              places, train_frames.place.size(), test_frames.place.size(), stride,
+              Seconds() - start);
+  std::printf("light: training %.0f K, gain %.2f; test %.0f K (%.0f%% lower), gain %.2f; "
+              "mean grey level %.1f -> %.1f (%.0f%% darker)\n",
+              a.kelvin, a.brightness, b.kelvin, 100 * (1 - b.kelvin / a.kelvin), b.brightness,
+              train_frames.mean_grey, test_frames.mean_grey,
+              100 * (1 - test_frames.mean_grey / train_frames.mean_grey));
+  std::printf("filter: stay %.2f, jump %.3f, floor %.2f\n\n", filter_options.stay_probability,
+              filter_options.jump_probability, filter_options.observation_floor);
+
+  std::vector<Kernel> kernel_list;
+  if (kernels == "rbf" || kernels == "both") kernel_list.push_back(Kernel::kRbf);
+  if (kernels == "linear" || kernels == "both") kernel_list.push_back(Kernel::kLinear);
+  std::printf("%-7s %-14s %6s | %-26s | %-36s | %7s\n", "kernel", "descriptor", "train s",
+              "held out: acc  Brier  ECE", "test light: frame filtered Brier  ECE",
+              "control");
+  for (Kernel kernel : kernel_list) {
+    Evaluation results[kKinds];
+    for (int d = 0; d < kKinds; ++d) {
+      std::vector<Sample> samples;
+      for (size_t i = 0; i < train_frames.place.size(); ++i) {
+        samples.push_back({std::to_string(train_frames.place[i]), train_frames.features[d][i],
+                           (i * 0x9E3779B97F4A7C15ull) >> 20});
+      }
+      TrainOptions options = train_defaults;
+      options.kernel = kernel;
+      TrainReport report;
+      const double t0 = Seconds();
+      auto classifier = PlaceClassifier::Train(samples, descriptors[d], options, nullptr, &report);
+      const double seconds = Seconds() - t0;
+      if (!classifier.ok()) {
+        std::fprintf(stderr, "%s\n", std::string(classifier.status().message()).c_str());
+        return 1;
+      }
+      results[d] = Evaluate(*classifier, test_frames, d, doors, places, filter_options);
+      const double control_accuracy =
+          control ? Evaluate(*classifier, control_frames, d, doors, places, filter_options).accuracy
+                  : 0;
+      std::printf("%-7s %-14s %6.1f | %10.3f %6.3f %5.3f | %10.3f %8.3f %6.3f %5.3f | %7.3f\n",
+                  KernelName(kernel), kKindNames[d], seconds, report.holdout_accuracy,
+                  report.brier_score, report.expected_calibration_error, results[d].accuracy,
+                  results[d].filtered, results[d].brier, results[d].ece, control_accuracy);
+    }
+    std::printf("        LBPbyHSV / HSV histogram: frame %.2f, filtered %.2f; "
+                "LBPbyHSV / grey LBP: frame %.2f, filtered %.2f\n",
+                results[0].accuracy / results[2].accuracy, results[0].filtered / results[2].filtered,
+                results[0].accuracy / results[1].accuracy, results[0].filtered / results[1].filtered);
+    std::printf("        goal (>= 0.90 per frame, >= 0.97 filtered): %s per frame, %s filtered; "
+                "HSV baseline %s the goal\n\n",
+                results[0].accuracy >= 0.90 ? "met" : "NOT met",
+                results[0].filtered >= 0.97 ? "met" : "NOT met",
+                results[2].accuracy >= 0.90 && results[2].filtered >= 0.97 ? "reaches"
+                                                                           : "does not reach");
+  }
+  return 0;
+}
