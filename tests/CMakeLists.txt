@@ -21,3 +21,7 @@ add_dependencies(converse_integration_test hyselamd hyselam)
 hyselam_test(concurrency_test
   SOURCES integration/concurrency_test.cc
   LIBS hyselam_service hyselam_testing)
+hyselam_test(selovis_integration_test
+  SOURCES integration/selovis_test.cc
+  LIBS hyselam_testing hyselam_proto OpenCVParts::imgcodecs)
+add_dependencies(selovis_integration_test hyselamd hyselam)

@@ -4,6 +4,7 @@
 
 #include "hyselam/config/options.pb.h"
 #include "server/core/event_hub.h"
+#include "server/core/localization_registry.h"
 #include "server/core/map_registry.h"
 #include "server/core/robot_registry.h"
 #include "storage/store.h"
@@ -18,6 +19,7 @@ struct ServerContext {
   MapRegistry* maps = nullptr;
   RobotRegistry* robots = nullptr;
   EventHub* events = nullptr;
+  LocalizationRegistry* localization = nullptr;
 };
 
 }  // namespace hyselam::core

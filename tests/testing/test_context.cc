@@ -22,12 +22,18 @@ void TestContext::Open() {
   events_ = std::make_unique<core::EventHub>(context_.config.limits().watch_buffer());
   events_->Attach(maps_.get(), robots_.get());
   context_.events = events_.get();
+  auto localization =
+      core::LocalizationRegistry::Create(store_.get(), context_.config.localization());
+  if (!localization.ok()) throw std::runtime_error("bad default localization options");
+  localization_ = std::move(*localization);
   context_.store = store_.get();
   context_.maps = maps_.get();
   context_.robots = robots_.get();
+  context_.localization = localization_.get();
 }
 
 void TestContext::Restart() {
+  localization_.reset();
   robots_.reset();
   maps_.reset();
   events_.reset();
