@@ -3,7 +3,14 @@
 // baselines.
 //
 //   selovis_accuracy [--stride N] [--threads T] [--kernel rbf|linear|both]
-//                    [--no-control]
+//                    [--no-control] [--sweep] [--test-light GAIN,KELVIN]
+//                    [--options 'TEXT']
+//
+// --options: LocalizationOptions (proto/hyselam/config/options.proto) in
+// text format over the server's defaults, e.g. 'smoothing: 2 regions: 4'.
+// --sweep: filtered accuracy of LBPbyHSV over a grid of filter options.
+// --test-light: another test light than TestLight(), e.g. 0.55,6500 to
+// tell the share of brightness from the share of colour.
 //
 // The floor: MakeOfficeFloor (seed 3) with 3 rooms on each side of a
 // corridor; rooms share palettes in pairs and textures in pairs (see
@@ -19,10 +26,12 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include <google/protobuf/text_format.h>
 #include <opencv2/imgproc.hpp>
 
 #include "server/localization/classifier.h"
@@ -125,21 +134,40 @@ Evaluation Evaluate(const PlaceClassifier& classifier, const Frames& frames, int
 int main(int argc, char** argv) {
   int stride = 1, threads = 2;
   std::string kernels = "both";
-  bool control = true;
+  bool control = true, sweep = false;
+  config::LocalizationOptions overrides;
+  Lighting test_light = testing::TestLight();
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--stride" && i + 1 < argc) stride = std::max(1, std::atoi(argv[++i]));
     else if (arg == "--threads" && i + 1 < argc) threads = std::max(1, std::atoi(argv[++i]));
     else if (arg == "--kernel" && i + 1 < argc) kernels = argv[++i];
     else if (arg == "--no-control") control = false;
+    else if (arg == "--sweep") sweep = true;
+    else if (arg == "--test-light" && i + 1 < argc) {
+      if (std::sscanf(argv[++i], "%lf,%lf", &test_light.brightness, &test_light.kelvin) != 2) {
+        std::fprintf(stderr, "--test-light: GAIN,KELVIN\n");
+        return 2;
+      }
+    } else if (arg == "--options" && i + 1 < argc) {
+      if (!google::protobuf::TextFormat::ParseFromString(argv[++i], &overrides)) {
+        std::fprintf(stderr, "--options: not LocalizationOptions in text format\n");
+        return 2;
+      }
+    }
     else {
       std::fprintf(stderr,
                    "usage: selovis_accuracy [--stride N] [--threads T] "
-                   "[--kernel rbf|linear|both] [--no-control]\n");
+                   "[--kernel rbf|linear|both] [--no-control] [--sweep] "
+                   "[--test-light GAIN,KELVIN] [--options TEXT]\n");
       return 2;
     }
   }
-  const config::LocalizationOptions server = WithDefaults(config::LocalizationOptions());
+  const config::LocalizationOptions server = WithDefaults(overrides);
+  if (absl::Status valid = ValidateLocalizationOptions(server); !valid.ok()) {
+    std::fprintf(stderr, "--options: %s\n", std::string(valid.message()).c_str());
+    return 2;
+  }
   std::vector<DescriptorExtractor> extractors;
   std::vector<DescriptorOptions> descriptors;
   for (DescriptorKind kind :
@@ -174,13 +202,13 @@ int main(int argc, char** argv) {
   const Frames train_frames = Describe(training_scene, training, stride, testing::TrainingLight(),
                                        1, extractors, threads);
   const Frames test_frames =
-      Describe(test_scene, test, stride, testing::TestLight(), 1000000, extractors, threads);
+      Describe(test_scene, test, stride, test_light, 1000000, extractors, threads);
   Frames control_frames;
   if (control) {
     control_frames = Describe(test_scene, test, stride, testing::TrainingLight(), 1000000,
                               extractors, threads);
   }
-  const Lighting a = testing::TrainingLight(), b = testing::TestLight();
+  const Lighting a = testing::TrainingLight(), b = test_light;
   std::printf("floor: %d places; training walk %zu frames, test walk %zu frames "
               "(stride %d), 640x480, rendered and described in %.0f s\n",
               places, train_frames.place.size(), test_frames.place.size(), stride,
@@ -201,6 +229,7 @@ int main(int argc, char** argv) {
               "control");
   for (Kernel kernel : kernel_list) {
     Evaluation results[kKinds];
+    std::optional<PlaceClassifier> lbp_hsv;
     for (int d = 0; d < kKinds; ++d) {
       std::vector<Sample> samples;
       for (size_t i = 0; i < train_frames.place.size(); ++i) {
@@ -218,6 +247,7 @@ int main(int argc, char** argv) {
         return 1;
       }
       results[d] = Evaluate(*classifier, test_frames, d, doors, places, filter_options);
+      if (d == 0) lbp_hsv = *classifier;
       const double control_accuracy =
           control ? Evaluate(*classifier, control_frames, d, doors, places, filter_options).accuracy
                   : 0;
@@ -225,6 +255,26 @@ int main(int argc, char** argv) {
                   KernelName(kernel), kKindNames[d], seconds, report.holdout_accuracy,
                   report.brier_score, report.expected_calibration_error, results[d].accuracy,
                   results[d].filtered, results[d].brier, results[d].ece, control_accuracy);
+    }
+    if (sweep) {
+      std::printf("        filter sweep, LBPbyHSV under the test light (filtered accuracy):\n");
+      const double floors[] = {0.05, 0.1, 0.2, 0.3, 0.4};
+      for (double jump : {0.01, 0.001, 0.0001}) {
+        std::printf("        jump %-6g stay \\ floor", jump);
+        for (double f : floors) std::printf("  %5.2f", f);
+        std::printf("\n");
+        for (double stay : {0.9, 0.95, 0.98, 0.99}) {
+          std::printf("        %-25.3f", stay);
+          for (double f : floors) {
+            FilterOptions o = filter_options;
+            o.stay_probability = stay;
+            o.observation_floor = f;
+            o.jump_probability = std::min(jump, (1 - stay) / 2);
+            std::printf("  %5.3f", Evaluate(*lbp_hsv, test_frames, 0, doors, places, o).filtered);
+          }
+          std::printf("\n");
+        }
+      }
     }
     std::printf("        LBPbyHSV / HSV histogram: frame %.2f, filtered %.2f; "
                 "LBPbyHSV / grey LBP: frame %.2f, filtered %.2f\n",

@@ -32,6 +32,7 @@
 #include "hyselam/v1/localization_service.grpc.pb.h"
 #include "hyselam/v1/map_service.grpc.pb.h"
 #include "hyselam/v1/place_service.grpc.pb.h"
+#include "hyselam/v1/robot_service.grpc.pb.h"
 #include "tests/testing/process.h"
 #include "tests/testing/synthetic_views.h"
 #include "tests/testing/temp_dir.h"
@@ -47,8 +48,10 @@ struct Image {
 };
 
 struct Phase {
+  // Throughput and latencies count the calls that ended as expected only.
   double per_second = 0, p50_ms = 0, p99_ms = 0;
   int64_t calls = 0, failed = 0, right = 0;
+  std::string first_error;
 };
 
 bool Check(const grpc::Status& status, const char* what) {
@@ -64,6 +67,7 @@ Phase Run(const std::string& address, const std::string& map, const std::vector<
           int clients, double seconds, bool with_robot, bool expect_ok) {
   std::vector<std::vector<double>> latencies(clients);
   std::vector<int64_t> failed(clients, 0), right(clients, 0);
+  std::vector<std::string> first_error(clients);
   std::atomic<bool> go{false};
   std::vector<std::thread> threads;
   const auto begin = Clock::now();
@@ -88,9 +92,12 @@ Phase Run(const std::string& address, const std::string& map, const std::vector<
         v1::ClassifyResponse response;
         const auto t0 = Clock::now();
         const grpc::Status status = stub->Classify(&context, request, &response);
+        if (status.ok() != expect_ok) {
+          if (failed[c]++ == 0) first_error[c] = status.error_message();
+          continue;
+        }
         latencies[c].push_back(
             std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-        if (status.ok() != expect_ok) ++failed[c];
         if (status.ok() && response.ranked_size() > 0 &&
             response.ranked(0).place_id() == image.place_id) {
           ++right[c];
@@ -107,6 +114,7 @@ Phase Run(const std::string& address, const std::string& map, const std::vector<
     all.insert(all.end(), latencies[c].begin(), latencies[c].end());
     phase.failed += failed[c];
     phase.right += right[c];
+    if (phase.first_error.empty()) phase.first_error = first_error[c];
   }
   std::sort(all.begin(), all.end());
   phase.calls = static_cast<int64_t>(all.size());
@@ -257,21 +265,36 @@ int main(int argc, char** argv) {
               images.size(), camera.width, camera.height, jpeg_bytes / 1024.0 / images.size(),
               clients, seconds, std::thread::hardware_concurrency());
 
+  auto robots = v1::RobotService::NewStub(channel);
+  for (int c = 0; c < clients; ++c) {
+    grpc::ClientContext context;
+    v1::RegisterRobotRequest request;
+    request.set_name("bench-r" + std::to_string(c));
+    v1::RegisterRobotResponse response;
+    if (!Check(robots->RegisterRobot(&context, request, &response), "RegisterRobot")) return 1;
+  }
   const Phase baseline = Run(address, "empty", images, clients, seconds, false, false);
   const Phase classify = Run(address, "office", images, clients, seconds, true, true);
-  std::printf("%-44s %9s %8s %8s %7s\n", "phase", "images/s", "p50 ms", "p99 ms", "errors");
+  std::printf("%-44s %9s %8s %8s %7s\n", "phase", "images/s", "p50 ms", "p99 ms", "unexpected");
   std::printf("%-44s %9.1f %8.2f %8.2f %7lld\n", "baseline: refused before decoding",
               baseline.per_second, baseline.p50_ms, baseline.p99_ms,
               static_cast<long long>(baseline.failed));
   std::printf("%-44s %9.1f %8.2f %8.2f %7lld\n", "Classify with a robot (decode+LBPbyHSV+SVM+filter)",
               classify.per_second, classify.p50_ms, classify.p99_ms,
               static_cast<long long>(classify.failed));
+  for (const Phase* phase : {&baseline, &classify}) {
+    if (phase->failed > 0) {
+      std::printf("unexpected answers: %lld, the first: %s\n",
+                  static_cast<long long>(phase->failed), phase->first_error.c_str());
+    }
+  }
+  const bool met = classify.per_second >= 150 && classify.failed == 0;
   std::printf("\nratio to the baseline %.3f; goal >= 150 images/s: %s; top-1 right through the "
               "RPC: %.3f of %lld calls\n",
               classify.per_second / baseline.per_second,
-              classify.per_second >= 150 ? "met" : "NOT met",
+              met ? "met" : "NOT met",
               classify.calls > 0 ? static_cast<double>(classify.right) / classify.calls : 0.0,
               static_cast<long long>(classify.calls));
   if (server_log) std::fprintf(stderr, "%s", daemon.Log().c_str());
-  return daemon.Stop() == 0 ? 0 : 1;
+  return daemon.Stop() == 0 && classify.failed == 0 ? 0 : 1;
 }

@@ -605,6 +605,7 @@ std::string PlaceClassifier::Serialize() const {
   fs << "kind" << static_cast<int>(d.kind) << "hues" << d.hues;
   fs << "black_value" << d.black_value << "grey_saturation" << d.grey_saturation;
   fs << "white_value" << d.white_value << "regions" << d.regions << "bands" << d.bands;
+  fs << "soft_hues" << static_cast<int>(d.soft_hues);
   fs << "normalisation" << static_cast<int>(d.normalisation);
   fs << "colour_constancy" << static_cast<int>(d.colour_constancy);
   fs << "lbp_threshold" << d.lbp_threshold << "smoothing" << d.smoothing;
@@ -655,6 +656,7 @@ absl::StatusOr<PlaceClassifier> PlaceClassifier::Deserialize(absl::string_view m
     o.white_value = static_cast<double>(d["white_value"]);
     o.regions = static_cast<int>(d["regions"]);
     o.bands = d["bands"].empty() ? 1 : static_cast<int>(d["bands"]);
+    o.soft_hues = !d["soft_hues"].empty() && static_cast<int>(d["soft_hues"]) != 0;
     o.normalisation = static_cast<int>(d["normalisation"]) == 0 ? Normalisation::kL1
                                                                 : Normalisation::kSqrt;
     const int constancy = static_cast<int>(d["colour_constancy"]);

@@ -138,6 +138,9 @@ std::string DescriptorName(const DescriptorOptions& options) {
                     std::lround(options.white_value * 100));
   }
   if (options.smoothing > 0) absl::StrAppend(&name, "/s", options.smoothing);
+  if (options.kind == DescriptorKind::kLbpByHsv && options.soft_hues) {
+    absl::StrAppend(&name, "/soft");
+  }
   absl::StrAppend(&name, "/r", options.regions);
   if (options.bands > 1) absl::StrAppend(&name, "x", options.bands);
   absl::StrAppend(&name, "/",
@@ -187,20 +190,6 @@ DescriptorExtractor::DescriptorExtractor(const DescriptorOptions& options)
     : options_(options),
       size_(DescriptorSize(options)),
       bins_per_region_(BinsPerRegion(options)) {
-  // Display-space gains of blackbody lights relative to 6500 K at the
-  // dominant wavelengths of the sRGB primaries (blue, green, red).
-  constexpr double kC2 = 1.4388e-2;  // second radiation constant, m K
-  constexpr double kWavelengths[3] = {464e-9, 549e-9, 612e-9};
-  constexpr int kLights = 96;
-  for (int i = 0; i < kLights; ++i) {
-    const double kelvin = 2000.0 * std::pow(10.0, i / (kLights - 1.0));
-    std::array<double, 3> log_gains;
-    for (int c = 0; c < 3; ++c) {
-      const double x = kC2 / kWavelengths[c];
-      log_gains[c] = std::log(std::expm1(x / 6500.0) / std::expm1(x / kelvin)) / 2.2;
-    }
-    planckian_log_gains_.push_back(log_gains);
-  }
   if (options.kind == DescriptorKind::kGreyLbp) return;
   // HSV of the centre of every 5-bit colour cell, by OpenCV's conversion
   // (8 bits: H in [0, 180), S and V in [0, 255]).
@@ -218,6 +207,7 @@ DescriptorExtractor::DescriptorExtractor(const DescriptorOptions& options)
   cv::Mat hsv;
   cv::cvtColor(cells, hsv, cv::COLOR_BGR2HSV);
   colour_bin_.resize(kColourTableSize);
+  colour_votes_.resize(kColourTableSize);
   const int hues = options.hues;
   for (int index = 0; index < kColourTableSize; ++index) {
     const cv::Vec3b pixel = hsv.at<cv::Vec3b>(0, index);
@@ -234,7 +224,8 @@ DescriptorExtractor::DescriptorExtractor(const DescriptorOptions& options)
           (h * kHsvSaturationBins + s) * kHsvValueBins + v);
       continue;
     }
-    int colour;
+    int colour, second = -1;
+    double second_share = 0;
     if (value < options.black_value) {
       colour = hues;  // black
     } else if (saturation < options.grey_saturation) {
@@ -242,9 +233,25 @@ DescriptorExtractor::DescriptorExtractor(const DescriptorOptions& options)
     } else {
       // Sectors of 360/hues degrees, the first centred on red.
       const double shifted = std::fmod(hue_degrees + 180.0 / hues, 360.0);
-      colour = std::min(hues - 1, static_cast<int>(shifted / 360 * hues));
+      const double position = shifted / 360 * hues;
+      colour = std::min(hues - 1, static_cast<int>(position));
+      if (options.soft_hues) {
+        // Linear in the distance from the sector's centre: none of the
+        // vote at the centre, half of it at the border.
+        const double from_centre = position - colour - 0.5;
+        second = (colour + (from_centre < 0 ? hues - 1 : 1)) % hues;
+        second_share = std::abs(from_centre);
+      }
     }
     colour_bin_[index] = static_cast<uint16_t>(colour * kLbpBins);
+    const int second_weight = static_cast<int>(std::lround(second_share * kVoteWeight));
+    if (second >= 0 && second_weight > 0) {
+      colour_votes_[index] = {static_cast<uint16_t>(second * kLbpBins),
+                              static_cast<uint16_t>(kVoteWeight - second_weight),
+                              static_cast<uint16_t>(second_weight)};
+    } else {
+      colour_votes_[index] = {static_cast<uint16_t>(colour * kLbpBins), kVoteWeight, 0};
+    }
   }
 }
 
@@ -257,24 +264,36 @@ std::array<double, 3> DescriptorExtractor::ChannelGains(
     for (int c = 0; c < 3; ++c) gains[c] = 128.0 / std::max(mean[c], 1.0);
   } else {
     // The blackbody light whose colour best explains the channel means, up
-    // to a brightness (least squares in log space).
-    double log_mean[3];
-    for (int c = 0; c < 3; ++c) log_mean[c] = std::log(std::max(mean[c], 1.0));
-    double best_error = std::numeric_limits<double>::infinity();
-    for (const std::array<double, 3>& light : planckian_log_gains_) {
-      double residual[3], level = 0;
-      for (int c = 0; c < 3; ++c) {
-        residual[c] = log_mean[c] - light[c];
-        level += residual[c] / 3;
-      }
-      double error = 0;
-      for (int c = 0; c < 3; ++c) {
-        error += (residual[c] - level) * (residual[c] - level);
-      }
-      if (error < best_error) {
-        best_error = error;
-        for (int c = 0; c < 3; ++c) gains[c] = 128.0 / std::exp(level + light[c]);
-      }
+    // to a brightness: least squares in log space. In Wien's approximation
+    // a light of T kelvin multiplies channel c by exp(-x_c (1/T - 1/6500))
+    // before the camera's gamma, so the lights form a line in log RGB
+    // parametrised by 1/T. The line goes on past infinite T (bluer than
+    // any blackbody), so that a blue scene is not pinned at the end of
+    // the locus under one light and free under another.
+    constexpr double kC2 = 1.4388e-2;  // second radiation constant, m K
+    // Dominant wavelengths of the sRGB primaries: blue, green, red.
+    constexpr double kWavelengths[3] = {464e-9, 549e-9, 612e-9};
+    constexpr double kGamma = 2.2;
+    // The range of 1/T - 1/6500, in 1/K: from 1500 K to 250 "negative
+    // mired" past infinity.
+    constexpr double kWarmest = 1 / 1500.0 - 1 / 6500.0;
+    constexpr double kColdest = -250e-6 - 1 / 6500.0;
+    double direction[3], log_mean[3], direction_mean = 0, log_mean_mean = 0;
+    for (int c = 0; c < 3; ++c) {
+      direction[c] = -kC2 / kWavelengths[c] / kGamma;
+      log_mean[c] = std::log(std::max(mean[c], 1.0));
+      direction_mean += direction[c] / 3;
+      log_mean_mean += log_mean[c] / 3;
+    }
+    double along = 0, norm = 0;
+    for (int c = 0; c < 3; ++c) {
+      along += (log_mean[c] - log_mean_mean) * (direction[c] - direction_mean);
+      norm += (direction[c] - direction_mean) * (direction[c] - direction_mean);
+    }
+    const double inverse_kelvin = std::clamp(along / norm, kColdest, kWarmest);
+    const double level = log_mean_mean - inverse_kelvin * direction_mean;
+    for (int c = 0; c < 3; ++c) {
+      gains[c] = 128.0 / std::exp(level + inverse_kelvin * direction[c]);
     }
   }
   for (double& g : gains) g = std::clamp(g, 0.125, 8.0);
@@ -333,6 +352,9 @@ void DescriptorExtractor::CountLbpByColour(
   const std::array<uint8_t, 256>& uniform = UniformLbpBins();
   std::vector<uint8_t> codes(cols);
   std::vector<uint16_t> colours(cols, 0);
+  // The part of each pixel's vote that goes to the neighbouring hue, out
+  // of kVoteWeight (soft_hues), and that hue's first bin.
+  std::vector<ColourVote> votes(cols, ColourVote{0, kVoteWeight, 0});
   // Two interleaved histograms: neighbouring pixels often fall in the same
   // bin, and alternating between copies keeps increments independent.
   const size_t size = histogram->size();
@@ -349,17 +371,22 @@ void DescriptorExtractor::CountLbpByColour(
       const uint8_t* pixel = bgr.ptr<uint8_t>(y);
       for (int x = 1; x + 1 < cols; ++x) {
         const uint8_t* p = pixel + 3 * x;
-        colours[x] = colour_bin_[blue[p[0]] | green[p[1]] | red[p[2]]];
+        const int cell = blue[p[0]] | green[p[1]] | red[p[2]];
+        colours[x] = colour_bin_[cell];
+        votes[x] = colour_votes_[cell];
       }
     }
+    auto count = [&](uint32_t* counts, int x) {
+      const uint32_t base = column_offset[x] + uniform[codes[x]];
+      counts[base + colours[x]] += votes[x].weight;
+      counts[base + votes[x].second_bin] += votes[x].second_weight;
+    };
     int x = 1;
     for (; x + 2 < cols; x += 2) {
-      ++even[column_offset[x] + colours[x] + uniform[codes[x]]];
-      ++odd[column_offset[x + 1] + colours[x + 1] + uniform[codes[x + 1]]];
+      count(even, x);
+      count(odd, x + 1);
     }
-    for (; x + 1 < cols; ++x) {
-      ++even[column_offset[x] + colours[x] + uniform[codes[x]]];
-    }
+    for (; x + 1 < cols; ++x) count(even, x);
   }
   for (size_t i = 0; i < size; ++i) (*histogram)[i] = even[i] + odd[i];
 }

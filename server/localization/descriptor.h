@@ -41,10 +41,10 @@ enum class ColourConstancy {
   // also the colour of a view that shows one surface only.
   kGreyWorld,
   // The grey-world estimate of the light restricted to daylight and lamp
-  // colours: blackbody lights of 2000 to 20000 K on the Planckian locus,
-  // seen through a gamma-2.2 camera with sRGB primaries. A view's own
-  // green or magenta cast is kept; only its blue-yellow cast is taken for
-  // the light's.
+  // colours: blackbody lights (Wien's approximation, 1500 K up to past
+  // infinite temperature) seen through a gamma-2.2 camera with sRGB
+  // primaries. A view's own green or magenta cast is kept; only its
+  // blue-yellow cast is taken for the light's.
   kPlanckianGreyWorld,
 };
 
@@ -78,6 +78,11 @@ struct DescriptorOptions {
   // vanishing point of a level camera); 1 to 8 each.
   int regions = 2;
   int bands = 1;
+  // A pixel whose hue is off its sector's centre gives part of its vote to
+  // the neighbouring sector (half at the border), so that a small error in
+  // the estimate of the light does not move whole surfaces between
+  // classes.
+  bool soft_hues = true;
   Normalisation normalisation = Normalisation::kSqrt;
   ColourConstancy colour_constancy = ColourConstancy::kPlanckianGreyWorld;
   // An LBP bit is set when the neighbour is at least the centre plus this
@@ -87,7 +92,7 @@ struct DescriptorOptions {
   // Box filter of (2 smoothing + 1)^2 pixels before anything else: sensor
   // noise flips the colour class of pixels near a class boundary and the
   // LBP codes of flat areas; 0 for none.
-  int smoothing = 1;
+  int smoothing = 2;
   // > 0: the features end with heading_weight * (cos yaw, sin yaw).
   double heading_weight = 0;
 };
@@ -153,8 +158,14 @@ class DescriptorExtractor {
   int bins_per_region_ = 0;
   // LBPbyHSV: colour class times kLbpBins; HSV baseline: the HSV bin.
   std::vector<uint16_t> colour_bin_;
-  // log gains (blue, green, red) of blackbody lights relative to 6500 K.
-  std::vector<std::array<double, 3>> planckian_log_gains_;
+  // LBPbyHSV: how each colour cell's vote is shared with a second hue.
+  struct ColourVote {
+    uint16_t second_bin;  // colour class times kLbpBins
+    uint16_t weight;      // of colour_bin_, out of kVoteWeight
+    uint16_t second_weight;
+  };
+  static constexpr uint16_t kVoteWeight = 16;
+  std::vector<ColourVote> colour_votes_;
 };
 
 }  // namespace hyselam::localization

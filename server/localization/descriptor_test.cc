@@ -39,6 +39,7 @@ DescriptorOptions Plain(DescriptorKind kind) {
   options.lbp_threshold = 0;
   options.regions = 1;
   options.normalisation = Normalisation::kL1;
+  options.soft_hues = false;
   return options;
 }
 
@@ -174,6 +175,31 @@ TEST(DescriptorTest, LbpByHsvCountsEachRegionInItsOwnColours) {
   }
   EXPECT_NEAR(left_red + right_blue, 1.0, 1e-5);
   EXPECT_NEAR(left_red, 0.5, 0.06);
+}
+
+TEST(DescriptorTest, SoftHuesShareAVoteWithTheNearestSector) {
+  // Left half red (hue 0, the centre of sector 0), right half blue (hue
+  // 240: a third of a sector past the centre of sector 5, towards 6).
+  cv::Mat image(10, 20, CV_8UC3, cv::Scalar(0, 0, 220));
+  image(cv::Rect(10, 0, 10, 10)).setTo(cv::Scalar(220, 0, 0));
+  DescriptorOptions options = Plain(DescriptorKind::kLbpByHsv);
+  options.regions = 2;
+  options.soft_hues = true;
+  DescriptorExtractor extractor(options);
+  auto features = extractor.Compute(image);
+  ASSERT_TRUE(features.ok());
+  const int per_region = BinsPerRegion(options);
+  auto colour_share = [&](int region, int colour) {
+    double share = 0;
+    for (int b = 0; b < kLbpBins; ++b) {
+      share += (*features)[region * per_region + colour * kLbpBins + b];
+    }
+    return share;
+  };
+  EXPECT_NEAR(colour_share(0, 0), 0.5, 1e-5);
+  EXPECT_NEAR(colour_share(1, 5), 0.5 * 11 / 16, 1e-5);  // 2/3, in 16ths
+  EXPECT_NEAR(colour_share(1, 6), 0.5 * 5 / 16, 1e-5);
+  EXPECT_NEAR(colour_share(1, 4), 0.0, 1e-9);
 }
 
 TEST(DescriptorTest, GreyWorldCancelsAPerChannelGain) {

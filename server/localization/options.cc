@@ -8,10 +8,12 @@ config::LocalizationOptions WithDefaults(config::LocalizationOptions o) {
   if (o.colours() == 0) o.set_colours(8);
   if (o.descriptor_kind().empty()) o.set_descriptor_kind("lbp_hsv");
   if (o.regions() == 0) o.set_regions(2);
+  if (o.bands() == 0) o.set_bands(1);
+  if (!o.has_soft_hues()) o.set_soft_hues(true);
   if (o.normalisation().empty()) o.set_normalisation("sqrt");
   if (o.colour_constancy().empty()) o.set_colour_constancy("planckian");
   if (!o.has_lbp_threshold()) o.set_lbp_threshold(5);
-  if (!o.has_smoothing()) o.set_smoothing(1);
+  if (!o.has_smoothing()) o.set_smoothing(2);
   if (o.black_value() == 0) o.set_black_value(0.2);
   if (o.grey_saturation() == 0) o.set_grey_saturation(0.2);
   if (o.white_value() == 0) o.set_white_value(0.75);
@@ -19,9 +21,9 @@ config::LocalizationOptions WithDefaults(config::LocalizationOptions o) {
   if (o.default_kernel().empty()) o.set_default_kernel("rbf");
   if (o.holdout_fraction() == 0) o.set_holdout_fraction(0.2);
   if (o.folds() == 0) o.set_folds(3);
-  if (o.stay_probability() == 0) o.set_stay_probability(0.9);
-  if (!o.has_jump_probability()) o.set_jump_probability(0.01);
-  if (!o.has_observation_floor()) o.set_observation_floor(0.1);
+  if (o.stay_probability() == 0) o.set_stay_probability(0.98);
+  if (!o.has_jump_probability()) o.set_jump_probability(0.001);
+  if (!o.has_observation_floor()) o.set_observation_floor(0.3);
   if (o.lost_after_frames() == 0) o.set_lost_after_frames(5);
   if (o.max_pixels() == 0) o.set_max_pixels(16'000'000);
   return o;
@@ -70,6 +72,8 @@ absl::StatusOr<DescriptorOptions> DescriptorOptionsFrom(
   }
   d.hues = o.colours();
   d.regions = o.regions();
+  d.bands = o.bands();
+  d.soft_hues = o.soft_hues();
   d.lbp_threshold = o.lbp_threshold();
   d.smoothing = o.smoothing();
   d.black_value = o.black_value();

@@ -27,9 +27,9 @@
 namespace hyselam::localization {
 
 struct FilterOptions {
-  double stay_probability = 0.9;
-  double jump_probability = 0.01;
-  double observation_floor = 0.1;
+  double stay_probability = 0.98;
+  double jump_probability = 0.001;
+  double observation_floor = 0.3;
   // Consecutive frames the filtered place must disagree with the pose's
   // place before the robot is flagged as lost.
   int lost_after_frames = 5;

@@ -14,8 +14,17 @@ namespace {
 using ::testing::ElementsAre;
 using ::testing::Pair;
 
+// Round options for the examples below, rather than the tuned defaults.
+FilterOptions ExampleOptions() {
+  FilterOptions options;
+  options.stay_probability = 0.9;
+  options.jump_probability = 0.01;
+  options.observation_floor = 0.1;
+  return options;
+}
+
 // A chain of places 0 - 1 - 2 - 3.
-TransitionModel Chain(const FilterOptions& options = FilterOptions()) {
+TransitionModel Chain(const FilterOptions& options = ExampleOptions()) {
   auto model = TransitionModel::Create(4, {{0, 1}, {1, 2}, {2, 3}}, options);
   EXPECT_TRUE(model.ok()) << model.status();
   return *model;
@@ -29,7 +38,7 @@ std::vector<double> Sure(int place, double p = 0.85, int places = 4) {
 }
 
 TEST(PlaceFilterTest, TransitionRowsSumToOneAndFollowConnections) {
-  FilterOptions options;
+  FilterOptions options = ExampleOptions();
   const TransitionModel model = Chain(options);
   for (int i = 0; i < 4; ++i) {
     double sum = 0;
@@ -49,7 +58,7 @@ TEST(PlaceFilterTest, TransitionRowsSumToOneAndFollowConnections) {
 TEST(PlaceFilterTest, RecoversFromOneWrongFrame) {
   const TransitionModel model = Chain();
   PlaceFilter filter(4);
-  FilterOptions options;
+  FilterOptions options = ExampleOptions();
   for (int frame = 0; frame < 10; ++frame) {
     ASSERT_EQ(filter.Update(model, Sure(0), std::nullopt, options)->place, 0);
   }
@@ -68,7 +77,7 @@ TEST(PlaceFilterTest, AmbiguousFramesResolveToTheConnectedPlace) {
   // doors away) mean 2.
   const TransitionModel model = Chain();
   PlaceFilter filter(4);
-  FilterOptions options;
+  FilterOptions options = ExampleOptions();
   for (int frame = 0; frame < 10; ++frame) {
     ASSERT_TRUE(filter.Update(model, Sure(1), std::nullopt, options).ok());
   }
@@ -83,7 +92,7 @@ TEST(PlaceFilterTest, AmbiguousFramesResolveToTheConnectedPlace) {
 
 TEST(PlaceFilterTest, LostAfterTheConfiguredDisagreeingFrames) {
   const TransitionModel model = Chain();
-  FilterOptions options;
+  FilterOptions options = ExampleOptions();
   options.lost_after_frames = 4;
   PlaceFilter filter(4);
   // The images and the pose agree on place 0.
@@ -122,7 +131,7 @@ TEST(PlaceFilterTest, StateEdgesPassThroughPlacesTheClassifierDoesNotKnow) {
 }
 
 TEST(PlaceFilterTest, BadInputIsRefused) {
-  FilterOptions options;
+  FilterOptions options = ExampleOptions();
   options.stay_probability = 1.0;
   EXPECT_TRUE(absl::IsInvalidArgument(TransitionModel::Create(3, {}, options).status()));
   options = FilterOptions();
