@@ -3,16 +3,17 @@
 // baselines.
 //
 //   selovis_accuracy [--stride N] [--threads T] [--kernel rbf|linear|both]
-//                    [--no-control] [--sweep] [--test-light GAIN,KELVIN]
-//                    [--options 'TEXT']
+//                    [--no-control] [--sweep] [--floor SEED]
+//                    [--test-light GAIN,KELVIN] [--options 'TEXT']
 //
 // --options: LocalizationOptions (proto/hyselam/config/options.proto) in
 // text format over the server's defaults, e.g. 'smoothing: 2 regions: 4'.
 // --sweep: filtered accuracy of LBPbyHSV over a grid of filter options.
+// --floor: another floor than seed 3, on which the defaults were tuned.
 // --test-light: another test light than TestLight(), e.g. 0.55,6500 to
 // tell the share of brightness from the share of colour.
 //
-// The floor: MakeOfficeFloor (seed 3) with 3 rooms on each side of a
+// The floor: MakeOfficeFloor (seed 3 unless --floor) with 3 rooms on each side of a
 // corridor; rooms share palettes in pairs and textures in pairs (see
 // tests/testing/synthetic_views.h), with furniture and people. Training: a
 // walk (seed 1) under TrainingLight (6500 K); test: another walk (seed 2,
@@ -137,6 +138,7 @@ int main(int argc, char** argv) {
   bool control = true, sweep = false;
   config::LocalizationOptions overrides;
   Lighting test_light = testing::TestLight();
+  int floor_seed = 3;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--stride" && i + 1 < argc) stride = std::max(1, std::atoi(argv[++i]));
@@ -144,6 +146,7 @@ int main(int argc, char** argv) {
     else if (arg == "--kernel" && i + 1 < argc) kernels = argv[++i];
     else if (arg == "--no-control") control = false;
     else if (arg == "--sweep") sweep = true;
+    else if (arg == "--floor" && i + 1 < argc) floor_seed = std::atoi(argv[++i]);
     else if (arg == "--test-light" && i + 1 < argc) {
       if (std::sscanf(argv[++i], "%lf,%lf", &test_light.brightness, &test_light.kelvin) != 2) {
         std::fprintf(stderr, "--test-light: GAIN,KELVIN\n");
@@ -158,7 +161,7 @@ int main(int argc, char** argv) {
     else {
       std::fprintf(stderr,
                    "usage: selovis_accuracy [--stride N] [--threads T] "
-                   "[--kernel rbf|linear|both] [--no-control] [--sweep] "
+                   "[--kernel rbf|linear|both] [--no-control] [--sweep] [--floor SEED] "
                    "[--test-light GAIN,KELVIN] [--options TEXT]\n");
       return 2;
     }
@@ -181,7 +184,7 @@ int main(int argc, char** argv) {
   const FilterOptions filter_options = *FilterOptionsFrom(server);
 
   testing::FloorSpec spec;
-  spec.seed = 3;
+  spec.seed = floor_seed;
   spec.rooms_above = 3;
   spec.rooms_below = 3;
   const testing::SyntheticFloor floor = testing::MakeOfficeFloor(spec);
@@ -209,9 +212,9 @@ int main(int argc, char** argv) {
                               extractors, threads);
   }
   const Lighting a = testing::TrainingLight(), b = test_light;
-  std::printf("floor: %d places; training walk %zu frames, test walk %zu frames "
+  std::printf("floor %d: %d places; training walk %zu frames, test walk %zu frames "
               "(stride %d), 640x480, rendered and described in %.0f s\n",
-              places, train_frames.place.size(), test_frames.place.size(), stride,
+              floor_seed, places, train_frames.place.size(), test_frames.place.size(), stride,
               Seconds() - start);
   std::printf("light: training %.0f K, gain %.2f; test %.0f K (%.0f%% lower), gain %.2f; "
               "mean grey level %.1f -> %.1f (%.0f%% darker)\n",

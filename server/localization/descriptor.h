@@ -73,10 +73,10 @@ struct DescriptorOptions {
   double grey_saturation = 0.2;
   double white_value = 0.75;
   // The image is cut into regions x bands cells, each with histograms of
-  // its own: `regions` vertical strips (2: left and right halves) and
-  // `bands` horizontal ones (2: above and below the middle row, near the
-  // vanishing point of a level camera); 1 to 8 each.
-  int regions = 2;
+  // its own: `regions` vertical strips (2: left and right halves; 3: with
+  // the middle, around a corridor's vanishing point) and `bands`
+  // horizontal ones (2: above and below the middle row); 1 to 8 each.
+  int regions = 3;
   int bands = 1;
   // A pixel whose hue is off its sector's centre gives part of its vote to
   // the neighbouring sector (half at the border), so that a small error in

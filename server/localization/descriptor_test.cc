@@ -50,10 +50,10 @@ double L1Distance(const std::vector<float>& a, const std::vector<float>& b) {
 }
 
 TEST(DescriptorTest, SizesFollowColoursRegionsAndHeading) {
-  DescriptorOptions options;  // 8 hues + 3, two regions
-  EXPECT_EQ(DescriptorSize(options), 11 * 59 * 2);
+  DescriptorOptions options;  // 8 hues + 3, three regions
+  EXPECT_EQ(DescriptorSize(options), 11 * 59 * 3);
   options.heading_weight = 0.5;
-  EXPECT_EQ(DescriptorSize(options), 11 * 59 * 2 + 2);
+  EXPECT_EQ(DescriptorSize(options), 11 * 59 * 3 + 2);
   options.heading_weight = 0;
   options.hues = 6;
   options.regions = 3;

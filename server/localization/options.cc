@@ -7,7 +7,7 @@ namespace hyselam::localization {
 config::LocalizationOptions WithDefaults(config::LocalizationOptions o) {
   if (o.colours() == 0) o.set_colours(8);
   if (o.descriptor_kind().empty()) o.set_descriptor_kind("lbp_hsv");
-  if (o.regions() == 0) o.set_regions(2);
+  if (o.regions() == 0) o.set_regions(3);
   if (o.bands() == 0) o.set_bands(1);
   if (!o.has_soft_hues()) o.set_soft_hues(true);
   if (o.normalisation().empty()) o.set_normalisation("sqrt");
