@@ -7,11 +7,11 @@
 #include <fstream>
 #include <set>
 
-#include "google/protobuf/util/json_util.h"
 #include "hyselam/v1/map_service.pb.h"
 #include "hyselam/v1/place_service.pb.h"
 #include "hyselam/v1/robot_service.pb.h"
 #include "server/imaging/png_codec.h"
+#include "tests/testing/json.h"
 #include "tests/testing/process.h"
 #include "tests/testing/synthetic_floor.h"
 #include "tests/testing/temp_dir.h"
@@ -27,14 +27,6 @@ using ::hyselam::testing::SyntheticFloor;
 
 // Parses the CLI's --json output back into the response message: this
 // checks stdout is exactly one JSON document of that message.
-template <typename Message>
-Message FromJson(const RunResult& result) {
-  Message message;
-  auto status = google::protobuf::util::JsonStringToMessage(result.out, &message);
-  EXPECT_TRUE(status.ok()) << status << "\nstdout was:\n" << result.out;
-  return message;
-}
-
 // A 60x40-cell floor at 0.05 m: two rooms side by side with a door.
 void WriteFloor(const std::string& dir) {
   const int width = 60, height = 40;

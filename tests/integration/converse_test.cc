@@ -8,11 +8,11 @@
 #include <cmath>
 #include <fstream>
 
-#include "google/protobuf/util/json_util.h"
 #include "hyselam/v1/conversation_service.pb.h"
 #include "hyselam/v1/map_service.pb.h"
 #include "hyselam/v1/place_service.pb.h"
 #include "server/common/text.h"
+#include "tests/testing/json.h"
 #include "tests/testing/process.h"
 #include "tests/testing/synthetic_description.h"
 #include "tests/testing/synthetic_floor.h"
@@ -23,14 +23,6 @@ namespace {
 
 using ::testing::HasSubstr;
 using ::testing::Not;
-
-template <typename Message>
-Message FromJson(const RunResult& result) {
-  Message message;
-  auto status = google::protobuf::util::JsonStringToMessage(result.out, &message);
-  EXPECT_TRUE(status.ok()) << status << "\nstdout was:\n" << result.out;
-  return message;
-}
 
 bool HasWord(const v1::Place& place, const std::string& text) {
   for (const v1::Word& word : place.words()) {

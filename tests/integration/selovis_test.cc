@@ -12,10 +12,10 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
-#include "google/protobuf/util/json_util.h"
 #include "hyselam/v1/localization_service.pb.h"
 #include "hyselam/v1/place_service.pb.h"
 #include "server/imaging/png_codec.h"
+#include "tests/testing/json.h"
 #include "tests/testing/process.h"
 #include "tests/testing/synthetic_views.h"
 #include "tests/testing/temp_dir.h"
@@ -24,14 +24,6 @@ namespace hyselam::testing {
 namespace {
 
 using ::testing::HasSubstr;
-
-template <typename Message>
-Message FromJson(const RunResult& result) {
-  Message message;
-  auto status = google::protobuf::util::JsonStringToMessage(result.out, &message);
-  EXPECT_TRUE(status.ok()) << status << "\nstdout was:\n" << result.out;
-  return message;
-}
 
 std::string Number(double v) { return absl::StrCat(v); }
 
