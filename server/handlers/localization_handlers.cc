@@ -229,6 +229,10 @@ absl::StatusOr<v1::ClassifyResponse> HandleClassify(ServerContext& context,
   if (!request.robot().empty()) {
     ASSIGN_OR_RETURN(robot, context.robots->Resolve(request.robot()));
   }
+  // Bad bytes are INVALID_ARGUMENT whatever the map's state.
+  RETURN_IF_ERROR(imaging::CheckImageHeader(request.image(),
+                                            context.localization->options().max_pixels())
+                      .status());
   absl::StatusOr<ClassifierPtr> loaded = context.localization->Classifier(snapshot->id());
   if (absl::IsNotFound(loaded.status())) return NoClassifier(*snapshot);
   RETURN_IF_ERROR(loaded.status());

@@ -88,7 +88,7 @@ absl::StatusOr<ImageHeader> ReadImageHeader(absl::string_view bytes) {
       absl::StrCat("not a PNG or JPEG image (", bytes.size(), " bytes)"));
 }
 
-absl::StatusOr<cv::Mat> DecodeColourImage(absl::string_view bytes, int64_t max_pixels) {
+absl::StatusOr<ImageHeader> CheckImageHeader(absl::string_view bytes, int64_t max_pixels) {
   absl::StatusOr<ImageHeader> header = ReadImageHeader(bytes);
   if (!header.ok()) return header.status();
   const int64_t pixels = static_cast<int64_t>(header->width) * header->height;
@@ -97,6 +97,12 @@ absl::StatusOr<cv::Mat> DecodeColourImage(absl::string_view bytes, int64_t max_p
         "the image is ", header->width, "x", header->height, " pixels, over the limit of ",
         max_pixels, " pixels"));
   }
+  return header;
+}
+
+absl::StatusOr<cv::Mat> DecodeColourImage(absl::string_view bytes, int64_t max_pixels) {
+  absl::StatusOr<ImageHeader> header = CheckImageHeader(bytes, max_pixels);
+  if (!header.ok()) return header.status();
   cv::Mat image;
   try {
     const cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8U,

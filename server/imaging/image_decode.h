@@ -25,6 +25,11 @@ struct ImageHeader {
 // truncated header or a zero-sized image.
 absl::StatusOr<ImageHeader> ReadImageHeader(absl::string_view bytes);
 
+// ReadImageHeader, and INVALID_ARGUMENT for an image of more than
+// `max_pixels` pixels: what can be refused without decoding.
+absl::StatusOr<ImageHeader> CheckImageHeader(absl::string_view bytes,
+                                             int64_t max_pixels);
+
 // A PNG or JPEG as 8-bit BGR (CV_8UC3; grey images are expanded, alpha is
 // dropped). INVALID_ARGUMENT for what ReadImageHeader refuses, for an image
 // of more than `max_pixels` pixels (checked before decoding) and for

@@ -281,8 +281,14 @@ TEST_F(SelovisTest, BadInputGetsTheRightCodes) {
   EXPECT_EQ(Hy({"signature", "add", "office", good, "--pose", "1,2"}).exit_code, 2);
   EXPECT_EQ(Hy({"train", "office", "--kernel", "poly"}).exit_code, 2);
 
-  // With a classifier (classify looks for one before reading the image),
-  // bad images are refused by classify too.
+  // Bytes that cannot be an image are refused before the missing
+  // classifier is; corrupt data past a good header needs a classifier to
+  // be found out (the image is decoded only then).
+  expect({"classify", "office", dir_.File("notes.txt")}, "INVALID_ARGUMENT",
+         "not a PNG or JPEG");
+  expect({"classify", "office", dir_.File("big.png")}, "INVALID_ARGUMENT",
+         "over the limit of 400000 pixels");
+  // With a classifier, every bad image is refused by classify too.
   for (int place = 0; place < 2; ++place) {
     for (size_t i : FramesIn(place, 5)) {
       ASSERT_EQ(Hy({"signature", "add", "office", FrameFile(i), "--pose",
