@@ -29,6 +29,12 @@ if(HYSELAM_TESTS)
   set_target_properties(merge_floors PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
   add_dependencies(merge_floors hyselamd hyselam)
   add_dependencies(benchmarks merge_floors)
+
+  add_executable(merge_generated EXCLUDE_FROM_ALL merge_generated.cc)
+  target_link_libraries(merge_generated PRIVATE hyselam_testing hyselam_proto hyselam_common)
+  set_target_properties(merge_generated PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+  add_dependencies(merge_generated hyselamd hyselam)
+  add_dependencies(benchmarks merge_generated)
 endif()
 
 add_executable(merge_speed EXCLUDE_FROM_ALL merge_speed.cc)

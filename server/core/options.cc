@@ -1,5 +1,6 @@
 #include "server/core/options.h"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -63,6 +64,16 @@ absl::StatusOr<config::ServerConfig> ParseServerConfig(const std::string& text) 
   if (!parser.ParseFromString(text, &config)) {
     return absl::InvalidArgumentError(
         absl::StrCat("invalid configuration: ", errors.error()));
+  }
+  const config::MergeOptions& merge = config.merge();
+  for (double gamma : {merge.gamma_v(), merge.gamma_a(), merge.gamma_e(), merge.gamma_d(),
+                       merge.gamma_o()}) {
+    if (!(gamma >= 0 && std::isfinite(gamma))) {
+      return absl::InvalidArgumentError("merge: the gamma weights must be finite and >= 0");
+    }
+  }
+  if (!(merge.area_tolerance() >= 0 && merge.area_tolerance() < 1)) {
+    return absl::InvalidArgumentError("merge.area_tolerance must be in [0, 1)");
   }
   return config;
 }

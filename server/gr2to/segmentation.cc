@@ -14,6 +14,55 @@
 namespace hyselam::gr2to {
 namespace {
 
+// Per place (labels 1..places of `regions`), its cells plus the cells its
+// region encloses that no place has: the furniture standing in a room. A
+// room's area is then its floor as people measure it, wall to wall, not
+// the floor the furniture leaves free.
+std::vector<int64_t> FootprintCells(const cv::Mat& regions, int places) {
+  std::vector<cv::Rect> boxes(places);
+  std::vector<int64_t> cells(places, 0);
+  std::vector<bool> seen(places, false);
+  for (int r = 0; r < regions.rows; ++r) {
+    const uint16_t* row = regions.ptr<uint16_t>(r);
+    for (int c = 0; c < regions.cols; ++c) {
+      const int k = row[c];
+      if (k == 0) continue;
+      ++cells[k - 1];
+      cv::Rect& box = boxes[k - 1];
+      if (!seen[k - 1]) {
+        box = cv::Rect(c, r, 1, 1);
+        seen[k - 1] = true;
+      } else {
+        box |= cv::Rect(c, r, 1, 1);
+      }
+    }
+  }
+  for (int i = 0; i < places; ++i) {
+    if (!seen[i]) continue;
+    // The box with a margin of one cell, 255 where another label or none:
+    // what the flood from the margin cannot reach is enclosed by place i.
+    const cv::Rect& box = boxes[i];
+    cv::Mat outside(box.height + 2, box.width + 2, CV_8U, cv::Scalar(255));
+    for (int r = 0; r < box.height; ++r) {
+      const uint16_t* row = regions.ptr<uint16_t>(box.y + r) + box.x;
+      uint8_t* out = outside.ptr<uint8_t>(r + 1) + 1;
+      for (int c = 0; c < box.width; ++c) {
+        if (row[c] == i + 1) out[c] = 0;
+      }
+    }
+    cv::floodFill(outside, cv::Point(0, 0), cv::Scalar(128), nullptr, cv::Scalar(0),
+                  cv::Scalar(0), 8);
+    for (int r = 0; r < box.height; ++r) {
+      const uint16_t* row = regions.ptr<uint16_t>(box.y + r) + box.x;
+      const uint8_t* out = outside.ptr<uint8_t>(r + 1) + 1;
+      for (int c = 0; c < box.width; ++c) {
+        if (out[c] == 255 && row[c] == 0) ++cells[i];
+      }
+    }
+  }
+  return cells;
+}
+
 using internal::FilteredGrid;
 
 // Union-find over basin ids.
@@ -589,6 +638,7 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
   }
   result.places.resize(places);
   for (int i = 0; i < places; ++i) result.places[i].cells = free_cells[i];
+  const std::vector<int64_t> footprint_cells = FootprintCells(result.regions, places);
 
   // Doors: the cuts with different places on their two sides.
   std::vector<int> doors_of(places, 0);
@@ -631,7 +681,7 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
   for (int k = 0; k < places; ++k) {
     Place& place = result.places[k];
     place.index = k + 1;
-    place.area = place.cells * res * res;
+    place.area = footprint_cells[k] * res * res;
     place.center = place.cells > 0 ? grid.frame.CellPoint(sum_x[k] / place.cells,
                                                           sum_y[k] / place.cells)
                                    : grid.frame.CellPoint(circle[k].x + 0.5, circle[k].y + 0.5);

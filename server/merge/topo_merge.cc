@@ -37,6 +37,8 @@ struct Model {
   // comes to the order said ("the second door on your left").
   double per_rank = 0;
   int ranked = 0;
+  // Relative area differences up to this count as agreement (see AreaScore).
+  double area_tolerance = 0;
   FitnessTerms weights;
   bool use_directions = false;
   std::vector<std::pair<int, int>> order_pairs;  // (earlier, later) on one side
@@ -56,6 +58,7 @@ bool IsRanked(const Model& model, const HumanVertex& human) {
 Model MakeModel(const MergeProblem& problem, const config::MergeOptions& options) {
   Model model;
   model.problem = &problem;
+  model.area_tolerance = options.area_tolerance();
   model.n_mt = static_cast<int>(problem.mt.size());
   model.n_human = static_cast<int>(problem.human.size());
   model.adjacency.resize(model.n_mt);
@@ -241,15 +244,22 @@ void Relate(const Model& model, const std::vector<int>& anchor,
   }
 }
 
-double AreaScore(const HumanVertex& human, double area) {
+// Eq. 5.3, 1 - |Ah - Am| / max(Ah, Am), with a dead zone: a size people
+// give is "about" right and Gr2To's area misses furniture against walls,
+// so differences up to `tolerance` of the larger area are full agreement
+// and the rest is scaled to [0, 1].
+double AreaScore(const Model& model, const HumanVertex& human, double area) {
   if (!human.has_area) return 0;
   const double largest = std::max(human.area, area);
-  return largest > 0 ? 1 - std::abs(human.area - area) / largest : 0;  // eq. 5.3
+  if (!(largest > 0)) return 0;
+  const double difference = std::abs(human.area - area) / largest;
+  const double tolerance = model.area_tolerance;
+  return 1 - std::max(0.0, difference - tolerance) / (1 - tolerance);
 }
 
 double Unary(const Model& model, const HumanVertex& human, const Candidate& c) {
   double score = model.per_vertex;
-  if (human.has_area) score += model.per_area * AreaScore(human, c.area);
+  if (human.has_area) score += model.per_area * AreaScore(model, human, c.area);
   if (model.use_directions && human.direction != v1::DIRECTION_UNSPECIFIED) {
     score += model.per_direction * c.direction;
   }
@@ -527,6 +537,7 @@ config::MergeOptions WithDefaults(config::MergeOptions o) {
   }
   if (o.max_nodes() == 0) o.set_max_nodes(2'000'000);
   if (o.max_millis() == 0) o.set_max_millis(200);
+  if (!o.has_area_tolerance()) o.set_area_tolerance(0.2);
   return o;
 }
 
@@ -584,7 +595,7 @@ FitnessTerms Fitness(const MergeProblem& problem, const std::vector<std::vector<
     Relate(model, static_cast<int>(i) == problem.anchor_human ? empty : anchor, doors, human,
            &chosen[i]);
     ++matched;
-    area += AreaScore(human, chosen[i].area);
+    area += AreaScore(model, human, chosen[i].area);
     if (directional) direction += chosen[i].direction;
     if (IsRanked(model, human)) rank += chosen[i].rank;
   }
@@ -791,7 +802,7 @@ absl::StatusOr<MergeSolution> SolveMerge(const MergeProblem& problem,
     const HumanVertex& human = problem.human[i];
     double sum = 1, count = 1;
     if (human.has_area) {
-      sum += AreaScore(human, best_chosen[i].area);
+      sum += AreaScore(model, human, best_chosen[i].area);
       ++count;
     }
     if (model.use_directions && human.direction != v1::DIRECTION_UNSPECIFIED) {
