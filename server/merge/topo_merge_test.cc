@@ -210,6 +210,29 @@ TEST(TopoMergeTest, WithoutAPoseSizesAndConnectionsStillDecide) {
   EXPECT_EQ(solution->terms.w_order, 0);
 }
 
+// Two furnished rooms side by side measure 14 and 17 m² of free floor; the
+// first is "4 by 4 meters". A size that close is no reason to break the
+// order; without the tolerance it is.
+TEST(TopoMergeTest, ASizeWithinTheToleranceDoesNotOverruleTheOrder) {
+  MergeProblem problem = CorridorFloor();
+  problem.mt[2].area = 25;  // l1
+  problem.mt[3].area = 14;  // l2
+  problem.mt[4].area = 17;  // l3
+  problem.human[2].area = 16;  // the lab, second on the left
+  problem.human[3].has_area = false;
+  auto solution = SolveMerge(problem, Options());
+  ASSERT_TRUE(solution.ok());
+  EXPECT_EQ(solution->sets[2], (std::vector<int>{3})) << "the lab behind the second door";
+  EXPECT_EQ(solution->sets[3], (std::vector<int>{4}));
+
+  config::MergeOptions exact = Options();
+  exact.set_area_tolerance(0);
+  exact.set_gamma_a(0.6);  // sizes weigh more than the order here
+  solution = SolveMerge(problem, exact);
+  ASSERT_TRUE(solution.ok());
+  EXPECT_EQ(solution->sets[2], (std::vector<int>{4})) << "17 m² is closer to 16 than 14 is";
+}
+
 TEST(TopoMergeTest, WeightsAreRenormalisedOverTheTermsPresent) {
   MergeProblem problem = CorridorFloor();
   FitnessTerms terms = Fitness(problem, std::vector<std::vector<int>>(6), Options());
