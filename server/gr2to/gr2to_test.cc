@@ -123,6 +123,35 @@ TEST(Gr2ToTest, LabelsCarryPlacesOnFreeCellsOnly) {
   for (size_t k = 0; k < result.places.size(); ++k) EXPECT_EQ(result.places[k].index, int(k) + 1);
 }
 
+// People give a room's size wall to wall: a table standing free in a room
+// counts in its area, though its cells are not free.
+TEST(Gr2ToTest, AreasCountTheFurnitureARoomEncloses) {
+  FloorSpec spec;
+  spec.seed = 5;
+  spec.furniture = true;
+  const SyntheticFloor floor = MakeOfficeFloor(spec);
+  const Result result = SegmentFloor(floor, Wanted{false, false});
+  const double cell_area = spec.resolution * spec.resolution;
+  int rooms_with_tables = 0;
+  for (const testing::Rect& room : floor.rooms) {
+    const int k = LabelAt(result, room.Center());
+    ASSERT_GT(k, 0);
+    const Place& place = result.places[k - 1];
+    double tables = 0;  // furniture at least 0.3 m from every wall
+    for (const testing::Furniture& piece : floor.furniture) {
+      const testing::Rect& f = piece.footprint;
+      if (f.x0 > room.x0 + 0.3 && f.x1 < room.x1 - 0.3 && f.y0 > room.y0 + 0.3 &&
+          f.y1 < room.y1 - 0.3) {
+        tables += f.Area();
+      }
+    }
+    if (tables > 0) ++rooms_with_tables;
+    EXPECT_NEAR(place.area - place.cells * cell_area, tables, 0.2 * tables + 0.1)
+        << "room at " << room.Center().x << ", " << room.Center().y;
+  }
+  EXPECT_GT(rooms_with_tables, 0) << "the floor has no table to test with";
+}
+
 TEST(Gr2ToTest, LabelsAndCentresLineUpWithOriginAndResolution) {
   FloorSpec spec;
   spec.seed = 21;
