@@ -294,7 +294,8 @@ class Parser {
         &Parser::Confirmation, &Parser::Question,      &Parser::Mission,
         &Parser::VirtualPlace, &Parser::GlassWall,     &Parser::RobotPlace,
         &Parser::Naming,       &Parser::Count,         &Parser::Ordinal,
-        &Parser::SideList,     &Parser::Directions,   &Parser::ObjectsInPlace, &Parser::ObjectsAfterRelation,
+        &Parser::SideList,     &Parser::Directions,   &Parser::ObjectsInPlace,
+        &Parser::InvertedConnection, &Parser::ObjectsAfterRelation,
         &Parser::ThereIs,      &Parser::EndOf,         &Parser::SubjectFirst,
     };
     const size_t start = cursor.pos();
@@ -947,7 +948,7 @@ class Parser {
 
   bool Naming(Cursor& cursor) {
     const size_t start = cursor.pos();
-    if (cursor.AcceptAny({"the name of this place is", "the name of this room is",
+    const std::string form = cursor.AcceptAny({"the name of this place is", "the name of this room is",
                           "the name of this area is", "this place is called", "this place is named",
                           "this room is called", "this room is named", "this place is known as",
                           "this area is called", "this spot is called", "we call this place",
@@ -955,12 +956,23 @@ class Parser {
                           "people call this room", "call this room", "this room is known as",
                           "call this place", "name this place", "this place is", "this room is",
                           "this is called", "this is", "here is", "it is called", "you can call this place",
-                          "this area is"})
-            .empty()) {
-      return false;
-    }
+                          "this area is"});
+    if (form.empty()) return false;
     std::optional<Phrase> name = ReadPlaceName(cursor);
     if (!name) return false;
+    if (form == "this is" || form == "here is" || form == "this place is" ||
+        form == "this room is") {
+      // Like "you are in X": it names the robot's place when said alone,
+      // and anchors a description said with it ("This is the corridor.
+      // On your left ...").
+      RobotStatement statement;
+      statement.name = name->text;
+      ReadAliases(cursor, &statement.aliases);
+      statement.span.set_begin(cursor.SpanBegin(start));
+      statement.span.set_end(cursor.SpanEnd(cursor.pos()));
+      robot_statements_.push_back(std::move(statement));
+      return true;
+    }
     v1::Naming naming;
     naming.set_name(name->text);
     naming.set_kind(PlaceKind(name->text));
@@ -1156,11 +1168,14 @@ class Parser {
     }
     Direction direction;
     if (!ReadDirection(cursor, &direction)) return false;
+    // "Rooms on your left: 101, 102 and 103": a colon stands for the verb.
+    const bool colon = cursor.Peek().text == ":";
     cursor.SkipPunctuation();
     if (!there) {
       if (cursor.AcceptAny({"are", "is", "open into", "open onto", "open to", "lead to",
                             "lead into", "belong to", "are for", "go to"})
-              .empty()) {
+              .empty() &&
+          !colon) {
         return false;
       }
     } else {
@@ -1464,6 +1479,36 @@ class Parser {
     missed->mutable_span()->set_end(stop);
     missed->set_text(std::string(text_.substr(begin, stop - begin)));
     missed->set_reason("where is it? say which place it is in, or what it is on");
+    return true;
+  }
+
+  // "Next to the lab is the library", "across from the kitchen is room 4":
+  // a connection said the other way round. Objects ("next to the table is a
+  // chair") are left to ObjectsAfterRelation.
+  bool InvertedConnection(Cursor& cursor) {
+    const std::string relation =
+        cursor.AcceptAny({"right next to", "just next to", "next to", "beside", "adjacent to",
+                          "opposite", "opposite to", "across from", "near", "close to"});
+    if (relation.empty()) return false;
+    std::optional<Phrase> first = ReadPlaceName(cursor);
+    if (!first || !(IsPlaceLike(first->text) || place_index_.count(NameKey(first->text)))) {
+      return false;
+    }
+    cursor.SkipPunctuation();
+    if (cursor.AcceptAny({"there is", "there are", "you have", "you will find", "you find",
+                          "you can find", "is", "are", "lies", "you can see"})
+            .empty()) {
+      return false;
+    }
+    std::optional<Phrase> second = ReadPlaceName(cursor);
+    if (!second || !(IsPlaceLike(second->text) || place_index_.count(NameKey(second->text)))) {
+      return false;
+    }
+    std::string word = relation;
+    if (word == "right next to" || word == "just next to" || word == "beside") word = "next to";
+    if (word == "close to") word = "near";
+    if (word == "opposite to" || word == "across from") word = "opposite";
+    AddConnection(second->text, first->text, word, first->begin, second->end, cursor);
     return true;
   }
 
