@@ -75,7 +75,7 @@ const std::set<std::string>& NameStops() {
       "close", "opposite", "across", "sits", "can", "will", "must", "should", "if", "when",
       "so", "plus", "a", "an", "the", "this", "these", "those", "your", "my", "our", "its",
       "their", "his", "her", "some", "any", "now", "currently", "here", "today", "please",
-      "too", "again", "finally", "up"};
+      "too", "again", "finally", "up", "facing", "looking", "heading", "beyond", "past"};
   return *words;
 }
 
@@ -940,6 +940,18 @@ class Parser {
     statement.name = name->text;
     ReadAliases(cursor, &statement.aliases);
     cursor.AcceptAny({"now", "right now", "at the moment"});
+    // "..., facing the exit": the heading comes from the pose, not words.
+    {
+      const size_t before = cursor.pos();
+      cursor.SkipPunctuation();
+      if (cursor.AcceptAny({"facing", "looking at", "looking towards", "looking toward",
+                            "looking down", "heading to", "heading towards", "looking"})
+              .size() &&
+          ReadPhrase(cursor)) {
+      } else {
+        cursor.set_pos(before);
+      }
+    }
     statement.span.set_begin(cursor.SpanBegin(start));
     statement.span.set_end(cursor.SpanEnd(cursor.pos()));
     robot_statements_.push_back(std::move(statement));
@@ -1047,6 +1059,25 @@ class Parser {
       } else {
         return false;
       }
+    } else if (OrdinalValue(cursor.Peek().lower) > 0 &&
+               (cursor.Looking("is", 1) || cursor.Looking("on", 1) || cursor.Looking("to", 1) ||
+                cursor.Peek(1).is_punctuation)) {
+      // "First on your left is the kitchen, second is the lab."
+      order = OrdinalValue(cursor.Peek().lower);
+      cursor.set_pos(cursor.pos() + 1);
+      cursor.SkipPunctuation();
+      Direction direction = last_side_;
+      ReadDirection(cursor, &direction);
+      if (direction == v1::DIRECTION_UNSPECIFIED) return false;
+      cursor.SkipPunctuation();
+      if (cursor.AcceptAny({"is", "comes", "there is", "you have"}).empty()) return false;
+      std::optional<Phrase> name = ReadPlaceName(cursor);
+      if (!name) return false;
+      SetDirection(Place(name->text, name->begin, name->end, cursor), direction, order);
+      last_side_ = direction;
+      last_order_ = order;
+      last_order_on_[direction] = std::max(last_order_on_[direction], order);
+      return true;
     } else if (cursor.AcceptAny({"next", "after that", "then"}).size()) {
       order = last_order_ + 1;
       cursor.AcceptAny({"there is", "comes", "is", "you have", "we have"});
@@ -1091,7 +1122,29 @@ class Parser {
                                               "farther down", "farther along", "beyond that",
                                               "after that", "then", "next", "and then"})
                                 .empty();
-    if (!ReadDirection(cursor, &direction)) return false;
+    // "beyond it is the lab": the last side's list goes on.
+    const bool after_it = !cursor.AcceptAny({"and beyond it", "beyond it", "and after it",
+                                             "after it", "and past it", "past it",
+                                             "and next to it", "next to it", "and beyond that",
+                                             "beyond that one", "after that one"})
+                               .empty();
+    if (after_it) {
+      direction = last_side_;
+      if (direction == v1::DIRECTION_UNSPECIFIED) return false;
+      ReadDirection(cursor, &direction);
+    } else if ((cursor.Looking("left") || cursor.Looking("right")) &&
+               cursor.Peek(1).text == ":") {
+      // "Left: the kitchen and the lab."
+      direction = cursor.Peek().lower == "left" ? v1::DIRECTION_LEFT : v1::DIRECTION_RIGHT;
+      cursor.set_pos(cursor.pos() + 1);
+    } else if (cursor.Looking("your") && (cursor.Looking("left", 1) || cursor.Looking("right", 1)) &&
+               (cursor.Looking("has", 2) || cursor.Looking("contains", 2))) {
+      // "Your left has the kitchen and the lab."
+      direction = cursor.Peek(1).lower == "left" ? v1::DIRECTION_LEFT : v1::DIRECTION_RIGHT;
+      cursor.set_pos(cursor.pos() + 3);
+    } else if (!ReadDirection(cursor, &direction)) {
+      return false;
+    }
     cursor.SkipPunctuation();
     // "In front of you, at the end of the hallway, there is the lab."
     std::optional<Phrase> end_of;
@@ -1104,8 +1157,9 @@ class Parser {
     cursor.AcceptAny({"you have got", "you have", "you can see", "you will find", "you find",
                       "you will see", "you see", "there is", "there are", "we have", "is", "are",
                       "lies", "lie", "stands", "you can find", "there should be", "sits",
-                      "you will have"});
+                      "you will have", "comes", "come"});
     cursor.SkipPunctuation();
+    cursor.AcceptAny({"only", "just"});
     // "2 rooms, room A and room B": the number counts the list.
     const size_t counted = cursor.pos();
     bool has_count = false;
@@ -1131,7 +1185,14 @@ class Parser {
       cursor.set_pos(counted + 2);
       return true;
     }
-    AddSideList(names, direction, continued ? last_order_on_[direction] : 0, cursor);
+    if (after_it && last_order_on_[direction] == 0 && last_placed_ != nullptr) {
+      // "The kitchen is on your left, and beyond it is the lab": the first
+      // was said without an order; it comes first.
+      SetDirection(last_placed_, direction, 1);
+      last_order_on_[direction] = 1;
+    }
+    AddSideList(names, direction,
+                continued || after_it ? last_order_on_[direction] : 0, cursor);
     if (end_of) {
       AddConnection(names.back().text, end_of->text, "at the end of", end_of->begin,
                     names.back().end, cursor);
@@ -1161,6 +1222,7 @@ class Parser {
     if (there && cursor.Peek().is_number) cursor.set_pos(cursor.pos() + 1);
     if (there) cursor.AcceptAny({"a", "one", "the", "only one", "just one"});
     if (!there) cursor.AcceptAny({"the", "your"});
+    if (!there && cursor.Peek().is_number) cursor.set_pos(cursor.pos() + 1);  // "the two doors"
     if (cursor.AcceptAny({"rooms", "room", "doors", "door", "offices", "office", "places",
                           "entrances", "ones"})
             .empty()) {
@@ -1173,7 +1235,9 @@ class Parser {
     cursor.SkipPunctuation();
     if (!there) {
       if (cursor.AcceptAny({"are", "is", "open into", "open onto", "open to", "lead to",
-                            "lead into", "belong to", "are for", "go to"})
+                            "lead into", "belong to", "are for", "go to", "goes to", "leads to",
+                            "leads into", "opens to", "opens into", "opens onto", "belongs to",
+                            "is for"})
               .empty() &&
           !colon) {
         return false;
@@ -1182,6 +1246,7 @@ class Parser {
       cursor.AcceptAny({"namely", "which are", "they are", "called", "that is", "which is"});
     }
     cursor.SkipPunctuation();
+    cursor.AcceptAny({"only", "just"});
     cursor.AcceptAny({"in order", "from first to last", "in this order", "one after another"});
     cursor.SkipPunctuation();
     std::vector<Phrase> names = ReadPlaceList(cursor);
@@ -1628,8 +1693,8 @@ class Parser {
     if (ReadDirection(cursor, &direction)) {
       int order = 0;
       for (const Phrase& name : subjects) {
-        SetDirection(Place(name.text, name.begin, name.end, cursor), direction,
-                     subjects.size() > 1 ? ++order : 0);
+        last_placed_ = Place(name.text, name.begin, name.end, cursor);
+        SetDirection(last_placed_, direction, subjects.size() > 1 ? ++order : 0);
       }
       last_side_ = direction;
       last_order_ = order;
@@ -1779,6 +1844,8 @@ class Parser {
   bool described_ = false;
   bool question_ = false;
   Direction last_side_ = v1::DIRECTION_UNSPECIFIED;
+  // The place "X is on your left" put on a side last, for "beyond it".
+  v1::HumanPlace* last_placed_ = nullptr;
   int last_order_ = 0;
   // The last order given on each side, for lists that go on ("further down").
   std::map<int, int> last_order_on_;
