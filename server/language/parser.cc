@@ -288,10 +288,19 @@ class Parser {
     }
   }
 
+  // "..., in that order.": the order was already taken from the list.
+  bool Filler(Cursor& cursor) {
+    if (cursor.AcceptAny({"in that order", "in this order", "in order", "respectively"})
+            .empty()) {
+      return false;
+    }
+    return cursor.AtEnd() || cursor.Peek().is_punctuation;
+  }
+
   bool ParseClause(Cursor& cursor) {
     using Rule = bool (Parser::*)(Cursor&);
     static constexpr Rule kRules[] = {
-        &Parser::Confirmation, &Parser::Question,      &Parser::Mission,
+        &Parser::Filler,       &Parser::Confirmation, &Parser::Question,      &Parser::Mission,
         &Parser::VirtualPlace, &Parser::GlassWall,     &Parser::RobotPlace,
         &Parser::Naming,       &Parser::Count,         &Parser::Ordinal,
         &Parser::SideList,     &Parser::Directions,   &Parser::ObjectsInPlace,
@@ -420,6 +429,23 @@ class Parser {
       }
       ReadAliases(cursor, &name->aliases);
       names.push_back(*name);
+      {
+        // "the kitchen, which is quite big, and the lab": a remark on one
+        // item of the list, up to the next comma, does not end the list.
+        const size_t before_clause = cursor.pos();
+        cursor.SkipPunctuation();
+        // A clause with a number ("which is 4 by 4 meters") is a size, for
+        // the subject's rules to read.
+        bool remark = cursor.AcceptAny({"which is", "which are", "that is", "who is"}).size() &&
+                      !cursor.Looking("also") && !cursor.Looking("known") &&
+                      !cursor.Looking("called");
+        size_t end = cursor.pos();
+        while (remark && end < cursor.size() && !cursor.At(end).is_punctuation) {
+          if (cursor.At(end).is_number) remark = false;
+          ++end;
+        }
+        cursor.set_pos(remark ? end : before_clause);
+      }
       const size_t after = cursor.pos();
       cursor.SkipPunctuation();
       const bool joined =
@@ -429,7 +455,12 @@ class Parser {
                              "after that"})
                .empty();
       cursor.SkipPunctuation();
-      if (LooksLikeClauseStart(cursor) || cursor.AtEnd() ||
+      // "... and the one to your right is the lab": "one" starts a clause
+      // of its own, it is no name.
+      const bool one_clause = cursor.Looking("one") || cursor.Looking("other") ||
+                              (cursor.Looking("the") && (cursor.Looking("one", 1) ||
+                                                         cursor.Looking("other", 1)));
+      if (one_clause || LooksLikeClauseStart(cursor) || cursor.AtEnd() ||
           (!joined && cursor.pos() == after)) {
         cursor.set_pos(after);
         break;
@@ -1132,6 +1163,12 @@ class Parser {
       direction = last_side_;
       if (direction == v1::DIRECTION_UNSPECIFIED) return false;
       ReadDirection(cursor, &direction);
+    } else if (cursor.AcceptAny({"turn left and", "if you turn left", "turning left"}).size()) {
+      // "Turn left and you will find the kitchen."
+      direction = v1::DIRECTION_LEFT;
+    } else if (cursor.AcceptAny({"turn right and", "if you turn right", "turning right"})
+                   .size()) {
+      direction = v1::DIRECTION_RIGHT;
     } else if ((cursor.Looking("left") || cursor.Looking("right")) &&
                cursor.Peek(1).text == ":") {
       // "Left: the kitchen and the lab."
@@ -1159,6 +1196,10 @@ class Parser {
                       "lies", "lie", "stands", "you can find", "there should be", "sits",
                       "you will have", "comes", "come"});
     cursor.SkipPunctuation();
+    if (cursor.AcceptAny({"in order", "in that order", "in this order", "from first to last"})
+            .size()) {
+      cursor.SkipPunctuation();
+    }
     cursor.AcceptAny({"only", "just"});
     // "2 rooms, room A and room B": the number counts the list.
     const size_t counted = cursor.pos();
@@ -1222,9 +1263,11 @@ class Parser {
     if (there && cursor.Peek().is_number) cursor.set_pos(cursor.pos() + 1);
     if (there) cursor.AcceptAny({"a", "one", "the", "only one", "just one"});
     if (!there) cursor.AcceptAny({"the", "your"});
-    if (!there && cursor.Peek().is_number) cursor.set_pos(cursor.pos() + 1);  // "the two doors"
+    // "the two doors"; "the one to your right" is no count.
+    if (!there && cursor.Peek().is_number && !cursor.Looking("one")) cursor.set_pos(cursor.pos() + 1);
+    if (!there) cursor.AcceptAny({"other"});
     if (cursor.AcceptAny({"rooms", "room", "doors", "door", "offices", "office", "places",
-                          "entrances", "ones"})
+                          "entrances", "ones", "one"})
             .empty()) {
       return false;
     }
