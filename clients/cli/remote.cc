@@ -15,6 +15,11 @@ std::shared_ptr<grpc::Channel> Cli::channel() {
     arguments.SetMaxSendMessageSize(256 << 20);
     channel_ = grpc::CreateCustomChannel(server_, grpc::InsecureChannelCredentials(),
                                          arguments);
+    // Calls fail fast when the channel is not connected; a first connection
+    // attempt can fail on a busy machine, so give it a few seconds (and its
+    // retry) before the first call. A server that is down still gets the
+    // "cannot reach the server" error, after this wait.
+    channel_->WaitForConnected(std::chrono::system_clock::now() + std::chrono::seconds(3));
   }
   return channel_;
 }
