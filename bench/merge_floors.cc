@@ -30,6 +30,7 @@
 #include "hyselam/v1/conversation_service.pb.h"
 #include "hyselam/v1/place_service.pb.h"
 #include "server/common/text.h"
+#include "server/map/words.h"
 #include "tests/testing/process.h"
 #include "tests/testing/temp_dir.h"
 
@@ -90,13 +91,6 @@ bool ReadFloor(const fs::path& json_path, Floor* floor) {
   return true;
 }
 
-bool HasWord(const hyselam::v1::Place& place, const std::string& text) {
-  for (const auto& word : place.words()) {
-    if (hyselam::SameName(word.text(), text)) return true;
-  }
-  return false;
-}
-
 struct Score {
   int rooms = 0, rooms_right = 0, objects = 0, objects_right = 0;
   std::vector<double> tell_seconds;
@@ -137,9 +131,9 @@ Score RunFloors(const std::vector<Floor>& floors, bool with_robot) {
       hyselam::v1::PlaceAtResponse response;
       bool right = at.exit_code == 0 &&
                    google::protobuf::util::JsonStringToMessage(at.out, &response).ok() &&
-                   HasWord(response.place(), room.name);
+                   hyselam::map::HasWord(response.place(), room.name);
       for (const std::string& alias : room.aliases) {
-        right = right && HasWord(response.place(), alias);
+        right = right && hyselam::map::HasWord(response.place(), alias);
       }
       score.rooms_right += right ? 1 : 0;
       if (!right) score.misses.push_back(map + ": " + room.name);

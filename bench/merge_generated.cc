@@ -37,6 +37,7 @@
 #include "hyselam/v1/map_service.pb.h"
 #include "hyselam/v1/place_service.pb.h"
 #include "server/common/text.h"
+#include "server/map/words.h"
 #include "tests/testing/json.h"
 #include "tests/testing/process.h"
 #include "tests/testing/synthetic_description.h"
@@ -47,13 +48,6 @@ namespace {
 
 using namespace hyselam;
 using namespace hyselam::testing;
-
-bool HasWord(const v1::Place& place, const std::string& text) {
-  for (const v1::Word& word : place.words()) {
-    if (SameName(word.text(), text)) return true;
-  }
-  return false;
-}
 
 std::string Num(double value) { return absl::StrCat(value); }
 
@@ -158,7 +152,7 @@ int main(int argc, char** argv) {
     for (const DescribedRoom& room : description.rooms) {
       const auto at = hy({"--json", "place", "at", map, Num(room.center.x), Num(room.center.y)});
       const v1::Place place = FromJson<v1::PlaceAtResponse>(at).place();
-      const bool ok = HasWord(place, room.name) && (room.alias.empty() || HasWord(place, room.alias));
+      const bool ok = map::HasWord(place, room.name) && (room.alias.empty() || map::HasWord(place, room.alias));
       floor_right += ok ? 1 : 0;
       if (!ok) {
         std::string words;

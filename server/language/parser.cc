@@ -1590,6 +1590,21 @@ class Parser {
     return true;
   }
 
+  // The relation word a connection is stored with, one per meaning.
+  static std::string ConnectionWord(const std::string& said) {
+    if (said == "near to" || said == "close to") return "near";
+    if (said == "right next to" || said == "just next to" || said == "beside" ||
+        said == "adjoining") {
+      return "next to";
+    }
+    if (said == "connects with" || said == "linked to" || said == "connected to" ||
+        said == "joined to") {
+      return "connects to";
+    }
+    if (said == "opposite to" || said == "across from") return "opposite";
+    return said;
+  }
+
   // "Next to the lab is the library", "across from the kitchen is room 4":
   // a connection said the other way round. Objects ("next to the table is a
   // chair") are left to ObjectsAfterRelation.
@@ -1612,11 +1627,8 @@ class Parser {
     if (!second || !(IsPlaceLike(second->text) || place_index_.count(NameKey(second->text)))) {
       return false;
     }
-    std::string word = relation;
-    if (word == "right next to" || word == "just next to" || word == "beside") word = "next to";
-    if (word == "close to") word = "near";
-    if (word == "opposite to" || word == "across from") word = "opposite";
-    AddConnection(second->text, first->text, word, first->begin, second->end, cursor);
+    AddConnection(second->text, first->text, ConnectionWord(relation), first->begin,
+                  second->end, cursor);
     return true;
   }
 
@@ -1831,17 +1843,8 @@ class Parser {
     if (!other || !(IsPlaceLike(other->text) || place_index_.count(NameKey(other->text)))) {
       return false;
     }
-    std::string word = relation;
-    if (word == "near to" || word == "close to") word = "near";
-    if (word == "right next to" || word == "just next to" || word == "beside" || word == "adjoining") {
-      word = "next to";
-    }
-    if (word == "connects with" || word == "linked to" || word == "connected to" ||
-        word == "joined to") {
-      word = "connects to";
-    }
-    if (word == "opposite to" || word == "across from") word = "opposite";
-    AddConnection(subject.text, other->text, word, subject.begin, other->end, cursor);
+    AddConnection(subject.text, other->text, ConnectionWord(relation), subject.begin, other->end,
+                  cursor);
     if (relation == "between" && cursor.Accept("and")) {
       std::optional<Phrase> third = ReadPlaceName(cursor);
       if (third) AddConnection(subject.text, third->text, "next to", subject.begin, third->end, cursor);

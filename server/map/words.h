@@ -10,6 +10,9 @@ namespace hyselam::map {
 // The place's word equal to `text` under NameKeys, or null.
 v1::Word* FindWord(v1::Place* place, absl::string_view text);
 const v1::Word* FindWord(const v1::Place& place, absl::string_view text);
+inline bool HasWord(const v1::Place& place, absl::string_view text) {
+  return FindWord(place, text) != nullptr;
+}
 
 // The place's name word (confirmed first), or null.
 const v1::Word* NameWord(const v1::Place& place);

@@ -12,6 +12,7 @@
 #include "hyselam/v1/map_service.pb.h"
 #include "hyselam/v1/place_service.pb.h"
 #include "server/common/text.h"
+#include "server/map/words.h"
 #include "tests/testing/json.h"
 #include "tests/testing/process.h"
 #include "tests/testing/synthetic_description.h"
@@ -23,13 +24,6 @@ namespace {
 
 using ::testing::HasSubstr;
 using ::testing::Not;
-
-bool HasWord(const v1::Place& place, const std::string& text) {
-  for (const v1::Word& word : place.words()) {
-    if (SameName(word.text(), text)) return true;
-  }
-  return false;
-}
 
 std::string Num(double value) { return std::to_string(value); }
 
@@ -100,8 +94,8 @@ TEST_F(ConverseTest, GeneratedFloorsGetTheirHumanNamesOnTheRightRooms) {
     for (const DescribedRoom& room : description.rooms) {
       ++rooms;
       const v1::Place place = PlaceAt(map, room.center);
-      const bool right = HasWord(place, room.name) &&
-                         (room.alias.empty() || HasWord(place, room.alias));
+      const bool right = map::HasWord(place, room.name) &&
+                         (room.alias.empty() || map::HasWord(place, room.alias));
       named_right += right ? 1 : 0;
       EXPECT_TRUE(right) << map << ": the room of " << room.name << " got "
                          << place.ShortDebugString() << "\ntext: " << description.text
@@ -142,7 +136,7 @@ TEST_F(ConverseTest, ASecondDescriptionKeepsTheFirstOnesNames) {
   const v1::ConverseResponse whole = Tell("office", "r2", description.text);
   for (const DescribedRoom& room : description.rooms) {
     const v1::Place place = PlaceAt("office", room.center);
-    EXPECT_TRUE(HasWord(place, room.name)) << room.name << " got " << place.ShortDebugString()
+    EXPECT_TRUE(map::HasWord(place, room.name)) << room.name << " got " << place.ShortDebugString()
                                             << "\n" << whole.reply();
   }
   EXPECT_EQ(PlaceAt("office", description.rooms[first_left].center).id(), first_id);
@@ -228,7 +222,7 @@ TEST_F(ConverseTest, NamingsPendingObjectsVirtualPlacesAndGlassWalls) {
   const v1::ConverseResponse named = Tell("office", "r1", "This is the kitchen.");
   EXPECT_THAT(named.reply(), HasSubstr("the fridge in the kitchen"));
   v1::Place kitchen = PlaceAt("office", room0);
-  ASSERT_TRUE(HasWord(kitchen, "kitchen"));
+  ASSERT_TRUE(map::HasWord(kitchen, "kitchen"));
   EXPECT_TRUE(kitchen.words(0).confirmed());
   RunResult where = Hy({"ask", "office", "where can I find the fridge"});
   EXPECT_THAT(where.out, HasSubstr("kitchen"));
@@ -237,7 +231,7 @@ TEST_F(ConverseTest, NamingsPendingObjectsVirtualPlacesAndGlassWalls) {
   const v1::ConverseResponse second = Tell("office", "r1", "The name of this place is room 5.");
   EXPECT_THAT(second.reply(), HasSubstr("already called kitchen"));
   kitchen = PlaceAt("office", room0);
-  EXPECT_TRUE(HasWord(kitchen, "room 5"));
+  EXPECT_TRUE(map::HasWord(kitchen, "room 5"));
   EXPECT_EQ(kitchen.words(0).text(), "kitchen");
 
   // A virtual place around the robot.
@@ -296,7 +290,7 @@ TEST_F(ConverseTest, MergedPiecesBecomeOnePlaceAndSplitApartAgain) {
   const v1::Place joined = PlaceAt("lab", left);
   EXPECT_EQ(PlaceAt("lab", right).id(), joined.id()) << told.reply();
   EXPECT_EQ(joined.vertices_size(), 2);
-  EXPECT_TRUE(HasWord(joined, "big lab"));
+  EXPECT_TRUE(map::HasWord(joined, "big lab"));
   RunResult unnamed = Hy({"ask", "lab", "which places have no name"});
   EXPECT_THAT(unnamed.out, HasSubstr("Every place"));
 
@@ -305,7 +299,7 @@ TEST_F(ConverseTest, MergedPiecesBecomeOnePlaceAndSplitApartAgain) {
   EXPECT_EQ(FromJson<v1::SplitPlaceResponse>(split).places_size(), 2);
   const v1::Place a = PlaceAt("lab", left), b = PlaceAt("lab", right);
   ASSERT_NE(a.id(), b.id());
-  EXPECT_NE(HasWord(a, "big lab"), HasWord(b, "big lab")) << "one piece keeps the name";
+  EXPECT_NE(map::HasWord(a, "big lab"), map::HasWord(b, "big lab")) << "one piece keeps the name";
   RunResult neighbours = Hy({"--json", "neighbours", "lab", a.id()});
   EXPECT_THAT(neighbours.out, HasSubstr(b.id())) << "their door is a connection again";
   RunResult again = Hy({"place", "split", "lab", a.id()});
