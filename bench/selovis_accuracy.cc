@@ -4,7 +4,7 @@
 //
 //   selovis_accuracy [--stride N] [--threads T] [--kernel rbf|linear|both]
 //                    [--no-control] [--sweep] [--floor SEED]
-//                    [--test-light GAIN,KELVIN] [--options 'TEXT']
+//                    [--test-light GAIN,KELVIN] [--options 'TEXT'] [--dump FILE]
 //
 // --options: LocalizationOptions (proto/hyselam/config/options.proto) in
 // text format over the server's defaults, e.g. 'smoothing: 2 regions: 4'.
@@ -12,6 +12,9 @@
 // --floor: another floor than seed 3, on which the defaults were tuned.
 // --test-light: another test light than TestLight(), e.g. 0.55,6500 to
 // tell the share of brightness from the share of colour.
+// --dump: writes LBPbyHSV's class probabilities of every test frame as CSV
+// (kernel, frame, true state, then one column per state), to study filters
+// offline.
 //
 // The floor: MakeOfficeFloor (seed 3 unless --floor) with 3 rooms on each side of a
 // corridor; rooms share palettes in pairs and textures in pairs (see
@@ -101,7 +104,8 @@ struct Evaluation {
 
 Evaluation Evaluate(const PlaceClassifier& classifier, const Frames& frames, int kind,
                     const std::vector<std::pair<int, int>>& doors, int places,
-                    const FilterOptions& filter_options) {
+                    const FilterOptions& filter_options, FILE* dump = nullptr,
+                    const char* dump_tag = "") {
   // Classes are place numbers as text.
   std::vector<int> state_of_place(places, -1);
   for (size_t k = 0; k < classifier.labels().size(); ++k) {
@@ -122,6 +126,11 @@ Evaluation Evaluate(const PlaceClassifier& classifier, const Frames& frames, int
     e.filtered += step->place == state;
     probabilities.push_back(p);
     truth.push_back(state);
+    if (dump != nullptr) {
+      std::fprintf(dump, "%s,%zu,%d", dump_tag, i, state);
+      for (double x : p) std::fprintf(dump, ",%.6g", x);
+      std::fprintf(dump, "\n");
+    }
   }
   e.accuracy /= frames.place.size();
   e.filtered /= frames.place.size();
@@ -139,6 +148,8 @@ int main(int argc, char** argv) {
   config::LocalizationOptions overrides;
   Lighting test_light = testing::TestLight();
   int floor_seed = 3;
+  int training_walks = 1;
+  FILE* dump = nullptr;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--stride" && i + 1 < argc) stride = std::max(1, std::atoi(argv[++i]));
@@ -147,9 +158,17 @@ int main(int argc, char** argv) {
     else if (arg == "--no-control") control = false;
     else if (arg == "--sweep") sweep = true;
     else if (arg == "--floor" && i + 1 < argc) floor_seed = std::atoi(argv[++i]);
+    else if (arg == "--training-walks" && i + 1 < argc)
+      training_walks = std::max(1, std::atoi(argv[++i]));
     else if (arg == "--test-light" && i + 1 < argc) {
       if (std::sscanf(argv[++i], "%lf,%lf", &test_light.brightness, &test_light.kelvin) != 2) {
         std::fprintf(stderr, "--test-light: GAIN,KELVIN\n");
+        return 2;
+      }
+    } else if (arg == "--dump" && i + 1 < argc) {
+      dump = std::fopen(argv[++i], "w");
+      if (dump == nullptr) {
+        std::fprintf(stderr, "--dump: cannot write %s\n", argv[i]);
         return 2;
       }
     } else if (arg == "--options" && i + 1 < argc) {
@@ -162,7 +181,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr,
                    "usage: selovis_accuracy [--stride N] [--threads T] "
                    "[--kernel rbf|linear|both] [--no-control] [--sweep] [--floor SEED] "
-                   "[--test-light GAIN,KELVIN] [--options TEXT]\n");
+                   "[--test-light GAIN,KELVIN] [--options TEXT] [--dump FILE] "
+                   "[--training-walks N]\n");
       return 2;
     }
   }
@@ -188,22 +208,39 @@ int main(int argc, char** argv) {
   spec.rooms_above = 3;
   spec.rooms_below = 3;
   const testing::SyntheticFloor floor = testing::MakeOfficeFloor(spec);
-  testing::SceneOptions training_people, test_people;
-  training_people.people_seed = 1;
+  // Training walks k = 0, 1, ... take odd seeds for the people and the
+  // waypoints; the test walk takes seed 2.
+  testing::SceneOptions test_people;
   test_people.people_seed = 2;
-  const SyntheticScene training_scene(floor, training_people), test_scene(floor, test_people);
-  testing::WalkOptions training_walk, test_walk;
-  training_walk.seed = 1;
+  const SyntheticScene test_scene(floor, test_people);
+  testing::WalkOptions test_walk;
   test_walk.seed = 2;
-  const auto training = PlanWalk(training_scene, training_walk);
   const auto test = PlanWalk(test_scene, test_walk);
   std::vector<std::pair<int, int>> doors;
-  for (const auto& door : training_scene.doors()) doors.push_back({door.place_a, door.place_b});
-  const int places = training_scene.place_count();
+  for (const auto& door : test_scene.doors()) doors.push_back({door.place_a, door.place_b});
+  const int places = test_scene.place_count();
 
   const double start = Seconds();
-  const Frames train_frames = Describe(training_scene, training, stride, testing::TrainingLight(),
-                                       1, extractors, threads);
+  Frames train_frames;
+  for (int k = 0; k < training_walks; ++k) {
+    testing::SceneOptions people;
+    people.people_seed = 1 + 2 * k;
+    const SyntheticScene scene(floor, people);
+    testing::WalkOptions walk;
+    walk.seed = 1 + 2 * k;
+    const Frames frames = Describe(scene, PlanWalk(scene, walk), stride,
+                                   testing::TrainingLight(), 1 + 1000000 * 2 * k, extractors,
+                                   threads);
+    const size_t before = train_frames.place.size();
+    train_frames.place.insert(train_frames.place.end(), frames.place.begin(), frames.place.end());
+    for (int d = 0; d < kKinds; ++d) {
+      train_frames.features[d].insert(train_frames.features[d].end(), frames.features[d].begin(),
+                                      frames.features[d].end());
+    }
+    train_frames.mean_grey = (train_frames.mean_grey * before +
+                              frames.mean_grey * frames.place.size()) /
+                             train_frames.place.size();
+  }
   const Frames test_frames =
       Describe(test_scene, test, stride, test_light, 1000000, extractors, threads);
   Frames control_frames;
@@ -212,9 +249,9 @@ int main(int argc, char** argv) {
                               extractors, threads);
   }
   const Lighting a = testing::TrainingLight(), b = test_light;
-  std::printf("floor %d: %d places; training walk %zu frames, test walk %zu frames "
+  std::printf("floor %d: %d places; %d training walk(s) %zu frames, test walk %zu frames "
               "(stride %d), 640x480, rendered and described in %.0f s\n",
-              floor_seed, places, train_frames.place.size(), test_frames.place.size(), stride,
+              floor_seed, places, training_walks, train_frames.place.size(), test_frames.place.size(), stride,
               Seconds() - start);
   std::printf("light: training %.0f K, gain %.2f; test %.0f K (%.0f%% lower), gain %.2f; "
               "mean grey level %.1f -> %.1f (%.0f%% darker)\n",
@@ -249,7 +286,8 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "%s\n", std::string(classifier.status().message()).c_str());
         return 1;
       }
-      results[d] = Evaluate(*classifier, test_frames, d, doors, places, filter_options);
+      results[d] = Evaluate(*classifier, test_frames, d, doors, places, filter_options,
+                            d == 0 ? dump : nullptr, KernelName(kernel));
       if (d == 0) lbp_hsv = *classifier;
       const double control_accuracy =
           control ? Evaluate(*classifier, control_frames, d, doors, places, filter_options).accuracy
@@ -290,5 +328,6 @@ int main(int argc, char** argv) {
                 results[2].accuracy >= 0.90 && results[2].filtered >= 0.97 ? "reaches"
                                                                            : "does not reach");
   }
+  if (dump != nullptr) std::fclose(dump);
   return 0;
 }
