@@ -506,8 +506,52 @@ class Parser {
 
   void SetDirection(v1::HumanPlace* place, Direction direction, int order) {
     place->set_direction(direction);
-    if (order > 0) place->set_order(order);
+    if (order != 0) place->set_order(order);
     described_ = true;
+  }
+
+  // Reads "first", "2nd", "last", "second to last", "penultimate": 1-based
+  // positions along the heading, or -1 for the last, -2 for the one before
+  // it. Returns 0, having read nothing, for anything else.
+  static int ReadOrdinal(Cursor& cursor) {
+    const size_t start = cursor.pos();
+    cursor.Accept("very");
+    if (!cursor.AcceptAny({"penultimate", "next to last", "last but one", "second to last",
+                           "second from last", "second last", "one before last"})
+             .empty()) {
+      return -2;
+    }
+    if (!cursor.AcceptAny({"third to last", "third from last", "third last"}).empty()) return -3;
+    if (cursor.Accept("last")) return -1;
+    const int order = OrdinalValue(cursor.Peek().lower);
+    if (order > 0) {
+      cursor.set_pos(cursor.pos() + 1);
+      return order;
+    }
+    cursor.set_pos(start);
+    return 0;
+  }
+
+  // An ordinal without an article, as in "first on your left is A" or
+  // "second: B"; 0, having read nothing, when none starts the clause so.
+  static int ReadBareOrdinal(Cursor& cursor) {
+    const size_t start = cursor.pos();
+    const int order = ReadOrdinal(cursor);
+    if (order != 0 && (cursor.Looking("is") || cursor.Looking("on") || cursor.Looking("to") ||
+                       cursor.Peek().is_punctuation)) {
+      return order;
+    }
+    cursor.set_pos(start);
+    return 0;
+  }
+
+  // Remembers the position just said, for "the next one"; a position from
+  // the far end says nothing about the next.
+  void NoteOrder(Direction side, int order) {
+    last_side_ = side;
+    if (order <= 0) return;
+    last_order_ = order;
+    last_order_on_[side] = std::max(last_order_on_[side], order);
   }
 
   // --- Rules ----------------------------------------------------------------
@@ -1080,22 +1124,14 @@ class Parser {
     int order = 0;
     cursor.Accept("and");
     if (cursor.Accept("the") || cursor.Accept("your")) {
-      order = OrdinalValue(cursor.Peek().lower);
-      if (order > 0) {
-        cursor.set_pos(cursor.pos() + 1);
-      } else if (cursor.Accept("next")) {
+      order = ReadOrdinal(cursor);
+      if (order == 0) {
+        if (!cursor.Accept("next")) return false;
         order = last_order_ + 1;
-      } else if (cursor.Accept("last")) {
-        order = last_order_ + 1;
-      } else {
-        return false;
       }
-    } else if (OrdinalValue(cursor.Peek().lower) > 0 &&
-               (cursor.Looking("is", 1) || cursor.Looking("on", 1) || cursor.Looking("to", 1) ||
-                cursor.Peek(1).is_punctuation)) {
-      // "First on your left is the kitchen, second is the lab."
-      order = OrdinalValue(cursor.Peek().lower);
-      cursor.set_pos(cursor.pos() + 1);
+    } else if ((order = ReadBareOrdinal(cursor)) != 0) {
+      // "First on your left is the kitchen, second is the lab", "last is
+      // the gym".
       cursor.SkipPunctuation();
       Direction direction = last_side_;
       ReadDirection(cursor, &direction);
@@ -1105,9 +1141,7 @@ class Parser {
       std::optional<Phrase> name = ReadPlaceName(cursor);
       if (!name) return false;
       SetDirection(Place(name->text, name->begin, name->end, cursor), direction, order);
-      last_side_ = direction;
-      last_order_ = order;
-      last_order_on_[direction] = std::max(last_order_on_[direction], order);
+      NoteOrder(direction, order);
       return true;
     } else if (cursor.AcceptAny({"next", "after that", "then"}).size()) {
       order = last_order_ + 1;
@@ -1139,8 +1173,7 @@ class Parser {
     std::vector<std::string> aliases;
     ReadAliases(cursor, &aliases);
     for (const std::string& alias : aliases) AddAlias(place, alias);
-    last_side_ = direction;
-    last_order_ = order;
+    NoteOrder(direction, order);
     return true;
   }
 
@@ -1725,18 +1758,15 @@ class Parser {
     const size_t after_verb = cursor.pos();
     // "X is the first room on your left", "and Y is the second (one)".
     if (subjects.size() == 1 && cursor.Accept("the")) {
-      int order = OrdinalValue(cursor.Peek().lower);
-      if (order == 0 && cursor.Looking("next")) order = last_order_ + 1;
-      if (order > 0) {
-        cursor.set_pos(cursor.pos() + 1);
+      int order = ReadOrdinal(cursor);
+      if (order == 0 && cursor.Accept("next")) order = last_order_ + 1;
+      if (order != 0) {
         cursor.AcceptAny({"door", "room", "one", "place", "office", "entrance"});
         Direction side = last_side_;
         const bool said_side = ReadDirection(cursor, &side);
         if (side != v1::DIRECTION_UNSPECIFIED && (said_side || last_side_ != v1::DIRECTION_UNSPECIFIED)) {
           SetDirection(Place(subject.text, subject.begin, subject.end, cursor), side, order);
-          last_side_ = side;
-          last_order_ = order;
-          last_order_on_[side] = std::max(last_order_on_[side], order);
+          NoteOrder(side, order);
           return true;
         }
       }

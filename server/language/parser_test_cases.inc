@@ -326,4 +326,10 @@ const Case kCases[] = {
      "description { places { name: \"kitchen\" kind: \"kitchen\" direction: DIRECTION_LEFT order: 1 } places { name: \"hallway\" kind: \"hallway\" robot_is_here: true } robot_place: \"hallway\" } sentences: 2"},
     {"You are in the corridor. The room to your left is the kitchen and the one to your right is the lab.",
      "description { places { name: \"kitchen\" kind: \"kitchen\" direction: DIRECTION_LEFT order: 1 } places { name: \"lab\" kind: \"lab\" direction: DIRECTION_RIGHT order: 1 } places { name: \"corridor\" kind: \"corridor\" robot_is_here: true } robot_place: \"corridor\" } sentences: 2"},
+    {"You are in the corridor. The last door on your left is the gym and the kitchen is the second to last room on your right.",
+     "description { places { name: \"gym\" kind: \"gym\" direction: DIRECTION_LEFT order: -1 } places { name: \"kitchen\" kind: \"kitchen\" direction: DIRECTION_RIGHT order: -2 } places { name: \"corridor\" kind: \"corridor\" robot_is_here: true } robot_place: \"corridor\" } sentences: 2"},
+    {"The first door on your left is the lab. The second one is room B. The last one is the library.",
+     "description { places { name: \"lab\" kind: \"lab\" direction: DIRECTION_LEFT order: 1 } places { name: \"room B\" kind: \"room\" direction: DIRECTION_LEFT order: 2 } places { name: \"library\" kind: \"library\" direction: DIRECTION_LEFT order: -1 } } sentences: 3"},
+    {"First on your right is the archive. Last is the gym.",
+     "description { places { name: \"archive\" kind: \"archive\" direction: DIRECTION_RIGHT order: 1 } places { name: \"gym\" kind: \"gym\" direction: DIRECTION_RIGHT order: -1 } } sentences: 2"},
 };

@@ -51,8 +51,17 @@ int PinOf(const MergeProblem& problem, int human) {
 }
 
 bool IsRanked(const Model& model, const HumanVertex& human) {
-  return model.use_directions && human.order > 0 &&
+  return model.use_directions && human.order != 0 &&
          (human.direction == v1::DIRECTION_LEFT || human.direction == v1::DIRECTION_RIGHT);
+}
+
+// Orders along the heading: 1, 2, ... from the robot, -1 the last, -2 the
+// one before it. Positions from the robot come before those from the far
+// end.
+bool ComesBefore(int a, int b) {
+  if (a == 0 || b == 0) return false;
+  if ((a > 0) != (b > 0)) return a > 0;
+  return a < b;
 }
 
 Model MakeModel(const MergeProblem& problem, const config::MergeOptions& options) {
@@ -80,7 +89,7 @@ Model MakeModel(const MergeProblem& problem, const config::MergeOptions& options
       for (int j = 0; j < model.n_human; ++j) {
         const HumanVertex &a = problem.human[i], &b = problem.human[j];
         if (i != j && a.direction != v1::DIRECTION_UNSPECIFIED && a.direction == b.direction &&
-            a.order > 0 && b.order > 0 && a.order < b.order) {
+            ComesBefore(a.order, b.order)) {
           model.order_pairs.push_back({i, j});
         }
       }
@@ -233,13 +242,17 @@ void Relate(const Model& model, const std::vector<int>& anchor,
     // Doors are counted ahead of the robot: one behind it has no rank.
     if (left == (human.direction == v1::DIRECTION_LEFT) && c->along >= kAhead) {
       constexpr double kSameDoor = 0.3;
+      // Counted from the robot for a positive order, from the far end for
+      // a negative one ("the last door on your left").
+      const bool from_end = human.order < 0;
       int rank = 1;
       for (const AnchorDoor& d : doors) {
-        if (d.left != left || d.along < kAhead || d.along >= c->along - kSameDoor) continue;
+        if (d.left != left || d.along < kAhead) continue;
+        if (from_end ? d.along <= c->along + kSameDoor : d.along >= c->along - kSameDoor) continue;
         if (std::binary_search(c->vertices.begin(), c->vertices.end(), d.vertex)) continue;
         ++rank;
       }
-      c->rank = std::pow(0.5, std::abs(rank - human.order));
+      c->rank = std::pow(0.5, std::abs(rank - std::abs(human.order)));
     }
   }
 }

@@ -21,7 +21,7 @@
 // one side are in the stated order along the heading, half R(i) =
 // 0.5^|rank - order|, the rank of the matched place's door
 // among the robot's place's doors ahead on that side ("the second door on
-// your left" has rank 2). Terms with nothing to score drop out and the
+// your left" has rank 2; "the last" counts from the far end). Terms with nothing to score drop out and the
 // weights of the others are renormalised.
 //
 // The search is a branch and bound over human places, candidate vertex sets
@@ -60,7 +60,9 @@ struct HumanVertex {
   bool has_area = false;
   double area = 0;  // m²
   v1::Direction direction = v1::DIRECTION_UNSPECIFIED;
-  int order = 0;  // 1-based along the heading on its side, 0 unknown
+  // 1-based along the heading on its side; -1 the last, -2 the one before
+  // it; 0 unknown.
+  int order = 0;
   bool corridor = false;  // the human calls it a corridor or hallway
 };
 

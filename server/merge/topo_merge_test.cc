@@ -44,7 +44,9 @@ MergeProblem RandomProblem(std::mt19937& random, int n, int m, bool sizes, bool 
     }
     if (directions && i > 0 && unit(random) < 0.8) {
       human.direction = sides[random() % 3];
-      human.order = 1 + static_cast<int>(random() % 3);
+      // 1, 2, 3 from the robot; -1, -2 from the far end.
+      const int k = static_cast<int>(random() % 5);
+      human.order = k < 3 ? k + 1 : 2 - k;
     }
     problem.human.push_back(human);
   }
@@ -198,6 +200,27 @@ TEST(TopoMergeTest, OrdersCountTheDoorsAheadOfTheRobot) {
   ASSERT_TRUE(solution.ok()) << solution.status();
   EXPECT_EQ(solution->sets[1], (std::vector<int>{3})) << "l2, the first door ahead";
   EXPECT_EQ(solution->sets[2], (std::vector<int>{4}));
+}
+
+// "The last door on your left is the office; the one before it is the
+// lab": counted from the far end, with nothing said about the first door.
+TEST(TopoMergeTest, NegativeOrdersCountFromTheFarEnd) {
+  MergeProblem problem = CorridorFloor();
+  auto place = [](const char* name, v1::Direction side, int order) {
+    HumanVertex h;
+    h.name = name;
+    h.direction = side;
+    h.order = order;
+    return h;
+  };
+  problem.human = {problem.human[0], place("office", v1::DIRECTION_LEFT, -1),
+                   place("lab", v1::DIRECTION_LEFT, -2), place("room B", v1::DIRECTION_RIGHT, -1)};
+  problem.human_edges = {{0, 1}, {0, 2}, {0, 3}};
+  auto solution = SolveMerge(problem, Options());
+  ASSERT_TRUE(solution.ok()) << solution.status();
+  EXPECT_EQ(solution->sets[1], (std::vector<int>{4})) << "l3, the last door on the left";
+  EXPECT_EQ(solution->sets[2], (std::vector<int>{3})) << "l2, the one before it";
+  EXPECT_EQ(solution->sets[3], (std::vector<int>{6})) << "r2, the last on the right";
 }
 
 TEST(TopoMergeTest, WithoutAPoseSizesAndConnectionsStillDecide) {
