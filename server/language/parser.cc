@@ -8,8 +8,10 @@
 #include <vector>
 
 #include "absl/strings/ascii.h"
+#include "absl/strings/match.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
+#include "absl/types/span.h"
 #include "server/common/text.h"
 #include "server/language/tokenizer.h"
 
@@ -75,7 +77,8 @@ const std::set<std::string>& NameStops() {
       "close", "opposite", "across", "sits", "can", "will", "must", "should", "if", "when",
       "so", "plus", "a", "an", "the", "this", "these", "those", "your", "my", "our", "its",
       "their", "his", "her", "some", "any", "now", "currently", "here", "today", "please",
-      "too", "again", "finally", "up", "facing", "looking", "heading", "beyond", "past"};
+      "too", "again", "finally", "up", "facing", "looking", "heading", "beyond", "past",
+      "contains", "holds", "houses", "keeps", "comes", "come", "follows", "located", "situated"};
   return *words;
 }
 
@@ -200,6 +203,9 @@ class Cursor {
   }
   // The first phrase of the list that comes next; "" when none does.
   std::string AcceptAny(std::initializer_list<absl::string_view> phrases) {
+    return AcceptAny(absl::MakeConstSpan(phrases.begin(), phrases.size()));
+  }
+  std::string AcceptAny(absl::Span<const absl::string_view> phrases) {
     for (absl::string_view phrase : phrases) {
       if (Accept(phrase)) return std::string(phrase);
     }
@@ -302,8 +308,10 @@ class Parser {
     static constexpr Rule kRules[] = {
         &Parser::Filler,       &Parser::Confirmation, &Parser::Question,      &Parser::Mission,
         &Parser::VirtualPlace, &Parser::GlassWall,     &Parser::RobotPlace,
-        &Parser::Naming,       &Parser::Count,         &Parser::Ordinal,
+        &Parser::Naming,       &Parser::Count,         &Parser::AliasStatement,
+        &Parser::Ordinal,
         &Parser::SideList,     &Parser::Directions,   &Parser::ObjectsInPlace,
+        &Parser::ObjectsOfPlace,
         &Parser::InvertedConnection, &Parser::ObjectsAfterRelation,
         &Parser::ThereIs,      &Parser::EndOf,         &Parser::SubjectFirst,
     };
@@ -475,25 +483,129 @@ class Parser {
 
   // --- The description (human graph) -------------------------------------
 
-  v1::HumanPlace* Place(const std::string& name, size_t begin, size_t end, const Cursor& cursor) {
-    const std::string key = NameKey(name);
-    auto it = place_index_.find(key);
-    if (it == place_index_.end()) {
-      // "room I-109" and "I-109" are one place.
-      for (const std::string& other : NameKeys(name)) {
-        it = place_index_.find(other);
-        if (it != place_index_.end()) break;
-      }
+  // The index of a place already described under this name, or -1.
+  int FindPlace(const std::string& name) const {
+    auto it = place_index_.find(NameKey(name));
+    if (it != place_index_.end()) return it->second;
+    // "room I-109" and "I-109" are one place.
+    for (const std::string& other : NameKeys(name)) {
+      it = place_index_.find(other);
+      if (it != place_index_.end()) return it->second;
     }
-    if (it == place_index_.end()) {
+    return -1;
+  }
+
+  v1::HumanPlace* Place(const std::string& name, size_t begin, size_t end, const Cursor& cursor) {
+    int index = FindPlace(name);
+    if (index < 0) {
       v1::HumanPlace* place = result_.mutable_description()->add_places();
       place->set_name(name);
       place->set_kind(PlaceKind(name));
       place->mutable_span()->set_begin(cursor.SpanBegin(begin));
       place->mutable_span()->set_end(cursor.SpanEnd(end));
-      it = place_index_.emplace(key, result_.description().places_size() - 1).first;
+      index = result_.description().places_size() - 1;
+      place_index_.emplace(NameKey(name), index);
     }
-    return result_.mutable_description()->mutable_places(it->second);
+    last_mentioned_ = index;
+    return result_.mutable_description()->mutable_places(index);
+  }
+
+  // "We call room A John's office", "people call the lounge the quiet
+  // room", "it's also known as the print room", "the quiet room is another
+  // name for the lounge", "the lounge is what we call the quiet room".
+  bool AliasStatement(Cursor& cursor) {
+    const size_t start = cursor.pos();
+    if (!cursor.AcceptAny({"most people", "some people", "we", "people", "everyone",
+                           "everybody", "they", "folks", "colleagues"})
+             .empty()) {
+      cursor.AcceptAny({"also", "usually", "often", "sometimes", "normally", "all", "just"});
+      if (cursor.AcceptAny({"call", "calls", "refer to", "name"}).empty()) {
+        cursor.set_pos(start);
+        return false;
+      }
+      // The place is one already described: the longest run of words that
+      // names one; the alias is the rest.
+      for (size_t end = cursor.size(); end > cursor.pos(); --end) {
+        std::vector<std::string> words;
+        size_t first = cursor.pos();
+        while (first < end && Articles().count(cursor.At(first).lower)) ++first;
+        bool punctuated = false;
+        for (size_t i = first; i < end; ++i) {
+          punctuated |= cursor.At(i).is_punctuation;
+          words.push_back(cursor.At(i).text);
+        }
+        if (punctuated) continue;
+        if (words.empty()) continue;
+        const int known = FindPlace(TidyPlaceName(words));
+        if (known < 0) continue;
+        Cursor rest = cursor;
+        rest.set_pos(end);
+        rest.AcceptAny({"as", "also", ","});
+        std::optional<Phrase> alias = ReadPlaceName(rest);
+        if (!alias) break;
+        AddAlias(result_.mutable_description()->mutable_places(known), alias->text);
+        cursor.set_pos(rest.pos());
+        described_ = true;
+        return true;
+      }
+      // A place not described yet: the alias starts at an article or a
+      // possessive ("we call room A the den", "... John's office").
+      const size_t from = cursor.pos();
+      for (size_t split = from + 1; split + 1 < cursor.size(); ++split) {
+        const Token& token = cursor.At(split);
+        if (token.is_punctuation) break;
+        if (token.lower != "the" && token.lower != "our" && !absl::EndsWith(token.lower, "'s")) {
+          continue;
+        }
+        std::vector<std::string> words;
+        for (size_t i = from; i < split; ++i) {
+          if (!Articles().count(cursor.At(i).lower) || !words.empty()) words.push_back(cursor.At(i).text);
+        }
+        Cursor rest = cursor;
+        rest.set_pos(split);
+        std::optional<Phrase> alias = ReadPlaceName(rest);
+        if (words.empty() || !alias) break;
+        const std::string name = TidyPlaceName(words);
+        AddAlias(Place(name, from, split, cursor), alias->text);
+        cursor.set_pos(rest.pos());
+        described_ = true;
+        return true;
+      }
+      cursor.set_pos(start);
+      return false;
+    }
+    if (cursor.AcceptAny({"it", "this one", "that one", "the latter", "this room", "that room"})
+            .size() &&
+        cursor.AcceptAny(AliasPhrases()).size() && last_mentioned_ >= 0) {
+      std::optional<Phrase> alias = ReadPlaceName(cursor);
+      if (alias) {
+        AddAlias(result_.mutable_description()->mutable_places(last_mentioned_), alias->text);
+        described_ = true;
+        return true;
+      }
+    }
+    cursor.set_pos(start);
+    std::optional<Phrase> first = ReadPlaceName(cursor);
+    if (!first) return false;
+    const std::string form = cursor.AcceptAny(
+        {"is another name for", "is just another name for", "is also a name for",
+         "is a name for", "is another word for", "is what we call", "is what people call",
+         "is what we also call", "is what everyone calls", "is what they call"});
+    if (form.empty()) {
+      cursor.set_pos(start);
+      return false;
+    }
+    std::optional<Phrase> second = ReadPlaceName(cursor);
+    if (!second) {
+      cursor.set_pos(start);
+      return false;
+    }
+    const bool first_is_alias = absl::StrContains(form, "name for") || absl::StrContains(form, "word for");
+    const Phrase& place = first_is_alias ? *second : *first;
+    const Phrase& alias = first_is_alias ? *first : *second;
+    AddAlias(Place(place.text, place.begin, place.end, cursor), alias.text);
+    described_ = true;
+    return true;
   }
 
   void AddAlias(v1::HumanPlace* place, const std::string& alias) {
@@ -957,14 +1069,35 @@ class Parser {
     return true;
   }
 
+  // The verb phrases that give a place another name: "room A is also
+  // known as John's office", "... is referred to as", "... goes by".
+  static absl::Span<const absl::string_view> AliasPhrases() {
+    static constexpr absl::string_view kPhrases[] = {"is also known as", "is also called", "is known as", "is called",
+            "is also named", "is named", "is also referred to as", "is referred to as",
+            "is sometimes called", "is sometimes known as", "is otherwise known as",
+            "is often called", "is usually called", "is commonly called", "also goes by",
+            "goes by", "is known also as", "is called also", "also is called",
+            "also is known as", "is also known like", "is known like", "can also be called",
+            "is also nicknamed", "is nicknamed", "is also aka", "is aka"};
+    return kPhrases;
+  }
+
   // Aliases after a name: ", also known as John's office".
   void ReadAliases(Cursor& cursor, std::vector<std::string>* aliases) {
     while (true) {
       const size_t before = cursor.pos();
       cursor.SkipPunctuation();
-      cursor.AcceptAny({"which is", "that is"});
-      if (cursor.AcceptAny({"also known as", "is also known as", "aka", "also called",
-                            "otherwise known as", "known as", "or"})
+      // ", which we also call the print room".
+      const bool we_call =
+          !cursor.AcceptAny({"which we", "which people", "that we", "that people", "which they"})
+               .empty() &&
+          !cursor.AcceptAny({"also call", "call", "usually call", "sometimes call", "often call"})
+               .empty();
+      if (!we_call) cursor.AcceptAny({"which is", "that is"});
+      if (!we_call && cursor.AcceptAny(AliasPhrases()).empty() &&
+          cursor.AcceptAny({"also known as", "aka", "also called", "otherwise known as",
+                            "known as", "sometimes called", "also referred to as",
+                            "referred to as", "also named", "also goes by", "or"})
               .empty()) {
         cursor.set_pos(before);
         return;
@@ -986,10 +1119,22 @@ class Parser {
     {
       const size_t here = cursor.pos();
       cursor.Accept("here");
-      if (cursor.AcceptAny({"in this", "in the", "inside this", "along this"}).size()) {
-        const std::string kind = cursor.AcceptAny(
-            {"corridor", "hallway", "hall", "passage", "room", "office", "lab", "kitchen"});
-        if (!kind.empty() && (cursor.Peek().is_punctuation || cursor.AtEnd())) {
+      const std::string in = cursor.AcceptAny({"in this", "in the", "inside this", "along this"});
+      if (!in.empty()) {
+        // "In the kitchen, there is a book": a room said with "the" is
+        // where the object is, not where the robot stands.
+        const std::string kind =
+            in == "in the" ? cursor.AcceptAny({"corridor", "hallway", "hall", "passage"})
+                           : cursor.AcceptAny({"corridor", "hallway", "hall", "passage", "room",
+                                               "office", "lab", "kitchen"});
+        Cursor after = cursor;
+        after.SkipPunctuation();
+        const bool object_follows =
+            !after.AcceptAny({"there is", "there are", "you will find", "you can find",
+                              "you find", "you will see", "you can see", "we have", "is a",
+                              "is an", "are"})
+                 .empty();
+        if (!kind.empty() && (cursor.Peek().is_punctuation || cursor.AtEnd()) && !object_follows) {
           RobotStatement statement;
           statement.name = kind;
           statement.span.set_begin(cursor.SpanBegin(start));
@@ -1359,6 +1504,13 @@ class Parser {
     }
     std::vector<std::string> words;
     for (size_t i = phrase->begin; i < phrase->end; ++i) words.push_back(cursor.At(i).text);
+    // "a pen lying on the desk": the participle is no part of the name.
+    static const std::set<std::string> kPosture = {
+        "sitting", "lying", "laying", "standing", "placed", "located", "kept", "left",
+        "resting", "stored", "parked", "hanging", "mounted", "sat"};
+    while (words.size() > 1 && kPosture.count(absl::AsciiStrToLower(words.back())) > 0) {
+      words.pop_back();
+    }
     std::string head = absl::AsciiStrToLower(words.back());
     if (count != 1 || words.size() == 1) head = Singular(head);
     std::vector<std::string> name_words = words;
@@ -1431,6 +1583,8 @@ class Parser {
   // door of room A").
   bool ReadTarget(Cursor& cursor, RelationWord relation, std::string* target, bool* is_place) {
     const size_t start = cursor.pos();
+    // "the kitchen has a book on its shelf".
+    cursor.AcceptAny({"its", "their"});
     if (!last_object_.empty() && !cursor.AcceptAny({"it", "them"}).empty()) {
       *target = last_object_;
       *is_place = false;
@@ -1524,7 +1678,8 @@ class Parser {
       if (ReadRelation(cursor, &relation) &&
           ReadTarget(cursor, relation, &target, &target_is_place)) {
         const size_t after_target = cursor.pos();
-        if (!target_is_place && where.empty() && cursor.AcceptAny({"in", "inside", "at"}).size()) {
+        if (!target_is_place && where.empty() &&
+            cursor.AcceptAny({"in", "inside", "at", "of", "in the middle of"}).size()) {
           std::optional<Phrase> in = ReadPlaceName(cursor);
           if (in) where = in->text;
           else cursor.set_pos(after_target);
@@ -1573,6 +1728,43 @@ class Parser {
     return ReadObjectGroups(cursor, place->text);
   }
 
+  // "The kitchen has a fridge", "lab 3 contains a printer", "I left a pen
+  // on the desk in the reception".
+  bool ObjectsOfPlace(Cursor& cursor) {
+    const size_t start = cursor.pos();
+    if (cursor.AcceptAny({"i left", "i put", "i placed", "i have left", "i have put",
+                          "someone left", "somebody left", "someone put", "somebody put",
+                          "we left", "we put", "we keep", "you left", "there should be"})
+            .size()) {
+      return ReadObjectGroups(cursor, "");
+    }
+    std::optional<Phrase> place = ReadPlaceName(cursor);
+    if (!place || !(IsPlaceLike(place->text) || FindPlace(place->text) >= 0)) {
+      cursor.set_pos(start);
+      return false;
+    }
+    cursor.AcceptAny({"also", "now"});
+    if (cursor.AcceptAny({"has got", "has", "contains", "holds", "houses", "keeps",
+                          "is home to", "is equipped with"})
+            .empty()) {
+      cursor.set_pos(start);
+      return false;
+    }
+    // "the floor has six rooms" is a count, "the lab has a size of" a size.
+    if (cursor.Peek().is_number && (cursor.Looking("rooms", 1) || cursor.Looking("doors", 1))) {
+      cursor.set_pos(start);
+      return false;
+    }
+    if (cursor.Looking("a size") || cursor.Looking("an area") || cursor.Looking("a floor area") ||
+        cursor.Looking("a surface")) {
+      cursor.set_pos(start);
+      return false;
+    }
+    if (ReadObjectGroups(cursor, place->text)) return true;
+    cursor.set_pos(start);
+    return false;
+  }
+
   // "On the left of the table there is a chair."
   bool ObjectsAfterRelation(Cursor& cursor) {
     RelationWord relation;
@@ -1580,6 +1772,18 @@ class Parser {
     std::string target;
     bool target_is_place = false;
     if (!ReadTarget(cursor, relation, &target, &target_is_place)) return false;
+    std::string place;
+    {
+      const size_t after_target = cursor.pos();
+      cursor.SkipPunctuation();
+      std::optional<Phrase> where;
+      if (!target_is_place && cursor.AcceptAny({"in", "inside"}).size() &&
+          (where = ReadPlaceName(cursor))) {
+        place = where->text;
+      } else {
+        cursor.set_pos(after_target);
+      }
+    }
     cursor.SkipPunctuation();
     if (cursor.AcceptAny({"there is", "there are", "you have", "you can find", "you will find",
                           "we have", "you see", "you can see", "is", "are", "stands", "lies"})
@@ -1589,9 +1793,8 @@ class Parser {
     std::vector<v1::ObjectFact> nested;
     std::vector<v1::ObjectFact> objects = ReadObjects(cursor, &nested);
     if (objects.empty()) return false;
-    std::string place;
     const size_t after = cursor.pos();
-    if (!target_is_place && cursor.AcceptAny({"in", "inside"}).size()) {
+    if (!target_is_place && place.empty() && cursor.AcceptAny({"in", "inside"}).size()) {
       std::optional<Phrase> where = ReadPlaceName(cursor);
       if (where) place = where->text;
       else cursor.set_pos(after);
@@ -1732,9 +1935,7 @@ class Parser {
         break;
       }
       cursor.SkipPunctuation();
-      if (cursor.AcceptAny({"is also known as", "is also called", "is known as", "is called",
-                            "is also named", "is named"})
-              .size()) {
+      if (cursor.AcceptAny(AliasPhrases()).size()) {
         std::optional<Phrase> alias = ReadPlaceName(cursor);
         if (!alias) return false;
         v1::HumanPlace* place = Place(subject.text, subject.begin, subject.end, cursor);
@@ -1795,6 +1996,8 @@ class Parser {
     RelationWord relation;
     std::string target;
     bool target_is_place = false;
+    cursor.AcceptAny({"located", "situated", "kept", "stored", "placed", "sitting", "lying",
+                      "standing", "to be found", "always", "usually", "now"});
     if (!said_something && !IsPlaceLike(subject.text) &&
         place_index_.count(NameKey(subject.text)) == 0 && ReadRelation(cursor, &relation) &&
         ReadTarget(cursor, relation, &target, &target_is_place)) {
@@ -1922,6 +2125,8 @@ class Parser {
   Direction last_side_ = v1::DIRECTION_UNSPECIFIED;
   // The place "X is on your left" put on a side last, for "beyond it".
   v1::HumanPlace* last_placed_ = nullptr;
+  // The place named last, for "it is also known as ...".
+  int last_mentioned_ = -1;
   int last_order_ = 0;
   // The last order given on each side, for lists that go on ("further down").
   std::map<int, int> last_order_on_;

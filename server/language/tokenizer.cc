@@ -162,6 +162,47 @@ void JoinNumbers(std::vector<Token>* tokens) {
   *tokens = std::move(out);
 }
 
+// "Room C's also known as the print room", "the printer's in the lab",
+// "the lab's got a fridge": a name's "'s" is "is" (or "has" before "got")
+// when what follows cannot be the thing possessed. "John's office" stays.
+void ExpandIsAfterNames(std::vector<Token>* tokens) {
+  static const std::set<std::string> kAfterIs = {
+      "also",     "known",   "called",  "named",   "in",       "on",        "at",
+      "to",       "the",     "a",       "an",      "about",    "around",    "roughly",
+      "approximately", "exactly", "located", "situated", "next", "opposite", "just",
+      "directly", "across",  "behind",  "beside",  "near",     "close",     "sometimes",
+      "otherwise", "another", "inside", "referred", "over",    "under",     "quite",
+      "very",     "really",  "pretty",
+      "where",   "right",   "left",    "straight", "first",     "second",
+      "third",    "fourth",  "fifth",   "last",    "only",     "what",      "not",
+      "between",  "nearly",  "almost",  "more",    "less",     "usually",   "always",
+      "now",      "down",    "up",      "further", "beyond",   "past",      "after",
+      "before",   "by",      "used",    "measuring", "aka"};
+  std::vector<Token> out;
+  for (size_t i = 0; i < tokens->size(); ++i) {
+    const Token& token = (*tokens)[i];
+    const size_t n = token.lower.size();
+    const Token* next = i + 1 < tokens->size() ? &(*tokens)[i + 1] : nullptr;
+    const bool is_s = n > 2 && token.lower.compare(n - 2, 2, "'s") == 0 && next != nullptr &&
+                      !next->is_punctuation;
+    const bool got = is_s && next->lower == "got";
+    if (!is_s || !(got || next->is_number || kAfterIs.count(next->lower) > 0)) {
+      out.push_back(token);
+      continue;
+    }
+    Token stem = token, verb = token;
+    stem.text.resize(stem.text.size() - 2);
+    stem.lower.resize(n - 2);
+    stem.end = token.end - 2;
+    verb.text = verb.lower = got ? "has" : "is";
+    verb.begin = token.end - 2;
+    out.push_back(stem);
+    out.push_back(verb);
+    if (got) ++i;
+  }
+  *tokens = std::move(out);
+}
+
 void DropOpeners(std::vector<Token>* tokens) {
   size_t skip = 0;
   // "you" opens "you are..."; it is only noise in "thank you".
@@ -216,6 +257,7 @@ std::vector<Sentence> Tokenize(absl::string_view text) {
   auto finish = [&](int end, bool question) {
     current.end = end;
     current.question = question;
+    ExpandIsAfterNames(&current.tokens);
     JoinNumbers(&current.tokens);
     DropOpeners(&current.tokens);
     if (!current.tokens.empty()) sentences.push_back(std::move(current));
@@ -225,6 +267,14 @@ std::vector<Sentence> Tokenize(absl::string_view text) {
   size_t i = 0;
   while (i < text.size()) {
     const unsigned char c = static_cast<unsigned char>(text[i]);
+    // "a.k.a." is one word, not three sentences.
+    if ((c == 'a' || c == 'A') && (i == 0 || !IsWordByte(static_cast<unsigned char>(text[i - 1]))) &&
+        absl::AsciiStrToLower(text.substr(i, 5)) == "a.k.a") {
+      AddWord("aka", static_cast<int>(i), static_cast<int>(i + 5), &current.tokens);
+      i += 5;
+      if (i < text.size() && text[i] == '.') ++i;
+      continue;
+    }
     if (IsWordByte(c) || (c == '.' && i > 0 && i + 1 < text.size() &&
                           std::isdigit(static_cast<unsigned char>(text[i - 1])) &&
                           std::isdigit(static_cast<unsigned char>(text[i + 1])))) {
