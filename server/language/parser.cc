@@ -311,7 +311,7 @@ class Parser {
         &Parser::Naming,       &Parser::Count,         &Parser::AliasStatement,
         &Parser::Ordinal,
         &Parser::SideList,     &Parser::Directions,   &Parser::ObjectsInPlace,
-        &Parser::ObjectsOfPlace,
+        &Parser::ObjectsOfPlace,     &Parser::ExistentialSide,    &Parser::AfterComes,
         &Parser::InvertedConnection, &Parser::ObjectsAfterRelation,
         &Parser::ThereIs,      &Parser::EndOf,         &Parser::SubjectFirst,
     };
@@ -424,7 +424,7 @@ class Parser {
     std::vector<Phrase> names;
     while (true) {
       const size_t before = cursor.pos();
-      cursor.AcceptAny(kSequence);
+      if (!cursor.AcceptAny(kSequence).empty()) cursor.SkipPunctuation();
       std::optional<Phrase> name = ReadPlaceName(cursor);
       if (!name) {
         cursor.set_pos(before);
@@ -635,6 +635,8 @@ class Parser {
     }
     if (!cursor.AcceptAny({"third to last", "third from last", "third last"}).empty()) return -3;
     if (cursor.Accept("last")) return -1;
+    // "the only room on your right" is the first there.
+    if (cursor.Accept("only")) return 1;
     const int order = OrdinalValue(cursor.Peek().lower);
     if (order > 0) {
       cursor.set_pos(cursor.pos() + 1);
@@ -1271,8 +1273,16 @@ class Parser {
     if (cursor.Accept("the") || cursor.Accept("your")) {
       order = ReadOrdinal(cursor);
       if (order == 0) {
-        if (!cursor.Accept("next")) return false;
-        order = last_order_ + 1;
+        // "the next one", "the one after that", "the following door".
+        if (cursor.AcceptAny({"one after that", "one after it", "one after", "room after that",
+                              "door after that", "one that follows", "following"})
+                .size()) {
+          order = last_order_ + 1;
+        } else if (!cursor.Accept("next")) {
+          return false;
+        } else {
+          order = last_order_ + 1;
+        }
       }
     } else if ((order = ReadBareOrdinal(cursor)) != 0) {
       // "First on your left is the kitchen, second is the lab", "last is
@@ -1299,7 +1309,10 @@ class Parser {
     } else {
       return false;
     }
-    if (cursor.AcceptAny({"door", "room", "one", "place", "entrance", "opening", "office"}).empty()) {
+    // "the second door", "the second one", or "the second" alone before
+    // its verb.
+    if (cursor.AcceptAny({"door", "room", "one", "place", "entrance", "opening", "office"}).empty() &&
+        !cursor.Looking("is") && !IsDirectionAhead(cursor)) {
       return false;
     }
     Direction direction = last_side_;
@@ -1319,7 +1332,27 @@ class Parser {
     ReadAliases(cursor, &aliases);
     for (const std::string& alias : aliases) AddAlias(place, alias);
     NoteOrder(direction, order);
+    ReadFollowers(cursor, direction, order);
     return true;
+  }
+
+  // ", followed by the lab and the gym" after a place said with its order.
+  void ReadFollowers(Cursor& cursor, Direction direction, int order) {
+    const size_t before = cursor.pos();
+    cursor.SkipPunctuation();
+    if (order <= 0 || cursor.AcceptAny({"followed by", "and then", "then", "and after it",
+                                        "after it", "and after that", "after that"})
+                          .empty()) {
+      cursor.set_pos(before);
+      return;
+    }
+    cursor.SkipPunctuation();
+    std::vector<Phrase> names = ReadPlaceList(cursor);
+    if (names.empty()) {
+      cursor.set_pos(before);
+      return;
+    }
+    AddSideList(names, direction, order, cursor);
   }
 
   // "On your left you have the bathroom, and then room1", "To your right:
@@ -1357,10 +1390,33 @@ class Parser {
       // "Your left has the kitchen and the lab."
       direction = cursor.Peek(1).lower == "left" ? v1::DIRECTION_LEFT : v1::DIRECTION_RIGHT;
       cursor.set_pos(cursor.pos() + 3);
-    } else if (!ReadDirection(cursor, &direction)) {
+    } else if (!ReadSideHeading(cursor, &direction) && !ReadDirection(cursor, &direction)) {
       return false;
     }
     cursor.SkipPunctuation();
+    cursor.AcceptAny({"from nearest to farthest", "from nearest to furthest",
+                      "from the nearest to the farthest", "from near to far", "from here",
+                      "starting from here", "starting here", "starting from the nearest",
+                      "going down the corridor", "going down the hallway", "as you go down",
+                      "as you go", "one after the other", "in order", "in this order"});
+    cursor.SkipPunctuation();
+    // "On your left, the first door is the lab": the ordinal's own rule,
+    // on this side.
+    {
+      Cursor probe = cursor;
+      const bool article = probe.Accept("the");
+      if ((article ? ReadOrdinal(probe) : ReadBareOrdinal(probe)) != 0 &&
+          (probe.Looking("is") || probe.Looking("door") || probe.Looking("room") ||
+           probe.Looking("one") || probe.Looking("office")) &&
+          !continued && !after_it) {
+        const Direction before = last_side_;
+        last_side_ = direction;
+        if (Ordinal(cursor)) return true;
+        last_side_ = before;
+        return false;
+      }
+    }
+    cursor.AcceptAny({"first", "first of all"});
     // "In front of you, at the end of the hallway, there is the lab."
     std::optional<Phrase> end_of;
     {
@@ -1372,8 +1428,16 @@ class Parser {
     cursor.AcceptAny({"you have got", "you have", "you can see", "you will find", "you find",
                       "you will see", "you see", "there is", "there are", "we have", "is", "are",
                       "lies", "lie", "stands", "you can find", "there should be", "sits",
-                      "you will have", "comes", "come"});
+                      "you will have", "comes", "come", "you will pass", "you pass",
+                      "you will come to", "you will come across", "you will reach",
+                      "you will get to", "you will notice", "you can also find", "has", "have",
+                      "contains"});
     cursor.SkipPunctuation();
+    // "there are three: A, B and C": the number counts the list.
+    if (cursor.Peek().is_number && cursor.Peek(1).is_punctuation) {
+      cursor.set_pos(cursor.pos() + 1);
+      cursor.SkipPunctuation();
+    }
     if (cursor.AcceptAny({"in order", "in that order", "in this order", "from first to last"})
             .size()) {
       cursor.SkipPunctuation();
@@ -1419,6 +1483,37 @@ class Parser {
     return true;
   }
 
+  // A side said as a heading: "Left side: ...", "the left side has ...",
+  // "along the left you have ...", "if you look to your left, ...".
+  static bool ReadSideHeading(Cursor& cursor, Direction* direction) {
+    const size_t start = cursor.pos();
+    cursor.AcceptAny({"if you look", "when you look", "looking", "as you look", "along"});
+    const bool lead = cursor.pos() != start;
+    if (lead) cursor.AcceptAny({"to", "on", "at"});
+    cursor.AcceptAny({"your", "the"});
+    std::string side = cursor.AcceptAny({"left-hand", "right-hand", "left", "right"});
+    if (side.empty()) {
+      cursor.set_pos(start);
+      return false;
+    }
+    const bool noun =
+        !cursor.AcceptAny({"hand side", "side", "doors", "door", "wall", "rooms", "hand"}).empty();
+    cursor.AcceptAny({"of the corridor", "of the hallway", "of the hall"});
+    // A heading needs what marks it as one: a lead-in, or a noun and then a
+    // colon, comma or verb ("Left side: A", "the left side has A").
+    const bool marked =
+        lead || (noun && (cursor.Peek().is_punctuation ||
+                          cursor.Looking("has") || cursor.Looking("have") ||
+                          cursor.Looking("contains") || cursor.Looking("is") ||
+                          cursor.Looking("are") || cursor.Looking("there")));
+    if (!marked) {
+      cursor.set_pos(start);
+      return false;
+    }
+    *direction = absl::StartsWith(side, "left") ? v1::DIRECTION_LEFT : v1::DIRECTION_RIGHT;
+    return true;
+  }
+
   // Places listed on one side, in order along the heading after `before`.
   void AddSideList(const std::vector<Phrase>& names, Direction direction, int before,
                    const Cursor& cursor) {
@@ -1441,12 +1536,19 @@ class Parser {
     if (there && cursor.Peek().is_number) cursor.set_pos(cursor.pos() + 1);
     if (there) cursor.AcceptAny({"a", "one", "the", "only one", "just one"});
     if (!there) cursor.AcceptAny({"the", "your"});
+    if (!there) cursor.AcceptAny({"only"});
     // "the two doors"; "the one to your right" is no count.
-    if (!there && cursor.Peek().is_number && !cursor.Looking("one")) cursor.set_pos(cursor.pos() + 1);
+    bool counted = false;
+    if (!there && cursor.Peek().is_number && !cursor.Looking("one")) {
+      cursor.set_pos(cursor.pos() + 1);
+      counted = true;
+    }
     if (!there) cursor.AcceptAny({"other"});
+    // "Two on the left: A and B", "the four on your left are ...".
     if (cursor.AcceptAny({"rooms", "room", "doors", "door", "offices", "office", "places",
                           "entrances", "ones", "one"})
-            .empty()) {
+            .empty() &&
+        !(counted && IsDirectionAhead(cursor))) {
       return false;
     }
     Direction direction;
@@ -1765,6 +1867,95 @@ class Parser {
     return false;
   }
 
+  // "There is room A on your left", "there's the copy room on your left,
+  // followed by I-109 and the kitchen", "you have room A on your left and
+  // room D on your right".
+  bool ExistentialSide(Cursor& cursor) {
+    if (cursor.AcceptAny({"there is", "there are", "you have", "you have got", "we have",
+                          "you will find", "you will see", "you can see", "you can find",
+                          "you will pass", "you pass", "you first have", "you first pass"})
+            .empty()) {
+      return false;
+    }
+    bool any = false;
+    while (true) {
+      const size_t before = cursor.pos();
+      cursor.AcceptAny({"first", "also"});
+      std::vector<Phrase> names = ReadPlaceList(cursor);
+      Direction direction;
+      if (names.empty() || !ReadDirection(cursor, &direction) ||
+          direction == v1::DIRECTION_UNSPECIFIED) {
+        cursor.set_pos(before);
+        break;
+      }
+      // "There is a printer on your left" is an object, not a room.
+      bool places = true;
+      for (const Phrase& name : names) {
+        places &= IsPlaceLike(name.text) || FindPlace(name.text) >= 0 ||
+                  std::isupper(static_cast<unsigned char>(name.text[0]));
+      }
+      if (!places) {
+        cursor.set_pos(before);
+        break;
+      }
+      AddSideList(names, direction, 0, cursor);
+      ReadFollowers(cursor, direction, last_order_on_[direction]);
+      any = true;
+      const size_t after = cursor.pos();
+      cursor.SkipPunctuation();
+      if (cursor.AcceptAny({"and", "while", "whereas", "but"}).empty()) {
+        cursor.set_pos(after);
+        break;
+      }
+      cursor.AcceptAny({"you have", "there is", "there are", "we have"});
+    }
+    return any;
+  }
+
+  // "After the kitchen comes the library", "the library comes after the
+  // kitchen", "the lab follows the gym": one door further on the same side.
+  bool AfterComes(Cursor& cursor) {
+    const size_t start = cursor.pos();
+    std::optional<Phrase> earlier, later;
+    if (cursor.AcceptAny({"right after", "just after", "after", "past", "beyond"}).size()) {
+      earlier = ReadPlaceName(cursor);
+      cursor.SkipPunctuation();
+      if (!earlier || cursor.AcceptAny({"comes", "there is", "is", "you have", "you will find",
+                                        "you find", "we have", "you get to", "you reach"})
+                          .empty()) {
+        cursor.set_pos(start);
+        return false;
+      }
+      later = ReadPlaceName(cursor);
+    } else {
+      later = ReadPlaceName(cursor);
+      if (!later || cursor.AcceptAny({"comes right after", "comes just after", "comes after",
+                                      "follows", "is right after", "is just after",
+                                      "is after", "is the next door after",
+                                      "is the next room after", "is the one after"})
+                        .empty()) {
+        cursor.set_pos(start);
+        return false;
+      }
+      earlier = ReadPlaceName(cursor);
+    }
+    const int known = earlier ? FindPlace(earlier->text) : -1;
+    if (!later || known < 0) {
+      cursor.set_pos(start);
+      return false;
+    }
+    const v1::HumanPlace& before = result_.description().places(known);
+    if (before.direction() != v1::DIRECTION_LEFT && before.direction() != v1::DIRECTION_RIGHT) {
+      cursor.set_pos(start);
+      return false;
+    }
+    const Direction side = before.direction();
+    const int order = before.order() > 0 ? before.order() + 1 : 0;
+    SetDirection(Place(later->text, later->begin, later->end, cursor), side, order);
+    NoteOrder(side, order);
+    return true;
+  }
+
   // "On the left of the table there is a chair."
   bool ObjectsAfterRelation(Cursor& cursor) {
     RelationWord relation;
@@ -1968,6 +2159,7 @@ class Parser {
         if (side != v1::DIRECTION_UNSPECIFIED && (said_side || last_side_ != v1::DIRECTION_UNSPECIFIED)) {
           SetDirection(Place(subject.text, subject.begin, subject.end, cursor), side, order);
           NoteOrder(side, order);
+          ReadFollowers(cursor, side, order);
           return true;
         }
       }
