@@ -413,6 +413,28 @@ class Parser {
     return phrase;
   }
 
+  // What a name's aside says: "room A (John's office)", "room D (5 by 4
+  // m)", "room D, 5 m x 4 m, and ...".
+  void ReadAside(Cursor& cursor, Phrase* name) {
+    if (cursor.Peek().text == "(") {
+      const size_t open = cursor.pos();
+      cursor.set_pos(open + 1);
+      if (!Size(cursor, *name)) {
+        cursor.set_pos(open + 1);
+        cursor.AcceptAny({"also known as", "aka", "also called", "known as", "called", "or"});
+        if (std::optional<Phrase> alias = ReadPlaceName(cursor)) {
+          name->aliases.push_back(alias->text);
+        }
+      }
+      while (!cursor.AtEnd() && cursor.Peek().text != ")") cursor.set_pos(cursor.pos() + 1);
+      if (!cursor.AtEnd()) cursor.set_pos(cursor.pos() + 1);
+      return;
+    }
+    const size_t before = cursor.pos();
+    cursor.SkipPunctuation();
+    if (!(cursor.Peek().is_number && Size(cursor, *name))) cursor.set_pos(before);
+  }
+
   // A list of place names: "the bathroom, and then room1, room2 and room3".
   std::vector<Phrase> ReadPlaceList(Cursor& cursor) {
     // Words that only say where in the list a name comes: "first room 1,
@@ -436,6 +458,7 @@ class Parser {
         }
       }
       ReadAliases(cursor, &name->aliases);
+      ReadAside(cursor, &*name);
       names.push_back(*name);
       {
         // "the kitchen, which is quite big, and the lab": a remark on one

@@ -5,6 +5,7 @@
 #include <set>
 
 #include "absl/strings/ascii.h"
+#include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 
 namespace hyselam::language {
@@ -248,12 +249,52 @@ bool IsAbbreviation(absl::string_view text, size_t dot) {
   return kWords.count(word) > 0 && dot + 1 < text.size() && text[dot + 1] == ' ';
 }
 
+// The next word after `from` (lower case), skipping spaces.
+std::string NextWord(absl::string_view text, size_t from) {
+  while (from < text.size() && (text[from] == ' ' || text[from] == '\t')) ++from;
+  size_t end = from;
+  while (end < text.size() && std::isalpha(static_cast<unsigned char>(text[end]))) ++end;
+  return absl::AsciiStrToLower(text.substr(from, end - from));
+}
+
+// A list marker ("1." or "2)") or a bullet ("-", "*") starts the line
+// after `from`.
+bool ListItemFollows(absl::string_view text, size_t from) {
+  while (from < text.size() && (text[from] == ' ' || text[from] == '\t' || text[from] == '\r')) {
+    ++from;
+  }
+  if (from >= text.size()) return false;
+  if (text[from] == '-' || text[from] == '*') return true;
+  if (absl::StartsWith(text.substr(from), "\xE2\x80\xA2")) return true;  // a bullet
+  size_t digits = from;
+  while (digits < text.size() && std::isdigit(static_cast<unsigned char>(text[digits]))) ++digits;
+  return digits > from && digits - from <= 2 && digits < text.size() &&
+         (text[digits] == '.' || text[digits] == ')');
+}
+
+Token Punctuation(char c, size_t at) {
+  Token token;
+  token.text = token.lower = std::string(1, c);
+  token.begin = static_cast<int>(at);
+  token.end = static_cast<int>(at + 1);
+  token.is_punctuation = true;
+  return token;
+}
+
 }  // namespace
 
 std::vector<Sentence> Tokenize(absl::string_view text) {
   std::vector<Sentence> sentences;
   Sentence current;
   current.begin = 0;
+  // Numbered lists: the number the next item marker ("1.", "2)") must have.
+  int next_marker = 1;
+  auto has_colon = [&] {
+    for (const Token& token : current.tokens) {
+      if (token.text == ":") return true;
+    }
+    return false;
+  };
   auto finish = [&](int end, bool question) {
     current.end = end;
     current.question = question;
@@ -301,13 +342,40 @@ std::vector<Sentence> Tokenize(absl::string_view text) {
       i = end;
       continue;
     }
+    // "1. the kitchen 2. the lab" or "1) ... 2) ...": an item marker is a
+    // comma between items, not the end of a sentence. The first item needs
+    // the start of the message, of a line or a colon before it.
+    if ((c == '.' || c == ')') && !current.tokens.empty() && current.tokens.back().is_number &&
+        current.tokens.back().value == next_marker &&
+        current.tokens.back().end == static_cast<int>(i) &&
+        (i + 1 >= text.size() || text[i + 1] == ' ' || text[i + 1] == '\n')) {
+      const Token& number = current.tokens.back();
+      const bool first_item =
+          current.tokens.size() == 1 || current.tokens[current.tokens.size() - 2].text == ":";
+      if (next_marker > 1 || first_item) {
+        current.tokens.pop_back();
+        if (!current.tokens.empty() && !current.tokens.back().is_punctuation) {
+          current.tokens.push_back(Punctuation(',', number.begin));
+        }
+        ++next_marker;
+        ++i;
+        continue;
+      }
+    }
     if (c == ',' || c == ':') {
-      Token token;
-      token.text = token.lower = std::string(1, static_cast<char>(c));
-      token.begin = static_cast<int>(i);
-      token.end = static_cast<int>(i + 1);
-      token.is_punctuation = true;
-      current.tokens.push_back(token);
+      current.tokens.push_back(Punctuation(static_cast<char>(c), i));
+    } else if (c == '(' || c == ')') {
+      // "room A (John's office)": read by the list rules.
+      current.tokens.push_back(Punctuation(static_cast<char>(c), i));
+    } else if (c == ';' && has_colon() &&
+               !std::set<std::string>{"left", "right", "on", "to", "at", "in", "behind",
+                                      "ahead", "straight", "opposite", "your", "front"}
+                    .count(NextWord(text, i + 1))) {
+      // "Left: the kitchen; the lab; the gym".
+      current.tokens.push_back(Punctuation(',', i));
+    } else if (c == '\n' && ListItemFollows(text, i + 1)) {
+      // One item per line.
+      current.tokens.push_back(Punctuation(',', i));
     } else if (c == '.' && IsAbbreviation(text, i)) {
       // "Dr. Smith": the dot is part of the title.
     } else if (c == '.' || c == '!' || c == '?' || c == ';' || c == '\n') {
