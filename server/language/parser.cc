@@ -235,6 +235,7 @@ struct Phrase {
   size_t begin = 0;  // token range
   size_t end = 0;
   std::vector<std::string> aliases;  // ", also known as ..." right after it
+  bool sized = false;                // a size right after it ("room D (5 x 4 m)")
 };
 
 // Tidies a place name: "room room3" -> "room3", "room i-109" -> "I-109",
@@ -284,6 +285,16 @@ class Parser {
       cursor.SkipPunctuation();
       cursor.Accept("and");
       cursor.Accept("also");
+      // Asides that open a clause and say nothing: "by the way, ...", "I
+      // think ...".
+      while (cursor.AcceptAny({"by the way", "i think that", "i think", "i believe that",
+                               "i believe", "i guess", "i suppose", "actually", "oh and", "oh",
+                               "so", "well", "ok so", "okay so", "anyway", "basically",
+                               "just so you know", "for your information", "fyi", "note that",
+                               "remember that", "keep in mind that", "please note that"})
+                 .size()) {
+        cursor.SkipPunctuation();
+      }
       if (cursor.AtEnd()) break;
       const size_t clause = cursor.pos();
       if (!ParseClause(cursor) || cursor.pos() == clause) {
@@ -389,6 +400,13 @@ class Parser {
         break;
       }
       if (words.empty() && token.is_number && !allow_number_start) break;
+      // "Room D 5x4 m", "room A 4 x 5 m": the size after a name.
+      if (!words.empty() && token.is_number &&
+          (cursor.Looking("x", 1) || cursor.Looking("by", 1) || cursor.Looking("m", 1) ||
+           cursor.Looking("meters", 1) || cursor.Looking("metres", 1) ||
+           cursor.Looking("square", 1) || cursor.Looking("m2", 1))) {
+        break;
+      }
       // "the room 204 is": a number right after a place word belongs to it.
       words.push_back(token.text);
       cursor.set_pos(cursor.pos() + 1);
@@ -419,7 +437,9 @@ class Parser {
     if (cursor.Peek().text == "(") {
       const size_t open = cursor.pos();
       cursor.set_pos(open + 1);
-      if (!Size(cursor, *name)) {
+      if (Size(cursor, *name)) {
+        name->sized = true;
+      } else {
         cursor.set_pos(open + 1);
         cursor.AcceptAny({"also known as", "aka", "also called", "known as", "called", "or"});
         if (std::optional<Phrase> alias = ReadPlaceName(cursor)) {
@@ -432,7 +452,11 @@ class Parser {
     }
     const size_t before = cursor.pos();
     cursor.SkipPunctuation();
-    if (!(cursor.Peek().is_number && Size(cursor, *name))) cursor.set_pos(before);
+    if (cursor.Peek().is_number && Size(cursor, *name)) {
+      name->sized = true;
+    } else {
+      cursor.set_pos(before);
+    }
   }
 
   // A list of place names: "the bathroom, and then room1, room2 and room3".
@@ -675,6 +699,7 @@ class Parser {
     const size_t start = cursor.pos();
     const int order = ReadOrdinal(cursor);
     if (order != 0 && (cursor.Looking("is") || cursor.Looking("on") || cursor.Looking("to") ||
+                       cursor.Looking("left") || cursor.Looking("right") ||
                        cursor.Peek().is_punctuation)) {
       return order;
     }
@@ -1024,6 +1049,15 @@ class Parser {
                            "opposite you", "facing you", "in front of the robot"})
              .empty()) {
       *direction = v1::DIRECTION_FRONT;
+      // "Opposite you on the right is the archive": the side says more.
+      Cursor probe = cursor;
+      probe.SkipPunctuation();
+      Direction side;
+      if (ReadDirection(probe, &side) &&
+          (side == v1::DIRECTION_LEFT || side == v1::DIRECTION_RIGHT)) {
+        *direction = side;
+        cursor.set_pos(probe.pos());
+      }
       return true;
     }
     if (!cursor.AcceptAny({"behind you", "at your back", "behind your back", "behind the robot",
@@ -1170,7 +1204,29 @@ class Parser {
       }
       cursor.set_pos(here);
     }
-    if (cursor.AcceptAny({"you are", "we are", "the robot is", "you stand", "you find yourself"})
+    {
+      // Notes: "Corridor.", "In corridor.", "You: corridor.", "Current
+      // location: hallway."
+      const size_t here = cursor.pos();
+      if (cursor.AcceptAny({"current location", "your location", "location", "you", "robot"})
+              .size()) {
+        if (cursor.Peek().text != ":") cursor.set_pos(here);
+        cursor.SkipPunctuation();
+      }
+      cursor.AcceptAny({"in the", "in", "on the", "at the"});
+      const std::string kind = cursor.AcceptAny({"corridor", "hallway", "hall", "passage"});
+      if (!kind.empty() && cursor.AtEnd()) {
+        RobotStatement statement;
+        statement.name = kind;
+        statement.span.set_begin(cursor.SpanBegin(start));
+        statement.span.set_end(cursor.SpanEnd(cursor.pos()));
+        robot_statements_.push_back(std::move(statement));
+        return true;
+      }
+      cursor.set_pos(here);
+    }
+    if (cursor.AcceptAny({"you are", "we are", "the robot is", "you stand", "you find yourself",
+                          "you stay", "you are standing", "you are now"})
             .empty()) {
       return false;
     }
@@ -1243,6 +1299,19 @@ class Parser {
   }
 
   bool Count(Cursor& cursor) {
+    // "8 rooms.", "3 rooms total", "rooms: 3".
+    if (cursor.Peek().is_number && (cursor.Looking("rooms", 1) || cursor.Looking("room", 1))) {
+      const size_t start = cursor.pos();
+      const double n = cursor.Peek().value;
+      cursor.set_pos(cursor.pos() + 2);
+      cursor.AcceptAny({"in total", "total", "altogether", "on this floor", "on the floor"});
+      if (cursor.AtEnd()) {
+        result_.mutable_description()->set_room_count(static_cast<int>(n));
+        described_ = true;
+        return true;
+      }
+      cursor.set_pos(start);
+    }
     if (cursor.AcceptAny({"there are"}).size()) {
       if (!cursor.Peek().is_number) return false;
       const double n = cursor.Peek().value;
@@ -1312,10 +1381,14 @@ class Parser {
       // the gym".
       cursor.SkipPunctuation();
       Direction direction = last_side_;
-      ReadDirection(cursor, &direction);
+      // "1st left: the server room".
+      if (cursor.Accept("left")) direction = v1::DIRECTION_LEFT;
+      else if (cursor.Accept("right")) direction = v1::DIRECTION_RIGHT;
+      else ReadDirection(cursor, &direction);
       if (direction == v1::DIRECTION_UNSPECIFIED) return false;
+      const bool colon = cursor.Peek().text == ":";
       cursor.SkipPunctuation();
-      if (cursor.AcceptAny({"is", "comes", "there is", "you have"}).empty()) return false;
+      if (cursor.AcceptAny({"is", "comes", "there is", "you have"}).empty() && !colon) return false;
       std::optional<Phrase> name = ReadPlaceName(cursor);
       if (!name) return false;
       SetDirection(Place(name->text, name->begin, name->end, cursor), direction, order);
@@ -1404,7 +1477,7 @@ class Parser {
                    .size()) {
       direction = v1::DIRECTION_RIGHT;
     } else if ((cursor.Looking("left") || cursor.Looking("right")) &&
-               cursor.Peek(1).text == ":") {
+               (cursor.Peek(1).text == ":" || cursor.Peek(1).text == ",")) {
       // "Left: the kitchen and the lab."
       direction = cursor.Peek().lower == "left" ? v1::DIRECTION_LEFT : v1::DIRECTION_RIGHT;
       cursor.set_pos(cursor.pos() + 1);
@@ -1420,6 +1493,8 @@ class Parser {
     cursor.AcceptAny({"from nearest to farthest", "from nearest to furthest",
                       "from the nearest to the farthest", "from near to far", "from here",
                       "starting from here", "starting here", "starting from the nearest",
+                      "as you go down the corridor", "as you walk down the corridor",
+                      "as you go down the hallway", "as you walk down the hallway",
                       "going down the corridor", "going down the hallway", "as you go down",
                       "as you go", "one after the other", "in order", "in this order"});
     cursor.SkipPunctuation();
@@ -2079,6 +2154,21 @@ class Parser {
     }
     AddConnection(second->text, first->text, ConnectionWord(relation), first->begin,
                   second->end, cursor);
+    // "First on your left is room E. Next to room E is the workshop": told
+    // walking along, the next door on that side.
+    if (const int known = FindPlace(first->text);
+        known >= 0 && (relation == "next to" || relation == "right next to" ||
+                       relation == "just next to" || relation == "beside")) {
+      const v1::HumanPlace& along = result_.description().places(known);
+      v1::HumanPlace* place = Place(second->text, second->begin, second->end, cursor);
+      if (place->direction() == v1::DIRECTION_UNSPECIFIED && along.order() > 0 &&
+          (along.direction() == v1::DIRECTION_LEFT || along.direction() == v1::DIRECTION_RIGHT)) {
+        const Direction side = along.direction();
+        const int order = along.order() + 1;
+        SetDirection(place, side, order);
+        NoteOrder(side, order);
+      }
+    }
     return true;
   }
 
@@ -2123,6 +2213,7 @@ class Parser {
     const Phrase& subject = subjects.front();
     bool said_something = false;
     for (const Phrase& name : subjects) {
+      said_something |= name.sized;
       if (name.aliases.empty()) continue;
       v1::HumanPlace* place = Place(name.text, name.begin, name.end, cursor);
       for (const std::string& alias : name.aliases) AddAlias(place, alias);
@@ -2163,10 +2254,25 @@ class Parser {
     }
     const size_t after_subject = cursor.pos();
     if (cursor.AcceptAny({"is", "are", "lies", "lie", "sits", "stands", "can be found"}).empty()) {
-      // Sizes and connections with other verbs.
+      // Sizes and connections with other verbs; "Lounge: 3 m x 6 m".
+      if (cursor.Peek().text == ":") cursor.SkipPunctuation();
       if (subjects.size() == 1 && Size(cursor, subject)) return true;
       cursor.set_pos(after_subject);
       if (subjects.size() == 1 && Connection(cursor, subject)) return true;
+      cursor.set_pos(after_subject);
+      // "The reception, also called the lab, has a cup on its table."
+      if (subjects.size() == 1 &&
+          (IsPlaceLike(subject.text) || FindPlace(subject.text) >= 0) &&
+          cursor.AcceptAny({"has got", "has", "contains", "holds"}).size() &&
+          ReadObjectGroups(cursor, subject.text)) {
+        return true;
+      }
+      cursor.set_pos(after_subject);
+      // Notes without a verb: "fridge in lab 3", "pen on the desk in the
+      // reception".
+      if (subjects.size() == 1 && !said_something && ObjectRelation(cursor, subject, start)) {
+        return true;
+      }
       cursor.set_pos(after_subject);
       return said_something;
     }
@@ -2179,6 +2285,12 @@ class Parser {
         cursor.AcceptAny({"door", "room", "one", "place", "office", "entrance"});
         Direction side = last_side_;
         const bool said_side = ReadDirection(cursor, &side);
+        // "Room C, also called the print room, is the first one": a place
+        // listed on its side already keeps it.
+        if (const int known = FindPlace(subject.text); !said_side && known >= 0 &&
+            result_.description().places(known).direction() != v1::DIRECTION_UNSPECIFIED) {
+          side = result_.description().places(known).direction();
+        }
         if (side != v1::DIRECTION_UNSPECIFIED && (said_side || last_side_ != v1::DIRECTION_UNSPECIFIED)) {
           SetDirection(Place(subject.text, subject.begin, subject.end, cursor), side, order);
           NoteOrder(side, order);
@@ -2208,12 +2320,35 @@ class Parser {
     if (Connection(cursor, subject)) return true;
     cursor.set_pos(after_verb);
     // "the pen is on the table", "the printer is next to the door of room A".
+    cursor.AcceptAny({"located", "situated", "kept", "stored", "placed", "sitting", "lying",
+                      "standing", "to be found", "always", "usually", "now"});
+    if (!said_something && ObjectRelation(cursor, subject, start)) return true;
+    // "Room A is Marta's office", "office 12 is also the print room": a
+    // place already described, said to be another name.
+    cursor.set_pos(after_verb);
+    cursor.Accept("also");
+    if (const int known = FindPlace(subject.text); known >= 0 && !IsDirectionAhead(cursor)) {
+      Cursor probe = cursor;
+      std::optional<Phrase> other = ReadPlaceName(probe);
+      if (other && (probe.AtEnd() || probe.Peek().is_punctuation) &&
+          !other->text.empty() && !probe.Looking("(")) {
+        AddAlias(result_.mutable_description()->mutable_places(known), other->text);
+        cursor.set_pos(probe.pos());
+        described_ = true;
+        return true;
+      }
+    }
+    cursor.set_pos(after_subject);
+    return said_something;
+  }
+
+  // An object said first and where it is: "the pen is on the table (in the
+  // reception)", "fridge in lab 3". `cursor` is at the relation.
+  bool ObjectRelation(Cursor& cursor, const Phrase& subject, size_t start) {
     RelationWord relation;
     std::string target;
     bool target_is_place = false;
-    cursor.AcceptAny({"located", "situated", "kept", "stored", "placed", "sitting", "lying",
-                      "standing", "to be found", "always", "usually", "now"});
-    if (!said_something && !IsPlaceLike(subject.text) &&
+    if (!IsPlaceLike(subject.text) &&
         place_index_.count(NameKey(subject.text)) == 0 && ReadRelation(cursor, &relation) &&
         ReadTarget(cursor, relation, &target, &target_is_place)) {
       Cursor object_cursor(cursor);
@@ -2234,8 +2369,7 @@ class Parser {
       AddObjectFacts({fact}, {}, relation, target, target_is_place, place);
       return true;
     }
-    cursor.set_pos(after_subject);
-    return said_something;
+    return false;
   }
 
   // "Room2 is 6 meters by 8 meters", "the lounge measures 3 by 6 m", "the
@@ -2260,7 +2394,25 @@ class Parser {
       place->set_area_m2(first);
     } else {
       cursor.AcceptAny(kUnits);
-      if (cursor.AcceptAny({"by", "x", "times", "*"}).empty()) return false;
+      // "4 metres long and 5 metres wide".
+      if (cursor.AcceptAny({"long", "wide", "deep"}).size()) {
+        cursor.SkipPunctuation();
+        cursor.AcceptAny({"and", "by"});
+        if (!cursor.Peek().is_number) return false;
+        const double second = cursor.Peek().value;
+        cursor.set_pos(cursor.pos() + 1);
+        cursor.AcceptAny(kUnits);
+        if (cursor.AcceptAny({"wide", "long", "deep"}).empty()) return false;
+        place = Place(subject.text, subject.begin, subject.end, cursor);
+        place->set_has_size(true);
+        place->set_width_m(first);
+        place->set_length_m(second);
+        place->set_area_m2(first * second);
+        place->set_size_approximate(approximate);
+        described_ = true;
+        return true;
+      }
+      if (cursor.AcceptAny({"by", "x", "times", "*", "for", "per"}).empty()) return false;
       if (!cursor.Peek().is_number) return false;
       const double second = cursor.Peek().value;
       cursor.set_pos(cursor.pos() + 1);

@@ -272,6 +272,33 @@ bool ListItemFollows(absl::string_view text, size_t from) {
          (text[digits] == '.' || text[digits] == ')');
 }
 
+// After a ';' in "Left: the kitchen; the lab; the gym": a bare name
+// (no colon, digit or verb before the next ';' or '.') is one more item.
+bool ListItemAfterSemicolon(absl::string_view text, size_t from) {
+  static const std::set<std::string> kNotAName = {
+      "is", "are", "aka", "has", "have", "known", "called", "on", "in", "at", "to", "there",
+      "x", "by", "left", "right", "behind", "ahead", "straight", "opposite", "your", "you",
+      "front", "of", "we", "with", "measures", "contains"};
+  size_t end = from;
+  while (end < text.size() && text[end] != ';' && text[end] != '.' && text[end] != '\n') {
+    if (text[end] == ':' || std::isdigit(static_cast<unsigned char>(text[end]))) return false;
+    ++end;
+  }
+  int words = 0;
+  for (size_t at = from; at < end;) {
+    const std::string word = NextWord(text, at);
+    if (word.empty()) {
+      ++at;
+      continue;
+    }
+    if (kNotAName.count(word)) return false;
+    ++words;
+    at = text.find_first_not_of(" \t", at);
+    at += word.size();
+  }
+  return words > 0 && words <= 5;
+}
+
 Token Punctuation(char c, size_t at) {
   Token token;
   token.text = token.lower = std::string(1, c);
@@ -364,13 +391,15 @@ std::vector<Sentence> Tokenize(absl::string_view text) {
     }
     if (c == ',' || c == ':') {
       current.tokens.push_back(Punctuation(static_cast<char>(c), i));
+      // A colon may open a new numbered list.
+      if (c == ':') next_marker = 1;
+    } else if (c == '=') {
+      // "Room A = John's office".
+      AddWord("aka", static_cast<int>(i), static_cast<int>(i + 1), &current.tokens);
     } else if (c == '(' || c == ')') {
       // "room A (John's office)": read by the list rules.
       current.tokens.push_back(Punctuation(static_cast<char>(c), i));
-    } else if (c == ';' && has_colon() &&
-               !std::set<std::string>{"left", "right", "on", "to", "at", "in", "behind",
-                                      "ahead", "straight", "opposite", "your", "front"}
-                    .count(NextWord(text, i + 1))) {
+    } else if (c == ';' && has_colon() && ListItemAfterSemicolon(text, i + 1)) {
       // "Left: the kitchen; the lab; the gym".
       current.tokens.push_back(Punctuation(',', i));
     } else if (c == '\n' && ListItemFollows(text, i + 1)) {
