@@ -297,7 +297,7 @@ const Case kCases[] = {
     {"Hi! This is the corridor. Rooms on your left: 101, 102 and 103. Rooms on your right: 104 and 105.",
      "description { places { name: \"101\" direction: DIRECTION_LEFT order: 1 } places { name: \"102\" direction: DIRECTION_LEFT order: 2 } places { name: \"103\" direction: DIRECTION_LEFT order: 3 } places { name: \"104\" direction: DIRECTION_RIGHT order: 1 } places { name: \"105\" direction: DIRECTION_RIGHT order: 2 } places { name: \"corridor\" kind: \"corridor\" robot_is_here: true } robot_place: \"corridor\" } sentences: 3"},
     {"The first room on the left is the lab. Next to the lab is the library.",
-     "description { places { name: \"lab\" kind: \"lab\" direction: DIRECTION_LEFT order: 1 } places { name: \"library\" kind: \"library\" } connections { place_a: \"library\" place_b: \"lab\" relation: \"next to\" } } sentences: 2"},
+     "description { places { name: \"lab\" kind: \"lab\" direction: DIRECTION_LEFT order: 1 } places { name: \"library\" kind: \"library\" direction: DIRECTION_LEFT order: 2 } connections { place_a: \"library\" place_b: \"lab\" relation: \"next to\" } } sentences: 2"},
     {"Next to the table is a chair.",
      "objects { object: \"chair\" type: \"chair\" count: 1 relation: RELATION_NEXT_TO target: \"table\" } sentences: 1"},
     {"Across from the kitchen is room 4.",
