@@ -291,7 +291,13 @@ class Parser {
                                "i believe", "i guess", "i suppose", "actually", "oh and", "oh",
                                "so", "well", "ok so", "okay so", "anyway", "basically",
                                "just so you know", "for your information", "fyi", "note that",
-                               "remember that", "keep in mind that", "please note that"})
+                               "remember that", "keep in mind that", "please note that",
+                               "as you go down the corridor", "as you go down the hallway",
+                               "as you walk down the corridor", "as you walk down the hallway",
+                               "going down the corridor", "going down the hallway",
+                               "looking down the corridor", "looking down it",
+                               "let me tell you about the doors", "let me tell you",
+                               "here is the layout", "here is how it is"})
                  .size()) {
         cursor.SkipPunctuation();
       }
@@ -476,7 +482,8 @@ class Parser {
         cursor.set_pos(before);
         break;
       }
-      for (absl::string_view trailing : {" first", " firstly", " last", " lastly"}) {
+      for (absl::string_view trailing :
+           {" first", " firstly", " last", " lastly", " at the end", " at the very end"}) {
         if (name->text.size() > trailing.size() + 1 && absl::EndsWith(name->text, trailing)) {
           name->text.resize(name->text.size() - trailing.size());
         }
@@ -700,6 +707,7 @@ class Parser {
     const int order = ReadOrdinal(cursor);
     if (order != 0 && (cursor.Looking("is") || cursor.Looking("on") || cursor.Looking("to") ||
                        cursor.Looking("left") || cursor.Looking("right") ||
+                       cursor.Looking("door") || cursor.Looking("room") ||
                        cursor.Peek().is_punctuation)) {
       return order;
     }
@@ -1131,7 +1139,9 @@ class Parser {
   // The verb phrases that give a place another name: "room A is also
   // known as John's office", "... is referred to as", "... goes by".
   static absl::Span<const absl::string_view> AliasPhrases() {
-    static constexpr absl::string_view kPhrases[] = {"is also known as", "is also called", "is known as", "is called",
+    static constexpr absl::string_view kPhrases[] = {
+            "is known also as", "is called also", "is named also", "is also known as",
+            "is also called", "is known as", "is called",
             "is also named", "is named", "is also referred to as", "is referred to as",
             "is sometimes called", "is sometimes known as", "is otherwise known as",
             "is often called", "is usually called", "is commonly called", "also goes by",
@@ -1325,18 +1335,21 @@ class Parser {
       described_ = true;
       return true;
     }
+    cursor.AcceptAny({"in", "on"});
     cursor.AcceptAny({"this", "the", "our"});
     if (cursor.AcceptAny({"floor", "house", "building", "flat", "apartment", "level", "storey",
                           "story", "place", "office", "home", "area", "department", "wing"})
             .empty()) {
       return false;
     }
-    if (cursor.AcceptAny({"is divided into", "is split into", "is made of", "is made up of",
-                          "consists of", "contains", "has", "is composed of", "has got",
+    if (cursor.AcceptAny({"is divided into", "is divided in", "is split into", "is split in",
+                          "is made of", "is made up of", "consists of", "contains", "has",
+                          "have", "is composed of", "has got", "layout", "are",
                           "is organised in", "is organized in", "comprises"})
             .empty()) {
       return false;
     }
+    cursor.SkipPunctuation();
     cursor.AcceptAny({"exactly", "about", "only"});
     if (!cursor.Peek().is_number) return false;
     const double n = cursor.Peek().value;
@@ -1381,7 +1394,8 @@ class Parser {
       // the gym".
       cursor.SkipPunctuation();
       Direction direction = last_side_;
-      // "1st left: the server room".
+      // "1st left: the server room", "first door at your left is ...".
+      cursor.AcceptAny({"door", "room"});
       if (cursor.Accept("left")) direction = v1::DIRECTION_LEFT;
       else if (cursor.Accept("right")) direction = v1::DIRECTION_RIGHT;
       else ReadDirection(cursor, &direction);
@@ -1456,16 +1470,17 @@ class Parser {
   bool Directions(Cursor& cursor) {
     Direction direction;
     // "further down on the left is room 9": the side's list goes on.
-    const bool continued = !cursor.AcceptAny({"further down", "further along", "further on",
-                                              "farther down", "farther along", "beyond that",
-                                              "after that", "then", "next", "and then"})
-                                .empty();
     // "beyond it is the lab": the last side's list goes on.
     const bool after_it = !cursor.AcceptAny({"and beyond it", "beyond it", "and after it",
                                              "after it", "and past it", "past it",
                                              "and next to it", "next to it", "and beyond that",
                                              "beyond that one", "after that one"})
                                .empty();
+    const bool continued = !after_it &&
+                           !cursor.AcceptAny({"further down", "further along", "further on",
+                                              "farther down", "farther along", "beyond that",
+                                              "after that", "then", "next", "and then"})
+                                .empty();
     if (after_it) {
       direction = last_side_;
       if (direction == v1::DIRECTION_UNSPECIFIED) return false;
@@ -1486,17 +1501,20 @@ class Parser {
       // "Your left has the kitchen and the lab."
       direction = cursor.Peek(1).lower == "left" ? v1::DIRECTION_LEFT : v1::DIRECTION_RIGHT;
       cursor.set_pos(cursor.pos() + 3);
+    } else if (last_side_ != v1::DIRECTION_UNSPECIFIED && last_side_ != v1::DIRECTION_FRONT &&
+               last_side_ != v1::DIRECTION_BEHIND &&
+               !cursor.Looking("opposite you") &&
+               cursor.AcceptAny({"on the other side of the corridor", "on the other side",
+                                 "on the opposite side", "across the corridor", "across the hall",
+                                 "across the hallway", "directly opposite", "opposite"})
+                   .size()) {
+      // "On the other side, ...": the side opposite the one just listed.
+      direction = last_side_ == v1::DIRECTION_LEFT ? v1::DIRECTION_RIGHT : v1::DIRECTION_LEFT;
     } else if (!ReadSideHeading(cursor, &direction) && !ReadDirection(cursor, &direction)) {
       return false;
     }
     cursor.SkipPunctuation();
-    cursor.AcceptAny({"from nearest to farthest", "from nearest to furthest",
-                      "from the nearest to the farthest", "from near to far", "from here",
-                      "starting from here", "starting here", "starting from the nearest",
-                      "as you go down the corridor", "as you walk down the corridor",
-                      "as you go down the hallway", "as you walk down the hallway",
-                      "going down the corridor", "going down the hallway", "as you go down",
-                      "as you go", "one after the other", "in order", "in this order"});
+    cursor.AcceptAny(InOrderPhrases());
     cursor.SkipPunctuation();
     // "On your left, the first door is the lab": the ordinal's own rule,
     // on this side.
@@ -1529,7 +1547,7 @@ class Parser {
                       "you will have", "comes", "come", "you will pass", "you pass",
                       "you will come to", "you will come across", "you will reach",
                       "you will get to", "you will notice", "you can also find", "has", "have",
-                      "contains"});
+                      "contains", "it is", "they are", "there you have"});
     cursor.SkipPunctuation();
     // "there are three: A, B and C": the number counts the list.
     if (cursor.Peek().is_number && cursor.Peek(1).is_punctuation) {
@@ -1579,6 +1597,25 @@ class Parser {
                     names.back().end, cursor);
     }
     return true;
+  }
+
+  // What may stand between a side and its list: "on your left, from
+  // nearest to farthest: ...".
+  static absl::Span<const absl::string_view> InOrderPhrases() {
+    static constexpr absl::string_view kPhrases[] = {
+        "from nearest to farthest", "from nearest to furthest",
+        "from the nearest to the farthest", "from near to far", "from first to last",
+        "starting from here", "starting here", "starting from the nearest",
+        "as you go down the corridor", "as you walk down the corridor",
+        "as you go down the hallway", "as you walk down the hallway",
+        "going down the corridor", "going down the hallway", "as you go down", "as you go",
+        "one after the other", "one after another", "in order from your position",
+        "in order from where you are", "in order from here", "from your position",
+        "from where you are", "from where you stand", "from here", "nearest first",
+        "closest first", "starting with the nearest", "starting with the closest",
+        "in sequence", "first to last", "first to fourth", "first to third", "first to second",
+        "in order", "in this order"};
+    return kPhrases;
   }
 
   // A side said as a heading: "Left side: ...", "the left side has ...",
@@ -1655,12 +1692,13 @@ class Parser {
     const bool colon = cursor.Peek().text == ":";
     cursor.SkipPunctuation();
     if (!there) {
+      const bool comma = cursor.At(cursor.pos() - 1).text == ",";
       if (cursor.AcceptAny({"are", "is", "open into", "open onto", "open to", "lead to",
                             "lead into", "belong to", "are for", "go to", "goes to", "leads to",
                             "leads into", "opens to", "opens into", "opens onto", "belongs to",
                             "is for"})
               .empty() &&
-          !colon) {
+          !colon && !comma) {
         return false;
       }
     } else {
@@ -1668,7 +1706,7 @@ class Parser {
     }
     cursor.SkipPunctuation();
     cursor.AcceptAny({"only", "just"});
-    cursor.AcceptAny({"in order", "from first to last", "in this order", "one after another"});
+    cursor.AcceptAny(InOrderPhrases());
     cursor.SkipPunctuation();
     std::vector<Phrase> names = ReadPlaceList(cursor);
     if (names.empty()) return false;
@@ -2015,16 +2053,24 @@ class Parser {
   bool AfterComes(Cursor& cursor) {
     const size_t start = cursor.pos();
     std::optional<Phrase> earlier, later;
+    std::vector<Phrase> more;
     if (cursor.AcceptAny({"right after", "just after", "after", "past", "beyond"}).size()) {
       earlier = ReadPlaceName(cursor);
+      Direction side;
+      ReadDirection(cursor, &side);  // "after room 204 on the right come ..."
       cursor.SkipPunctuation();
-      if (!earlier || cursor.AcceptAny({"comes", "there is", "is", "you have", "you will find",
-                                        "you find", "we have", "you get to", "you reach"})
+      if (!earlier || cursor.AcceptAny({"comes", "come", "there is", "there are", "is", "are",
+                                        "you have", "you will find", "you find", "we have",
+                                        "you get to", "you reach"})
                           .empty()) {
         cursor.set_pos(start);
         return false;
       }
-      later = ReadPlaceName(cursor);
+      more = ReadPlaceList(cursor);
+      if (!more.empty()) {
+        later = more.front();
+        more.erase(more.begin());
+      }
     } else {
       later = ReadPlaceName(cursor);
       if (!later || cursor.AcceptAny({"comes right after", "comes just after", "comes after",
@@ -2035,7 +2081,20 @@ class Parser {
         cursor.set_pos(start);
         return false;
       }
-      earlier = ReadPlaceName(cursor);
+      if (cursor.AcceptAny({"it", "that one", "that"}).size() && last_mentioned_ >= 0) {
+        earlier.emplace();
+        earlier->text = result_.description().places(last_mentioned_).name();
+      } else {
+        earlier = ReadPlaceName(cursor);
+      }
+      // "The living room comes after it, then room A, then I-109".
+      const size_t after_earlier = cursor.pos();
+      cursor.SkipPunctuation();
+      if (cursor.AcceptAny({"then", "followed by", "and then"}).size()) {
+        more = ReadPlaceList(cursor);
+      } else {
+        cursor.set_pos(after_earlier);
+      }
     }
     const int known = earlier ? FindPlace(earlier->text) : -1;
     if (!later || known < 0) {
@@ -2051,6 +2110,7 @@ class Parser {
     const int order = before.order() > 0 ? before.order() + 1 : 0;
     SetDirection(Place(later->text, later->begin, later->end, cursor), side, order);
     NoteOrder(side, order);
+    if (order > 0 && !more.empty()) AddSideList(more, side, order, cursor);
     return true;
   }
 
@@ -2375,7 +2435,11 @@ class Parser {
   // "Room2 is 6 meters by 8 meters", "the lounge measures 3 by 6 m", "the
   // hall has about 30 square meters".
   bool Size(Cursor& cursor, const Phrase& subject) {
-    cursor.AcceptAny({"measures", "measuring", "has a size of", "is", "has", "covers", "of"});
+    cursor.AcceptAny({"measures", "measure", "measuring", "has a size of", "have a size of",
+                      "is", "are", "has", "have", "covers", "of"});
+    cursor.AcceptAny({"big", "large", "small", "quite big", "quite small", "quite large"});
+    cursor.SkipPunctuation();
+    cursor.AcceptAny({"a", "an"});
     bool approximate = !cursor.AcceptAny({"about", "around", "roughly", "approximately",
                                           "nearly", "almost", "more or less", "some"})
                             .empty();
@@ -2423,7 +2487,9 @@ class Parser {
       place->set_length_m(second);
       place->set_area_m2(first * second);
     }
-    cursor.AcceptAny({"in size", "big", "large", "wide", "in area", "approximately", "or so"});
+    cursor.AcceptAny({"room", "office", "space", "area"});
+    cursor.AcceptAny({"in size", "big", "large", "wide", "in area", "approximately", "or so",
+                      "give or take", "more or less", "or thereabouts", "roughly"});
     place->set_size_approximate(approximate);
     described_ = true;
     return true;

@@ -187,7 +187,11 @@ void ExpandIsAfterNames(std::vector<Token>* tokens) {
     const bool is_s = n > 2 && token.lower.compare(n - 2, 2, "'s") == 0 && next != nullptr &&
                       !next->is_punctuation;
     const bool got = is_s && next->lower == "got";
-    if (!is_s || !(got || next->is_number || kAfterIs.count(next->lower) > 0)) {
+    // "the second's room E": after an ordinal it is always "is".
+    static const std::set<std::string> kOrdinals = {"first's", "second's", "third's",
+                                                    "fourth's", "fifth's", "last's", "next's"};
+    if (!is_s || !(got || next->is_number || kAfterIs.count(next->lower) > 0 ||
+                   kOrdinals.count(token.lower) > 0)) {
       out.push_back(token);
       continue;
     }
@@ -377,8 +381,11 @@ std::vector<Sentence> Tokenize(absl::string_view text) {
         current.tokens.back().end == static_cast<int>(i) &&
         (i + 1 >= text.size() || text[i + 1] == ' ' || text[i + 1] == '\n')) {
       const Token& number = current.tokens.back();
+      // Before the marker: the start, a colon, or a line break after one.
+      const size_t n = current.tokens.size();
       const bool first_item =
-          current.tokens.size() == 1 || current.tokens[current.tokens.size() - 2].text == ":";
+          n == 1 || current.tokens[n - 2].text == ":" ||
+          (n >= 3 && current.tokens[n - 2].text == "," && current.tokens[n - 3].text == ":");
       if (next_marker > 1 || first_item) {
         current.tokens.pop_back();
         if (!current.tokens.empty() && !current.tokens.back().is_punctuation) {
