@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <tuple>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -79,18 +80,30 @@ absl::StatusOr<DescriptionMerge> MergeDescription(const MapSnapshot& snapshot,
   merge::MergeProblem problem;
   std::vector<const v1::Place*> places;
   std::map<std::string, int> index_of;
+  // In the order of their positions, not of their (random) ids, so that a
+  // tie between two answers is broken the same way on every run.
   for (const auto& [id, place] : snapshot.places()) {
-    if (place.kind() == v1::PLACE_KIND_VIRTUAL) continue;
-    index_of[id] = static_cast<int>(places.size());
-    places.push_back(&place);
-    problem.mt.push_back({id, place.area(), ToVec2(place.center()),
-                          place.kind() == v1::PLACE_KIND_CORRIDOR});
+    if (place.kind() != v1::PLACE_KIND_VIRTUAL) places.push_back(&place);
+  }
+  std::sort(places.begin(), places.end(), [](const v1::Place* a, const v1::Place* b) {
+    return std::make_tuple(a->center().x(), a->center().y(), a->area(), a->id()) <
+           std::make_tuple(b->center().x(), b->center().y(), b->area(), b->id());
+  });
+  for (const v1::Place* place : places) {
+    index_of[place->id()] = static_cast<int>(problem.mt.size());
+    problem.mt.push_back({place->id(), place->area(), ToVec2(place->center()),
+                          place->kind() == v1::PLACE_KIND_CORRIDOR});
   }
   for (const auto& [id, connection] : snapshot.connections()) {
     auto a = index_of.find(connection.place_a()), b = index_of.find(connection.place_b());
     if (a == index_of.end() || b == index_of.end()) continue;
     problem.mt_edges.push_back({a->second, b->second, ToVec2(connection.door().center())});
   }
+  std::sort(problem.mt_edges.begin(), problem.mt_edges.end(),
+            [](const merge::MtEdge& x, const merge::MtEdge& y) {
+              return std::make_tuple(x.a, x.b, x.door.x, x.door.y) <
+                     std::make_tuple(y.a, y.b, y.door.x, y.door.y);
+            });
   if (problem.mt.empty()) {
     return absl::FailedPreconditionError(
         "the map has no places yet: upload its gridmap before describing it");
