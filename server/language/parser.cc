@@ -236,6 +236,7 @@ struct Phrase {
   size_t end = 0;
   std::vector<std::string> aliases;  // ", also known as ..." right after it
   bool sized = false;                // a size right after it ("room D (5 x 4 m)")
+  bool last = false;                 // "... and the last one is X" in a list
 };
 
 // Tidies a place name: "room room3" -> "room3", "room i-109" -> "I-109",
@@ -476,12 +477,21 @@ class Parser {
     std::vector<Phrase> names;
     while (true) {
       const size_t before = cursor.pos();
-      if (!cursor.AcceptAny(kSequence).empty()) cursor.SkipPunctuation();
+      // "..., then room A, and the last one is I-109".
+      const bool last =
+          !names.empty() &&
+          !cursor.AcceptAny({"the last one is", "the last room is", "the last door is",
+                             "the last is", "the one at the end is", "the room at the end is",
+                             "the door at the end is", "at the end there is", "at the end is",
+                             "last of all", "the last one", "the very last one is"})
+               .empty();
+      if (!last && !cursor.AcceptAny(kSequence).empty()) cursor.SkipPunctuation();
       std::optional<Phrase> name = ReadPlaceName(cursor);
       if (!name) {
         cursor.set_pos(before);
         break;
       }
+      name->last = last;
       for (absl::string_view trailing :
            {" first", " firstly", " last", " lastly", " at the end", " at the very end"}) {
         if (name->text.size() > trailing.size() + 1 && absl::EndsWith(name->text, trailing)) {
@@ -1655,7 +1665,7 @@ class Parser {
     int order = before;
     for (const Phrase& name : names) {
       v1::HumanPlace* place = Place(name.text, name.begin, name.end, cursor);
-      SetDirection(place, direction, ++order);
+      SetDirection(place, direction, name.last ? -1 : ++order);
       for (const std::string& alias : name.aliases) AddAlias(place, alias);
     }
     last_side_ = direction;
@@ -2216,18 +2226,31 @@ class Parser {
                   second->end, cursor);
     // "First on your left is room E. Next to room E is the workshop": told
     // walking along, the next door on that side.
-    if (const int known = FindPlace(first->text);
-        known >= 0 && (relation == "next to" || relation == "right next to" ||
-                       relation == "just next to" || relation == "beside")) {
-      const v1::HumanPlace& along = result_.description().places(known);
-      v1::HumanPlace* place = Place(second->text, second->begin, second->end, cursor);
-      if (place->direction() == v1::DIRECTION_UNSPECIFIED && along.order() > 0 &&
-          (along.direction() == v1::DIRECTION_LEFT || along.direction() == v1::DIRECTION_RIGHT)) {
-        const Direction side = along.direction();
-        const int order = along.order() + 1;
+    const int known = FindPlace(first->text);
+    if (known < 0) return true;
+    v1::HumanPlace* along = result_.mutable_description()->mutable_places(known);
+    v1::HumanPlace* place = Place(second->text, second->begin, second->end, cursor);
+    const bool sided =
+        along->direction() == v1::DIRECTION_LEFT || along->direction() == v1::DIRECTION_RIGHT;
+    if (place->direction() != v1::DIRECTION_UNSPECIFIED || !sided) return true;
+    if (relation == "next to" || relation == "right next to" || relation == "just next to" ||
+        relation == "beside") {
+      // Said without an order, the first one comes first.
+      if (along->order() == 0 && last_order_on_[along->direction()] == 0) {
+        along->set_order(1);
+        last_order_on_[along->direction()] = 1;
+      }
+      if (along->order() > 0) {
+        const Direction side = along->direction();
+        const int order = along->order() + 1;
         SetDirection(place, side, order);
         NoteOrder(side, order);
       }
+    } else if (relation == "opposite" || relation == "opposite to" || relation == "across from") {
+      // Across the corridor: the other side, at about the same place.
+      SetDirection(place, along->direction() == v1::DIRECTION_LEFT ? v1::DIRECTION_RIGHT
+                                                                   : v1::DIRECTION_LEFT,
+                   0);
     }
     return true;
   }
@@ -2360,6 +2383,18 @@ class Parser {
       }
       cursor.set_pos(after_verb);
     }
+    // "Room C is the door on your right": a side without a position.
+    if (subjects.size() == 1 && cursor.Accept("the") &&
+        cursor.AcceptAny({"door", "room", "one", "office"}).size()) {
+      Direction side;
+      if (ReadDirection(cursor, &side) && side != v1::DIRECTION_UNSPECIFIED) {
+        last_placed_ = Place(subject.text, subject.begin, subject.end, cursor);
+        SetDirection(last_placed_, side, 0);
+        last_side_ = side;
+        return true;
+      }
+    }
+    cursor.set_pos(after_verb);
     // "X is on your left" / "X and Y are to the right".
     Direction direction;
     cursor.AcceptAny({"located", "situated"});

@@ -189,7 +189,8 @@ void ExpandIsAfterNames(std::vector<Token>* tokens) {
     const bool got = is_s && next->lower == "got";
     // "the second's room E": after an ordinal it is always "is".
     static const std::set<std::string> kOrdinals = {"first's", "second's", "third's",
-                                                    "fourth's", "fifth's", "last's", "next's"};
+                                                    "fourth's", "fifth's", "last's", "next's",
+                                                    "door's", "one's"};
     if (!is_s || !(got || next->is_number || kAfterIs.count(next->lower) > 0 ||
                    kOrdinals.count(token.lower) > 0)) {
       out.push_back(token);
