@@ -32,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "hyselam/v1/conversation_service.pb.h"
 #include "hyselam/v1/map_service.pb.h"
@@ -167,9 +168,11 @@ int main(int argc, char** argv) {
     style_right[style] += floor_right;
     const auto where = hy({"ask", map, "--robot", "r1", "where is the " + description.object + "?"});
     ++objects;
-    const bool object_ok = where.exit_code == 0 &&
-                           where.out.find(StripArticle(description.object_room)) !=
-                               std::string::npos;
+    // Names are kept as said ("Office 7" from a list, "office 7" later).
+    const bool object_ok =
+        where.exit_code == 0 &&
+        absl::AsciiStrToLower(where.out).find(
+            absl::AsciiStrToLower(StripArticle(description.object_room))) != std::string::npos;
     objects_right += object_ok ? 1 : 0;
     if (floor_right < n || !object_ok || verbose) {
       std::printf("floor %d (seed %u, style %d, %s, %d+%d rooms, %d openings, %d places, corridor %.2f m%s%s%s): "

@@ -277,16 +277,17 @@ bool ListItemFollows(absl::string_view text, size_t from) {
          (text[digits] == '.' || text[digits] == ')');
 }
 
-// After a ';' in "Left: the kitchen; the lab; the gym": a bare name
-// (no colon, digit or verb before the next ';' or '.') is one more item.
+// After a ';' in "Left: the kitchen; the lab; lab 3": a bare name (no
+// colon, verb or unit before the next ';' or '.') is one more item.
 bool ListItemAfterSemicolon(absl::string_view text, size_t from) {
   static const std::set<std::string> kNotAName = {
       "is", "are", "aka", "has", "have", "known", "called", "on", "in", "at", "to", "there",
       "x", "by", "left", "right", "behind", "ahead", "straight", "opposite", "your", "you",
-      "front", "of", "we", "with", "measures", "contains"};
+      "front", "of", "we", "with", "measures", "contains", "m", "meters", "metres", "meter",
+      "metre", "square", "sqm", "m2"};
   size_t end = from;
   while (end < text.size() && text[end] != ';' && text[end] != '.' && text[end] != '\n') {
-    if (text[end] == ':' || std::isdigit(static_cast<unsigned char>(text[end]))) return false;
+    if (text[end] == ':') return false;
     ++end;
   }
   int words = 0;

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "absl/strings/str_format.h"
 
 namespace hyselam::testing {
@@ -48,7 +49,7 @@ const char* kNumbers[] = {"zero", "one", "two", "three", "four", "five", "six", 
 
 }  // namespace
 
-int DescriptionStyles() { return 5; }
+int DescriptionStyles() { return 8; }
 
 FloorDescription DescribeFloor(const SyntheticFloor& floor, uint32_t seed, int style,
                                bool reversed) {
@@ -128,18 +129,64 @@ FloorDescription DescribeFloor(const SyntheticFloor& floor, uint32_t seed, int s
         absl::StrAppend(&text, " On the right-hand side there is ", List(said(right), " and then "), ".");
       }
       break;
-    default:  // right before left, colons
+    case 4:  // right before left, colons
       text = absl::StrCat("You are in ", corridor_phrase, ".");
       if (!right.empty()) absl::StrAppend(&text, " To your right: ", List(said(right), " and "), ".");
       if (!left.empty()) absl::StrAppend(&text, " To your left: ", List(said(left), " and "), ".");
+      break;
+    case 5:  // side headings, semicolons, "the right side has"
+      text = absl::StrCat("You're in ", corridor_phrase, ".");
+      if (!left.empty()) absl::StrAppend(&text, " Left side: ", absl::StrJoin(said(left), "; "), ".");
+      if (!right.empty()) {
+        absl::StrAppend(&text, " The right side has ", List(said(right), " and "), ".");
+      }
+      break;
+    case 6:  // ordinals with "the last one", "there's X on your right, followed by"
+      text = absl::StrCat("This is ", corridor_phrase, ".");
+      if (!left.empty()) {
+        absl::StrAppend(&text, " On your left, the first door is ", out.rooms[left[0]].name);
+        for (size_t k = 1; k < left.size(); ++k) {
+          const bool last = k + 1 == left.size() && k >= 2;
+          absl::StrAppend(&text, last ? ", and the last one is " : absl::StrCat(", the ", kOrdinals[k], " is "),
+                          out.rooms[left[k]].name);
+        }
+        absl::StrAppend(&text, ".");
+      }
+      if (!right.empty()) {
+        std::vector<std::string> rest = said(right);
+        rest.erase(rest.begin());
+        absl::StrAppend(&text, " There's ", out.rooms[right[0]].name, " on your right",
+                        rest.empty() ? "" : ", followed by " + List(rest, " and "), ".");
+      }
+      break;
+    default:  // numbered and bulleted lines
+      text = absl::StrCat("Robot, you are in ", corridor_phrase, ".");
+      if (!left.empty()) {
+        absl::StrAppend(&text, "\nRooms on the left, from nearest to farthest:");
+        for (size_t k = 0; k < left.size(); ++k) {
+          absl::StrAppend(&text, "\n", k + 1, ". ", Capital(out.rooms[left[k]].name));
+        }
+      }
+      if (!right.empty()) {
+        absl::StrAppend(&text, "\nRooms on the right:");
+        for (int i : right) absl::StrAppend(&text, "\n- ", Capital(out.rooms[i].name));
+      }
+      absl::StrAppend(&text, "\n");
       break;
   }
 
   // An alias, a size, an object.
   const int aliased = static_cast<int>(random() % floor.rooms.size());
   out.rooms[aliased].alias = Aliases()[random() % Aliases().size()];
-  absl::StrAppend(&text, " ", Capital(out.rooms[aliased].name), " is also known as ",
-                  out.rooms[aliased].alias, ".");
+  if (style == 5) {
+    absl::StrAppend(&text, " We call ", out.rooms[aliased].name, " ", out.rooms[aliased].alias, ".");
+  } else if (style == 6) {
+    absl::StrAppend(&text, " ", Capital(out.rooms[aliased].alias), " is another name for ",
+                    out.rooms[aliased].name, ".");
+  } else {
+    absl::StrAppend(&text, " ", Capital(out.rooms[aliased].name), " is also known as ",
+                    out.rooms[aliased].alias, ".");
+  }
   const int sized = static_cast<int>(random() % floor.rooms.size());
   const Rect& room = floor.rooms[sized];
   if (style % 2 == 0) {
@@ -155,7 +202,13 @@ FloorDescription DescribeFloor(const SyntheticFloor& floor, uint32_t seed, int s
   const int holder = static_cast<int>(random() % floor.rooms.size());
   out.object = style % 2 == 0 ? "pen" : "laptop";
   out.object_room = out.rooms[holder].name;
-  if (style % 2 == 0) {
+  if (style == 5) {
+    absl::StrAppend(&text, " ", Capital(out.rooms[holder].name), " has a ", out.object,
+                    " on its table.");
+  } else if (style == 6) {
+    absl::StrAppend(&text, " I left a ", out.object, " on the desk in ", out.rooms[holder].name,
+                    ".");
+  } else if (style % 2 == 0) {
     absl::StrAppend(&text, " In ", out.rooms[holder].name, " there is a pen on the desk.");
   } else {
     absl::StrAppend(&text, " There is a laptop on the table in ", out.rooms[holder].name, ".");
