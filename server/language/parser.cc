@@ -438,6 +438,24 @@ class Parser {
     return phrase;
   }
 
+  static bool IsCountPhrase(const std::string& text) {
+    std::vector<std::string> words =
+        absl::StrSplit(absl::AsciiStrToLower(text), ' ', absl::SkipEmpty());
+    if (words.empty() || words.size() > 4) return false;
+    static const std::set<std::string> kNouns = {"room", "rooms", "door", "doors", "office",
+                                                 "offices", "place", "places", "one", "ones"};
+    static const std::set<std::string> kCounts = {
+        "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten",
+        "single", "only", "just", "a", "more", "other", "few", "several", "many", "some"};
+    if (!kNouns.count(words.back())) return false;
+    words.pop_back();
+    if (words.empty()) return false;
+    for (const std::string& word : words) {
+      if (!kCounts.count(word) && !std::isdigit(static_cast<unsigned char>(word[0]))) return false;
+    }
+    return true;
+  }
+
   // What a name's aside says: "room A (John's office)", "room D (5 by 4
   // m)", "room D, 5 m x 4 m, and ...".
   void ReadAside(Cursor& cursor, Phrase* name) {
@@ -492,6 +510,19 @@ class Parser {
         break;
       }
       name->last = last;
+      // "There are two rooms on the right", "a single door, room D": a
+      // count, not a name.
+      if (IsCountPhrase(name->text)) {
+        const size_t after_count = cursor.pos();
+        cursor.SkipPunctuation();
+        cursor.AcceptAny({"namely", "which is", "which are", "that is", "called"});
+        cursor.SkipPunctuation();
+        if (cursor.AtEnd() || cursor.pos() == after_count) {
+          cursor.set_pos(after_count);
+          break;
+        }
+        continue;
+      }
       for (absl::string_view trailing :
            {" first", " firstly", " last", " lastly", " at the end", " at the very end"}) {
         if (name->text.size() > trailing.size() + 1 && absl::EndsWith(name->text, trailing)) {
@@ -579,11 +610,22 @@ class Parser {
   // name for the lounge", "the lounge is what we call the quiet room".
   bool AliasStatement(Cursor& cursor) {
     const size_t start = cursor.pos();
-    if (!cursor.AcceptAny({"most people", "some people", "we", "people", "everyone",
-                           "everybody", "they", "folks", "colleagues"})
+    if (!cursor.AcceptAny({"most people", "some people", "the staff", "we", "people",
+                           "everyone", "everybody", "they", "folks", "colleagues", "staff"})
              .empty()) {
       cursor.AcceptAny({"also", "usually", "often", "sometimes", "normally", "all", "just"});
       if (cursor.AcceptAny({"call", "calls", "refer to", "name"}).empty()) {
+        cursor.set_pos(start);
+        return false;
+      }
+      // "the staff call it the den": the place just named.
+      if (cursor.Accept("it") && last_mentioned_ >= 0) {
+        std::optional<Phrase> alias = ReadPlaceName(cursor);
+        if (alias) {
+          AddAlias(result_.mutable_description()->mutable_places(last_mentioned_), alias->text);
+          described_ = true;
+          return true;
+        }
         cursor.set_pos(start);
         return false;
       }
@@ -639,10 +681,29 @@ class Parser {
       return false;
     }
     if (cursor.AcceptAny({"it", "this one", "that one", "the latter", "this room", "that room"})
+            .size() && last_mentioned_ >= 0) {
+      const size_t after_it = cursor.pos();
+      if (cursor.AcceptAny(AliasPhrases()).size()) {
+        std::optional<Phrase> alias = ReadPlaceName(cursor);
+        if (alias) {
+          AddAlias(result_.mutable_description()->mutable_places(last_mentioned_), alias->text);
+          described_ = true;
+          return true;
+        }
+      }
+      // "It's 4 by 5 metres."
+      cursor.set_pos(after_it);
+      Phrase it;
+      it.text = result_.description().places(last_mentioned_).name();
+      if (Size(cursor, it)) return true;
+    }
+    cursor.set_pos(start);
+    // "Its other name is the den."
+    if (cursor.AcceptAny({"its other name is", "its second name is", "another name for it is",
+                          "its nickname is"})
             .size() &&
-        cursor.AcceptAny(AliasPhrases()).size() && last_mentioned_ >= 0) {
-      std::optional<Phrase> alias = ReadPlaceName(cursor);
-      if (alias) {
+        last_mentioned_ >= 0) {
+      if (std::optional<Phrase> alias = ReadPlaceName(cursor)) {
         AddAlias(result_.mutable_description()->mutable_places(last_mentioned_), alias->text);
         described_ = true;
         return true;
@@ -699,8 +760,9 @@ class Parser {
     }
     if (!cursor.AcceptAny({"third to last", "third from last", "third last"}).empty()) return -3;
     if (cursor.Accept("last")) return -1;
-    // "the only room on your right" is the first there.
-    if (cursor.Accept("only")) return 1;
+    // "the only room on your right" is the first there; "the nearest" too.
+    if (cursor.AcceptAny({"only", "nearest", "closest"}).size()) return 1;
+    if (cursor.AcceptAny({"farthest", "furthest", "far"}).size()) return -1;
     const int order = OrdinalValue(cursor.Peek().lower);
     if (order > 0) {
       cursor.set_pos(cursor.pos() + 1);
@@ -718,7 +780,7 @@ class Parser {
     if (order != 0 && (cursor.Looking("is") || cursor.Looking("on") || cursor.Looking("to") ||
                        cursor.Looking("left") || cursor.Looking("right") ||
                        cursor.Looking("door") || cursor.Looking("room") ||
-                       cursor.Peek().is_punctuation)) {
+                       cursor.Peek().is_punctuation || cursor.AtEnd())) {
       return order;
     }
     cursor.set_pos(start);
@@ -1157,7 +1219,9 @@ class Parser {
             "is often called", "is usually called", "is commonly called", "also goes by",
             "goes by", "is known also as", "is called also", "also is called",
             "also is known as", "is also known like", "is known like", "can also be called",
-            "is also nicknamed", "is nicknamed", "is also aka", "is aka"};
+            "is also nicknamed", "is nicknamed", "is also aka", "is aka", "is better known as",
+            "is otherwise referred to as", "is designated", "is designated as",
+            "is also designated", "is labelled", "is labeled", "is signposted as"};
     return kPhrases;
   }
 
@@ -1168,15 +1232,19 @@ class Parser {
       cursor.SkipPunctuation();
       // ", which we also call the print room".
       const bool we_call =
-          !cursor.AcceptAny({"which we", "which people", "that we", "that people", "which they"})
+          !cursor.AcceptAny({"which we", "which people", "that we", "that people", "which they",
+                             "which everybody", "which everyone", "which the staff",
+                             "which most people", "what we", "what people"})
                .empty() &&
-          !cursor.AcceptAny({"also call", "call", "usually call", "sometimes call", "often call"})
+          !cursor.AcceptAny({"also call", "call", "calls", "usually call", "sometimes call",
+                             "often call", "also calls"})
                .empty();
       if (!we_call) cursor.AcceptAny({"which is", "that is"});
       if (!we_call && cursor.AcceptAny(AliasPhrases()).empty() &&
           cursor.AcceptAny({"also known as", "aka", "also called", "otherwise known as",
                             "known as", "sometimes called", "also referred to as",
-                            "referred to as", "also named", "also goes by", "or"})
+                            "referred to as", "also named", "also goes by",
+                            "better known as", "otherwise referred to as", "or"})
               .empty()) {
         cursor.set_pos(before);
         return;
@@ -1250,9 +1318,15 @@ class Parser {
             .empty()) {
       return false;
     }
-    cursor.AcceptAny({"now", "currently", "right now", "at the moment", "here"});
+    cursor.AcceptAny({"now", "currently", "right now", "at the moment", "here", "at present",
+                      "presently"});
     cursor.AcceptAny({"standing", "sitting", "located", "parked", "waiting", "situated", "placed"});
-    if (cursor.AcceptAny({"in", "on", "at", "inside", "within", "in the middle of"}).empty()) {
+    const bool at_part =
+        !cursor.AcceptAny({"at the start of", "at the beginning of", "at the entrance of",
+                           "at the entrance to", "at one end of", "at the near end of"})
+             .empty();
+    if (!at_part &&
+        cursor.AcceptAny({"in", "on", "at", "inside", "within", "in the middle of"}).empty()) {
       return false;
     }
     std::optional<Phrase> name = ReadPlaceName(cursor);
@@ -1542,6 +1616,21 @@ class Parser {
         return false;
       }
     }
+    // "On the left, the library is second."
+    {
+      Cursor probe = cursor;
+      std::optional<Phrase> name = ReadPlaceName(probe);
+      if (name && !continued && !after_it && probe.AcceptAny({"is", "comes"}).size()) {
+        probe.Accept("the");
+        if (ReadOrdinal(probe) != 0) {
+          const Direction before = last_side_;
+          last_side_ = direction;
+          if (SubjectFirst(cursor)) return true;
+          last_side_ = before;
+          return false;
+        }
+      }
+    }
     cursor.AcceptAny({"first", "first of all"});
     // "In front of you, at the end of the hallway, there is the lab."
     std::optional<Phrase> end_of;
@@ -1719,7 +1808,8 @@ class Parser {
     cursor.AcceptAny(InOrderPhrases());
     cursor.SkipPunctuation();
     std::vector<Phrase> names = ReadPlaceList(cursor);
-    if (names.empty()) return false;
+    // "There are two rooms on the right." says how many, not which.
+    if (names.empty()) return there && cursor.AtEnd();
     AddSideList(names, direction, 0, cursor);
     return true;
   }
@@ -2336,7 +2426,10 @@ class Parser {
       }
     }
     const size_t after_subject = cursor.pos();
-    if (cursor.AcceptAny({"is", "are", "lies", "lie", "sits", "stands", "can be found"}).empty()) {
+    const std::string verb = cursor.AcceptAny({"is", "are", "lies", "lie", "sits", "stands",
+                                               "can be found", "comes", "is found",
+                                               "is located"});
+    if (verb.empty()) {
       // Sizes and connections with other verbs; "Lounge: 3 m x 6 m".
       if (cursor.Peek().text == ":") cursor.SkipPunctuation();
       if (subjects.size() == 1 && Size(cursor, subject)) return true;
@@ -2360,6 +2453,25 @@ class Parser {
       return said_something;
     }
     const size_t after_verb = cursor.pos();
+    // "The lab is second", "room 204 comes first": the side is the one
+    // being told, or the one the place already has.
+    if (subjects.size() == 1) {
+      const int order = ReadBareOrdinal(cursor);
+      if (order != 0) {
+        Direction side = last_side_;
+        ReadDirection(cursor, &side);
+        if (const int known = FindPlace(subject.text);
+            known >= 0 && result_.description().places(known).direction() != v1::DIRECTION_UNSPECIFIED) {
+          side = result_.description().places(known).direction();
+        }
+        if (side == v1::DIRECTION_LEFT || side == v1::DIRECTION_RIGHT) {
+          SetDirection(Place(subject.text, subject.begin, subject.end, cursor), side, order);
+          NoteOrder(side, order);
+          return true;
+        }
+      }
+      cursor.set_pos(after_verb);
+    }
     // "X is the first room on your left", "and Y is the second (one)".
     if (subjects.size() == 1 && cursor.Accept("the")) {
       int order = ReadOrdinal(cursor);
@@ -2422,7 +2534,8 @@ class Parser {
     // place already described, said to be another name.
     cursor.set_pos(after_verb);
     cursor.Accept("also");
-    if (const int known = FindPlace(subject.text); known >= 0 && !IsDirectionAhead(cursor)) {
+    if (const int known = FindPlace(subject.text);
+        verb == "is" && known >= 0 && !IsDirectionAhead(cursor)) {
       Cursor probe = cursor;
       std::optional<Phrase> other = ReadPlaceName(probe);
       if (other && (probe.AtEnd() || probe.Peek().is_punctuation) &&

@@ -269,6 +269,13 @@ bool ListItemFollows(absl::string_view text, size_t from) {
     ++from;
   }
   if (from >= text.size()) return false;
+  // "- Right: room B" opens a list of its own.
+  const size_t line_end = text.find('\n', from);
+  if (text.substr(from, line_end == absl::string_view::npos ? absl::string_view::npos
+                                                            : line_end - from)
+          .find(':') != absl::string_view::npos) {
+    return false;
+  }
   if (text[from] == '-' || text[from] == '*') return true;
   if (absl::StartsWith(text.substr(from), "\xE2\x80\xA2")) return true;  // a bullet
   size_t digits = from;
