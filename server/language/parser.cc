@@ -122,6 +122,7 @@ const std::vector<RelationPhrase>& RelationPhrases() {
       {"above", v1::RELATION_OVER},
       {"over", v1::RELATION_OVER},
       {"onto", v1::RELATION_ON},
+      {"upon", v1::RELATION_ON},
       {"on", v1::RELATION_ON},
       {"inside", v1::RELATION_INSIDE},
       {"within", v1::RELATION_INSIDE},
@@ -298,7 +299,9 @@ class Parser {
                                "going down the corridor", "going down the hallway",
                                "looking down the corridor", "looking down it",
                                "let me tell you about the doors", "let me tell you",
-                               "here is the layout", "here is how it is"})
+                               "here is the layout", "here is how it is",
+                               "please be advised that", "be advised that", "please note",
+                               "for the record", "to summarise", "to summarize", "in short"})
                  .size()) {
         cursor.SkipPunctuation();
       }
@@ -698,6 +701,26 @@ class Parser {
       if (Size(cursor, it)) return true;
     }
     cursor.set_pos(start);
+    // "Its dimensions are 4 by 5 metres", "it is followed by the gym and the
+    // lab".
+    if (last_mentioned_ >= 0 && cursor.AcceptAny({"its dimensions are", "its size is"}).size()) {
+      Phrase it;
+      it.text = result_.description().places(last_mentioned_).name();
+      if (Size(cursor, it)) return true;
+      cursor.set_pos(start);
+    }
+    if (last_mentioned_ >= 0 &&
+        cursor.AcceptAny({"it is followed by", "this is followed by", "that is followed by"})
+            .size()) {
+      const v1::HumanPlace& it = result_.description().places(last_mentioned_);
+      std::vector<Phrase> names = ReadPlaceList(cursor);
+      if (!names.empty() && it.order() > 0 &&
+          (it.direction() == v1::DIRECTION_LEFT || it.direction() == v1::DIRECTION_RIGHT)) {
+        AddSideList(names, it.direction(), it.order(), cursor);
+        return true;
+      }
+      cursor.set_pos(start);
+    }
     // "Its other name is the den."
     if (cursor.AcceptAny({"its other name is", "its second name is", "another name for it is",
                           "its nickname is"})
@@ -1244,7 +1267,8 @@ class Parser {
           cursor.AcceptAny({"also known as", "aka", "also called", "otherwise known as",
                             "known as", "sometimes called", "also referred to as",
                             "referred to as", "also named", "also goes by",
-                            "better known as", "otherwise referred to as", "or"})
+                            "better known as", "otherwise referred to as", "also designated",
+                            "designated", "also labelled", "also labeled", "or"})
               .empty()) {
         cursor.set_pos(before);
         return;
@@ -1313,11 +1337,13 @@ class Parser {
       }
       cursor.set_pos(here);
     }
-    if (cursor.AcceptAny({"you are", "we are", "the robot is", "you stand", "you find yourself",
-                          "you stay", "you are standing", "you are now"})
+    if (cursor.AcceptAny({"you are", "we are", "the robot is", "robot is", "you stand",
+                          "you find yourself", "you stay", "you are standing", "you are now"})
             .empty()) {
       return false;
     }
+    cursor.AcceptAny({"positioned", "presently located", "currently located", "presently",
+                      "stationed"});
     cursor.AcceptAny({"now", "currently", "right now", "at the moment", "here", "at present",
                       "presently"});
     cursor.AcceptAny({"standing", "sitting", "located", "parked", "waiting", "situated", "placed"});
@@ -1785,13 +1811,17 @@ class Parser {
         !(counted && IsDirectionAhead(cursor))) {
       return false;
     }
+    // "Four rooms are situated on its left-hand side: ...".
+    const bool verb_first = !cursor.AcceptAny({"are situated", "are located", "are found",
+                                               "is situated", "is located", "is found"})
+                                 .empty();
     Direction direction;
     if (!ReadDirection(cursor, &direction)) return false;
     // "Rooms on your left: 101, 102 and 103": a colon stands for the verb.
     const bool colon = cursor.Peek().text == ":";
     cursor.SkipPunctuation();
     if (!there) {
-      const bool comma = cursor.At(cursor.pos() - 1).text == ",";
+      const bool comma = cursor.At(cursor.pos() - 1).text == "," || verb_first;
       if (cursor.AcceptAny({"are", "is", "open into", "open onto", "open to", "lead to",
                             "lead into", "belong to", "are for", "go to", "goes to", "leads to",
                             "leads into", "opens to", "opens into", "opens onto", "belongs to",
@@ -2094,7 +2124,9 @@ class Parser {
       return false;
     }
     if (cursor.Looking("a size") || cursor.Looking("an area") || cursor.Looking("a floor area") ||
-        cursor.Looking("a surface")) {
+        cursor.Looking("a surface") || cursor.Looking("dimensions") ||
+        cursor.Looking("the dimensions") || cursor.Looking("a width") ||
+        cursor.Looking("a length")) {
       cursor.set_pos(start);
       return false;
     }
@@ -2175,8 +2207,10 @@ class Parser {
       later = ReadPlaceName(cursor);
       if (!later || cursor.AcceptAny({"comes right after", "comes just after", "comes after",
                                       "follows", "is right after", "is just after",
-                                      "is after", "is the next door after",
-                                      "is the next room after", "is the one after"})
+                                      "is found after", "is found beyond", "is after",
+                                      "is beyond", "is past", "lies beyond", "lies past",
+                                      "is the next door after", "is the next room after",
+                                      "is the one after"})
                         .empty()) {
         cursor.set_pos(start);
         return false;
@@ -2426,9 +2460,10 @@ class Parser {
       }
     }
     const size_t after_subject = cursor.pos();
-    const std::string verb = cursor.AcceptAny({"is", "are", "lies", "lie", "sits", "stands",
-                                               "can be found", "comes", "is found",
-                                               "is located"});
+    const std::string verb = cursor.AcceptAny(
+        {"has been placed", "has been left", "has been put", "was left", "was placed",
+         "may be found", "can be found", "is kept", "is placed", "is left", "is found",
+         "is located", "is", "are", "lies", "lie", "sits", "stands", "comes"});
     if (verb.empty()) {
       // Sizes and connections with other verbs; "Lounge: 3 m x 6 m".
       if (cursor.Peek().text == ":") cursor.SkipPunctuation();
@@ -2584,7 +2619,9 @@ class Parser {
   // hall has about 30 square meters".
   bool Size(Cursor& cursor, const Phrase& subject) {
     cursor.AcceptAny({"measures", "measure", "measuring", "has a size of", "have a size of",
-                      "is", "are", "has", "have", "covers", "of"});
+                      "has dimensions of", "have dimensions of", "with dimensions of",
+                      "dimensions are", "dimensions", "is", "are", "has", "have", "covers",
+                      "of"});
     cursor.AcceptAny({"big", "large", "small", "quite big", "quite small", "quite large"});
     cursor.SkipPunctuation();
     cursor.AcceptAny({"a", "an"});
@@ -2606,15 +2643,19 @@ class Parser {
       place->set_area_m2(first);
     } else {
       cursor.AcceptAny(kUnits);
-      // "4 metres long and 5 metres wide".
-      if (cursor.AcceptAny({"long", "wide", "deep"}).size()) {
+      // "4 metres long and 5 metres wide", "3 metres in width and 6 in
+      // length".
+      if (cursor.AcceptAny({"long", "wide", "deep", "across", "in width", "in length"}).size()) {
         cursor.SkipPunctuation();
         cursor.AcceptAny({"and", "by"});
         if (!cursor.Peek().is_number) return false;
         const double second = cursor.Peek().value;
         cursor.set_pos(cursor.pos() + 1);
         cursor.AcceptAny(kUnits);
-        if (cursor.AcceptAny({"wide", "long", "deep"}).empty()) return false;
+        if (cursor.AcceptAny({"wide", "long", "deep", "across", "in width", "in length"})
+                .empty()) {
+          return false;
+        }
         place = Place(subject.text, subject.begin, subject.end, cursor);
         place->set_has_size(true);
         place->set_width_m(first);
