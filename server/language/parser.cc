@@ -301,6 +301,8 @@ class Parser {
                                "let me tell you about the doors", "let me tell you",
                                "here is the layout", "here is how it is",
                                "please be advised that", "be advised that", "please note",
+                               "walking down it", "walking down the corridor",
+                               "walking down the hallway", "walking along it",
                                "for the record", "to summarise", "to summarize", "in short"})
                  .size()) {
         cursor.SkipPunctuation();
@@ -480,7 +482,12 @@ class Parser {
     }
     const size_t before = cursor.pos();
     cursor.SkipPunctuation();
-    if (cursor.Peek().is_number && Size(cursor, *name)) {
+    const bool number_next =
+        cursor.Peek().is_number || ((cursor.Looking("roughly") || cursor.Looking("about") ||
+                                     cursor.Looking("around") || cursor.Looking("approximately") ||
+                                     cursor.Looking("some")) &&
+                                    cursor.Peek(1).is_number);
+    if (number_next && Size(cursor, *name)) {
       name->sized = true;
     } else {
       cursor.set_pos(before);
@@ -494,6 +501,7 @@ class Parser {
     static const std::initializer_list<absl::string_view> kSequence = {
         "first of all", "firstly", "first", "finally", "lastly", "at last", "at the end",
         "last of all", "last", "next", "then", "after that", "after it", "beyond it",
+        "beyond that", "past that", "past it",
         "further on", "further down"};
     std::vector<Phrase> names;
     while (true) {
@@ -527,7 +535,8 @@ class Parser {
         continue;
       }
       for (absl::string_view trailing :
-           {" first", " firstly", " last", " lastly", " at the end", " at the very end"}) {
+           {" first", " firstly", " last", " lastly", " at the end", " at the very end",
+            " right at the end"}) {
         if (name->text.size() > trailing.size() + 1 && absl::EndsWith(name->text, trailing)) {
           name->text.resize(name->text.size() - trailing.size());
         }
@@ -1438,7 +1447,7 @@ class Parser {
       cursor.set_pos(cursor.pos() + 1);
       if (cursor.AcceptAny({"rooms", "places", "offices"}).empty()) return false;
       // "there are 3 rooms on your left" lists them: not a count of the floor.
-      if (IsDirectionAhead(cursor)) return false;
+      if (IsDirectionAhead(cursor) || cursor.Looking("there")) return false;
       cursor.AcceptAny({"on this floor", "in this house", "here", "in total", "on the floor",
                         "in this building"});
       result_.mutable_description()->set_room_count(static_cast<int>(n));
@@ -1697,6 +1706,12 @@ class Parser {
       cursor.SkipPunctuation();
     }
     std::vector<Phrase> names = ReadPlaceList(cursor);
+    if (names.empty() && cursor.AtEnd() && !has_count) {
+      // "Look to the left." / "Now your left:": what follows is on it.
+      last_side_ = direction;
+      last_order_ = 0;
+      return true;
+    }
     if (names.empty()) {
       if (!has_count) return false;
       // Places without names are no use to the map: say so.
@@ -1747,7 +1762,9 @@ class Parser {
   // "along the left you have ...", "if you look to your left, ...".
   static bool ReadSideHeading(Cursor& cursor, Direction* direction) {
     const size_t start = cursor.pos();
-    cursor.AcceptAny({"if you look", "when you look", "looking", "as you look", "along"});
+    cursor.AcceptAny({"if you look", "when you look", "looking", "as you look", "along",
+                      "now look", "look", "start with", "now turn to", "turn to", "moving on to",
+                      "now"});
     const bool lead = cursor.pos() != start;
     if (lead) cursor.AcceptAny({"to", "on", "at"});
     cursor.AcceptAny({"your", "the"});
@@ -1796,7 +1813,12 @@ class Parser {
     if (there && cursor.Peek().is_number) cursor.set_pos(cursor.pos() + 1);
     if (there) cursor.AcceptAny({"a", "one", "the", "only one", "just one"});
     if (!there) cursor.AcceptAny({"the", "your"});
-    if (!there) cursor.AcceptAny({"only"});
+    if (!there) cursor.AcceptAny({"only", "just"});
+    // "just one door on your left: that's room A".
+    if (cursor.Looking("one door") || cursor.Looking("one room") || cursor.Looking("a single") ||
+        cursor.Looking("single")) {
+      cursor.AcceptAny({"one", "a single", "single"});
+    }
     // "the two doors"; "the one to your right" is no count.
     bool counted = false;
     if (!there && cursor.Peek().is_number && !cursor.Looking("one")) {
@@ -1831,12 +1853,15 @@ class Parser {
         return false;
       }
     } else {
-      cursor.AcceptAny({"namely", "which are", "they are", "called", "that is", "which is"});
+      cursor.SkipPunctuation();
+      cursor.AcceptAny({"namely", "which are", "they are", "called", "that is", "which is",
+                        "and that is", "and it is", "and those are", "and they are"});
     }
     cursor.SkipPunctuation();
     cursor.AcceptAny({"only", "just"});
     cursor.AcceptAny(InOrderPhrases());
     cursor.SkipPunctuation();
+    cursor.AcceptAny({"that is", "it is", "they are", "namely"});
     std::vector<Phrase> names = ReadPlaceList(cursor);
     // "There are two rooms on the right." says how many, not which.
     if (names.empty()) return there && cursor.AtEnd();
@@ -2491,7 +2516,17 @@ class Parser {
     // "The lab is second", "room 204 comes first": the side is the one
     // being told, or the one the place already has.
     if (subjects.size() == 1) {
-      const int order = ReadBareOrdinal(cursor);
+      int order = ReadBareOrdinal(cursor);
+      if (order == 0 && cursor.Accept("next") && (cursor.AtEnd() || cursor.Peek().is_punctuation)) {
+        // After "room 204 is on the right", said without an order: it
+        // was the first.
+        if (last_order_ == 0 && last_placed_ != nullptr && last_placed_->order() == 0 &&
+            last_placed_->direction() == last_side_) {
+          last_placed_->set_order(1);
+          last_order_ = 1;
+        }
+        order = last_order_ + 1;
+      }
       if (order != 0) {
         Direction side = last_side_;
         ReadDirection(cursor, &side);
