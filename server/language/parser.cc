@@ -78,7 +78,8 @@ const std::set<std::string>& NameStops() {
       "so", "plus", "a", "an", "the", "this", "these", "those", "your", "my", "our", "its",
       "their", "his", "her", "some", "any", "now", "currently", "here", "today", "please",
       "too", "again", "finally", "up", "facing", "looking", "heading", "beyond", "past",
-      "contains", "holds", "houses", "keeps", "comes", "come", "follows", "located", "situated"};
+      "contains", "holds", "houses", "keeps", "comes", "come", "follows", "located", "situated",
+      "rests", "lives", "hangs"};
   return *words;
 }
 
@@ -1999,6 +2000,22 @@ class Parser {
     if (!phrase) return false;
     std::vector<std::string> words;
     for (size_t i = phrase->begin; i < phrase->end; ++i) words.push_back(cursor.At(i).text);
+    // "on the reception's table", "on the kitchen shelf": the place in
+    // front of the object, when the description knows it.
+    target_place_.clear();
+    for (size_t split = words.size() - 1; split >= 1 && words.size() >= 2; --split) {
+      std::vector<std::string> head(words.begin(), words.begin() + split);
+      std::string& last = head.back();
+      if (absl::EndsWith(last, "'s")) last.resize(last.size() - 2);
+      const std::string name = TidyPlaceName(head);
+      if (FindPlace(name) >= 0 || (relation != v1::RELATION_IN && IsPlaceLike(name) &&
+                                   absl::EndsWith(words[split - 1], "'s"))) {
+        target_place_ = name;
+        words.erase(words.begin(), words.begin() + split);
+        break;
+      }
+      if (split == 1) break;
+    }
     const std::string tidy = TidyPlaceName(words);
     *is_place = IsPlaceLike(tidy) || place_index_.count(NameKey(tidy)) > 0 ||
                 (relation == v1::RELATION_IN && IsProperName(words));
@@ -2077,6 +2094,7 @@ class Parser {
           if (in) where = in->text;
           else cursor.set_pos(after_target);
         }
+        if (!target_is_place && where.empty()) where = target_place_;
       } else {
         cursor.set_pos(after);
         target.clear();
@@ -2114,9 +2132,27 @@ class Parser {
     cursor.SkipPunctuation();
     if (cursor.AcceptAny({"there is", "there are", "you have", "you can find", "you will find",
                           "we have", "you see", "you can see", "you will see", "we keep",
-                          "is", "are", "stands", "lies", "you'll find"})
+                          "is", "are", "stands", "lies", "you'll find", "you will notice"})
             .empty()) {
-      return false;
+      // "In office 12 a cup sits on the table."
+      std::vector<v1::ObjectFact> nested;
+      std::vector<v1::ObjectFact> objects = ReadObjects(cursor, &nested);
+      if (objects.empty() || cursor.AcceptAny({"sits", "rests", "lies", "stands", "is", "are",
+                                               "is kept", "is placed", "can be found"})
+                                 .empty()) {
+        return false;
+      }
+      RelationWord relation = v1::RELATION_WORD_UNSPECIFIED;
+      std::string target;
+      bool target_is_place = false;
+      const size_t before_relation = cursor.pos();
+      if (!(ReadRelation(cursor, &relation) &&
+            ReadTarget(cursor, relation, &target, &target_is_place))) {
+        cursor.set_pos(before_relation);
+        target.clear();
+      }
+      AddObjectFacts(objects, nested, relation, target, target_is_place, place->text);
+      return true;
     }
     return ReadObjectGroups(cursor, place->text);
   }
@@ -2290,11 +2326,14 @@ class Parser {
         place = where->text;
       } else {
         cursor.set_pos(after_target);
+        if (!target_is_place) place = target_place_;
       }
     }
     cursor.SkipPunctuation();
     if (cursor.AcceptAny({"there is", "there are", "you have", "you can find", "you will find",
-                          "we have", "you see", "you can see", "is", "are", "stands", "lies"})
+                          "we have", "you see", "you can see", "you will see", "you will notice",
+                          "you can notice", "you notice", "is", "are", "stands", "lies", "sits",
+                          "rests"})
             .empty()) {
       return false;
     }
@@ -2315,7 +2354,7 @@ class Parser {
   // reception".
   bool ThereIs(Cursor& cursor) {
     if (cursor.AcceptAny({"there is", "there are", "you have", "we have", "you can find",
-                          "you will find"})
+                          "you will find", "you will notice", "you can notice", "notice", "note"})
             .empty()) {
       return false;
     }
@@ -2488,7 +2527,8 @@ class Parser {
     const std::string verb = cursor.AcceptAny(
         {"has been placed", "has been left", "has been put", "was left", "was placed",
          "may be found", "can be found", "is kept", "is placed", "is left", "is found",
-         "is located", "is", "are", "lies", "lie", "sits", "stands", "comes"});
+         "is located", "is installed", "is mounted", "should be", "is usually", "is normally",
+         "is", "are", "lies", "lie", "sits", "stands", "comes", "rests", "lives", "hangs"});
     if (verb.empty()) {
       // Sizes and connections with other verbs; "Lounge: 3 m x 6 m".
       if (cursor.Peek().text == ":") cursor.SkipPunctuation();
@@ -2644,6 +2684,7 @@ class Parser {
         if (where) place = where->text;
         else cursor.set_pos(after);
       }
+      if (!target_is_place && place.empty()) place = target_place_;
       AddObjectFacts({fact}, {}, relation, target, target_is_place, place);
       return true;
     }
@@ -2782,6 +2823,8 @@ class Parser {
   Direction last_side_ = v1::DIRECTION_UNSPECIFIED;
   // The place "X is on your left" put on a side last, for "beyond it".
   v1::HumanPlace* last_placed_ = nullptr;
+  // The place ReadTarget found in front of its object ("the kitchen shelf").
+  std::string target_place_;
   // The place named last, for "it is also known as ...".
   int last_mentioned_ = -1;
   int last_order_ = 0;
