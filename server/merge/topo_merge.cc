@@ -100,7 +100,7 @@ Model MakeModel(const MergeProblem& problem, const config::MergeOptions& options
   w.w_area = with_area > 0 ? options.gamma_a() : 0;
   w.w_connections = !problem.human_edges.empty() ? options.gamma_e() : 0;
   w.w_directions = with_direction > 0 ? options.gamma_d() : 0;
-  w.w_order = model.ranked > 0 ? options.gamma_o() : 0;
+  w.w_order = model.ranked > 0 || !model.order_pairs.empty() ? options.gamma_o() : 0;
   const double sum = w.w_vertices + w.w_area + w.w_connections + w.w_directions + w.w_order;
   if (sum > 0) {
     w.w_vertices /= sum;
@@ -114,8 +114,9 @@ Model MakeModel(const MergeProblem& problem, const config::MergeOptions& options
   model.per_edge = problem.human_edges.empty() ? 0 : w.w_connections / problem.human_edges.size();
   model.per_direction = with_direction ? w.w_directions / with_direction : 0;
   // The order term: half for pairs in the right order, half for ranks
-  // (all for ranks when no side has two places).
-  const double pair_share = model.order_pairs.empty() ? 0 : 0.5;
+  // (all for ranks when no side has two places, all for pairs when no
+  // place has a rank: "behind you there are A and B").
+  const double pair_share = model.order_pairs.empty() ? 0 : model.ranked == 0 ? 1 : 0.5;
   model.per_order =
       model.order_pairs.empty() ? 0 : w.w_order * pair_share / model.order_pairs.size();
   model.per_rank = model.ranked == 0 ? 0 : w.w_order * (1 - pair_share) / model.ranked;
@@ -326,6 +327,16 @@ bool Connected(const Model& model, const std::vector<int>& set) {
   return seen.size() == set.size();
 }
 
+// Whether two matched places lie in the order said. Behind the robot the
+// first is the nearest, the one least far back along the heading.
+bool InStatedOrder(const Model& model, int earlier, int later,
+                   const std::vector<Candidate>& chosen) {
+  if (model.problem->human[earlier].direction == v1::DIRECTION_BEHIND) {
+    return chosen[earlier].along > chosen[later].along;
+  }
+  return chosen[earlier].along < chosen[later].along;
+}
+
 // The pairwise terms between two matched sets.
 double PairScore(const Model& model, int pair, const std::vector<Candidate>& chosen) {
   const MergeProblem& problem = *model.problem;
@@ -338,7 +349,7 @@ double PairScore(const Model& model, int pair, const std::vector<Candidate>& cho
   }
   const auto& [earlier, later] = model.order_pairs[pair - edges];
   if (chosen[earlier].vertices.empty() || chosen[later].vertices.empty()) return 0;
-  return chosen[earlier].along < chosen[later].along ? model.per_order : 0;
+  return InStatedOrder(model, earlier, later, chosen) ? model.per_order : 0;
 }
 
 int OtherEnd(const Model& model, int pair, int human) {
@@ -620,7 +631,7 @@ FitnessTerms Fitness(const MergeProblem& problem, const std::vector<std::vector<
   int ordered = 0;
   for (const auto& [earlier, later] : model.order_pairs) {
     ordered += !chosen[earlier].vertices.empty() && !chosen[later].vertices.empty() &&
-               chosen[earlier].along < chosen[later].along;
+               InStatedOrder(model, earlier, later, chosen);
   }
   terms.vertices = problem.human.empty() ? 0 : double(matched) / problem.human.size();
   terms.area = with_area ? area / with_area : 0;

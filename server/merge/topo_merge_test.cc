@@ -223,6 +223,34 @@ TEST(TopoMergeTest, NegativeOrdersCountFromTheFarEnd) {
   EXPECT_EQ(solution->sets[3], (std::vector<int>{6})) << "r2, the last on the right";
 }
 
+// "Behind you there are the lab and then the kitchen": behind the robot
+// the first is the nearest.
+TEST(TopoMergeTest, BehindTheRobotTheFirstIsTheNearest) {
+  MergeProblem problem;
+  problem.mt = {{"c", 20, {10, 0}, true}, {"far", 16, {2, 4}, false}, {"near", 16, {7, 4}, false}};
+  problem.mt_edges = {{0, 1, {2, 1}}, {0, 2, {7, 1}}};
+  HumanVertex corridor, lab, kitchen;
+  corridor.name = "corridor";
+  corridor.corridor = true;
+  lab.name = "lab";
+  lab.direction = v1::DIRECTION_BEHIND;
+  lab.order = 1;
+  kitchen.name = "kitchen";
+  kitchen.direction = v1::DIRECTION_BEHIND;
+  kitchen.order = 2;
+  problem.human = {corridor, lab, kitchen};
+  problem.human_edges = {{0, 1}, {0, 2}};
+  problem.anchor_human = 0;
+  problem.anchor_mt = 0;
+  problem.has_pose = true;
+  problem.robot = {9, 0};
+  problem.heading = 0;
+  auto solution = SolveMerge(problem, Options());
+  ASSERT_TRUE(solution.ok()) << solution.status();
+  EXPECT_EQ(solution->sets[1], (std::vector<int>{2})) << "the lab, said first, is the nearer";
+  EXPECT_EQ(solution->sets[2], (std::vector<int>{1}));
+}
+
 TEST(TopoMergeTest, WithoutAPoseSizesAndConnectionsStillDecide) {
   MergeProblem problem = CorridorFloor();
   problem.has_pose = false;
