@@ -73,15 +73,18 @@ int MapDelete(Cli& cli, const Args& args) {
 
 // The `image:` a ROS map YAML names, or "" when it names none.
 std::string YamlImage(const std::string& yaml) {
-  size_t at = 0;
+  size_t at = yaml.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;  // a byte order mark
   while (at < yaml.size()) {
     size_t end = yaml.find('\n', at);
     if (end == std::string::npos) end = yaml.size();
     std::string line = yaml.substr(at, end - at);
     at = end + 1;
     const size_t start = line.find_first_not_of(" \t");
-    if (start == std::string::npos || line.compare(start, 6, "image:") != 0) continue;
-    std::string value = line.substr(start + 6);
+    if (start == std::string::npos || line.compare(start, 5, "image") != 0) continue;
+    // "image:" or "image :".
+    const size_t colon = line.find_first_not_of(" \t", start + 5);
+    if (colon == std::string::npos || line[colon] != ':') continue;
+    std::string value = line.substr(colon + 1);
     if (size_t hash = value.find('#'); hash != std::string::npos) value.resize(hash);
     const size_t first = value.find_first_not_of(" \t\"'");
     const size_t last = value.find_last_not_of(" \t\r\"'");

@@ -13,6 +13,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
 #include "server/common/status_macros.h"
@@ -39,9 +40,19 @@ absl::Status CheckCells(int64_t width, int64_t height, int64_t max_cells,
   return absl::OkStatus();
 }
 
+std::string Unquote(absl::string_view value) {
+  value = absl::StripAsciiWhitespace(value);
+  if (value.size() >= 2 && (value.front() == '"' || value.front() == '\'') &&
+      value.back() == value.front()) {
+    value = value.substr(1, value.size() - 2);
+  }
+  return std::string(value);
+}
+
 absl::StatusOr<double> ParseNumber(absl::string_view text, absl::string_view field) {
   double value;
-  if (!absl::SimpleAtod(absl::StripAsciiWhitespace(text), &value)) {
+  // YAML allows a number in quotes: resolution: "0.05".
+  if (!absl::SimpleAtod(Unquote(absl::StripAsciiWhitespace(text)), &value)) {
     return absl::InvalidArgumentError(absl::StrCat(
         "map YAML: '", field, "' is not a number: '", text, "'"));
   }
@@ -50,15 +61,6 @@ absl::StatusOr<double> ParseNumber(absl::string_view text, absl::string_view fie
         absl::StrCat("map YAML: '", field, "' is not finite"));
   }
   return value;
-}
-
-std::string Unquote(absl::string_view value) {
-  value = absl::StripAsciiWhitespace(value);
-  if (value.size() >= 2 && (value.front() == '"' || value.front() == '\'') &&
-      value.back() == value.front()) {
-    value = value.substr(1, value.size() - 2);
-  }
-  return std::string(value);
 }
 
 // Reads one whitespace-delimited PGM header token, skipping comments.
@@ -102,13 +104,40 @@ const char* FormatName(GridmapFormat format) {
 absl::StatusOr<RosMapYaml> ParseRosMapYaml(absl::string_view text) {
   RosMapYaml yaml;
   bool has_image = false, has_resolution = false, has_origin = false;
+  absl::ConsumePrefix(&text, "\xEF\xBB\xBF");  // a UTF-8 byte order mark
+  // Comments start at a '#' outside quotes; map YAMLs do not quote '#'.
+  std::vector<std::string> lines;
   for (absl::string_view line : absl::StrSplit(text, '\n')) {
-    // Comments start at a '#' outside quotes; map YAMLs do not quote '#'.
     if (size_t hash = line.find('#'); hash != absl::string_view::npos) {
       line = line.substr(0, hash);
     }
     line = absl::StripAsciiWhitespace(line);
-    if (line.empty() || line == "---") continue;
+    // Document markers and directives ("---", "...", "%YAML 1.1").
+    if (line.empty() || line == "---" || line == "..." || absl::StartsWith(line, "%")) continue;
+    lines.emplace_back(line);
+  }
+  // The origin written as a block sequence ("origin:" then "- 0.0" lines),
+  // or as a flow list over several lines, as YAML writers do: one line.
+  for (size_t i = 0; i < lines.size(); ++i) {
+    if (!absl::StartsWith(lines[i], "origin")) continue;
+    const size_t colon = lines[i].find(':');
+    if (colon == std::string::npos) continue;
+    std::string value(absl::StripAsciiWhitespace(absl::string_view(lines[i]).substr(colon + 1)));
+    if (value.empty()) {
+      std::vector<std::string> items;
+      while (i + 1 < lines.size() && absl::StartsWith(lines[i + 1], "-")) {
+        items.emplace_back(absl::StripAsciiWhitespace(absl::string_view(lines[i + 1]).substr(1)));
+        lines.erase(lines.begin() + static_cast<long>(i) + 1);
+      }
+      if (!items.empty()) lines[i] = absl::StrCat("origin: [", absl::StrJoin(items, ", "), "]");
+    } else if (absl::StartsWith(value, "[") && !absl::StrContains(value, "]")) {
+      while (i + 1 < lines.size() && !absl::StrContains(lines[i], "]")) {
+        absl::StrAppend(&lines[i], " ", lines[i + 1]);
+        lines.erase(lines.begin() + static_cast<long>(i) + 1);
+      }
+    }
+  }
+  for (absl::string_view line : lines) {
     const size_t colon = line.find(':');
     if (colon == absl::string_view::npos) {
       return absl::InvalidArgumentError(

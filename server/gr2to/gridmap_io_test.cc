@@ -50,6 +50,23 @@ TEST(RosMapYamlTest, ReadsEveryFieldWithCommentsAndQuotes) {
   EXPECT_EQ(yaml->mode, "scale");
 }
 
+// What YAML writers such as PyYAML's dump produce: a byte order mark,
+// directives and document markers, the origin as a block sequence or over
+// several lines, numbers in quotes.
+TEST(RosMapYamlTest, ReadsTheFormsYamlWritersProduce) {
+  auto block = ParseRosMapYaml(
+      "\xEF\xBB\xBF%YAML 1.1\n---\nimage: floor.pgm\nresolution: '0.05'\norigin:\n- -2.5\n"
+      "- 1.0\n- 0.0\nnegate: 0\n...\n");
+  ASSERT_TRUE(block.ok()) << block.status();
+  EXPECT_DOUBLE_EQ(block->resolution, 0.05);
+  EXPECT_DOUBLE_EQ(block->origin_x, -2.5);
+  EXPECT_DOUBLE_EQ(block->origin_y, 1.0);
+  auto flow = ParseRosMapYaml("image: floor.pgm\nresolution: 0.05\norigin: [3.0,\n  4.0, 0.5]\n");
+  ASSERT_TRUE(flow.ok()) << flow.status();
+  EXPECT_DOUBLE_EQ(flow->origin_y, 4.0);
+  EXPECT_DOUBLE_EQ(flow->origin_yaw, 0.5);
+}
+
 TEST(RosMapYamlTest, MissingOrBadFieldsAreNamed) {
   const std::pair<std::string, std::string> cases[] = {
       {"resolution: 0.05\norigin: [0, 0, 0]\n", "'image' is missing"},
