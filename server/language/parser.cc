@@ -1495,6 +1495,18 @@ class Parser {
   bool Ordinal(Cursor& cursor) {
     int order = 0;
     cursor.Accept("and");
+    if (cursor.Looking("door") && cursor.Peek(1).is_number && cursor.Peek(2).text == ":" &&
+        last_side_ != v1::DIRECTION_UNSPECIFIED) {
+      // "Door 2: the living room", on the side being told.
+      order = static_cast<int>(cursor.Peek(1).value);
+      cursor.set_pos(cursor.pos() + 3);
+      std::optional<Phrase> name = ReadPlaceName(cursor);
+      if (!name || order < 1) return false;
+      v1::HumanPlace* place = Place(name->text, name->begin, name->end, cursor);
+      SetDirection(place, last_side_, order);
+      NoteOrder(last_side_, order);
+      return true;
+    }
     if (cursor.Accept("the") || cursor.Accept("your")) {
       order = ReadOrdinal(cursor);
       if (order == 0) {
@@ -1780,7 +1792,7 @@ class Parser {
     // A heading needs what marks it as one: a lead-in, or a noun and then a
     // colon, comma or verb ("Left side: A", "the left side has A").
     const bool marked =
-        lead || (noun && (cursor.Peek().is_punctuation ||
+        lead || (noun && (cursor.Peek().is_punctuation || cursor.AtEnd() ||
                           cursor.Looking("has") || cursor.Looking("have") ||
                           cursor.Looking("contains") || cursor.Looking("is") ||
                           cursor.Looking("are") || cursor.Looking("there")));

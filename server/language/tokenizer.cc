@@ -348,6 +348,12 @@ std::vector<Sentence> Tokenize(absl::string_view text) {
   size_t i = 0;
   while (i < text.size()) {
     const unsigned char c = static_cast<unsigned char>(text[i]);
+    // "#1 room 204, #2 office 14": a number mark, not a word.
+    if (c == '#' && i + 1 < text.size() && std::isdigit(static_cast<unsigned char>(text[i + 1]))) {
+      ++i;
+      while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) ++i;
+      continue;
+    }
     // "a.k.a." is one word, not three sentences.
     if ((c == 'a' || c == 'A') && (i == 0 || !IsWordByte(static_cast<unsigned char>(text[i - 1]))) &&
         absl::AsciiStrToLower(text.substr(i, 5)) == "a.k.a") {
