@@ -618,6 +618,24 @@ class Parser {
     return result_.mutable_description()->mutable_places(index);
   }
 
+  // Reads a name and gives it to place `index` as an alias; false, having
+  // read nothing, when no name comes next.
+  bool ReadAliasOf(Cursor& cursor, int index) {
+    std::optional<Phrase> alias = ReadPlaceName(cursor);
+    if (!alias) return false;
+    AddAlias(result_.mutable_description()->mutable_places(index), alias->text);
+    described_ = true;
+    return true;
+  }
+
+  // The place named last, as a subject ("it is 4 by 5 metres").
+  // REQUIRES: last_mentioned_ >= 0.
+  Phrase LastMentioned() const {
+    Phrase phrase;
+    phrase.text = result_.description().places(last_mentioned_).name();
+    return phrase;
+  }
+
   // "We call room A John's office", "people call the lounge the quiet
   // room", "it's also known as the print room", "the quiet room is another
   // name for the lounge", "the lounge is what we call the quiet room".
@@ -633,12 +651,7 @@ class Parser {
       }
       // "the staff call it the den": the place just named.
       if (cursor.Accept("it") && last_mentioned_ >= 0) {
-        std::optional<Phrase> alias = ReadPlaceName(cursor);
-        if (alias) {
-          AddAlias(result_.mutable_description()->mutable_places(last_mentioned_), alias->text);
-          described_ = true;
-          return true;
-        }
+        if (ReadAliasOf(cursor, last_mentioned_)) return true;
         cursor.set_pos(start);
         return false;
       }
@@ -660,11 +673,8 @@ class Parser {
         Cursor rest = cursor;
         rest.set_pos(end);
         rest.AcceptAny({"as", "also", ","});
-        std::optional<Phrase> alias = ReadPlaceName(rest);
-        if (!alias) break;
-        AddAlias(result_.mutable_description()->mutable_places(known), alias->text);
+        if (!ReadAliasOf(rest, known)) break;
         cursor.set_pos(rest.pos());
-        described_ = true;
         return true;
       }
       // A place not described yet: the alias starts at an article or a
@@ -696,27 +706,18 @@ class Parser {
     if (cursor.AcceptAny({"it", "this one", "that one", "the latter", "this room", "that room"})
             .size() && last_mentioned_ >= 0) {
       const size_t after_it = cursor.pos();
-      if (cursor.AcceptAny(AliasPhrases()).size()) {
-        std::optional<Phrase> alias = ReadPlaceName(cursor);
-        if (alias) {
-          AddAlias(result_.mutable_description()->mutable_places(last_mentioned_), alias->text);
-          described_ = true;
-          return true;
-        }
+      if (cursor.AcceptAny(AliasPhrases()).size() && ReadAliasOf(cursor, last_mentioned_)) {
+        return true;
       }
       // "It's 4 by 5 metres."
       cursor.set_pos(after_it);
-      Phrase it;
-      it.text = result_.description().places(last_mentioned_).name();
-      if (Size(cursor, it)) return true;
+      if (Size(cursor, LastMentioned())) return true;
     }
     cursor.set_pos(start);
     // "Its dimensions are 4 by 5 metres", "it is followed by the gym and the
     // lab".
     if (last_mentioned_ >= 0 && cursor.AcceptAny({"its dimensions are", "its size is"}).size()) {
-      Phrase it;
-      it.text = result_.description().places(last_mentioned_).name();
-      if (Size(cursor, it)) return true;
+      if (Size(cursor, LastMentioned())) return true;
       cursor.set_pos(start);
     }
     if (last_mentioned_ >= 0 &&
@@ -735,12 +736,8 @@ class Parser {
     if (cursor.AcceptAny({"its other name is", "its second name is", "another name for it is",
                           "its nickname is"})
             .size() &&
-        last_mentioned_ >= 0) {
-      if (std::optional<Phrase> alias = ReadPlaceName(cursor)) {
-        AddAlias(result_.mutable_description()->mutable_places(last_mentioned_), alias->text);
-        described_ = true;
-        return true;
-      }
+        last_mentioned_ >= 0 && ReadAliasOf(cursor, last_mentioned_)) {
+      return true;
     }
     cursor.set_pos(start);
     std::optional<Phrase> first = ReadPlaceName(cursor);
@@ -1316,11 +1313,7 @@ class Parser {
                               "is an", "are"})
                  .empty();
         if (!kind.empty() && (cursor.Peek().is_punctuation || cursor.AtEnd()) && !object_follows) {
-          RobotStatement statement;
-          statement.name = kind;
-          statement.span.set_begin(cursor.SpanBegin(start));
-          statement.span.set_end(cursor.SpanEnd(cursor.pos()));
-          robot_statements_.push_back(std::move(statement));
+          AddRobotStatement(kind, {}, start, cursor);
           return true;
         }
       }
@@ -1338,11 +1331,7 @@ class Parser {
       cursor.AcceptAny({"in the", "in", "on the", "at the"});
       const std::string kind = cursor.AcceptAny({"corridor", "hallway", "hall", "passage"});
       if (!kind.empty() && cursor.AtEnd()) {
-        RobotStatement statement;
-        statement.name = kind;
-        statement.span.set_begin(cursor.SpanBegin(start));
-        statement.span.set_end(cursor.SpanEnd(cursor.pos()));
-        robot_statements_.push_back(std::move(statement));
+        AddRobotStatement(kind, {}, start, cursor);
         return true;
       }
       cursor.set_pos(here);
@@ -1367,9 +1356,8 @@ class Parser {
     }
     std::optional<Phrase> name = ReadPlaceName(cursor);
     if (!name) return false;
-    RobotStatement statement;
-    statement.name = name->text;
-    ReadAliases(cursor, &statement.aliases);
+    std::vector<std::string> aliases;
+    ReadAliases(cursor, &aliases);
     cursor.AcceptAny({"now", "right now", "at the moment"});
     // "..., facing the exit": the heading comes from the pose, not words.
     {
@@ -1383,10 +1371,20 @@ class Parser {
         cursor.set_pos(before);
       }
     }
+    AddRobotStatement(name->text, std::move(aliases), start, cursor);
+    return true;
+  }
+
+  // The robot is in the place `name`, as the words from `start` to the
+  // cursor say.
+  void AddRobotStatement(std::string name, std::vector<std::string> aliases, size_t start,
+                         const Cursor& cursor) {
+    RobotStatement statement;
+    statement.name = std::move(name);
+    statement.aliases = std::move(aliases);
     statement.span.set_begin(cursor.SpanBegin(start));
     statement.span.set_end(cursor.SpanEnd(cursor.pos()));
     robot_statements_.push_back(std::move(statement));
-    return true;
   }
 
   bool Naming(Cursor& cursor) {
@@ -1408,12 +1406,9 @@ class Parser {
       // Like "you are in X": it names the robot's place when said alone,
       // and anchors a description said with it ("This is the corridor.
       // On your left ...").
-      RobotStatement statement;
-      statement.name = name->text;
-      ReadAliases(cursor, &statement.aliases);
-      statement.span.set_begin(cursor.SpanBegin(start));
-      statement.span.set_end(cursor.SpanEnd(cursor.pos()));
-      robot_statements_.push_back(std::move(statement));
+      std::vector<std::string> aliases;
+      ReadAliases(cursor, &aliases);
+      AddRobotStatement(name->text, std::move(aliases), start, cursor);
       return true;
     }
     v1::Naming naming;
@@ -2289,8 +2284,7 @@ class Parser {
         return false;
       }
       if (cursor.AcceptAny({"it", "that one", "that"}).size() && last_mentioned_ >= 0) {
-        earlier.emplace();
-        earlier->text = result_.description().places(last_mentioned_).name();
+        earlier = LastMentioned();
       } else {
         earlier = ReadPlaceName(cursor);
       }

@@ -168,29 +168,32 @@ void JoinNumbers(std::vector<Token>* tokens) {
 // when what follows cannot be the thing possessed. "John's office" stays.
 void ExpandIsAfterNames(std::vector<Token>* tokens) {
   static const std::set<std::string> kAfterIs = {
-      "also",     "known",   "called",  "named",   "in",       "on",        "at",
-      "to",       "the",     "a",       "an",      "about",    "around",    "roughly",
-      "approximately", "exactly", "located", "situated", "next", "opposite", "just",
-      "directly", "across",  "behind",  "beside",  "near",     "close",     "sometimes",
-      "otherwise", "another", "inside", "referred", "over",    "under",     "quite",
-      "very",     "really",  "pretty",
-      "where",   "right",   "left",    "straight", "first",     "second",
-      "third",    "fourth",  "fifth",   "last",    "only",     "what",      "not",
-      "between",  "nearly",  "almost",  "more",    "less",     "usually",   "always",
-      "now",      "down",    "up",      "further", "beyond",   "past",      "after",
-      "before",   "by",      "used",    "measuring", "aka"};
+      "also",    "known",    "called",    "named",     "in",
+      "on",      "at",       "to",        "the",       "a",
+      "an",      "about",    "around",    "roughly",   "approximately",
+      "exactly", "located",  "situated",  "next",      "opposite",
+      "just",    "directly", "across",    "behind",    "beside",
+      "near",    "close",    "sometimes", "otherwise", "another",
+      "inside",  "referred", "over",      "under",     "quite",
+      "very",    "really",   "pretty",    "where",     "right",
+      "left",    "straight", "first",     "second",    "third",
+      "fourth",  "fifth",    "last",      "only",      "what",
+      "not",     "between",  "nearly",    "almost",    "more",
+      "less",    "usually",  "always",    "now",       "down",
+      "up",      "further",  "beyond",    "past",      "after",
+      "before",  "by",       "used",      "measuring", "aka"};
+  // "the second's room E", "the first door's room 204": always "is".
+  static const std::set<std::string> kOrdinals = {
+      "first's", "second's", "third's", "fourth's", "fifth's",
+      "last's",  "next's",   "door's",  "one's"};
   std::vector<Token> out;
   for (size_t i = 0; i < tokens->size(); ++i) {
     const Token& token = (*tokens)[i];
     const size_t n = token.lower.size();
     const Token* next = i + 1 < tokens->size() ? &(*tokens)[i + 1] : nullptr;
-    const bool is_s = n > 2 && token.lower.compare(n - 2, 2, "'s") == 0 && next != nullptr &&
-                      !next->is_punctuation;
+    const bool is_s = n > 2 && token.lower.compare(n - 2, 2, "'s") == 0 &&
+                      next != nullptr && !next->is_punctuation;
     const bool got = is_s && next->lower == "got";
-    // "the second's room E": after an ordinal it is always "is".
-    static const std::set<std::string> kOrdinals = {"first's", "second's", "third's",
-                                                    "fourth's", "fifth's", "last's", "next's",
-                                                    "door's", "one's"};
     if (!is_s || !(got || next->is_number || kAfterIs.count(next->lower) > 0 ||
                    kOrdinals.count(token.lower) > 0)) {
       out.push_back(token);
