@@ -1,5 +1,6 @@
 #include "server/language/parser.h"
 
+#include <algorithm>
 #include <cctype>
 #include <functional>
 #include <map>
@@ -79,7 +80,7 @@ const std::set<std::string>& NameStops() {
       "their", "his", "her", "some", "any", "now", "currently", "here", "today", "please",
       "too", "again", "finally", "up", "facing", "looking", "heading", "beyond", "past",
       "contains", "holds", "houses", "keeps", "comes", "come", "follows", "located", "situated",
-      "rests", "lives", "hangs"};
+      "rests", "lives", "hangs", "alias", "nickname"};
   return *words;
 }
 
@@ -239,6 +240,7 @@ struct Phrase {
   std::vector<std::string> aliases;  // ", also known as ..." right after it
   bool sized = false;                // a size right after it ("room D (5 x 4 m)")
   bool last = false;                 // "... and the last one is X" in a list
+  bool positioned = false;           // ", the first room on your left" after it
 };
 
 // Tidies a place name: "room room3" -> "room3", "room i-109" -> "I-109",
@@ -304,7 +306,10 @@ class Parser {
                                "please be advised that", "be advised that", "please note",
                                "walking down it", "walking down the corridor",
                                "walking down the hallway", "walking along it",
-                               "for the record", "to summarise", "to summarize", "in short"})
+                               "for the record", "to summarise", "to summarize", "in short",
+                               "we begin with", "we start with", "let's start with",
+                               "let us start with", "let's begin with", "starting with",
+                               "to begin with", "to start with", "first up is", "first up"})
                  .size()) {
         cursor.SkipPunctuation();
       }
@@ -337,7 +342,8 @@ class Parser {
         &Parser::SideList,     &Parser::Directions,   &Parser::ObjectsInPlace,
         &Parser::ObjectsOfPlace,     &Parser::ExistentialSide,    &Parser::AfterComes,
         &Parser::InvertedConnection, &Parser::ObjectsAfterRelation,
-        &Parser::ThereIs,      &Parser::EndOf,         &Parser::SubjectFirst,
+        &Parser::ThereIs,      &Parser::EndOf,         &Parser::PositionOfLast,
+        &Parser::SubjectFirst,
     };
     const size_t start = cursor.pos();
     for (Rule rule : kRules) {
@@ -436,12 +442,58 @@ class Parser {
   }
 
   std::optional<Phrase> ReadPlaceName(Cursor& cursor) {
+    const size_t start = cursor.pos();
     std::optional<Phrase> phrase = ReadPhrase(cursor);
     if (!phrase) return phrase;
     std::vector<std::string> words;
     for (size_t i = phrase->begin; i < phrase->end; ++i) words.push_back(cursor.At(i).text);
+    // "room E nearest, lab 3 furthest": where it is, not part of its name.
+    while (words.size() > 1 && TrailingRemarks().count(absl::AsciiStrToLower(words.back()))) {
+      words.pop_back();
+    }
+    if (IsNoName(words)) {
+      cursor.set_pos(start);
+      return std::nullopt;
+    }
     phrase->text = TidyPlaceName(words);
     return phrase;
+  }
+
+  static const std::set<std::string>& TrailingRemarks() {
+    static const auto* words = new std::set<std::string>{
+        "nearest", "furthest", "farthest", "closest", "only", "too", "first", "last", "size",
+        "dimensions", "measurements"};
+    return *words;
+  }
+
+  // Words a rule took for a name that cannot be one: "just" (past it),
+  // "likewise", "going away", "measuring", "found" ("are found the ...").
+  static bool IsNoName(const std::vector<std::string>& words) {
+    static const auto* kNeverFirst = new std::set<std::string>{
+        "just", "likewise", "found", "closest", "nearest", "furthest", "farthest", "only",
+        "even", "further", "farther", "directly", "immediately", "straight", "namely",
+        "respectively", "located", "situated", "placed", "rooms", "doors", "ones", "both",
+        "each", "every", "several", "many", "two", "three", "four", "five", "six", "seven",
+        "eight", "nine", "ten", "then", "starting", "counting", "going", "walking",
+        "measuring", "heading", "looking", "keep", "continue", "continuing"};
+    if (words.empty()) return true;
+    std::string first = absl::AsciiStrToLower(words.front());
+    if (kNeverFirst->count(first)) return true;
+    // "the big one", "the other one": a remark, not a name ("room one" is).
+    const std::string final_word = absl::AsciiStrToLower(words.back());
+    if (words.size() > 1 && (final_word == "one" || final_word == "ones") &&
+        !PlaceWords().count(first)) {
+      return true;
+    }
+    // A kind alone or a side is no name: "the door", "right (after it)".
+    if (words.size() == 1 && (first == "door" || first == "room" || first == "one" ||
+                              first == "right" || first == "left" || first == "side")) {
+      return true;
+    }
+    // A word in -ing alone is a verb ("proceeding"); "meeting room",
+    // "docking station" are names.
+    return words.size() == 1 && absl::EndsWith(first, "ing") && first.size() > 4 &&
+           !PlaceWords().count(first);
   }
 
   static bool IsCountPhrase(const std::string& text) {
@@ -468,6 +520,8 @@ class Parser {
     if (cursor.Peek().text == "(") {
       const size_t open = cursor.pos();
       cursor.set_pos(open + 1);
+      // "server room (size 4 x 5 m)", "(dimensions: 4 by 5 m)".
+      if (cursor.AcceptAny({"size", "dimensions", "measurements"}).size()) cursor.Accept(":");
       if (Size(cursor, *name)) {
         name->sized = true;
       } else {
@@ -490,9 +544,47 @@ class Parser {
                                     cursor.Peek(1).is_number);
     if (number_next && Size(cursor, *name)) {
       name->sized = true;
-    } else {
-      cursor.set_pos(before);
+      return;
     }
+    // "the reception, the first room on your left, ...", "office 12, which
+    // is the last room on the left": where it is, said beside the name.
+    cursor.set_pos(before);
+    if (!cursor.Peek().is_punctuation || cursor.Peek().text == ".") return;
+    cursor.SkipPunctuation();
+    cursor.AcceptAny({"which is", "that is", "which will be", "being"});
+    Direction side;
+    int order;
+    // "the meeting room, on your right, is ...", "... the archive, on your
+    // right.": a side alone, between commas, then a verb or the end ("on
+    // the left, A, on the right, B" is two lists).
+    if (ReadDirection(cursor, &side) && (side == v1::DIRECTION_LEFT || side == v1::DIRECTION_RIGHT) &&
+        (cursor.AtEnd() ||
+         (cursor.Peek().text == "," &&
+          (cursor.Looking("is", 1) || cursor.Looking("lies", 1) || cursor.Looking("has", 1) ||
+           cursor.Looking("sits", 1) || cursor.Looking("across", 1) ||
+           cursor.Looking("opposite", 1) || cursor.Looking("facing", 1) ||
+           cursor.Looking("which", 1))))) {
+      pending_positions_.push_back({name->text, side, 0});
+      Place(name->text, name->begin, name->end, cursor);
+      name->positioned = true;
+      described_ = true;
+      return;
+    }
+    cursor.set_pos(before);
+    cursor.SkipPunctuation();
+    cursor.AcceptAny({"which is", "that is", "which will be", "being"});
+    if (ReadPosition(cursor, &side, &order) &&
+        !cursor.AcceptAny({"is", "leads", "belongs", "opens", "goes", "comes", "has"}).size()) {
+      if (side == v1::DIRECTION_UNSPECIFIED) side = last_side_;
+      if (side == v1::DIRECTION_LEFT || side == v1::DIRECTION_RIGHT) {
+        pending_positions_.push_back({name->text, side, order});
+        Place(name->text, name->begin, name->end, cursor);
+        name->positioned = true;
+        described_ = true;
+        return;
+      }
+    }
+    cursor.set_pos(before);
   }
 
   // A list of place names: "the bathroom, and then room1, room2 and room3".
@@ -501,23 +593,49 @@ class Parser {
     // then room 2, and finally room 3", "room 1 first".
     static const std::initializer_list<absl::string_view> kSequence = {
         "first of all", "firstly", "first", "finally", "lastly", "at last", "at the end",
-        "last of all", "last", "next", "then", "after that", "after it", "beyond it",
-        "beyond that", "past that", "past it",
-        "further on", "further down"};
+        "last of all", "last", "next", "then", "right after it", "just after it",
+        "right after that", "just after that", "immediately after it", "immediately after that",
+        "after is", "after this is",
+        "after that", "after it", "beyond it", "beyond that", "past that", "past it",
+        "further along the corridor", "further along the hallway", "further along",
+        "farther along", "a bit further", "a little further", "further on", "further down"};
     std::vector<Phrase> names;
     while (true) {
       const size_t before = cursor.pos();
       // "..., then room A, and the last one is I-109".
-      const bool last =
+      bool last =
           !names.empty() &&
           !cursor.AcceptAny({"the last one is", "the last room is", "the last door is",
                              "the last is", "the one at the end is", "the room at the end is",
                              "the door at the end is", "at the end there is", "at the end is",
                              "last of all", "the last one", "the very last one is"})
                .empty();
-      if (!last && !cursor.AcceptAny(kSequence).empty()) cursor.SkipPunctuation();
+      if (!last && !names.empty()) {
+        // "..., and the very last door on this side is room B".
+        Cursor probe = cursor;
+        Direction side;
+        int order = 0;
+        if (ReadPosition(probe, &side, &order) && order == -1 && probe.Accept("is")) {
+          cursor.set_pos(probe.pos());
+          last = true;
+        }
+      }
+      if (!last && !cursor.AcceptAny(kSequence).empty()) {
+        cursor.SkipPunctuation();
+        // "..., and further along there is I-109".
+        cursor.AcceptAny({"there is", "there are", "you have", "you will find", "you find",
+                          "you will see", "you see", "we have", "comes", "is"});
+      }
       std::optional<Phrase> name = ReadPlaceName(cursor);
       if (!name) {
+        cursor.set_pos(before);
+        break;
+      }
+      // "..., then the gym, and the living room is 5 m by 5 m": a clause
+      // of its own, not one more item.
+      if (!names.empty() && !last &&
+          (cursor.Looking("is") || cursor.Looking("has") || cursor.Looking("measures") ||
+           cursor.Looking("lies") || cursor.Looking("sits"))) {
         cursor.set_pos(before);
         break;
       }
@@ -550,17 +668,23 @@ class Parser {
         // item of the list, up to the next comma, does not end the list.
         const size_t before_clause = cursor.pos();
         cursor.SkipPunctuation();
-        // A clause with a number ("which is 4 by 4 meters") is a size, for
-        // the subject's rules to read.
-        bool remark = cursor.AcceptAny({"which is", "which are", "that is", "who is"}).size() &&
-                      !cursor.Looking("also") && !cursor.Looking("known") &&
-                      !cursor.Looking("called");
-        size_t end = cursor.pos();
-        while (remark && end < cursor.size() && !cursor.At(end).is_punctuation) {
-          if (cursor.At(end).is_number) remark = false;
-          ++end;
+        // "room E, which is 4 m by 6 m, then ...": the size of this item;
+        // "the library, which is also John's office, ...": another name.
+        if (!ReadListItemRemark(cursor, &names.back())) {
+          cursor.set_pos(before_clause);
+          // Any other remark up to the next comma; a clause with a number
+          // is left for the subject's rules.
+          cursor.SkipPunctuation();
+          bool remark = cursor.AcceptAny({"which is", "which are", "that is", "who is"}).size() &&
+                        !cursor.Looking("also") && !cursor.Looking("known") &&
+                        !cursor.Looking("called");
+          size_t end = cursor.pos();
+          while (remark && end < cursor.size() && !cursor.At(end).is_punctuation) {
+            if (cursor.At(end).is_number) remark = false;
+            ++end;
+          }
+          cursor.set_pos(remark ? end : before_clause);
         }
-        cursor.set_pos(remark ? end : before_clause);
       }
       const size_t after = cursor.pos();
       cursor.SkipPunctuation();
@@ -589,6 +713,32 @@ class Parser {
     return names;
   }
 
+  // A size or another name said of one item of a list; false, having read
+  // nothing, when the clause says neither.
+  bool ReadListItemRemark(Cursor& cursor, Phrase* item) {
+    const size_t start = cursor.pos();
+    if (cursor.AcceptAny({"which is", "that is", "which measures", "measuring"}).size() &&
+        Size(cursor, *item)) {
+      item->sized = true;
+      return true;
+    }
+    cursor.set_pos(start);
+    if (cursor.AcceptAny({"which is", "that is"}).empty()) return false;
+    const bool also = cursor.Accept("also");
+    Cursor probe = cursor;
+    std::optional<Phrase> alias = ReadPlaceName(probe);
+    // A name, not a remark: "also X", "John's office", "the Blue Room".
+    if (alias && (also || absl::StrContains(alias->text, "'s") ||
+                  std::isupper(static_cast<unsigned char>(alias->text[0]))) &&
+        (probe.AtEnd() || probe.Peek().is_punctuation || probe.Looking("and"))) {
+      item->aliases.push_back(alias->text);
+      cursor.set_pos(probe.pos());
+      return true;
+    }
+    cursor.set_pos(start);
+    return false;
+  }
+
   // --- The description (human graph) -------------------------------------
 
   // The index of a place already described under this name, or -1.
@@ -614,6 +764,7 @@ class Parser {
       index = result_.description().places_size() - 1;
       place_index_.emplace(NameKey(name), index);
     }
+    if (index != last_mentioned_) previous_mentioned_ = last_mentioned_;
     last_mentioned_ = index;
     return result_.mutable_description()->mutable_places(index);
   }
@@ -740,8 +891,74 @@ class Parser {
       return true;
     }
     cursor.set_pos(start);
+    // Notes: "Alias for the reception: the robotics lab".
+    if (cursor.AcceptAny({"alias for", "alias of", "other name for", "other name of",
+                          "another name for", "nickname for", "nickname of"})
+            .size()) {
+      std::optional<Phrase> place = ReadPlaceName(cursor);
+      if (place && cursor.Peek().text == ":") {
+        cursor.SkipPunctuation();
+        std::optional<Phrase> alias = ReadPlaceName(cursor);
+        if (alias) {
+          AddAlias(Place(place->text, place->begin, place->end, cursor), alias->text);
+          described_ = true;
+          return true;
+        }
+      }
+      cursor.set_pos(start);
+    }
+    // "It is also Sam's office", "it's Marta's office too".
+    if (last_mentioned_ >= 0 && cursor.AcceptAny({"it is also", "it is", "this is also"}).size()) {
+      const bool also = cursor.pos() > start + 2;
+      std::optional<Phrase> alias = ReadPlaceName(cursor);
+      const bool too = cursor.AcceptAny({"too", "as well"}).size();
+      if (alias && (also || too || absl::StrContains(alias->text, "'s")) &&
+          (cursor.AtEnd() || cursor.Peek().is_punctuation) && !IsCountPhrase(alias->text)) {
+        AddAlias(result_.mutable_description()->mutable_places(last_mentioned_), alias->text);
+        described_ = true;
+        return true;
+      }
+      cursor.set_pos(start);
+    }
     std::optional<Phrase> first = ReadPlaceName(cursor);
     if (!first) return false;
+    {
+      // "Reception other name is the lab", "the reception's other name is".
+      const std::string lower = absl::AsciiStrToLower(first->text);
+      for (absl::string_view suffix : {"'s other name", " other name", "'s nickname"}) {
+        if (absl::EndsWith(lower, suffix) && lower.size() > suffix.size() &&
+            cursor.Accept("is")) {
+          std::optional<Phrase> alias = ReadPlaceName(cursor);
+          if (!alias) break;
+          const std::string name = TidyPlaceName(absl::StrSplit(
+              first->text.substr(0, first->text.size() - suffix.size()), ' ', absl::SkipEmpty()));
+          AddAlias(Place(name, first->begin, first->end, cursor), alias->text);
+          described_ = true;
+          return true;
+        }
+      }
+    }
+    {
+      // Notes: "lab 3 alias: Sam's office", "room C, also: the print room",
+      // "the reception's other name is the lab", "reception other name is".
+      const size_t after_first = cursor.pos();
+      cursor.Accept(",");
+      const bool note = cursor.AcceptAny({"alias", "also", "aka", "a.k.a"}).size() &&
+                        (cursor.Accept(":") || !cursor.Peek().is_punctuation);
+      const bool other_name =
+          !note && cursor.AcceptAny({"other name is", "'s other name is", "s other name is",
+                                     "nickname is", "'s nickname is"})
+                       .size();
+      if (note || other_name) {
+        std::optional<Phrase> alias = ReadPlaceName(cursor);
+        if (alias) {
+          AddAlias(Place(first->text, first->begin, first->end, cursor), alias->text);
+          described_ = true;
+          return true;
+        }
+      }
+      cursor.set_pos(after_first);
+    }
     const std::string form = cursor.AcceptAny(
         {"is another name for", "is just another name for", "is also a name for",
          "is a name for", "is another word for", "is what we call", "is what people call",
@@ -815,6 +1032,40 @@ class Parser {
     }
     cursor.set_pos(start);
     return 0;
+  }
+
+  static absl::Span<const absl::string_view> FromTheEnd() {
+    static constexpr absl::string_view kPhrases[] = {
+        "from the end", "from the far end", "from the other end", "from the back",
+        "counting from the end", "counting from the far end"};
+    return kPhrases;
+  }
+
+  // A position along a side said as a noun phrase: "the first room on your
+  // left", "the last door on this side", "the second one from the end".
+  // False, having read nothing, when none comes next; `side` stays
+  // unspecified when none is said.
+  bool ReadPosition(Cursor& cursor, Direction* side, int* order) const {
+    const size_t start = cursor.pos();
+    cursor.AcceptAny({"the", "your"});
+    int value = ReadOrdinal(cursor);
+    if (value == 0 ||
+        cursor.AcceptAny({"room", "door", "one", "office", "place", "entrance"}).empty()) {
+      cursor.set_pos(start);
+      return false;
+    }
+    if (value > 0 && cursor.AcceptAny(FromTheEnd()).size()) value = -value;
+    *side = v1::DIRECTION_UNSPECIFIED;
+    Direction said;
+    if (cursor.AcceptAny({"on this side", "on that side", "on the same side"}).size()) {
+      *side = last_side_;
+    } else if (ReadDirection(cursor, &said) &&
+               (said == v1::DIRECTION_LEFT || said == v1::DIRECTION_RIGHT)) {
+      *side = said;
+    }
+    if (value > 0 && cursor.AcceptAny(FromTheEnd()).size()) value = -value;
+    *order = value;
+    return true;
   }
 
   // Remembers the position just said, for "the next one"; a position from
@@ -1251,7 +1502,10 @@ class Parser {
             "also is known as", "is also known like", "is known like", "can also be called",
             "is also nicknamed", "is nicknamed", "is also aka", "is aka", "is better known as",
             "is otherwise referred to as", "is designated", "is designated as",
-            "is also designated", "is labelled", "is labeled", "is signposted as"};
+            "is also designated", "is labelled", "is labeled", "is signposted as",
+            "is know also as", "is know as", "is also know as", "also is known as",
+            "is commonly referred to as", "is often referred to as", "is usually referred to as",
+            "is sometimes referred to as", "is also commonly called"};
     return kPhrases;
   }
 
@@ -1275,6 +1529,7 @@ class Parser {
                             "known as", "sometimes called", "also referred to as",
                             "referred to as", "also named", "also goes by",
                             "better known as", "otherwise referred to as", "also designated",
+                            "known to all as", "known to everyone as", "known to us as",
                             "designated", "also labelled", "also labeled", "or"})
               .empty()) {
         cursor.set_pos(before);
@@ -1286,7 +1541,30 @@ class Parser {
         return;
       }
       aliases->push_back(alias->text);
+      SkipWhoSaysIt(cursor);
     }
+  }
+
+  // "..., or the quiet room as everyone calls it", "known to all as X":
+  // who uses the other name says nothing about the map.
+  static void SkipWhoSaysIt(Cursor& cursor) {
+    const size_t start = cursor.pos();
+    if (!cursor.Accept("as")) return;
+    size_t end = cursor.pos();
+    while (end < cursor.size() && end < start + 6 && !cursor.At(end).is_punctuation) {
+      const std::string& word = cursor.At(end).lower;
+      if (word == "call" || word == "calls" || word == "say" || word == "says" ||
+          word == "know" || word == "knows" || word == "name" || word == "names") {
+        size_t stop = end + 1;
+        if (stop < cursor.size() && (cursor.At(stop).lower == "it" || cursor.At(stop).lower == "them")) {
+          ++stop;
+        }
+        cursor.set_pos(stop);
+        return;
+      }
+      ++end;
+    }
+    cursor.set_pos(start);
   }
 
   bool RobotPlace(Cursor& cursor) {
@@ -1337,7 +1615,10 @@ class Parser {
       cursor.set_pos(here);
     }
     if (cursor.AcceptAny({"you are", "we are", "the robot is", "robot is", "you stand",
-                          "you find yourself", "you stay", "you are standing", "you are now"})
+                          "you find yourself", "you stay", "you are standing", "you are now",
+                          "here we are", "here you are", "here we stand", "we stand",
+                          "we begin", "we start", "our tour starts", "the tour starts",
+                          "we are standing", "we're standing"})
             .empty()) {
       return false;
     }
@@ -1502,8 +1783,26 @@ class Parser {
       NoteOrder(last_side_, order);
       return true;
     }
+    bool noun_read = false;
     if (cursor.Accept("the") || cursor.Accept("your")) {
       order = ReadOrdinal(cursor);
+      // "the door closest to you", "the room furthest from us".
+      const size_t noun = cursor.pos();
+      if (order == 0 && cursor.AcceptAny({"door", "room", "one", "office"}).size()) {
+        if (cursor.AcceptAny({"closest to you", "nearest to you", "nearest you", "closest to us",
+                              "nearest to us", "nearest us", "closest to the robot",
+                              "nearest to the robot", "closest", "nearest"})
+                .size()) {
+          order = 1;
+        } else if (cursor.AcceptAny({"farthest from you", "furthest from you", "farthest from us",
+                                     "furthest from us", "farthest away", "furthest away",
+                                     "farthest", "furthest"})
+                       .size()) {
+          order = -1;
+        }
+        if (order != 0) noun_read = true;
+        else cursor.set_pos(noun);
+      }
       if (order == 0) {
         // "the next one", "the one after that", "the following door".
         if (cursor.AcceptAny({"one after that", "one after it", "one after", "room after that",
@@ -1535,7 +1834,9 @@ class Parser {
       SetDirection(Place(name->text, name->begin, name->end, cursor), direction, order);
       NoteOrder(direction, order);
       return true;
-    } else if (cursor.AcceptAny({"next", "after that", "then"}).size()) {
+    } else if (cursor.AcceptAny({"next", "after that", "then", "after is", "after it is",
+                                 "after this is", "after this", "and after"})
+                   .size()) {
       order = last_order_ + 1;
       cursor.AcceptAny({"there is", "comes", "is", "you have", "we have"});
       std::optional<Phrase> name = ReadPlaceName(cursor);
@@ -1548,12 +1849,18 @@ class Parser {
     }
     // "the second door", "the second one", or "the second" alone before
     // its verb.
-    if (cursor.AcceptAny({"door", "room", "one", "place", "entrance", "opening", "office"}).empty() &&
+    if (!noun_read &&
+        cursor.AcceptAny({"door", "room", "one", "place", "entrance", "opening", "office"}).empty() &&
         !cursor.Looking("is") && !IsDirectionAhead(cursor)) {
       return false;
     }
+    // "the second door from the end on the left", "the last one on this side".
+    if (order > 0 && cursor.AcceptAny(FromTheEnd()).size()) order = -order;
     Direction direction = last_side_;
-    ReadDirection(cursor, &direction);
+    if (cursor.AcceptAny({"on this side", "on that side", "on the same side"}).empty()) {
+      ReadDirection(cursor, &direction);
+    }
+    if (order > 0 && cursor.AcceptAny(FromTheEnd()).size()) order = -order;
     if (direction == v1::DIRECTION_UNSPECIFIED) return false;
     cursor.SkipPunctuation();
     if (cursor.AcceptAny({"is for", "leads to", "leads into", "belongs to", "opens to", "is",
@@ -1634,7 +1941,13 @@ class Parser {
                cursor.AcceptAny({"on the other side of the corridor", "on the other side",
                                  "on the opposite side", "across the corridor", "across the hall",
                                  "across the hallway", "directly opposite", "opposite"})
-                   .size()) {
+                   .size() &&
+               // "Opposite the copy room is ..." relates two places.
+               (cursor.AtEnd() || cursor.Peek().is_punctuation ||
+                cursor.Looking("is") || cursor.Looking("are") || cursor.Looking("there") ||
+                cursor.Looking("you") || cursor.Looking("we") || cursor.Looking("lies") ||
+                cursor.Looking("sits") || cursor.Looking("from"))) {
+      if (cursor.Looking("from")) return false;  // "across the corridor from X is Y"
       // "On the other side, ...": the side opposite the one just listed.
       direction = last_side_ == v1::DIRECTION_LEFT ? v1::DIRECTION_RIGHT : v1::DIRECTION_LEFT;
     } else if (!ReadSideHeading(cursor, &direction) && !ReadDirection(cursor, &direction)) {
@@ -1642,15 +1955,21 @@ class Parser {
     }
     cursor.SkipPunctuation();
     cursor.AcceptAny(InOrderPhrases());
+    SkipRemarkToColon(cursor);
     cursor.SkipPunctuation();
     // "On your left, the first door is the lab": the ordinal's own rule,
     // on this side.
     {
       Cursor probe = cursor;
       const bool article = probe.Accept("the");
-      if ((article ? ReadOrdinal(probe) : ReadBareOrdinal(probe)) != 0 &&
-          (probe.Looking("is") || probe.Looking("door") || probe.Looking("room") ||
-           probe.Looking("one") || probe.Looking("office")) &&
+      const bool superlative =
+          article && (probe.Looking("door") || probe.Looking("room") || probe.Looking("one")) &&
+          (probe.Looking("closest", 1) || probe.Looking("nearest", 1) ||
+           probe.Looking("farthest", 1) || probe.Looking("furthest", 1));
+      if ((superlative || ((article ? ReadOrdinal(probe) : ReadBareOrdinal(probe)) != 0 &&
+                           (probe.Looking("is") || probe.Looking("door") ||
+                            probe.Looking("room") || probe.Looking("one") ||
+                            probe.Looking("office")))) &&
           !continued && !after_it) {
         const Direction before = last_side_;
         last_side_ = direction;
@@ -1669,6 +1988,28 @@ class Parser {
           const Direction before = last_side_;
           last_side_ = direction;
           if (SubjectFirst(cursor)) return true;
+          last_side_ = before;
+          return false;
+        }
+      }
+      // "On the right, the archive is after the bathroom", "on the left,
+      // the library sits between the kitchen and room D".
+      Cursor relation = cursor;
+      name = ReadPlaceName(relation);
+      if (name && !continued && !after_it &&
+          relation.AcceptAny({"is", "lies", "sits", "comes", "stands"}).size()) {
+        relation.AcceptAny({"just", "right", "directly", "immediately"});
+        if (relation.AcceptAny({"after", "before", "beyond", "past", "between", "next to",
+                             "opposite", "across from", "beside"})
+                .size()) {
+          const Direction before = last_side_;
+          last_side_ = direction;
+          const size_t clause = cursor.pos();
+          if (AfterComes(cursor) || (cursor.set_pos(clause), SubjectFirst(cursor))) {
+            v1::HumanPlace* place = Place(name->text, name->begin, name->end, cursor);
+            if (place->direction() == v1::DIRECTION_UNSPECIFIED) SetDirection(place, direction, 0);
+            return true;
+          }
           last_side_ = before;
           return false;
         }
@@ -1747,6 +2088,24 @@ class Parser {
     return true;
   }
 
+  // A remark between a side and the colon before its list: "the left side,
+  // starting nearest us: ...", "let's look right first: ...". Words that
+  // could be a place, or a verb, are no remark.
+  static void SkipRemarkToColon(Cursor& cursor) {
+    const size_t start = cursor.pos();
+    for (size_t end = start; end < cursor.size() && end < start + 8; ++end) {
+      const Token& token = cursor.At(end);
+      if (token.text == ":") {
+        if (end > start) cursor.set_pos(end);
+        return;
+      }
+      if ((token.is_punctuation && token.text != ",") || PlaceWords().count(token.lower) ||
+          IsRoomCode(token.text) || token.lower == "is" || token.lower == "are") {
+        return;
+      }
+    }
+  }
+
   // What may stand between a side and its list: "on your left, from
   // nearest to farthest: ...".
   static absl::Span<const absl::string_view> InOrderPhrases() {
@@ -1772,7 +2131,8 @@ class Parser {
     const size_t start = cursor.pos();
     cursor.AcceptAny({"if you look", "when you look", "looking", "as you look", "along",
                       "now look", "look", "start with", "now turn to", "turn to", "moving on to",
-                      "now"});
+                      "let's look", "let us look", "let's do", "let us do", "let's start with",
+                      "let's turn to", "now"});
     const bool lead = cursor.pos() != start;
     if (lead) cursor.AcceptAny({"to", "on", "at"});
     cursor.AcceptAny({"your", "the"});
@@ -2254,14 +2614,22 @@ class Parser {
     const size_t start = cursor.pos();
     std::optional<Phrase> earlier, later;
     std::vector<Phrase> more;
-    if (cursor.AcceptAny({"right after", "just after", "after", "past", "beyond"}).size()) {
+    bool before = false;  // "before X is Y", "Y comes before X"
+    Direction stated_side = v1::DIRECTION_UNSPECIFIED;
+    const std::string lead = cursor.AcceptAny(
+        {"right after", "just after", "after", "past", "beyond", "right before", "just before",
+         "immediately before", "before"});
+    if (lead.size()) {
+      before = absl::EndsWith(lead, "before");
       earlier = ReadPlaceName(cursor);
       Direction side;
       ReadDirection(cursor, &side);  // "after room 204 on the right come ..."
       cursor.SkipPunctuation();
       if (!earlier || cursor.AcceptAny({"comes", "come", "there is", "there are", "is", "are",
                                         "you have", "you will find", "you find", "we have",
-                                        "you get to", "you reach"})
+                                        "you get to", "you reach", "lies", "lie", "sits",
+                                        "you will see", "you see", "you come to",
+                                        "is located", "is situated", "stands"})
                           .empty()) {
         cursor.set_pos(start);
         return false;
@@ -2273,20 +2641,57 @@ class Parser {
       }
     } else {
       later = ReadPlaceName(cursor);
-      if (!later || cursor.AcceptAny({"comes right after", "comes just after", "comes after",
-                                      "follows", "is right after", "is just after",
-                                      "is found after", "is found beyond", "is after",
-                                      "is beyond", "is past", "lies beyond", "lies past",
-                                      "is the next door after", "is the next room after",
-                                      "is the one after"})
-                        .empty()) {
+      if (!later) {
         cursor.set_pos(start);
         return false;
       }
+      ReadAliases(cursor, &later->aliases);  // "room A, known as Marta's office, is after it"
+      cursor.SkipPunctuation();
+      if (cursor.AcceptAny({"comes right after", "comes just after", "comes after", "follows",
+                            "is right after", "is just after", "is found after",
+                            "is found beyond", "is after", "is beyond", "is past",
+                            "lies beyond", "lies past", "is the next door after",
+                            "is the next room after", "is the one after"})
+              .empty()) {
+        before = cursor.AcceptAny({"comes right before", "comes just before", "comes before",
+                                   "precedes", "is right before", "is just before",
+                                   "is immediately before", "is before", "lies before",
+                                   "is the one before", "is the door before",
+                                   "is the room before"})
+                     .size();
+        if (!before) {
+          // "room A is just beyond it", "the lab lies right after the gym".
+          const bool verb =
+              cursor.AcceptAny({"is", "lies", "comes", "sits", "stands", "is located"}).size();
+          const bool adverb =
+              cursor.AcceptAny({"just", "right", "immediately", "directly", "straight"}).size();
+          const std::string preposition =
+              verb && adverb ? cursor.AcceptAny({"after", "beyond", "past", "before"}) : "";
+          if (preposition.empty()) {
+            cursor.set_pos(start);
+            return false;
+          }
+          before = preposition == "before";
+        }
+      }
       if (cursor.AcceptAny({"it", "that one", "that"}).size() && last_mentioned_ >= 0) {
-        earlier = LastMentioned();
+        // "room A, known as Marta's office, is just beyond it": the place
+        // named before the subject.
+        const int subject = FindPlace(later->text);
+        const int it = last_mentioned_ != subject ? last_mentioned_ : previous_mentioned_;
+        if (it < 0) {
+          cursor.set_pos(start);
+          return false;
+        }
+        earlier = Phrase();
+        earlier->text = result_.description().places(it).name();
       } else {
         earlier = ReadPlaceName(cursor);
+      }
+      // "Lab 3 is after room E on the right": both on that side.
+      if (ReadDirection(cursor, &stated_side) && stated_side != v1::DIRECTION_LEFT &&
+          stated_side != v1::DIRECTION_RIGHT) {
+        stated_side = v1::DIRECTION_UNSPECIFIED;
       }
       // "The living room comes after it, then room A, then I-109".
       const size_t after_earlier = cursor.pos();
@@ -2298,18 +2703,42 @@ class Parser {
       }
     }
     const int known = earlier ? FindPlace(earlier->text) : -1;
-    if (!later || known < 0) {
+    if (!later || !earlier || (known < 0 && !IsPlaceLike(earlier->text))) {
       cursor.set_pos(start);
       return false;
     }
-    const v1::HumanPlace& before = result_.description().places(known);
-    if (before.direction() != v1::DIRECTION_LEFT && before.direction() != v1::DIRECTION_RIGHT) {
-      cursor.set_pos(start);
-      return false;
+    if (stated_side != v1::DIRECTION_UNSPECIFIED) {
+      v1::HumanPlace* said = Place(earlier->text, earlier->begin, earlier->end, cursor);
+      if (said->direction() == v1::DIRECTION_UNSPECIFIED) SetDirection(said, stated_side, 0);
+      said = Place(later->text, later->begin, later->end, cursor);
+      if (said->direction() == v1::DIRECTION_UNSPECIFIED) SetDirection(said, stated_side, 0);
     }
-    const Direction side = before.direction();
-    const int order = before.order() > 0 ? before.order() + 1 : 0;
-    SetDirection(Place(later->text, later->begin, later->end, cursor), side, order);
+    const int reference_index = FindPlace(earlier->text);
+    const v1::HumanPlace* reference =
+        reference_index >= 0 ? &result_.description().places(reference_index) : nullptr;
+    if (before || reference == nullptr ||
+        (reference->direction() != v1::DIRECTION_LEFT &&
+         reference->direction() != v1::DIRECTION_RIGHT)) {
+      // Placed once the whole text is read: the reference may get its side
+      // later ("after the kitchen comes the lab. The kitchen is second.").
+      Place(earlier->text, earlier->begin, earlier->end, cursor);
+      NoteRelative(later->text, earlier->text, "", before ? "before" : "after");
+      std::string previous = later->text;
+      v1::HumanPlace* place = Place(later->text, later->begin, later->end, cursor);
+      for (const std::string& alias : later->aliases) AddAlias(place, alias);
+      for (const Phrase& next : more) {
+        Place(next.text, next.begin, next.end, cursor);
+        NoteRelative(next.text, previous, "", "after");
+        previous = next.text;
+      }
+      described_ = true;
+      return true;
+    }
+    const Direction side = reference->direction();
+    const int order = reference->order() > 0 ? reference->order() + 1 : 0;
+    v1::HumanPlace* place = Place(later->text, later->begin, later->end, cursor);
+    SetDirection(place, side, order);
+    for (const std::string& alias : later->aliases) AddAlias(place, alias);
     NoteOrder(side, order);
     if (order > 0 && !more.empty()) AddSideList(more, side, order, cursor);
     return true;
@@ -2390,7 +2819,7 @@ class Parser {
         said == "joined to") {
       return "connects to";
     }
-    if (said == "opposite to" || said == "across from") return "opposite";
+    if (said == "opposite to" || said == "across from" || said == "facing") return "opposite";
     return said;
   }
 
@@ -2398,15 +2827,33 @@ class Parser {
   // a connection said the other way round. Objects ("next to the table is a
   // chair") are left to ObjectsAfterRelation.
   bool InvertedConnection(Cursor& cursor) {
-    const std::string relation =
-        cursor.AcceptAny({"right next to", "just next to", "next to", "beside", "adjacent to",
-                          "opposite", "opposite to", "across from", "near", "close to"});
+    // "On the right, opposite room 204, is the lab": the side first.
+    Direction said_side = v1::DIRECTION_UNSPECIFIED;
+    if (ReadDirection(cursor, &said_side)) cursor.SkipPunctuation();
+    cursor.AcceptAny({"directly", "right", "just", "immediately", "straight"});
+    std::string relation = cursor.AcceptAny(
+        {"next to", "beside", "adjacent to", "opposite to", "opposite", "across from",
+         "across the corridor from", "across the hallway from", "across the hall from",
+         "on the other side of the corridor from", "facing", "near", "close to"});
     if (relation.empty()) return false;
+    if (absl::StartsWith(relation, "across") || absl::StartsWith(relation, "on the other")) {
+      relation = "across from";
+    }
     std::optional<Phrase> first = ReadPlaceName(cursor);
     if (!first || !(IsPlaceLike(first->text) || place_index_.count(NameKey(first->text)))) {
       return false;
     }
+    // "Facing room A on your left is ...": where the reference is.
+    Direction first_side;
+    if (ReadDirection(cursor, &first_side) &&
+        (first_side == v1::DIRECTION_LEFT || first_side == v1::DIRECTION_RIGHT)) {
+      v1::HumanPlace* reference = Place(first->text, first->begin, first->end, cursor);
+      if (reference->direction() == v1::DIRECTION_UNSPECIFIED) SetDirection(reference, first_side, 0);
+    }
     cursor.SkipPunctuation();
+    if (said_side == v1::DIRECTION_UNSPECIFIED && ReadDirection(cursor, &said_side)) {
+      cursor.SkipPunctuation();  // "Across from the reception, on your right, is room D"
+    }
     if (cursor.AcceptAny({"there is", "there are", "you have", "you will find", "you find",
                           "you can find", "is", "are", "lies", "you can see"})
             .empty()) {
@@ -2418,12 +2865,17 @@ class Parser {
     }
     AddConnection(second->text, first->text, ConnectionWord(relation), first->begin,
                   second->end, cursor);
+    NoteRelative(second->text, first->text, "", relation);
+    v1::HumanPlace* place = Place(second->text, second->begin, second->end, cursor);
+    if ((said_side == v1::DIRECTION_LEFT || said_side == v1::DIRECTION_RIGHT) &&
+        place->direction() == v1::DIRECTION_UNSPECIFIED) {
+      SetDirection(place, said_side, 0);
+    }
     // "First on your left is room E. Next to room E is the workshop": told
     // walking along, the next door on that side.
     const int known = FindPlace(first->text);
     if (known < 0) return true;
     v1::HumanPlace* along = result_.mutable_description()->mutable_places(known);
-    v1::HumanPlace* place = Place(second->text, second->begin, second->end, cursor);
     const bool sided =
         along->direction() == v1::DIRECTION_LEFT || along->direction() == v1::DIRECTION_RIGHT;
     if (place->direction() != v1::DIRECTION_UNSPECIFIED || !sided) return true;
@@ -2440,12 +2892,77 @@ class Parser {
         SetDirection(place, side, order);
         NoteOrder(side, order);
       }
-    } else if (relation == "opposite" || relation == "opposite to" || relation == "across from") {
+    } else if (ConnectionWord(relation) == "opposite") {
       // Across the corridor: the other side, at about the same place.
       SetDirection(place, along->direction() == v1::DIRECTION_LEFT ? v1::DIRECTION_RIGHT
                                                                    : v1::DIRECTION_LEFT,
                    0);
     }
+    return true;
+  }
+
+  // "..., which is the last room on the left", or the position alone after
+  // a clause that named the place: it is the last place named.
+  bool PositionOfLast(Cursor& cursor) {
+    if (last_mentioned_ < 0) return false;
+    cursor.AcceptAny({"which is", "that is", "it is", "this is", "that one is", "which will be"});
+    const std::string last = result_.description().places(last_mentioned_).name();
+    {
+      // "..., opposite I-109.", "..., right next to the kitchen."
+      const size_t start = cursor.pos();
+      cursor.AcceptAny({"directly", "right", "just", "immediately"});
+      const std::string relation = cursor.AcceptAny(
+          {"opposite to", "opposite", "across from", "across the corridor from", "facing",
+           "next to", "beside", "after", "before", "beyond", "past"});
+      std::optional<Phrase> other = relation.empty() ? std::nullopt : ReadPlaceName(cursor);
+      if (other && (cursor.AtEnd() || cursor.Peek().is_punctuation) &&
+          FindPlace(other->text) != last_mentioned_ &&
+          (IsPlaceLike(other->text) || FindPlace(other->text) >= 0)) {
+        const std::string word = relation == "beyond" || relation == "past" ? "after"
+                                 : absl::StartsWith(relation, "across") ? "across from"
+                                                                         : relation;
+        if (word != "after" && word != "before") {
+          AddConnection(last, other->text, ConnectionWord(word), other->begin, other->end,
+                        cursor);
+        } else {
+          Place(other->text, other->begin, other->end, cursor);
+        }
+        NoteRelative(last, other->text, "", word);
+        described_ = true;
+        return true;
+      }
+      cursor.set_pos(start);
+    }
+    {
+      // "..., with the kitchen nearest to us": the first on the side told.
+      const size_t start = cursor.pos();
+      std::optional<Phrase> name = cursor.Accept("with") ? ReadPlaceName(cursor) : std::nullopt;
+      // The name's reader leaves the remark out of the name, not the text.
+      std::string which = name ? cursor.At(cursor.pos() - 1).lower : "";
+      if (name && !TrailingRemarks().count(which)) {
+        which = cursor.AcceptAny({"nearest", "closest", "first", "furthest", "farthest", "last"});
+      }
+      if (which == "only" || which == "too") which.clear();
+      cursor.AcceptAny({"to us", "to you", "to the robot", "from us", "from you", "away"});
+      if (!which.empty() && (cursor.AtEnd() || cursor.Peek().is_punctuation) &&
+          (last_side_ == v1::DIRECTION_LEFT || last_side_ == v1::DIRECTION_RIGHT)) {
+        const bool near = which == "nearest" || which == "closest" || which == "first";
+        pending_positions_.push_back({name->text, last_side_, near ? 1 : -1});
+        Place(name->text, name->begin, name->end, cursor);
+        described_ = true;
+        return true;
+      }
+      cursor.set_pos(start);
+    }
+    Direction side;
+    int order;
+    if (!ReadPosition(cursor, &side, &order) || !(cursor.AtEnd() || cursor.Peek().is_punctuation)) {
+      return false;
+    }
+    if (side == v1::DIRECTION_UNSPECIFIED) side = last_side_;
+    if (side != v1::DIRECTION_LEFT && side != v1::DIRECTION_RIGHT) return false;
+    pending_positions_.push_back({last, side, order});
+    described_ = true;
     return true;
   }
 
@@ -2465,6 +2982,24 @@ class Parser {
     Place(second->text, second->begin, second->end, cursor);
     AddConnection(second->text, first->text, "at the end of", first->begin, second->end, cursor);
     return true;
+  }
+
+  // Keeps a relation that places `subject` along a side from where
+  // `reference` is, for ResolvePending.
+  void NoteRelative(const std::string& subject, const std::string& reference,
+                    const std::string& second, absl::string_view relation) {
+    static const auto* kRelatives = new std::map<std::string, Relative, std::less<>>{
+        {"next to", Relative::kAfter},         {"right next to", Relative::kAfter},
+        {"just next to", Relative::kAfter},    {"beside", Relative::kAfter},
+        {"adjacent to", Relative::kAfter},     {"adjoining", Relative::kAfter},
+        {"after", Relative::kAfter},           {"before", Relative::kBefore},
+        {"opposite", Relative::kOpposite},     {"opposite to", Relative::kOpposite},
+        {"across from", Relative::kOpposite},  {"facing", Relative::kOpposite},
+        {"between", Relative::kBetween}};
+    auto it = kRelatives->find(relation);
+    if (it == kRelatives->end()) return;
+    if (it->second == Relative::kBetween && second.empty()) return;
+    pending_relations_.push_back({subject, reference, second, it->second});
   }
 
   void AddConnection(const std::string& a, const std::string& b, const std::string& relation,
@@ -2490,7 +3025,7 @@ class Parser {
     const Phrase& subject = subjects.front();
     bool said_something = false;
     for (const Phrase& name : subjects) {
-      said_something |= name.sized;
+      said_something |= name.sized || name.positioned;
       if (name.aliases.empty()) continue;
       v1::HumanPlace* place = Place(name.text, name.begin, name.end, cursor);
       for (const std::string& alias : name.aliases) AddAlias(place, alias);
@@ -2530,6 +3065,9 @@ class Parser {
       }
     }
     const size_t after_subject = cursor.pos();
+    // "Room C also is the print room".
+    const bool also_first = cursor.Looking("also") && cursor.Looking("is", 1);
+    if (also_first) cursor.Accept("also");
     const std::string verb = cursor.AcceptAny(
         {"has been placed", "has been left", "has been put", "was left", "was placed",
          "may be found", "can be found", "is kept", "is placed", "is left", "is found",
@@ -2605,6 +3143,8 @@ class Parser {
         if (side != v1::DIRECTION_UNSPECIFIED && (said_side || last_side_ != v1::DIRECTION_UNSPECIFIED)) {
           SetDirection(Place(subject.text, subject.begin, subject.end, cursor), side, order);
           NoteOrder(side, order);
+          Phrase sized = subject;
+          ReadAside(cursor, &sized);  // "..., six by six metres"
           ReadFollowers(cursor, side, order);
           return true;
         }
@@ -2647,19 +3187,37 @@ class Parser {
                       "standing", "to be found", "always", "usually", "now"});
     if (!said_something && ObjectRelation(cursor, subject, start)) return true;
     // "Room A is Marta's office", "office 12 is also the print room": a
-    // place already described, said to be another name.
+    // place already described, said to be another name; "Marta's office is
+    // room A" the other way round; "lab 3 is also Sam's office" of a place
+    // not described yet, when the words say it is a name.
     cursor.set_pos(after_verb);
-    cursor.Accept("also");
-    if (const int known = FindPlace(subject.text);
-        verb == "is" && known >= 0 && !IsDirectionAhead(cursor)) {
+    const bool also = cursor.AcceptAny({"also", "too"}).size() || also_first;
+    if (verb == "is" && !IsDirectionAhead(cursor)) {
       Cursor probe = cursor;
       std::optional<Phrase> other = ReadPlaceName(probe);
-      if (other && (probe.AtEnd() || probe.Peek().is_punctuation) &&
-          !other->text.empty() && !probe.Looking("(")) {
-        AddAlias(result_.mutable_description()->mutable_places(known), other->text);
-        cursor.set_pos(probe.pos());
-        described_ = true;
-        return true;
+      const bool too = probe.AcceptAny({"too", "as well"}).size();
+      if (other && (probe.AtEnd() || probe.Peek().is_punctuation) && !other->text.empty() &&
+          !probe.Looking("(") && !IsCountPhrase(other->text)) {
+        const int known = FindPlace(subject.text);
+        const int other_known = FindPlace(other->text);
+        const bool other_is_name = also || too || absl::StrContains(other->text, "'s");
+        const bool subject_is_name = absl::StrContains(subject.text, "'s");
+        const Phrase* place = nullptr;
+        const Phrase* alias = nullptr;
+        if (known >= 0) {
+          place = &subject, alias = &*other;
+        } else if (other_known >= 0 || (subject_is_name && IsPlaceLike(other->text) &&
+                                        !absl::StrContains(other->text, "'s"))) {
+          place = &*other, alias = &subject;
+        } else if (other_is_name && IsPlaceLike(subject.text)) {
+          place = &subject, alias = &*other;
+        }
+        if (place != nullptr) {
+          AddAlias(Place(place->text, place->begin, place->end, cursor), alias->text);
+          cursor.set_pos(probe.pos());
+          described_ = true;
+          return true;
+        }
       }
     }
     cursor.set_pos(after_subject);
@@ -2767,6 +3325,7 @@ class Parser {
   }
 
   bool Connection(Cursor& cursor, const Phrase& subject) {
+    cursor.AcceptAny({"directly", "just", "immediately", "straight"});
     const std::string relation = cursor.AcceptAny(
         {"next to", "beside", "adjacent to", "near to", "near", "close to", "opposite to",
          "opposite", "across from", "connected to", "connects to", "connects with",
@@ -2776,22 +3335,141 @@ class Parser {
     if (relation.empty()) return false;
     // Objects next to things are object facts, not the floor's layout.
     if (!IsPlaceLike(subject.text) && place_index_.count(NameKey(subject.text)) == 0) return false;
-    std::optional<Phrase> other = ReadPlaceName(cursor);
+    std::optional<Phrase> other;
+    if (cursor.AcceptAny({"it", "that one", "that room"}).size()) {
+      // "Room 204, also known as John's office, is across from it": the
+      // place named before the subject.
+      const int subject_index = FindPlace(subject.text);
+      const int it = last_mentioned_ != subject_index ? last_mentioned_ : previous_mentioned_;
+      if (it < 0 || it == subject_index) return false;
+      other = Phrase();
+      other->text = result_.description().places(it).name();
+      other->begin = subject.begin;
+      other->end = subject.end;
+    } else {
+      other = ReadPlaceName(cursor);
+    }
     if (!other || !(IsPlaceLike(other->text) || place_index_.count(NameKey(other->text)))) {
       return false;
     }
+    // "Room E is opposite the server room on the right".
+    Direction side;
+    if (ReadDirection(cursor, &side) &&
+        (side == v1::DIRECTION_LEFT || side == v1::DIRECTION_RIGHT)) {
+      v1::HumanPlace* place = Place(subject.text, subject.begin, subject.end, cursor);
+      if (place->direction() == v1::DIRECTION_UNSPECIFIED) SetDirection(place, side, 0);
+      last_side_ = side;
+    }
     AddConnection(subject.text, other->text, ConnectionWord(relation), subject.begin, other->end,
                   cursor);
+    std::string second;
     if (relation == "between" && cursor.Accept("and")) {
       std::optional<Phrase> third = ReadPlaceName(cursor);
-      if (third) AddConnection(subject.text, third->text, "next to", subject.begin, third->end, cursor);
+      if (third) {
+        AddConnection(subject.text, third->text, "next to", subject.begin, third->end, cursor);
+        second = third->text;
+      }
     }
+    NoteRelative(subject.text, other->text, second, relation);
     return true;
   }
 
   // --- Wrapping up ----------------------------------------------------------
 
+  // Applies what was said beside names and relative to other places where
+  // nothing else gave a place its side or position.
+  void ResolvePending() {
+    auto* places = result_.mutable_description()->mutable_places();
+    for (const PendingPosition& said : pending_positions_) {
+      const int index = FindPlace(said.name);
+      if (index < 0) continue;
+      v1::HumanPlace* place = places->Mutable(index);
+      if (place->direction() == v1::DIRECTION_UNSPECIFIED ||
+          (place->direction() == said.side && place->order() == 0)) {
+        SetDirection(place, said.side, said.order);
+      }
+    }
+    const auto sided = [](const v1::HumanPlace& place) {
+      return place.direction() == v1::DIRECTION_LEFT || place.direction() == v1::DIRECTION_RIGHT;
+    };
+    // A chain ("beyond A is B; beyond B is C") takes one pass per link;
+    // every change gives a place a side or an order, so the passes end.
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (const PendingRelation& relation : pending_relations_) {
+        const int subject = FindPlace(relation.subject);
+        const int reference = FindPlace(relation.reference);
+        const int second = relation.second.empty() ? -1 : FindPlace(relation.second);
+        if (subject < 0 || reference < 0 || subject == reference || subject == second) continue;
+        v1::HumanPlace* place = places->Mutable(subject);
+        if (sided(*place) && place->order() != 0) continue;
+        const v1::HumanPlace& near = places->Get(reference);
+        const v1::HumanPlace* far = second >= 0 ? &places->Get(second) : nullptr;
+        Direction side = v1::DIRECTION_UNSPECIFIED;
+        int order = 0;
+        switch (relation.relative) {
+          case Relative::kAfter:
+            if (!sided(near)) continue;
+            side = near.direction();
+            order = near.order() > 0 ? near.order() + 1 : near.order() < -1 ? near.order() + 1 : 0;
+            break;
+          case Relative::kBefore:
+            if (!sided(near)) continue;
+            side = near.direction();
+            order = near.order() > 1 ? near.order() - 1 : near.order() < 0 ? near.order() - 1 : 0;
+            break;
+          case Relative::kOpposite:
+            if (!sided(near) || sided(*place)) continue;
+            side = near.direction() == v1::DIRECTION_LEFT ? v1::DIRECTION_RIGHT
+                                                           : v1::DIRECTION_LEFT;
+            break;
+          case Relative::kBetween: {
+            // Between the second and the fourth is the third; between the
+            // last and an unplaced one, the one before the last.
+            std::vector<int> nearer, from_end;
+            for (const v1::HumanPlace* end : {&near, far}) {
+              if (end == nullptr || !sided(*end)) continue;
+              if (side != v1::DIRECTION_UNSPECIFIED && end->direction() != side) continue;
+              side = end->direction();
+              if (end->order() > 0) nearer.push_back(end->order());
+              if (end->order() < 0) from_end.push_back(end->order());
+            }
+            if (side == v1::DIRECTION_UNSPECIFIED) continue;
+            if (!nearer.empty()) order = *std::min_element(nearer.begin(), nearer.end()) + 1;
+            else if (!from_end.empty()) order = *std::max_element(from_end.begin(), from_end.end()) - 1;
+            break;
+          }
+        }
+        if (sided(*place) && (place->direction() != side || order == 0)) continue;
+        SetDirection(place, side, order);
+        changed = true;
+      }
+      // "B is between A and C", A first and B second: C is third.
+      for (const PendingRelation& relation : pending_relations_) {
+        if (relation.relative != Relative::kBetween) continue;
+        const int middle = FindPlace(relation.subject);
+        int ends[2] = {FindPlace(relation.reference), FindPlace(relation.second)};
+        if (middle < 0 || ends[0] < 0 || ends[1] < 0) continue;
+        const v1::HumanPlace& between = places->Get(middle);
+        if (!sided(between) || between.order() <= 0) continue;
+        for (int i = 0; i < 2; ++i) {
+          const v1::HumanPlace& known = places->Get(ends[i]);
+          v1::HumanPlace* other = places->Mutable(ends[1 - i]);
+          if (known.direction() != between.direction() || known.order() <= 0 || sided(*other)) {
+            continue;
+          }
+          const int order = 2 * between.order() - known.order();
+          if (order > 0) {
+            SetDirection(other, between.direction(), order);
+            changed = true;
+          }
+        }
+      }
+    }
+  }
+
   void Finish() {
+    ResolvePending();
     // "You are in X" among other facts about places anchors the description;
     // alone, it names the robot's place.
     if (described_) {
@@ -2833,11 +3511,29 @@ class Parser {
   std::string target_place_;
   // The place named last, for "it is also known as ...".
   int last_mentioned_ = -1;
+  int previous_mentioned_ = -1;  // the one named before it
   int last_order_ = 0;
   // The last order given on each side, for lists that go on ("further down").
   std::map<int, int> last_order_on_;
   std::string object_place_;
   std::string last_object_;
+  // Positions said beside a name ("X, the first room on your left"), and
+  // places said only relative to others ("Y lies between X and Z"), applied
+  // once the whole text is read: the other place may be placed later.
+  struct PendingPosition {
+    std::string name;
+    Direction side;
+    int order;
+  };
+  std::vector<PendingPosition> pending_positions_;
+  enum class Relative { kAfter, kBefore, kOpposite, kBetween };
+  struct PendingRelation {
+    std::string subject;
+    std::string reference;
+    std::string second;  // kBetween only
+    Relative relative;
+  };
+  std::vector<PendingRelation> pending_relations_;
   const std::vector<Token> dummy_;
 };
 

@@ -365,6 +365,23 @@ std::vector<Sentence> Tokenize(absl::string_view text) {
       if (i < text.size() && text[i] == '.') ++i;
       continue;
     }
+    // Dashes between spaces: "Left - room A", "laptop -> table" are labels
+    // (a colon); "the kitchen — the big one — is" an aside (a comma).
+    {
+      // A bullet ("- the kitchen") starts a line and has no word before it.
+      const bool space_before = i > 0 && text[i - 1] == ' ' && !current.tokens.empty() &&
+                                !current.tokens.back().is_punctuation;
+      size_t dash = 0;
+      if (text.substr(i, 2) == "->") dash = 2;
+      else if (c == '-') dash = 1;
+      else if (text.substr(i, 3) == "\xE2\x80\x93" || text.substr(i, 3) == "\xE2\x80\x94") dash = 3;
+      if (dash > 0 && space_before && (i + dash >= text.size() || text[i + dash] == ' ')) {
+        current.tokens.push_back(Punctuation(dash == 3 ? ',' : ':', i));
+        if (dash != 3) next_marker = 1;
+        i += dash;
+        continue;
+      }
+    }
     if (IsWordByte(c) || (c == '.' && i > 0 && i + 1 < text.size() &&
                           std::isdigit(static_cast<unsigned char>(text[i - 1])) &&
                           std::isdigit(static_cast<unsigned char>(text[i + 1])))) {
@@ -432,7 +449,7 @@ std::vector<Sentence> Tokenize(absl::string_view text) {
       current.tokens.push_back(Punctuation(',', i));
     } else if (c == '.' && IsAbbreviation(text, i)) {
       // "Dr. Smith": the dot is part of the title.
-    } else if (c == '.' || c == '!' || c == '?' || c == ';' || c == '\n') {
+    } else if (c == '.' || c == '!' || c == '?' || c == ';' || c == '\n' || c == '|') {
       finish(static_cast<int>(i + 1), c == '?');
     }
     ++i;
