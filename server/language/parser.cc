@@ -3402,6 +3402,22 @@ class Parser {
         const int second = relation.second.empty() ? -1 : FindPlace(relation.second);
         if (subject < 0 || reference < 0 || subject == reference || subject == second) continue;
         v1::HumanPlace* place = places->Mutable(subject);
+        if (sided(*place) && !sided(places->Get(reference)) &&
+            relation.relative != Relative::kBetween) {
+          // Read the other way: "the archive, on the right, is after the
+          // bathroom" puts the bathroom on the right too, one door nearer.
+          const int at = place->order();
+          int order = 0;
+          Direction side = place->direction();
+          if (relation.relative == Relative::kAfter) order = at > 1 || at < 0 ? at - 1 : 0;
+          if (relation.relative == Relative::kBefore) order = at > 0 || at < -1 ? at + 1 : 0;
+          if (relation.relative == Relative::kOpposite) {
+            side = side == v1::DIRECTION_LEFT ? v1::DIRECTION_RIGHT : v1::DIRECTION_LEFT;
+          }
+          SetDirection(places->Mutable(reference), side, order);
+          changed = true;
+          continue;
+        }
         if (sided(*place) && place->order() != 0) continue;
         const v1::HumanPlace& near = places->Get(reference);
         const v1::HumanPlace* far = second >= 0 ? &places->Get(second) : nullptr;
