@@ -152,9 +152,14 @@ absl::StatusOr<DescriptionMerge> MergeDescription(const MapSnapshot& snapshot,
     static const std::set<std::string> kThroughADoor = {
         "connects to", "leads to", "leads into", "opens to", "opens onto", "opens into",
         "at the end of"};
-    if (kThroughADoor.count(connection.relation()) == 0) continue;
     auto a = human_index.find(NameKey(connection.place_a()));
     auto b = human_index.find(NameKey(connection.place_b()));
+    if (connection.relation() == "opposite" && a != human_index.end() &&
+        b != human_index.end() && a->second != b->second) {
+      problem.opposite.push_back({a->second, b->second});
+      continue;
+    }
+    if (kThroughADoor.count(connection.relation()) == 0) continue;
     if (a != human_index.end() && b != human_index.end() && a->second != b->second) {
       problem.human_edges.push_back({a->second, b->second});
     }

@@ -24,6 +24,12 @@ double ExpectedAngle(v1::Direction direction) {
 }
 
 // What the fitness needs of the problem, precomputed.
+struct OrderPair {
+  int first = 0;
+  int second = 0;
+  bool across = false;
+};
+
 struct Model {
   const MergeProblem* problem = nullptr;
   int n_mt = 0;
@@ -41,7 +47,9 @@ struct Model {
   double area_tolerance = 0;
   FitnessTerms weights;
   bool use_directions = false;
-  std::vector<std::pair<int, int>> order_pairs;  // (earlier, later) on one side
+  // (earlier, later) on one side, or two places said to face each other
+  // across the corridor.
+  std::vector<OrderPair> order_pairs;
   std::vector<std::vector<int>> pairs_of;        // human -> indexes of edges/order pairs
 };
 
@@ -90,9 +98,12 @@ Model MakeModel(const MergeProblem& problem, const config::MergeOptions& options
         const HumanVertex &a = problem.human[i], &b = problem.human[j];
         if (i != j && a.direction != v1::DIRECTION_UNSPECIFIED && a.direction == b.direction &&
             ComesBefore(a.order, b.order)) {
-          model.order_pairs.push_back({i, j});
+          model.order_pairs.push_back({i, j, false});
         }
       }
+    }
+    for (const HumanEdge& e : problem.opposite) {
+      if (e.a != e.b) model.order_pairs.push_back({e.a, e.b, true});
     }
   }
   FitnessTerms& w = model.weights;
@@ -337,6 +348,18 @@ bool InStatedOrder(const Model& model, int earlier, int later,
   return chosen[earlier].along < chosen[later].along;
 }
 
+// How well two matched places keep what was said of them, in [0, 1]: in
+// the order said, or facing each other (their doors at about the same
+// place along the heading; rooms across from each other overlap, their
+// doors need not line up, so the agreement fades over a room's width).
+double PairAgreement(const Model& model, const OrderPair& pair,
+                     const std::vector<Candidate>& chosen) {
+  if (!pair.across) return InStatedOrder(model, pair.first, pair.second, chosen) ? 1 : 0;
+  constexpr double kFadeM = 6.0;
+  const double apart = std::abs(chosen[pair.first].along - chosen[pair.second].along);
+  return std::max(0.0, 1 - apart / kFadeM);
+}
+
 // The pairwise terms between two matched sets.
 double PairScore(const Model& model, int pair, const std::vector<Candidate>& chosen) {
   const MergeProblem& problem = *model.problem;
@@ -347,9 +370,9 @@ double PairScore(const Model& model, int pair, const std::vector<Candidate>& cho
     return Adjacent(model, chosen[e.a].vertices, chosen[e.b].vertices, nullptr) ? model.per_edge
                                                                                   : 0;
   }
-  const auto& [earlier, later] = model.order_pairs[pair - edges];
-  if (chosen[earlier].vertices.empty() || chosen[later].vertices.empty()) return 0;
-  return InStatedOrder(model, earlier, later, chosen) ? model.per_order : 0;
+  const OrderPair& order = model.order_pairs[pair - edges];
+  if (chosen[order.first].vertices.empty() || chosen[order.second].vertices.empty()) return 0;
+  return model.per_order * PairAgreement(model, order, chosen);
 }
 
 int OtherEnd(const Model& model, int pair, int human) {
@@ -628,17 +651,17 @@ FitnessTerms Fitness(const MergeProblem& problem, const std::vector<std::vector<
     connections += !chosen[e.a].vertices.empty() && !chosen[e.b].vertices.empty() &&
                    Adjacent(model, chosen[e.a].vertices, chosen[e.b].vertices, nullptr);
   }
-  int ordered = 0;
-  for (const auto& [earlier, later] : model.order_pairs) {
-    ordered += !chosen[earlier].vertices.empty() && !chosen[later].vertices.empty() &&
-               InStatedOrder(model, earlier, later, chosen);
+  double ordered = 0;
+  for (const OrderPair& pair : model.order_pairs) {
+    if (chosen[pair.first].vertices.empty() || chosen[pair.second].vertices.empty()) continue;
+    ordered += PairAgreement(model, pair, chosen);
   }
   terms.vertices = problem.human.empty() ? 0 : double(matched) / problem.human.size();
   terms.area = with_area ? area / with_area : 0;
   terms.connections = problem.human_edges.empty() ? 0 : double(connections) / problem.human_edges.size();
   terms.directions = with_direction ? direction / with_direction : 0;
   const double pairs_in_order =
-      model.order_pairs.empty() ? 0 : double(ordered) / model.order_pairs.size();
+      model.order_pairs.empty() ? 0 : ordered / model.order_pairs.size();
   const double ranks = model.ranked == 0 ? 0 : rank / model.ranked;
   terms.order = model.order_pairs.empty() ? ranks : 0.5 * pairs_in_order + 0.5 * ranks;
   terms.total = terms.w_vertices * terms.vertices + terms.w_area * terms.area +

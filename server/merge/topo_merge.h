@@ -18,7 +18,9 @@
 // dangle / pi (eq. 5.4) between the stated direction and the direction the
 // matched place lies in from the robot's place (through its door, relative
 // to the heading psi); the order term is half O(i,j) = 1 when two places on
-// one side are in the stated order along the heading, half R(i) =
+// one side are in the stated order along the heading (or, for two places
+// said to face each other, 1 - |their doors' distance along it| / 6 m),
+// half R(i) =
 // 0.5^|rank - order|, the rank of the matched place's door
 // among the robot's place's doors ahead on that side ("the second door on
 // your left" has rank 2; "the last" counts from the far end). Terms with nothing to score drop out and the
@@ -76,6 +78,9 @@ struct MergeProblem {
   std::vector<MtEdge> mt_edges;
   std::vector<HumanVertex> human;
   std::vector<HumanEdge> human_edges;
+  // Pairs of human places said to face each other across the corridor
+  // ("room E is opposite the kitchen"); scored by the order term.
+  std::vector<HumanEdge> opposite;
   // The a-priori pair: the human place the robot is in and the Mt vertex
   // its pose is in (-1 when unknown).
   int anchor_human = -1;

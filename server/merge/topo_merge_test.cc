@@ -54,6 +54,8 @@ MergeProblem RandomProblem(std::mt19937& random, int n, int m, bool sizes, bool 
     if (unit(random) < 0.7) problem.human_edges.push_back({0, i});
   }
   if (m > 2 && unit(random) < 0.5) problem.human_edges.push_back({1, 2});
+  // Places said to face each other: the order term's graded pairs.
+  if (m > 3 && unit(random) < 0.5) problem.opposite.push_back({2, 3});
   if (unit(random) < 0.8) {
     problem.anchor_human = 0;
     problem.anchor_mt = static_cast<int>(random() % n);
@@ -200,6 +202,26 @@ TEST(TopoMergeTest, OrdersCountTheDoorsAheadOfTheRobot) {
   ASSERT_TRUE(solution.ok()) << solution.status();
   EXPECT_EQ(solution->sets[1], (std::vector<int>{3})) << "l2, the first door ahead";
   EXPECT_EQ(solution->sets[2], (std::vector<int>{4}));
+}
+
+// "Room A is on your right, opposite the office; room B is on your
+// right too": without an order on the right, facing the office (door at x
+// 16) decides: r2 (door at x 14), not r1 (x 4).
+TEST(TopoMergeTest, PlacesSaidOppositeFaceEachOther) {
+  MergeProblem problem = CorridorFloor();
+  problem.human[4].order = 0;  // room A
+  problem.human[5].order = 0;  // room B
+  problem.opposite = {{4, 3}};
+  auto solution = SolveMerge(problem, Options());
+  ASSERT_TRUE(solution.ok()) << solution.status();
+  EXPECT_TRUE(solution->proven_optimal);
+  EXPECT_EQ(solution->sets[4], (std::vector<int>{6})) << "room A faces the office";
+  EXPECT_EQ(solution->sets[5], (std::vector<int>{5}));
+  problem.opposite = {{4, 1}};  // opposite the kitchen (door at x 2) instead
+  solution = SolveMerge(problem, Options());
+  ASSERT_TRUE(solution.ok()) << solution.status();
+  EXPECT_EQ(solution->sets[4], (std::vector<int>{5}));
+  EXPECT_EQ(solution->sets[5], (std::vector<int>{6}));
 }
 
 // "The last door on your left is the office; the one before it is the
