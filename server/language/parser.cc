@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <utility>
 #include <vector>
 
 #include "absl/strings/ascii.h"
@@ -313,6 +314,10 @@ class Parser {
                  .size()) {
         cursor.SkipPunctuation();
       }
+      // A heading: "Notes: ...", "NOTES - corridor".
+      if ((cursor.Looking("notes") || cursor.Looking("note")) && cursor.Peek(1).text == ":") {
+        cursor.set_pos(cursor.pos() + 2);
+      }
       if (cursor.AtEnd()) break;
       const size_t clause = cursor.pos();
       if (!ParseClause(cursor) || cursor.pos() == clause) {
@@ -337,7 +342,8 @@ class Parser {
     static constexpr Rule kRules[] = {
         &Parser::Filler,       &Parser::Confirmation, &Parser::Question,      &Parser::Mission,
         &Parser::VirtualPlace, &Parser::GlassWall,     &Parser::RobotPlace,
-        &Parser::Naming,       &Parser::Count,         &Parser::AliasStatement,
+        &Parser::Naming,       &Parser::Count,         &Parser::Note,
+        &Parser::AliasStatement,
         &Parser::Ordinal,
         &Parser::SideList,     &Parser::Directions,   &Parser::ObjectsInPlace,
         &Parser::ObjectsOfPlace,     &Parser::ExistentialSide,    &Parser::AfterComes,
@@ -600,16 +606,18 @@ class Parser {
         "further along the corridor", "further along the hallway", "further along",
         "farther along", "a bit further", "a little further", "further on", "further down"};
     std::vector<Phrase> names;
+    bool last_next = false;  // the joiner said the next is the last
     while (true) {
       const size_t before = cursor.pos();
       // "..., then room A, and the last one is I-109".
-      bool last =
-          !names.empty() &&
+      bool last = std::exchange(last_next, false) ||
+          (!names.empty() &&
           !cursor.AcceptAny({"the last one is", "the last room is", "the last door is",
                              "the last is", "the one at the end is", "the room at the end is",
                              "the door at the end is", "at the end there is", "at the end is",
-                             "last of all", "the last one", "the very last one is"})
-               .empty();
+                             "last of all", "the last one", "the very last one is",
+                             "last one is", "last is", "and last one is"})
+               .empty());
       if (!last && !names.empty()) {
         // "..., and the very last door on this side is room B".
         Cursor probe = cursor;
@@ -618,6 +626,17 @@ class Parser {
         if (ReadPosition(probe, &side, &order) && order == -1 && probe.Accept("is")) {
           cursor.set_pos(probe.pos());
           last = true;
+        }
+      }
+      if (!last && !names.empty() && cursor.Looking("after") && !cursor.Looking("after that") &&
+          !cursor.Looking("after it")) {
+        // "room A, after lab 3, after office 12 and after room B": "after"
+        // as "then", when no verb follows the name ("after X comes Y").
+        Cursor probe = cursor;
+        probe.Accept("after");
+        if (ReadPlaceName(probe) &&
+            (probe.AtEnd() || probe.Peek().is_punctuation || probe.Looking("and"))) {
+          cursor.Accept("after");
         }
       }
       if (!last && !cursor.AcceptAny(kSequence).empty()) {
@@ -688,13 +707,19 @@ class Parser {
       }
       const size_t after = cursor.pos();
       cursor.SkipPunctuation();
-      const bool joined =
-          !cursor.AcceptAny({"and then", "and after that", "and next", "followed by", "then",
-                             "and finally", "and lastly", "and last", "and at the end",
-                             "finally", "lastly", "and", "as well as", "plus", "next to it",
-                             "after that"})
-               .empty();
+      const std::string joiner =
+          cursor.AcceptAny({"and then", "and after that", "and next", "followed by", "then",
+                            "and finally", "and lastly", "and last", "and at the end",
+                            "finally", "lastly", "and", "as well as", "plus", "next to it",
+                            "after that"});
+      const bool joined = !joiner.empty();
       cursor.SkipPunctuation();
+      // "..., and next is the kitchen", "and last one is I-109".
+      if (joined && joiner != "and" && joiner != "plus" && joiner != "as well as" &&
+          cursor.AcceptAny({"one is", "is", "comes", "there is"}).size()) {
+        last_next = absl::EndsWith(joiner, "last") || absl::EndsWith(joiner, "lastly") ||
+                    absl::EndsWith(joiner, "at the end") || absl::EndsWith(joiner, "finally");
+      }
       // "... and the one to your right is the lab": "one" starts a clause
       // of its own, it is no name.
       const bool one_clause = cursor.Looking("one") || cursor.Looking("other") ||
@@ -907,11 +932,16 @@ class Parser {
       }
       cursor.set_pos(start);
     }
-    // "It is also Sam's office", "it's Marta's office too".
-    if (last_mentioned_ >= 0 && cursor.AcceptAny({"it is also", "it is", "this is also"}).size()) {
-      const bool also = cursor.pos() > start + 2;
+    // "It is also Sam's office", "it's Marta's office too", "..., which is
+    // John's office by the way".
+    if (last_mentioned_ >= 0 &&
+        cursor.AcceptAny({"it is also", "it is", "this is also", "which is also", "which is",
+                          "that is also"})
+            .size()) {
+      const bool also = cursor.At(cursor.pos() - 1).lower == "also";
       std::optional<Phrase> alias = ReadPlaceName(cursor);
       const bool too = cursor.AcceptAny({"too", "as well"}).size();
+      cursor.AcceptAny({"by the way", "actually"});
       if (alias && (also || too || absl::StrContains(alias->text, "'s")) &&
           (cursor.AtEnd() || cursor.Peek().is_punctuation) && !IsCountPhrase(alias->text)) {
         AddAlias(result_.mutable_description()->mutable_places(last_mentioned_), alias->text);
@@ -1505,7 +1535,8 @@ class Parser {
             "is also designated", "is labelled", "is labeled", "is signposted as",
             "is know also as", "is know as", "is also know as", "also is known as",
             "is commonly referred to as", "is often referred to as", "is usually referred to as",
-            "is sometimes referred to as", "is also commonly called"};
+            "is sometimes referred to as", "is also commonly called", "is also call",
+            "is call", "is called as"};
     return kPhrases;
   }
 
@@ -1834,15 +1865,19 @@ class Parser {
       SetDirection(Place(name->text, name->begin, name->end, cursor), direction, order);
       NoteOrder(direction, order);
       return true;
-    } else if (cursor.AcceptAny({"next", "after that", "then", "after is", "after it is",
-                                 "after this is", "after this", "and after"})
+    } else if (cursor.AcceptAny({"next", "right after that", "right after it", "just after that",
+                                 "just after it", "immediately after that", "after that",
+                                 "then", "after is", "after it is", "after this is",
+                                 "after this", "and after", "further along",
+                                 "farther along", "further on", "further down"})
                    .size()) {
-      order = last_order_ + 1;
-      cursor.AcceptAny({"there is", "comes", "is", "you have", "we have"});
-      std::optional<Phrase> name = ReadPlaceName(cursor);
-      if (!name || last_side_ == v1::DIRECTION_UNSPECIFIED) return false;
-      SetDirection(Place(name->text, name->begin, name->end, cursor), last_side_, order);
-      last_order_ = order;
+      // "..., then comes the living room, and right after that room A,
+      // which is John's office, then the gym".
+      cursor.AcceptAny({"there is", "comes", "is", "you have", "we have", "you will find"});
+      if (last_side_ == v1::DIRECTION_UNSPECIFIED) return false;
+      std::vector<Phrase> names = ReadPlaceList(cursor);
+      if (names.empty()) return false;
+      AddSideList(names, last_side_, last_order_, cursor);
       return true;
     } else {
       return false;
@@ -2898,6 +2933,96 @@ class Parser {
                                                                    : v1::DIRECTION_LEFT,
                    0);
     }
+    return true;
+  }
+
+  // Labelled notes: "alias room 204: John's office", "also called: office
+  // 12 -> the print room", "size: room D 5 by 4 m", "size I-109: 5 by 4 m",
+  // "object: pen, desk, reception", "object: plant in office 14".
+  bool Note(Cursor& cursor) {
+    const std::string label =
+        cursor.AcceptAny({"also called", "called", "other names", "other name", "aliases", "alias", "aka",
+                          "sizes", "size", "dimensions", "objects", "object", "items", "item"});
+    if (label.empty()) return false;
+    const bool colon_first = cursor.Peek().text == ":";
+    if (colon_first) cursor.SkipPunctuation();
+    if (label == "size" || label == "sizes" || label == "dimensions") {
+      std::optional<Phrase> place = ReadPlaceName(cursor);
+      if (!place) return false;
+      if (cursor.Peek().text == ":") cursor.SkipPunctuation();
+      return Size(cursor, *place);
+    }
+    if (label == "object" || label == "objects" || label == "items" || label == "item") {
+      if (!colon_first) return false;
+      const size_t items = cursor.pos();
+      {
+        // "cup (table) in office 12": what it is on, in parentheses.
+        v1::ObjectFact object;
+        std::optional<Phrase> support;
+        if (ReadObject(cursor, &object) && cursor.Peek().text == "(") {
+          cursor.SkipPunctuation();
+          support = ReadPhrase(cursor);
+          if (support && cursor.Peek().text == ")") {
+            cursor.SkipPunctuation();
+            cursor.AcceptAny({"in", "at", "inside"});
+            std::optional<Phrase> place = ReadPlaceName(cursor);
+            if (place && cursor.AtEnd()) {
+              AddObjectFacts({object}, {}, v1::RELATION_ON, support->text, false, place->text);
+              return true;
+            }
+          }
+        }
+        cursor.set_pos(items);
+      }
+      // "pen, desk, reception": the object, what it is on, the room;
+      // "printer, server room": the object and the room.
+      std::vector<Phrase> parts;
+      while (std::optional<Phrase> part = ReadPhrase(cursor)) {
+        parts.push_back(*part);
+        if (cursor.AtEnd() || cursor.Peek().text != ",") break;
+        cursor.SkipPunctuation();
+      }
+      if (cursor.AtEnd() && parts.size() >= 2 && parts.size() <= 3 &&
+          (IsPlaceLike(parts.back().text) || FindPlace(parts.back().text) >= 0)) {
+        Cursor object_cursor(cursor);
+        object_cursor.set_pos(parts[0].begin);
+        v1::ObjectFact object;
+        if (!ReadObject(object_cursor, &object)) return false;
+        const std::string& place = parts.back().text;
+        AddObjectFacts({object}, {}, v1::RELATION_ON, parts.size() == 3 ? parts[1].text : "",
+                       false, place);
+        return true;
+      }
+      // Otherwise the object's own words: "plant in office 14", and maybe
+      // its room after a comma: "pen on desk, archive".
+      cursor.set_pos(items);
+      const int facts = result_.objects_size();
+      if (!SubjectFirst(cursor)) return false;
+      const size_t after = cursor.pos();
+      cursor.SkipPunctuation();
+      std::optional<Phrase> place = ReadPlaceName(cursor);
+      if (!place || !cursor.AtEnd() || cursor.pos() == after) {
+        cursor.set_pos(after);
+        return true;
+      }
+      for (int i = facts; i < result_.objects_size(); ++i) {
+        const v1::ObjectFact fact = result_.objects(i);
+        if (!fact.target_is_place() && !fact.target().empty()) {
+          AddObjectFacts({}, {}, fact.relation(), fact.target(), false, place->text);
+          break;
+        }
+      }
+      return true;
+    }
+    // An alias: "X: Y", "X is Y", "X -> Y", "X = Y".
+    std::optional<Phrase> place = ReadPlaceName(cursor);
+    if (!place) return false;
+    if (cursor.Peek().text == ":") cursor.SkipPunctuation();
+    else cursor.AcceptAny({"is", "aka", "is also"});
+    std::optional<Phrase> alias = ReadPlaceName(cursor);
+    if (!alias || !(cursor.AtEnd() || cursor.Peek().is_punctuation)) return false;
+    AddAlias(Place(place->text, place->begin, place->end, cursor), alias->text);
+    described_ = true;
     return true;
   }
 
