@@ -310,12 +310,16 @@ class Parser {
                                "for the record", "to summarise", "to summarize", "in short",
                                "we begin with", "we start with", "let's start with",
                                "let us start with", "let's begin with", "starting with",
-                               "to begin with", "to start with", "first up is", "first up"})
+                               "to begin with", "to start with", "first up is", "first up",
+                               "doors counted from the robot", "counted from the robot",
+                               "counting from the robot", "counting from you"})
                  .size()) {
         cursor.SkipPunctuation();
       }
-      // A heading: "Notes: ...", "NOTES - corridor".
-      if ((cursor.Looking("notes") || cursor.Looking("note")) && cursor.Peek(1).text == ":") {
+      // A heading: "Notes: ...", "NOTES - corridor", "Reported: ...".
+      if ((cursor.Looking("notes") || cursor.Looking("note") || cursor.Looking("reported") ||
+           cursor.Looking("remarks") || cursor.Looking("comment") || cursor.Looking("update")) &&
+          cursor.Peek(1).text == ":") {
         cursor.set_pos(cursor.pos() + 2);
       }
       if (cursor.AtEnd()) break;
@@ -397,6 +401,8 @@ class Parser {
     static const std::initializer_list<absl::string_view> kStarts = {
         "you are", "we are", "there is", "there are", "you have", "this is", "the first",
         "the second", "the third", "the fourth", "the fifth", "the next", "it is",
+        "left side", "right side", "left wall", "right wall", "left-hand side",
+        "right-hand side",
         "the name of", "in front of you", "behind you", "go to", "bring", "at the end of"};
     for (absl::string_view start : kStarts) {
       if (probe.Looking(start)) return true;
@@ -532,7 +538,9 @@ class Parser {
         name->sized = true;
       } else {
         cursor.set_pos(open + 1);
-        cursor.AcceptAny({"also known as", "aka", "also called", "known as", "called", "or"});
+        cursor.AcceptAny({"also known as", "aka", "also called", "known as", "called", "or",
+                          "alias", "also"});
+        if (cursor.Peek().text == ":") cursor.SkipPunctuation();  // "(alias: the print room)"
         if (std::optional<Phrase> alias = ReadPlaceName(cursor)) {
           name->aliases.push_back(alias->text);
         }
@@ -804,6 +812,17 @@ class Parser {
     return true;
   }
 
+  // What may follow a name said with its position: other names and a size
+  // ("room C (alias: the print room)", "the lounge, 3 m wide x 6 m long").
+  void ReadNameRemarks(Cursor& cursor, Phrase* name, const v1::HumanPlace* place) {
+    const std::string key = place->name();
+    ReadAliases(cursor, &name->aliases);
+    ReadAside(cursor, name);
+    // Looked up again: reading may have added places and moved `place`.
+    v1::HumanPlace* named = result_.mutable_description()->mutable_places(FindPlace(key));
+    for (const std::string& alias : name->aliases) AddAlias(named, alias);
+  }
+
   // The place named last, as a subject ("it is 4 by 5 metres").
   // REQUIRES: last_mentioned_ >= 0.
   Phrase LastMentioned() const {
@@ -973,8 +992,11 @@ class Parser {
       // "the reception's other name is the lab", "reception other name is".
       const size_t after_first = cursor.pos();
       cursor.Accept(",");
-      const bool note = cursor.AcceptAny({"alias", "also", "aka", "a.k.a"}).size() &&
-                        (cursor.Accept(":") || !cursor.Peek().is_punctuation);
+      const std::string word = cursor.AcceptAny({"alias", "also", "aka"});
+      const bool colon = cursor.Peek().text == ":";
+      if (colon) cursor.SkipPunctuation();
+      // "also" needs its colon: "lab 3 also goes by ..." is no note.
+      const bool note = !word.empty() && (colon || (word != "also" && !cursor.Peek().is_punctuation));
       const bool other_name =
           !note && cursor.AcceptAny({"other name is", "'s other name is", "s other name is",
                                      "nickname is", "'s nickname is"})
@@ -1038,8 +1060,10 @@ class Parser {
     if (!cursor.AcceptAny({"third to last", "third from last", "third last"}).empty()) return -3;
     if (cursor.Accept("last")) return -1;
     // "the only room on your right" is the first there; "the nearest" too.
-    if (cursor.AcceptAny({"only", "nearest", "closest"}).size()) return 1;
-    if (cursor.AcceptAny({"farthest", "furthest", "far"}).size()) return -1;
+    if (cursor.AcceptAny({"only", "nearest", "closest", "near", "nearer", "closer"}).size()) {
+      return 1;
+    }
+    if (cursor.AcceptAny({"farthest", "furthest", "far", "farther", "further"}).size()) return -1;
     const int order = OrdinalValue(cursor.Peek().lower);
     if (order > 0) {
       cursor.set_pos(cursor.pos() + 1);
@@ -1536,7 +1560,9 @@ class Parser {
             "is know also as", "is know as", "is also know as", "also is known as",
             "is commonly referred to as", "is often referred to as", "is usually referred to as",
             "is sometimes referred to as", "is also commonly called", "is also call",
-            "is call", "is called as"};
+            "is call", "is called as", "is also labelled", "is also labeled",
+            "also goes under the name", "goes under the name", "also goes by the name",
+            "goes by the name", "is also listed as", "is listed as"};
     return kPhrases;
   }
 
@@ -1632,13 +1658,20 @@ class Parser {
       // Notes: "Corridor.", "In corridor.", "You: corridor.", "Current
       // location: hallway."
       const size_t here = cursor.pos();
-      if (cursor.AcceptAny({"current location", "your location", "location", "you", "robot"})
+      if (cursor.AcceptAny({"current location", "your location", "robot location",
+                            "robot's location", "location", "you", "robot"})
               .size()) {
         if (cursor.Peek().text != ":") cursor.set_pos(here);
         cursor.SkipPunctuation();
       }
       cursor.AcceptAny({"in the", "in", "on the", "at the"});
       const std::string kind = cursor.AcceptAny({"corridor", "hallway", "hall", "passage"});
+      // "Robot location: corridor, facing down it."
+      if (!kind.empty() && cursor.Peek().text == "," &&
+          (cursor.Looking("facing", 1) || cursor.Looking("looking", 1) ||
+           cursor.Looking("heading", 1))) {
+        cursor.set_pos(cursor.size());
+      }
       if (!kind.empty() && cursor.AtEnd()) {
         AddRobotStatement(kind, {}, start, cursor);
         return true;
@@ -1811,6 +1844,7 @@ class Parser {
       if (!name || order < 1) return false;
       v1::HumanPlace* place = Place(name->text, name->begin, name->end, cursor);
       SetDirection(place, last_side_, order);
+      ReadNameRemarks(cursor, &*name, place);  // "Door 3: room A, known as John's office"
       NoteOrder(last_side_, order);
       return true;
     }
@@ -1862,7 +1896,9 @@ class Parser {
       if (cursor.AcceptAny({"is", "comes", "there is", "you have"}).empty() && !colon) return false;
       std::optional<Phrase> name = ReadPlaceName(cursor);
       if (!name) return false;
-      SetDirection(Place(name->text, name->begin, name->end, cursor), direction, order);
+      v1::HumanPlace* place = Place(name->text, name->begin, name->end, cursor);
+      SetDirection(place, direction, order);
+      ReadNameRemarks(cursor, &*name, place);
       NoteOrder(direction, order);
       return true;
     } else if (cursor.AcceptAny({"next", "right after that", "right after it", "just after that",
@@ -1943,7 +1979,9 @@ class Parser {
     const bool after_it = !cursor.AcceptAny({"and beyond it", "beyond it", "and after it",
                                              "after it", "and past it", "past it",
                                              "and next to it", "next to it", "and beyond that",
-                                             "beyond that one", "after that one"})
+                                             "beyond that one", "after that one",
+                                             "and on the same side", "on the same side",
+                                             "on that same side", "on that side"})
                                .empty();
     const bool continued = !after_it &&
                            !cursor.AcceptAny({"further down", "further along", "further on",
@@ -2134,8 +2172,11 @@ class Parser {
         if (end > start) cursor.set_pos(end);
         return;
       }
+      // "second door:" is a position, not a remark.
       if ((token.is_punctuation && token.text != ",") || PlaceWords().count(token.lower) ||
-          IsRoomCode(token.text) || token.lower == "is" || token.lower == "are") {
+          IsRoomCode(token.text) || token.lower == "is" || token.lower == "are" ||
+          token.is_number || OrdinalValue(token.lower) > 0 || token.lower == "door" ||
+          token.lower == "last" || token.lower == "next") {
         return;
       }
     }
@@ -2156,7 +2197,9 @@ class Parser {
         "from where you are", "from where you stand", "from here", "nearest first",
         "closest first", "starting with the nearest", "starting with the closest",
         "in sequence", "first to last", "first to fourth", "first to third", "first to second",
-        "in order", "in this order"};
+        "in order", "in this order", "going away from you", "going away from the robot",
+        "moving away from you", "away from you", "going away", "the rooms are", "the doors are",
+        "the rooms there are", "the doors there are"};
     return kPhrases;
   }
 
@@ -2303,7 +2346,8 @@ class Parser {
     // "a pen lying on the desk": the participle is no part of the name.
     static const std::set<std::string> kPosture = {
         "sitting", "lying", "laying", "standing", "placed", "located", "kept", "left",
-        "resting", "stored", "parked", "hanging", "mounted", "sat"};
+        "resting", "stored", "parked", "hanging", "mounted", "sat", "found", "seen", "spotted",
+        "noticed"};
     while (words.size() > 1 && kPosture.count(absl::AsciiStrToLower(words.back())) > 0) {
       words.pop_back();
     }
@@ -3214,7 +3258,8 @@ class Parser {
       }
       cursor.set_pos(after_subject);
       // Notes without a verb: "fridge in lab 3", "pen on the desk in the
-      // reception".
+      // reception", "fridge located in lab 3", "cup left on the table".
+      cursor.AcceptAny({"located", "kept", "stored", "placed", "left", "found", "seen"});
       if (subjects.size() == 1 && !said_something && ObjectRelation(cursor, subject, start)) {
         return true;
       }
@@ -3412,7 +3457,7 @@ class Parser {
       // length".
       if (cursor.AcceptAny({"long", "wide", "deep", "across", "in width", "in length"}).size()) {
         cursor.SkipPunctuation();
-        cursor.AcceptAny({"and", "by"});
+        cursor.AcceptAny({"and", "by", "x"});
         if (!cursor.Peek().is_number) return false;
         const double second = cursor.Peek().value;
         cursor.set_pos(cursor.pos() + 1);
@@ -3430,10 +3475,16 @@ class Parser {
         described_ = true;
         return true;
       }
-      if (cursor.AcceptAny({"by", "x", "times", "*", "for", "per"}).empty()) return false;
-      if (!cursor.Peek().is_number) return false;
-      const double second = cursor.Peek().value;
-      cursor.set_pos(cursor.pos() + 1);
+      // "5 metres on each side", "5 m square": a square room.
+      const bool square = cursor.AcceptAny({"on each side", "on every side", "each side",
+                                            "on a side", "square"})
+                              .size();
+      if (!square && cursor.AcceptAny({"by", "x", "times", "*", "for", "per"}).empty()) {
+        return false;
+      }
+      if (!square && !cursor.Peek().is_number) return false;
+      const double second = square ? first : cursor.Peek().value;
+      if (!square) cursor.set_pos(cursor.pos() + 1);
       cursor.AcceptAny(kUnits);
       place = Place(subject.text, subject.begin, subject.end, cursor);
       place->set_has_size(true);

@@ -223,6 +223,11 @@ void DropOpeners(std::vector<Token>* tokens) {
     }
     if (!Openers().count(token.lower)) break;
     if (token.lower == "you" && !(skip > 0 && (*tokens)[skip - 1].lower == "thank")) break;
+    // "Robot is in the corridor": the subject, not a greeting.
+    if (token.lower == "robot" && skip + 1 < tokens->size() &&
+        ((*tokens)[skip + 1].lower == "is" || (*tokens)[skip + 1].lower == "has")) {
+      break;
+    }
     if (token.lower == "there" && skip + 1 < tokens->size() &&
         ((*tokens)[skip + 1].lower == "is" || (*tokens)[skip + 1].lower == "are")) {
       break;
@@ -411,6 +416,14 @@ std::vector<Sentence> Tokenize(absl::string_view text) {
     // "1. the kitchen 2. the lab" or "1) ... 2) ...": an item marker is a
     // comma between items, not the end of a sentence. The first item needs
     // the start of the message, of a line or a colon before it.
+    // A number alone at the start of a line ("2) Left side ...") marks an
+    // item whatever came before it.
+    const bool line_start = !current.tokens.empty() && current.tokens.back().is_number &&
+                            (current.tokens.back().begin == 0 ||
+                             text[current.tokens.back().begin - 1] == '\n');
+    if (line_start && c == ')' && current.tokens.back().end == static_cast<int>(i)) {
+      next_marker = static_cast<int>(current.tokens.back().value);
+    }
     if ((c == '.' || c == ')') && !current.tokens.empty() && current.tokens.back().is_number &&
         current.tokens.back().value == next_marker &&
         current.tokens.back().end == static_cast<int>(i) &&
