@@ -81,7 +81,8 @@ const std::set<std::string>& NameStops() {
       "their", "his", "her", "some", "any", "now", "currently", "here", "today", "please",
       "too", "again", "finally", "up", "facing", "looking", "heading", "beyond", "past",
       "contains", "holds", "houses", "keeps", "comes", "come", "follows", "located", "situated",
-      "rests", "lives", "hangs", "alias", "nickname"};
+      "rests", "lives", "hangs", "alias", "nickname", "shall", "may", "might", "would",
+      "could", "additionally", "alternatively", "bears", "termed", "housed", "installed"};
   return *words;
 }
 
@@ -305,6 +306,8 @@ class Parser {
                                "let me tell you about the doors", "let me tell you",
                                "here is the layout", "here is how it is",
                                "please be advised that", "be advised that", "please note",
+                               "it should be noted that", "it is to be noted that",
+                               "it must be noted that", "kindly note that",
                                "walking down it", "walking down the corridor",
                                "walking down the hallway", "walking along it",
                                "for the record", "to summarise", "to summarize", "in short",
@@ -334,7 +337,9 @@ class Parser {
 
   // "..., in that order.": the order was already taken from the list.
   bool Filler(Cursor& cursor) {
-    if (cursor.AcceptAny({"in that order", "in this order", "in order", "respectively"})
+    if (cursor.AcceptAny({"in order of increasing distance", "in that order", "in this order",
+                          "in order", "respectively", "in that sequence", "in this sequence",
+                          "in sequence"})
             .empty()) {
       return false;
     }
@@ -1562,7 +1567,15 @@ class Parser {
             "is sometimes referred to as", "is also commonly called", "is also call",
             "is call", "is called as", "is also labelled", "is also labeled",
             "also goes under the name", "goes under the name", "also goes by the name",
-            "goes by the name", "is also listed as", "is listed as"};
+            "goes by the name", "is also listed as", "is listed as",
+            "shall also be referred to as", "shall be referred to as",
+            "should also be referred to as", "should be referred to as",
+            "may also be referred to as", "may be referred to as", "is also to be called",
+            "shall also be called", "shall be called", "may also be called",
+            "is additionally known by the name", "is additionally known as",
+            "is known by the name", "is also known by the name", "is alternatively termed",
+            "is alternatively called", "is alternatively known as", "is also termed",
+            "is termed", "bears the alternative name", "bears the name", "also bears the name"};
     return kPhrases;
   }
 
@@ -1587,7 +1600,9 @@ class Parser {
                             "referred to as", "also named", "also goes by",
                             "better known as", "otherwise referred to as", "also designated",
                             "known to all as", "known to everyone as", "known to us as",
-                            "designated", "also labelled", "also labeled", "or"})
+                            "designated", "also labelled", "also labeled",
+                            "which bears the alternative name", "which bears the name",
+                            "bearing the name", "or"})
               .empty()) {
         cursor.set_pos(before);
         return;
@@ -2097,13 +2112,18 @@ class Parser {
       if (!end_of) cursor.set_pos(before);
       cursor.SkipPunctuation();
     }
-    cursor.AcceptAny({"you have got", "you have", "you can see", "you will find", "you find",
+    cursor.AcceptAny({"are located", "is located", "are found", "is found", "are situated",
+                      "is situated", "one finds", "one will find", "you will pass by",
+                      "you pass by",
+                      "you have got", "you have", "you can see", "you will find", "you find",
                       "you will see", "you see", "there is", "there are", "we have", "is", "are",
                       "lies", "lie", "stands", "you can find", "there should be", "sits",
                       "you will have", "comes", "come", "you will pass", "you pass",
                       "you will come to", "you will come across", "you will reach",
                       "you will get to", "you will notice", "you can also find", "has", "have",
                       "contains", "it is", "they are", "there you have"});
+    cursor.SkipPunctuation();
+    cursor.AcceptAny(InOrderPhrases());  // "are located, in order of increasing distance, A"
     cursor.SkipPunctuation();
     // "there are three: A, B and C": the number counts the list.
     if (cursor.Peek().is_number && cursor.Peek(1).is_punctuation) {
@@ -2197,8 +2217,10 @@ class Parser {
         "from where you are", "from where you stand", "from here", "nearest first",
         "closest first", "starting with the nearest", "starting with the closest",
         "in sequence", "first to last", "first to fourth", "first to third", "first to second",
-        "in order", "in this order", "going away from you", "going away from the robot",
-        "moving away from you", "away from you", "going away", "the rooms are", "the doors are",
+        "in order of increasing distance", "in order of distance", "likewise in order",
+        "likewise", "in sequence", "in that sequence", "in order", "in this order",
+        "going away from you", "going away from the robot", "moving away from you",
+        "away from you", "going away", "the rooms are", "the doors are",
         "the rooms there are", "the doors there are"};
     return kPhrases;
   }
@@ -2258,7 +2280,9 @@ class Parser {
     const bool there = !cursor.AcceptAny({"there are", "there is", "you have", "we have"}).empty();
     if (there && cursor.Peek().is_number) cursor.set_pos(cursor.pos() + 1);
     if (there) cursor.AcceptAny({"a", "one", "the", "only one", "just one"});
-    if (!there) cursor.AcceptAny({"the", "your"});
+    // "Those on the right are ...": the doors, said before.
+    const bool those = !there && cursor.AcceptAny({"those", "the ones", "the others"}).size();
+    if (!there && !those) cursor.AcceptAny({"the", "your"});
     if (!there) cursor.AcceptAny({"only", "just"});
     // "just one door on your left: that's room A".
     if (cursor.Looking("one door") || cursor.Looking("one room") || cursor.Looking("a single") ||
@@ -2273,7 +2297,8 @@ class Parser {
     }
     if (!there) cursor.AcceptAny({"other"});
     // "Two on the left: A and B", "the four on your left are ...".
-    if (cursor.AcceptAny({"rooms", "room", "doors", "door", "offices", "office", "places",
+    if (!those &&
+        cursor.AcceptAny({"rooms", "room", "doors", "door", "offices", "office", "places",
                           "entrances", "ones", "one"})
             .empty() &&
         !(counted && IsDirectionAhead(cursor))) {
@@ -3241,6 +3266,7 @@ class Parser {
         {"has been placed", "has been left", "has been put", "was left", "was placed",
          "may be found", "can be found", "is kept", "is placed", "is left", "is found",
          "is located", "is installed", "is mounted", "should be", "is usually", "is normally",
+         "is housed", "is stored", "are housed", "are stored",
          "is", "are", "lies", "lie", "sits", "stands", "comes", "rests", "lives", "hangs"});
     if (verb.empty()) {
       // Sizes and connections with other verbs; "Lounge: 3 m x 6 m".
@@ -3428,7 +3454,9 @@ class Parser {
   // "Room2 is 6 meters by 8 meters", "the lounge measures 3 by 6 m", "the
   // hall has about 30 square meters".
   bool Size(Cursor& cursor, const Phrase& subject) {
-    cursor.AcceptAny({"measures", "measure", "measuring", "has a size of", "have a size of",
+    cursor.AcceptAny({"has a floor area of", "has an area of", "has a surface of",
+                      "covers an area of", "has a floor space of", "is of",
+                      "measures", "measure", "measuring", "has a size of", "have a size of",
                       "has dimensions of", "have dimensions of", "with dimensions of",
                       "dimensions are", "dimensions", "is", "are", "has", "have", "covers",
                       "of"});
