@@ -311,11 +311,14 @@ class Parser {
                                "walking down it", "walking down the corridor",
                                "walking down the hallway", "walking along it",
                                "for the record", "to summarise", "to summarize", "in short",
-                               "we begin with", "we start with", "let's start with",
-                               "let us start with", "let's begin with", "starting with",
+                               "we begin with", "we start with", "let us start with",
+                               "let us begin with", "starting with",
                                "to begin with", "to start with", "first up is", "first up",
                                "doors counted from the robot", "counted from the robot",
-                               "counting from the robot", "counting from you"})
+                               "counting from the robot", "counting from you",
+                               "keep going", "keep walking", "carry on", "go on", "walk on",
+                               "go forward", "go straight on", "go straight", "move forward",
+                               "walk forward", "go ahead"})
                  .size()) {
         cursor.SkipPunctuation();
       }
@@ -358,6 +361,7 @@ class Parser {
         &Parser::ObjectsOfPlace,     &Parser::ExistentialSide,    &Parser::AfterComes,
         &Parser::InvertedConnection, &Parser::ObjectsAfterRelation,
         &Parser::ThereIs,      &Parser::EndOf,         &Parser::PositionOfLast,
+        &Parser::YouReach,     &Parser::BetweenThem,  &Parser::Fragment,
         &Parser::SubjectFirst,
     };
     const size_t start = cursor.pos();
@@ -478,7 +482,8 @@ class Parser {
 
   static const std::set<std::string>& TrailingRemarks() {
     static const auto* words = new std::set<std::string>{
-        "nearest", "furthest", "farthest", "closest", "only", "too", "first", "last", "size",
+        "nearest", "furthest", "farthest", "closest", "only", "too", "first", "last", "second",
+        "third", "fourth", "fifth", "sixth", "size",
         "dimensions", "measurements"};
     return *words;
   }
@@ -521,7 +526,8 @@ class Parser {
                                                  "offices", "place", "places", "one", "ones"};
     static const std::set<std::string> kCounts = {
         "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten",
-        "single", "only", "just", "a", "more", "other", "few", "several", "many", "some"};
+        "single", "only", "just", "a", "more", "other", "few", "several", "many", "some",
+        "but"};
     if (!kNouns.count(words.back())) return false;
     words.pop_back();
     if (words.empty()) return false;
@@ -617,7 +623,8 @@ class Parser {
         "after is", "after this is",
         "after that", "after it", "beyond it", "beyond that", "past that", "past it",
         "further along the corridor", "further along the hallway", "further along",
-        "farther along", "a bit further", "a little further", "further on", "further down"};
+        "farther along", "a bit further", "a little further", "further on", "further down",
+        "adjacent to it", "adjacent to that", "next to it", "beside it"};
     std::vector<Phrase> names;
     bool last_next = false;  // the joiner said the next is the last
     while (true) {
@@ -656,7 +663,9 @@ class Parser {
         cursor.SkipPunctuation();
         // "..., and further along there is I-109".
         cursor.AcceptAny({"there is", "there are", "you have", "you will find", "you find",
-                          "you will see", "you see", "we have", "comes", "is"});
+                          "you will see", "you see", "we have", "comes", "is", "you will reach",
+                          "you reach", "you come to", "you will come to", "you get to",
+                          "you pass"});
       }
       std::optional<Phrase> name = ReadPlaceName(cursor);
       if (!name) {
@@ -932,6 +941,15 @@ class Parser {
       }
       cursor.set_pos(start);
     }
+    // "Room C is first on the left. Also known as the print room."
+    if (last_mentioned_ >= 0 &&
+        cursor.AcceptAny({"also known as", "known as", "also called", "aka", "otherwise known as",
+                          "better known as", "nicknamed"})
+            .size() &&
+        ReadAliasOf(cursor, last_mentioned_)) {
+      return true;
+    }
+    cursor.set_pos(start);
     // "Its other name is the den."
     if (cursor.AcceptAny({"its other name is", "its second name is", "another name for it is",
                           "its nickname is"})
@@ -1063,7 +1081,10 @@ class Parser {
       return -2;
     }
     if (!cursor.AcceptAny({"third to last", "third from last", "third last"}).empty()) return -3;
-    if (cursor.Accept("last")) return -1;
+    if (cursor.Accept("last") || cursor.Accept("final")) {
+      cursor.AcceptAny({"and final", "and last"});
+      return -1;
+    }
     // "the only room on your right" is the first there; "the nearest" too.
     if (cursor.AcceptAny({"only", "nearest", "closest", "near", "nearer", "closer"}).size()) {
       return 1;
@@ -1072,6 +1093,7 @@ class Parser {
     const int order = OrdinalValue(cursor.Peek().lower);
     if (order > 0) {
       cursor.set_pos(cursor.pos() + 1);
+      cursor.AcceptAny({"and last", "and final"});  // "the fourth and last door"
       return order;
     }
     cursor.set_pos(start);
@@ -1091,6 +1113,14 @@ class Parser {
     }
     cursor.set_pos(start);
     return 0;
+  }
+
+  static absl::Span<const absl::string_view> WalkingClauses() {
+    static constexpr absl::string_view kPhrases[] = {
+        "that you pass", "that you will pass", "you will pass by", "you will pass",
+        "you pass by", "you pass", "you will come to", "you come to", "you will reach",
+        "you reach", "you will see", "you see", "you get to", "you walk past", "you go past"};
+    return kPhrases;
   }
 
   static absl::Span<const absl::string_view> FromTheEnd() {
@@ -1113,6 +1143,7 @@ class Parser {
       cursor.set_pos(start);
       return false;
     }
+    cursor.AcceptAny(WalkingClauses());
     if (value > 0 && cursor.AcceptAny(FromTheEnd()).size()) value = -value;
     *side = v1::DIRECTION_UNSPECIFIED;
     Direction said;
@@ -1512,7 +1543,7 @@ class Parser {
       cursor.set_pos(start);
       return false;
     }
-    cursor.AcceptAny({"hand side", "-hand side", "hand", "side"});
+    cursor.AcceptAny({"hand side", "-hand side", "hand wall", "hand", "side", "wall"});
     // "on the left of the table" relates an object, not the robot.
     if (!yours && cursor.Looking("of")) {
       cursor.set_pos(start);
@@ -1566,8 +1597,8 @@ class Parser {
             "is commonly referred to as", "is often referred to as", "is usually referred to as",
             "is sometimes referred to as", "is also commonly called", "is also call",
             "is call", "is called as", "is also labelled", "is also labeled",
-            "also goes under the name", "goes under the name", "also goes by the name",
-            "goes by the name", "is also listed as", "is listed as",
+            "also goes under the name", "goes under the name", "also goes by the name of",
+            "goes by the name of", "also goes by the name", "goes by the name", "is also listed as", "is listed as",
             "shall also be referred to as", "shall be referred to as",
             "should also be referred to as", "should be referred to as",
             "may also be referred to as", "may be referred to as", "is also to be called",
@@ -1575,7 +1606,10 @@ class Parser {
             "is additionally known by the name", "is additionally known as",
             "is known by the name", "is also known by the name", "is alternatively termed",
             "is alternatively called", "is alternatively known as", "is also termed",
-            "is termed", "bears the alternative name", "bears the name", "also bears the name"};
+            "is termed", "bears the alternative name", "bears the name", "also bears the name",
+            "is known informally as", "is informally known as", "is informally called",
+            "is known to staff as", "is known to everyone as", "is more commonly called",
+            "is more commonly known as"};
     return kPhrases;
   }
 
@@ -1897,16 +1931,20 @@ class Parser {
       }
     } else if ((order = ReadBareOrdinal(cursor)) != 0) {
       // "First on your left is the kitchen, second is the lab", "last is
-      // the gym".
+      // the gym", "second: the lab".
+      bool colon = cursor.Peek().text == ":";
       cursor.SkipPunctuation();
       Direction direction = last_side_;
-      // "1st left: the server room", "first door at your left is ...".
-      cursor.AcceptAny({"door", "room"});
-      if (cursor.Accept("left")) direction = v1::DIRECTION_LEFT;
-      else if (cursor.Accept("right")) direction = v1::DIRECTION_RIGHT;
-      else ReadDirection(cursor, &direction);
+      // "1st left: the server room", "first door at your left is ..."; after
+      // a colon ("first: room A") the name begins.
+      if (!colon) {
+        cursor.AcceptAny({"door", "room"});
+        if (cursor.Accept("left")) direction = v1::DIRECTION_LEFT;
+        else if (cursor.Accept("right")) direction = v1::DIRECTION_RIGHT;
+        else ReadDirection(cursor, &direction);
+      }
       if (direction == v1::DIRECTION_UNSPECIFIED) return false;
-      const bool colon = cursor.Peek().text == ":";
+      colon |= cursor.Peek().text == ":";
       cursor.SkipPunctuation();
       if (cursor.AcceptAny({"is", "comes", "there is", "you have"}).empty() && !colon) return false;
       std::optional<Phrase> name = ReadPlaceName(cursor);
@@ -1940,6 +1978,8 @@ class Parser {
         !cursor.Looking("is") && !IsDirectionAhead(cursor)) {
       return false;
     }
+    // "the first door you pass on your left": told walking.
+    cursor.AcceptAny(WalkingClauses());
     // "the second door from the end on the left", "the last one on this side".
     if (order > 0 && cursor.AcceptAny(FromTheEnd()).size()) order = -order;
     Direction direction = last_side_;
@@ -2027,6 +2067,7 @@ class Parser {
                last_side_ != v1::DIRECTION_BEHIND &&
                !cursor.Looking("opposite you") &&
                cursor.AcceptAny({"on the other side of the corridor", "on the other side",
+                                 "on the other wall", "on the opposite wall",
                                  "on the opposite side", "across the corridor", "across the hall",
                                  "across the hallway", "directly opposite", "opposite"})
                    .size() &&
@@ -2050,14 +2091,15 @@ class Parser {
     {
       Cursor probe = cursor;
       const bool article = probe.Accept("the");
+      const bool only = probe.Looking("only") || probe.Looking("just");  // "only room C"
       const bool superlative =
           article && (probe.Looking("door") || probe.Looking("room") || probe.Looking("one")) &&
           (probe.Looking("closest", 1) || probe.Looking("nearest", 1) ||
            probe.Looking("farthest", 1) || probe.Looking("furthest", 1));
-      if ((superlative || ((article ? ReadOrdinal(probe) : ReadBareOrdinal(probe)) != 0 &&
+      if ((superlative || (!only && (article ? ReadOrdinal(probe) : ReadBareOrdinal(probe)) != 0 &&
                            (probe.Looking("is") || probe.Looking("door") ||
                             probe.Looking("room") || probe.Looking("one") ||
-                            probe.Looking("office")))) &&
+                            probe.Looking("office") || probe.Peek().text == ":"))) &&
           !continued && !after_it) {
         const Direction before = last_side_;
         last_side_ = direction;
@@ -2134,7 +2176,7 @@ class Parser {
             .size()) {
       cursor.SkipPunctuation();
     }
-    cursor.AcceptAny({"only", "just"});
+    cursor.AcceptAny({"only", "just", "solely", "merely"});
     // "2 rooms, room A and room B": the number counts the list.
     const size_t counted = cursor.pos();
     bool has_count = false;
@@ -2231,8 +2273,8 @@ class Parser {
     const size_t start = cursor.pos();
     cursor.AcceptAny({"if you look", "when you look", "looking", "as you look", "along",
                       "now look", "look", "start with", "now turn to", "turn to", "moving on to",
-                      "let's look", "let us look", "let's do", "let us do", "let's start with",
-                      "let's turn to", "now"});
+                      "let us look", "let us do", "let us start with", "let us turn to",
+                      "now"});
     const bool lead = cursor.pos() != start;
     if (lead) cursor.AcceptAny({"to", "on", "at"});
     cursor.AcceptAny({"your", "the"});
@@ -2335,7 +2377,13 @@ class Parser {
     cursor.AcceptAny({"that is", "it is", "they are", "namely"});
     std::vector<Phrase> names = ReadPlaceList(cursor);
     // "There are two rooms on the right." says how many, not which.
-    if (names.empty()) return there && cursor.AtEnd();
+    if (names.empty()) {
+      if (!there || !cursor.AtEnd()) return false;
+      // What follows counts along this side: "The lab is the third one."
+      last_side_ = direction;
+      last_order_ = 0;
+      return true;
+    }
     AddSideList(names, direction, 0, cursor);
     return true;
   }
@@ -3157,6 +3205,112 @@ class Parser {
     if (side != v1::DIRECTION_LEFT && side != v1::DIRECTION_RIGHT) return false;
     pending_positions_.push_back({last, side, order});
     described_ = true;
+    return true;
+  }
+
+  // Told walking: "keep going and you reach the reception", "at the end you
+  // reach the lounge", "on your left you first pass the copy room".
+  bool YouReach(Cursor& cursor) {
+    cursor.Accept("and");
+    const bool at_end = cursor.AcceptAny({"at the end", "at the very end", "finally"}).size();
+    cursor.SkipPunctuation();
+    Direction side = last_side_;
+    if (ReadDirection(cursor, &side)) cursor.SkipPunctuation();
+    if (cursor.AcceptAny({"you will reach", "you reach", "you will come to", "you come to",
+                          "you get to", "you will pass", "you first pass", "you then pass",
+                          "you pass", "you finally reach", "you will finally reach"})
+            .empty()) {
+      return false;
+    }
+    if (side != v1::DIRECTION_LEFT && side != v1::DIRECTION_RIGHT) return false;
+    std::vector<Phrase> names = ReadPlaceList(cursor);
+    if (names.empty()) return false;
+    if (at_end) names.back().last = true;
+    AddSideList(names, side, last_order_on_[side], cursor);
+    return true;
+  }
+
+  // "Between them is the living room", "the living room is between them":
+  // between the two places named last.
+  bool BetweenThem(Cursor& cursor) {
+    if (last_mentioned_ < 0 || previous_mentioned_ < 0) return false;
+    std::optional<Phrase> name;
+    if (cursor.AcceptAny({"between them", "between the two", "in between"}).size()) {
+      cursor.SkipPunctuation();
+      if (cursor.AcceptAny({"there is", "is", "lies", "you find", "you will find", "comes"})
+              .empty()) {
+        return false;
+      }
+      name = ReadPlaceName(cursor);
+    } else {
+      name = ReadPlaceName(cursor);
+      if (!name || cursor.AcceptAny({"is between them", "lies between them", "is in between",
+                                     "sits between them", "is between the two"})
+                       .empty()) {
+        return false;
+      }
+    }
+    if (!name || !(cursor.AtEnd() || cursor.Peek().is_punctuation)) return false;
+    const std::string first = result_.description().places(previous_mentioned_).name();
+    const std::string second = result_.description().places(last_mentioned_).name();
+    if (FindPlace(name->text) == last_mentioned_ || FindPlace(name->text) == previous_mentioned_) {
+      return false;
+    }
+    AddConnection(name->text, first, "between", name->begin, name->end, cursor);
+    NoteRelative(name->text, first, second, "between");
+    return true;
+  }
+
+  // Fragments of notes: "Reception: left, first.", "Room A - left, 1st.",
+  // "Gym second on the left.", "Kitchen left, lab right."
+  bool Fragment(Cursor& cursor) {
+    std::optional<Phrase> name = ReadPlaceName(cursor);
+    if (!name || !(IsPlaceLike(name->text) || FindPlace(name->text) >= 0)) return false;
+    Direction side = v1::DIRECTION_UNSPECIFIED;
+    int order = 0;
+    bool said = false;
+    // "Gym second on the left": the name's reader left the ordinal out.
+    if (const int position = OrdinalValue(cursor.At(cursor.pos() - 1).lower);
+        position > 0 && cursor.pos() - 1 > name->begin) {
+      order = position;
+      said = true;
+    }
+    size_t boundary = cursor.pos();
+    while (true) {
+      boundary = cursor.pos();
+      cursor.SkipPunctuation();
+      if (cursor.AtEnd()) break;
+      Direction direction;
+      int position;
+      if (cursor.AcceptAny({"left side", "left-hand side", "left"}).size()) {
+        side = v1::DIRECTION_LEFT;
+      } else if (cursor.AcceptAny({"right side", "right-hand side", "right"}).size()) {
+        side = v1::DIRECTION_RIGHT;
+      } else if (ReadDirection(cursor, &direction) &&
+                 (direction == v1::DIRECTION_LEFT || direction == v1::DIRECTION_RIGHT)) {
+        side = direction;
+      } else if (cursor.Accept("the"), (position = ReadOrdinal(cursor)) != 0) {
+        order = position;
+        cursor.AcceptAny({"door", "room", "one"});
+        if (position > 0 && cursor.AcceptAny(FromTheEnd()).size()) order = -position;
+      } else {
+        // The next fragment ("..., lab right"): stop before it; anything
+        // else ("the workshop, on your right, is ...") is a sentence.
+        Cursor probe = cursor;
+        std::optional<Phrase> next = ReadPlaceName(probe);
+        if (!said || cursor.pos() == boundary || !next || !IsPlaceLike(next->text)) return false;
+        cursor.set_pos(boundary);
+        break;
+      }
+      said = true;
+    }
+    if (!said) return false;
+    if (side == v1::DIRECTION_UNSPECIFIED) side = last_side_;
+    if (side != v1::DIRECTION_LEFT && side != v1::DIRECTION_RIGHT) return false;
+    v1::HumanPlace* place = Place(name->text, name->begin, name->end, cursor);
+    SetDirection(place, side, order);
+    NoteOrder(side, order);
+    last_side_ = side;
     return true;
   }
 

@@ -41,6 +41,13 @@ const std::map<std::string, std::vector<std::string>>& Contractions() {
       {"we've", {"we", "have"}},      {"i've", {"i", "have"}},
       {"you'll", {"you", "will"}},    {"there're", {"there", "are"}},
       {"wasn't", {"was", "not"}},     {"haven't", {"have", "not"}},
+      // Chat spellings.
+      {"theres", {"there", "is"}},    {"thats", {"that", "is"}},
+      {"whats", {"what", "is"}},      {"wheres", {"where", "is"}},
+      {"youre", {"you", "are"}},      {"dont", {"do", "not"}},
+      {"u", {"you"}},                 {"pls", {"please"}},
+      {"plz", {"please"}},            {"thx", {"thanks"}},
+      {"we'll", {"we", "will"}},      {"it'll", {"it", "will"}},
   };
   return *table;
 }
@@ -212,6 +219,90 @@ void ExpandIsAfterNames(std::vector<Token>* tokens) {
   *tokens = std::move(out);
 }
 
+// Words typed in a chat: "ur left" is "your left", "ur in the corridor"
+// and "u r" are "you are", "rm 204" is "room 204".
+void NormalizeChat(std::vector<Token>* tokens) {
+  std::vector<Token> out;
+  for (size_t i = 0; i < tokens->size(); ++i) {
+    Token token = (*tokens)[i];
+    const std::string next = i + 1 < tokens->size() ? (*tokens)[i + 1].lower : "";
+    auto replace = [&](const std::string& word) {
+      token.lower = word;
+      token.text = word;
+    };
+    if (token.lower == "ur") {
+      static const std::set<std::string> kState = {"in", "at", "on", "standing", "now",
+                                                   "facing", "currently", "here", "inside",
+                                                   "located", "parked"};
+      if (kState.count(next)) {
+        replace("you");
+        out.push_back(token);
+        replace("are");
+      } else {
+        replace("your");
+      }
+    } else if (token.lower == "r" && !out.empty() && out.back().lower == "you") {
+      replace("are");
+    } else if (token.lower == "rm" && i + 1 < tokens->size() &&
+               ((*tokens)[i + 1].is_number || (*tokens)[i + 1].lower.size() == 1 ||
+                std::isdigit(static_cast<unsigned char>((*tokens)[i + 1].lower.back())))) {
+      replace("room");
+    }
+    out.push_back(token);
+  }
+  *tokens = std::move(out);
+}
+
+// Hedges say how sure the speaker is, not where a room is: "On the right I
+// think the first door is room 204", "room E, I believe", "if I remember
+// well". They are dropped, with a comma left dangling before them.
+void DropHedges(std::vector<Token>* tokens) {
+  static const auto* kHedges = new std::vector<std::vector<std::string>>{
+      {"if", "i", "remember", "well"}, {"if", "i", "remember", "correctly"},
+      {"if", "i", "remember", "right"}, {"if", "i", "recall", "correctly"},
+      {"if", "i", "remember"}, {"if", "i", "recall"}, {"if", "i", "am", "not", "mistaken"},
+      {"as", "far", "as", "i", "know"}, {"as", "far", "as", "i", "remember"},
+      {"i", "am", "fairly", "sure", "that"}, {"i", "am", "pretty", "sure", "that"},
+      {"i", "am", "quite", "sure", "that"}, {"i", "am", "fairly", "sure"},
+      {"i", "am", "pretty", "sure"}, {"i", "am", "quite", "sure"}, {"i", "am", "sure", "that"},
+      {"i", "am", "sure"}, {"i", "am", "not", "sure", "but"}, {"i", "think", "that"},
+      {"i", "think"}, {"i", "believe", "that"}, {"i", "believe"}, {"i", "guess"},
+      {"i", "suppose"}, {"i", "reckon"}, {"i", "would", "say"}, {"i", "only", "remember"},
+      {"i", "remember"}, {"maybe"}, {"probably"}, {"perhaps"}, {"possibly"}};
+  std::vector<Token> out;
+  for (size_t i = 0; i < tokens->size();) {
+    size_t matched = 0;
+    for (const std::vector<std::string>& hedge : *kHedges) {
+      if (i + hedge.size() > tokens->size()) continue;
+      bool all = true;
+      for (size_t k = 0; k < hedge.size() && all; ++k) all = (*tokens)[i + k].lower == hedge[k];
+      if (all) {
+        matched = hedge.size();
+        break;
+      }
+    }
+    if (matched == 0) {
+      out.push_back((*tokens)[i++]);
+      continue;
+    }
+    // "I only remember room C": the "only" stays.
+    const bool only = matched > 1 && (*tokens)[i + 1].lower == "only";
+    i += matched;
+    if (only) {
+      Token token = (*tokens)[i - 2];
+      out.push_back(token);
+    }
+    // A comma that set the hedge off goes with it.
+    if (i < tokens->size() && (*tokens)[i].text == ",") {
+      ++i;
+    } else if (!out.empty() && out.back().text == "," &&
+               (i >= tokens->size() || (*tokens)[i].is_punctuation)) {
+      out.pop_back();
+    }
+  }
+  *tokens = std::move(out);
+}
+
 void DropOpeners(std::vector<Token>* tokens) {
   size_t skip = 0;
   // "you" opens "you are..."; it is only noise in "thank you".
@@ -346,6 +437,8 @@ std::vector<Sentence> Tokenize(absl::string_view text) {
   auto finish = [&](int end, bool question) {
     current.end = end;
     current.question = question;
+    NormalizeChat(&current.tokens);
+    DropHedges(&current.tokens);
     ExpandIsAfterNames(&current.tokens);
     JoinNumbers(&current.tokens);
     DropOpeners(&current.tokens);
