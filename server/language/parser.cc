@@ -56,6 +56,13 @@ const std::set<std::string>& PlacePhrases() {
 }
 
 bool IsRoomCode(absl::string_view word) {
+  // "1st", "2nd", "3rd", "4th" are positions, not codes.
+  if (word.size() >= 3) {
+    const std::string suffix = absl::AsciiStrToLower(word.substr(word.size() - 2));
+    bool digits = true;
+    for (char c : word.substr(0, word.size() - 2)) digits &= std::isdigit(static_cast<unsigned char>(c)) != 0;
+    if (digits && (suffix == "st" || suffix == "nd" || suffix == "rd" || suffix == "th")) return false;
+  }
   // I-109, B12, 2.14: letters and digits mixed, or a number with a dot.
   int letters = 0, digits = 0, others = 0;
   for (char c : word) {
@@ -250,6 +257,12 @@ struct Phrase {
 std::string TidyPlaceName(std::vector<std::string> words) {
   for (std::string& word : words) {
     if (IsRoomCode(word)) word = absl::AsciiStrToUpper(word);
+  }
+  // "room a" is room A.
+  if (words.size() == 2 && words[1].size() == 1 &&
+      std::isalpha(static_cast<unsigned char>(words[1][0])) &&
+      PlaceWords().count(absl::AsciiStrToLower(words[0]))) {
+    words[1] = absl::AsciiStrToUpper(words[1]);
   }
   if (words.size() == 2 && absl::AsciiStrToLower(words[0]) == "room") {
     const std::string second = absl::AsciiStrToLower(words[1]);
@@ -509,7 +522,8 @@ class Parser {
     }
     // A kind alone or a side is no name: "the door", "right (after it)".
     if (words.size() == 1 && (first == "door" || first == "room" || first == "one" ||
-                              first == "right" || first == "left" || first == "side")) {
+                              first == "right" || first == "left" || first == "side" ||
+                              OrdinalValue(first) > 0)) {
       return true;
     }
     // A word in -ing alone is a verb ("proceeding"); "meeting room",
@@ -550,7 +564,8 @@ class Parser {
       } else {
         cursor.set_pos(open + 1);
         cursor.AcceptAny({"also known as", "aka", "also called", "known as", "called", "or",
-                          "alias", "also"});
+                          "alias", "people call it", "we call it", "everyone calls it",
+                          "they call it", "people call this", "we also call it", "also"});
         if (cursor.Peek().text == ":") cursor.SkipPunctuation();  // "(alias: the print room)"
         if (std::optional<Phrase> alias = ReadPlaceName(cursor)) {
           name->aliases.push_back(alias->text);
@@ -1108,7 +1123,7 @@ class Parser {
     if (order != 0 && (cursor.Looking("is") || cursor.Looking("on") || cursor.Looking("to") ||
                        cursor.Looking("left") || cursor.Looking("right") ||
                        cursor.Looking("door") || cursor.Looking("room") ||
-                       cursor.Peek().is_punctuation || cursor.AtEnd())) {
+                       cursor.Looking("the") || cursor.Peek().is_punctuation || cursor.AtEnd())) {
       return order;
     }
     cursor.set_pos(start);
@@ -1140,6 +1155,13 @@ class Parser {
     int value = ReadOrdinal(cursor);
     if (value == 0 ||
         cursor.AcceptAny({"room", "door", "one", "office", "place", "entrance"}).empty()) {
+      cursor.set_pos(start);
+      return false;
+    }
+    // "2nd room E" is a name after its position, not "the second room".
+    static const std::set<std::string> kAfterNoun = {"on", "to", "at", "in", "from", "counting",
+                                                     "that", "you", "is", "along", "down"};
+    if (!cursor.AtEnd() && !cursor.Peek().is_punctuation && !kAfterNoun.count(cursor.Peek().lower)) {
       cursor.set_pos(start);
       return false;
     }
@@ -1937,22 +1959,55 @@ class Parser {
       Direction direction = last_side_;
       // "1st left: the server room", "first door at your left is ..."; after
       // a colon ("first: room A") the name begins.
+      bool noun = false;
       if (!colon) {
-        cursor.AcceptAny({"door", "room"});
+        // "2nd room E" is a name, "1st door copy room" a position and a name.
+        noun = cursor.Accept("door") || (cursor.Looking("room") && cursor.Looking("on", 1) &&
+                                         cursor.Accept("room"));
         if (cursor.Accept("left")) direction = v1::DIRECTION_LEFT;
         else if (cursor.Accept("right")) direction = v1::DIRECTION_RIGHT;
         else ReadDirection(cursor, &direction);
       }
       if (direction == v1::DIRECTION_UNSPECIFIED) return false;
       colon |= cursor.Peek().text == ":";
+      const bool comma = cursor.Peek().text == ",";
       cursor.SkipPunctuation();
-      if (cursor.AcceptAny({"is", "comes", "there is", "you have"}).empty() && !colon) return false;
+      // Notes without a verb: "on your left 1st door copy room, 2nd room E,
+      // 3rd I-109", "right side 1st the bathroom, 2nd the archive".
+      const bool bare = !colon && !comma && (noun || last_side_ == direction);
+      if (cursor.AcceptAny({"is", "comes", "there is", "you have"}).empty() && !colon && !bare) {
+        return false;
+      }
       std::optional<Phrase> name = ReadPlaceName(cursor);
       if (!name) return false;
       v1::HumanPlace* place = Place(name->text, name->begin, name->end, cursor);
       SetDirection(place, direction, order);
       ReadNameRemarks(cursor, &*name, place);
       NoteOrder(direction, order);
+      // ", 2nd lab 3, 3rd office 12": more of the same, each with its own
+      // position.
+      while (true) {
+        const size_t before = cursor.pos();
+        cursor.SkipPunctuation();
+        cursor.AcceptAny({"and", "then"});
+        const int next = ReadOrdinal(cursor);
+        if (next == 0) {
+          cursor.set_pos(before);
+          break;
+        }
+        cursor.Accept("door");
+        cursor.SkipPunctuation();
+        cursor.AcceptAny({"is", "comes"});
+        std::optional<Phrase> more = ReadPlaceName(cursor);
+        if (!more) {
+          cursor.set_pos(before);
+          break;
+        }
+        v1::HumanPlace* next_place = Place(more->text, more->begin, more->end, cursor);
+        SetDirection(next_place, direction, next);
+        ReadNameRemarks(cursor, &*more, next_place);
+        NoteOrder(direction, next);
+      }
       return true;
     } else if (cursor.AcceptAny({"next", "right after that", "right after it", "just after that",
                                  "just after it", "immediately after that", "after that",
@@ -2099,7 +2154,8 @@ class Parser {
       if ((superlative || (!only && (article ? ReadOrdinal(probe) : ReadBareOrdinal(probe)) != 0 &&
                            (probe.Looking("is") || probe.Looking("door") ||
                             probe.Looking("room") || probe.Looking("one") ||
-                            probe.Looking("office") || probe.Peek().text == ":"))) &&
+                            probe.Looking("office") || probe.Peek().text == ":" ||
+                            (!article && probe.Looking("the"))))) &&
           !continued && !after_it) {
         const Direction before = last_side_;
         last_side_ = direction;
@@ -2292,7 +2348,8 @@ class Parser {
         lead || (noun && (cursor.Peek().is_punctuation || cursor.AtEnd() ||
                           cursor.Looking("has") || cursor.Looking("have") ||
                           cursor.Looking("contains") || cursor.Looking("is") ||
-                          cursor.Looking("are") || cursor.Looking("there")));
+                          cursor.Looking("are") || cursor.Looking("there") ||
+                          OrdinalValue(cursor.Peek().lower) > 0));
     if (!marked) {
       cursor.set_pos(start);
       return false;

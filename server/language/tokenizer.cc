@@ -48,6 +48,8 @@ const std::map<std::string, std::vector<std::string>>& Contractions() {
       {"u", {"you"}},                 {"pls", {"please"}},
       {"plz", {"please"}},            {"thx", {"thanks"}},
       {"we'll", {"we", "will"}},      {"it'll", {"it", "will"}},
+      {"teh", {"the"}},               {"rigth", {"right"}},
+      {"ppl", {"people"}},            {"btw", {"by", "the", "way"}},
   };
   return *table;
 }
@@ -268,7 +270,8 @@ void DropHedges(std::vector<Token>* tokens) {
       {"i", "am", "sure"}, {"i", "am", "not", "sure", "but"}, {"i", "think", "that"},
       {"i", "think"}, {"i", "believe", "that"}, {"i", "believe"}, {"i", "guess"},
       {"i", "suppose"}, {"i", "reckon"}, {"i", "would", "say"}, {"i", "only", "remember"},
-      {"i", "remember"}, {"maybe"}, {"probably"}, {"perhaps"}, {"possibly"}};
+      {"i", "remember"}, {"maybe"}, {"probably"}, {"perhaps"}, {"possibly"}, {"lol"},
+      {"by", "the", "way"}};
   std::vector<Token> out;
   for (size_t i = 0; i < tokens->size();) {
     size_t matched = 0;
