@@ -21,8 +21,8 @@ namespace {
 using core::ClassifierPtr;
 using core::SnapshotPtr;
 
-// FNV-1a: the same split of signatures into training and hold-out on every
-// build and run.
+// FNV-1a over what a signature holds: the same signatures split the same way
+// into training and hold-out on every run (their ids are random).
 uint64_t StableHash(absl::string_view text) {
   uint64_t hash = 1469598103934665603ull;
   for (char c : text) {
@@ -30,6 +30,11 @@ uint64_t StableHash(absl::string_view text) {
     hash *= 1099511628211ull;
   }
   return hash;
+}
+
+uint64_t SampleKey(const std::vector<float>& features) {
+  return StableHash(absl::string_view(reinterpret_cast<const char*>(features.data()),
+                                      features.size() * sizeof(float)));
 }
 
 std::string PlaceName(const v1::Place& place) {
@@ -133,9 +138,9 @@ absl::StatusOr<v1::ClassifierInfo> HandleTrain(ServerContext& context,
       if (signature.has_image()) stale.insert(signature.id());
       else ++unusable;
     } else {
-      samples.push_back({signature.place_id(),
-                         {signature.features().begin(), signature.features().end()},
-                         StableHash(signature.id())});
+      std::vector<float> features(signature.features().begin(), signature.features().end());
+      const uint64_t key = SampleKey(features);
+      samples.push_back({signature.place_id(), std::move(features), key});
     }
   }
   if (!stale.empty()) {
@@ -152,8 +157,8 @@ absl::StatusOr<v1::ClassifierInfo> HandleTrain(ServerContext& context,
         ++unusable;
         continue;
       }
-      samples.push_back({signature.place_id(), *std::move(features),
-                         StableHash(signature.id())});
+      const uint64_t key = SampleKey(*features);
+      samples.push_back({signature.place_id(), *std::move(features), key});
     }
   }
   signatures.clear();

@@ -2146,12 +2146,16 @@ class Parser {
     {
       Cursor probe = cursor;
       const bool article = probe.Accept("the");
+      // "Left wall, door 1: the reception".
+      const bool numbered_door =
+          probe.Looking("door") && probe.Peek(1).is_number && probe.Peek(2).text == ":";
       const bool only = probe.Looking("only") || probe.Looking("just");  // "only room C"
       const bool superlative =
           article && (probe.Looking("door") || probe.Looking("room") || probe.Looking("one")) &&
           (probe.Looking("closest", 1) || probe.Looking("nearest", 1) ||
            probe.Looking("farthest", 1) || probe.Looking("furthest", 1));
-      if ((superlative || (!only && (article ? ReadOrdinal(probe) : ReadBareOrdinal(probe)) != 0 &&
+      if ((numbered_door || superlative ||
+           (!only && (article ? ReadOrdinal(probe) : ReadBareOrdinal(probe)) != 0 &&
                            (probe.Looking("is") || probe.Looking("door") ||
                             probe.Looking("room") || probe.Looking("one") ||
                             probe.Looking("office") || probe.Peek().text == ":" ||

@@ -153,6 +153,11 @@ TEST_F(SelovisTest, SignaturesTrainClassifyAndFollowARobot) {
     }
   }
 
+  // The plain report first; the model the steps below use is the RBF one.
+  RunResult plain_train = Hy({"train", "office", "--kernel", "linear"});
+  ASSERT_EQ(plain_train.exit_code, 0) << plain_train.err;
+  EXPECT_THAT(plain_train.out, HasSubstr("skipped room 3"));
+  EXPECT_THAT(plain_train.out, HasSubstr("only 2 signatures"));
   RunResult train = Hy({"--json", "train", "office", "--kernel", "rbf"});
   ASSERT_EQ(train.exit_code, 0) << train.err;
   const auto info = FromJson<v1::ClassifierInfo>(train);
@@ -165,10 +170,6 @@ TEST_F(SelovisTest, SignaturesTrainClassifyAndFollowARobot) {
   EXPECT_GE(info.brier_score(), 0);
   EXPECT_GE(info.expected_calibration_error(), 0);
   EXPECT_THAT(train.err, HasSubstr("done")) << "progress on stderr";
-  RunResult plain_train = Hy({"train", "office", "--kernel", "linear"});
-  ASSERT_EQ(plain_train.exit_code, 0) << plain_train.err;
-  EXPECT_THAT(plain_train.out, HasSubstr("skipped room 3"));
-  EXPECT_THAT(plain_train.out, HasSubstr("only 2 signatures"));
 
   // A JPEG of a training view of room 1: ranked places, room 1 first.
   const std::string room1 = FrameFile(training[1][3], /*jpeg=*/true);
