@@ -135,6 +135,8 @@ const std::vector<RelationPhrase>& RelationPhrases() {
       {"onto", v1::RELATION_ON},
       {"upon", v1::RELATION_ON},
       {"on", v1::RELATION_ON},
+      {"from the top of", v1::RELATION_TOP},
+      {"from", v1::RELATION_ON},  // "you can pick up a pen from the desk"
       {"inside", v1::RELATION_INSIDE},
       {"within", v1::RELATION_INSIDE},
       {"in", v1::RELATION_IN},
@@ -329,6 +331,8 @@ class Parser {
                                "to begin with", "to start with", "first up is", "first up",
                                "doors counted from the robot", "counted from the robot",
                                "counting from the robot", "counting from you",
+                               "counting back from the end", "counting from the end",
+                               "counting from the far end",
                                "keep going", "keep walking", "carry on", "go on", "walk on",
                                "go forward", "go straight on", "go straight", "move forward",
                                "walk forward", "go ahead"})
@@ -454,6 +458,12 @@ class Parser {
       }
       if (words.empty() && token.is_number && !allow_number_start) break;
       // "Room D 5x4 m", "room A 4 x 5 m": the size after a name.
+      // "I-109 about 5 by 4 m", "room E roughly 4 by 6 m".
+      if (!words.empty() && cursor.Peek(1).is_number &&
+          (token.lower == "about" || token.lower == "roughly" || token.lower == "around" ||
+           token.lower == "approximately" || token.lower == "approx" || token.lower == "ca")) {
+        break;
+      }
       if (!words.empty() && token.is_number &&
           (cursor.Looking("x", 1) || cursor.Looking("by", 1) || cursor.Looking("m", 1) ||
            cursor.Looking("meters", 1) || cursor.Looking("metres", 1) ||
@@ -639,7 +649,8 @@ class Parser {
         "after that", "after it", "beyond it", "beyond that", "past that", "past it",
         "further along the corridor", "further along the hallway", "further along",
         "farther along", "a bit further", "a little further", "further on", "further down",
-        "adjacent to it", "adjacent to that", "next to it", "beside it"};
+        "adjacent to it", "adjacent to that", "next to it", "beside it", "a bit further down",
+        "a little further down", "a bit further along", "a little further along"};
     std::vector<Phrase> names;
     bool last_next = false;  // the joiner said the next is the last
     while (true) {
@@ -674,6 +685,13 @@ class Parser {
           cursor.Accept("after");
         }
       }
+      // "..., second the library and third room D": the position a list
+      // gives anyway.
+      if (!last && !names.empty() && OrdinalValue(cursor.Peek().lower) > 0 &&
+          !cursor.Looking("door", 1) && !cursor.Looking("one", 1) && !cursor.Looking("is", 1) &&
+          !cursor.Peek(1).is_punctuation) {
+        cursor.set_pos(cursor.pos() + 1);
+      }
       if (!last && !cursor.AcceptAny(kSequence).empty()) {
         cursor.SkipPunctuation();
         // "..., and further along there is I-109".
@@ -700,6 +718,8 @@ class Parser {
       // count, not a name.
       if (IsCountPhrase(name->text)) {
         const size_t after_count = cursor.pos();
+        cursor.SkipPunctuation();
+        cursor.AcceptAny({"on that side", "on this side", "there"});
         cursor.SkipPunctuation();
         cursor.AcceptAny({"namely", "which is", "which are", "that is", "called"});
         cursor.SkipPunctuation();
@@ -847,9 +867,26 @@ class Parser {
     const std::string key = place->name();
     ReadAliases(cursor, &name->aliases);
     ReadAside(cursor, name);
+    {
+      // "..., which is 5 by 4 meters".
+      const size_t before = cursor.pos();
+      cursor.SkipPunctuation();
+      if (!ReadListItemRemark(cursor, name)) cursor.set_pos(before);
+    }
     // Looked up again: reading may have added places and moved `place`.
     v1::HumanPlace* named = result_.mutable_description()->mutable_places(FindPlace(key));
     for (const std::string& alias : name->aliases) AddAlias(named, alias);
+  }
+
+  // The place named last, when it has a side and a position.
+  const v1::HumanPlace* last_placed_ref() const {
+    if (last_mentioned_ < 0) return nullptr;
+    const v1::HumanPlace& place = result_.description().places(last_mentioned_);
+    if (place.order() == 0 || (place.direction() != v1::DIRECTION_LEFT &&
+                               place.direction() != v1::DIRECTION_RIGHT)) {
+      return nullptr;
+    }
+    return &place;
   }
 
   // The place named last, as a subject ("it is 4 by 5 metres").
@@ -978,8 +1015,8 @@ class Parser {
                           "another name for", "nickname for", "nickname of"})
             .size()) {
       std::optional<Phrase> place = ReadPlaceName(cursor);
-      if (place && cursor.Peek().text == ":") {
-        cursor.SkipPunctuation();
+      if (place && (cursor.Peek().text == ":" || cursor.Looking("is"))) {
+        if (!cursor.Accept("is")) cursor.SkipPunctuation();
         std::optional<Phrase> alias = ReadPlaceName(cursor);
         if (alias) {
           AddAlias(Place(place->text, place->begin, place->end, cursor), alias->text);
@@ -1034,7 +1071,12 @@ class Parser {
       const bool colon = cursor.Peek().text == ":";
       if (colon) cursor.SkipPunctuation();
       // "also" needs its colon: "lab 3 also goes by ..." is no note.
-      const bool note = !word.empty() && (colon || (word != "also" && !cursor.Peek().is_punctuation));
+      // "Room 204 also John's office": a name without a verb.
+      const bool also_name = word == "also" && !colon &&
+                             (absl::StrContains(cursor.Peek().lower, "'s") ||
+                              absl::StrContains(cursor.Peek(1).lower, "'s"));
+      const bool note = !word.empty() &&
+                        (colon || also_name || (word != "also" && !cursor.Peek().is_punctuation));
       const bool other_name =
           !note && cursor.AcceptAny({"other name is", "'s other name is", "s other name is",
                                      "nickname is", "'s nickname is"})
@@ -1091,7 +1133,9 @@ class Parser {
     const size_t start = cursor.pos();
     cursor.Accept("very");
     if (!cursor.AcceptAny({"penultimate", "next to last", "last but one", "second to last",
-                           "second from last", "second last", "one before last"})
+                           "second from last", "second last", "one just before the last",
+                           "one right before the last", "one before the last",
+                           "one before last", "door before the last", "room before the last"})
              .empty()) {
       return -2;
     }
@@ -1101,10 +1145,16 @@ class Parser {
       return -1;
     }
     // "the only room on your right" is the first there; "the nearest" too.
-    if (cursor.AcceptAny({"only", "nearest", "closest", "near", "nearer", "closer"}).size()) {
+    if (cursor.AcceptAny({"one and only", "only", "single", "sole", "nearest", "closest", "near",
+                          "nearer", "closer"})
+            .size()) {
+      cursor.AcceptAny({"to you", "to us", "to the robot"});  // "nearest to you is X"
       return 1;
     }
-    if (cursor.AcceptAny({"farthest", "furthest", "far", "farther", "further"}).size()) return -1;
+    if (cursor.AcceptAny({"farthest", "furthest", "far", "farther", "further"}).size()) {
+      cursor.AcceptAny({"away from you", "away", "from you", "from us"});
+      return -1;
+    }
     const int order = OrdinalValue(cursor.Peek().lower);
     if (order > 0) {
       cursor.set_pos(cursor.pos() + 1);
@@ -1641,7 +1691,7 @@ class Parser {
       const size_t before = cursor.pos();
       cursor.SkipPunctuation();
       // ", which we also call the print room".
-      const bool we_call =
+      bool we_call =
           !cursor.AcceptAny({"which we", "which people", "that we", "that people", "which they",
                              "which everybody", "which everyone", "which the staff",
                              "which most people", "what we", "what people"})
@@ -1649,7 +1699,29 @@ class Parser {
           !cursor.AcceptAny({"also call", "call", "calls", "usually call", "sometimes call",
                              "often call", "also calls"})
                .empty();
+      if (!we_call && cursor.Looking("which") && cursor.Looking("the", 1)) {
+        // "which the students call the robotics lab".
+        for (size_t k = 2; k <= 4 && cursor.pos() + k < cursor.size(); ++k) {
+          const std::string& word = cursor.At(cursor.pos() + k).lower;
+          if (cursor.At(cursor.pos() + k).is_punctuation) break;
+          if (word == "call" || word == "calls") {
+            cursor.set_pos(cursor.pos() + k + 1);
+            we_call = true;
+            break;
+          }
+        }
+      }
       if (!we_call) cursor.AcceptAny({"which is", "that is"});
+      // "room A, also John's office".
+      if (!we_call && cursor.Looking("also") && absl::StrContains(cursor.Peek(1).lower, "'s")) {
+        cursor.Accept("also");
+        if (std::optional<Phrase> alias = ReadPlaceName(cursor)) {
+          aliases->push_back(alias->text);
+          continue;
+        }
+        cursor.set_pos(before);
+        return;
+      }
       if (!we_call && cursor.AcceptAny(AliasPhrases()).empty() &&
           cursor.AcceptAny({"also known as", "aka", "also called", "otherwise known as",
                             "known as", "sometimes called", "also referred to as",
@@ -1906,17 +1978,56 @@ class Parser {
   bool Ordinal(Cursor& cursor) {
     int order = 0;
     cursor.Accept("and");
-    if (cursor.Looking("door") && cursor.Peek(1).is_number && cursor.Peek(2).text == ":" &&
+    {
+      // "Right at the end is I-109": the last on the side being told.
+      const size_t start = cursor.pos();
+      if ((last_side_ == v1::DIRECTION_LEFT || last_side_ == v1::DIRECTION_RIGHT) &&
+          cursor.AcceptAny({"right at the end", "at the very end", "at the far end",
+                            "all the way at the end", "at the end"})
+              .size() &&
+          cursor.AcceptAny({"there is", "is", "comes", "you have", "you will find", "we have",
+                            "lies"})
+              .size()) {
+        std::optional<Phrase> name = ReadPlaceName(cursor);
+        if (name) {
+          v1::HumanPlace* place = Place(name->text, name->begin, name->end, cursor);
+          SetDirection(place, last_side_, -1);
+          ReadNameRemarks(cursor, &*name, place);
+          return true;
+        }
+      }
+      cursor.set_pos(start);
+    }
+    static constexpr absl::string_view kDoorVerbs[] = {
+        "is for", "leads to", "leads into", "opens to", "opens into", "opens onto", "goes to",
+        "belongs to", "is", "to"};
+    if (cursor.Looking("door") && cursor.Peek(1).is_number &&
+        (cursor.Peek(2).text == ":" || [&] {
+          Cursor probe = cursor;
+          probe.set_pos(probe.pos() + 2);
+          return !probe.AcceptAny(kDoorVerbs).empty();
+        }()) &&
         last_side_ != v1::DIRECTION_UNSPECIFIED) {
-      // "Door 2: the living room", on the side being told.
-      order = static_cast<int>(cursor.Peek(1).value);
-      cursor.set_pos(cursor.pos() + 3);
-      std::optional<Phrase> name = ReadPlaceName(cursor);
-      if (!name || order < 1) return false;
-      v1::HumanPlace* place = Place(name->text, name->begin, name->end, cursor);
-      SetDirection(place, last_side_, order);
-      ReadNameRemarks(cursor, &*name, place);  // "Door 3: room A, known as John's office"
-      NoteOrder(last_side_, order);
+      // "Door 2: the living room", "door one leads to the copy room, door
+      // two to room E", on the side being told.
+      bool more = true;
+      while (more) {
+        order = static_cast<int>(cursor.Peek(1).value);
+        cursor.set_pos(cursor.pos() + 2);
+        if (cursor.Peek().text == ":") cursor.SkipPunctuation();
+        else cursor.AcceptAny(kDoorVerbs);
+        std::optional<Phrase> name = ReadPlaceName(cursor);
+        if (!name || order < 1) return false;
+        v1::HumanPlace* place = Place(name->text, name->begin, name->end, cursor);
+        SetDirection(place, last_side_, order);
+        ReadNameRemarks(cursor, &*name, place);  // "Door 3: room A, known as John's office"
+        NoteOrder(last_side_, order);
+        const size_t after = cursor.pos();
+        cursor.SkipPunctuation();
+        cursor.AcceptAny({"and", "then"});
+        more = cursor.Looking("door") && cursor.Peek(1).is_number;
+        if (!more) cursor.set_pos(after);
+      }
       return true;
     }
     bool noun_read = false;
@@ -1945,6 +2056,16 @@ class Parser {
                               "door after that", "one that follows", "following"})
                 .size()) {
           order = last_order_ + 1;
+        } else if (cursor.AcceptAny({"one before it", "one before that", "door before it",
+                                     "room before it"})
+                       .size() &&
+                   last_placed_ref() != nullptr) {
+          // "The last one on the left is I-109, and the one before it is
+          // room A": one nearer than the place just placed.
+          const int at = last_placed_ref()->order();
+          order = at > 1 || at < 0 ? at - 1 : 0;
+          if (order == 0) return false;
+          if (last_side_ == v1::DIRECTION_UNSPECIFIED) last_side_ = last_placed_ref()->direction();
         } else if (!cursor.Accept("next")) {
           return false;
         } else {
@@ -2053,9 +2174,7 @@ class Parser {
     if (!name) return false;
     v1::HumanPlace* place = Place(name->text, name->begin, name->end, cursor);
     SetDirection(place, direction, order);
-    std::vector<std::string> aliases;
-    ReadAliases(cursor, &aliases);
-    for (const std::string& alias : aliases) AddAlias(place, alias);
+    ReadNameRemarks(cursor, &*name, place);  // "..., also John's office", ", 5 by 4 m"
     NoteOrder(direction, order);
     ReadFollowers(cursor, direction, order);
     return true;
@@ -2148,7 +2267,9 @@ class Parser {
       const bool article = probe.Accept("the");
       // "Left wall, door 1: the reception".
       const bool numbered_door =
-          probe.Looking("door") && probe.Peek(1).is_number && probe.Peek(2).text == ":";
+          probe.Looking("door") && probe.Peek(1).is_number &&
+          (probe.Peek(2).text == ":" || probe.Looking("is", 2) || probe.Looking("leads", 2) ||
+           probe.Looking("opens", 2) || probe.Looking("goes", 2) || probe.Looking("to", 2));
       const bool only = probe.Looking("only") || probe.Looking("just");  // "only room C"
       const bool superlative =
           article && (probe.Looking("door") || probe.Looking("room") || probe.Looking("one")) &&
@@ -2214,7 +2335,8 @@ class Parser {
       if (!end_of) cursor.set_pos(before);
       cursor.SkipPunctuation();
     }
-    cursor.AcceptAny({"are located", "is located", "are found", "is found", "are situated",
+    cursor.AcceptAny({"we have got", "you have got", "there are", "are located", "is located",
+                      "are found", "is found", "are situated",
                       "is situated", "one finds", "one will find", "you will pass by",
                       "you pass by",
                       "you have got", "you have", "you can see", "you will find", "you find",
@@ -2248,6 +2370,8 @@ class Parser {
       cursor.SkipPunctuation();
       cursor.AcceptAny({"namely", "which are", "they are", "called"});
       cursor.SkipPunctuation();
+      cursor.AcceptAny(InOrderPhrases());  // "4 rooms, nearest first, ..."
+      cursor.SkipPunctuation();
     }
     std::vector<Phrase> names = ReadPlaceList(cursor);
     if (names.empty() && cursor.AtEnd() && !has_count) {
@@ -2258,6 +2382,8 @@ class Parser {
     }
     if (names.empty()) {
       if (!has_count) return false;
+      last_side_ = direction;  // "On your left you have four rooms." then their names
+      last_order_ = 0;
       // Places without names are no use to the map: say so.
       v1::NotUnderstood* missed = result_.add_not_understood();
       const int begin = cursor.SpanBegin(counted), stop = cursor.SpanEnd(counted + 2);
@@ -2334,7 +2460,7 @@ class Parser {
     cursor.AcceptAny({"if you look", "when you look", "looking", "as you look", "along",
                       "now look", "look", "start with", "now turn to", "turn to", "moving on to",
                       "let us look", "let us do", "let us start with", "let us turn to",
-                      "now"});
+                      "i will start with", "i will begin with", "starting with", "now"});
     const bool lead = cursor.pos() != start;
     if (lead) cursor.AcceptAny({"to", "on", "at"});
     cursor.AcceptAny({"your", "the"});
@@ -2380,6 +2506,24 @@ class Parser {
   // doors on your right open into the lab and the gym", "there is one room on
   // the right, the archive", "there are three rooms to your left: A, B, C".
   bool SideList(Cursor& cursor) {
+    // "Four are on your left: ...", "one is on your right: room E".
+    if (cursor.Peek().is_number && (cursor.Looking("are", 1) || cursor.Looking("is", 1))) {
+      cursor.set_pos(cursor.pos() + 2);
+      Direction direction;
+      if (!ReadDirection(cursor, &direction) ||
+          (direction != v1::DIRECTION_LEFT && direction != v1::DIRECTION_RIGHT)) {
+        return false;
+      }
+      cursor.SkipPunctuation();
+      cursor.AcceptAny(InOrderPhrases());
+      cursor.SkipPunctuation();
+      std::vector<Phrase> names = ReadPlaceList(cursor);
+      last_side_ = direction;
+      last_order_ = 0;
+      if (names.empty()) return cursor.AtEnd();
+      AddSideList(names, direction, 0, cursor);
+      return true;
+    }
     const bool there = !cursor.AcceptAny({"there are", "there is", "you have", "we have"}).empty();
     if (there && cursor.Peek().is_number) cursor.set_pos(cursor.pos() + 1);
     if (there) cursor.AcceptAny({"a", "one", "the", "only one", "just one"});
@@ -2743,7 +2887,12 @@ class Parser {
     const size_t start = cursor.pos();
     if (cursor.AcceptAny({"i left", "i put", "i placed", "i have left", "i have put",
                           "someone left", "somebody left", "someone put", "somebody put",
-                          "we left", "we put", "we keep", "you left", "there should be"})
+                          "we left", "we put", "we keep", "you left", "there should be",
+                          "you can pick up", "you can get", "you can take", "you can grab",
+                          "you can also find", "you can find", "you will also find",
+                          "you will find", "you will also see", "you will see", "you can see",
+                          "you will notice", "you will spot", "i saw", "i have seen",
+                          "i noticed"})
             .size()) {
       return ReadObjectGroups(cursor, "");
     }
@@ -3473,6 +3622,10 @@ class Parser {
         return true;
       }
     }
+    // "the pen you want is on the desk": who wants it says nothing.
+    cursor.AcceptAny({"that you want", "that you need", "you want", "you need", "you will need",
+                      "you may need", "you are looking for", "you asked about", "i mentioned",
+                      "we use"});
     const size_t after_subject = cursor.pos();
     // "Room C also is the print room".
     const bool also_first = cursor.Looking("also") && cursor.Looking("is", 1);
@@ -3574,14 +3727,16 @@ class Parser {
       }
     }
     cursor.set_pos(after_verb);
-    // "X is on your left" / "X and Y are to the right".
+    // "X is on your left" / "X and Y are to the right" / "X is alone on
+    // your right".
     Direction direction;
     cursor.AcceptAny({"located", "situated"});
+    const bool alone = cursor.AcceptAny({"alone", "by itself", "on its own", "all alone"}).size();
     if (ReadDirection(cursor, &direction)) {
-      int order = 0;
+      int order = alone && subjects.size() == 1 ? 1 : 0;
       for (const Phrase& name : subjects) {
         last_placed_ = Place(name.text, name.begin, name.end, cursor);
-        SetDirection(last_placed_, direction, subjects.size() > 1 ? ++order : 0);
+        SetDirection(last_placed_, direction, subjects.size() > 1 ? ++order : order);
       }
       last_side_ = direction;
       last_order_ = order;

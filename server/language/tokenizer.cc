@@ -48,6 +48,7 @@ const std::map<std::string, std::vector<std::string>>& Contractions() {
       {"u", {"you"}},                 {"pls", {"please"}},
       {"plz", {"please"}},            {"thx", {"thanks"}},
       {"we'll", {"we", "will"}},      {"it'll", {"it", "will"}},
+      {"i'll", {"i", "will"}},        {"they'll", {"they", "will"}},
       {"teh", {"the"}},               {"rigth", {"right"}},
       {"ppl", {"people"}},            {"btw", {"by", "the", "way"}},
   };
@@ -322,9 +323,10 @@ void DropOpeners(std::vector<Token>* tokens) {
         ((*tokens)[skip + 1].lower == "is" || (*tokens)[skip + 1].lower == "has")) {
       break;
     }
-    if (token.lower == "there" && skip + 1 < tokens->size() &&
-        ((*tokens)[skip + 1].lower == "is" || (*tokens)[skip + 1].lower == "are")) {
-      break;
+    if (token.lower == "there" && skip + 1 < tokens->size()) {
+      static const std::set<std::string> kVerbs = {"is", "are", "should", "will", "must",
+                                                   "may", "might", "could", "was", "were"};
+      if (kVerbs.count((*tokens)[skip + 1].lower)) break;
     }
     // "now" and "then" open a sentence as fillers only before a comma.
     if ((token.lower == "now" || token.lower == "then") &&
