@@ -331,7 +331,8 @@ class Parser {
                                "to begin with", "to start with", "first up is", "first up",
                                "doors counted from the robot", "counted from the robot",
                                "counting from the robot", "counting from you",
-                               "counting back from the end", "counting from the end",
+                               "while", "whereas", "counting back from the end",
+                               "counting from the end",
                                "counting from the far end",
                                "keep going", "keep walking", "carry on", "go on", "walk on",
                                "go forward", "go straight on", "go straight", "move forward",
@@ -428,7 +429,8 @@ class Parser {
         "you are", "we are", "there is", "there are", "you have", "this is", "the first",
         "the second", "the third", "the fourth", "the fifth", "the next", "it is",
         "left side", "right side", "left wall", "right wall", "left-hand side",
-        "right-hand side",
+        "right-hand side", "the left has", "the right has", "the left side", "the right side",
+        "while", "whereas",
         "the name of", "in front of you", "behind you", "go to", "bring", "at the end of"};
     for (absl::string_view start : kStarts) {
       if (probe.Looking(start)) return true;
@@ -567,15 +569,17 @@ class Parser {
     if (cursor.Peek().text == "(") {
       const size_t open = cursor.pos();
       cursor.set_pos(open + 1);
-      // "server room (size 4 x 5 m)", "(dimensions: 4 by 5 m)".
+      // "server room (size 4 x 5 m)", "(dimensions: 4 by 5 m)", "(approx. 5 x 4 m)".
       if (cursor.AcceptAny({"size", "dimensions", "measurements"}).size()) cursor.Accept(":");
+      cursor.AcceptAny({"approx", "ca", "circa", "about", "roughly"});
       if (Size(cursor, *name)) {
         name->sized = true;
       } else {
         cursor.set_pos(open + 1);
         cursor.AcceptAny({"also known as", "aka", "also called", "known as", "called", "or",
                           "alias", "people call it", "we call it", "everyone calls it",
-                          "they call it", "people call this", "we also call it", "also"});
+                          "they call it", "people call this", "we also call it", "people say",
+                          "everyone says", "also"});
         if (cursor.Peek().text == ":") cursor.SkipPunctuation();  // "(alias: the print room)"
         if (std::optional<Phrase> alias = ReadPlaceName(cursor)) {
           name->aliases.push_back(alias->text);
@@ -736,8 +740,16 @@ class Parser {
           name->text.resize(name->text.size() - trailing.size());
         }
       }
+      const size_t name_end = cursor.pos();
       ReadAliases(cursor, &name->aliases);
       ReadAside(cursor, &*name);
+      // "..., and the lounge, also called the quiet room, is last": that
+      // item is a clause of its own.
+      if (!names.empty() && !last && cursor.pos() != name_end && cursor.Peek().text == "," &&
+          (cursor.Looking("is", 1) || cursor.Looking("has", 1) || cursor.Looking("comes", 1))) {
+        cursor.set_pos(before);
+        break;
+      }
       names.push_back(*name);
       {
         // "the kitchen, which is quite big, and the lab": a remark on one
@@ -1151,6 +1163,10 @@ class Parser {
       cursor.AcceptAny({"to you", "to us", "to the robot"});  // "nearest to you is X"
       return 1;
     }
+    if (cursor.Looking("further along") || cursor.Looking("further on") ||
+        cursor.Looking("further down") || cursor.Looking("farther along")) {
+      return 0;  // "the lounge is further along": the next, not the last
+    }
     if (cursor.AcceptAny({"farthest", "furthest", "far", "farther", "further"}).size()) {
       cursor.AcceptAny({"away from you", "away", "from you", "from us"});
       return -1;
@@ -1173,7 +1189,8 @@ class Parser {
     if (order != 0 && (cursor.Looking("is") || cursor.Looking("on") || cursor.Looking("to") ||
                        cursor.Looking("left") || cursor.Looking("right") ||
                        cursor.Looking("door") || cursor.Looking("room") ||
-                       cursor.Looking("the") || cursor.Peek().is_punctuation || cursor.AtEnd())) {
+                       cursor.Looking("the") || cursor.Looking("and") ||
+                       cursor.Peek().is_punctuation || cursor.AtEnd())) {
       return order;
     }
     cursor.set_pos(start);
@@ -1605,7 +1622,14 @@ class Parser {
         }
       }
     }
-    if (cursor.AcceptAny({"on", "to", "at", "in", "by"}).empty()) return false;
+    // "over on your right".
+    if (cursor.Looking("over") && (cursor.Looking("on", 1) || cursor.Looking("to", 1))) {
+      cursor.Accept("over");
+    }
+    if (cursor.AcceptAny({"on", "to", "at", "in", "by"}).empty()) {
+      cursor.set_pos(start);
+      return false;
+    }
     const bool yours = !cursor.AcceptAny({"your", "its", "the robot's", "the"}).empty() &&
                        (cursor.At(cursor.pos() - 1).lower == "your" ||
                         cursor.At(cursor.pos() - 1).lower == "its");
@@ -1681,7 +1705,8 @@ class Parser {
             "is termed", "bears the alternative name", "bears the name", "also bears the name",
             "is known informally as", "is informally known as", "is informally called",
             "is known to staff as", "is known to everyone as", "is more commonly called",
-            "is more commonly known as"};
+            "is more commonly known as", "has a second name", "has another name",
+            "has a nickname", "has an alias", "also has the name"};
     return kPhrases;
   }
 
@@ -2191,6 +2216,7 @@ class Parser {
       return;
     }
     cursor.SkipPunctuation();
+    cursor.AcceptAny({"come", "comes", "there is", "there are", "is", "you have"});
     std::vector<Phrase> names = ReadPlaceList(cursor);
     if (names.empty()) {
       cursor.set_pos(before);
@@ -2474,8 +2500,11 @@ class Parser {
     cursor.AcceptAny({"of the corridor", "of the hallway", "of the hall"});
     // A heading needs what marks it as one: a lead-in, or a noun and then a
     // colon, comma or verb ("Left side: A", "the left side has A").
+    // "the left has four: ..." needs no noun.
+    const bool has = cursor.Looking("has") || cursor.Looking("have");
     const bool marked =
-        lead || (noun && (cursor.Peek().is_punctuation || cursor.AtEnd() ||
+        lead || (has && cursor.pos() >= 2 && cursor.At(cursor.pos() - 2).lower == "the") ||
+        (noun && (cursor.Peek().is_punctuation || cursor.AtEnd() ||
                           cursor.Looking("has") || cursor.Looking("have") ||
                           cursor.Looking("contains") || cursor.Looking("is") ||
                           cursor.Looking("are") || cursor.Looking("there") ||
@@ -2913,7 +2942,9 @@ class Parser {
       cursor.set_pos(start);
       return false;
     }
-    if (cursor.Looking("a size") || cursor.Looking("an area") || cursor.Looking("a floor area") ||
+    if (cursor.Looking("a second name") || cursor.Looking("another name") ||
+        cursor.Looking("a nickname") || cursor.Looking("an alias") ||
+        cursor.Looking("a size") || cursor.Looking("an area") || cursor.Looking("a floor area") ||
         cursor.Looking("a surface") || cursor.Looking("dimensions") ||
         cursor.Looking("the dimensions") || cursor.Looking("a width") ||
         cursor.Looking("a length")) {
@@ -3611,6 +3642,7 @@ class Parser {
       }
       cursor.SkipPunctuation();
       if (cursor.AcceptAny(AliasPhrases()).size()) {
+        if (cursor.Peek().text == "," || cursor.Peek().text == ":") cursor.SkipPunctuation();
         std::optional<Phrase> alias = ReadPlaceName(cursor);
         if (!alias) return false;
         v1::HumanPlace* place = Place(subject.text, subject.begin, subject.end, cursor);
@@ -3665,7 +3697,10 @@ class Parser {
     // being told, or the one the place already has.
     if (subjects.size() == 1) {
       int order = ReadBareOrdinal(cursor);
-      if (order == 0 && cursor.Accept("next") && (cursor.AtEnd() || cursor.Peek().is_punctuation)) {
+      if (order == 0 && cursor.AcceptAny({"further along", "further on", "further down",
+                                          "farther along", "next"})
+                            .size() &&
+          (cursor.AtEnd() || cursor.Peek().is_punctuation || cursor.Looking("and"))) {
         // After "room 204 is on the right", said without an order: it
         // was the first.
         if (last_order_ == 0 && last_placed_ != nullptr && last_placed_->order() == 0 &&
@@ -3685,6 +3720,7 @@ class Parser {
         if (side == v1::DIRECTION_LEFT || side == v1::DIRECTION_RIGHT) {
           SetDirection(Place(subject.text, subject.begin, subject.end, cursor), side, order);
           NoteOrder(side, order);
+          ReadFollowers(cursor, side, order);  // "room 204 is nearest, then come ..."
           return true;
         }
       }

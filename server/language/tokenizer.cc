@@ -354,7 +354,7 @@ bool IsAbbreviation(absl::string_view text, size_t dot) {
   size_t start = dot;
   while (start > 0 && std::isalpha(static_cast<unsigned char>(text[start - 1]))) --start;
   const std::string word = absl::AsciiStrToLower(text.substr(start, dot - start));
-  static const std::set<std::string> kWords = {"dr", "mr", "mrs", "ms", "prof", "st", "no", "nr"};
+  static const std::set<std::string> kWords = {"dr", "mr", "mrs", "ms", "prof", "st", "no", "nr", "approx", "ca", "incl", "e.g", "i.e"};
   return kWords.count(word) > 0 && dot + 1 < text.size() && text[dot + 1] == ' ';
 }
 
