@@ -1197,6 +1197,8 @@ class Parser {
     return 0;
   }
 
+  static constexpr double kMaxDoorNumber = 100;
+
   static absl::Span<const absl::string_view> WalkingClauses() {
     static constexpr absl::string_view kPhrases[] = {
         "that you pass", "that you will pass", "you will pass by", "you will pass",
@@ -2036,13 +2038,22 @@ class Parser {
       // "Door 2: the living room", "door one leads to the copy room, door
       // two to room E", on the side being told.
       bool more = true;
+      int placed = 0;
       while (more) {
-        order = static_cast<int>(cursor.Peek(1).value);
+        const double number = cursor.Peek(1).value;
+        const size_t item = cursor.pos();
         cursor.set_pos(cursor.pos() + 2);
         if (cursor.Peek().text == ":") cursor.SkipPunctuation();
         else cursor.AcceptAny(kDoorVerbs);
         std::optional<Phrase> name = ReadPlaceName(cursor);
-        if (!name || order < 1) return false;
+        // A door number is a position on one side: a few, not thousands.
+        if (!name || !(number >= 1 && number <= kMaxDoorNumber)) {
+          if (placed == 0) return false;
+          cursor.set_pos(item);  // "door 1: room A, door 2." keeps room A
+          break;
+        }
+        order = static_cast<int>(number);
+        ++placed;
         v1::HumanPlace* place = Place(name->text, name->begin, name->end, cursor);
         SetDirection(place, last_side_, order);
         ReadNameRemarks(cursor, &*name, place);  // "Door 3: room A, known as John's office"
@@ -4003,8 +4014,12 @@ class Parser {
       return place.direction() == v1::DIRECTION_LEFT || place.direction() == v1::DIRECTION_RIGHT;
     };
     // A chain ("beyond A is B; beyond B is C") takes one pass per link;
-    // every change gives a place a side or an order, so the passes end.
-    for (bool changed = true; changed;) {
+    // every change gives a place a side or an order, so the passes end. The
+    // cap bounds hostile texts (a chain of thousands told backwards); a side
+    // of a corridor has far fewer doors.
+    constexpr int kMaxPasses = 64;
+    bool changed = true;
+    for (int pass = 0; changed && pass < kMaxPasses; ++pass) {
       changed = false;
       for (const PendingRelation& relation : pending_relations_) {
         const int subject = FindPlace(relation.subject);
@@ -4012,6 +4027,11 @@ class Parser {
         const int second = relation.second.empty() ? -1 : FindPlace(relation.second);
         if (subject < 0 || reference < 0 || subject == reference || subject == second) continue;
         v1::HumanPlace* place = places->Mutable(subject);
+        // A place said to be in front of or behind the robot keeps that.
+        const auto stated_elsewhere = [&](const v1::HumanPlace& p) {
+          return p.direction() != v1::DIRECTION_UNSPECIFIED && !sided(p);
+        };
+        if (stated_elsewhere(*place) || stated_elsewhere(places->Get(reference))) continue;
         if (sided(*place) && !sided(places->Get(reference)) &&
             relation.relative != Relative::kBetween) {
           // Read the other way: "the archive, on the right, is after the
@@ -4081,7 +4101,8 @@ class Parser {
         for (int i = 0; i < 2; ++i) {
           const v1::HumanPlace& known = places->Get(ends[i]);
           v1::HumanPlace* other = places->Mutable(ends[1 - i]);
-          if (known.direction() != between.direction() || known.order() <= 0 || sided(*other)) {
+          if (known.direction() != between.direction() || known.order() <= 0 ||
+              other->direction() != v1::DIRECTION_UNSPECIFIED) {
             continue;
           }
           const int order = 2 * between.order() - known.order();

@@ -456,4 +456,12 @@ const Case kCases[] = {
      "description { places { name: \"Room D\" kind: \"room\" has_size: true width_m: 5 length_m: 4 area_m2: 20 } } objects { object: \"desk\" type: \"desk\" count: 1 relation: RELATION_AT target: \"room D\" target_is_place: true } objects { object: \"pen\" type: \"pen\" count: 1 relation: RELATION_ON target: \"desk\" } objects { object: \"table\" type: \"table\" count: 1 relation: RELATION_AT target: \"room D\" target_is_place: true } objects { object: \"cup\" type: \"cup\" count: 1 relation: RELATION_ON target: \"table\" } sentences: 2"},
     {"I'll start with your right: the lab, then the shop. On the left just room K (approx. 5 x 4 m).",
      "description { places { name: \"lab\" kind: \"lab\" direction: DIRECTION_RIGHT order: 1 } places { name: \"shop\" kind: \"shop\" direction: DIRECTION_RIGHT order: 2 } places { name: \"room K\" kind: \"room\" direction: DIRECTION_LEFT order: 1 has_size: true width_m: 5 length_m: 4 area_m2: 20 } } sentences: 2"},
+    {"Room U is on the left. u r in the corridor.",
+     "description { places { name: \"Room U\" kind: \"room\" direction: DIRECTION_LEFT } places { name: \"corridor\" kind: \"corridor\" robot_is_here: true } robot_place: \"corridor\" } sentences: 2"},
+    {"Left wall, door 1: room A, door 2.",
+     "description { places { name: \"room A\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } } not_understood { text: \"door 2\" reason: \"not a statement about places, objects or missions that I know\" } sentences: 1"},
+    {"In front of you is the lab. Room A is first on your left. The lab is next to room A.",
+     "description { places { name: \"lab\" kind: \"lab\" direction: DIRECTION_FRONT order: 1 } places { name: \"Room A\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } connections { place_a: \"lab\" place_b: \"room A\" relation: \"next to\" } } sentences: 3"},
+    {"Left wall, door 2147483647: room A.",
+     "not_understood { text: \"Left wall, door 2147483647: room A\" reason: \"not a statement about places, objects or missions that I know\" } sentences: 1"},
 };

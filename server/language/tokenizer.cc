@@ -45,7 +45,7 @@ const std::map<std::string, std::vector<std::string>>& Contractions() {
       {"theres", {"there", "is"}},    {"thats", {"that", "is"}},
       {"whats", {"what", "is"}},      {"wheres", {"where", "is"}},
       {"youre", {"you", "are"}},      {"dont", {"do", "not"}},
-      {"u", {"you"}},                 {"pls", {"please"}},
+      {"pls", {"please"}},
       {"plz", {"please"}},            {"thx", {"thanks"}},
       {"we'll", {"we", "will"}},      {"it'll", {"it", "will"}},
       {"i'll", {"i", "will"}},        {"they'll", {"they", "will"}},
@@ -244,6 +244,12 @@ void NormalizeChat(std::vector<Token>* tokens) {
       } else {
         replace("your");
       }
+    } else if (token.text == "u" && !(!out.empty() && (out.back().lower == "room" ||
+                                                        out.back().lower == "lab" ||
+                                                        out.back().lower == "office" ||
+                                                        out.back().lower == "wing"))) {
+      // "u r in the corridor"; "room U" keeps its letter.
+      replace("you");
     } else if (token.lower == "r" && !out.empty() && out.back().lower == "you") {
       replace("are");
     } else if (token.lower == "rm" && i + 1 < tokens->size() &&
@@ -519,14 +525,15 @@ std::vector<Sentence> Tokenize(absl::string_view text) {
     const bool line_start = !current.tokens.empty() && current.tokens.back().is_number &&
                             (current.tokens.back().begin == 0 ||
                              text[current.tokens.back().begin - 1] == '\n');
-    if (line_start && c == ')' && current.tokens.back().end == static_cast<int>(i)) {
+    if (line_start && c == ')' && current.tokens.back().end == static_cast<int>(i) &&
+        current.tokens.back().value >= 1 && current.tokens.back().value <= 1000) {
       next_marker = static_cast<int>(current.tokens.back().value);
     }
     if ((c == '.' || c == ')') && !current.tokens.empty() && current.tokens.back().is_number &&
         current.tokens.back().value == next_marker &&
         current.tokens.back().end == static_cast<int>(i) &&
         (i + 1 >= text.size() || text[i + 1] == ' ' || text[i + 1] == '\n')) {
-      const Token& number = current.tokens.back();
+      const int number_begin = current.tokens.back().begin;  // the token goes below
       // Before the marker: the start, a colon, or a line break after one.
       const size_t n = current.tokens.size();
       const bool first_item =
@@ -535,7 +542,7 @@ std::vector<Sentence> Tokenize(absl::string_view text) {
       if (next_marker > 1 || first_item) {
         current.tokens.pop_back();
         if (!current.tokens.empty() && !current.tokens.back().is_punctuation) {
-          current.tokens.push_back(Punctuation(',', number.begin));
+          current.tokens.push_back(Punctuation(',', number_begin));
         }
         ++next_marker;
         ++i;
