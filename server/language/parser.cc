@@ -618,10 +618,8 @@ class Parser {
            cursor.Looking("sits", 1) || cursor.Looking("across", 1) ||
            cursor.Looking("opposite", 1) || cursor.Looking("facing", 1) ||
            cursor.Looking("which", 1))))) {
-      pending_positions_.push_back({name->text, side, 0});
-      Place(name->text, name->begin, name->end, cursor);
+      NotePosition(*name, side, 0, cursor);
       name->positioned = true;
-      described_ = true;
       return;
     }
     cursor.set_pos(before);
@@ -631,10 +629,8 @@ class Parser {
         !cursor.AcceptAny({"is", "leads", "belongs", "opens", "goes", "comes", "has"}).size()) {
       if (side == v1::DIRECTION_UNSPECIFIED) side = last_side_;
       if (side == v1::DIRECTION_LEFT || side == v1::DIRECTION_RIGHT) {
-        pending_positions_.push_back({name->text, side, order});
-        Place(name->text, name->begin, name->end, cursor);
+        NotePosition(*name, side, order, cursor);
         name->positioned = true;
-        described_ = true;
         return;
       }
     }
@@ -875,8 +871,7 @@ class Parser {
 
   // What may follow a name said with its position: other names and a size
   // ("room C (alias: the print room)", "the lounge, 3 m wide x 6 m long").
-  void ReadNameRemarks(Cursor& cursor, Phrase* name, const v1::HumanPlace* place) {
-    const std::string key = place->name();
+  void ReadNameRemarks(Cursor& cursor, Phrase* name, v1::HumanPlace* place) {
     ReadAliases(cursor, &name->aliases);
     ReadAside(cursor, name);
     {
@@ -885,9 +880,9 @@ class Parser {
       cursor.SkipPunctuation();
       if (!ReadListItemRemark(cursor, name)) cursor.set_pos(before);
     }
-    // Looked up again: reading may have added places and moved `place`.
-    v1::HumanPlace* named = result_.mutable_description()->mutable_places(FindPlace(key));
-    for (const std::string& alias : name->aliases) AddAlias(named, alias);
+    // Places are held by pointer in the repeated field: `place` stays valid
+    // while reading adds others.
+    for (const std::string& alias : name->aliases) AddAlias(place, alias);
   }
 
   // The place named last, when it has a side and a position.
@@ -2319,11 +2314,7 @@ class Parser {
                             probe.Looking("office") || probe.Peek().text == ":" ||
                             (!article && probe.Looking("the"))))) &&
           !continued && !after_it) {
-        const Direction before = last_side_;
-        last_side_ = direction;
-        if (Ordinal(cursor)) return true;
-        last_side_ = before;
-        return false;
+        return OnSide(direction, [&] { return Ordinal(cursor); });
       }
     }
     // "On the left, the library is second."
@@ -2333,11 +2324,7 @@ class Parser {
       if (name && !continued && !after_it && probe.AcceptAny({"is", "comes"}).size()) {
         probe.Accept("the");
         if (ReadOrdinal(probe) != 0) {
-          const Direction before = last_side_;
-          last_side_ = direction;
-          if (SubjectFirst(cursor)) return true;
-          last_side_ = before;
-          return false;
+          return OnSide(direction, [&] { return SubjectFirst(cursor); });
         }
       }
       // "On the right, the archive is after the bathroom", "on the left,
@@ -2350,16 +2337,13 @@ class Parser {
         if (relation.AcceptAny({"after", "before", "beyond", "past", "between", "next to",
                              "opposite", "across from", "beside"})
                 .size()) {
-          const Direction before = last_side_;
-          last_side_ = direction;
           const size_t clause = cursor.pos();
-          if (AfterComes(cursor) || (cursor.set_pos(clause), SubjectFirst(cursor))) {
+          return OnSide(direction, [&] {
+            if (!AfterComes(cursor) && !(cursor.set_pos(clause), SubjectFirst(cursor))) return false;
             v1::HumanPlace* place = Place(name->text, name->begin, name->end, cursor);
             if (place->direction() == v1::DIRECTION_UNSPECIFIED) SetDirection(place, direction, 0);
             return true;
-          }
-          last_side_ = before;
-          return false;
+          });
         }
       }
     }
@@ -2465,6 +2449,30 @@ class Parser {
         return;
       }
     }
+  }
+
+  // Runs `rule` with `side` as the side being told ("On your left, the
+  // first door is ..."); the side told before comes back when it fails.
+  template <typename Rule>
+  bool OnSide(Direction side, Rule rule) {
+    const Direction before = last_side_;
+    last_side_ = side;
+    if (rule()) return true;
+    last_side_ = before;
+    return false;
+  }
+
+  // The place "it" stands for when `subject` is itself the place named
+  // last ("room A, known as Marta's office, is just beyond it"), or -1.
+  int ItBesides(int subject) const {
+    return last_mentioned_ != subject ? last_mentioned_ : previous_mentioned_;
+  }
+
+  // Keeps a position said beside a name, for ResolvePending, and the place.
+  void NotePosition(const Phrase& name, Direction side, int order, const Cursor& cursor) {
+    pending_positions_.push_back({name.text, side, order});
+    Place(name.text, name.begin, name.end, cursor);
+    described_ = true;
   }
 
   // What may stand between a side and its list: "on your left, from
@@ -3082,7 +3090,7 @@ class Parser {
         // "room A, known as Marta's office, is just beyond it": the place
         // named before the subject.
         const int subject = FindPlace(later->text);
-        const int it = last_mentioned_ != subject ? last_mentioned_ : previous_mentioned_;
+        const int it = ItBesides(subject);
         if (it < 0) {
           cursor.set_pos(start);
           return false;
@@ -3441,9 +3449,7 @@ class Parser {
       if (!which.empty() && (cursor.AtEnd() || cursor.Peek().is_punctuation) &&
           (last_side_ == v1::DIRECTION_LEFT || last_side_ == v1::DIRECTION_RIGHT)) {
         const bool near = which == "nearest" || which == "closest" || which == "first";
-        pending_positions_.push_back({name->text, last_side_, near ? 1 : -1});
-        Place(name->text, name->begin, name->end, cursor);
-        described_ = true;
+        NotePosition(*name, last_side_, near ? 1 : -1, cursor);
         return true;
       }
       cursor.set_pos(start);
@@ -3961,7 +3967,7 @@ class Parser {
       // "Room 204, also known as John's office, is across from it": the
       // place named before the subject.
       const int subject_index = FindPlace(subject.text);
-      const int it = last_mentioned_ != subject_index ? last_mentioned_ : previous_mentioned_;
+      const int it = ItBesides(subject_index);
       if (it < 0 || it == subject_index) return false;
       other = Phrase();
       other->text = result_.description().places(it).name();
