@@ -5,6 +5,7 @@
 //   selovis_accuracy [--stride N] [--threads T] [--kernel rbf|linear|both]
 //                    [--no-control] [--sweep] [--floor SEED]
 //                    [--test-light GAIN,KELVIN] [--options 'TEXT'] [--dump FILE]
+//                    [--training-walks N] [--pose-noise METRES]
 //
 // --options: LocalizationOptions (proto/hyselam/config/options.proto) in
 // text format over the server's defaults, e.g. 'smoothing: 2 regions: 4'.
@@ -12,9 +13,12 @@
 // --floor: another floor than seed 3, on which the defaults were tuned.
 // --test-light: another test light than TestLight(), e.g. 0.55,6500 to
 // tell the share of brightness from the share of colour.
+// --pose-noise: the error of the poses the filter with a pose sees, a slowly
+// drifting offset with this standard deviation (default 0: exact poses).
 // --dump: writes LBPbyHSV's class probabilities of every test frame as CSV
-// (kernel, frame, true state, then one column per state), to study filters
-// offline.
+// (door lines "door,place_a,place_b,x,y" first, then per frame: kernel,
+// frame, true state, x, y, yaw, then one column per state), to study filters
+// offline. States are the places in the classifier's label order.
 //
 // The floor: MakeOfficeFloor (seed 3 unless --floor) with 3 rooms on each side of a
 // corridor; rooms share palettes in pairs and textures in pairs (see
@@ -22,15 +26,20 @@
 // walk (seed 1) under TrainingLight (6500 K); test: another walk (seed 2,
 // other people) under TestLight (45% darker, 3800 K). Every frame is
 // 640x480. The descriptors, the classifier and the filter run with the
-// server's default options. The control column is the test walk under the
-// training light, to tell the light's share of the errors from the views'.
+// server's default options. "filtered" is the filter as for an image
+// classified without a robot's pose; "+pose" as for a robot whose pose is
+// known (doors near the pose raise the chance of changing place). The
+// control column is the test walk under the training light, to tell the
+// light's share of the errors from the views'.
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cmath>
 #include <optional>
+#include <random>
 #include <string>
 #include <thread>
 #include <vector>
@@ -63,6 +72,7 @@ double Seconds() {
 
 struct Frames {
   std::vector<int> place;
+  std::vector<testing::ViewPose> pose;
   std::vector<std::vector<float>> features[kKinds];
   double mean_grey = 0;
 };
@@ -75,6 +85,7 @@ Frames Describe(const SyntheticScene& scene, const std::vector<WalkFrame>& walk,
   for (size_t i = 0; i < walk.size(); i += stride) indices.push_back(i);
   Frames frames;
   frames.place.resize(indices.size());
+  frames.pose.resize(indices.size());
   for (auto& f : frames.features) f.resize(indices.size());
   std::vector<double> grey(indices.size());
   std::atomic<size_t> next{0};
@@ -85,6 +96,7 @@ Frames Describe(const SyntheticScene& scene, const std::vector<WalkFrame>& walk,
       const cv::Mat image = scene.Render(frame.pose, frame.time, light, camera,
                                          noise_seed + static_cast<uint32_t>(indices[k]));
       frames.place[k] = frame.place;
+      frames.pose[k] = frame.pose;
       for (int d = 0; d < kKinds; ++d) frames.features[d][k] = *extractors[d].Compute(image);
       cv::Mat g;
       cv::cvtColor(image, g, cv::COLOR_BGR2GRAY);
@@ -99,21 +111,42 @@ Frames Describe(const SyntheticScene& scene, const std::vector<WalkFrame>& walk,
 }
 
 struct Evaluation {
-  double accuracy = 0, filtered = 0, brier = 0, ece = 0;
+  double accuracy = 0, filtered = 0, filtered_with_pose = 0, brier = 0, ece = 0;
 };
 
+// The poses a robot's SLAM would report: the true ones plus an offset that
+// drifts slowly (AR(1), standard deviation `sigma`).
+std::vector<testing::ViewPose> NoisyPoses(const std::vector<testing::ViewPose>& poses,
+                                          double sigma, uint32_t seed) {
+  std::vector<testing::ViewPose> noisy = poses;
+  if (sigma <= 0) return noisy;
+  std::mt19937 random(seed);
+  constexpr double kKeep = 0.95;
+  std::normal_distribution<double> step(0, sigma * std::sqrt(1 - kKeep * kKeep));
+  Vec2 offset{0, 0};
+  for (testing::ViewPose& pose : noisy) {
+    offset = {kKeep * offset.x + step(random), kKeep * offset.y + step(random)};
+    pose.position = {pose.position.x + offset.x, pose.position.y + offset.y};
+  }
+  return noisy;
+}
+
 Evaluation Evaluate(const PlaceClassifier& classifier, const Frames& frames, int kind,
-                    const std::vector<std::pair<int, int>>& doors, int places,
-                    const FilterOptions& filter_options, FILE* dump = nullptr,
-                    const char* dump_tag = "") {
+                    const std::vector<SyntheticScene::Door>& doors, int places,
+                    const FilterOptions& filter_options, double pose_noise = 0,
+                    FILE* dump = nullptr, const char* dump_tag = "") {
   // Classes are place numbers as text.
   std::vector<int> state_of_place(places, -1);
   for (size_t k = 0; k < classifier.labels().size(); ++k) {
     state_of_place[std::stoi(classifier.labels()[k])] = static_cast<int>(k);
   }
-  auto transitions = TransitionModel::Create(static_cast<int>(classifier.labels().size()),
-                                             StateEdges(state_of_place, doors), filter_options);
-  PlaceFilter filter(static_cast<int>(classifier.labels().size()));
+  const int states = static_cast<int>(classifier.labels().size());
+  std::vector<std::pair<int, int>> door_places;
+  for (const auto& door : doors) door_places.push_back({door.place_a, door.place_b});
+  const std::vector<std::pair<int, int>> edges = StateEdges(state_of_place, door_places);
+  auto transitions = TransitionModel::Create(states, edges, filter_options);
+  PlaceFilter filter(states), filter_with_pose(states);
+  const std::vector<testing::ViewPose> poses = NoisyPoses(frames.pose, pose_noise, 7);
   Evaluation e;
   std::vector<std::vector<double>> probabilities;
   std::vector<int> truth;
@@ -121,19 +154,33 @@ Evaluation Evaluate(const PlaceClassifier& classifier, const Frames& frames, int
     const std::vector<double> p = *classifier.Probabilities(frames.features[kind][i]);
     const int top = static_cast<int>(std::max_element(p.begin(), p.end()) - p.begin());
     const auto step = filter.Update(*transitions, p, std::nullopt, filter_options);
+    std::vector<DoorNearPose> near;
+    for (const auto& door : doors) {
+      const int a = state_of_place[door.place_a], b = state_of_place[door.place_b];
+      if (a < 0 || b < 0) continue;
+      near.push_back({a, b, std::hypot(poses[i].position.x - door.center.x,
+                                       poses[i].position.y - door.center.y)});
+    }
+    auto at_pose = TransitionModel::CreateAtPose(states, edges, near, filter_options);
+    const auto step_with_pose =
+        filter_with_pose.Update(*at_pose, p, std::nullopt, filter_options);
     const int state = state_of_place[frames.place[i]];
     e.accuracy += top == state;
     e.filtered += step->place == state;
+    e.filtered_with_pose += step_with_pose->place == state;
     probabilities.push_back(p);
     truth.push_back(state);
     if (dump != nullptr) {
-      std::fprintf(dump, "%s,%zu,%d", dump_tag, i, state);
+      const testing::ViewPose& pose = frames.pose[i];
+      std::fprintf(dump, "%s,%zu,%d,%.3f,%.3f,%.3f", dump_tag, i, state, pose.position.x,
+                   pose.position.y, pose.yaw);
       for (double x : p) std::fprintf(dump, ",%.6g", x);
       std::fprintf(dump, "\n");
     }
   }
   e.accuracy /= frames.place.size();
   e.filtered /= frames.place.size();
+  e.filtered_with_pose /= frames.place.size();
   e.brier = BrierScore(probabilities, truth);
   e.ece = ExpectedCalibrationError(probabilities, truth);
   return e;
@@ -149,6 +196,7 @@ int main(int argc, char** argv) {
   Lighting test_light = testing::TestLight();
   int floor_seed = 3;
   int training_walks = 1;
+  double pose_noise = 0;
   FILE* dump = nullptr;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -158,6 +206,7 @@ int main(int argc, char** argv) {
     else if (arg == "--no-control") control = false;
     else if (arg == "--sweep") sweep = true;
     else if (arg == "--floor" && i + 1 < argc) floor_seed = std::atoi(argv[++i]);
+    else if (arg == "--pose-noise" && i + 1 < argc) pose_noise = std::atof(argv[++i]);
     else if (arg == "--training-walks" && i + 1 < argc)
       training_walks = std::max(1, std::atoi(argv[++i]));
     else if (arg == "--test-light" && i + 1 < argc) {
@@ -182,7 +231,7 @@ int main(int argc, char** argv) {
                    "usage: selovis_accuracy [--stride N] [--threads T] "
                    "[--kernel rbf|linear|both] [--no-control] [--sweep] [--floor SEED] "
                    "[--test-light GAIN,KELVIN] [--options TEXT] [--dump FILE] "
-                   "[--training-walks N]\n");
+                   "[--training-walks N] [--pose-noise METRES]\n");
       return 2;
     }
   }
@@ -216,9 +265,15 @@ int main(int argc, char** argv) {
   testing::WalkOptions test_walk;
   test_walk.seed = 2;
   const auto test = PlanWalk(test_scene, test_walk);
-  std::vector<std::pair<int, int>> doors;
-  for (const auto& door : test_scene.doors()) doors.push_back({door.place_a, door.place_b});
+  const std::vector<SyntheticScene::Door>& doors = test_scene.doors();
   const int places = test_scene.place_count();
+  if (dump != nullptr) {
+    // Door lines first, so that a replay can see where the crossings are.
+    for (const auto& door : test_scene.doors()) {
+      std::fprintf(dump, "door,%d,%d,%.3f,%.3f\n", door.place_a, door.place_b, door.center.x,
+                   door.center.y);
+    }
+  }
 
   const double start = Seconds();
   Frames train_frames;
@@ -258,14 +313,17 @@ int main(int argc, char** argv) {
               a.kelvin, a.brightness, b.kelvin, 100 * (1 - b.kelvin / a.kelvin), b.brightness,
               train_frames.mean_grey, test_frames.mean_grey,
               100 * (1 - test_frames.mean_grey / train_frames.mean_grey));
-  std::printf("filter: stay %.2f, jump %.3f, floor %.2f\n\n", filter_options.stay_probability,
-              filter_options.jump_probability, filter_options.observation_floor);
+  std::printf("filter: stay %.2f, jump %.3f, floor %.2f; with a pose: stay %.3f away from "
+              "doors, crossing %.2f at a door, radius %.2f m; pose noise %.2f m\n\n",
+              filter_options.stay_probability, filter_options.jump_probability,
+              filter_options.observation_floor, filter_options.stay_probability_away_from_doors,
+              filter_options.door_crossing_probability, filter_options.door_radius, pose_noise);
 
   std::vector<Kernel> kernel_list;
   if (kernels == "rbf" || kernels == "both") kernel_list.push_back(Kernel::kRbf);
   if (kernels == "linear" || kernels == "both") kernel_list.push_back(Kernel::kLinear);
-  std::printf("%-7s %-14s %6s | %-26s | %-36s | %7s\n", "kernel", "descriptor", "train s",
-              "held out: acc  Brier  ECE", "test light: frame filtered Brier  ECE",
+  std::printf("%-7s %-14s %6s | %-26s | %-42s | %7s\n", "kernel", "descriptor", "train s",
+              "held out: acc  Brier  ECE", "test light: frame filtered +pose Brier  ECE",
               "control");
   for (Kernel kernel : kernel_list) {
     Evaluation results[kKinds];
@@ -287,15 +345,17 @@ int main(int argc, char** argv) {
         return 1;
       }
       results[d] = Evaluate(*classifier, test_frames, d, doors, places, filter_options,
-                            d == 0 ? dump : nullptr, KernelName(kernel));
+                            pose_noise, d == 0 ? dump : nullptr, KernelName(kernel));
       if (d == 0) lbp_hsv = *classifier;
       const double control_accuracy =
           control ? Evaluate(*classifier, control_frames, d, doors, places, filter_options).accuracy
                   : 0;
-      std::printf("%-7s %-14s %6.1f | %10.3f %6.3f %5.3f | %10.3f %8.3f %6.3f %5.3f | %7.3f\n",
+      std::printf("%-7s %-14s %6.1f | %10.3f %6.3f %5.3f | %10.3f %8.3f %5.3f %6.3f %5.3f | "
+                  "%7.3f\n",
                   KernelName(kernel), kKindNames[d], seconds, report.holdout_accuracy,
                   report.brier_score, report.expected_calibration_error, results[d].accuracy,
-                  results[d].filtered, results[d].brier, results[d].ece, control_accuracy);
+                  results[d].filtered, results[d].filtered_with_pose, results[d].brier,
+                  results[d].ece, control_accuracy);
     }
     if (sweep) {
       std::printf("        filter sweep, LBPbyHSV under the test light (filtered accuracy):\n");
@@ -316,15 +376,36 @@ int main(int argc, char** argv) {
           std::printf("\n");
         }
       }
+      std::printf("        with a pose (floor %.2f), stay away from doors x radius \\ crossing:\n",
+                  filter_options.observation_floor);
+      const double crossings[] = {0.1, 0.2, 0.3, 0.5};
+      std::printf("        %-26s", "");
+      for (double c : crossings) std::printf("  %5.2f", c);
+      std::printf("\n");
+      for (double away : {0.99, 0.995, 0.998}) {
+        for (double radius : {0.25, 0.5, 0.75}) {
+          std::printf("        %-5.3f %-20.2f", away, radius);
+          for (double c : crossings) {
+            FilterOptions o = filter_options;
+            o.stay_probability_away_from_doors = away;
+            o.door_radius = radius;
+            o.door_crossing_probability = c;
+            std::printf("  %5.3f", Evaluate(*lbp_hsv, test_frames, 0, doors, places, o, pose_noise)
+                                       .filtered_with_pose);
+          }
+          std::printf("\n");
+        }
+      }
     }
     std::printf("        LBPbyHSV / HSV histogram: frame %.2f, filtered %.2f; "
                 "LBPbyHSV / grey LBP: frame %.2f, filtered %.2f\n",
                 results[0].accuracy / results[2].accuracy, results[0].filtered / results[2].filtered,
                 results[0].accuracy / results[1].accuracy, results[0].filtered / results[1].filtered);
-    std::printf("        goal (>= 0.90 per frame, >= 0.97 filtered): %s per frame, %s filtered; "
-                "HSV baseline %s the goal\n\n",
+    std::printf("        goal (>= 0.90 per frame, >= 0.97 filtered): %s per frame, %s filtered "
+                "(%s with a pose); HSV baseline %s the goal\n\n",
                 results[0].accuracy >= 0.90 ? "met" : "NOT met",
                 results[0].filtered >= 0.97 ? "met" : "NOT met",
+                results[0].filtered_with_pose >= 0.97 ? "met" : "NOT met",
                 results[2].accuracy >= 0.90 && results[2].filtered >= 0.97 ? "reaches"
                                                                            : "does not reach");
   }

@@ -233,8 +233,8 @@ int main(int argc, char** argv) {
   std::printf("\nfilter options sweep (all frames, filtered accuracy, %d runs each):\n",
               std::max(1, runs / 2));
   std::printf("  %-6s %-6s %-12s %-8s\n", "stay", "floor", "independent", "bursty");
-  for (double stay : {0.9, 0.95, 0.98}) {
-    for (double floor : {0.02, 0.1, 0.2, 0.3}) {
+  for (double stay : {0.9, 0.95, 0.98, 0.99, 0.995}) {
+    for (double floor : {0.02, 0.1, 0.2, 0.3, 0.4}) {
       FilterOptions swept = options;
       swept.stay_probability = stay;
       swept.observation_floor = floor;

@@ -304,18 +304,29 @@ absl::StatusOr<v1::ClassifyResponse> HandleClassify(ServerContext& context,
     state_of_node[node_of_place.at(labels[classes[s]])] = static_cast<int>(s);
   }
   std::vector<std::pair<int, int>> node_edges;
+  // With a pose, the doors between two known places and their distance.
+  std::vector<localization::DoorNearPose> doors;
   for (const auto& [id, connection] : snapshot->connections()) {
     auto a = node_of_place.find(connection.place_a());
     auto b = node_of_place.find(connection.place_b());
-    if (a != node_of_place.end() && b != node_of_place.end()) {
-      node_edges.emplace_back(a->second, b->second);
+    if (a == node_of_place.end() || b == node_of_place.end()) continue;
+    node_edges.emplace_back(a->second, b->second);
+    const int state_a = state_of_node[a->second], state_b = state_of_node[b->second];
+    if (pose.has_value() && connection.has_door() && state_a >= 0 && state_b >= 0) {
+      const v1::Point3& center = connection.door().center();
+      doors.push_back({state_a, state_b,
+                       std::hypot(pose->pose().x() - center.x(), pose->pose().y() - center.y())});
     }
   }
+  const std::vector<std::pair<int, int>> edges =
+      localization::StateEdges(state_of_node, node_edges);
+  const int states = static_cast<int>(classes.size());
+  const localization::FilterOptions& filter_options = context.localization->filter_options();
   ASSIGN_OR_RETURN(localization::TransitionModel transitions,
-                   localization::TransitionModel::Create(
-                       static_cast<int>(classes.size()),
-                       localization::StateEdges(state_of_node, node_edges),
-                       context.localization->filter_options()));
+                   pose.has_value() ? localization::TransitionModel::CreateAtPose(
+                                          states, edges, doors, filter_options)
+                                    : localization::TransitionModel::Create(
+                                          states, edges, filter_options));
   std::optional<int> pose_state;
   std::string pose_place;
   if (pose.has_value() && !pose->place_id().empty()) {

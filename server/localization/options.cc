@@ -24,6 +24,9 @@ config::LocalizationOptions WithDefaults(config::LocalizationOptions o) {
   if (o.stay_probability() == 0) o.set_stay_probability(0.98);
   if (!o.has_jump_probability()) o.set_jump_probability(0.001);
   if (!o.has_observation_floor()) o.set_observation_floor(0.3);
+  if (o.stay_probability_away_from_doors() == 0) o.set_stay_probability_away_from_doors(0.998);
+  if (!o.has_door_crossing_probability()) o.set_door_crossing_probability(0.3);
+  if (o.door_radius() == 0) o.set_door_radius(0.25);
   if (o.lost_after_frames() == 0) o.set_lost_after_frames(5);
   if (o.max_pixels() == 0) o.set_max_pixels(16'000'000);
   return o;
@@ -121,6 +124,9 @@ absl::StatusOr<FilterOptions> FilterOptionsFrom(const config::LocalizationOption
   f.stay_probability = o.stay_probability();
   f.jump_probability = o.jump_probability();
   f.observation_floor = o.observation_floor();
+  f.stay_probability_away_from_doors = o.stay_probability_away_from_doors();
+  f.door_crossing_probability = o.door_crossing_probability();
+  f.door_radius = o.door_radius();
   f.lost_after_frames = o.lost_after_frames();
   if (absl::Status s = ValidateFilterOptions(f); !s.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("localization: ", s.message()));

@@ -17,6 +17,17 @@ absl::Status ValidateFilterOptions(const FilterOptions& options) {
     return absl::InvalidArgumentError(
         "jump_probability must be in [0, 1 - stay_probability)");
   }
+  const double away = options.stay_probability_away_from_doors;
+  if (!(away > 0 && away < 1 && jump < 1 - away)) {
+    return absl::InvalidArgumentError(
+        "stay_probability_away_from_doors must be in (0, 1 - jump_probability)");
+  }
+  if (!(options.door_crossing_probability >= 0 && options.door_crossing_probability < 1)) {
+    return absl::InvalidArgumentError("door_crossing_probability must be in [0, 1)");
+  }
+  if (!(options.door_radius > 0 && std::isfinite(options.door_radius))) {
+    return absl::InvalidArgumentError("door_radius must be a positive number of metres");
+  }
   if (!(options.observation_floor >= 0 && options.observation_floor < 1)) {
     return absl::InvalidArgumentError("observation_floor must be in [0, 1)");
   }
@@ -65,6 +76,47 @@ std::vector<std::pair<int, int>> StateEdges(
 absl::StatusOr<TransitionModel> TransitionModel::Create(
     int states, const std::vector<std::pair<int, int>>& edges,
     const FilterOptions& options) {
+  return WithStay(states, edges, options.stay_probability, options);
+}
+
+absl::StatusOr<TransitionModel> TransitionModel::CreateAtPose(
+    int states, const std::vector<std::pair<int, int>>& edges,
+    absl::Span<const DoorNearPose> doors, const FilterOptions& options) {
+  absl::StatusOr<TransitionModel> model =
+      WithStay(states, edges, options.stay_probability_away_from_doors, options);
+  if (!model.ok() || states == 1) return model;
+  // Each row gives at most half of its self-transition to the doors near
+  // the pose, so that two doors side by side cannot empty it.
+  std::vector<std::vector<std::pair<int, double>>> pulls(states);
+  for (const DoorNearPose& door : doors) {
+    if (door.state_a < 0 || door.state_b < 0 || door.state_a >= states ||
+        door.state_b >= states) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "door (", door.state_a, ", ", door.state_b, ") names a place out of range"));
+    }
+    if (door.state_a == door.state_b || !std::isfinite(door.distance)) continue;
+    const double z = door.distance / options.door_radius;
+    const double pull = options.door_crossing_probability * std::exp(-0.5 * z * z);
+    pulls[door.state_a].push_back({door.state_b, pull});
+    pulls[door.state_b].push_back({door.state_a, pull});
+  }
+  for (int i = 0; i < states; ++i) {
+    double* row = &model->matrix_[static_cast<size_t>(i) * states];
+    double total = 0;
+    for (auto [j, pull] : pulls[i]) total += pull;
+    if (total <= 0) continue;
+    const double scale = std::min(1.0, 0.5 * row[i] / total);
+    for (auto [j, pull] : pulls[i]) {
+      row[j] += scale * pull;
+      row[i] -= scale * pull;
+    }
+  }
+  return model;
+}
+
+absl::StatusOr<TransitionModel> TransitionModel::WithStay(
+    int states, const std::vector<std::pair<int, int>>& edges, double stay,
+    const FilterOptions& options) {
   if (absl::Status s = ValidateFilterOptions(options); !s.ok()) return s;
   if (states < 1) return absl::InvalidArgumentError("a filter needs at least one place");
   std::vector<std::set<int>> neighbours(states);
@@ -84,7 +136,6 @@ absl::StatusOr<TransitionModel> TransitionModel::Create(
     model.matrix_[0] = 1;
     return model;
   }
-  const double stay = options.stay_probability;
   for (int i = 0; i < states; ++i) {
     double* row = &model.matrix_[static_cast<size_t>(i) * states];
     const int degree = static_cast<int>(neighbours[i].size());

@@ -12,6 +12,13 @@
 // are not neighbours (so a kidnapped robot's belief can follow it). A place
 // without neighbours spreads all of 1 - stay over the others.
 //
+// When the robot's pose is known, a robot changes place only through a
+// door: away from doors it stays with the higher
+// `stay_probability_away_from_doors`, and a door near the pose adds
+// door_crossing_probability * exp(-d^2 / 2 door_radius^2) to crossing it,
+// d being the pose's distance to the door's centre. Which way it crosses is
+// still the observations' to say.
+//
 // Thread-safety: TransitionModel is immutable; a PlaceFilter is not
 // thread-safe (one per robot, behind its lock).
 #ifndef HYSELAM_SERVER_LOCALIZATION_PLACE_FILTER_H_
@@ -30,13 +37,18 @@ struct FilterOptions {
   double stay_probability = 0.98;
   double jump_probability = 0.001;
   double observation_floor = 0.3;
+  // With a pose (see above). Metres for the radius.
+  double stay_probability_away_from_doors = 0.998;
+  double door_crossing_probability = 0.3;
+  double door_radius = 0.25;
   // Consecutive frames the filtered place must disagree with the pose's
   // place before the robot is flagged as lost.
   int lost_after_frames = 5;
 };
 
-// INVALID_ARGUMENT unless 0 < stay < 1, 0 <= jump < 1 - stay,
-// 0 <= floor < 1 and lost_after_frames >= 1.
+// INVALID_ARGUMENT unless 0 < stay < 1 and 0 <= jump < 1 - stay (for both
+// stays), 0 <= floor < 1, 0 <= crossing < 1, radius > 0 and
+// lost_after_frames >= 1.
 absl::Status ValidateFilterOptions(const FilterOptions& options);
 
 // Edges between states of a graph whose nodes are places, only some of
@@ -47,6 +59,14 @@ std::vector<std::pair<int, int>> StateEdges(
     const std::vector<int>& state_of_node,
     const std::vector<std::pair<int, int>>& node_edges);
 
+// A door between two states, and how far the robot's pose is from its
+// centre.
+struct DoorNearPose {
+  int state_a = 0;
+  int state_b = 0;
+  double distance = 0;  // metres
+};
+
 class TransitionModel {
  public:
   // INVALID_ARGUMENT for an edge with a state out of range or bad
@@ -54,6 +74,12 @@ class TransitionModel {
   static absl::StatusOr<TransitionModel> Create(
       int states, const std::vector<std::pair<int, int>>& edges,
       const FilterOptions& options);
+  // The transitions of a robot whose pose is known: as Create, with
+  // `stay_probability_away_from_doors`, plus each door's pull towards
+  // crossing it. A door naming a state out of range is INVALID_ARGUMENT.
+  static absl::StatusOr<TransitionModel> CreateAtPose(
+      int states, const std::vector<std::pair<int, int>>& edges,
+      absl::Span<const DoorNearPose> doors, const FilterOptions& options);
 
   int states() const { return states_; }
   // P(next place = j | place = i).
@@ -62,6 +88,10 @@ class TransitionModel {
   void Predict(absl::Span<const double> belief, std::vector<double>* out) const;
 
  private:
+  static absl::StatusOr<TransitionModel> WithStay(
+      int states, const std::vector<std::pair<int, int>>& edges, double stay,
+      const FilterOptions& options);
+
   int states_ = 0;
   std::vector<double> matrix_;  // row-major
 };

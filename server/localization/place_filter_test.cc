@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <numeric>
 
 namespace hyselam::localization {
@@ -20,6 +21,9 @@ FilterOptions ExampleOptions() {
   options.stay_probability = 0.9;
   options.jump_probability = 0.01;
   options.observation_floor = 0.1;
+  options.stay_probability_away_from_doors = 0.985;
+  options.door_crossing_probability = 0.4;
+  options.door_radius = 0.5;
   return options;
 }
 
@@ -53,6 +57,71 @@ TEST(PlaceFilterTest, TransitionRowsSumToOneAndFollowConnections) {
   auto lonely = TransitionModel::Create(3, {{0, 1}}, options);
   ASSERT_TRUE(lonely.ok());
   EXPECT_NEAR((*lonely)(2, 0), 0.05, 1e-12);
+}
+
+// The chain's transitions for a robot at `metres` from the door between 0
+// and 1, far from the others.
+TransitionModel ChainAtPose(double metres, const FilterOptions& options = ExampleOptions()) {
+  const std::vector<DoorNearPose> doors = {{0, 1, metres}, {1, 2, 20}, {2, 3, 40}};
+  auto model = TransitionModel::CreateAtPose(4, {{0, 1}, {1, 2}, {2, 3}}, doors, options);
+  EXPECT_TRUE(model.ok()) << model.status();
+  return *model;
+}
+
+TEST(PlaceFilterTest, WithAPoseOnlyTheDoorAtThePoseIsEasyToCross) {
+  // ExampleOptions: away from doors stay 0.985, jump 0.01, crossing 0.4.
+  const TransitionModel at_door = ChainAtPose(0), away = ChainAtPose(5);
+  for (const TransitionModel* model : {&at_door, &away}) {
+    for (int i = 0; i < 4; ++i) {
+      double sum = 0;
+      for (int j = 0; j < 4; ++j) sum += (*model)(i, j);
+      EXPECT_NEAR(sum, 1.0, 1e-12);
+    }
+  }
+  // At the door, the pull moves from staying to crossing, both ways.
+  EXPECT_NEAR(at_door(0, 0), 0.985 - 0.4, 1e-12);
+  EXPECT_NEAR(at_door(0, 1), (1 - 0.985 - 0.01) + 0.4, 1e-12);
+  EXPECT_NEAR(at_door(1, 0), (1 - 0.985 - 0.01) / 2 + 0.4, 1e-12);
+  // Half a radius away the pull is exp(-1/8) of it; ten radii away, none.
+  EXPECT_NEAR(ChainAtPose(0.25)(0, 1), (1 - 0.985 - 0.01) + 0.4 * std::exp(-0.125), 1e-12);
+  EXPECT_NEAR(away(0, 0), 0.985, 1e-9);
+  EXPECT_NEAR(away(2, 2), 0.985, 1e-12);
+  EXPECT_NEAR(away(1, 3), 0.01, 1e-12);
+}
+
+TEST(PlaceFilterTest, DoorsSideBySideLeaveHalfTheStay) {
+  FilterOptions options = ExampleOptions();
+  options.door_crossing_probability = 0.9;
+  const std::vector<DoorNearPose> doors = {{1, 0, 0}, {1, 2, 0}};
+  auto model = TransitionModel::CreateAtPose(4, {{0, 1}, {1, 2}, {2, 3}}, doors, options);
+  ASSERT_TRUE(model.ok()) << model.status();
+  EXPECT_NEAR((*model)(1, 1), 0.985 / 2, 1e-12);
+  EXPECT_NEAR((*model)(1, 0), (*model)(1, 2), 1e-12);
+  EXPECT_NEAR((*model)(0, 0), 0.985 / 2, 1e-12);
+}
+
+TEST(PlaceFilterTest, WithAPoseTheBeliefCrossesAtTheDoorAndHoldsAwayFromIt) {
+  const FilterOptions options = ExampleOptions();
+  // Frames until the belief moves from 0 to 1 once the images say 1.
+  auto frames_to_cross = [&](const TransitionModel& model) {
+    PlaceFilter filter(4);
+    for (int frame = 0; frame < 20; ++frame) {
+      EXPECT_TRUE(filter.Update(model, Sure(0), std::nullopt, options).ok());
+    }
+    for (int frame = 1; frame <= 30; ++frame) {
+      if (filter.Update(model, Sure(1), std::nullopt, options)->place == 1) return frame;
+    }
+    return 1000;
+  };
+  const int without_pose = frames_to_cross(Chain());
+  const int at_door = frames_to_cross(ChainAtPose(0));
+  const int away = frames_to_cross(ChainAtPose(5));
+  EXPECT_LT(at_door, without_pose);
+  EXPECT_EQ(at_door, 1);
+  // Away from every door a short burst of another place does not move it,
+  // though steady evidence still does (a kidnapping, a wrong pose).
+  EXPECT_GT(away, without_pose);
+  EXPECT_LT(away, 30);
 }
 
 TEST(PlaceFilterTest, RecoversFromOneWrongFrame) {
@@ -139,6 +208,17 @@ TEST(PlaceFilterTest, BadInputIsRefused) {
   EXPECT_TRUE(absl::IsInvalidArgument(TransitionModel::Create(3, {}, options).status()));
   EXPECT_TRUE(absl::IsInvalidArgument(
       TransitionModel::Create(3, {{0, 5}}, FilterOptions()).status()));
+  EXPECT_TRUE(absl::IsInvalidArgument(
+      TransitionModel::CreateAtPose(3, {{0, 1}}, {{0, 3, 1.0}}, FilterOptions()).status()));
+  options = FilterOptions();
+  options.door_radius = 0;
+  EXPECT_TRUE(absl::IsInvalidArgument(ValidateFilterOptions(options)));
+  options = FilterOptions();
+  options.door_crossing_probability = 1;
+  EXPECT_TRUE(absl::IsInvalidArgument(ValidateFilterOptions(options)));
+  options = FilterOptions();
+  options.jump_probability = 0.01;  // more than 1 - stay away from doors
+  EXPECT_TRUE(absl::IsInvalidArgument(ValidateFilterOptions(options)));
   PlaceFilter filter(4);
   EXPECT_TRUE(absl::IsInvalidArgument(
       filter.Update(Chain(), {0.5, 0.5}, std::nullopt, FilterOptions()).status()));
