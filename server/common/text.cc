@@ -79,6 +79,12 @@ std::string NameKey(absl::string_view name) {
         std::isdigit(static_cast<unsigned char>(lower[i + 1]))) {
       continue;
     }
+    // "the nurses' station" is "the nurses station"; "Dr. Smith" is "Dr
+    // Smith".
+    const bool word_end = i + 1 == lower.size() || lower[i + 1] == ' ';
+    if (word_end && ((lower[i] == '\'' && i > 0 && lower[i - 1] == 's') || lower[i] == '.')) {
+      continue;
+    }
     key.push_back(lower[i]);
   }
   return key;

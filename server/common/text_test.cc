@@ -10,6 +10,9 @@ TEST(NameKeyTest, IgnoresCaseArticlesSpacesAndTrailingPunctuation) {
   EXPECT_EQ(NameKey("  the   living  room. "), "living room");
   EXPECT_EQ(NameKey("A lab"), "lab");
   EXPECT_EQ(NameKey("Theatre"), "theatre") << "'the' only as a whole word";
+  EXPECT_EQ(NameKey("the nurses' station"), NameKey("nurses station"));
+  EXPECT_EQ(NameKey("Dr. Lee's office"), NameKey("dr lee's office"));
+  EXPECT_NE(NameKey("John's office"), NameKey("Johns office")) << "only a plural's apostrophe";
 }
 
 TEST(NameKeyTest, JoinsAWordWithTheNumberAfterIt) {

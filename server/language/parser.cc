@@ -307,6 +307,12 @@ class Parser {
       cursor.SkipPunctuation();
       cursor.Accept("and");
       cursor.Accept("also");
+      // "Right, robot, ...", "All right, ...": a word to start with, no side.
+      if (cursor.pos() == 0 && (cursor.Looking("right , robot") || cursor.Looking("right , so") ||
+                                cursor.Looking("right , now") || cursor.Looking("all right"))) {
+        cursor.set_pos(cursor.Looking("all right") ? 2 : 1);
+        cursor.SkipPunctuation();
+      }
       // Asides that open a clause and say nothing: "by the way, ...", "I
       // think ...".
       while (cursor.AcceptAny({"by the way", "i think that", "i think", "i believe that",
@@ -342,6 +348,7 @@ class Parser {
       }
       // A heading: "Notes: ...", "NOTES - corridor", "Reported: ...".
       if ((cursor.Looking("notes") || cursor.Looking("note") || cursor.Looking("reported") ||
+           cursor.Looking("nb") || cursor.Looking("ps") ||
            cursor.Looking("remarks") || cursor.Looking("comment") || cursor.Looking("update")) &&
           cursor.Peek(1).text == ":") {
         cursor.set_pos(cursor.pos() + 2);
@@ -350,7 +357,10 @@ class Parser {
       const size_t clause = cursor.pos();
       if (!ParseClause(cursor) || cursor.pos() == clause) {
         cursor.set_pos(clause);
-        SkipUnderstood(cursor, clause);
+        if (!LooseSides(cursor) || cursor.pos() == clause) {
+          cursor.set_pos(clause);
+          SkipUnderstood(cursor, clause);
+        }
       }
       if (cursor.pos() == start) break;  // no progress: stop rather than loop
     }
@@ -393,7 +403,19 @@ class Parser {
 
   // Records what could not be used, up to the next clause boundary.
   void SkipUnderstood(Cursor& cursor, size_t from) {
-    size_t end = cursor.pos() + 1;
+    const size_t end = ClauseEnd(cursor, cursor.pos());
+    v1::NotUnderstood* missed = result_.add_not_understood();
+    const int begin = cursor.SpanBegin(from), stop = cursor.SpanEnd(end);
+    missed->mutable_span()->set_begin(begin);
+    missed->mutable_span()->set_end(stop);
+    missed->set_text(std::string(text_.substr(begin, stop - begin)));
+    missed->set_reason(Reason(cursor, from));
+    cursor.set_pos(end);
+  }
+
+  // Where the clause at `from` ends: before the next word that starts one.
+  size_t ClauseEnd(const Cursor& cursor, size_t from) const {
+    size_t end = from + 1;
     while (end < cursor.size()) {
       const Token& token = cursor.At(end);
       if (token.is_punctuation || token.lower == "and") {
@@ -403,13 +425,7 @@ class Parser {
       }
       ++end;
     }
-    v1::NotUnderstood* missed = result_.add_not_understood();
-    const int begin = cursor.SpanBegin(from), stop = cursor.SpanEnd(end);
-    missed->mutable_span()->set_begin(begin);
-    missed->mutable_span()->set_end(stop);
-    missed->set_text(std::string(text_.substr(begin, stop - begin)));
-    missed->set_reason(Reason(cursor, from));
-    cursor.set_pos(end);
+    return end;
   }
 
   std::string Reason(const Cursor& cursor, size_t from) const {
@@ -459,6 +475,13 @@ class Parser {
         break;
       }
       if (words.empty() && token.is_number && !allow_number_start) break;
+      // "5 by 4 meters" is a size, not a name.
+      if (words.empty() && token.is_number &&
+          (cursor.Looking("x", 1) || cursor.Looking("by", 1) || cursor.Looking("m", 1) ||
+           cursor.Looking("meters", 1) || cursor.Looking("metres", 1) ||
+           cursor.Looking("square", 1))) {
+        break;
+      }
       // "Room D 5x4 m", "room A 4 x 5 m": the size after a name.
       // "I-109 about 5 by 4 m", "room E roughly 4 by 6 m".
       if (!words.empty() && cursor.Peek(1).is_number &&
@@ -509,7 +532,7 @@ class Parser {
     static const auto* words = new std::set<std::string>{
         "nearest", "furthest", "farthest", "closest", "only", "too", "first", "last", "second",
         "third", "fourth", "fifth", "sixth", "size",
-        "dimensions", "measurements"};
+        "dimensions", "measurements", "1st", "2nd", "3rd", "4th", "5th", "6th"};
     return *words;
   }
 
@@ -522,7 +545,12 @@ class Parser {
         "respectively", "located", "situated", "placed", "rooms", "doors", "ones", "both",
         "each", "every", "several", "many", "two", "three", "four", "five", "six", "seven",
         "eight", "nine", "ten", "then", "starting", "counting", "going", "walking",
-        "measuring", "heading", "looking", "keep", "continue", "continuing"};
+        "measuring", "heading", "looking", "keep", "continue", "continuing", "pair", "order",
+        "sequence",
+        "afterwards", "afterward", "approximately",
+        // orders: "turn left and go to the lab"
+        "go", "bring", "take", "turn", "fetch", "come", "get", "deliver", "carry", "move",
+        "drive", "navigate", "find", "search", "pick", "put", "tell", "show", "guide"};
     if (words.empty()) return true;
     std::string first = absl::AsciiStrToLower(words.front());
     if (kNeverFirst->count(first)) return true;
@@ -530,6 +558,14 @@ class Parser {
     const std::string final_word = absl::AsciiStrToLower(words.back());
     if (words.size() > 1 && (final_word == "one" || final_word == "ones") &&
         !PlaceWords().count(first)) {
+      return true;
+    }
+    // "the right three": a side and a count.
+    static const std::set<std::string> kCounts = {"one", "two", "three", "four", "five",
+                                                  "six", "seven", "eight", "nine", "ten"};
+    if (words.size() > 1 && (first == "right" || first == "left") &&
+        (kCounts.count(absl::AsciiStrToLower(words[1])) ||
+         std::isdigit(static_cast<unsigned char>(words[1][0])))) {
       return true;
     }
     // A kind alone or a side is no name: "the door", "right (after it)".
@@ -549,7 +585,8 @@ class Parser {
         absl::StrSplit(absl::AsciiStrToLower(text), ' ', absl::SkipEmpty());
     if (words.empty() || words.size() > 4) return false;
     static const std::set<std::string> kNouns = {"room", "rooms", "door", "doors", "office",
-                                                 "offices", "place", "places", "one", "ones"};
+                                                 "offices", "place", "places", "one", "ones",
+                                                 "rm", "rms"};
     static const std::set<std::string> kCounts = {
         "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten",
         "single", "only", "just", "a", "more", "other", "few", "several", "many", "some",
@@ -571,7 +608,7 @@ class Parser {
       cursor.set_pos(open + 1);
       // "server room (size 4 x 5 m)", "(dimensions: 4 by 5 m)", "(approx. 5 x 4 m)".
       if (cursor.AcceptAny({"size", "dimensions", "measurements"}).size()) cursor.Accept(":");
-      cursor.AcceptAny({"approx", "ca", "circa", "about", "roughly"});
+      cursor.AcceptAny({"approximately", "approx", "ca", "circa", "about", "roughly"});
       if (Size(cursor, *name)) {
         name->sized = true;
       } else {
@@ -581,9 +618,12 @@ class Parser {
                           "they call it", "people call this", "we also call it", "people say",
                           "everyone says", "also"});
         if (cursor.Peek().text == ":") cursor.SkipPunctuation();  // "(alias: the print room)"
-        if (std::optional<Phrase> alias = ReadPlaceName(cursor)) {
-          name->aliases.push_back(alias->text);
-        }
+        std::optional<Phrase> alias = ReadPlaceName(cursor);
+        // "(projector on the trolley)" says what is in it, not its name.
+        const bool object = alias && (cursor.Looking("on") || cursor.Looking("in") ||
+                                      cursor.Looking("under") || cursor.Looking("inside") ||
+                                      cursor.Looking("by"));
+        if (alias && !object) name->aliases.push_back(alias->text);
       }
       while (!cursor.AtEnd() && cursor.Peek().text != ")") cursor.set_pos(cursor.pos() + 1);
       if (!cursor.AtEnd()) cursor.set_pos(cursor.pos() + 1);
@@ -642,7 +682,7 @@ class Parser {
     // Words that only say where in the list a name comes: "first room 1,
     // then room 2, and finally room 3", "room 1 first".
     static const std::initializer_list<absl::string_view> kSequence = {
-        "first of all", "firstly", "first", "finally", "lastly", "at last", "at the end",
+        "first of all", "firstly", "first", "1st", "afterwards", "afterward", "finally", "lastly", "at last", "at the end",
         "last of all", "last", "next", "then", "right after it", "just after it",
         "right after that", "just after that", "immediately after it", "immediately after that",
         "after is", "after this is",
@@ -3569,6 +3609,548 @@ class Parser {
     SetDirection(place, side, order);
     NoteOrder(side, order);
     last_side_ = side;
+    return true;
+  }
+
+  // --- A loose reading of what no rule read --------------------------------
+  //
+  // Places told along a side in words no rule knows: "Going down your left:
+  // A, B and C", "Door number one on your left is A, number two is B",
+  // "Over on your left you'll see A, then B comes next, with C last". Runs
+  // only where every rule failed, on a clause that names a side (or goes on
+  // with a side this sentence named). The clause is cut into items at
+  // commas, colons, "and" and "then"; each item may say a side, a position
+  // ("first", "number two", "last") and one name: the first run of words
+  // that are not the frame's ("you'll see", "comes next", "belongs to").
+  // A side or position without a name goes with the name before it when
+  // that one had none of its own ("A, second on the right"), else with the
+  // next ("Last on the left, number four, is B").
+
+  struct LooseItem {
+    size_t begin = 0, end = 0;  // tokens
+    Direction side = v1::DIRECTION_UNSPECIFIED;
+    int position = 0;           // 1-based, -1 the last, 0 unsaid
+    std::optional<Phrase> name;
+    bool alias = false;         // "which some call X": a name for the one before
+    bool sized = false;         // "4 by 5 meters"
+    bool object = false;        // "where the printer is": not ours
+    bool reference = false;     // "after the prayer room": a place told before
+    bool opposite = false;      // "and opposite it, the lab": across from the one before
+    int opposite_place = -1;    // "the lab across from room 204": that place
+  };
+
+  // Words of the frame around the names of a loose list.
+  static const std::set<std::string>& FrameWords() {
+    static const auto* words = new std::set<std::string>{
+        // pronouns, determiners, conjunctions, prepositions
+        "i", "you", "we", "he", "she", "they", "it", "me", "us", "them", "one", "ones",
+        "this", "that", "these", "those", "your", "my", "our", "their", "its", "his", "her",
+        "a", "an", "the", "some", "any", "all", "both", "each", "every", "other", "others",
+        "another", "more", "rest", "same", "and", "or", "but", "nor", "so", "then", "than",
+        "as", "if", "when", "while", "whereas", "which", "who", "whom", "whose", "what",
+        "where", "there", "here", "in", "on", "at", "to", "of", "from", "by", "with",
+        "without", "for", "into", "onto", "across", "opposite", "facing", "beside", "besides",
+        "between", "behind", "before", "after", "past", "beyond", "near", "along", "down",
+        "up", "over", "out", "off", "back", "ahead", "around", "about", "through", "via",
+        "namely", "respectively", "including", "like",
+        // verbs
+        "is", "are", "was", "were", "be", "been", "being", "am", "have", "has", "had", "got",
+        "get", "gets", "see", "sees", "find", "finds", "will", "would", "can", "could",
+        "may", "might", "shall", "should", "must", "do", "does", "did", "come", "comes",
+        "coming", "follow", "follows", "followed", "following", "lead", "leads", "belong",
+        "belongs", "open", "opens", "go", "goes", "going", "gone", "sit", "sits", "lie", "lies",
+        "stand", "stands", "reach", "pass", "look", "looking", "turn", "turning", "keep",
+        "keeping", "carry", "carrying", "walk", "walking", "start", "starting", "starts",
+        "count", "counting", "list", "listed", "listing", "say", "said", "located",
+        "situated", "placed", "found", "contain", "contains", "hold", "holds", "give",
+        "gives", "meet", "meets", "put", "let", "continue", "continuing", "proceed", "move",
+        "moving", "head", "heading", "take", "takes", "make", "makes", "think", "know",
+        "mean", "means", "want", "need",
+        // adverbs and frame nouns
+        "first", "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth", "ninth",
+        "tenth", "last", "final", "finally", "lastly", "next", "also", "too", "only",
+        "just", "right", "left", "straight", "away", "still", "again", "further", "farther",
+        "now", "already", "well", "very", "quite", "really", "directly", "immediately",
+        "exactly", "approximately", "roughly", "nearly", "almost", "then", "afterwards",
+        "nearest", "closest", "farthest", "furthest", "near", "far", "end", "side", "sides",
+        "hand", "left-hand", "right-hand", "corridor", "hallway", "corridors", "floor",
+        "door", "doors", "rooms", "number", "no", "pair", "order", "sequence", "direction",
+        "case", "cases", "way", "bit", "little", "lot", "total", "altogether", "single",
+        "robot", "ok", "okay", "yes", "hi", "hello", "hey", "please", "thanks", "alone",
+        "itself", "by itself", "entrance", "entrances", "wall", "thing", "things", "not",
+        "none", "nothing", "two", "three", "four", "five", "six", "seven", "eight", "nine",
+        "ten", "start", "beginning", "somewhere", "fine", "good",
+        // the words of an alias said in passing
+        "known", "called", "call", "calls", "aka", "alias", "named", "name", "nickname",
+        "nicknamed", "dubbed", "doubles", "people", "everyone", "everybody", "folks", "staff",
+        "students", "usually", "sometimes", "often",
+        // sizes
+        "meters", "metres", "meter", "metre", "m", "m2", "square", "sq", "x", "wide", "long",
+        "deep", "size", "big", "large", "small",
+        // more of the frame: "better known as", "in the middle", "adjacent to it"
+        "middle", "better", "otherwise", "commonly", "referred", "christened", "famous",
+        "nearer", "closer", "proximity", "adjacent", "mirrors", "1st", "2nd", "3rd", "4th",
+        "5th", "6th", "7th", "8th", "9th", "10th", "respectively", "likewise", "similarly",
+        "opposite", "across", "facing", "mentioned", "said", "described", "listed"};
+    return *words;
+  }
+
+  // Whether token `i` says a side: "on your left", "Going down your right:",
+  // "L: ..."; not "right now", "right after it", "Right, robot".
+  static bool SideWordAt(const Cursor& cursor, size_t i, Direction* side) {
+    const Token& token = cursor.At(i);
+    const std::string& word = token.lower;
+    const Token& next = cursor.At(i + 1);
+    if ((token.text == "L" || token.text == "R") && next.text == ":") {
+      *side = token.text == "L" ? v1::DIRECTION_LEFT : v1::DIRECTION_RIGHT;
+      return true;
+    }
+    const bool left = word == "left" || word == "left-hand";
+    const bool right = word == "right" || word == "right-hand";
+    if (!left && !right) return false;
+    const std::string before = i > 0 ? cursor.At(i - 1).lower : "";
+    // "first right, the lab" and "next left" too.
+    static const std::set<std::string> kBefore = {
+        "your", "the", "to", "on", "at", "looking", "look", "turn", "my", "its", "far",
+        "and", "or", "down", "along", "hand", "his", "her", "their", "our", "first", "second",
+        "third", "fourth", "fifth", "sixth", "last", "next", "1st", "2nd", "3rd", "4th"};
+    static const std::set<std::string> kAfter = {"side", "hand", "wall", ":", "-hand"};
+    if (left) {
+      static const std::set<std::string> kVerbFirst = {
+          "i", "we", "he", "she", "they", "who", "was", "were", "been", "have", "has", "had",
+          "is", "are", "nothing", "anything", "someone"};
+      if (kVerbFirst.count(before)) return false;
+      *side = v1::DIRECTION_LEFT;
+      return true;
+    }
+    if (kBefore.count(before) || kAfter.count(next.lower) || next.text == ":") {
+      *side = v1::DIRECTION_RIGHT;
+      return true;
+    }
+    return false;
+  }
+
+  // A position said in an item: "first", "number two", "door 3", "the last".
+  static int LoosePosition(const Cursor& cursor, size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i) {
+      const Token& token = cursor.At(i);
+      if (const int value = OrdinalValue(token.lower); value > 0) {
+        // "first-aid room" is one token; "first and only" is the only one.
+        return value;
+      }
+      if ((token.lower == "number" || token.lower == "no" || token.lower == "door" ||
+           token.lower == "#" || token.lower == "pair") &&
+          i + 1 < end && cursor.At(i + 1).is_number && cursor.At(i + 1).value >= 1 &&
+          cursor.At(i + 1).value <= 100) {
+        return static_cast<int>(cursor.At(i + 1).value);
+      }
+      if (token.lower == "last" || token.lower == "final" || token.lower == "farthest" ||
+          token.lower == "furthest") {
+        return -1;
+      }
+      if (token.lower == "nearest" || token.lower == "closest") return 1;
+    }
+    return 0;
+  }
+
+  // The first run of name words in [begin, end): a place name, or nothing.
+  std::optional<Phrase> LooseName(const Cursor& cursor, size_t begin, size_t end) const {
+    const std::set<std::string>& frame = FrameWords();
+    for (size_t i = begin; i < end; ++i) {
+      const Token& token = cursor.At(i);
+      // "the IT helpdesk": a word in capitals is no pronoun.
+      const bool capitals = token.text.size() > 1 && std::all_of(token.text.begin(),
+                                                                   token.text.end(), [](char c) {
+                                                                     return std::isupper(
+                                                                         static_cast<unsigned char>(c));
+                                                                   });
+      Direction side;
+      if (token.is_punctuation || token.is_number || (frame.count(token.lower) && !capitals) ||
+          SideWordAt(cursor, i, &side)) {
+        continue;
+      }
+      std::vector<std::string> words;
+      size_t j = i;
+      for (; j < end; ++j) {
+        const Token& word = cursor.At(j);
+        if (word.is_punctuation) break;
+        const bool caps = word.text.size() > 1 &&
+                          std::all_of(word.text.begin(), word.text.end(), [](char c) {
+                            return std::isupper(static_cast<unsigned char>(c));
+                          });
+        // Numbers and letters after a name word are its code: "room 3.14",
+        // "studio 2", "room A".
+        const bool code = !words.empty() &&
+                          (word.is_number || IsRoomCode(word.text) ||
+                           (word.text.size() == 1 && std::isalpha(static_cast<unsigned char>(
+                                                         word.text[0]))));
+        if (!code && !caps && frame.count(word.lower)) break;
+        words.push_back(word.text);
+      }
+      while (words.size() > 1 && TrailingRemarks().count(absl::AsciiStrToLower(words.back()))) {
+        words.pop_back();
+      }
+      if (IsNoName(words)) {
+        i = j;
+        continue;
+      }
+      Phrase phrase;
+      phrase.text = TidyPlaceName(words);
+      if (IsCountPhrase(phrase.text)) {
+        i = j;
+        continue;
+      }
+      phrase.begin = i;
+      phrase.end = i + words.size();
+      return phrase;
+    }
+    return std::nullopt;
+  }
+
+  // One clause first, since what follows may be the rules' again; the rest
+  // of the sentence when that clause names something but cannot place it
+  // ("Pair four: the games room, a.k.a. the rec room, on the left").
+  bool LooseSides(Cursor& cursor) {
+    const size_t start = cursor.pos(), clause_end = ClauseEnd(cursor, start);
+    if (LooseSidesIn(cursor, clause_end)) return true;
+    cursor.set_pos(start);
+    if (clause_end >= cursor.size() || !LooseName(cursor, start, clause_end)) return false;
+    if (LooseSidesIn(cursor, cursor.size())) return true;
+    cursor.set_pos(start);
+    return false;
+  }
+
+  bool LooseSidesIn(Cursor& cursor, size_t stop) {
+    const size_t start = cursor.pos();
+    if (question_) return false;
+    // Orders and errands are the missions' ("turn left and go to the lab").
+    static const std::set<std::string> kImperatives = {
+        "turn", "go", "take", "bring", "fetch", "find", "move", "drive", "navigate", "head",
+        "walk", "come", "get", "pick", "deliver", "put", "carry", "follow", "search", "check",
+        "open", "close", "stop", "wait", "keep", "tell", "show", "guide", "lead"};
+    size_t first = 0;
+    while (cursor.At(first).lower == "please" || cursor.At(first).lower == "robot" ||
+           cursor.At(first).is_punctuation) {
+      ++first;
+    }
+    if (kImperatives.count(cursor.At(start).lower) || kImperatives.count(cursor.At(first).lower)) {
+      return false;
+    }
+    Direction side;
+    bool side_here = false;
+    for (size_t i = start; i < stop && !side_here; ++i) side_here = SideWordAt(cursor, i, &side);
+    // Or a side this sentence named, when the clause goes on with it.
+    bool side_before = false;
+    for (size_t i = 0; i < start && !side_before; ++i) side_before = SideWordAt(cursor, i, &side);
+    side_before = side_before &&
+                  (last_side_ == v1::DIRECTION_LEFT || last_side_ == v1::DIRECTION_RIGHT);
+    if (!side_here && !side_before) return false;
+    // "with room 204 before it and room 205 between them": relations are
+    // the relation rules', not a list.
+    for (size_t i = start; i < stop; ++i) {
+      const std::string& word = cursor.At(i).lower;
+      if (word == "between" ||
+          (word == "before" && cursor.At(i + 1).lower != "the" && cursor.At(i + 1).lower != "last")) {
+        return false;
+      }
+    }
+
+    static const std::set<std::string> kAliasWords = {
+        "call", "calls", "called", "known", "aka", "alias", "nickname", "nicknamed", "named",
+        "name", "dubbed", "doubles", "also", "i.e", "ie", "referred", "christened", "termed"};
+    static const std::set<std::string> kNotObjects = {"bit", "little", "few", "single",
+                                                      "couple", "number", "pair", "total"};
+    std::vector<LooseItem> items;
+    size_t begin = start;
+    for (size_t i = start; i <= stop; ++i) {
+      const bool cut = i == stop || cursor.At(i).is_punctuation ||
+                       cursor.At(i).lower == "and" || cursor.At(i).lower == "then" ||
+                       cursor.At(i).lower == "plus";
+      if (!cut) continue;
+      if (i > begin) {
+        LooseItem item;
+        item.begin = begin;
+        item.end = i;
+        bool alias_word = false;
+        for (size_t k = begin; k < i; ++k) {
+          Direction direction;
+          if (item.side == v1::DIRECTION_UNSPECIFIED && SideWordAt(cursor, k, &direction)) {
+            item.side = direction;
+          }
+          const std::string& word = cursor.At(k).lower;
+          if (kAliasWords.count(word)) alias_word = true;
+          // "where the printer is", "a pen", "the tripod on the stage": an
+          // object's clause ("on the right", "in the same order" are not).
+          // ("room A" is a name.)
+          if (word == "where" || word == "contains" ||
+              ((cursor.At(k).text == "a" || cursor.At(k).text == "an") &&
+               !kNotObjects.count(cursor.At(k + 1).lower))) {
+            item.object = true;
+          }
+          if ((word == "on" || word == "in" || word == "inside" || word == "under" ||
+               word == "atop") &&
+              k > begin) {
+            size_t m = k + 1;
+            while (m < i && (cursor.At(m).lower == "the" || cursor.At(m).lower == "top" ||
+                             cursor.At(m).lower == "of")) {
+              ++m;
+            }
+            Direction direction;
+            if (m < i && !cursor.At(m).is_number && !FrameWords().count(cursor.At(m).lower) &&
+                !SideWordAt(cursor, m, &direction)) {
+              item.object = true;
+            }
+          }
+        }
+        item.position = LoosePosition(cursor, begin, i);
+        Cursor probe = cursor;
+        probe.set_pos(begin);
+        const bool remark = probe.AcceptAny({"that is", "which is", "it is", "or"}).size() > 0;
+        probe.AcceptAny({"is", "measures", "measuring", "of", "at"});
+        probe.AcceptAny({"about", "approximately", "approx", "roughly", "around", "some"});
+        item.sized = probe.Peek().is_number && !probe.Looking("rooms", 1) &&
+                     !probe.Looking("doors", 1) && !probe.Looking("more", 1);
+        if (!item.sized && !item.object) item.name = LooseName(cursor, begin, i);
+        // "which is also X", "that is X": another name for the one before.
+        // "(Dr. K's office)" too.
+        const bool bracketed = begin > 0 && cursor.At(begin - 1).text == "(";
+        item.alias = item.name && item.side == v1::DIRECTION_UNSPECIFIED &&
+                     item.position == 0 && (alias_word || remark || bracketed);
+        // "opposite it": across from the name before; "across from room
+        // 204": from that one.
+        for (size_t k = begin; k < i && !item.opposite; ++k) {
+          const std::string& word = cursor.At(k).lower;
+          size_t after = k + 1;
+          if (word == "across") {
+            if (cursor.At(after).lower == "from") ++after;
+          } else if (word != "opposite" && word != "facing") {
+            continue;
+          }
+          const std::string& what = cursor.At(after).lower;
+          if (what == "it" || what == "that" || what == "this" || what == "them") {
+            item.opposite = true;
+          } else if (std::optional<Phrase> across = LooseName(cursor, after, i);
+                     across && item.name && across->begin > item.name->begin) {
+            item.opposite_place = FindPlace(across->text);
+          }
+        }
+        item.reference = item.name && (cursor.At(begin).lower == "after" ||
+                                       cursor.At(begin).lower == "past" ||
+                                       cursor.At(begin).lower == "beyond");
+        items.push_back(std::move(item));
+      }
+      begin = i + 1;
+    }
+
+    // Sides and positions, item by item.
+    struct Named {
+      int item;
+      Direction side;
+      int position;
+      size_t end;  // of the last item that said something of it
+      int opposite_of = -1;  // the named item it faces
+    };
+    std::vector<Named> named;
+    // "Then E-310, third on the left": what leads the clause may be said of
+    // the place the clause before it named.
+    int said_of = -1;
+    Direction said_side = v1::DIRECTION_UNSPECIFIED;
+    int said_position = 0;
+    size_t said_end = start;
+    int said_size = -1;  // the item with its size
+    if (start > 0 && cursor.At(start - 1).text == "," && last_mentioned_ >= 0 &&
+        result_.description().places(last_mentioned_).span().begin() >= cursor.SpanBegin(0)) {
+      said_of = last_mentioned_;
+    }
+    Direction current = side_before ? last_side_ : v1::DIRECTION_UNSPECIFIED;
+    Direction pending_side = v1::DIRECTION_UNSPECIFIED;
+    int pending_position = 0;
+    bool own_side = false, own_position = false;  // of the last named item
+    std::vector<std::pair<int, int>> sizes;       // item, the named item it is of
+    std::vector<std::pair<int, int>> alias_of;    // likewise
+    int last_of_named = -1;  // the last item of, or said of, the last name
+    for (int k = 0; k < static_cast<int>(items.size()); ++k) {
+      LooseItem& item = items[k];
+      if (item.object) continue;
+      // Right after the last name, or after what was said of it.
+      const bool after_named = !named.empty() && last_of_named == k - 1;
+      if (item.alias) {
+        if (!named.empty()) {
+          items[named.back().item].name->aliases.push_back(item.name->text);
+          alias_of.push_back({k, static_cast<int>(named.size()) - 1});
+          last_of_named = k;
+        }
+        continue;
+      }
+      if (item.sized) {
+        if (named.empty() && said_of >= 0 && k > 0 && said_end == items[k - 1].end) {
+          said_size = k;
+        } else if (!named.empty()) {
+          sizes.push_back({k, static_cast<int>(named.size()) - 1});
+          last_of_named = k;
+        }
+        continue;
+      }
+      if (!item.name) {
+        if (item.side == v1::DIRECTION_UNSPECIFIED && item.position == 0) continue;
+        // "A, second on the right": said of A, when A did not say it.
+        bool used = false;
+        // "..., and four to your right, the server room, ...": a side that
+        // names come after is theirs.
+        const bool leads = k + 1 < static_cast<int>(items.size()) && items[k + 1].name &&
+                           !items[k + 1].alias && !items[k + 1].object &&
+                           items[k + 1].side == v1::DIRECTION_UNSPECIFIED;
+        if (after_named && item.side != v1::DIRECTION_UNSPECIFIED && !own_side && !leads) {
+          named.back().side = current = item.side;
+          own_side = used = true;
+        }
+        if (after_named && item.position != 0 && !own_position) {
+          named.back().position = item.position;
+          own_position = used = true;
+        }
+        if (used) {
+          named.back().end = item.end;
+          last_of_named = k;
+        }
+        if (!used && named.empty() && said_of >= 0 &&
+            (k == 0 || said_end == items[k - 1].end)) {
+          if (item.side != v1::DIRECTION_UNSPECIFIED) said_side = item.side;
+          if (item.position != 0) said_position = item.position;
+          said_end = item.end;
+          used = true;
+        }
+        if (!used) {
+          if (item.side != v1::DIRECTION_UNSPECIFIED) pending_side = item.side;
+          if (item.position != 0 && pending_position == 0) pending_position = item.position;
+        }
+        continue;
+      }
+      Direction item_side = item.side != v1::DIRECTION_UNSPECIFIED ? item.side
+                            : pending_side != v1::DIRECTION_UNSPECIFIED ? pending_side
+                                                                        : current;
+      // "and opposite it, the lab": the other side.
+      if (item.opposite && item.side == v1::DIRECTION_UNSPECIFIED && !named.empty()) {
+        if (named.back().side == v1::DIRECTION_LEFT) item_side = v1::DIRECTION_RIGHT;
+        if (named.back().side == v1::DIRECTION_RIGHT) item_side = v1::DIRECTION_LEFT;
+      }
+      own_side = item.side != v1::DIRECTION_UNSPECIFIED;
+      own_position = item.position != 0;
+      named.push_back(
+          {k, item_side, item.position != 0 ? item.position : pending_position, item.end,
+           item.opposite && !named.empty() ? static_cast<int>(named.size()) - 1 : -1});
+      pending_side = v1::DIRECTION_UNSPECIFIED;
+      pending_position = 0;
+      current = item_side;
+      last_of_named = k;
+    }
+
+    // Orders along each side: said, or one after the one before; counted
+    // back when the clause counts from the far end.
+    bool from_end = false, goes_on = side_before;
+    static const std::set<std::string> kGoesOn = {"next", "further", "farther", "still",
+                                                  "more", "carrying", "continuing", "back",
+                                                  "pair", "later", "beyond", "past"};
+    for (size_t i = start; i < stop; ++i) {
+      Cursor probe = cursor;
+      probe.set_pos(i);
+      from_end = from_end || probe.AcceptAny(FromTheEnd()).size() > 0;
+      goes_on = goes_on || kGoesOn.count(cursor.At(i).lower) > 0;
+    }
+    std::map<int, int> order_on, back_on;
+    if (goes_on) order_on = last_order_on_;
+    size_t used_end = start;
+    std::vector<v1::HumanPlace*> places(named.size(), nullptr);
+    std::vector<int> orders(named.size(), 0);
+    for (size_t n = 0; n < named.size(); ++n) {
+      const Named& told = named[n];
+      const LooseItem& item = items[told.item];
+      if (item.reference) {
+        // "After the prayer room, ... comes B": B is the one after it.
+        const int index = FindPlace(item.name->text);
+        if (index >= 0) {
+          const v1::HumanPlace& known = result_.description().places(index);
+          if (known.order() > 0) {
+            order_on[known.direction()] = known.order();
+            current = known.direction();
+          }
+          used_end = std::max(used_end, item.end);
+          continue;
+        }
+      }
+      if (told.side != v1::DIRECTION_LEFT && told.side != v1::DIRECTION_RIGHT) continue;
+      int order;
+      if (from_end) {
+        int& back = back_on[told.side];
+        order = told.position > 0 ? -told.position : told.position < 0 ? -1 : -(back + 1);
+        back = std::max(back, -order);
+      } else {
+        int& last = order_on[told.side];
+        // Facing a place said with its order: the same order across.
+        int facing = told.opposite_of >= 0 ? orders[told.opposite_of] : 0;
+        if (item.opposite_place >= 0 && told.position == 0) {
+          const v1::HumanPlace& across = result_.description().places(item.opposite_place);
+          if (across.order() > 0 && across.direction() != told.side) facing = across.order();
+        }
+        order = told.position != 0 ? told.position : facing > 0 ? facing : last + 1;
+        if (order > 0) last = std::max(last, order);
+      }
+      orders[n] = order;
+      // A place told before with its side and order keeps them; the rest
+      // count from it.
+      if (const int index = FindPlace(item.name->text); index >= 0) {
+        const v1::HumanPlace& known = result_.description().places(index);
+        if ((known.direction() == v1::DIRECTION_LEFT ||
+             known.direction() == v1::DIRECTION_RIGHT) &&
+            known.order() != 0) {
+          if (known.order() > 0) order_on[known.direction()] = known.order();
+          orders[n] = known.order();
+          places[n] = result_.mutable_description()->mutable_places(index);
+          for (const std::string& alias : item.name->aliases) AddAlias(places[n], alias);
+          used_end = std::max(used_end, told.end);
+          continue;
+        }
+      }
+      v1::HumanPlace* place = Place(item.name->text, item.name->begin, item.name->end, cursor);
+      SetDirection(place, told.side, order);
+      for (const std::string& alias : item.name->aliases) AddAlias(place, alias);
+      if (order > 0) NoteOrder(told.side, order);
+      last_side_ = told.side;
+      places[n] = place;
+      used_end = std::max(used_end, told.end);
+    }
+    if (said_side == v1::DIRECTION_LEFT || said_side == v1::DIRECTION_RIGHT) {
+      v1::HumanPlace* place = result_.mutable_description()->mutable_places(said_of);
+      SetDirection(place, said_side, said_position);
+      if (said_position > 0) NoteOrder(said_side, said_position);
+      used_end = std::max(used_end, said_end);
+      if (said_size >= 0) {
+        Cursor probe = cursor;
+        probe.set_pos(items[said_size].begin);
+        probe.AcceptAny({"that is", "which is", "it is", "is", "measures", "measuring", "of"});
+        Phrase subject;
+        subject.text = place->name();
+        if (Size(probe, subject)) used_end = std::max(used_end, items[said_size].end);
+      }
+    } else if (std::none_of(places.begin(), places.end(),
+                            [](auto* p) { return p != nullptr; })) {
+      return false;
+    }
+    for (auto [k, n] : sizes) {
+      if (places[n] == nullptr) continue;
+      Cursor probe = cursor;
+      probe.set_pos(items[k].begin);
+      probe.AcceptAny({"that is", "which is", "it is", "or"});
+      probe.AcceptAny({"is", "measures", "measuring", "of", "at"});
+      const LooseItem& of = items[named[n].item];
+      Phrase subject = *of.name;
+      if (Size(probe, subject) && probe.pos() <= items[k].end) {
+        used_end = std::max(used_end, items[k].end);
+      }
+    }
+    for (auto [k, n] : alias_of) {
+      if (places[n] != nullptr) used_end = std::max(used_end, items[k].end);
+    }
+    cursor.set_pos(used_end);
     return true;
   }
 

@@ -4,8 +4,11 @@
 // descriptions of a floor around the robot ("on your left you have the
 // kitchen, and then room A"), namings of the robot's place ("this is the
 // lab"), PlaceMan statements (virtual places, glass walls), object facts,
-// questions, missions and confirmations. What it cannot use comes back as
-// not-understood spans with a reason.
+// questions, missions and confirmations. A clause no rule reads but that
+// names a side gets a looser reading: the side, positions ("number two",
+// "last") and the names between the words of the frame ("Going down your
+// left: A, B and C"). What it cannot use comes back as not-understood spans
+// with a reason.
 //
 // Thread-safety: Parse is a pure function.
 #ifndef HYSELAM_SERVER_LANGUAGE_PARSER_H_

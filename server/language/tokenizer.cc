@@ -224,6 +224,24 @@ void ExpandIsAfterNames(std::vector<Token>* tokens) {
 
 // Words typed in a chat: "ur left" is "your left", "ur in the corridor"
 // and "u r" are "you are", "rm 204" is "room 204".
+// Misspelt frame words seen in chat: "startin from u", "the rigt side",
+// "in that ordr", "roughy 5 by 4".
+const std::map<std::string, std::string>& Typos() {
+  static const auto* typos = new std::map<std::string, std::string>{
+      {"startin", "starting"}, {"countin", "counting"}, {"goin", "going"},
+      {"lookin", "looking"},   {"comin", "coming"},     {"walkin", "walking"},
+      {"rigt", "right"},       {"rihgt", "right"},      {"rigth", "right"},
+      {"rght", "right"},       {"lft", "left"},         {"letf", "left"},
+      {"ordr", "order"},       {"oder", "order"},       {"roughy", "roughly"},
+      {"rougly", "roughly"},   {"aprox", "approximately"}, {"approx", "approximately"},
+      {"abt", "about"},        {"apprx", "approximately"}, {"frm", "from"},
+      {"frist", "first"},      {"secnd", "second"},     {"thrid", "third"},
+      {"evryone", "everyone"}, {"evreyone", "everyone"}, {"calld", "called"},
+      {"knwon", "known"},      {"als", "also"},         {"nxt", "next"},
+      {"thn", "then"},         {"wiht", "with"}};
+  return *typos;
+}
+
 void NormalizeChat(std::vector<Token>* tokens) {
   std::vector<Token> out;
   for (size_t i = 0; i < tokens->size(); ++i) {
@@ -252,6 +270,14 @@ void NormalizeChat(std::vector<Token>* tokens) {
       replace("you");
     } else if (token.lower == "r" && !out.empty() && out.back().lower == "you") {
       replace("are");
+    } else if (const auto typo = Typos().find(token.lower); typo != Typos().end()) {
+      // Frame words typed in a hurry; names are left as they are.
+      replace(typo->second);
+    } else if (token.lower == "over" && out.size() >= 2 &&
+               (out[out.size() - 2].lower == "next" || out[out.size() - 2].lower == "the") &&
+               (out.back().lower == "one" || out.back().lower == "door")) {
+      // "the next one over is ...": the next one.
+      continue;
     } else if (token.lower == "rm" && i + 1 < tokens->size() &&
                ((*tokens)[i + 1].is_number || (*tokens)[i + 1].lower.size() == 1 ||
                 std::isdigit(static_cast<unsigned char>((*tokens)[i + 1].lower.back())))) {
@@ -390,8 +416,11 @@ bool ListItemFollows(absl::string_view text, size_t from) {
   if (absl::StartsWith(text.substr(from), "\xE2\x80\xA2")) return true;  // a bullet
   size_t digits = from;
   while (digits < text.size() && std::isdigit(static_cast<unsigned char>(text[digits]))) ++digits;
-  return digits > from && digits - from <= 2 && digits < text.size() &&
-         (text[digits] == '.' || text[digits] == ')');
+  if (digits == from || digits - from > 2 || digits >= text.size()) return false;
+  // "1. ...", "2) ...", and "1 - server closet" under a "LEFT" line.
+  return text[digits] == '.' || text[digits] == ')' ||
+         (text.substr(digits, 3) == " - " && digits + 3 < text.size() &&
+          std::isalpha(static_cast<unsigned char>(text[digits + 3])));
 }
 
 // After a ';' in "Left: the kitchen; the lab; lab 3": a bare name (no
@@ -484,6 +513,15 @@ std::vector<Sentence> Tokenize(absl::string_view text) {
       if (text.substr(i, 2) == "->") dash = 2;
       else if (c == '-') dash = 1;
       else if (text.substr(i, 3) == "\xE2\x80\x93" || text.substr(i, 3) == "\xE2\x80\x94") dash = 3;
+      // "1 - server closet" on a line of its own: an item marker, dropped.
+      if (dash == 1 && space_before && current.tokens.back().is_number &&
+          (current.tokens.back().begin == 0 ||
+           text[current.tokens.back().begin - 1] == '\n') &&
+          i + 1 < text.size() && text[i + 1] == ' ') {
+        current.tokens.pop_back();
+        i += dash;
+        continue;
+      }
       if (dash > 0 && space_before && (i + dash >= text.size() || text[i + dash] == ' ')) {
         current.tokens.push_back(Punctuation(dash == 3 ? ',' : ':', i));
         if (dash != 3) next_marker = 1;
@@ -509,7 +547,13 @@ std::vector<Sentence> Tokenize(absl::string_view text) {
       while (lead < word.size() && (word[lead] == '\'' || word[lead] == '-')) ++lead;
       size_t trail = word.size();
       while (trail > lead && (word[trail - 1] == '\'' || word[trail - 1] == '-')) --trail;
-      // A possessive plural ("the boys'") keeps nothing of its quote.
+      // A possessive plural keeps its apostrophe ("the nurses' station");
+      // a quote closing a quoted word does not.
+      if (lead == 0 && trail + 1 == word.size() && word[trail] == '\'' && trail >= 2 &&
+          (word[trail - 1] == 's' || word[trail - 1] == 'S') && end + 1 < text.size() &&
+          text[end] == ' ' && std::isalpha(static_cast<unsigned char>(text[end + 1]))) {
+        ++trail;
+      }
       if (trail > lead) {
         AddWord(word.substr(lead, trail - lead), static_cast<int>(i + lead),
                 static_cast<int>(i + trail), &current.tokens);
@@ -566,7 +610,13 @@ std::vector<Sentence> Tokenize(absl::string_view text) {
       // One item per line.
       current.tokens.push_back(Punctuation(',', i));
     } else if (c == '.' && IsAbbreviation(text, i)) {
-      // "Dr. Smith": the dot is part of the title.
+      // "Dr. Smith": the dot is part of the title, and of its name.
+      static const std::set<std::string> kTitles = {"dr", "mr", "mrs", "ms", "prof", "st"};
+      if (!current.tokens.empty() && current.tokens.back().end == static_cast<int>(i) &&
+          kTitles.count(current.tokens.back().lower)) {
+        current.tokens.back().text += '.';
+        current.tokens.back().end += 1;
+      }
     } else if (c == '.' || c == '!' || c == '?' || c == ';' || c == '\n' || c == '|') {
       finish(static_cast<int>(i + 1), c == '?');
     }
