@@ -3691,7 +3691,8 @@ class Parser {
         "middle", "better", "otherwise", "commonly", "referred", "christened", "famous",
         "nearer", "closer", "proximity", "adjacent", "mirrors", "1st", "2nd", "3rd", "4th",
         "5th", "6th", "7th", "8th", "9th", "10th", "respectively", "likewise", "similarly",
-        "opposite", "across", "facing", "mentioned", "said", "described", "listed"};
+        "opposite", "across", "facing", "mentioned", "said", "described", "listed", "face",
+        "faces", "middle"};
     return *words;
   }
 
@@ -3708,6 +3709,19 @@ class Parser {
     const bool left = word == "left" || word == "left-hand";
     const bool right = word == "right" || word == "right-hand";
     if (!left && !right) return false;
+    // "to the right of room A" places by room A; "to the left of you" is a side.
+    if (next.lower == "of") {
+      const std::string& whose = cursor.At(i + 2).lower;
+      if (whose != "you" && whose != "me" && whose != "us" && whose != "the" &&
+          whose != "it") {
+        return false;
+      }
+      if (whose == "the" && cursor.At(i + 3).lower != "robot" &&
+          cursor.At(i + 3).lower != "corridor" && cursor.At(i + 3).lower != "hallway" &&
+          cursor.At(i + 3).lower != "hall") {
+        return false;
+      }
+    }
     const std::string before = i > 0 ? cursor.At(i - 1).lower : "";
     // "first right, the lab" and "next left" too.
     static const std::set<std::string> kBefore = {
@@ -3730,6 +3744,11 @@ class Parser {
     return false;
   }
 
+  // "the middle one": between the first and the last told with it.
+  static constexpr int kMiddle = 1000;
+  // "the nearest": the first from the robot, however the list counts.
+  static constexpr int kNearest = 1001;
+
   // A position said in an item: "first", "number two", "door 3", "the last".
   static int LoosePosition(const Cursor& cursor, size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
@@ -3748,7 +3767,8 @@ class Parser {
           token.lower == "furthest") {
         return -1;
       }
-      if (token.lower == "nearest" || token.lower == "closest") return 1;
+      if (token.lower == "nearest" || token.lower == "closest") return kNearest;
+      if (token.lower == "middle") return kMiddle;
     }
     return 0;
   }
@@ -3911,6 +3931,10 @@ class Parser {
         item.sized = probe.Peek().is_number && !probe.Looking("rooms", 1) &&
                      !probe.Looking("doors", 1) && !probe.Looking("more", 1);
         if (!item.sized && !item.object) item.name = LooseName(cursor, begin, i);
+        // "the den is nearer to you than room 5": room 5 is compared, not placed.
+        for (size_t k = begin; item.name && k < item.name->begin; ++k) {
+          if (cursor.At(k).lower == "than") item.name.reset();
+        }
         // "which is also X", "that is X": another name for the one before.
         // "(Dr. K's office)" too.
         const bool bracketed = begin > 0 && cursor.At(begin - 1).text == "(";
@@ -4014,7 +4038,7 @@ class Parser {
         }
         if (!used && named.empty() && said_of >= 0 &&
             (k == 0 || said_end == items[k - 1].end)) {
-          if (item.side != v1::DIRECTION_UNSPECIFIED) said_side = item.side;
+          if (item.side != v1::DIRECTION_UNSPECIFIED) said_side = current = item.side;
           if (item.position != 0) said_position = item.position;
           said_end = item.end;
           used = true;
@@ -4050,11 +4074,12 @@ class Parser {
     static const std::set<std::string> kGoesOn = {"next", "further", "farther", "still",
                                                   "more", "carrying", "continuing", "back",
                                                   "pair", "later", "beyond", "past"};
-    for (size_t i = start; i < stop; ++i) {
+    // (The sentence's opening may have said how it counts.)
+    for (size_t i = 0; i < stop; ++i) {
       Cursor probe = cursor;
       probe.set_pos(i);
       from_end = from_end || probe.AcceptAny(FromTheEnd()).size() > 0;
-      goes_on = goes_on || kGoesOn.count(cursor.At(i).lower) > 0;
+      goes_on = goes_on || (i >= start && kGoesOn.count(cursor.At(i).lower) > 0);
     }
     std::map<int, int> order_on, back_on;
     if (goes_on) order_on = last_order_on_;
@@ -4062,7 +4087,7 @@ class Parser {
     std::vector<v1::HumanPlace*> places(named.size(), nullptr);
     std::vector<int> orders(named.size(), 0);
     for (size_t n = 0; n < named.size(); ++n) {
-      const Named& told = named[n];
+      Named& told = named[n];
       const LooseItem& item = items[told.item];
       if (item.reference) {
         // "After the prayer room, ... comes B": B is the one after it.
@@ -4078,10 +4103,18 @@ class Parser {
         }
       }
       if (told.side != v1::DIRECTION_LEFT && told.side != v1::DIRECTION_RIGHT) continue;
+      if (told.position == kMiddle) {
+        int on_side = 0;
+        for (const Named& other : named) on_side += other.side == told.side;
+        told.position = from_end ? -((on_side + 1) / 2) : (on_side + 1) / 2;
+      }
       int order;
-      if (from_end) {
+      if (told.position == kNearest) {
+        order = 1;
+        order_on[told.side] = std::max(order_on[told.side], 1);
+      } else if (from_end) {
         int& back = back_on[told.side];
-        order = told.position > 0 ? -told.position : told.position < 0 ? -1 : -(back + 1);
+        order = told.position > 0 ? -told.position : told.position < 0 ? told.position : -(back + 1);
         back = std::max(back, -order);
       } else {
         int& last = order_on[told.side];
@@ -4120,6 +4153,8 @@ class Parser {
     }
     if (said_side == v1::DIRECTION_LEFT || said_side == v1::DIRECTION_RIGHT) {
       v1::HumanPlace* place = result_.mutable_description()->mutable_places(said_of);
+      if (said_position == kNearest) said_position = 1;
+      if (said_position == kMiddle) said_position = 0;
       SetDirection(place, said_side, said_position);
       if (said_position > 0) NoteOrder(said_side, said_position);
       used_end = std::max(used_end, said_end);

@@ -501,4 +501,8 @@ const Case kCases[] = {
      "description { places { name: \"shop\" kind: \"shop\" direction: DIRECTION_RIGHT order: 1 } places { name: \"room 8\" kind: \"room\" direction: DIRECTION_LEFT order: 2 has_size: true width_m: 3 length_m: 4 area_m2: 12 } } sentences: 2"},
     {"Straight away on the left there is the pantry, the only room on the left, and opposite it, first on the right, is lab C.",
      "description { places { name: \"pantry\" kind: \"pantry\" direction: DIRECTION_LEFT order: 1 } places { name: \"lab C\" kind: \"lab\" direction: DIRECTION_RIGHT order: 1 } } sentences: 1"},
+    {"Room 1 is on your left. The room to the right of room 1, as you face its door, is lab 3.",
+     "description { places { name: \"Room 1\" kind: \"room\" direction: DIRECTION_LEFT } } not_understood { text: \"The room to the right of room 1, as you face its door, is lab 3\" reason: \"not a statement about places, objects or missions that I know\" } sentences: 2"},
+    {"On the right, the den is nearer to you than room 5, which is on the same side.",
+     "description { places { name: \"den\" kind: \"den\" direction: DIRECTION_RIGHT order: 1 } } not_understood { text: \"which is on the same side\" reason: \"a question I cannot answer\" } sentences: 1"},
 };
