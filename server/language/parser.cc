@@ -89,7 +89,8 @@ const std::set<std::string>& NameStops() {
       "too", "again", "finally", "up", "facing", "looking", "heading", "beyond", "past",
       "contains", "holds", "houses", "keeps", "comes", "come", "follows", "located", "situated",
       "rests", "lives", "hangs", "alias", "nickname", "shall", "may", "might", "would",
-      "could", "additionally", "alternatively", "bears", "termed", "housed", "installed"};
+      "could", "additionally", "alternatively", "bears", "termed", "housed", "installed",
+      "goes", "doubles"};
   return *words;
 }
 
@@ -949,6 +950,22 @@ class Parser {
   // name for the lounge", "the lounge is what we call the quiet room".
   bool AliasStatement(Cursor& cursor) {
     const size_t start = cursor.pos();
+    // "Room 2.05 and Dr. Okafor's office are the same room": the name told
+    // before is the name, the other its alias.
+    if (std::optional<Phrase> one = ReadPlaceName(cursor); one && cursor.Accept("and")) {
+      std::optional<Phrase> other = ReadPlaceName(cursor);
+      if (other && !cursor.AcceptAny({"are the same room", "are the same place",
+                                      "are the same office", "are one and the same",
+                                      "are the same"})
+                        .empty() &&
+          (cursor.AtEnd() || cursor.Peek().is_punctuation)) {
+        if (FindPlace(one->text) < 0 && FindPlace(other->text) >= 0) std::swap(one, other);
+        AddAlias(Place(one->text, one->begin, one->end, cursor), other->text);
+        described_ = true;
+        return true;
+      }
+    }
+    cursor.set_pos(start);
     if (!cursor.AcceptAny({"most people", "some people", "the staff", "we", "people",
                            "everyone", "everybody", "they", "folks", "colleagues", "staff"})
              .empty()) {
@@ -1743,8 +1760,17 @@ class Parser {
             "is known informally as", "is informally known as", "is informally called",
             "is known to staff as", "is known to everyone as", "is more commonly called",
             "is more commonly known as", "has a second name", "has another name",
-            "has a nickname", "has an alias", "also has the name"};
-    return kPhrases;
+            "has a nickname", "has an alias", "also has the name", "doubles as",
+            "also doubles as", "is the same room as", "is the same place as"};
+    // Longest first: "goes by the name" before "goes by".
+    static const auto* sorted = [] {
+      auto* phrases = new std::vector<absl::string_view>(std::begin(kPhrases), std::end(kPhrases));
+      std::stable_sort(phrases->begin(), phrases->end(), [](absl::string_view a, absl::string_view b) {
+        return std::count(a.begin(), a.end(), ' ') > std::count(b.begin(), b.end(), ' ');
+      });
+      return phrases;
+    }();
+    return *sorted;
   }
 
   // Aliases after a name: ", also known as John's office".

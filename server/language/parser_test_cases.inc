@@ -505,4 +505,8 @@ const Case kCases[] = {
      "description { places { name: \"Room 1\" kind: \"room\" direction: DIRECTION_LEFT } } not_understood { text: \"The room to the right of room 1, as you face its door, is lab 3\" reason: \"not a statement about places, objects or missions that I know\" } sentences: 2"},
     {"On the right, the den is nearer to you than room 5, which is on the same side.",
      "description { places { name: \"den\" kind: \"den\" direction: DIRECTION_RIGHT order: 1 } } not_understood { text: \"which is on the same side\" reason: \"a question I cannot answer\" } sentences: 1"},
+    {"On your left is room 2.05. Room 2.05 and Dr. Okafor's office are the same room.",
+     "description { places { name: \"room 2.05\" aliases: \"Dr. Okafor\\'s office\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } } sentences: 2"},
+    {"Studio 2 goes by the name of the podcast booth. Studio 2 doubles as the sound room.",
+     "description { places { name: \"Studio 2\" aliases: \"podcast booth\" aliases: \"sound room\" kind: \"studio\" } } sentences: 2"},
 };
