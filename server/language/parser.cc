@@ -551,7 +551,8 @@ class Parser {
         "afterwards", "afterward", "approximately",
         // orders: "turn left and go to the lab"
         "go", "bring", "take", "turn", "fetch", "come", "get", "deliver", "carry", "move",
-        "drive", "navigate", "find", "search", "pick", "put", "tell", "show", "guide"};
+        "drive", "navigate", "find", "search", "pick", "put", "tell", "show", "guide", "let",
+        "begin"};
     if (words.empty()) return true;
     std::string first = absl::AsciiStrToLower(words.front());
     if (kNeverFirst->count(first)) return true;
@@ -2571,6 +2572,9 @@ class Parser {
     cursor.AcceptAny({"if you look", "when you look", "looking", "as you look", "along",
                       "now look", "look", "start with", "now turn to", "turn to", "moving on to",
                       "let us look", "let us do", "let us start with", "let us turn to",
+                      "let us begin with", "let us begin on", "let us start on",
+                      "let us begin", "let us start", "we begin on", "we start on",
+                      "beginning on", "starting on",
                       "i will start with", "i will begin with", "starting with", "now"});
     const bool lead = cursor.pos() != start;
     if (lead) cursor.AcceptAny({"to", "on", "at"});
@@ -4495,6 +4499,12 @@ class Parser {
     if (!IsPlaceLike(subject.text) &&
         place_index_.count(NameKey(subject.text)) == 0 && ReadRelation(cursor, &relation) &&
         ReadTarget(cursor, relation, &target, &target_is_place)) {
+      // "Let's begin on the right": a side, not something to put things on.
+      const std::string support = absl::AsciiStrToLower(target);
+      if (support == "right" || support == "left" || support == "right side" ||
+          support == "left side") {
+        return false;
+      }
       Cursor object_cursor(cursor);
       object_cursor.set_pos(subject.begin > 0 && Articles().count(cursor.At(subject.begin - 1).lower)
                                 ? subject.begin - 1

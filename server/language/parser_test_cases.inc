@@ -509,4 +509,6 @@ const Case kCases[] = {
      "description { places { name: \"room 2.05\" aliases: \"Dr. Okafor\\'s office\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } } sentences: 2"},
     {"Studio 2 goes by the name of the podcast booth. Studio 2 doubles as the sound room.",
      "description { places { name: \"Studio 2\" aliases: \"podcast booth\" aliases: \"sound room\" kind: \"studio\" } } sentences: 2"},
+    {"Let's begin on the right, where there are two rooms: room 204 comes first and the reception is the last one.",
+     "description { places { name: \"room 204\" kind: \"room\" direction: DIRECTION_RIGHT order: 1 } places { name: \"reception\" kind: \"reception\" direction: DIRECTION_RIGHT order: -1 } } sentences: 1"},
 };
