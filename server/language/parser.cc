@@ -303,6 +303,18 @@ class Parser {
   void ParseSentence(const Sentence& sentence) {
     Cursor cursor(sentence.tokens);
     question_ = sentence.question;
+    // Once per sentence, for the loose reading (a scan per clause would be
+    // quadratic in a long sentence).
+    first_side_word_ = first_from_end_ = cursor.size();
+    for (size_t i = 0; i < cursor.size(); ++i) {
+      Direction side;
+      if (first_side_word_ == cursor.size() && SideWordAt(cursor, i, &side)) first_side_word_ = i;
+      Cursor probe = cursor;
+      probe.set_pos(i);
+      if (first_from_end_ == cursor.size() && probe.AcceptAny(FromTheEnd()).size() > 0) {
+        first_from_end_ = i;
+      }
+    }
     while (!cursor.AtEnd()) {
       const size_t start = cursor.pos();
       cursor.SkipPunctuation();
@@ -3865,7 +3877,8 @@ class Parser {
     if (LooseSidesIn(cursor, clause_end)) return true;
     cursor.set_pos(start);
     if (clause_end >= cursor.size() || !LooseName(cursor, start, clause_end)) return false;
-    if (LooseSidesIn(cursor, cursor.size())) return true;
+    // A few clauses on at most, so that a long sentence stays linear.
+    if (LooseSidesIn(cursor, std::min(cursor.size(), clause_end + 64))) return true;
     cursor.set_pos(start);
     return false;
   }
@@ -3890,8 +3903,7 @@ class Parser {
     bool side_here = false;
     for (size_t i = start; i < stop && !side_here; ++i) side_here = SideWordAt(cursor, i, &side);
     // Or a side this sentence named, when the clause goes on with it.
-    bool side_before = false;
-    for (size_t i = 0; i < start && !side_before; ++i) side_before = SideWordAt(cursor, i, &side);
+    bool side_before = first_side_word_ < start;
     side_before = side_before &&
                   (last_side_ == v1::DIRECTION_LEFT || last_side_ == v1::DIRECTION_RIGHT);
     if (!side_here && !side_before) return false;
@@ -4105,12 +4117,8 @@ class Parser {
                                                   "more", "carrying", "continuing", "back",
                                                   "pair", "later", "beyond", "past"};
     // (The sentence's opening may have said how it counts.)
-    for (size_t i = 0; i < stop; ++i) {
-      Cursor probe = cursor;
-      probe.set_pos(i);
-      from_end = from_end || probe.AcceptAny(FromTheEnd()).size() > 0;
-      goes_on = goes_on || (i >= start && kGoesOn.count(cursor.At(i).lower) > 0);
-    }
+    from_end = first_from_end_ < stop;
+    for (size_t i = start; i < stop; ++i) goes_on = goes_on || kGoesOn.count(cursor.At(i).lower) > 0;
     std::map<int, int> order_on, back_on;
     if (goes_on) order_on = last_order_on_;
     size_t used_end = start;
@@ -4840,6 +4848,10 @@ class Parser {
     Relative relative;
   };
   std::vector<PendingRelation> pending_relations_;
+  // In the sentence being read: the first word that says a side, and the
+  // first "from the far end" (the sentence's size when none).
+  size_t first_side_word_ = 0;
+  size_t first_from_end_ = 0;
   const std::vector<Token> dummy_;
 };
 
