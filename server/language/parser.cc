@@ -3883,6 +3883,18 @@ class Parser {
     return false;
   }
 
+  // Reads a sized item ("which is 5 by 4 meters") as the size of place
+  // `name`; false when it is not one, within the item.
+  bool LooseSize(const Cursor& cursor, const LooseItem& item, const std::string& name) {
+    Cursor probe = cursor;
+    probe.set_pos(item.begin);
+    probe.AcceptAny({"that is", "which is", "it is", "or"});
+    probe.AcceptAny({"is", "measures", "measuring", "of", "at"});
+    Phrase subject;
+    subject.text = name;
+    return Size(probe, subject) && probe.pos() <= item.end;
+  }
+
   bool LooseSidesIn(Cursor& cursor, size_t stop) {
     const size_t start = cursor.pos();
     if (question_) return false;
@@ -4196,27 +4208,15 @@ class Parser {
       SetDirection(place, said_side, said_position);
       if (said_position > 0) NoteOrder(said_side, said_position);
       used_end = std::max(used_end, said_end);
-      if (said_size >= 0) {
-        Cursor probe = cursor;
-        probe.set_pos(items[said_size].begin);
-        probe.AcceptAny({"that is", "which is", "it is", "is", "measures", "measuring", "of"});
-        Phrase subject;
-        subject.text = place->name();
-        if (Size(probe, subject)) used_end = std::max(used_end, items[said_size].end);
+      if (said_size >= 0 && LooseSize(cursor, items[said_size], place->name())) {
+        used_end = std::max(used_end, items[said_size].end);
       }
     } else if (std::none_of(places.begin(), places.end(),
                             [](auto* p) { return p != nullptr; })) {
       return false;
     }
     for (auto [k, n] : sizes) {
-      if (places[n] == nullptr) continue;
-      Cursor probe = cursor;
-      probe.set_pos(items[k].begin);
-      probe.AcceptAny({"that is", "which is", "it is", "or"});
-      probe.AcceptAny({"is", "measures", "measuring", "of", "at"});
-      const LooseItem& of = items[named[n].item];
-      Phrase subject = *of.name;
-      if (Size(probe, subject) && probe.pos() <= items[k].end) {
+      if (places[n] != nullptr && LooseSize(cursor, items[k], items[named[n].item].name->text)) {
         used_end = std::max(used_end, items[k].end);
       }
     }
