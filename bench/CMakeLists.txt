@@ -30,6 +30,12 @@ if(HYSELAM_TESTS)
   add_dependencies(merge_floors hyselamd hyselam)
   add_dependencies(benchmarks merge_floors)
 
+  add_executable(language_round EXCLUDE_FROM_ALL language_round.cc)
+  target_link_libraries(language_round PRIVATE hyselam_testing hyselam_proto hyselam_common)
+  set_target_properties(language_round PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+  add_dependencies(language_round hyselamd hyselam)
+  add_dependencies(benchmarks language_round)
+
   add_executable(merge_generated EXCLUDE_FROM_ALL merge_generated.cc)
   target_link_libraries(merge_generated PRIVATE hyselam_testing hyselam_proto hyselam_common)
   set_target_properties(merge_generated PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
