@@ -5,7 +5,9 @@
 #include "clients/cli/cli.h"
 #include "google/protobuf/text_format.h"
 #include "server/common/text.h"
+#include "server/language/chunker.h"
 #include "server/language/parser.h"
+#include "server/language/tokenizer.h"
 
 namespace hyselam::cli {
 namespace {
@@ -14,6 +16,11 @@ int Parse(Cli& cli, const Args& args) {
   const std::string& text = args.positional[0];
   absl::Status valid = ValidateText(text, "the text");
   if (!valid.ok()) return cli.Fail(std::string(valid.message()));
+  if (args.Flag("chunks")) {
+    // The chunker's view: what each stretch of words was taken for.
+    std::cout << language::DebugString(language::ChunkTokens(text, language::Tokenize(text)))
+              << "\n";
+  }
   v1::ParseResult result = language::Parse(text);
   if (cli.json() || args.Flag("json")) {
     cli.PrintJson(result);
@@ -26,8 +33,10 @@ int Parse(Cli& cli, const Args& args) {
 }
 
 const RegisterCommand kCommands[] = {
-    RegisterCommand({"parse", "TEXT [--json]", "show how a message is understood (offline)", 1, 1,
-                     {}, {"json"}, Parse, true}),
+    RegisterCommand({"parse", "TEXT [--json] [--chunks]",
+                     "show how a message is understood (offline); --chunks also shows the "
+                     "chunks it was read from",
+                     1, 1, {}, {"json", "chunks"}, Parse, true}),
 };
 
 }  // namespace

@@ -1,14 +1,12 @@
 // TopoParser: ordinary English about places and objects, to structure.
 //
-// A deterministic grammar written for the things people tell robots:
-// descriptions of a floor around the robot ("on your left you have the
-// kitchen, and then room A"), namings of the robot's place ("this is the
-// lab"), PlaceMan statements (virtual places, glass walls), object facts,
-// questions, missions and confirmations. A clause no rule reads but that
-// names a side gets a looser reading: the side, positions ("number two",
-// "last") and the names between the words of the frame ("Going down your
-// left: A, B and C"). What it cannot use comes back as not-understood spans
-// with a reason.
+// Layers, each doing one thing: the tokenizer (words, numbers, punctuation,
+// chat spellings and typos of closed-class words), the lexicon (closed-class
+// and frame words as data, lexicon.txt), the chunker (names as open class,
+// sides, positions, sizes, frame words), and the reader (clause readers over
+// chunk types and one discourse state) which builds a Reading; this file
+// turns it into v1::ParseResult at the edge. What the reader cannot use
+// comes back as not-understood spans with a reason.
 //
 // Thread-safety: Parse is a pure function.
 #ifndef HYSELAM_SERVER_LANGUAGE_PARSER_H_
@@ -18,11 +16,15 @@
 
 #include "absl/strings/string_view.h"
 #include "hyselam/v1/language.pb.h"
+#include "server/language/reading.h"
 
 namespace hyselam::language {
 
 // REQUIRES: valid UTF-8 (the caller checks limits and encoding).
 v1::ParseResult Parse(absl::string_view text);
+
+// The API's form of a reading.
+v1::ParseResult ToProto(const Reading& reading);
 
 // The kind a place name says ("John's office" -> "office", "I-109" ->
 // "room"), or "" when it says none.

@@ -29,10 +29,14 @@ TEST_P(ParserCaseTest, ParsesExactly) {
   ASSERT_TRUE(google::protobuf::TextFormat::ParseFromString(c.expected, &expected)) << c.expected;
   v1::ParseResult actual = Parse(c.text);
   ClearSpans(&actual);
-  std::string printed;
-  google::protobuf::TextFormat::PrintToString(actual, &printed);
+  // One line each, so that a failure reads at a glance.
+  google::protobuf::TextFormat::Printer printer;
+  printer.SetSingleLineMode(true);
+  std::string printed, wanted;
+  printer.PrintToString(actual, &printed);
+  printer.PrintToString(expected, &wanted);
   EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(expected, actual))
-      << "text: " << c.text << "\nparse:\n" << printed;
+      << "text: " << c.text << "\nwanted: " << wanted << "\nparsed: " << printed;
 }
 
 INSTANTIATE_TEST_SUITE_P(Sentences, ParserCaseTest, ::testing::ValuesIn(kCases));

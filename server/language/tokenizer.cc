@@ -7,623 +7,654 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
+#include "absl/strings/str_split.h"
+#include "server/language/lexicon.h"
 
 namespace hyselam::language {
 namespace {
 
-bool IsWordByte(unsigned char c) {
-  return std::isalnum(c) || c == '\'' || c == '-' || c == '_' || c >= 0x80;
-}
+// One code point of the message and where it is.
+struct CodePoint {
+  uint32_t value = 0;
+  int begin = 0;
+  int end = 0;
+};
 
-std::string Lower(absl::string_view text) {
-  std::string out = absl::AsciiStrToLower(text);
-  // U+2019 and U+2018 as straight apostrophes.
-  for (const std::string curly : {"\xE2\x80\x99", "\xE2\x80\x98"}) {
-    for (size_t at = out.find(curly); at != std::string::npos; at = out.find(curly, at)) {
-      out.replace(at, curly.size(), "'");
+std::vector<CodePoint> Decode(absl::string_view text) {
+  std::vector<CodePoint> out;
+  size_t i = 0;
+  while (i < text.size()) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    int length = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 1;
+    if (i + length > text.size()) length = 1;
+    uint32_t value = length == 1 ? c : c & (0xFF >> (length + 1));
+    for (int k = 1; k < length; ++k) {
+      value = (value << 6) | (static_cast<unsigned char>(text[i + k]) & 0x3F);
     }
+    out.push_back({value, static_cast<int>(i), static_cast<int>(i + length)});
+    i += length;
   }
   return out;
 }
 
+bool IsAsciiAlnum(uint32_t c) { return c < 0x80 && std::isalnum(static_cast<int>(c)); }
+bool IsDigit(uint32_t c) { return c >= '0' && c <= '9'; }
+
+// Letters of other scripts (accents, Greek, Cyrillic, CJK) are word
+// characters; symbols, emoji and marks are not.
+bool IsForeignLetter(uint32_t c) {
+  return (c >= 0xC0 && c <= 0x24F && c != 0xD7 && c != 0xF7) || (c >= 0x370 && c <= 0x52F) ||
+         (c >= 0x3040 && c <= 0x9FFF) || (c >= 0xAC00 && c <= 0xD7AF);
+}
+
+bool IsWordChar(uint32_t c) { return IsAsciiAlnum(c) || IsForeignLetter(c); }
+
+bool IsApostrophe(uint32_t c) { return c == '\'' || c == 0x2019 || c == 0x2018 || c == 0x60; }
+
+bool IsSpace(uint32_t c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == 0xA0 || (c >= 0x2000 && c <= 0x200B) ||
+         c == 0x3000 || c == 0x202F || c == 0x205F;
+}
+
+// Arrows and pointing hands: which way they point, 0 for none.
+char ArrowSide(uint32_t c) {
+  switch (c) {
+    case 0x2190: case 0x2B05: case 0x1F448: case 0x21E6: case 0x27F5: case 0x21D0:
+    case 0x2B30: case 0x21A9:
+      return 'l';
+    case 0x2192: case 0x27A1: case 0x1F449: case 0x21E8: case 0x2794: case 0x279C:
+    case 0x27F6: case 0x21D2: case 0x27A4: case 0x21AA:
+      return 'r';
+    default:
+      return 0;
+  }
+}
+
+bool IsBulletSymbol(uint32_t c) {
+  return c == 0x2022 || c == 0xB7 || c == 0x25AA || c == 0x25CF || c == 0x2023 ||
+         c == 0x2043 || c == 0x25E6 || c == 0x25A0 || c == 0x25B8 || c == 0x25BA ||
+         c == 0x2219 || c == 0x25CB;
+}
+
+bool IsDashSymbol(uint32_t c) { return c >= 0x2012 && c <= 0x2015; }
+
+bool IsQuoteSymbol(uint32_t c) {
+  return c == '"' || c == 0x201C || c == 0x201D || c == 0x201E || c == 0xAB || c == 0xBB ||
+         c == 0x2039 || c == 0x203A;
+}
+
+// Abbreviations whose dot is not a sentence end.
+const std::set<std::string>& Abbreviations() {
+  static const auto* words = new std::set<std::string>{
+      "dr", "mr", "mrs", "ms", "prof", "st", "mt", "no", "nr", "approx", "ca", "sq", "ft",
+      "vs", "etc", "e.g", "i.e", "a.k.a", "aka", "appr", "dept", "est", "jr", "sr", "rm",
+      "bldg", "num", "fig", "cf", "min", "max", "incl", "n.b", "p.s", "r.h.s", "l.h.s", "lt",
+      "capt", "sgt", "gen", "col", "rev", "fr", "sen", "gov", "hon", "ing", "mx", "ext"};
+  return *words;
+}
+
 const std::map<std::string, std::vector<std::string>>& Contractions() {
   static const auto* table = new std::map<std::string, std::vector<std::string>>{
-      {"you're", {"you", "are"}},     {"we're", {"we", "are"}},
-      {"they're", {"they", "are"}},   {"i'm", {"i", "am"}},
-      {"it's", {"it", "is"}},         {"that's", {"that", "is"}},
-      {"there's", {"there", "is"}},   {"here's", {"here", "is"}},
-      {"what's", {"what", "is"}},     {"where's", {"where", "is"}},
-      {"who's", {"who", "is"}},       {"how's", {"how", "is"}},
-      {"isn't", {"is", "not"}},       {"aren't", {"are", "not"}},
-      {"don't", {"do", "not"}},       {"doesn't", {"does", "not"}},
-      {"can't", {"can", "not"}},      {"cannot", {"can", "not"}},
-      {"let's", {"let", "us"}},       {"you've", {"you", "have"}},
-      {"we've", {"we", "have"}},      {"i've", {"i", "have"}},
-      {"you'll", {"you", "will"}},    {"there're", {"there", "are"}},
-      {"wasn't", {"was", "not"}},     {"haven't", {"have", "not"}},
-      // Chat spellings.
-      {"theres", {"there", "is"}},    {"thats", {"that", "is"}},
-      {"whats", {"what", "is"}},      {"wheres", {"where", "is"}},
-      {"youre", {"you", "are"}},      {"dont", {"do", "not"}},
-      {"pls", {"please"}},
-      {"plz", {"please"}},            {"thx", {"thanks"}},
-      {"we'll", {"we", "will"}},      {"it'll", {"it", "will"}},
-      {"i'll", {"i", "will"}},        {"they'll", {"they", "will"}},
-      {"teh", {"the"}},               {"rigth", {"right"}},
-      {"ppl", {"people"}},            {"btw", {"by", "the", "way"}},
+      {"you're", {"you", "are"}},   {"we're", {"we", "are"}},     {"they're", {"they", "are"}},
+      {"i'm", {"i", "am"}},         {"it's", {"it", "is"}},       {"that's", {"that", "is"}},
+      {"there's", {"there", "is"}}, {"here's", {"here", "is"}},   {"what's", {"what", "is"}},
+      {"where's", {"where", "is"}}, {"who's", {"who", "is"}},     {"how's", {"how", "is"}},
+      {"which's", {"which", "is"}}, {"isn't", {"is", "not"}},     {"aren't", {"are", "not"}},
+      {"don't", {"do", "not"}},     {"doesn't", {"does", "not"}}, {"didn't", {"did", "not"}},
+      {"can't", {"can", "not"}},    {"cannot", {"can", "not"}},   {"won't", {"will", "not"}},
+      {"wasn't", {"was", "not"}},   {"weren't", {"were", "not"}}, {"haven't", {"have", "not"}},
+      {"hasn't", {"has", "not"}},   {"shouldn't", {"should", "not"}},
+      {"wouldn't", {"would", "not"}}, {"couldn't", {"could", "not"}},
+      {"you've", {"you", "have"}},  {"we've", {"we", "have"}},    {"i've", {"i", "have"}},
+      {"they've", {"they", "have"}}, {"you'll", {"you", "will"}}, {"we'll", {"we", "will"}},
+      {"i'll", {"i", "will"}},      {"they'll", {"they", "will"}}, {"it'll", {"it", "will"}},
+      {"that'll", {"that", "will"}}, {"there'll", {"there", "will"}},
+      {"there're", {"there", "are"}}, {"you'd", {"you", "would"}}, {"i'd", {"i", "would"}},
+      {"we'd", {"we", "would"}},    {"it'd", {"it", "would"}},    {"let's", {"let's"}},
+      {"y'all", {"you"}},           {"ya'll", {"you"}},           {"ain't", {"is", "not"}},
   };
   return *table;
 }
 
 const std::map<std::string, double>& NumberWords() {
   static const auto* table = new std::map<std::string, double>{
-      {"zero", 0},     {"one", 1},        {"two", 2},        {"three", 3},
-      {"four", 4},     {"five", 5},       {"six", 6},        {"seven", 7},
-      {"eight", 8},    {"nine", 9},       {"ten", 10},       {"eleven", 11},
-      {"twelve", 12},  {"thirteen", 13},  {"fourteen", 14},  {"fifteen", 15},
-      {"sixteen", 16}, {"seventeen", 17}, {"eighteen", 18},  {"nineteen", 19},
-      {"twenty", 20},  {"thirty", 30},    {"forty", 40},     {"fifty", 50},
-      {"sixty", 60},   {"seventy", 70},   {"eighty", 80},    {"ninety", 90},
+      {"zero", 0},      {"one", 1},        {"two", 2},        {"three", 3},
+      {"four", 4},      {"five", 5},       {"six", 6},        {"seven", 7},
+      {"eight", 8},     {"nine", 9},       {"ten", 10},       {"eleven", 11},
+      {"twelve", 12},   {"thirteen", 13},  {"fourteen", 14},  {"fifteen", 15},
+      {"sixteen", 16},  {"seventeen", 17}, {"eighteen", 18},  {"nineteen", 19},
+      {"twenty", 20},   {"thirty", 30},    {"forty", 40},     {"fifty", 50},
+      {"sixty", 60},    {"seventy", 70},   {"eighty", 80},    {"ninety", 90},
       {"hundred", 100},
   };
   return *table;
 }
 
-// Words a message may open with that carry no meaning.
-const std::set<std::string>& Openers() {
-  static const auto* words = new std::set<std::string>{
-      "robot", "hi", "hello", "hey", "ok", "okay", "please", "dear", "so", "well",
-      "listen", "good", "morning", "afternoon", "evening", "there", "buddy", "greetings",
-      "alright", "oh", "um", "uh", "thanks", "thank", "you", "finally", "lastly", "also",
-      "moreover", "besides", "additionally", "furthermore", "anyway", "and", "now", "then"};
-  return *words;
+std::string Lower(absl::string_view text) {
+  std::string out;
+  for (const CodePoint& c : Decode(text)) {
+    if (c.value == 0x2019 || c.value == 0x2018 || c.value == 0x60) {
+      out += '\'';
+    } else {
+      out.append(text.data() + c.begin, c.end - c.begin);
+    }
+  }
+  // Upper-case letters of other scripts stay as written: lookups of names
+  // compare them as bytes, which is enough for the closed-class words.
+  return absl::AsciiStrToLower(out);
 }
 
-void AddWord(const std::string& word, int begin, int end, std::vector<Token>* tokens) {
-  const std::string lower = Lower(word);
-  auto contraction = Contractions().find(lower);
-  if (contraction != Contractions().end()) {
-    size_t at = 0;
-    for (const std::string& part : contraction->second) {
-      Token token;
-      // Keep the capital of the first part ("You're" -> "You").
-      token.text = at == 0 && std::isupper(static_cast<unsigned char>(word[0]))
-                       ? std::string(1, static_cast<char>(std::toupper(part[0]))) + part.substr(1)
-                       : part;
-      token.lower = part;
-      token.begin = begin;
-      token.end = end;
-      tokens->push_back(token);
-      ++at;
-    }
-    return;
+class Tokenizer {
+ public:
+  explicit Tokenizer(absl::string_view text) : text_(text), points_(Decode(text)) {}
+
+  std::vector<Token> Run() {
+    Scan();
+    SplitGlued();
+    ExpandContractions();
+    JoinNumbers();
+    Rewrite();
+    return std::move(tokens_);
   }
-  // "6x8" is 6 by 8.
-  const size_t x = lower.find('x');
-  if (x != std::string::npos && x > 0 && x + 1 < lower.size() &&
-      std::isdigit(static_cast<unsigned char>(lower[x - 1])) &&
-      std::isdigit(static_cast<unsigned char>(lower[x + 1]))) {
-    AddWord(word.substr(0, x), begin, begin + static_cast<int>(x), tokens);
-    AddWord("x", begin + static_cast<int>(x), begin + static_cast<int>(x) + 1, tokens);
-    AddWord(word.substr(x + 1), begin + static_cast<int>(x) + 1, end, tokens);
-    return;
+
+ private:
+  void Push(Token token) {
+    token.line_start = at_line_start_;
+    at_line_start_ = false;
+    tokens_.push_back(std::move(token));
   }
-  // "30m", "5m2", "6m": a number with its unit glued on.
-  size_t digits = 0;
-  while (digits < lower.size() &&
-         (std::isdigit(static_cast<unsigned char>(lower[digits])) || lower[digits] == '.')) {
-    ++digits;
-  }
-  if (digits > 0 && digits < lower.size()) {
-    const std::string unit = lower.substr(digits);
-    if (unit == "m" || unit == "m2" || unit == "m\xC2\xB2" || unit == "sqm" || unit == "cm") {
-      AddWord(word.substr(0, digits), begin, begin + static_cast<int>(digits), tokens);
-      AddWord(unit == "m\xC2\xB2" ? "m2" : unit, begin + static_cast<int>(digits), end, tokens);
+
+  void PushPunct(Punct punct, int begin, int end, char side_hint = 0) {
+    Token token;
+    token.punct = punct;
+    token.text = std::string(text_.substr(begin, end - begin));
+    token.lower = token.text;
+    token.begin = begin;
+    token.end = end;
+    token.side_hint = side_hint;
+    if (punct == Punct::kNewline) {
+      // One newline token per run of line ends.
+      if (!tokens_.empty() && tokens_.back().punct == Punct::kNewline) {
+        tokens_.back().end = end;
+        at_line_start_ = true;
+        return;
+      }
+      Push(token);
+      at_line_start_ = true;
       return;
     }
+    Push(token);
   }
-  Token token;
-  token.text = word;
-  token.lower = lower;
-  token.begin = begin;
-  token.end = end;
-  double value = 0;
-  if (absl::SimpleAtod(lower, &value) && std::isdigit(static_cast<unsigned char>(lower[0]))) {
-    token.is_number = true;
-    token.value = value;
-  } else if (auto number = NumberWords().find(lower);
-             number != NumberWords().end()) {
-    token.is_number = true;
-    token.value = number->second;
-  }
-  tokens->push_back(token);
-}
 
-// "half a" -> 0.5, "one and a half" -> 1.5, "twenty five" -> 25.
-void JoinNumbers(std::vector<Token>* tokens) {
-  std::vector<Token> out;
-  for (size_t i = 0; i < tokens->size(); ++i) {
-    Token token = (*tokens)[i];
-    auto lower = [&](size_t k) { return k < tokens->size() ? (*tokens)[k].lower : std::string(); };
-    if (token.lower == "half" && (lower(i + 1) == "a" || lower(i + 1) == "an")) {
+  void PushWord(int begin, int end) {
+    Token token;
+    token.text = std::string(text_.substr(begin, end - begin));
+    token.lower = Lower(token.text);
+    token.begin = begin;
+    token.end = end;
+    token.capitalized = std::isupper(static_cast<unsigned char>(token.text[0])) != 0;
+    double value = 0;
+    std::string numeric = token.lower;
+    std::replace(numeric.begin(), numeric.end(), ',', '.');
+    if (std::isdigit(static_cast<unsigned char>(numeric[0])) && absl::SimpleAtod(numeric, &value)) {
       token.is_number = true;
-      token.value = 0.5;
-      token.end = (*tokens)[i + 1].end;
-      ++i;
-    } else if ((token.lower == "a" || token.lower == "an") && lower(i + 1) == "half") {
+      token.digits = true;
+      token.value = value;
+    } else if (auto it = NumberWords().find(token.lower); it != NumberWords().end()) {
       token.is_number = true;
-      token.value = 0.5;
-      token.end = (*tokens)[i + 1].end;
-      ++i;
-    } else if (token.is_number && lower(i + 1) == "and" && lower(i + 2) == "a" &&
-               lower(i + 3) == "half") {
-      token.value += 0.5;
-      token.end = (*tokens)[i + 3].end;
-      i += 3;
-    } else if (token.is_number && token.value >= 20 && token.value < 100 &&
-               static_cast<int>(token.value) % 10 == 0 && i + 1 < tokens->size() &&
-               (*tokens)[i + 1].is_number && (*tokens)[i + 1].value < 10 &&
-               !std::isdigit(static_cast<unsigned char>((*tokens)[i + 1].lower[0]))) {
-      token.value += (*tokens)[i + 1].value;
-      token.end = (*tokens)[i + 1].end;
-      ++i;
-    }
-    out.push_back(token);
-  }
-  *tokens = std::move(out);
-}
-
-// "Room C's also known as the print room", "the printer's in the lab",
-// "the lab's got a fridge": a name's "'s" is "is" (or "has" before "got")
-// when what follows cannot be the thing possessed. "John's office" stays.
-void ExpandIsAfterNames(std::vector<Token>* tokens) {
-  static const std::set<std::string> kAfterIs = {
-      "also",    "known",    "called",    "named",     "in",
-      "on",      "at",       "to",        "the",       "a",
-      "an",      "about",    "around",    "roughly",   "approximately",
-      "exactly", "located",  "situated",  "next",      "opposite",
-      "just",    "directly", "across",    "behind",    "beside",
-      "near",    "close",    "sometimes", "otherwise", "another",
-      "inside",  "referred", "over",      "under",     "quite",
-      "very",    "really",   "pretty",    "where",     "right",
-      "left",    "straight", "first",     "second",    "third",
-      "fourth",  "fifth",    "last",      "only",      "what",
-      "not",     "between",  "nearly",    "almost",    "more",
-      "less",    "usually",  "always",    "now",       "down",
-      "up",      "further",  "beyond",    "past",      "after",
-      "before",  "by",       "used",      "measuring", "aka"};
-  // "the second's room E", "the first door's room 204": always "is".
-  static const std::set<std::string> kOrdinals = {
-      "first's", "second's", "third's", "fourth's", "fifth's",
-      "last's",  "next's",   "door's",  "one's"};
-  std::vector<Token> out;
-  for (size_t i = 0; i < tokens->size(); ++i) {
-    const Token& token = (*tokens)[i];
-    const size_t n = token.lower.size();
-    const Token* next = i + 1 < tokens->size() ? &(*tokens)[i + 1] : nullptr;
-    const bool is_s = n > 2 && token.lower.compare(n - 2, 2, "'s") == 0 &&
-                      next != nullptr && !next->is_punctuation;
-    const bool got = is_s && next->lower == "got";
-    if (!is_s || !(got || next->is_number || kAfterIs.count(next->lower) > 0 ||
-                   kOrdinals.count(token.lower) > 0)) {
-      out.push_back(token);
-      continue;
-    }
-    Token stem = token, verb = token;
-    stem.text.resize(stem.text.size() - 2);
-    stem.lower.resize(n - 2);
-    stem.end = token.end - 2;
-    verb.text = verb.lower = got ? "has" : "is";
-    verb.begin = token.end - 2;
-    out.push_back(stem);
-    out.push_back(verb);
-    if (got) ++i;
-  }
-  *tokens = std::move(out);
-}
-
-// Words typed in a chat: "ur left" is "your left", "ur in the corridor"
-// and "u r" are "you are", "rm 204" is "room 204".
-// Misspelt frame words seen in chat: "startin from u", "the rigt side",
-// "in that ordr", "roughy 5 by 4".
-const std::map<std::string, std::string>& Typos() {
-  static const auto* typos = new std::map<std::string, std::string>{
-      {"startin", "starting"}, {"countin", "counting"}, {"goin", "going"},
-      {"lookin", "looking"},   {"comin", "coming"},     {"walkin", "walking"},
-      {"rigt", "right"},       {"rihgt", "right"},      {"rigth", "right"},
-      {"rght", "right"},       {"lft", "left"},         {"letf", "left"},
-      {"ordr", "order"},       {"oder", "order"},       {"roughy", "roughly"},
-      {"rougly", "roughly"},   {"aprox", "approximately"}, {"approx", "approximately"},
-      {"abt", "about"},        {"apprx", "approximately"}, {"frm", "from"},
-      {"frist", "first"},      {"secnd", "second"},     {"thrid", "third"},
-      {"evryone", "everyone"}, {"evreyone", "everyone"}, {"calld", "called"},
-      {"knwon", "known"},      {"als", "also"},         {"nxt", "next"},
-      {"thn", "then"},         {"wiht", "with"}};
-  return *typos;
-}
-
-void NormalizeChat(std::vector<Token>* tokens) {
-  std::vector<Token> out;
-  for (size_t i = 0; i < tokens->size(); ++i) {
-    Token token = (*tokens)[i];
-    const std::string next = i + 1 < tokens->size() ? (*tokens)[i + 1].lower : "";
-    auto replace = [&](const std::string& word) {
-      token.lower = word;
-      token.text = word;
-    };
-    if (token.lower == "ur") {
-      static const std::set<std::string> kState = {"in", "at", "on", "standing", "now",
-                                                   "facing", "currently", "here", "inside",
-                                                   "located", "parked"};
-      if (kState.count(next)) {
-        replace("you");
-        out.push_back(token);
-        replace("are");
-      } else {
-        replace("your");
-      }
-    } else if (token.text == "u" && !(!out.empty() && (out.back().lower == "room" ||
-                                                        out.back().lower == "lab" ||
-                                                        out.back().lower == "office" ||
-                                                        out.back().lower == "wing"))) {
-      // "u r in the corridor"; "room U" keeps its letter.
-      replace("you");
-    } else if (token.lower == "r" && !out.empty() && out.back().lower == "you") {
-      replace("are");
-    } else if (const auto typo = Typos().find(token.lower); typo != Typos().end()) {
-      // Frame words typed in a hurry; names are left as they are.
-      replace(typo->second);
-    } else if (token.lower == "over" && out.size() >= 2 &&
-               (out[out.size() - 2].lower == "next" || out[out.size() - 2].lower == "the") &&
-               (out.back().lower == "one" || out.back().lower == "door")) {
-      // "the next one over is ...": the next one.
-      continue;
-    } else if (token.lower == "rm" && i + 1 < tokens->size() &&
-               ((*tokens)[i + 1].is_number || (*tokens)[i + 1].lower.size() == 1 ||
-                std::isdigit(static_cast<unsigned char>((*tokens)[i + 1].lower.back())))) {
-      replace("room");
-    }
-    out.push_back(token);
-  }
-  *tokens = std::move(out);
-}
-
-// Hedges say how sure the speaker is, not where a room is: "On the right I
-// think the first door is room 204", "room E, I believe", "if I remember
-// well". They are dropped, with a comma left dangling before them.
-void DropHedges(std::vector<Token>* tokens) {
-  static const auto* kHedges = new std::vector<std::vector<std::string>>{
-      {"if", "i", "remember", "well"}, {"if", "i", "remember", "correctly"},
-      {"if", "i", "remember", "right"}, {"if", "i", "recall", "correctly"},
-      {"if", "i", "remember"}, {"if", "i", "recall"}, {"if", "i", "am", "not", "mistaken"},
-      {"as", "far", "as", "i", "know"}, {"as", "far", "as", "i", "remember"},
-      {"i", "am", "fairly", "sure", "that"}, {"i", "am", "pretty", "sure", "that"},
-      {"i", "am", "quite", "sure", "that"}, {"i", "am", "fairly", "sure"},
-      {"i", "am", "pretty", "sure"}, {"i", "am", "quite", "sure"}, {"i", "am", "sure", "that"},
-      {"i", "am", "sure"}, {"i", "am", "not", "sure", "but"}, {"i", "think", "that"},
-      {"i", "think"}, {"i", "believe", "that"}, {"i", "believe"}, {"i", "guess"},
-      {"i", "suppose"}, {"i", "reckon"}, {"i", "would", "say"}, {"i", "only", "remember"},
-      {"i", "remember"}, {"maybe"}, {"probably"}, {"perhaps"}, {"possibly"}, {"lol"},
-      {"by", "the", "way"}};
-  std::vector<Token> out;
-  for (size_t i = 0; i < tokens->size();) {
-    size_t matched = 0;
-    for (const std::vector<std::string>& hedge : *kHedges) {
-      if (i + hedge.size() > tokens->size()) continue;
-      bool all = true;
-      for (size_t k = 0; k < hedge.size() && all; ++k) all = (*tokens)[i + k].lower == hedge[k];
-      if (all) {
-        matched = hedge.size();
-        break;
+      token.value = it->second;
+    } else if (auto dash = token.lower.find('-'); dash != std::string::npos) {
+      // "twenty-five"
+      auto tens = NumberWords().find(token.lower.substr(0, dash));
+      auto ones = NumberWords().find(token.lower.substr(dash + 1));
+      if (tens != NumberWords().end() && ones != NumberWords().end() && tens->second >= 20 &&
+          ones->second < 10) {
+        token.is_number = true;
+        token.value = tens->second + ones->second;
       }
     }
-    if (matched == 0) {
-      out.push_back((*tokens)[i++]);
-      continue;
-    }
-    // "I only remember room C": the "only" stays.
-    const bool only = matched > 1 && (*tokens)[i + 1].lower == "only";
-    i += matched;
-    if (only) {
-      Token token = (*tokens)[i - 2];
-      out.push_back(token);
-    }
-    // A comma that set the hedge off goes with it.
-    if (i < tokens->size() && (*tokens)[i].text == ",") {
-      ++i;
-    } else if (!out.empty() && out.back().text == "," &&
-               (i >= tokens->size() || (*tokens)[i].is_punctuation)) {
-      out.pop_back();
-    }
+    Push(token);
   }
-  *tokens = std::move(out);
-}
 
-void DropOpeners(std::vector<Token>* tokens) {
-  size_t skip = 0;
-  // "you" opens "you are..."; it is only noise in "thank you".
-  while (skip < tokens->size()) {
-    const Token& token = (*tokens)[skip];
-    if (token.is_punctuation) {
-      ++skip;
-      continue;
-    }
-    if (!Openers().count(token.lower)) break;
-    if (token.lower == "you" && !(skip > 0 && (*tokens)[skip - 1].lower == "thank")) break;
-    // "Robot is in the corridor": the subject, not a greeting.
-    if (token.lower == "robot" && skip + 1 < tokens->size() &&
-        ((*tokens)[skip + 1].lower == "is" || (*tokens)[skip + 1].lower == "has")) {
-      break;
-    }
-    if (token.lower == "there" && skip + 1 < tokens->size()) {
-      static const std::set<std::string> kVerbs = {"is", "are", "should", "will", "must",
-                                                   "may", "might", "could", "was", "were"};
-      if (kVerbs.count((*tokens)[skip + 1].lower)) break;
-    }
-    // "now" and "then" open a sentence as fillers only before a comma.
-    if ((token.lower == "now" || token.lower == "then") &&
-        !(skip + 1 < tokens->size() && (*tokens)[skip + 1].is_punctuation)) {
-      break;
-    }
-    if (token.lower == "good" && !(skip + 1 < tokens->size() &&
-                                   ((*tokens)[skip + 1].lower == "morning" ||
-                                    (*tokens)[skip + 1].lower == "afternoon" ||
-                                    (*tokens)[skip + 1].lower == "evening"))) {
-      break;
-    }
-    ++skip;
-  }
-  tokens->erase(tokens->begin(), tokens->begin() + skip);
-  // "please" anywhere is politeness.
-  std::vector<Token> kept;
-  for (Token& token : *tokens) {
-    if (token.lower != "please") kept.push_back(std::move(token));
-  }
-  *tokens = std::move(kept);
-}
+  uint32_t At(size_t i) const { return i < points_.size() ? points_[i].value : 0; }
 
-bool IsAbbreviation(absl::string_view text, size_t dot) {
-  size_t start = dot;
-  while (start > 0 && std::isalpha(static_cast<unsigned char>(text[start - 1]))) --start;
-  const std::string word = absl::AsciiStrToLower(text.substr(start, dot - start));
-  static const std::set<std::string> kWords = {"dr", "mr", "mrs", "ms", "prof", "st", "no", "nr", "approx", "ca", "incl", "e.g", "i.e"};
-  return kWords.count(word) > 0 && dot + 1 < text.size() && text[dot + 1] == ' ';
-}
-
-// The next word after `from` (lower case), skipping spaces.
-std::string NextWord(absl::string_view text, size_t from) {
-  while (from < text.size() && (text[from] == ' ' || text[from] == '\t')) ++from;
-  size_t end = from;
-  while (end < text.size() && std::isalpha(static_cast<unsigned char>(text[end]))) ++end;
-  return absl::AsciiStrToLower(text.substr(from, end - from));
-}
-
-// A list marker ("1." or "2)") or a bullet ("-", "*") starts the line
-// after `from`.
-bool ListItemFollows(absl::string_view text, size_t from) {
-  while (from < text.size() && (text[from] == ' ' || text[from] == '\t' || text[from] == '\r')) {
-    ++from;
-  }
-  if (from >= text.size()) return false;
-  // "- Right: room B" opens a list of its own.
-  const size_t line_end = text.find('\n', from);
-  if (text.substr(from, line_end == absl::string_view::npos ? absl::string_view::npos
-                                                            : line_end - from)
-          .find(':') != absl::string_view::npos) {
-    return false;
-  }
-  if (text[from] == '-' || text[from] == '*') return true;
-  if (absl::StartsWith(text.substr(from), "\xE2\x80\xA2")) return true;  // a bullet
-  size_t digits = from;
-  while (digits < text.size() && std::isdigit(static_cast<unsigned char>(text[digits]))) ++digits;
-  if (digits == from || digits - from > 2 || digits >= text.size()) return false;
-  // "1. ...", "2) ...", and "1 - server closet" under a "LEFT" line.
-  return text[digits] == '.' || text[digits] == ')' ||
-         (text.substr(digits, 3) == " - " && digits + 3 < text.size() &&
-          std::isalpha(static_cast<unsigned char>(text[digits + 3])));
-}
-
-// After a ';' in "Left: the kitchen; the lab; lab 3": a bare name (no
-// colon, verb or unit before the next ';' or '.') is one more item.
-bool ListItemAfterSemicolon(absl::string_view text, size_t from) {
-  static const std::set<std::string> kNotAName = {
-      "is", "are", "aka", "has", "have", "known", "called", "on", "in", "at", "to", "there",
-      "x", "by", "left", "right", "behind", "ahead", "straight", "opposite", "your", "you",
-      "front", "of", "we", "with", "measures", "contains", "m", "meters", "metres", "meter",
-      "metre", "square", "sqm", "m2"};
-  size_t end = from;
-  while (end < text.size() && text[end] != ';' && text[end] != '.' && text[end] != '\n') {
-    if (text[end] == ':') return false;
-    ++end;
-  }
-  int words = 0;
-  for (size_t at = from; at < end;) {
-    const std::string word = NextWord(text, at);
-    if (word.empty()) {
-      ++at;
-      continue;
-    }
-    if (kNotAName.count(word)) return false;
-    ++words;
-    at = text.find_first_not_of(" \t", at);
-    at += word.size();
-  }
-  return words > 0 && words <= 5;
-}
-
-Token Punctuation(char c, size_t at) {
-  Token token;
-  token.text = token.lower = std::string(1, c);
-  token.begin = static_cast<int>(at);
-  token.end = static_cast<int>(at + 1);
-  token.is_punctuation = true;
-  return token;
-}
-
-}  // namespace
-
-std::vector<Sentence> Tokenize(absl::string_view text) {
-  std::vector<Sentence> sentences;
-  Sentence current;
-  current.begin = 0;
-  // Numbered lists: the number the next item marker ("1.", "2)") must have.
-  int next_marker = 1;
-  auto has_colon = [&] {
-    for (const Token& token : current.tokens) {
-      if (token.text == ":") return true;
-    }
-    return false;
-  };
-  auto finish = [&](int end, bool question) {
-    current.end = end;
-    current.question = question;
-    NormalizeChat(&current.tokens);
-    DropHedges(&current.tokens);
-    ExpandIsAfterNames(&current.tokens);
-    JoinNumbers(&current.tokens);
-    DropOpeners(&current.tokens);
-    if (!current.tokens.empty()) sentences.push_back(std::move(current));
-    current = Sentence();
-    current.begin = end;
-  };
-  size_t i = 0;
-  while (i < text.size()) {
-    const unsigned char c = static_cast<unsigned char>(text[i]);
-    // "#1 room 204, #2 office 14": a number mark, not a word.
-    if (c == '#' && i + 1 < text.size() && std::isdigit(static_cast<unsigned char>(text[i + 1]))) {
-      ++i;
-      while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) ++i;
-      continue;
-    }
-    // "a.k.a." is one word, not three sentences.
-    if ((c == 'a' || c == 'A') && (i == 0 || !IsWordByte(static_cast<unsigned char>(text[i - 1]))) &&
-        absl::AsciiStrToLower(text.substr(i, 5)) == "a.k.a") {
-      AddWord("aka", static_cast<int>(i), static_cast<int>(i + 5), &current.tokens);
-      i += 5;
-      if (i < text.size() && text[i] == '.') ++i;
-      continue;
-    }
-    // Dashes between spaces: "Left - room A", "laptop -> table" are labels
-    // (a colon); "the kitchen — the big one — is" an aside (a comma).
-    {
-      // A bullet ("- the kitchen") starts a line and has no word before it.
-      const bool space_before = i > 0 && text[i - 1] == ' ' && !current.tokens.empty() &&
-                                !current.tokens.back().is_punctuation;
-      size_t dash = 0;
-      if (text.substr(i, 2) == "->") dash = 2;
-      else if (c == '-') dash = 1;
-      else if (text.substr(i, 3) == "\xE2\x80\x93" || text.substr(i, 3) == "\xE2\x80\x94") dash = 3;
-      // "1 - server closet" on a line of its own: an item marker, dropped.
-      if (dash == 1 && space_before && current.tokens.back().is_number &&
-          (current.tokens.back().begin == 0 ||
-           text[current.tokens.back().begin - 1] == '\n') &&
-          i + 1 < text.size() && text[i + 1] == ' ') {
-        current.tokens.pop_back();
-        i += dash;
-        continue;
-      }
-      if (dash > 0 && space_before && (i + dash >= text.size() || text[i + dash] == ' ')) {
-        current.tokens.push_back(Punctuation(dash == 3 ? ',' : ':', i));
-        if (dash != 3) next_marker = 1;
-        i += dash;
-        continue;
-      }
-    }
-    if (IsWordByte(c) || (c == '.' && i > 0 && i + 1 < text.size() &&
-                          std::isdigit(static_cast<unsigned char>(text[i - 1])) &&
-                          std::isdigit(static_cast<unsigned char>(text[i + 1])))) {
-      size_t end = i;
-      while (end < text.size()) {
-        const unsigned char d = static_cast<unsigned char>(text[end]);
-        const bool decimal = d == '.' && end > i && end + 1 < text.size() &&
-                             std::isdigit(static_cast<unsigned char>(text[end - 1])) &&
-                             std::isdigit(static_cast<unsigned char>(text[end + 1]));
-        if (!IsWordByte(d) && !decimal) break;
-        ++end;
-      }
-      std::string word(text.substr(i, end - i));
-      // Quotes and hyphens at a word's edges are not part of it.
-      size_t lead = 0;
-      while (lead < word.size() && (word[lead] == '\'' || word[lead] == '-')) ++lead;
-      size_t trail = word.size();
-      while (trail > lead && (word[trail - 1] == '\'' || word[trail - 1] == '-')) --trail;
-      // A possessive plural keeps its apostrophe ("the nurses' station");
-      // a quote closing a quoted word does not.
-      if (lead == 0 && trail + 1 == word.size() && word[trail] == '\'' && trail >= 2 &&
-          (word[trail - 1] == 's' || word[trail - 1] == 'S') && end + 1 < text.size() &&
-          text[end] == ' ' && std::isalpha(static_cast<unsigned char>(text[end + 1]))) {
-        ++trail;
-      }
-      if (trail > lead) {
-        AddWord(word.substr(lead, trail - lead), static_cast<int>(i + lead),
-                static_cast<int>(i + trail), &current.tokens);
-      }
-      i = end;
-      continue;
-    }
-    // "1. the kitchen 2. the lab" or "1) ... 2) ...": an item marker is a
-    // comma between items, not the end of a sentence. The first item needs
-    // the start of the message, of a line or a colon before it.
-    // A number alone at the start of a line ("2) Left side ...") marks an
-    // item whatever came before it.
-    const bool line_start = !current.tokens.empty() && current.tokens.back().is_number &&
-                            (current.tokens.back().begin == 0 ||
-                             text[current.tokens.back().begin - 1] == '\n');
-    if (line_start && c == ')' && current.tokens.back().end == static_cast<int>(i) &&
-        current.tokens.back().value >= 1 && current.tokens.back().value <= 1000) {
-      next_marker = static_cast<int>(current.tokens.back().value);
-    }
-    if ((c == '.' || c == ')') && !current.tokens.empty() && current.tokens.back().is_number &&
-        current.tokens.back().value == next_marker &&
-        current.tokens.back().end == static_cast<int>(i) &&
-        (i + 1 >= text.size() || text[i + 1] == ' ' || text[i + 1] == '\n')) {
-      const int number_begin = current.tokens.back().begin;  // the token goes below
-      // Before the marker: the start, a colon, or a line break after one.
-      const size_t n = current.tokens.size();
-      const bool first_item =
-          n == 1 || current.tokens[n - 2].text == ":" ||
-          (n >= 3 && current.tokens[n - 2].text == "," && current.tokens[n - 3].text == ":");
-      if (next_marker > 1 || first_item) {
-        current.tokens.pop_back();
-        if (!current.tokens.empty() && !current.tokens.back().is_punctuation) {
-          current.tokens.push_back(Punctuation(',', number_begin));
-        }
-        ++next_marker;
+  void Scan() {
+    size_t i = 0;
+    while (i < points_.size()) {
+      const uint32_t c = points_[i].value;
+      const int begin = points_[i].begin;
+      if (c == '\n') {
+        PushPunct(Punct::kNewline, begin, points_[i].end);
         ++i;
         continue;
       }
-    }
-    if (c == ',' || c == ':') {
-      current.tokens.push_back(Punctuation(static_cast<char>(c), i));
-      // A colon may open a new numbered list.
-      if (c == ':') next_marker = 1;
-    } else if (c == '=') {
-      // "Room A = John's office".
-      AddWord("aka", static_cast<int>(i), static_cast<int>(i + 1), &current.tokens);
-    } else if (c == '(' || c == ')') {
-      // "room A (John's office)": read by the list rules.
-      current.tokens.push_back(Punctuation(static_cast<char>(c), i));
-    } else if (c == ';' && has_colon() && ListItemAfterSemicolon(text, i + 1)) {
-      // "Left: the kitchen; the lab; the gym".
-      current.tokens.push_back(Punctuation(',', i));
-    } else if (c == '\n' && ListItemFollows(text, i + 1)) {
-      // One item per line.
-      current.tokens.push_back(Punctuation(',', i));
-    } else if (c == '.' && IsAbbreviation(text, i)) {
-      // "Dr. Smith": the dot is part of the title, and of its name.
-      static const std::set<std::string> kTitles = {"dr", "mr", "mrs", "ms", "prof", "st"};
-      if (!current.tokens.empty() && current.tokens.back().end == static_cast<int>(i) &&
-          kTitles.count(current.tokens.back().lower)) {
-        current.tokens.back().text += '.';
-        current.tokens.back().end += 1;
+      if (IsSpace(c)) {
+        ++i;
+        continue;
       }
-    } else if (c == '.' || c == '!' || c == '?' || c == ';' || c == '\n' || c == '|') {
-      finish(static_cast<int>(i + 1), c == '?');
+      if (IsWordChar(c)) {
+        i = ScanWord(i);
+        continue;
+      }
+      const int end = points_[i].end;
+      if (char side = ArrowSide(c)) {
+        PushPunct(Punct::kArrow, begin, end, side);
+        ++i;
+        continue;
+      }
+      if ((c == '-' || c == '=') && At(i + 1) == '>') {
+        // -> => --> ==>
+        PushPunct(Punct::kArrow, begin, points_[i + 1].end, c == '-' ? 'r' : 0);
+        i += 2;
+        continue;
+      }
+      if (c == '-' && At(i + 1) == '-' && At(i + 2) == '>') {
+        PushPunct(Punct::kArrow, begin, points_[i + 2].end, 'r');
+        i += 3;
+        continue;
+      }
+      if (c == '<' && (At(i + 1) == '-' || At(i + 1) == '=')) {
+        size_t k = i + 1;
+        while (At(k) == '-' || At(k) == '=') ++k;
+        PushPunct(Punct::kArrow, begin, points_[k - 1].end, 'l');
+        i = k;
+        continue;
+      }
+      if (IsBulletSymbol(c) || ((c == '-' || c == '*' || c == '+') && at_line_start_ &&
+                                IsSpace(At(i + 1)))) {
+        PushPunct(Punct::kBullet, begin, end);
+        ++i;
+        continue;
+      }
+      if (c == '-' || IsDashSymbol(c)) {
+        size_t k = i;
+        while (At(k) == '-' || IsDashSymbol(At(k))) ++k;
+        PushPunct(Punct::kDash, begin, points_[k - 1].end);
+        i = k;
+        continue;
+      }
+      if (IsApostrophe(c) || IsQuoteSymbol(c)) {
+        PushPunct(Punct::kQuote, begin, end);
+        ++i;
+        continue;
+      }
+      switch (c) {
+        case ',': PushPunct(Punct::kComma, begin, end); break;
+        case ':': PushPunct(Punct::kColon, begin, end); break;
+        case ';': PushPunct(Punct::kSemicolon, begin, end); break;
+        case '.': case '!': case 0x2026: {
+          size_t k = i;
+          while (At(k) == '.' || At(k) == '!' || At(k) == 0x2026) ++k;
+          PushPunct(Punct::kPeriod, begin, points_[k - 1].end);
+          i = k;
+          continue;
+        }
+        case '?': {
+          size_t k = i;
+          while (At(k) == '?' || At(k) == '!') ++k;
+          PushPunct(Punct::kQuestion, begin, points_[k - 1].end);
+          i = k;
+          continue;
+        }
+        case '(': case '[': case '{': PushPunct(Punct::kOpen, begin, end); break;
+        case ')': case ']': case '}': PushPunct(Punct::kClose, begin, end); break;
+        case '=': PushPunct(Punct::kEquals, begin, end); break;
+        case '/': case '\\': PushPunct(Punct::kSlash, begin, end); break;
+        case '|': PushPunct(Punct::kPipe, begin, end); break;
+        case '#': PushPunct(Punct::kHash, begin, end); break;
+        case '~': case '&': case '+': case '@': case 0xD7: {
+          // Words of their own: "~5 m", "R & D", "5 × 4", "pen @ desk".
+          Token token;
+          token.text = c == 0xD7 ? "x" : c == '@' ? "at" : std::string(1, static_cast<char>(c));
+          token.lower = token.text;
+          token.begin = begin;
+          token.end = end;
+          Push(token);
+          break;
+        }
+        case '*':
+          if (!tokens_.empty() && tokens_.back().is_number) {
+            Token token;
+            token.text = token.lower = "x";
+            token.begin = begin;
+            token.end = end;
+            Push(token);
+          }
+          break;
+        default:
+          if (c < 0x80 && std::ispunct(static_cast<int>(c))) {
+            PushPunct(Punct::kOther, begin, end);
+          }
+          // Emoji, marks and other symbols carry nothing.
+          break;
+      }
+      ++i;
     }
-    ++i;
   }
-  finish(static_cast<int>(text.size()), false);
-  return sentences;
-}
+
+  // A word: letters and digits, with inner apostrophes, hyphens, dots of
+  // codes and abbreviations, and "&" between letters ("R&D").
+  size_t ScanWord(size_t i) {
+    const size_t start = i;
+    while (i < points_.size()) {
+      const uint32_t c = points_[i].value;
+      if (IsWordChar(c)) {
+        ++i;
+        continue;
+      }
+      const uint32_t next = At(i + 1);
+      const uint32_t prev = i > start ? At(i - 1) : 0;
+      if (IsApostrophe(c) && IsWordChar(next) && c != 0x60) {
+        ++i;
+        continue;
+      }
+      // "nurses'": a plural's apostrophe stays with the word.
+      if (IsApostrophe(c) && prev == 's' && !IsWordChar(next) && i - start >= 3) {
+        ++i;
+        break;
+      }
+      if ((c == '-' || c == 0x2011) && IsWordChar(next) && IsWordChar(prev)) {
+        ++i;
+        continue;
+      }
+      if ((c == '.' || c == ',') && IsDigit(prev) && IsDigit(next)) {
+        ++i;
+        continue;
+      }
+      // "a.k.a.", "e.g.", "B.12": a dot between single letters or a letter
+      // and a digit.
+      if (c == '.' && IsWordChar(next) && IsWordChar(prev) && !IsSpace(next)) {
+        size_t word_start = i;
+        while (word_start > start && IsWordChar(At(word_start - 1))) --word_start;
+        size_t word_end = i + 1;
+        while (IsWordChar(At(word_end))) ++word_end;
+        if (i - word_start <= 1 || word_end - i - 1 <= 1 || IsDigit(next)) {
+          ++i;
+          continue;
+        }
+      }
+      if (c == '&' && IsAsciiAlnum(prev) && IsAsciiAlnum(next) &&
+          std::isupper(static_cast<int>(prev)) && std::isupper(static_cast<int>(next))) {
+        ++i;
+        continue;
+      }
+      if (c == 0xB2 || c == 0xB3) {  // m² m³
+        ++i;
+        continue;
+      }
+      break;
+    }
+    int begin = points_[start].begin;
+    int end = points_[i - 1].end;
+    std::string lower = Lower(text_.substr(begin, end - begin));
+    // An abbreviation keeps its dot ("Dr.", "approx.", "No. 3").
+    if (At(i) == '.' && (Abbreviations().count(lower) || absl::StrContains(lower, '.'))) {
+      const bool number_word = lower == "no" || lower == "nr" || lower == "num";
+      size_t k = i + 1;
+      while (IsSpace(At(k))) ++k;
+      if (!number_word || IsDigit(At(k))) {
+        end = points_[i].end;
+        ++i;
+      }
+    }
+    // Underscores split keys: "left_side" -> left side.
+    std::string word(text_.substr(begin, end - begin));
+    size_t piece = 0;
+    for (size_t at = 0; at <= word.size(); ++at) {
+      if (at == word.size() || word[at] == '_') {
+        if (at > piece) PushWord(begin + static_cast<int>(piece), begin + static_cast<int>(at));
+        piece = at + 1;
+      }
+    }
+    if (i < points_.size() && points_[i].value == '_') ++i;
+    return i;
+  }
+
+  // "5x4", "5x4m", "5mx4m", "4m", "20m2", "12ft": numbers and their units
+  // as words of their own.
+  void SplitGlued() {
+    std::vector<Token> out;
+    for (Token& token : tokens_) {
+      if (token.punct != Punct::kNone || token.lower.empty() ||
+          !std::isdigit(static_cast<unsigned char>(token.lower[0]))) {
+        out.push_back(std::move(token));
+        continue;
+      }
+      std::vector<std::pair<size_t, size_t>> pieces;  // [begin, end) in lower
+      const std::string& w = token.lower;
+      size_t at = 0;
+      bool ok = true;
+      while (at < w.size() && ok) {
+        size_t k = at;
+        if (std::isdigit(static_cast<unsigned char>(w[k]))) {
+          while (k < w.size() && (std::isdigit(static_cast<unsigned char>(w[k])) || w[k] == '.' ||
+                                  w[k] == ',')) {
+            ++k;
+          }
+        } else {
+          while (k < w.size() && !std::isdigit(static_cast<unsigned char>(w[k]))) ++k;
+          const std::string unit = w.substr(at, k - at);
+          static const std::set<std::string> kUnits = {
+              "x", "m", "m2", "m\xC2\xB2", "cm", "mm", "ft", "sqm", "mx", "meters", "metres",
+              "meter", "metre", "sqft", "mtrs", "m2x"};
+          // "m2" is a unit only after a number.
+          if (!kUnits.count(unit) && !(unit == "m" && k < w.size())) ok = false;
+        }
+        pieces.emplace_back(at, k);
+        at = k;
+      }
+      // Letters followed by digits again ("2m2" is 2 m2): fine. A code such
+      // as "3d", "12b" or "1st" is not split.
+      if (!ok || pieces.size() == 1) {
+        out.push_back(std::move(token));
+        continue;
+      }
+      for (auto [b, e] : pieces) {
+        std::string part = w.substr(b, e - b);
+        std::vector<std::string> words;
+        if (part == "mx") words = {"m", "x"};
+        else if (part == "m2x") words = {"m2", "x"};
+        else if (part == "m\xC2\xB2") words = {"m2"};
+        else words = {part};
+        for (const std::string& word : words) {
+          Token piece;
+          piece.text = word;
+          piece.lower = word;
+          piece.begin = token.begin + static_cast<int>(b);
+          piece.end = token.begin + static_cast<int>(e);
+          piece.line_start = token.line_start && b == 0;
+          double value = 0;
+          std::string numeric = word;
+          std::replace(numeric.begin(), numeric.end(), ',', '.');
+          if (std::isdigit(static_cast<unsigned char>(word[0])) &&
+              absl::SimpleAtod(numeric, &value)) {
+            piece.is_number = true;
+            piece.digits = true;
+            piece.value = value;
+            piece.text = std::string(text_.substr(piece.begin, piece.end - piece.begin));
+          }
+          out.push_back(piece);
+        }
+      }
+    }
+    tokens_ = std::move(out);
+  }
+
+  void ExpandContractions() {
+    std::vector<Token> out;
+    for (Token& token : tokens_) {
+      if (token.punct != Punct::kNone) {
+        out.push_back(std::move(token));
+        continue;
+      }
+      auto it = Contractions().find(token.lower);
+      if (it != Contractions().end()) {
+        for (size_t k = 0; k < it->second.size(); ++k) {
+          Token part = token;
+          part.lower = it->second[k];
+          part.text = k == 0 && token.capitalized
+                          ? std::string(1, static_cast<char>(std::toupper(part.lower[0]))) +
+                                part.lower.substr(1)
+                          : part.lower;
+          part.line_start = token.line_start && k == 0;
+          out.push_back(part);
+        }
+        continue;
+      }
+      // "John's" -> "John" "'s"; the chunker decides whether it is a
+      // possessive or "is".
+      if (absl::EndsWith(token.lower, "'s") && token.lower.size() > 2) {
+        Token stem = token;
+        const size_t cut = token.text.size() - 2 -
+                           (absl::EndsWith(token.text, "\xE2\x80\x99s") ? 2 : 0);
+        stem.text = token.text.substr(0, cut);
+        stem.lower = token.lower.substr(0, token.lower.size() - 2);
+        stem.end = token.begin + static_cast<int>(cut);
+        Token s = token;
+        s.text = s.lower = "'s";
+        s.begin = stem.end;
+        s.capitalized = false;
+        s.line_start = false;
+        out.push_back(stem);
+        out.push_back(s);
+        continue;
+      }
+      // Other "'ll", "'re", "'ve", "'d" after a word.
+      static const std::vector<std::pair<std::string, std::string>> kSuffixes = {
+          {"'ll", "will"}, {"'re", "are"}, {"'ve", "have"}, {"'d", "would"}, {"n't", "not"}};
+      bool split = false;
+      for (const auto& [suffix, word] : kSuffixes) {
+        if (absl::EndsWith(token.lower, suffix) && token.lower.size() > suffix.size() + 1) {
+          Token stem = token;
+          stem.lower = token.lower.substr(0, token.lower.size() - suffix.size());
+          stem.text = token.text.substr(0, token.text.size() - suffix.size());
+          Token rest = token;
+          rest.text = rest.lower = word;
+          rest.capitalized = false;
+          rest.line_start = false;
+          out.push_back(stem);
+          out.push_back(rest);
+          split = true;
+          break;
+        }
+      }
+      if (!split) out.push_back(std::move(token));
+    }
+    tokens_ = std::move(out);
+  }
+
+  // "half a" -> 0.5, "one and a half" -> 1.5, "twenty five" -> 25, "four
+  // point five" -> 4.5.
+  void JoinNumbers() {
+    std::vector<Token> out;
+    auto lower = [&](size_t k) { return k < tokens_.size() ? tokens_[k].lower : std::string(); };
+    for (size_t i = 0; i < tokens_.size(); ++i) {
+      Token token = tokens_[i];
+      if (token.lower == "half" && (lower(i + 1) == "a" || lower(i + 1) == "an")) {
+        token.is_number = true;
+        token.value = 0.5;
+        token.end = tokens_[i + 1].end;
+        ++i;
+      } else if ((token.lower == "a" || token.lower == "an") && lower(i + 1) == "half") {
+        token.is_number = true;
+        token.value = 0.5;
+        token.end = tokens_[i + 1].end;
+        ++i;
+      } else if (token.is_number && lower(i + 1) == "and" && lower(i + 2) == "a" &&
+                 lower(i + 3) == "half") {
+        token.value += 0.5;
+        token.end = tokens_[i + 3].end;
+        i += 3;
+      } else if (token.is_number && !token.digits && lower(i + 1) == "point" &&
+                 i + 2 < tokens_.size() && tokens_[i + 2].is_number && tokens_[i + 2].value < 10) {
+        token.value += tokens_[i + 2].value / 10;
+        token.end = tokens_[i + 2].end;
+        i += 2;
+      } else if (token.is_number && !token.digits && token.value >= 20 && token.value < 100 &&
+                 static_cast<int>(token.value) % 10 == 0 && i + 1 < tokens_.size() &&
+                 tokens_[i + 1].is_number && !tokens_[i + 1].digits &&
+                 tokens_[i + 1].value < 10 && tokens_[i + 1].value > 0) {
+        token.value += tokens_[i + 1].value;
+        token.end = tokens_[i + 1].end;
+        ++i;
+      }
+      if (token.end != tokens_[i].end || token.begin != tokens_[i].begin) {
+        token.text = std::string(text_.substr(token.begin, token.end - token.begin));
+      }
+      out.push_back(token);
+    }
+    tokens_ = std::move(out);
+  }
+
+  // Chat spellings and typos of closed-class words, from the lexicon.
+  void Rewrite() {
+    const Lexicon& lexicon = Lexicon::Get();
+    static const std::set<std::string> kCodeHeads = {
+        "room", "lab", "office", "block", "wing", "building", "section", "zone", "area",
+        "level", "floor", "unit", "suite", "ward", "bay", "studio", "class", "door", "cell",
+        "the", "a", "an", "letter", "sector", "hall", "bldg", "box", "dock", "pod", "gate"};
+    std::vector<Token> out;
+    std::vector<absl::string_view> words;
+    for (const Token& token : tokens_) words.push_back(token.lower);
+    for (size_t i = 0; i < tokens_.size(); ++i) {
+      const Token& token = tokens_[i];
+      if (token.punct != Punct::kNone || token.digits) {
+        out.push_back(token);
+        continue;
+      }
+      // A capitalised word inside a line is a name's: no rewrite, no typo.
+      const bool name_like = token.capitalized && !token.line_start && !out.empty() &&
+                             out.back().punct == Punct::kNone && !out.back().is_number;
+      Lexicon::Match match = lexicon.Longest(words, i);
+      const LexiconEntry* rewrite = nullptr;
+      if (match.entries != nullptr && !name_like) {
+        for (const LexiconEntry& entry : *match.entries) {
+          if (entry.word_class == WordClass::kRewrite) rewrite = &entry;
+        }
+      }
+      // A single letter ("u", "r", "n") is a word only in lower case and
+      // not after a word that takes letter codes ("room u").
+      if (rewrite != nullptr && match.length == 1 && token.lower.size() <= 2 &&
+          (token.capitalized || (!out.empty() && kCodeHeads.count(out.back().lower)))) {
+        rewrite = nullptr;
+      }
+      if (rewrite != nullptr) {
+        const int end = tokens_[i + match.length - 1].end;
+        std::vector<std::string> parts =
+            absl::StrSplit(rewrite->value, ' ', absl::SkipEmpty());
+        for (size_t k = 0; k < parts.size(); ++k) {
+          Token part = token;
+          part.lower = part.text = parts[k];
+          part.end = end;
+          part.rewritten = true;
+          part.is_number = false;
+          part.line_start = token.line_start && k == 0;
+          out.push_back(part);
+        }
+        i += match.length - 1;
+        continue;
+      }
+      Token copy = token;
+      if (!name_like && lexicon.Find(token.lower) == nullptr && !token.is_number) {
+        const std::string corrected = lexicon.CorrectTypo(token.lower);
+        if (!corrected.empty()) {
+          copy.lower = corrected;
+          copy.rewritten = true;
+        }
+      }
+      out.push_back(copy);
+    }
+    tokens_ = std::move(out);
+  }
+
+  absl::string_view text_;
+  std::vector<CodePoint> points_;
+  std::vector<Token> tokens_;
+  bool at_line_start_ = true;
+};
+
+}  // namespace
+
+std::vector<Token> Tokenize(absl::string_view text) { return Tokenizer(text).Run(); }
 
 }  // namespace hyselam::language

@@ -1,0 +1,1444 @@
+#include "server/language/chunker.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <set>
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/str_replace.h"
+#include "absl/strings/str_split.h"
+#include "server/common/text.h"
+
+namespace hyselam::language {
+namespace {
+
+using WC = WordClass;
+
+// Classes that a name never runs through (a capitalised word of a softer
+// class can be part of a name: "the Walking Lab").
+bool IsStructural(ClassSet c) {
+  for (WC w : {WC::kDet, WC::kSide, WC::kCopula, WC::kExist, WC::kAlias, WC::kAliasOf, WC::kCalled,
+               WC::kSequence, WC::kRelation, WC::kHere, WC::kThisPlace, WC::kConj,
+               WC::kQuestion, WC::kNegation, WC::kPronoun, WC::kOpposite, WC::kBetween,
+               WC::kAfter, WC::kBefore, WC::kNextTo, WC::kEndOf, WC::kPossessive,
+               WC::kOrdinal, WC::kLast, WC::kBeforeLast, WC::kFarEnd, WC::kNearEnd,
+               WC::kNumberWord, WC::kYes, WC::kNo}) {
+    if (c.Has(w)) return true;
+  }
+  return false;
+}
+
+// Words after which a single letter or a number belongs to the name ("room
+// B", "lab 3").
+bool TakesCode(absl::string_view lower) {
+  static const std::set<std::string> kHeads = {
+      "room", "lab", "office", "block", "wing", "building", "section", "zone", "area", "level",
+      "floor", "unit", "suite", "ward", "bay", "studio", "class", "classroom", "cell", "box",
+      "dock", "pod", "gate", "hall", "sector", "bldg", "laboratory", "booth", "station",
+      "kitchen", "toilet", "bathroom", "storage", "store", "meeting", "conference", "lecture",
+      "seminar", "workshop", "space", "cubicle", "desk", "bench", "locker", "apartment", "flat",
+      "corridor", "hallway", "wc", "stair", "stairs", "staircase", "elevator", "lift", "door",
+      "number", "no.", "nr", "#", "bedroom", "pantry", "library", "lounge", "garage", "studio",
+      "theatre", "theater", "auditorium", "court", "pitch", "gym", "depot", "vault", "chamber",
+      "quarters", "cabin", "shed", "hub", "lair", "den"};
+  return kHeads.count(std::string(lower)) > 0;
+}
+
+std::string UpperCode(std::string word) {
+  for (char& c : word) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return word;
+}
+
+}  // namespace
+
+bool IsRoomCode(absl::string_view word) {
+  if (word.size() >= 3) {
+    // "1st", "2nd": positions, not codes.
+    const std::string suffix = absl::AsciiStrToLower(word.substr(word.size() - 2));
+    bool digits = true;
+    for (char c : word.substr(0, word.size() - 2)) {
+      digits &= std::isdigit(static_cast<unsigned char>(c)) != 0;
+    }
+    if (digits && (suffix == "st" || suffix == "nd" || suffix == "rd" || suffix == "th")) {
+      return false;
+    }
+  }
+  int letters = 0, digits = 0, others = 0;
+  for (char c : word) {
+    if (std::isalpha(static_cast<unsigned char>(c))) ++letters;
+    else if (std::isdigit(static_cast<unsigned char>(c))) ++digits;
+    else if (c == '-' || c == '.') continue;
+    else ++others;
+  }
+  return others == 0 && digits > 0 && letters <= 2 &&
+         (letters > 0 || word.find_first_of("-.") != absl::string_view::npos);
+}
+
+std::string KindOfName(absl::string_view name) {
+  std::vector<std::string> words = absl::StrSplit(ToLower(name), ' ', absl::SkipEmpty());
+  if (words.empty()) return "";
+  const Lexicon& lexicon = Lexicon::Get();
+  // A number or code after a place word: "lab 3" is a lab, "room 1.42" a
+  // room.
+  while (words.size() > 1 && (IsRoomCode(words.back()) ||
+                              std::all_of(words.back().begin(), words.back().end(),
+                                          [](char c) { return std::isdigit(c) || c == '.'; }) ||
+                              words.back().size() == 1)) {
+    words.pop_back();
+  }
+  if (words.size() == 1 && IsRoomCode(words[0])) return "room";
+  const std::string last = words.back();
+  // "room3"
+  if (absl::StartsWith(last, "room") && last.size() > 4 &&
+      std::isdigit(static_cast<unsigned char>(last[4]))) {
+    return "room";
+  }
+  if (words.size() >= 2) {
+    const std::string two = words[words.size() - 2] + " " + last;
+    if (lexicon.Is(two, WC::kPlaceHead)) return two;
+  }
+  if (lexicon.Is(last, WC::kCorridor)) {
+    // "main hallway" is a hallway.
+    return last == "hall" ? "hall" : last;
+  }
+  if (lexicon.Is(last, WC::kPlaceHead)) {
+    if (last == "rooms") return "room";
+    if (last == "offices") return "office";
+    return last;
+  }
+  return "";
+}
+
+const char* ChunkKindName(ChunkKind kind) {
+  switch (kind) {
+    case ChunkKind::kName: return "NAME";
+    case ChunkKind::kSide: return "SIDE";
+    case ChunkKind::kPosition: return "POS";
+    case ChunkKind::kSize: return "SIZE";
+    case ChunkKind::kCount: return "COUNT";
+    case ChunkKind::kSequence: return "SEQ";
+    case ChunkKind::kCopula: return "IS";
+    case ChunkKind::kExist: return "EXIST";
+    case ChunkKind::kAlias: return "ALIAS";
+    case ChunkKind::kCalled: return "CALLED";
+    case ChunkKind::kHere: return "HERE";
+    case ChunkKind::kThisPlace: return "THIS";
+    case ChunkKind::kRelation: return "REL";
+    case ChunkKind::kOpposite: return "OPPOSITE";
+    case ChunkKind::kBetween: return "BETWEEN";
+    case ChunkKind::kAfter: return "AFTER";
+    case ChunkKind::kBefore: return "BEFORE";
+    case ChunkKind::kNextTo: return "NEXTTO";
+    case ChunkKind::kEndOf: return "ENDOF";
+    case ChunkKind::kFarEnd: return "FAREND";
+    case ChunkKind::kNearEnd: return "NEAREND";
+    case ChunkKind::kParity: return "PARITY";
+    case ChunkKind::kQuestion: return "Q";
+    case ChunkKind::kImperative: return "DO";
+    case ChunkKind::kLook: return "LOOK";
+    case ChunkKind::kYes: return "YES";
+    case ChunkKind::kNo: return "NO";
+    case ChunkKind::kPronoun: return "PRON";
+    case ChunkKind::kConj: return "CONJ";
+    case ChunkKind::kNegation: return "NOT";
+    case ChunkKind::kVerb: return "VERB";
+    case ChunkKind::kPunct: return "P";
+    case ChunkKind::kOther: return "OTHER";
+  }
+  return "?";
+}
+
+std::string DebugString(const std::vector<Chunk>& chunks) {
+  std::vector<std::string> parts;
+  for (const Chunk& c : chunks) {
+    std::string detail;
+    switch (c.kind) {
+      case ChunkKind::kName: detail = c.text + (c.generic ? "*" : ""); break;
+      case ChunkKind::kSide:
+        detail = c.side == Side::kLeft ? "left" : c.side == Side::kRight ? "right"
+                 : c.side == Side::kFront ? "front" : "behind";
+        break;
+      case ChunkKind::kPosition:
+        detail = c.middle ? "middle" : absl::StrCat(c.position, c.door_number ? "#" : "",
+                                                    c.item_marker ? "." : "");
+        break;
+      case ChunkKind::kSize: detail = absl::StrCat(c.width, "x", c.length, "=", c.area); break;
+      case ChunkKind::kCount: detail = absl::StrCat(c.count); break;
+      case ChunkKind::kPunct: detail = c.lower; break;
+      default: detail = c.lower; break;
+    }
+    parts.push_back(absl::StrCat(ChunkKindName(c.kind), "(", detail, ")"));
+  }
+  return absl::StrJoin(parts, " ");
+}
+
+namespace {
+
+class Chunker {
+ public:
+  Chunker(absl::string_view text, const std::vector<Token>& tokens)
+      : text_(text), tokens_(tokens), lexicon_(Lexicon::Get()) {
+    for (const Token& t : tokens_) words_.push_back(t.lower);
+    MarkItemMarkers();
+  }
+
+  std::vector<Chunk> Run() {
+    size_t i = 0;
+    while (i < tokens_.size()) {
+      const size_t used = Step(i);
+      i += std::max<size_t>(used, 1);
+    }
+    return std::move(chunks_);
+  }
+
+ private:
+  // ---- token helpers
+
+  bool IsWord(size_t k) const {
+    return k < tokens_.size() && tokens_[k].punct == Punct::kNone;
+  }
+  bool IsPunct(size_t k, Punct p) const { return k < tokens_.size() && tokens_[k].punct == p; }
+  const std::string& Lower(size_t k) const {
+    static const std::string kEmpty;
+    return k < tokens_.size() ? tokens_[k].lower : kEmpty;
+  }
+  Lexicon::Match MatchAt(size_t k) const {
+    if (!IsWord(k)) return {};
+    // A phrase does not run over punctuation.
+    size_t end = k;
+    while (end < tokens_.size() && tokens_[end].punct == Punct::kNone) ++end;
+    std::vector<absl::string_view> slice(words_.begin() + k, words_.begin() + end);
+    return lexicon_.Longest(slice, 0);
+  }
+  ClassSet ClassesAt(size_t k) const {
+    if (!IsWord(k)) return {};
+    return lexicon_.ClassesOf(tokens_[k].lower);
+  }
+  // Capitalised inside a sentence: a name's word.
+  bool CapitalisedInside(size_t k) const {
+    if (!IsWord(k) || !tokens_[k].capitalized || tokens_[k].line_start) return false;
+    if (k == 0) return false;
+    const Token& prev = tokens_[k - 1];
+    if (prev.punct == Punct::kPeriod || prev.punct == Punct::kQuestion ||
+        prev.punct == Punct::kNewline || prev.punct == Punct::kBullet) {
+      return false;
+    }
+    // A whole line in capitals says nothing about names.
+    return !AllCapsLine(k);
+  }
+  bool AllCapsLine(size_t k) const {
+    int upper = 0, lower = 0;
+    for (size_t a = k; a < tokens_.size() && tokens_[a].punct != Punct::kNewline; ++a) {
+      for (char c : tokens_[a].text) {
+        if (std::isupper(static_cast<unsigned char>(c))) ++upper;
+        if (std::islower(static_cast<unsigned char>(c))) ++lower;
+      }
+    }
+    for (size_t a = k; a-- > 0 && tokens_[a].punct != Punct::kNewline;) {
+      for (char c : tokens_[a].text) {
+        if (std::isupper(static_cast<unsigned char>(c))) ++upper;
+        if (std::islower(static_cast<unsigned char>(c))) ++lower;
+      }
+    }
+    return upper > 3 && lower == 0;
+  }
+
+  // The start of a clause: nothing before, or punctuation that ends one.
+  bool AtClauseStart() const {
+    if (chunks_.empty()) return true;
+    const Chunk& last = chunks_.back();
+    return last.kind == ChunkKind::kPunct &&
+           (last.punct == Punct::kPeriod || last.punct == Punct::kQuestion ||
+            last.punct == Punct::kNewline || last.punct == Punct::kSemicolon ||
+            last.punct == Punct::kColon || last.punct == Punct::kBullet ||
+            last.punct == Punct::kComma || last.punct == Punct::kOpen ||
+            last.punct == Punct::kDash || last.punct == Punct::kPipe);
+  }
+  bool AtSentenceStart() const {
+    if (chunks_.empty()) return true;
+    const Chunk& last = chunks_.back();
+    return last.kind == ChunkKind::kPunct &&
+           (last.punct == Punct::kPeriod || last.punct == Punct::kQuestion ||
+            last.punct == Punct::kNewline || last.punct == Punct::kSemicolon ||
+            last.punct == Punct::kBullet || last.punct == Punct::kColon);
+  }
+  bool NextIsBoundary(size_t k) const {
+    return k >= tokens_.size() || (tokens_[k].punct != Punct::kNone &&
+                                   tokens_[k].punct != Punct::kQuote &&
+                                   tokens_[k].punct != Punct::kHash);
+  }
+
+  Chunk Make(ChunkKind kind, size_t first, size_t last) const {
+    Chunk c;
+    c.kind = kind;
+    c.first = static_cast<int>(first);
+    c.last = static_cast<int>(last);
+    c.begin = tokens_[first].begin;
+    c.end = tokens_[last - 1].end;
+    std::vector<std::string> words;
+    for (size_t k = first; k < last; ++k) {
+      words.push_back(tokens_[k].lower);
+      c.classes.Merge(lexicon_.ClassesOf(tokens_[k].lower));
+    }
+    c.lower = absl::StrJoin(words, " ");
+    c.classes.Merge(lexicon_.ClassesOf(c.lower));
+    return c;
+  }
+
+  // ---- list item markers
+
+  // "1." / "2)" / "3 -" / "(4)" at a line start or in a run 1, 2, 3 on a
+  // line: positions of list items, not names.
+  void MarkItemMarkers() {
+    markers_.assign(tokens_.size(), false);
+    auto small_int = [&](size_t k) {
+      return IsWord(k) && tokens_[k].digits && tokens_[k].value >= 1 && tokens_[k].value <= 20 &&
+             std::floor(tokens_[k].value) == tokens_[k].value;
+    };
+    auto marker_punct = [&](size_t k) {
+      return IsPunct(k, Punct::kPeriod) || IsPunct(k, Punct::kClose) ||
+             IsPunct(k, Punct::kColon) || IsPunct(k, Punct::kDash);
+    };
+    for (size_t k = 0; k < tokens_.size(); ++k) {
+      if (!small_int(k) || !marker_punct(k + 1)) continue;
+      const bool starts = tokens_[k].line_start ||
+                          (k > 0 && (IsPunct(k - 1, Punct::kBullet) ||
+                                     IsPunct(k - 1, Punct::kNewline) ||
+                                     IsPunct(k - 1, Punct::kOpen) || IsPunct(k - 1, Punct::kHash)));
+      // The next number of the run on this line.
+      bool run = false;
+      for (size_t a = k + 2; a < tokens_.size() && !IsPunct(a, Punct::kNewline); ++a) {
+        if (small_int(a) && tokens_[a].value == tokens_[k].value + 1 &&
+            IsPunct(a + 1, tokens_[k + 1].punct)) {
+          run = true;
+          break;
+        }
+      }
+      bool previous_run = false;
+      for (size_t a = k; a-- > 0 && !IsPunct(a, Punct::kNewline);) {
+        if (small_int(a) && tokens_[a].value + 1 == tokens_[k].value && markers_[a]) {
+          previous_run = true;
+          break;
+        }
+      }
+      // A run counts only from 1: "room 12. ... room 13." is no list.
+      const bool run_start = run && tokens_[k].value == 1 &&
+                             (k == 0 || !IsWord(k - 1) || !TakesCode(Lower(k - 1)));
+      if (starts || run_start || previous_run) markers_[k] = true;
+    }
+  }
+
+  // ---- the steps
+
+  size_t Step(size_t i) {
+    const Token& t = tokens_[i];
+    if (t.punct != Punct::kNone) return StepPunct(i);
+    if (markers_[i]) {
+      Chunk c = Make(ChunkKind::kPosition, i, i + 1);
+      c.position = static_cast<int>(tokens_[i].value);
+      c.item_marker = true;
+      c.door_number = true;
+      chunks_.push_back(c);
+      // The marker's punctuation is part of it.
+      return IsWord(i + 1) ? 1 : 2;
+    }
+    const Lexicon::Match match = MatchAt(i);
+    if (match.classes.Has(WC::kHedge)) return match.length;
+    if (size_t n = TryInterjection(i, match)) return n;
+    if (size_t n = TryHere(i)) return n;
+    if (size_t n = TrySide(i)) return n;
+    if (size_t n = TryPosition(i)) return n;
+    if (size_t n = TrySize(i)) return n;
+    if (size_t n = TryCount(i)) return n;
+    if (size_t n = TryKeySlot(i)) return n;
+    if (size_t n = TryFrameWord(i, match)) return n;
+    if (size_t n = TryName(i)) return n;
+    return StepLeftover(i, match);
+  }
+
+  size_t StepPunct(size_t i) {
+    const Token& t = tokens_[i];
+    if (t.punct == Punct::kQuote) {
+      if (size_t n = TryQuotedName(i)) return n;
+      return 1;  // a stray quote says nothing
+    }
+    if (t.punct == Punct::kArrow && t.side_hint != 0 && AtClauseStart() && IsWord(i + 1) &&
+        !(ClassesAt(i + 1).Has(WC::kSide))) {
+      Chunk c = Make(ChunkKind::kSide, i, i + 1);
+      c.side = t.side_hint == 'l' ? Side::kLeft : Side::kRight;
+      chunks_.push_back(c);
+      return 1;
+    }
+    if (t.punct == Punct::kHash && IsWord(i + 1) && tokens_[i + 1].digits) {
+      Chunk c = Make(ChunkKind::kPosition, i, i + 2);
+      c.position = static_cast<int>(tokens_[i + 1].value);
+      c.door_number = true;
+      chunks_.push_back(c);
+      return 2 + (IsPunct(i + 2, Punct::kColon) || IsPunct(i + 2, Punct::kClose) ? 0 : 0);
+    }
+    Chunk c = Make(ChunkKind::kPunct, i, i + 1);
+    c.punct = t.punct;
+    c.lower = t.text;
+    // "!" ends a sentence as "." does.
+    chunks_.push_back(c);
+    return 1;
+  }
+
+  // Greetings and sign-offs where they cannot be part of a name: at the
+  // start of a clause before punctuation, a frame word or another greeting;
+  // or standing alone between punctuation.
+  size_t TryInterjection(size_t i, const Lexicon::Match& match) {
+    if (!match.classes.Has(WC::kInterjection)) return 0;
+    const size_t after = i + match.length;
+    // "Step 3:" / "Note 2:" drop their numbers too.
+    size_t numbered = after;
+    if (IsWord(numbered) && tokens_[numbered].is_number &&
+        (IsPunct(numbered + 1, Punct::kColon) || IsPunct(numbered + 1, Punct::kPeriod) ||
+         IsPunct(numbered + 1, Punct::kClose) || IsPunct(numbered + 1, Punct::kDash))) {
+      if (AtClauseStart()) return numbered + 2 - i;
+    }
+    if (!AtClauseStart()) {
+      // At the end of a clause: "..., thanks!".
+      return NextIsBoundary(after) && !chunks_.empty() &&
+                     chunks_.back().kind == ChunkKind::kPunct
+                 ? match.length
+                 : 0;
+    }
+    if (NextIsBoundary(after)) return match.length;
+    const Lexicon::Match next = MatchAt(after);
+    const ClassSet n = next.classes;
+    if (n.Has(WC::kInterjection) || n.Has(WC::kHedge) || n.Has(WC::kDet) ||
+        n.Has(WC::kPossessive) || n.Has(WC::kSidePrep) || n.Has(WC::kSide) ||
+        n.Has(WC::kHere) || n.Has(WC::kThisPlace) || n.Has(WC::kExist) || n.Has(WC::kPronoun) ||
+        n.Has(WC::kQuestion) || n.Has(WC::kImperative) || n.Has(WC::kLook) ||
+        n.Has(WC::kOrdinal) || n.Has(WC::kLast) || n.Has(WC::kSequence) || n.Has(WC::kYes) ||
+        n.Has(WC::kNo) || n.Has(WC::kFiller) || n.Has(WC::kConj) || n.Has(WC::kVerb) ||
+        Lower(after) == "you" || Lower(after) == "we" || Lower(after) == "i") {
+      return match.length;
+    }
+    return 0;
+  }
+
+  // "You are in", "the robot is presently located in", "we're now standing
+  // at the start of": who, a form of "be", words of standing, a
+  // preposition.
+  size_t TryHere(size_t i) {
+    size_t k = i;
+    static const std::set<std::string> kSubjects = {"you", "we", "robot", "i", "u"};
+    if (Lower(k) == "the" && Lower(k + 1) == "robot") ++k;
+    if (!IsWord(k) || !kSubjects.count(Lower(k))) return 0;
+    ++k;
+    static const std::set<std::string> kBe = {"are", "is", "am", "'re", "'s", "were", "r"};
+    if (!IsWord(k) || !kBe.count(Lower(k))) return 0;
+    ++k;
+    static const std::set<std::string> kStanding = {
+        "located", "standing", "stood", "sitting", "positioned", "parked", "placed", "currently",
+        "now", "presently", "right", "just", "still", "already", "situated", "waiting", "at",
+        "present", "here", "actually", "basically", "probably", "physically", "starting",
+        "beginning", "stationed", "docked", "idling", "resting", "hanging", "hovering",
+        "rolling", "facing"};
+    int skipped = 0;
+    while (IsWord(k) && kStanding.count(Lower(k)) && skipped < 4) {
+      if (Lower(k) == "at" || Lower(k) == "right") {
+        // "right now", "at the moment", or the preposition itself.
+        if (Lower(k) == "right" && Lower(k + 1) == "now") {
+          k += 2;
+          ++skipped;
+          continue;
+        }
+        if (Lower(k) == "at" && Lower(k + 1) == "the" && Lower(k + 2) == "moment") {
+          k += 3;
+          ++skipped;
+          continue;
+        }
+        break;
+      }
+      ++k;
+      ++skipped;
+    }
+    static const std::set<std::string> kPrepositions = {"in", "at", "on", "inside", "within",
+                                                        "by", "into"};
+    if (!IsWord(k) || !kPrepositions.count(Lower(k))) return 0;
+    ++k;
+    // "at the start of", "at one end of", "in the middle of".
+    static const std::vector<std::vector<std::string>> kParts = {
+        {"the", "start", "of"}, {"the", "beginning", "of"}, {"one", "end", "of"},
+        {"the", "end", "of"},   {"the", "entrance", "of"},  {"the", "entrance", "to"},
+        {"the", "middle", "of"}, {"the", "mouth", "of"},    {"the", "near", "end", "of"},
+        {"the", "head", "of"},  {"the", "top", "of"},       {"the", "bottom", "of"}};
+    for (const auto& part : kParts) {
+      bool all = true;
+      for (size_t a = 0; a < part.size(); ++a) all &= Lower(k + a) == part[a];
+      if (all) {
+        k += part.size();
+        break;
+      }
+    }
+    chunks_.push_back(Make(ChunkKind::kHere, i, k));
+    return k - i;
+  }
+
+  // "right" that only strengthens what follows: "right at the end".
+  bool IntensifyingRight(size_t k) const {
+    static const std::set<std::string> kNext = {
+        "at", "by", "beside", "past", "beyond", "around", "outside", "inside", "up", "down",
+        "into", "where", "as", "when", "under", "over", "away", "after", "before", "next",
+        "there", "here", "now", "then", "in", "behind", "opposite", "across", "through", "off",
+        "until", "till", "along", "towards", "toward"};
+    if (Lower(k) != "right") return false;
+    if (IsWord(k + 1) && kNext.count(Lower(k + 1))) {
+      // "right in front of you" is a side (a longer phrase matched first).
+      return true;
+    }
+    // "..., right?" asks for agreement.
+    if (IsPunct(k + 1, Punct::kQuestion)) return true;
+    // "Right, robot, ..." / "Right, so ...".
+    if (AtClauseStart() && IsPunct(k + 1, Punct::kComma)) {
+      const ClassSet n = MatchAt(k + 2).classes;
+      if (n.Has(WC::kInterjection) || n.Has(WC::kHedge) || n.Has(WC::kPronoun) ||
+          Lower(k + 2) == "we" || Lower(k + 2) == "i" || Lower(k + 2) == "you" ||
+          Lower(k + 2) == "let's" || Lower(k + 2) == "let") {
+        return true;
+      }
+    }
+    return false;
+  }
+
+  // "I left a pen on the desk".
+  bool VerbLeft(size_t k) const {
+    if (Lower(k) != "left" || k == 0) return false;
+    static const std::set<std::string> kBefore = {
+        "i", "we", "you", "he", "she", "they", "someone", "somebody", "who", "that", "which",
+        "was", "were", "been", "has", "have", "had", "just", "also", "is", "are", "be",
+        "anyone", "everyone", "nobody", "people", "staff", "janitor", "cleaner", "guy"};
+    if (!kBefore.count(Lower(k - 1))) return false;
+    const ClassSet n = ClassesAt(k + 1);
+    return IsWord(k + 1) && !n.Has(WC::kSideNoun) && Lower(k + 1) != "of";
+  }
+
+  size_t TrySide(size_t i) {
+    size_t k = i;
+    // A side phrase with its own preposition: "in front of you", "behind
+    // you", "straight ahead".
+    if (const Lexicon::Match whole = MatchAt(i);
+        whole.classes.Has(WC::kSide) && whole.length > 1) {
+      const std::string value = lexicon_.ValueOf(Joined(i, whole.length), WC::kSide);
+      if (!value.empty()) {
+        Chunk s = Make(ChunkKind::kSide, i, i + whole.length);
+        s.side = value == "left"    ? Side::kLeft
+                 : value == "right" ? Side::kRight
+                 : value == "front" ? Side::kFront
+                 : value == "other" ? Side::kNone
+                                    : Side::kBehind;
+        if (value == "other") s.value = "other";
+        chunks_.push_back(s);
+        return whole.length;
+      }
+    }
+    // A relation phrase ("on the left of the desk") is a side only of the
+    // corridor or the robot.
+    const Lexicon::Match here = MatchAt(i);
+    if (here.classes.Has(WC::kRelation) && !here.classes.Has(WC::kSide)) {
+      const std::string& v = lexicon_.ValueOf(here.entries ? Joined(i, here.length) : "",
+                                              WC::kRelation);
+      if (v == "left" || v == "right") {
+        size_t after = i + here.length;
+        if (IsWord(after) && (Lower(after) == "the" || Lower(after) == "your")) ++after;
+        const ClassSet c = ClassesAt(after);
+        if (c.Has(WC::kCorridor) || Lower(after) == "you" || Lower(after) == "robot" ||
+            Lower(after) == "me" || Lower(after) == "us") {
+          size_t end = after + 1;
+          Chunk s = Make(ChunkKind::kSide, i, end);
+          s.side = v == "left" ? Side::kLeft : Side::kRight;
+          chunks_.push_back(s);
+          return end - i;
+        }
+        return 0;
+      }
+    }
+    int preps = 0;
+    while (preps < 2 && IsWord(k) && ClassesAt(k).Has(WC::kSidePrep)) {
+      // "over on", "off to": at most two.
+      ++k;
+      ++preps;
+    }
+    bool determiner = false;
+    if (IsWord(k) && (ClassesAt(k).Has(WC::kPossessive) || Lower(k) == "the")) {
+      ++k;
+      determiner = true;
+    }
+    if (!IsWord(k)) return 0;
+    Lexicon::Match m = MatchAt(k);
+    if (!m.classes.Has(WC::kSide) && (preps > 0 || determiner) && ClassesAt(k).Has(WC::kSide)) {
+      // "on your right there is ...": "right there" is no filler here.
+      m.length = 1;
+      m.classes = ClassesAt(k);
+    }
+    if (!m.classes.Has(WC::kSide)) return 0;
+    // Relation phrases that start with the side word ("left of") win when
+    // they are longer.
+    if (m.classes.Has(WC::kRelation) && preps == 0 && !determiner) return 0;
+    const std::string value = lexicon_.ValueOf(Joined(k, m.length), WC::kSide);
+    if (value.empty()) return 0;
+    if (value == "right" && m.length == 1 && preps == 0 && !determiner && IntensifyingRight(k)) {
+      return 0;
+    }
+    if (value == "left" && m.length == 1 && preps == 0 && !determiner && VerbLeft(k)) return 0;
+    size_t end = k + m.length;
+    // "left-hand side", "left wall", "left side of the corridor".
+    while (IsWord(end) && ClassesAt(end).Has(WC::kSideNoun) &&
+           !(Lower(end) == "hand" && false)) {
+      ++end;
+    }
+    if (IsWord(end) && Lower(end) == "of") {
+      size_t a = end + 1;
+      if (IsWord(a) && (Lower(a) == "the" || Lower(a) == "your" || Lower(a) == "this")) ++a;
+      if (IsWord(a) && (ClassesAt(a).Has(WC::kCorridor) || Lower(a) == "you" ||
+                        Lower(a) == "robot" || Lower(a) == "me")) {
+        end = a + 1;
+      }
+    } else if (IsWord(end) && (Lower(end) == "of") == false && end < tokens_.size() &&
+               preps == 0 && !determiner && IsWord(end) && ClassesAt(end).Has(WC::kCorridor) &&
+               false) {
+    }
+    Chunk s = Make(ChunkKind::kSide, i, end);
+    s.side = value == "left"    ? Side::kLeft
+             : value == "right" ? Side::kRight
+             : value == "front" ? Side::kFront
+             : value == "other" ? Side::kNone
+                                : Side::kBehind;
+    // "the other side": the reader knows which side that is.
+    if (value == "other") s.value = "other";
+    chunks_.push_back(s);
+    return end - i;
+  }
+
+  std::string Joined(size_t k, int n) const {
+    std::vector<std::string> w;
+    for (int a = 0; a < n && k + a < tokens_.size(); ++a) w.push_back(tokens_[k + a].lower);
+    return absl::StrJoin(w, " ");
+  }
+
+  // A word that can only be part of a name here.
+  bool OpenWord(size_t k) const {
+    if (!IsWord(k) || tokens_[k].is_number) return false;
+    const ClassSet c = MatchAt(k).classes;
+    if (c.Empty()) return true;
+    if (CapitalisedInside(k) && !IsStructural(c) && !c.Has(WC::kDoor)) return true;
+    return false;
+  }
+
+  // Door words after a position: "the second door", "the last one".
+  size_t SkipDoorWords(size_t k) const {
+    while (IsWord(k) && ClassesAt(k).Has(WC::kDoor) && !tokens_[k].capitalized) {
+      // "room B" after a position is a name ("the first room B"): stop
+      // before a room that takes a code.
+      if (IsWord(k + 1) && (tokens_[k + 1].digits || IsRoomCode(tokens_[k + 1].text) ||
+                            (tokens_[k + 1].text.size() == 1 && tokens_[k + 1].capitalized))) {
+        break;
+      }
+      ++k;
+    }
+    // "the second door on your left": the side is a chunk of its own.
+    return k;
+  }
+
+  size_t TryPosition(size_t i) {
+    size_t k = i;
+    if (Lower(k) == "the" || Lower(k) == "your" || Lower(k) == "its") ++k;
+    if (!IsWord(k)) return 0;
+    const Lexicon::Match m = MatchAt(k);
+    const std::string phrase = Joined(k, m.length);
+    int position = 0;
+    bool middle = false;
+    if (m.classes.Has(WC::kBeforeLast)) {
+      position = -2;
+    } else if (m.classes.Has(WC::kLast)) {
+      position = -1;
+    } else if (m.classes.Has(WC::kMiddle)) {
+      middle = true;
+    } else if (m.classes.Has(WC::kOrdinal)) {
+      std::string value = lexicon_.ValueOf(phrase, WC::kOrdinal);
+      if (!absl::SimpleAtoi(value, &position)) return 0;
+    } else if (m.classes.Has(WC::kDoor) && !tokens_[k].capitalized && IsWord(k + 1)) {
+      // "door 3", "door number 3", "door #3", "door one".
+      size_t a = k + 1;
+      if (ClassesAt(a).Has(WC::kNumberWord)) ++a;
+      if (IsPunct(a, Punct::kHash)) ++a;
+      if (IsWord(a) && tokens_[a].is_number && !markers_[a] &&
+          (Lower(k) == "door" || Lower(k) == "doors" || Lower(k) == "entrance" ||
+           Lower(k) == "doorway" || a > k + 1) &&
+          tokens_[a].value >= 1 && tokens_[a].value <= 99 &&
+          std::floor(tokens_[a].value) == tokens_[a].value) {
+        Chunk c = Make(ChunkKind::kPosition, i, a + 1);
+        c.position = static_cast<int>(tokens_[a].value);
+        c.door_number = true;
+        chunks_.push_back(c);
+        return a + 1 - i;
+      }
+      return 0;
+    } else if (m.classes.Has(WC::kNumberWord) && IsWord(k + m.length) &&
+               tokens_[k + m.length].is_number) {
+      // "number 3", "no. 3"
+      const Token& n = tokens_[k + m.length];
+      if (n.value < 1 || n.value > 99 || std::floor(n.value) != n.value) return 0;
+      Chunk c = Make(ChunkKind::kPosition, i, k + m.length + 1);
+      c.position = static_cast<int>(n.value);
+      c.door_number = true;
+      chunks_.push_back(c);
+      return k + m.length + 1 - i;
+    } else {
+      return 0;
+    }
+    size_t end = k + m.length;
+    // A word such as "first" inside a name: "the first aid room", "Last
+    // Chance Saloon".
+    if (m.length == 1 && (OpenWord(end) || (IsWord(end) && tokens_[end].capitalized &&
+                                           tokens_[k].capitalized && !tokens_[k].line_start))) {
+      return 0;
+    }
+    if (m.length == 1 && IsWord(end) && !ClassesAt(end).Has(WC::kDoor) &&
+        (ClassesAt(end).Has(WC::kPlaceHead) || ClassesAt(end).Has(WC::kFurniture)) &&
+        (OpenWord(end + 1) || ClassesAt(end + 1).Has(WC::kPlaceHead))) {
+      return 0;  // "the first floor kitchen"
+    }
+    // "only" is a position only before a door word or a name's end: "the
+    // only room", "the only one"; "only the bathroom" is a filler.
+    if (phrase == "only" || phrase == "sole" || phrase == "single" || phrase == "lone") {
+      if (!IsWord(end) || !(ClassesAt(end).Has(WC::kDoor) || ClassesAt(end).Has(WC::kPlaceHead))) {
+        return 0;
+      }
+    }
+    // "the third from the end", "second from last".
+    if (position > 0 && IsWord(end) && Lower(end) == "from") {
+      size_t a = end + 1;
+      if (Lower(a) == "the") ++a;
+      if (Lower(a) == "end" || Lower(a) == "last" || Lower(a) == "back" ||
+          (Lower(a) == "far" && Lower(a + 1) == "end")) {
+        position = -position;
+        end = (Lower(a) == "far" ? a + 2 : a + 1);
+      }
+    }
+    const size_t before_doors = end;
+    end = SkipDoorWords(end);
+    if (position > 0 && end == before_doors && IsWord(end) && Lower(end) == "from") {
+      // "the second from the end" after the door word.
+    }
+    if (position > 0 && IsWord(end) && Lower(end) == "from") {
+      size_t a = end + 1;
+      if (Lower(a) == "the") ++a;
+      if (Lower(a) == "end" || Lower(a) == "last" || Lower(a) == "back" ||
+          (Lower(a) == "far" && Lower(a + 1) == "end")) {
+        position = -position;
+        end = (Lower(a) == "far" ? a + 2 : a + 1);
+      }
+    }
+    Chunk c = Make(ChunkKind::kPosition, i, end);
+    c.position = position;
+    c.middle = middle;
+    chunks_.push_back(c);
+    return end - i;
+  }
+
+  // "L1: the kitchen", "R2 = lab", "left1", "left_2": a side and a position
+  // in one key.
+  size_t TryKeySlot(size_t i) {
+    const Token& t = tokens_[i];
+    if (!IsWord(i)) return 0;
+    std::string w = t.lower;
+    Side side = Side::kNone;
+    std::string digits;
+    for (const auto& [prefix, s] : std::vector<std::pair<std::string, Side>>{
+             {"left", Side::kLeft}, {"right", Side::kRight}, {"l", Side::kLeft},
+             {"r", Side::kRight}}) {
+      if (absl::StartsWith(w, prefix)) {
+        std::string rest = w.substr(prefix.size());
+        if (!rest.empty() && rest[0] == '-') rest = rest.substr(1);
+        if (!rest.empty() && std::all_of(rest.begin(), rest.end(), ::isdigit)) {
+          side = s;
+          digits = rest;
+          break;
+        }
+      }
+    }
+    if (side == Side::kNone) return 0;
+    // Only as a key: at a clause start or before ":", "=", "-", ")".
+    const bool key = AtClauseStart() || IsPunct(i + 1, Punct::kColon) ||
+                     IsPunct(i + 1, Punct::kEquals) || IsPunct(i + 1, Punct::kDash) ||
+                     IsPunct(i + 1, Punct::kArrow) || IsPunct(i + 1, Punct::kClose);
+    if (!key || digits.size() > 2) return 0;
+    Chunk s = Make(ChunkKind::kSide, i, i + 1);
+    s.side = side;
+    chunks_.push_back(s);
+    Chunk p = Make(ChunkKind::kPosition, i, i + 1);
+    p.position = std::stoi(digits);
+    p.door_number = false;
+    chunks_.push_back(p);
+    return 1;
+  }
+
+  // A number and its unit.
+  bool ReadLength(size_t* k, double* metres, bool* has_unit, bool* area_unit) const {
+    if (!IsWord(*k) || !tokens_[*k].is_number) return false;
+    double value = tokens_[*k].value;
+    size_t a = *k + 1;
+    *has_unit = false;
+    *area_unit = false;
+    double factor = 1;
+    const Lexicon::Match m = MatchAt(a);
+    const std::string phrase = Joined(a, m.length);
+    if (m.classes.Has(WC::kAreaUnit)) {
+      absl::SimpleAtod(lexicon_.ValueOf(phrase, WC::kAreaUnit), &factor);
+      *area_unit = true;
+      *has_unit = true;
+      a += m.length;
+    } else if (m.classes.Has(WC::kUnit)) {
+      absl::SimpleAtod(lexicon_.ValueOf(phrase, WC::kUnit), &factor);
+      *has_unit = true;
+      a += m.length;
+      // "5 meters squared"
+      if (Lower(a) == "squared" || Lower(a) == "square") {
+        *area_unit = true;
+        factor *= factor;
+        ++a;
+      }
+    } else if (IsPunct(a, Punct::kQuote) && false) {
+    }
+    *metres = value * factor;
+    *k = a;
+    return true;
+  }
+
+  size_t TrySize(size_t i) {
+    size_t k = i;
+    bool approximate = false;
+    while (IsWord(k) && !tokens_[k].is_number && MatchAt(k).classes.Has(WC::kApprox)) {
+      const Lexicon::Match m = MatchAt(k);
+      k += m.length;
+      approximate = true;
+    }
+    if (!IsWord(k) || !tokens_[k].is_number || markers_[k]) return 0;
+    size_t a = k;
+    double first = 0, second = 0;
+    bool unit1 = false, area1 = false, unit2 = false, area2 = false;
+    ReadLength(&a, &first, &unit1, &area1);
+    // "long"/"wide" after the first number: "4 m long and 5 m wide".
+    bool first_long = false, first_wide = false;
+    if (Lower(a) == "long" || Lower(a) == "deep") first_long = true, ++a;
+    else if (Lower(a) == "wide" || Lower(a) == "across") first_wide = true, ++a;
+    if (area1) {
+      Chunk c = Make(ChunkKind::kSize, i, a);
+      c.area = first;
+      c.approximate = approximate || ApproxAfter(a);
+      if (first < 0.5 || first > 5000) return 0;
+      chunks_.push_back(c);
+      return SkipApproxAfter(a) - i;
+    }
+    size_t b = a;
+    const std::string by = Lower(b);
+    const bool by_word = by == "by" || by == "x" || by == "times" || by == "*" ||
+                         (by == "on" && unit1) ||
+                         ((by == "and" || IsPunct(b, Punct::kComma)) && (first_long || first_wide));
+    if (!by_word) return 0;
+    ++b;
+    while (IsWord(b) && !tokens_[b].is_number && MatchAt(b).classes.Has(WC::kApprox)) {
+      b += MatchAt(b).length;
+      approximate = true;
+    }
+    if (!IsWord(b) || !tokens_[b].is_number) return 0;
+    size_t c_end = b;
+    ReadLength(&c_end, &second, &unit2, &area2);
+    if (area2) return 0;
+    if (Lower(c_end) == "long" || Lower(c_end) == "deep" || Lower(c_end) == "wide" ||
+        Lower(c_end) == "across") {
+      ++c_end;
+    }
+    // A unit given once applies to both: "5 by 4 meters", "5 m x 4".
+    if (unit2 && !unit1) first = first * (second / tokens_[b].value);
+    if (unit1 && !unit2) second = second * (first / tokens_[k].value);
+    if (first < 0.3 || first > 200 || second < 0.3 || second > 200) return 0;
+    // Two numbers with no unit read as a size only when they look like one.
+    if (!unit1 && !unit2 && (first > 60 || second > 60)) return 0;
+    Chunk c = Make(ChunkKind::kSize, i, c_end);
+    if (first_wide) std::swap(first, second);
+    c.width = first;
+    c.length = second;
+    c.area = first * second;
+    c.approximate = approximate || ApproxAfter(c_end);
+    chunks_.push_back(c);
+    return SkipApproxAfter(c_end) - i;
+  }
+  bool ApproxAfter(size_t k) const {
+    return Lower(k) == "ish" || Lower(k) == "-ish" ||
+           (Lower(k) == "or" && Lower(k + 1) == "so") || Lower(k) == "approximately" ||
+           Lower(k) == "roughly" || Lower(k) == "give";
+  }
+  size_t SkipApproxAfter(size_t k) const {
+    if (Lower(k) == "ish" || Lower(k) == "-ish") return k + 1;
+    if (Lower(k) == "or" && Lower(k + 1) == "so") return k + 2;
+    if (Lower(k) == "approximately" || Lower(k) == "roughly") return k + 1;
+    if (Lower(k) == "give" && Lower(k + 1) == "or" && Lower(k + 2) == "take") return k + 3;
+    return k;
+  }
+
+  // "three rooms", "2 doors", "four are on your left", "one on the right".
+  size_t TryCount(size_t i) {
+    size_t k = i;
+    if (!IsWord(k) || !tokens_[k].is_number || markers_[k]) return 0;
+    const double value = tokens_[k].value;
+    if (value < 0 || value > 50 || std::floor(value) != value) return 0;
+    size_t a = k + 1;
+    // "three more rooms", "two other doors", "3 small rooms".
+    while (IsWord(a) && (Lower(a) == "more" || Lower(a) == "other" || Lower(a) == "small" ||
+                         Lower(a) == "big" || Lower(a) == "large" || Lower(a) == "separate" ||
+                         Lower(a) == "different" || Lower(a) == "further" ||
+                         Lower(a) == "additional" || Lower(a) == "main")) {
+      ++a;
+    }
+    const Lexicon::Match m = MatchAt(a);
+    const bool noun = m.classes.Has(WC::kCountNoun) ||
+                      (IsWord(a) && absl::EndsWith(Lower(a), "s") && !tokens_[a].capitalized &&
+                       (ClassesAt(a).Has(WC::kPlaceHead) || ClassesAt(a).Has(WC::kDoor)));
+    if (noun) {
+      size_t end = a + m.length;
+      if (m.length == 0) end = a + 1;
+      // "rooms in total"
+      if (Lower(end) == "in" && Lower(end + 1) == "total") end += 2;
+      Chunk c = Make(ChunkKind::kCount, i, end);
+      c.count = static_cast<int>(value);
+      chunks_.push_back(c);
+      return end - i;
+    }
+    // "one room", "a single door": one room is a count only when nothing
+    // names it ("one room on the right").
+    if ((value == 1) && IsWord(a) && (Lower(a) == "room" || Lower(a) == "door") &&
+        !IsWord(a + 1)) {
+      Chunk c = Make(ChunkKind::kCount, i, a + 1);
+      c.count = 1;
+      chunks_.push_back(c);
+      return a + 1 - i;
+    }
+    // "Four are on your left", "three on the right", "the left has four:".
+    const ClassSet next = MatchAt(a).classes;
+    const bool side_follows = next.Has(WC::kSidePrep) || next.Has(WC::kSide) ||
+                              next.Has(WC::kCopula);
+    const bool at_end = !IsWord(a) || IsPunct(a, Punct::kColon);
+    if (!tokens_[k].digits || value <= 12) {
+      if ((side_follows && !IsRoomNumberContext(i)) ||
+          (at_end && !chunks_.empty() &&
+           (chunks_.back().kind == ChunkKind::kExist || chunks_.back().kind == ChunkKind::kSide))) {
+        if (side_follows) {
+          // "one on the right" / "four are on your left": a count when a side
+          // comes right after.
+          size_t b = a;
+          if (next.Has(WC::kCopula)) b += MatchAt(a).length;
+          const bool side = MatchAt(b).classes.Has(WC::kSidePrep) ||
+                            MatchAt(b).classes.Has(WC::kSide);
+          if (!side) return 0;
+        }
+        Chunk c = Make(ChunkKind::kCount, i, a);
+        c.count = static_cast<int>(value);
+        chunks_.push_back(c);
+        return a - i;
+      }
+    }
+    return 0;
+  }
+  // After "room", a number names the room.
+  bool IsRoomNumberContext(size_t i) const {
+    return !chunks_.empty() && chunks_.back().kind == ChunkKind::kName &&
+           chunks_.back().last == static_cast<int>(i);
+  }
+
+  // Frame words: "is", "there is", "also known as"...
+  size_t TryFrameWord(size_t i, const Lexicon::Match& match) {
+    const ClassSet c = match.classes;
+    if (c.Empty()) {
+      if (Lower(i) == "'s") return PossessiveOrIs(i);
+      return 0;
+    }
+    const size_t n = match.length;
+    auto emit = [&](ChunkKind kind) {
+      chunks_.push_back(Make(kind, i, i + n));
+      return n;
+    };
+    const bool after_name = !chunks_.empty() && chunks_.back().kind == ChunkKind::kName;
+    // A capitalised word of a soft class inside a sentence is a name's.
+    if (CapitalisedInside(i) && !IsStructural(c) && n == 1) return 0;
+    if (c.Has(WC::kHere) && (n > 1 || AtClauseStart())) return emit(ChunkKind::kHere);
+    if (c.Has(WC::kThisPlace)) return emit(ChunkKind::kThisPlace);
+    if (c.Has(WC::kFarEnd)) return emit(ChunkKind::kFarEnd);
+    if (c.Has(WC::kNearEnd) && n > 1) return emit(ChunkKind::kNearEnd);
+    if (c.Has(WC::kParity) && (n > 1 || NextHasDoorOrSide(i + n))) {
+      Chunk p = Make(ChunkKind::kParity, i, i + n);
+      p.value = absl::StrContains(p.lower, "odd") || absl::StrContains(p.lower, "uneven")
+                    ? "odd"
+                    : "even";
+      chunks_.push_back(p);
+      return n;
+    }
+    if (c.Has(WC::kAliasOf)) {
+      // "the den is another name for room A": the reverse of an alias.
+      Chunk a = Make(ChunkKind::kAlias, i, i + n);
+      a.value = "reverse";
+      chunks_.push_back(a);
+      return n;
+    }
+    if (c.Has(WC::kAlias)) {
+      // "or" and "also" name something else only between two names.
+      if (match.length == 1 && (Lower(i) == "or" || Lower(i) == "also")) {
+        if (after_name && StartsName(i + 1)) return emit(ChunkKind::kAlias);
+        if (Lower(i) == "or") return emit(ChunkKind::kConj);
+        return 1;  // "also" is a filler here
+      }
+      // "alias:" as a label.
+      return emit(ChunkKind::kAlias);
+    }
+    if (c.Has(WC::kCalled)) return emit(ChunkKind::kCalled);
+    if (c.Has(WC::kExist)) return emit(ChunkKind::kExist);
+    if (c.Has(WC::kOpposite) && !c.Has(WC::kRelation)) return emit(ChunkKind::kOpposite);
+    if (c.Has(WC::kBetween)) return emit(ChunkKind::kBetween);
+    if (c.Has(WC::kEndOf)) return emit(ChunkKind::kEndOf);
+    if (c.Has(WC::kSequence) && !(c.Has(WC::kAfter) && StartsName(i + n))) {
+      return emit(ChunkKind::kSequence);
+    }
+    if (c.Has(WC::kAfter) && !c.Has(WC::kRelation)) return emit(ChunkKind::kAfter);
+    if (c.Has(WC::kBefore) && !c.Has(WC::kRelation)) return emit(ChunkKind::kBefore);
+    if (c.Has(WC::kRelation)) {
+      Chunk r = Make(ChunkKind::kRelation, i, i + n);
+      r.relation = RelationOf(lexicon_.ValueOf(Joined(i, n), WC::kRelation));
+      chunks_.push_back(r);
+      return n;
+    }
+    if (c.Has(WC::kNextTo)) return emit(ChunkKind::kNextTo);
+    if (c.Has(WC::kOpposite)) return emit(ChunkKind::kOpposite);
+    if (c.Has(WC::kImperative) && AtClauseStart() && !c.Has(WC::kPlaceHead)) {
+      return emit(ChunkKind::kImperative);
+    }
+    if (c.Has(WC::kCopula)) return emit(ChunkKind::kCopula);
+    if (c.Has(WC::kQuestion) && AtSentenceStart()) return emit(ChunkKind::kQuestion);
+    if (c.Has(WC::kImperative) && !c.Has(WC::kPlaceHead)) {
+      return emit(ChunkKind::kImperative);
+    }
+    if (c.Has(WC::kLook) && !c.Has(WC::kPlaceHead)) return emit(ChunkKind::kLook);
+    if (c.Has(WC::kYes) && (AtClauseStart() || NextIsBoundary(i + n))) return emit(ChunkKind::kYes);
+    if (c.Has(WC::kNo) && (AtClauseStart() || NextIsBoundary(i + n)) &&
+        !(IsWord(i + n) && tokens_[i + n].is_number)) {
+      return emit(ChunkKind::kNo);
+    }
+    if (c.Has(WC::kNo) && Lower(i) == "no" && !(IsWord(i + 1) && tokens_[i + 1].is_number)) {
+      return emit(ChunkKind::kNegation);
+    }
+    if (c.Has(WC::kNegation)) return emit(ChunkKind::kNegation);
+    if (c.Has(WC::kPronoun) && !StartsNameAfterDet(i, n)) return emit(ChunkKind::kPronoun);
+    if (c.Has(WC::kConj)) return emit(ChunkKind::kConj);
+    if (c.Has(WC::kVerb) && !c.Has(WC::kPlaceHead) && !c.Has(WC::kFurniture)) {
+      return emit(ChunkKind::kVerb);
+    }
+    if (c.Has(WC::kFiller) && !c.Has(WC::kPlaceHead)) return n;
+    if (c.Has(WC::kInterjection) && !c.Has(WC::kPlaceHead) && !OpenWord(i + n) &&
+        !ClassesAt(i + n).Has(WC::kPlaceHead)) {
+      return n;
+    }
+    return 0;
+  }
+
+  // "this one" / "that room" are pronouns; "that kitchen" is not.
+  bool StartsNameAfterDet(size_t i, size_t n) const {
+    if (n != 1) return false;
+    const std::string& w = Lower(i);
+    if (w != "that" && w != "this" && w != "these" && w != "those") return false;
+    return OpenWord(i + 1) || (IsWord(i + 1) && ClassesAt(i + 1).Has(WC::kPlaceHead) &&
+                               !ClassesAt(i + 1).Has(WC::kDoor));
+  }
+
+  bool NextHasDoorOrSide(size_t k) const {
+    for (size_t a = k; a < k + 4 && a < tokens_.size(); ++a) {
+      const ClassSet c = ClassesAt(a);
+      if (c.Has(WC::kDoor) || c.Has(WC::kSide) || c.Has(WC::kSidePrep) ||
+          c.Has(WC::kCountNoun) || c.Has(WC::kCopula)) {
+        return true;
+      }
+    }
+    return false;
+  }
+
+  static v1::RelationWord RelationOf(const std::string& v) {
+    if (v == "on") return v1::RELATION_ON;
+    if (v == "top") return v1::RELATION_TOP;
+    if (v == "in") return v1::RELATION_IN;
+    if (v == "inside") return v1::RELATION_INSIDE;
+    if (v == "at") return v1::RELATION_AT;
+    if (v == "under") return v1::RELATION_UNDER;
+    if (v == "over") return v1::RELATION_OVER;
+    if (v == "next_to") return v1::RELATION_NEXT_TO;
+    if (v == "near") return v1::RELATION_NEAR;
+    if (v == "behind") return v1::RELATION_BEHIND;
+    if (v == "in_front_of") return v1::RELATION_IN_FRONT_OF;
+    if (v == "left") return v1::RELATION_LEFT;
+    if (v == "right") return v1::RELATION_RIGHT;
+    if (v == "against") return v1::RELATION_NEXT_TO;
+    return v1::RELATION_WORD_UNSPECIFIED;
+  }
+
+  // A name can start at k (after an optional article).
+  bool StartsName(size_t k) const {
+    if (IsPunct(k, Punct::kQuote)) return true;
+    if (IsWord(k) && (Lower(k) == "the" || Lower(k) == "a" || Lower(k) == "an")) ++k;
+    if (!IsWord(k)) return false;
+    const ClassSet c = MatchAt(k).classes;
+    return OpenWord(k) || tokens_[k].is_number || IsRoomCode(tokens_[k].text) ||
+           (c.Has(WC::kPlaceHead) && !c.Has(WC::kDoor)) || c.Has(WC::kFurniture) ||
+           c.Has(WC::kCorridor) || tokens_[k].capitalized;
+  }
+
+  // "John's office": a possessive; "the lab's on the left": is.
+  size_t PossessiveOrIs(size_t i) {
+    chunks_.push_back(Make(ChunkKind::kCopula, i, i + 1));
+    return 1;
+  }
+
+  // ---- names
+
+  bool NameWordAt(size_t k, size_t start, bool* is_code) const {
+    *is_code = false;
+    if (!IsWord(k)) return false;
+    const Token& t = tokens_[k];
+    if (markers_[k]) return false;
+    const ClassSet c = MatchAt(k).classes;
+    const bool first = k == start;
+    // After a code ("room A", "lab 3") a name goes on only with a place
+    // word: "room D 5x4 m" is room D and a size, "room A John's office" two
+    // names.
+    if (!first && k > start) {
+      const Token& prev = tokens_[k - 1];
+      const bool prev_code = prev.digits || IsRoomCode(prev.text) ||
+                             (prev.text.size() == 1 && std::isalpha(static_cast<unsigned char>(prev.text[0])) &&
+                              k - 1 > start);
+      if (prev_code && !c.Has(WC::kPlaceHead)) return false;
+    }
+    // A number that starts a size ("5 x 4") is no part of a name.
+    if (t.is_number && IsWord(k + 1) && (Lower(k + 1) == "x" || Lower(k + 1) == "by") &&
+        IsWord(k + 2) && tokens_[k + 2].is_number) {
+      return false;
+    }
+    // Numbers and codes: after a word that takes them, or as the name.
+    if (t.is_number || IsRoomCode(t.text)) {
+      if (!t.digits && !first) {
+        // "room twelve" / "lab two"
+        return TakesCode(Lower(k - 1));
+      }
+      *is_code = IsRoomCode(t.text);
+      if (first) {
+        // A lone number is a name only when it looks like a room's ("204",
+        // "3.04", "I-109") and is not counted ("3 rooms").
+        if (!t.digits && !*is_code) return false;
+        const Lexicon::Match after = MatchAt(k + 1);
+        if (after.classes.Has(WC::kCountNoun) || after.classes.Has(WC::kUnit) ||
+            after.classes.Has(WC::kAreaUnit)) {
+          return false;
+        }
+        return true;
+      }
+      return true;
+    }
+    // A single letter after a word that takes codes: "room B", "lab a".
+    if (!first && t.text.size() == 1 && std::isalpha(static_cast<unsigned char>(t.text[0])) &&
+        TakesCode(Lower(k - 1)) &&
+        (t.capitalized || NextIsBoundary(k + 1) || !OpenWord(k + 1))) {
+      *is_code = true;
+      return true;
+    }
+    if (c.Empty()) return true;
+    if (CapitalisedInside(k) && !IsStructural(c) && !c.Has(WC::kDoor)) return true;
+    // "'s" of a possessive: "John's office".
+    if (t.lower == "'s") return false;
+    if (c.Has(WC::kPlaceHead) || c.Has(WC::kFurniture) || c.Has(WC::kCorridor)) {
+      // "office" is a name's word unless a frame word claims it.
+      return !IsStructural(c) || c.Has(WC::kPlaceHead);
+    }
+    if (c.Has(WC::kDoor) && !IsStructural(c)) return true;  // "room", "space"
+    // Adjectives of size, and words of soft classes, can start or be in a
+    // name: "the big kitchen", "the Walking Lab".
+    if (c.Has(WC::kSizeWord) || c.Has(WC::kApprox) || c.Has(WC::kLook) ||
+        c.Has(WC::kInterjection) || c.Has(WC::kUnit)) {
+      return !IsStructural(c) && !c.Has(WC::kVerb) && (OpenWord(k + 1) ||
+             (IsWord(k + 1) && (ClassesAt(k + 1).Has(WC::kPlaceHead) ||
+                                ClassesAt(k + 1).Has(WC::kFurniture))));
+    }
+    // An ordinal, side or "last" word inside a name ("first aid room"):
+    // TryPosition let it through because an open word follows.
+    if ((c.Has(WC::kOrdinal) || c.Has(WC::kLast) || c.Has(WC::kMiddle)) &&
+        (OpenWord(k + 1) || (IsWord(k + 1) && tokens_[k + 1].capitalized))) {
+      return true;
+    }
+    return false;
+  }
+
+  size_t TryName(size_t i) {
+    // "this floor", "the building": the whole, not a place of it.
+    if (IsWord(i + 1) && ClassesAt(i + 1).Has(WC::kBuilding) &&
+        (Lower(i) == "this" || Lower(i) == "the" || Lower(i) == "our" || Lower(i) == "my" ||
+         Lower(i) == "your" || Lower(i) == "whole" || Lower(i) == "entire") &&
+        !OpenWord(i + 2) &&
+        !(IsWord(i + 2) && (tokens_[i + 2].is_number || IsRoomCode(tokens_[i + 2].text) ||
+                            ClassesAt(i + 2).Has(WC::kPlaceHead)))) {
+      chunks_.push_back(Make(ChunkKind::kOther, i, i + 2));
+      return 2;
+    }
+    size_t k = i;
+    bool article = false, indefinite = false;
+    while (IsWord(k) && (ClassesAt(k).Has(WC::kDet) || ClassesAt(k).Has(WC::kPossessive)) &&
+           Lower(k) != "that" && Lower(k) != "this" && k < i + 2) {
+      indefinite |= Lower(k) == "a" || Lower(k) == "an" || Lower(k) == "some" ||
+                    Lower(k) == "any" || Lower(k) == "another";
+      article = true;
+      ++k;
+    }
+    if (IsWord(k) && (Lower(k) == "that" || Lower(k) == "this") && StartsNameAfterDet(k, 1)) {
+      article = true;
+      ++k;
+    }
+    // "this floor", "the building": the whole, not a place of it.
+    if (article && IsWord(k) && ClassesAt(k).Has(WC::kBuilding) && !OpenWord(k + 1) &&
+        !(IsWord(k + 1) && (tokens_[k + 1].is_number || IsRoomCode(tokens_[k + 1].text) ||
+                            ClassesAt(k + 1).Has(WC::kPlaceHead))) &&
+        (Lower(i) == "this" || Lower(i) == "the" || Lower(i) == "our" || Lower(i) == "my" ||
+         Lower(i) == "your")) {
+      chunks_.push_back(Make(ChunkKind::kOther, i, k + 1));
+      return k + 1 - i;
+    }
+    const size_t start = k;
+    bool is_code = false, any_code = false;
+    size_t end = k;
+    bool place_head = false, furniture = false, corridor = false, door_only = true;
+    int capitalized = 0;
+    while (end < tokens_.size()) {
+      bool code = false;
+      if (NameWordAt(end, start, &code)) {
+        const ClassSet c = MatchAt(end).classes;
+        any_code |= code;
+        const bool door = c.Has(WC::kDoor) && !c.Has(WC::kPlaceHead);
+        door_only &= door || (c.Has(WC::kDoor) && c.Has(WC::kPlaceHead) &&
+                              (Lower(end) == "room" || Lower(end) == "rooms" ||
+                               Lower(end) == "space" || Lower(end) == "place" ||
+                               Lower(end) == "entrance" || Lower(end) == "spot"));
+        if (end > start && tokens_[end].capitalized) ++capitalized;
+        ++end;
+        // A multi-word place word ("meeting room") is taken whole.
+        continue;
+      }
+      // "John's office", "the nurse's station": "'s" before a name word.
+      if (Lower(end) == "'s" && end > start && !(IsWord(end + 1) && tokens_[end + 1].is_number)) {
+        bool code2 = false;
+        if (NameWordAt(end + 1, start, &code2) && !ClassesAt(end + 1).Has(WC::kDoor)) {
+          end += 1;
+          door_only = false;
+          continue;
+        }
+        if (IsWord(end + 1) && ClassesAt(end + 1).Has(WC::kPlaceHead)) {
+          end += 1;
+          door_only = false;
+          continue;
+        }
+      }
+      // "Department of Physics", "Hall of Fame".
+      if (Lower(end) == "of" && end > start && IsWord(end + 1) && tokens_[end + 1].capitalized &&
+          (tokens_[end - 1].capitalized || tokens_[start].capitalized)) {
+        ++end;
+        continue;
+      }
+      // "R & D lab"
+      if (Lower(end) == "&" && end > start && tokens_[end - 1].capitalized && IsWord(end + 1) &&
+          tokens_[end + 1].capitalized) {
+        ++end;
+        continue;
+      }
+      break;
+    }
+    if (end == start) return 0;
+    // Trailing words that cannot end a name ("the kitchen just").
+    while (end > start + 1) {
+      const ClassSet c = MatchAt(end - 1).classes;
+      if (c.Has(WC::kApprox) && !c.Has(WC::kPlaceHead) && !tokens_[end - 1].capitalized) {
+        --end;
+        continue;
+      }
+      break;
+    }
+    is_code = any_code;
+    Chunk c = Make(ChunkKind::kName, i, end);
+    c.has_article = article;
+    c.indefinite = indefinite;
+    c.words = static_cast<int>(end - start);
+    std::string written = CollapseSpaces(
+        text_.substr(tokens_[start].begin, tokens_[end - 1].end - tokens_[start].begin));
+    // Rewritten words (chat spellings, typos) are kept as read.
+    bool rewritten = false;
+    for (size_t a = start; a < end; ++a) rewritten |= tokens_[a].rewritten;
+    if (rewritten) {
+      std::vector<std::string> words;
+      for (size_t a = start; a < end; ++a) {
+        words.push_back(tokens_[a].rewritten ? tokens_[a].lower : tokens_[a].text);
+      }
+      written = absl::StrJoin(words, " ");
+      absl::StrReplaceAll({{" 's", "'s"}}, &written);
+    }
+    c.text = TidyName(written);
+    c.head = Lower(end - 1);
+    for (size_t a = start; a < end; ++a) {
+      const ClassSet cs = MatchAt(a).classes;
+      place_head |= cs.Has(WC::kPlaceHead);
+      furniture = cs.Has(WC::kFurniture) && !cs.Has(WC::kPlaceHead) ? true
+                  : (cs.Has(WC::kPlaceHead) ? false : furniture);
+      corridor |= cs.Has(WC::kCorridor) && a + 1 == end;
+    }
+    const ClassSet head = lexicon_.ClassesOf(c.head);
+    c.furniture = (furniture || head.Has(WC::kFurniture)) && !head.Has(WC::kPlaceHead) &&
+                  !is_code;
+    c.place_head = head.Has(WC::kPlaceHead) || c.code || TakesCode(Lower(start));
+    c.corridor = corridor || head.Has(WC::kCorridor);
+    // A code names a room when it is the name's last word ("room 3D" but
+    // not "3D printer").
+    c.code = is_code && (IsRoomCode(tokens_[end - 1].text) || tokens_[end - 1].digits ||
+                         (tokens_[end - 1].text.size() == 1 && end > start + 1));
+    c.number = end == start + 1 && tokens_[start].digits;
+    c.generic = door_only;
+    c.capitalized = capitalized > 0 || CapitalisedInside(start);
+    c.kind_word = KindOfName(c.text);
+    chunks_.push_back(c);
+    return end - i;
+  }
+
+  // Tidies a place name: "room room3" -> "room3", "room i-109" -> "I-109",
+  // codes in upper case.
+  static std::string TidyName(const std::string& name) {
+    std::vector<std::string> words = absl::StrSplit(name, ' ', absl::SkipEmpty());
+    for (std::string& w : words) {
+      const bool mixed = IsRoomCode(w) && std::any_of(w.begin(), w.end(), ::isalpha);
+      if (mixed && w.find('-') != std::string::npos) w = UpperCode(w);
+    }
+    if (words.size() == 2 && absl::AsciiStrToLower(words[0]) == "room") {
+      const std::string second = absl::AsciiStrToLower(words[1]);
+      const bool code_with_dash = IsRoomCode(words[1]) && words[1].find('-') != std::string::npos &&
+                                  std::any_of(words[1].begin(), words[1].end(), ::isalpha);
+      if (absl::StartsWith(second, "room") || code_with_dash) {
+        words.erase(words.begin());
+      }
+    }
+    return absl::StrJoin(words, " ");
+  }
+
+  size_t TryQuotedName(size_t i) {
+    // A quoted name on one line: "the 'Den'", "\"first aid room\"".
+    size_t k = i + 1;
+    while (k < tokens_.size() && k < i + 10 && !IsPunct(k, Punct::kQuote) &&
+           !IsPunct(k, Punct::kNewline) && !IsPunct(k, Punct::kComma) &&
+           !IsPunct(k, Punct::kColon) && !IsPunct(k, Punct::kQuestion) &&
+           !IsPunct(k, Punct::kSemicolon)) {
+      ++k;
+    }
+    if (!IsPunct(k, Punct::kQuote) || k == i + 1) return 0;
+    size_t first = i + 1, last = k;
+    // A key in quotes ("left", "alias") is read as its class.
+    const Lexicon::Match m = MatchAt(first);
+    if (m.length == static_cast<int>(last - first) && !m.classes.Empty() &&
+        !m.classes.Has(WC::kPlaceHead) && !m.classes.Has(WC::kFurniture) &&
+        !(m.classes.Has(WC::kCorridor) && false)) {
+      return 1;  // drop the quote; the words are chunked as usual
+    }
+    // Keys such as "L1".
+    if (last == first + 1 && TryKeySlotText(first)) return 1;
+    if (first < tokens_.size() && (Lower(first) == "the" || Lower(first) == "a")) ++first;
+    if (first >= last) return 0;
+    for (size_t a = first; a < last; ++a) {
+      if (IsPunct(a, Punct::kPeriod) && a + 1 < last) return 0;
+    }
+    Chunk c = Make(ChunkKind::kName, i, k + 1);
+    std::string written =
+        CollapseSpaces(text_.substr(tokens_[first].begin, tokens_[last - 1].end - tokens_[first].begin));
+    while (!written.empty() && (written.back() == '.' || written.back() == ',')) written.pop_back();
+    c.text = TidyName(written);
+    c.quoted = true;
+    c.has_article = first > i + 1;
+    c.words = static_cast<int>(last - first);
+    c.head = Lower(last - 1);
+    const ClassSet head = lexicon_.ClassesOf(c.head);
+    c.place_head = head.Has(WC::kPlaceHead) || IsRoomCode(tokens_[last - 1].text);
+    c.furniture = head.Has(WC::kFurniture) && !head.Has(WC::kPlaceHead);
+    c.corridor = head.Has(WC::kCorridor);
+    c.code = IsRoomCode(tokens_[last - 1].text);
+    c.number = last == first + 1 && tokens_[first].digits;
+    c.capitalized = tokens_[first].capitalized;
+    c.kind_word = KindOfName(c.text);
+    chunks_.push_back(c);
+    return k + 1 - i;
+  }
+  bool TryKeySlotText(size_t k) const {
+    std::string w = Lower(k);
+    if (w.size() < 2 || (w[0] != 'l' && w[0] != 'r')) return false;
+    return std::all_of(w.begin() + 1, w.end(), ::isdigit);
+  }
+
+  size_t StepLeftover(size_t i, const Lexicon::Match& match) {
+    const size_t n = std::max<size_t>(match.length, 1);
+    const ClassSet c = match.classes;
+    if (c.Has(WC::kFiller) || c.Has(WC::kInterjection)) return n;
+    if (c.Has(WC::kDet) || c.Has(WC::kPossessive)) {
+      // A determiner with nothing after it.
+      if (Lower(i) == "its" || Lower(i) == "their" || Lower(i) == "his" || Lower(i) == "her") {
+        chunks_.push_back(Make(ChunkKind::kPronoun, i, i + 1));
+      }
+      return 1;
+    }
+    if (c.Has(WC::kNumberWord) || c.Has(WC::kSidePrep) || c.Has(WC::kUnit) ||
+        c.Has(WC::kBy)) {
+      chunks_.push_back(Make(ChunkKind::kOther, i, i + n));
+      return n;
+    }
+    if (c.Has(WC::kNearEnd)) {
+      chunks_.push_back(Make(ChunkKind::kNearEnd, i, i + n));
+      return n;
+    }
+    if (c.Has(WC::kParity)) {
+      Chunk p = Make(ChunkKind::kParity, i, i + n);
+      p.value = absl::StrContains(p.lower, "odd") ? "odd" : "even";
+      chunks_.push_back(p);
+      return n;
+    }
+    if (c.Has(WC::kHere)) {
+      chunks_.push_back(Make(ChunkKind::kHere, i, i + n));
+      return n;
+    }
+    if (tokens_[i].is_number) {
+      Chunk number = Make(ChunkKind::kOther, i, i + 1);
+      if (std::floor(tokens_[i].value) == tokens_[i].value) {
+        number.count = static_cast<int>(tokens_[i].value);
+      }
+      chunks_.push_back(number);
+      return 1;
+    }
+    chunks_.push_back(Make(ChunkKind::kOther, i, i + n));
+    return n;
+  }
+
+  absl::string_view text_;
+  const std::vector<Token>& tokens_;
+  const Lexicon& lexicon_;
+  std::vector<absl::string_view> words_;
+  std::vector<bool> markers_;
+  std::vector<Chunk> chunks_;
+};
+
+}  // namespace
+
+std::vector<Chunk> ChunkTokens(absl::string_view text, const std::vector<Token>& tokens) {
+  return Chunker(text, tokens).Run();
+}
+
+}  // namespace hyselam::language

@@ -1,0 +1,2036 @@
+#include "server/language/reader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <set>
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
+#include "server/common/text.h"
+#include "server/language/chunker.h"
+#include "server/language/lexicon.h"
+#include "server/language/tokenizer.h"
+
+namespace hyselam::language {
+namespace {
+
+using Chunks = std::vector<Chunk>;
+using K = ChunkKind;
+
+constexpr int kMaxRelationPasses = 8;
+
+Side Other(Side side) {
+  return side == Side::kLeft ? Side::kRight : side == Side::kRight ? Side::kLeft : side;
+}
+
+bool Is(const Chunk& c, K kind) { return c.kind == kind; }
+bool IsPunct(const Chunk& c, Punct p) { return c.kind == K::kPunct && c.punct == p; }
+
+// Punctuation that ends a segment of a clause (a list item, a remark).
+bool SegmentBreak(const Chunk& c) {
+  if (c.kind == K::kConj || c.kind == K::kSequence) return true;
+  if (c.kind != K::kPunct) return false;
+  switch (c.punct) {
+    case Punct::kComma: case Punct::kColon: case Punct::kDash: case Punct::kBullet:
+    case Punct::kPipe: case Punct::kArrow: case Punct::kSlash: case Punct::kEquals:
+    case Punct::kOpen: case Punct::kClose:
+      return true;
+    default:
+      return false;
+  }
+}
+
+struct Sentence {
+  Chunks chunks;
+  bool question = false;
+  int begin = 0, end = 0;
+  bool merged_question = false;  // a question the next sentence answers
+};
+
+// A place named in one sentence, before the discourse places it.
+struct Item {
+  std::string name;
+  Span span;
+  int segment = 0;
+  Side side = Side::kNone;
+  bool side_before = false;  // the side was said before the name
+  int position = 0;
+  bool position_stated = false;
+  bool middle = false;
+  bool door_number = false;
+  bool sequence = false;  // introduced by "then", "followed by"
+  std::vector<std::string> aliases;
+  bool has_size = false;
+  double width = 0, length = 0, area = 0;
+  bool approximate = false;
+  bool placed = true;  // said where it is (not only an alias or a size)
+  bool after_exist = false;  // "you have X on your right"
+};
+
+struct PendingRelation {
+  RelationKind kind = RelationKind::kNextTo;
+  std::string words;
+  int subject = -1;  // item index, -1: the next item
+  std::vector<std::string> references;
+  std::vector<Span> reference_spans;
+  int needed = 1;
+};
+
+// What the reader carries from sentence to sentence.
+struct Discourse {
+  Side side = Side::kNone;       // the side being told
+  bool from_far = false;         // positions count from the far end
+  int last_near[5] = {0, 0, 0, 0, 0};
+  int last_far[5] = {0, 0, 0, 0, 0};
+  Side odd_side = Side::kNone, even_side = Side::kNone;
+  int last_place = -1;           // into Reading::places
+  std::string object_place;      // where the last objects were said to be
+  std::string last_object;
+  bool listing = false;          // the last sentence listed places
+};
+
+class Reader {
+ public:
+  Reader(absl::string_view text, const ReadContext& context)
+      : text_(text), context_(context) {}
+
+  Reading Run() {
+    const std::vector<Token> tokens = Tokenize(text_);
+    const Chunks chunks = ChunkTokens(text_, tokens);
+    std::vector<Sentence> sentences = Split(chunks);
+    MergeAnsweredQuestions(&sentences);
+    CollectPlaceNames(sentences);
+    for (Sentence& sentence : sentences) ReadSentence(sentence);
+    Resolve();
+    return std::move(reading_);
+  }
+
+ private:
+  // ---------------------------------------------------------------------
+  // Sentences.
+
+  std::vector<Sentence> Split(const Chunks& chunks) const {
+    std::vector<Sentence> out;
+    Sentence current;
+    int boundary = static_cast<int>(text_.size());
+    auto flush = [&](bool question) {
+      // Drop leading and trailing punctuation that carries nothing.
+      Chunks& c = current.chunks;
+      while (!c.empty() && c.front().kind == K::kPunct &&
+             (c.front().punct == Punct::kComma || c.front().punct == Punct::kColon ||
+              c.front().punct == Punct::kDash || c.front().punct == Punct::kBullet ||
+              c.front().punct == Punct::kClose || c.front().punct == Punct::kPipe)) {
+        c.erase(c.begin());
+      }
+      while (!c.empty() && c.back().kind == K::kPunct && c.back().punct != Punct::kClose) {
+        c.pop_back();
+      }
+      if (!c.empty()) {
+        current.question = question;
+        current.begin = c.front().begin;
+        // To the end of the words before the boundary, dropped ones too.
+        int end = std::max(boundary, c.back().end);
+        while (end > current.begin &&
+               (absl::ascii_isspace(static_cast<unsigned char>(text_[end - 1])))) {
+          --end;
+        }
+        current.end = end;
+        out.push_back(std::move(current));
+      }
+      current = Sentence();
+    };
+    for (const Chunk& c : chunks) {
+      if (c.kind == K::kPunct && (c.punct == Punct::kPeriod || c.punct == Punct::kNewline ||
+                                  c.punct == Punct::kSemicolon)) {
+        boundary = c.begin;
+        flush(false);
+      } else if (IsPunct(c, Punct::kQuestion)) {
+        boundary = c.begin;
+        flush(true);
+      } else {
+        current.chunks.push_back(c);
+      }
+    }
+    boundary = static_cast<int>(text_.size());
+    flush(false);
+    return out;
+  }
+
+  // "What's on your left? The kitchen." / "How big is the lab? 5 by 4 m.":
+  // a question the writer answers at once is read with its answer.
+  void MergeAnsweredQuestions(std::vector<Sentence>* sentences) const {
+    for (size_t i = 0; i + 1 < sentences->size(); ++i) {
+      Sentence& q = (*sentences)[i];
+      Sentence& a = (*sentences)[i + 1];
+      if (!q.question || a.question) continue;
+      if (!a.chunks.empty() && (Is(a.chunks[0], K::kYes) || Is(a.chunks[0], K::kNo))) continue;
+      // The answer is a fragment or restates: it has no question word and
+      // the question asks about the floor, not the robot's map.
+      bool asks_floor = false;
+      for (const Chunk& c : q.chunks) {
+        if (Is(c, K::kSide) || Is(c, K::kPosition) || Is(c, K::kSequence) ||
+            Is(c, K::kAlias) || Is(c, K::kCalled) || Is(c, K::kSize) || Is(c, K::kRelation) ||
+            Is(c, K::kOpposite) || Is(c, K::kAfter) || Is(c, K::kBefore) ||
+            c.classes.Has(WordClass::kSizeWord) || c.lower == "else" || c.lower == "next" ||
+            c.lower == "big" || c.lower == "large" || c.lower == "name" || c.lower == "called" ||
+            Is(c, K::kHere) || c.lower == "you" || c.lower == "we") {
+          asks_floor = true;
+        }
+      }
+      if (!asks_floor) continue;
+      Chunks merged;
+      for (const Chunk& c : q.chunks) {
+        if (Is(c, K::kQuestion) || c.lower == "else") continue;
+        merged.push_back(c);
+      }
+      // "Where are you? In the corridor." -> you are in the corridor.
+      const bool where_you = !q.chunks.empty() && Is(q.chunks[0], K::kQuestion) &&
+                             q.chunks[0].lower == "where" &&
+                             std::any_of(q.chunks.begin(), q.chunks.end(), [](const Chunk& c) {
+                               return c.lower == "you" || c.lower == "we" ||
+                                      c.lower == "are you" || c.lower == "the robot";
+                             });
+      if (where_you) {
+        merged.clear();
+        Chunk here;
+        here.kind = K::kHere;
+        here.lower = "you are in";
+        here.begin = q.begin;
+        here.end = q.begin;
+        merged.push_back(here);
+      }
+      Chunk comma;
+      comma.kind = K::kPunct;
+      comma.punct = Punct::kColon;
+      comma.lower = ":";
+      comma.begin = comma.end = q.end;
+      merged.push_back(comma);
+      for (const Chunk& c : a.chunks) {
+        if (where_you && Is(c, K::kRelation) && (c.relation == v1::RELATION_IN ||
+                                                 c.relation == v1::RELATION_AT)) {
+          continue;
+        }
+        merged.push_back(c);
+      }
+      a.chunks = std::move(merged);
+      a.begin = q.begin;
+      q.merged_question = true;
+    }
+  }
+
+  // Names that are places: named with a side, a position, as the robot's
+  // place, with an alias, or said by the map already. Object frames use
+  // them to tell a room from a desk.
+  void CollectPlaceNames(const std::vector<Sentence>& sentences) {
+    for (const std::string& name : context_.known_places) place_names_.push_back(name);
+    for (const Sentence& s : sentences) {
+      bool placing = false;
+      for (const Chunk& c : s.chunks) {
+        placing |= Is(c, K::kSide) || Is(c, K::kPosition) || Is(c, K::kSequence) ||
+                   Is(c, K::kAlias) || Is(c, K::kHere) || Is(c, K::kThisPlace) ||
+                   Is(c, K::kOpposite) || Is(c, K::kBetween);
+      }
+      for (size_t i = 0; i < s.chunks.size(); ++i) {
+        const Chunk& c = s.chunks[i];
+        if (!Is(c, K::kName) || c.generic) continue;
+        const bool after_relation = i > 0 && Is(s.chunks[i - 1], K::kRelation);
+        if (c.furniture) continue;
+        if ((placing && !after_relation) || c.code ||
+            (c.place_head && !c.furniture && !after_relation)) {
+          place_names_.push_back(c.text);
+        }
+      }
+    }
+  }
+
+  bool IsPlaceName(const Chunk& c) const {
+    if (!Is(c, K::kName)) return false;
+    for (const std::string& name : place_names_) {
+      if (SameName(name, c.text)) return true;
+    }
+    if (c.furniture) return false;
+    return c.place_head || c.code || c.corridor;
+  }
+
+  // ---------------------------------------------------------------------
+  // One sentence.
+
+  void ReadSentence(Sentence& s) {
+    ++reading_.sentences;
+    Chunks& c = s.chunks;
+    std::vector<bool> used(c.size(), false);
+    const int produced_before = Produced();
+
+    // Confirmations and corrections: "yes", "no, that is wrong", "no, the
+    // lab is the second on the left".
+    size_t start = 0;
+    if (!c.empty() && (Is(c[0], K::kYes) || Is(c[0], K::kNo))) {
+      reading_.confirmations.push_back(Is(c[0], K::kYes));
+      reading_.confirmation_spans.push_back({c[0].begin, c[0].end});
+      used[0] = true;
+      start = 1;
+      if (OnlyAgreement(c, 1)) return;
+    }
+    if (s.question || (start < c.size() && Is(c[start], K::kQuestion) && !s.merged_question)) {
+      if (ReadQuestion(s, start)) return;
+      if (s.question) {
+        NotUnderstood(s, "a question I cannot answer yet");
+        return;
+      }
+    }
+    if (s.merged_question) {
+      // Read with its answer in the next sentence.
+      return;
+    }
+    if (ReadMission(s, start)) return;
+    if (ReadVirtualPlace(s)) return;
+    if (ReadGlassWall(s)) return;
+    for (size_t i = 0; i < start; ++i) used[i] = true;
+    ReadHere(c, &used);
+    ReadObjects(c, &used);
+    ReadItems(c, &used, s);
+    const bool unnamed_count = UnclearReason(c).rfind("places without names", 0) == 0;
+    if (object_without_place_.end > 0 && Produced() == produced_before) {
+      Unclear u;
+      u.span = object_without_place_;
+      u.text = std::string(text_.substr(u.span.begin, u.span.end - u.span.begin));
+      u.reason = "where is it? say which place it is in, or what it is on";
+      reading_.not_understood.push_back(u);
+    } else if (Produced() == produced_before || unnamed_count) {
+      NotUnderstood(s, UnclearReason(c));
+    }
+    object_without_place_ = {};
+  }
+
+  int Produced() const {
+    return static_cast<int>(reading_.places.size() + reading_.objects.size() +
+                            reading_.namings.size() + reading_.relations.size() +
+                            reading_.questions.size() + reading_.missions.size() +
+                            reading_.confirmations.size()) +
+           reading_.room_count + (reading_.robot_place.empty() ? 0 : 1) + facts_;
+  }
+
+  bool OnlyAgreement(const Chunks& c, size_t from) const {
+    for (size_t i = from; i < c.size(); ++i) {
+      if (Is(c[i], K::kPunct) || Is(c[i], K::kPronoun) || Is(c[i], K::kCopula) ||
+          Is(c[i], K::kYes) || Is(c[i], K::kNo) || Is(c[i], K::kNegation) ||
+          Is(c[i], K::kOther) || Is(c[i], K::kVerb)) {
+        continue;
+      }
+      if (Is(c[i], K::kSide) && c[i].lower == "right") continue;  // "that is right"
+      return false;
+    }
+    return true;
+  }
+
+  std::string UnclearReason(const Chunks& c) const {
+    int names = 0;
+    bool count = false, side = false;
+    for (const Chunk& k : c) {
+      names += Is(k, K::kName) && !k.generic ? 1 : 0;
+      count |= Is(k, K::kCount);
+      side |= Is(k, K::kSide);
+    }
+    bool kind = false;
+    for (const Chunk& k : c) {
+      if (Is(k, K::kCount) && !absl::EndsWith(k.lower, "rooms") && !absl::EndsWith(k.lower, "doors") &&
+          !absl::EndsWith(k.lower, "ones") && absl::StrContains(k.lower, " ")) {
+        kind = true;
+      }
+    }
+    if (count && side && names == 0 && kind) {
+      return "places without names: tell me what they are called";
+    }
+    return "not a statement about places, objects or missions that I know";
+  }
+
+  void NotUnderstood(const Sentence& s, const std::string& reason) {
+    Unclear u;
+    int begin = s.begin, end = s.end;
+    // A count of unnamed places is reported by itself ("nine offices").
+    if (reason.rfind("places without names", 0) == 0) {
+      for (const Chunk& k : s.chunks) {
+        if (Is(k, K::kCount)) {
+          begin = k.begin;
+          end = k.end;
+        }
+      }
+    }
+    u.text = std::string(text_.substr(begin, end - begin));
+    u.reason = reason;
+    u.span = {begin, end};
+    reading_.not_understood.push_back(u);
+  }
+
+  // ---------------------------------------------------------------------
+  // Questions.
+
+  // The first name after `from`, or null.
+  const Chunk* NameAfter(const Chunks& c, size_t from, size_t* at = nullptr) const {
+    for (size_t i = from; i < c.size(); ++i) {
+      if (Is(c[i], K::kName) && !c[i].generic) {
+        if (at) *at = i;
+        return &c[i];
+      }
+    }
+    return nullptr;
+  }
+
+  bool Has(const Chunks& c, const std::string& lower) const {
+    for (const Chunk& k : c) {
+      if (k.lower == lower) return true;
+    }
+    return false;
+  }
+  bool HasWord(const Sentence& s, absl::string_view word) const {
+    const std::string lower = ToLower(text_.substr(s.begin, s.end - s.begin));
+    for (absl::string_view w : absl::StrSplit(lower, absl::ByAnyChar(" ,.?!:;'\"()"),
+                                              absl::SkipEmpty())) {
+      if (w == word) return true;
+    }
+    return false;
+  }
+
+  bool ReadQuestion(const Sentence& s, size_t start) {
+    const Chunks& c = s.chunks;
+    QuestionStatement q;
+    q.span = {s.begin, s.end};
+    const std::string all = ToLower(text_.substr(s.begin, s.end - s.begin));
+    auto has = [&](absl::string_view w) { return HasWord(s, w); };
+    const bool how_many = absl::StrContains(all, "how many");
+    if (how_many) {
+      q.kind = QuestionKind::kCountPlaces;
+      for (const Chunk& k : c) {
+        if (Is(k, K::kName) || Is(k, K::kCount) || Is(k, K::kOther)) {
+          const std::vector<std::string> words = absl::StrSplit(k.lower, ' ');
+          const std::string& w = words.back();
+          if (absl::EndsWith(w, "s") && w != "is" && w != "does" && w != "this") {
+            q.counted = w;
+            break;
+          }
+        }
+      }
+      if (q.counted.empty()) q.counted = "places";
+      Add(q);
+      return true;
+    }
+    if ((has("no") && has("name")) || has("unnamed") || has("nameless") ||
+        (has("without") && (has("name") || has("names"))) ||
+        (absl::StrContains(all, "not have a name") || absl::StrContains(all, "n't have a name") ||
+         absl::StrContains(all, "not have names") || absl::StrContains(all, "have no name"))) {
+      q.kind = QuestionKind::kUnnamedPlaces;
+      Add(q);
+      return true;
+    }
+    // Routes: "how do I get to X (from Y)", "how can I reach X", "the way
+    // to X".
+    if ((has("how") && (has("get") || has("reach") || has("go"))) || has("route") ||
+        absl::StrContains(all, "way to")) {
+      size_t at = 0;
+      std::vector<const Chunk*> names;
+      for (size_t i = start; i < c.size(); ++i) {
+        if (Is(c[i], K::kName) && !c[i].generic) names.push_back(&c[i]);
+      }
+      if (!names.empty()) {
+        q.kind = QuestionKind::kRoute;
+        // "from X to Y" or "to Y from X".
+        const size_t from_at = all.find(" from ");
+        const size_t to_at = all.find(" to ");
+        std::string first = names[0]->text, second = names.size() > 1 ? names[1]->text : "";
+        if (!second.empty()) {
+          if (from_at != std::string::npos && (to_at == std::string::npos || from_at < to_at)) {
+            q.from = first;
+            q.to = second;
+          } else {
+            q.to = first;
+            q.from = second;
+          }
+        } else {
+          q.to = first;
+        }
+        (void)at;
+        Add(q);
+        return true;
+      }
+    }
+    const bool where = has("where");
+    const bool what = has("what") || has("which");
+    // "Where am I", "where are we", "where are you (right now)", "which
+    // room are you in", "what is this place".
+    const bool you = has("you") || has("we") || has("i") || has("am");
+    const bool this_place = (has("this") && (has("place") || has("room") || has("where"))) ||
+                            (what && (has("room") || has("place")) && you && has("in"));
+    if (this_place && !NameAfterSkippingGeneric(c, start)) {
+      q.kind = (what && you && has("in") && !has("this")) ? QuestionKind::kWhereAmI
+                                                           : QuestionKind::kWhatIsThisPlace;
+      Add(q);
+      return true;
+    }
+    if (where && you && !NameAfterSkippingGeneric(c, start)) {
+      q.kind = QuestionKind::kWhereAmI;
+      Add(q);
+      return true;
+    }
+    if (where && has("robot")) {
+      // "where is robot r2"
+      const std::vector<std::string> words = absl::StrSplit(all, ' ', absl::SkipEmpty());
+      for (size_t i = 0; i + 1 < words.size(); ++i) {
+        if (words[i] == "robot") {
+          std::string id(absl::StripSuffix(words[i + 1], "?"));
+          // Keep the id as written.
+          const size_t at = ToLower(text_).find(id, s.begin);
+          q.kind = QuestionKind::kWhereIsRobot;
+          q.subject = at == std::string::npos ? id : std::string(text_.substr(at, id.size()));
+          Add(q);
+          return true;
+        }
+      }
+    }
+    if (what && (has("in") || has("inside")) && !you) {
+      if (const Chunk* name = NameAfter(c, start)) {
+        q.kind = QuestionKind::kWhatIsIn;
+        q.subject = name->text;
+        Add(q);
+        return true;
+      }
+    }
+    if (where || absl::StrContains(all, "find") || absl::StrContains(all, "look for")) {
+      if (const Chunk* name = NameAfter(c, start)) {
+        q.kind = QuestionKind::kWhereIs;
+        q.subject = name->text;
+        Add(q);
+        return true;
+      }
+    }
+    return false;
+  }
+  bool NameAfterSkippingGeneric(const Chunks& c, size_t from) const {
+    const Chunk* n = NameAfter(c, from);
+    return n != nullptr && !n->corridor && ToLower(n->text) != "place" && ToLower(n->text) != "room";
+  }
+
+  void Add(const QuestionStatement& q) { reading_.questions.push_back(q); }
+
+  // ---------------------------------------------------------------------
+  // Missions: "go to X and then to Y", "bring me the mug", "find the
+  // stapler".
+
+  bool ReadMission(const Sentence& s, size_t start) {
+    const Chunks& c = s.chunks;
+    size_t i = start;
+    while (i < c.size() && (Is(c[i], K::kConj) || Is(c[i], K::kPunct))) ++i;
+    if (i >= c.size() || !Is(c[i], K::kImperative)) return false;
+    // "Turn left and you will find the kitchen": a side to look at, read
+    // as a description.
+    MissionStatement mission;
+    mission.span = {s.begin, s.end};
+    std::string last_object;
+    for (size_t k = i; k < c.size(); ++k) {
+      if (!Is(c[k], K::kImperative)) continue;
+      const std::string verb = c[k].lower;
+      size_t at = 0;
+      // The next imperative bounds this goal.
+      size_t bound = c.size();
+      for (size_t b = k + 1; b < c.size(); ++b) {
+        if (Is(c[b], K::kImperative)) {
+          bound = b;
+          break;
+        }
+      }
+      const Chunks part(c.begin() + k + 1, c.begin() + bound);
+      const Chunk* name = NameAfter(part, 0, &at);
+      // "bring it to Anna" after "pick up the red mug".
+      if (verb == "bring" && !part.empty() && Is(part[0], K::kPronoun) &&
+          (part[0].lower == "it" || part[0].lower == "them") && !last_object.empty()) {
+        Goal to;
+        to.action = GoalAction::kBring;
+        to.target = "speaker";
+        if (const Chunk* who = NameAfter(part, 1)) to.target = who->text;
+        mission.goals.push_back(to);
+        continue;
+      }
+      const bool fetch = verb == "bring" || verb == "fetch" || verb == "get" ||
+                         verb == "pick up" || verb == "grab" || verb == "collect" ||
+                         verb == "retrieve" || verb == "carry" || verb == "go get" ||
+                         verb == "go and get" || verb == "go fetch" || verb == "deliver";
+      const bool find = verb == "find" || verb == "look for" || verb == "search for";
+      if (fetch || find) {
+        Goal goal;
+        goal.action = find ? GoalAction::kFind : GoalAction::kFetch;
+        const bool me = absl::StrContains(c[k].lower, "me") ||
+                        (!part.empty() && (part[0].lower == "me" || part[0].lower == "us"));
+        size_t object_at = at;
+        if (name != nullptr) {
+          goal.object = name->text;
+          last_object = name->text;
+          // "the keys that are in the drawer"
+          for (size_t r = object_at + 1; r < part.size(); ++r) {
+            if (Is(part[r], K::kRelation)) {
+              size_t t = 0;
+              if (const Chunk* target = NameAfter(part, r + 1, &t)) {
+                goal.relation = part[r].relation;
+                goal.support = target->text;
+              }
+              break;
+            }
+            if (Is(part[r], K::kConj) || Is(part[r], K::kImperative)) break;
+          }
+        } else if (!last_object.empty() && Has(part, "it")) {
+          goal.object = last_object;
+        }
+        if (goal.object.empty()) continue;
+        mission.goals.push_back(goal);
+        // "bring me X" / "bring X to Anna".
+        if (verb == "bring" || verb == "deliver" || verb == "carry" || me) {
+          Goal to;
+          to.action = GoalAction::kBring;
+          to.target = "speaker";
+          for (size_t r = 0; r < part.size(); ++r) {
+            if (part[r].lower == "to" || (Is(part[r], K::kOther) && part[r].lower == "to")) {
+              if (const Chunk* who = NameAfter(part, r + 1)) to.target = who->text;
+            }
+          }
+          if (verb != "bring" && !me && to.target == "speaker") continue;
+          mission.goals.push_back(to);
+        }
+        continue;
+      }
+      if (verb == "bring" || verb == "take me" || verb == "go" || verb == "navigate" ||
+          verb == "drive" || verb == "move" || verb == "head" || verb == "come" ||
+          verb == "go back" || verb == "come back" || verb == "head back" ||
+          verb == "drive to" || verb == "move to" || verb == "head to" || verb == "head over to" ||
+          verb == "make your way to" || verb == "go over to" || verb == "return" ||
+          verb == "visit" || verb == "guide me" || verb == "lead me" || verb == "escort me" ||
+          verb == "proceed" || verb == "travel" || verb == "roll" || verb == "run to" ||
+          verb == "hurry to" || verb == "show me the way to") {
+        if (name == nullptr) continue;
+        // "bring it to Anna" after a fetch.
+        if (Has(part, "it") && !last_object.empty() && verb == "bring") {
+          Goal to;
+          to.action = GoalAction::kBring;
+          to.target = name->text;
+          mission.goals.push_back(to);
+          continue;
+        }
+        Goal goal;
+        goal.action = GoalAction::kGo;
+        goal.target = name->text;
+        mission.goals.push_back(goal);
+        // "go to room 204 and then (go) to the lab": a second target.
+        for (size_t r = at + 1; r < part.size(); ++r) {
+          if (Is(part[r], K::kName) && !part[r].generic && r > at + 1 &&
+              (Is(part[r - 1], K::kOther) || Is(part[r - 1], K::kSequence) ||
+               Is(part[r - 1], K::kConj))) {
+            bool after_to = part[r - 1].lower == "to" ||
+                            (r >= 2 && part[r - 2].lower == "to");
+            if (!after_to) break;
+            Goal more;
+            more.action = GoalAction::kGo;
+            more.target = part[r].text;
+            mission.goals.push_back(more);
+          }
+        }
+      }
+    }
+    if (mission.goals.empty()) return false;
+    // "come to the room Y, which is near to room X": the description too.
+    for (size_t k = i; k + 2 < c.size(); ++k) {
+      if (Is(c[k], K::kName) && (Is(c[k + 1], K::kNextTo) || Is(c[k + 1], K::kRelation) ||
+                                 (Is(c[k + 1], K::kPunct) && k + 3 < c.size()))) {
+        size_t n = k + 1;
+        while (n < c.size() && (Is(c[n], K::kPunct) || Is(c[n], K::kPronoun) ||
+                                Is(c[n], K::kCopula))) {
+          ++n;
+        }
+        if (n < c.size() && (Is(c[n], K::kNextTo) ||
+                             (Is(c[n], K::kRelation) && c[n].relation == v1::RELATION_NEAR))) {
+          if (const Chunk* other = NameAfter(c, n + 1)) {
+            AddPlace(c[k].text, {c[k].begin, c[k].end});
+            AddPlace(other->text, {other->begin, other->end});
+            reading_.relations.push_back({c[k].text, other->text, RelationKind::kNear, "near"});
+          }
+        }
+      }
+    }
+    reading_.missions.push_back(mission);
+    return true;
+  }
+
+  // ---------------------------------------------------------------------
+  // PlaceMan: virtual places and glass walls.
+
+  bool ReadVirtualPlace(const Sentence& s) {
+    const std::string all = ToLower(text_.substr(s.begin, s.end - s.begin));
+    const bool is_virtual = absl::StrContains(all, "virtual") ||
+                            (absl::StrContains(all, "circle") && absl::StrContains(all, "around"));
+    if (!is_virtual) return false;
+    VirtualPlace place;
+    place.span = {s.begin, s.end};
+    const Chunks& c = s.chunks;
+    // The radius: the number in the sentence, with its unit.
+    {
+      Chunk whole;
+      whole.begin = s.begin;
+      whole.end = s.end;
+      double value = 0;
+      if (RadiusIn(whole, &value)) place.radius = value;
+    }
+    // A name: "called X", "this spot is X".
+    for (size_t i = 0; i < c.size(); ++i) {
+      if (Is(c[i], K::kCalled) || Is(c[i], K::kThisPlace)) {
+        if (const Chunk* name = NameAfter(c, i + 1)) {
+          if (!absl::StrContains(ToLower(name->text), "virtual") &&
+              !absl::StrContains(ToLower(name->text), "circle")) {
+            place.name = name->text;
+          }
+        }
+      }
+    }
+    if (place.radius <= 0) return false;
+    reading_.virtual_places.push_back(place);
+    return true;
+  }
+
+  // A radius in the words of a chunk ("2 meters", "50 cm", "half a meter").
+  bool RadiusIn(const Chunk& k, double* metres) const {
+    const std::vector<Token> tokens = Tokenize(text_.substr(k.begin, k.end - k.begin));
+    for (size_t i = 0; i < tokens.size(); ++i) {
+      if (!tokens[i].is_number) continue;
+      double factor = 1;
+      if (i + 1 < tokens.size()) {
+        const std::string unit = tokens[i + 1].lower;
+        if (unit == "cm" || unit == "centimeters" || unit == "centimetres") factor = 0.01;
+      }
+      *metres = tokens[i].value * factor;
+      return true;
+    }
+    // Number chunks of their own.
+    return false;
+  }
+
+  bool ReadGlassWall(const Sentence& s) {
+    const std::string all = ToLower(text_.substr(s.begin, s.end - s.begin));
+    if (!absl::StrContains(all, "glass wall") && !absl::StrContains(all, "glass partition") &&
+        !absl::StrContains(all, "window wall")) {
+      return false;
+    }
+    GlassWall wall;
+    wall.span = {s.begin, s.end};
+    for (const Chunk& k : s.chunks) {
+      if (Is(k, K::kSide)) wall.side = k.side;
+    }
+    if (wall.side == Side::kNone) {
+      if (absl::StrContains(all, "front")) wall.side = Side::kFront;
+      if (absl::StrContains(all, "behind")) wall.side = Side::kBehind;
+    }
+    if (wall.side == Side::kNone) return false;
+    reading_.glass_walls.push_back(wall);
+    return true;
+  }
+
+  // ---------------------------------------------------------------------
+  // The robot's place and namings of it.
+
+  void ReadHere(const Chunks& c, std::vector<bool>* used) {
+    // "In this corridor, the first door ...": where the robot is.
+    if (c.size() >= 3 && Is(c[0], K::kRelation) &&
+        (c[0].relation == v1::RELATION_IN || c[0].relation == v1::RELATION_AT) &&
+        Is(c[1], K::kName) && c[1].corridor && Is(c[2], K::kPunct)) {
+      Naming naming;
+      naming.name = c[1].text;
+      naming.span = {c[1].begin, c[1].end};
+      (*used)[0] = (*used)[1] = true;
+      here_.push_back({naming, true});
+      ++facts_;
+    }
+    for (size_t i = 0; i < c.size(); ++i) {
+      if ((*used)[i]) continue;
+      const bool here = Is(c[i], K::kHere);
+      const bool this_place = Is(c[i], K::kThisPlace);
+      if (!here && !this_place) continue;
+      size_t n = i + 1;
+      while (n < c.size() && (Is(c[n], K::kPunct) || Is(c[n], K::kRelation) ||
+                              Is(c[n], K::kCopula) || Is(c[n], K::kOther)) &&
+             !IsPunct(c[n], Punct::kPeriod)) {
+        if (Is(c[n], K::kRelation) && c[n].relation != v1::RELATION_IN &&
+            c[n].relation != v1::RELATION_AT && c[n].relation != v1::RELATION_ON &&
+            c[n].relation != v1::RELATION_INSIDE) {
+          break;
+        }
+        ++n;
+      }
+      if (n >= c.size() || !Is(c[n], K::kName)) continue;
+      // "This is the first door on your left": a description, not a naming.
+      if (this_place && n + 1 < c.size() && (Is(c[n + 1], K::kSide) || Is(c[n + 1], K::kPosition))) {
+        continue;
+      }
+      if ((c[n].generic && !c[n].place_head) || c[n].indefinite) continue;
+      Naming naming;
+      naming.name = c[n].text;
+      naming.span = {c[n].begin, c[n].end};
+      (*used)[i] = true;
+      (*used)[n] = true;
+      // "you are in room 3, also known as Sam's office".
+      size_t a = n + 1;
+      while (a < c.size() && Is(c[a], K::kPunct) && c[a].punct == Punct::kComma) ++a;
+      if (a + 1 < c.size() && Is(c[a], K::kAlias) && Is(c[a + 1], K::kName)) {
+        naming.aliases.push_back(c[a + 1].text);
+        (*used)[a] = (*used)[a + 1] = true;
+      } else if (a + 1 < c.size() && IsPunct(c[a], Punct::kOpen) && Is(c[a + 1], K::kName)) {
+        naming.aliases.push_back(c[a + 1].text);
+        (*used)[a] = (*used)[a + 1] = true;
+      }
+      here_.push_back({naming, here || c[n].corridor});
+      ++facts_;
+    }
+  }
+
+  // ---------------------------------------------------------------------
+  // Objects: "in the kitchen there is a mug on the table", "the stapler is
+  // on the desk in Anna's office", "Lab 3 has a fridge", "pen on desk in
+  // room A". Any noun phrase can be an object; places are told apart by
+  // the names the text (or the map) gives places, and by their words.
+
+  struct Np {
+    size_t at = 0;
+    std::string text;
+    bool place = false;
+    bool pronoun = false;
+    int count = 1;
+  };
+
+  void ReadObjects(const Chunks& c, std::vector<bool>* used) {
+    // Relations with a target after them.
+    bool any = false;
+    for (size_t i = 0; i < c.size(); ++i) {
+      if ((*used)[i] || !Is(c[i], K::kRelation)) continue;
+      size_t t = i + 1;
+      if (t < c.size() && (Is(c[t], K::kName) || Is(c[t], K::kPronoun))) any = true;
+    }
+    // "Lab 3 has a fridge": a place that has something.
+    bool has_frame = false;
+    for (size_t i = 0; i + 2 <= c.size(); ++i) {
+      if (Is(c[i], K::kName) && IsPlaceName(c[i]) && i + 1 < c.size() && Is(c[i + 1], K::kExist) &&
+          (c[i + 1].lower == "has" || c[i + 1].lower == "have" || c[i + 1].lower == "contains" ||
+           c[i + 1].lower == "holds" || c[i + 1].lower == "houses" || c[i + 1].lower == "hosts" ||
+           c[i + 1].lower == "features" || c[i + 1].lower == "includes")) {
+        has_frame = true;
+      }
+    }
+    if (!any && !has_frame && !ObjectNoteFrame(c)) {
+      // "There is also a toaster." after a sentence that put things in a
+      // place: the same place.
+      ReadObjectsInContext(c, used);
+      return;
+    }
+    // The noun phrases in order, with the relation that links each to the
+    // one before it.
+    std::vector<Np> nps;
+    std::vector<v1::RelationWord> links;  // links[k]: relation of nps[k] to what follows
+    std::vector<int> relation_to(c.size(), -1);
+    std::string place_context;
+    Span span{c.empty() ? 0 : c.front().begin, c.empty() ? 0 : c.back().end};
+
+    // Segment the sentence into a chain: NP REL NP REL NP ..., with
+    // "there is" / "is" / "has" between the parts.
+    struct Link {
+      int from = -1;  // np index, -1: the subjects
+      v1::RelationWord relation = v1::RELATION_WORD_UNSPECIFIED;
+      int to = -1;
+    };
+    std::vector<Link> chain;
+    std::vector<int> subjects;  // nps introduced by "there is" or before "is"
+    int last_np = -1;
+    bool prefix = true;  // still in "in the kitchen, on the shelf, ..."
+    v1::RelationWord pending = v1::RELATION_WORD_UNSPECIFIED;
+    int pending_from = -1;
+    bool pending_prefix = false;
+    std::vector<int> prefix_places;
+    std::vector<int> prefix_links;
+    std::vector<int> group;  // subjects joined by "and" before a relation
+    int with_owner = -1;     // "a cabinet with a TV on top": the cabinet
+    auto close_pending = [&]() {
+      // "with a TV screen on top": on top of the owner.
+      if (pending != v1::RELATION_WORD_UNSPECIFIED && with_owner >= 0 && pending_from >= 0 &&
+          pending_from != with_owner) {
+        chain.push_back({pending_from, pending, with_owner});
+      }
+      pending = v1::RELATION_WORD_UNSPECIFIED;
+    };
+    for (size_t i = 0; i < c.size(); ++i) {
+      if ((*used)[i]) continue;
+      const Chunk& k = c[i];
+      if (Is(k, K::kRelation)) {
+        close_pending();
+        pending = k.relation;
+        pending_from = prefix ? -1 : last_np;
+        pending_prefix = prefix && last_np < 0;
+        if (!prefix && last_np < 0) pending_from = -1;
+        continue;
+      }
+      if (Is(k, K::kName) || (Is(k, K::kPronoun) && (k.lower == "it" || k.lower == "them" ||
+                                                     k.lower == "this" || k.lower == "that"))) {
+        if (Is(k, K::kName) && k.generic && k.lower != "one") continue;
+        Np np;
+        np.at = i;
+        np.pronoun = Is(k, K::kPronoun);
+        np.text = np.pronoun ? "" : k.text;
+        np.place = !np.pronoun && IsPlaceName(k);
+        // "two chairs": the count before.
+        if (i > 0 && (Is(c[i - 1], K::kCount) || Is(c[i - 1], K::kOther)) &&
+            c[i - 1].count > 1) {
+          np.count = c[i - 1].count;
+        }
+        nps.push_back(np);
+        const int index = static_cast<int>(nps.size()) - 1;
+        if (pending != v1::RELATION_WORD_UNSPECIFIED) {
+          // "a lamp and one notebook over the desk": both over it, in the
+          // order said.
+          if (pending_from >= 0 && !group.empty() && group.back() == pending_from) {
+            for (int member : group) {
+              if (member == pending_from) continue;
+              bool own = false;
+              for (const Link& l : chain) own |= l.from == member;
+              if (!own) chain.push_back({member, pending, index});
+            }
+          }
+          chain.push_back({pending_from, pending, index});
+          if (pending_prefix) prefix_links.push_back(static_cast<int>(chain.size()) - 1);
+          group.clear();
+          pending = v1::RELATION_WORD_UNSPECIFIED;
+          if (!pending_prefix) last_np = index;
+        } else {
+          subjects.push_back(index);
+          last_np = index;
+          prefix = false;
+          group.push_back(index);
+        }
+        continue;
+      }
+      if (Is(k, K::kCount) && i + 1 < c.size() && Is(c[i + 1], K::kName)) continue;
+      if (Is(k, K::kCount)) {
+        // "two chairs" chunked as a count: an object with no words.
+        const std::string noun = CountNoun(k);
+        if (!noun.empty()) {
+          Np np;
+          np.at = i;
+          np.text = noun;
+          np.count = k.count;
+          nps.push_back(np);
+          subjects.push_back(static_cast<int>(nps.size()) - 1);
+          last_np = static_cast<int>(nps.size()) - 1;
+          prefix = false;
+        }
+        continue;
+      }
+      if (Is(k, K::kExist) || Is(k, K::kCopula) || Is(k, K::kVerb)) {
+        close_pending();
+        prefix = false;
+        group.clear();
+        continue;
+      }
+      if (Is(k, K::kOther) && k.lower == "of" && last_np >= 0 &&
+          pending == v1::RELATION_WORD_UNSPECIFIED) {
+        // "the desk of the reception"
+        pending = v1::RELATION_IN;
+        pending_from = last_np;
+        pending_prefix = false;
+        continue;
+      }
+      if (Is(k, K::kConj) || IsPunct(k, Punct::kComma)) {
+        close_pending();
+        if (k.lower == "with" && last_np >= 0) {
+          with_owner = last_np;
+          group.clear();
+        }
+        // "a mug on the table and a fridge": the next NP is a subject.
+        if (pending == v1::RELATION_WORD_UNSPECIFIED) last_np = -1;
+        continue;
+      }
+    }
+    close_pending();
+    if (nps.empty()) return;
+    // Resolve pronouns: "in it" after a place is the place; "on it" is the
+    // last object.
+    for (size_t n = 0; n < nps.size(); ++n) {
+      if (!nps[n].pronoun) continue;
+      v1::RelationWord via = v1::RELATION_WORD_UNSPECIFIED;
+      int subject = -1;
+      for (const Link& l : chain) {
+        if (l.to == static_cast<int>(n)) {
+          via = l.relation;
+          subject = l.from;
+        }
+      }
+      // "a fridge next to it": not the fridge itself.
+      std::string prior_object, prior_place;
+      for (size_t m = 0; m < n; ++m) {
+        if (nps[m].pronoun || static_cast<int>(m) == subject) continue;
+        (nps[m].place ? prior_place : prior_object) = nps[m].text;
+      }
+      const bool into = via == v1::RELATION_IN || via == v1::RELATION_INSIDE ||
+                        via == v1::RELATION_AT;
+      if (!prior_object.empty() && !into) {
+        nps[n].text = prior_object;
+      } else if (!prior_place.empty()) {
+        nps[n].text = prior_place;
+        nps[n].place = true;
+      } else if (d_.last_place >= 0 && into) {
+        nps[n].text = reading_.places[d_.last_place].name;
+        nps[n].place = true;
+      } else if (!d_.last_object.empty()) {
+        nps[n].text = d_.last_object;
+      }
+    }
+    // The place of the sentence: a prefix place ("in the kitchen, ..."), or
+    // the last place a chain ends in.
+    std::string place;
+    for (const Link& l : chain) {
+      if (l.to >= 0 && nps[l.to].place && !nps[l.to].text.empty()) place = nps[l.to].text;
+    }
+    for (int s : subjects) {
+      if (nps[s].place && place.empty() && has_frame) place = nps[s].text;
+    }
+    if (place.empty() && has_frame) {
+      for (const Np& np : nps) {
+        if (np.place) {
+          place = np.text;
+          break;
+        }
+      }
+    }
+    // An object whose target is a place may stand in an unnamed place told
+    // in the sentence before.
+    std::vector<ObjectStatement> facts;
+    std::set<std::string> located;  // objects with an AT fact already
+    auto object_at_place = [&](const Np& np, const std::string& where,
+                               v1::RelationWord via = v1::RELATION_AT) {
+      if (located.count(ToLower(np.text))) return;
+      located.insert(ToLower(np.text));
+      // An object is AT its place; "next to the door of room X" stays next
+      // to it.
+      const bool beside = via == v1::RELATION_NEXT_TO || via == v1::RELATION_NEAR ||
+                          via == v1::RELATION_BEHIND || via == v1::RELATION_IN_FRONT_OF ||
+                          via == v1::RELATION_LEFT || via == v1::RELATION_RIGHT;
+      facts.push_back(MakeObject(np, beside ? via : v1::RELATION_AT, where, true, span));
+    };
+    // Each link between two things: object relation object, or object in
+    // place.
+    std::set<int> described;
+    for (const Link& l : chain) {
+      if (l.to < 0) continue;
+      const Np& target = nps[l.to];
+      std::vector<int> froms;
+      if (l.from >= 0) {
+        froms.push_back(l.from);
+      } else if (target.place) {
+        // "In the kitchen, ...": the sentence's place, for what has no
+        // relation of its own.
+        continue;
+      } else {
+        // "On the shelf there are some books": the subjects with no
+        // relation of their own.
+        for (int s : subjects) {
+          bool own = false;
+          for (const Link& m : chain) own |= m.from == s;
+          if (!own) froms.push_back(s);
+        }
+      }
+      for (int f : froms) {
+        const Np& from = nps[f];
+        if (from.text.empty() || target.text.empty()) continue;
+        if (from.place && target.place) continue;  // places beside places
+        if (from.place) continue;
+        described.insert(f);
+        if (target.place) {
+          object_at_place(from, target.text, l.relation);
+        } else {
+          // The support in its place first: "table AT kitchen", then "mug
+          // ON table".
+          if (!located.count(ToLower(target.text))) {
+            // The support's own place ("the desk in Anna's office"), else
+            // the sentence's.
+            std::string own;
+            for (const Link& m : chain) {
+              if (m.from == l.to && m.to >= 0 && nps[m.to].place) own = nps[m.to].text;
+            }
+            if (!own.empty()) {
+              object_at_place(target, own);
+            } else if (!place.empty()) {
+              object_at_place(target, place);
+            }
+          }
+          v1::RelationWord rel = l.relation;
+          if (rel == v1::RELATION_AT) rel = v1::RELATION_NEXT_TO;
+          facts.push_back(MakeObject(from, rel, target.text, false, span));
+          located.insert(ToLower(from.text));
+        }
+      }
+    }
+    // Subjects with no relation of their own are in the place ("in the lab
+    // you will find a robot arm and a 3D printer", "Lab 3 has a fridge").
+    for (int s : subjects) {
+      const Np& np = nps[s];
+      if (np.place || np.text.empty() || described.count(s) || located.count(ToLower(np.text))) {
+        continue;
+      }
+      bool has_link = false;
+      for (const Link& l : chain) has_link |= l.from == s;
+      if (has_link) continue;
+      if (!place.empty()) object_at_place(np, place);
+    }
+    if (facts.empty()) return;
+    for (const ObjectStatement& f : facts) reading_.objects.push_back(f);
+    // Mark what the object frame used; the places it named are mentions.
+    for (const Np& np : nps) (*used)[np.at] = true;
+    for (size_t i = 0; i < c.size(); ++i) {
+      if (Is(c[i], K::kRelation) || Is(c[i], K::kExist) || Is(c[i], K::kCount)) (*used)[i] = true;
+    }
+    if (!place.empty()) d_.object_place = place;
+    d_.last_object = facts.back().object;
+  }
+
+  // "Object: pen, desk, room A" / "pen @ desk @ reception": a note of an
+  // object, what it is on and its place.
+  bool ObjectNoteFrame(const Chunks& c) const { return false && !c.empty(); }
+
+  // "There is also a toaster." after objects were put in a place.
+  void ReadObjectsInContext(const Chunks& c, std::vector<bool>* used) {
+    if (d_.object_place.empty()) return;
+    size_t i = 0;
+    while (i < c.size() && (Is(c[i], K::kConj) || Is(c[i], K::kPunct))) ++i;
+    if (i >= c.size() || !Is(c[i], K::kExist)) return;
+    if (c[i].lower.find("there") == std::string::npos) return;
+    std::vector<ObjectStatement> facts;
+    for (size_t k = i + 1; k < c.size(); ++k) {
+      if (Is(c[k], K::kName) && !c[k].generic && !IsPlaceName(c[k])) {
+        Np np;
+        np.at = k;
+        np.text = c[k].text;
+        facts.push_back(MakeObject(np, v1::RELATION_AT, d_.object_place, true,
+                                   {c[k].begin, c[k].end}));
+        (*used)[k] = true;
+      } else if (!Is(c[k], K::kConj) && !Is(c[k], K::kPunct)) {
+        return;
+      }
+    }
+    for (auto& f : facts) reading_.objects.push_back(f);
+    if (!facts.empty()) (*used)[i] = true;
+  }
+
+  std::string CountNoun(const Chunk& k) const {
+    std::vector<std::string> words = absl::StrSplit(k.lower, ' ', absl::SkipEmpty());
+    if (words.size() < 2) return "";
+    const std::string noun = words.back();
+    if (Lexicon::Get().Is(noun, WordClass::kCountNoun) &&
+        (noun == "rooms" || noun == "doors" || noun == "offices" || noun == "places")) {
+      return "";
+    }
+    return Singular(noun);
+  }
+
+  static std::string Singular(const std::string& word) {
+    static const std::set<std::string> kKeep = {"glass", "grass", "boss", "bus", "lens",
+                                                "series", "news", "species", "chess", "press",
+                                                "scissors", "glasses", "pants"};
+    if (kKeep.count(ToLower(word)) || word.size() < 4) return word;
+    if (absl::EndsWith(word, "ies")) return word.substr(0, word.size() - 3) + "y";
+    if (absl::EndsWith(word, "ves")) return word.substr(0, word.size() - 3) + "f";
+    if (absl::EndsWith(word, "ches") || absl::EndsWith(word, "shes") ||
+        absl::EndsWith(word, "xes") || absl::EndsWith(word, "sses")) {
+      return word.substr(0, word.size() - 2);
+    }
+    if (absl::EndsWith(word, "s") && !absl::EndsWith(word, "ss") && !absl::EndsWith(word, "us")) {
+      return word.substr(0, word.size() - 1);
+    }
+    return word;
+  }
+
+  ObjectStatement MakeObject(const Np& np, v1::RelationWord relation, const std::string& target,
+                             bool target_is_place, Span span) const {
+    ObjectStatement o;
+    std::vector<std::string> words = absl::StrSplit(np.text, ' ', absl::SkipEmpty());
+    o.count = np.count;
+    std::string head = words.empty() ? np.text : words.back();
+    const std::string singular = Singular(ToLower(head));
+    if (np.count > 1 && !words.empty()) {
+      // "two chairs" -> chair
+      words.back() = Singular(words.back());
+    }
+    o.object = absl::StrJoin(words, " ");
+    o.type = singular;
+    for (size_t i = 0; i + 1 < words.size(); ++i) o.attributes.push_back(words[i]);
+    o.relation = relation;
+    o.target = target;
+    o.target_is_place = target_is_place;
+    o.span = span;
+    return o;
+  }
+
+  // ---------------------------------------------------------------------
+  // Places: sides, positions, aliases, sizes, relations, counts.
+
+  void ReadItems(const Chunks& c, std::vector<bool>* used, const Sentence& s) {
+    std::vector<Item> items;
+    std::vector<PendingRelation> relations;
+    int segment = 0;
+    std::map<int, Side> segment_side;
+    const Chunk* pending_position = nullptr;
+    bool pending_placeholder = false;
+    Side placeholder_side = Side::kNone;
+    std::optional<Chunk> pending_size;
+    int alias_of = -1;          // item index waiting for its alias
+    bool called = false;        // "a room called X"
+    int pronoun_item = -1;      // "it": the last place
+    bool in_parens = false;
+    int parens_item = -1;
+    bool sequence_next = false;
+    bool placing = false;       // the sentence says where places are
+    bool equation_pending = false;
+    int equation_item = -1;
+    std::string parity;
+    int pending_count = 0;
+    bool count_total = false;
+    bool sentence_far = false;
+    bool saw_side = false;
+    bool exist = false;
+    bool call_pending = false;
+    bool alias_pending = false;
+    int call_subject = -1;
+    int reverse_of = -1;
+
+    auto last_item = [&](bool same_segment) -> int {
+      if (items.empty()) return -1;
+      if (same_segment && items.back().segment != segment) return -1;
+      return static_cast<int>(items.size()) - 1;
+    };
+    auto previous_significant = [&](size_t i) -> const Chunk* {
+      for (size_t p = i; p-- > 0;) {
+        if ((*used)[p]) continue;
+        if (Is(c[p], K::kOther) || Is(c[p], K::kVerb)) continue;
+        return &c[p];
+      }
+      return nullptr;
+    };
+    // Is there a name ahead in this clause before the segment ends (for a
+    // position said before its name: "the first door on the left is X")?
+    auto name_ahead = [&](size_t i) -> bool {
+      for (size_t n = i + 1; n < c.size(); ++n) {
+        if ((*used)[n]) continue;
+        const Chunk& k = c[n];
+        if (Is(k, K::kName)) return !k.generic || n + 1 < c.size();
+        if (Is(k, K::kSide) || Is(k, K::kCopula) || Is(k, K::kExist) || Is(k, K::kVerb) ||
+            Is(k, K::kCalled) || Is(k, K::kOther) || Is(k, K::kFarEnd) ||
+            Is(k, K::kNearEnd) || Is(k, K::kLook) || Is(k, K::kSequence) ||
+            Is(k, K::kPronoun)) {
+          continue;
+        }
+        if (Is(k, K::kPunct) && (k.punct == Punct::kColon || k.punct == Punct::kDash ||
+                                 k.punct == Punct::kEquals || k.punct == Punct::kArrow ||
+                                 k.punct == Punct::kComma)) {
+          // "Left first: the boiler room" / "number four, is the quiet zone".
+          continue;
+        }
+        return false;
+      }
+      return false;
+    };
+
+    for (size_t i = 0; i < c.size(); ++i) {
+      if ((*used)[i]) continue;
+      const Chunk& k = c[i];
+      if (SegmentBreak(k)) {
+        if (IsPunct(k, Punct::kOpen)) {
+          in_parens = true;
+          parens_item = last_item(false);
+        }
+        if (IsPunct(k, Punct::kClose)) in_parens = false;
+        if (Is(k, K::kSequence)) {
+          sequence_next = true;
+          placing = true;
+        }
+        // A colon after a name is "is": "Reception: left, first".
+        if (!in_parens) ++segment;
+        continue;
+      }
+      switch (k.kind) {
+        case K::kName: {
+          if (k.generic) {
+            // "the room on the left is ...", "the next one".
+            pending_placeholder = true;
+            break;
+          }
+          const Chunk* prev = previous_significant(i);
+          // "We call room A John's office": the first name, then its alias.
+          if (call_pending) {
+            if (call_subject < 0) {
+              Item item;
+              item.name = k.text;
+              item.span = {k.begin, k.end};
+              item.segment = segment;
+              item.placed = false;
+              items.push_back(item);
+              call_subject = static_cast<int>(items.size()) - 1;
+            } else {
+              items[call_subject].aliases.push_back(k.text);
+              call_pending = false;
+              call_subject = -1;
+              ++facts_;
+            }
+            break;
+          }
+          // "The quiet room is another name for room A".
+          if (reverse_of >= 0 && prev != nullptr && Is(*prev, K::kAlias)) {
+            Item item;
+            item.name = k.text;
+            item.span = {k.begin, k.end};
+            item.segment = segment;
+            item.placed = false;
+            item.aliases.push_back(items[reverse_of].name);
+            for (const std::string& a : items[reverse_of].aliases) item.aliases.push_back(a);
+            items.erase(items.begin() + reverse_of);
+            items.push_back(item);
+            reverse_of = -1;
+            ++facts_;
+            break;
+          }
+          const bool after_alias = (prev != nullptr && Is(*prev, K::kAlias)) || alias_pending;
+          alias_pending = false;
+          const bool after_called = prev != nullptr && Is(*prev, K::kCalled);
+          if ((after_alias || (after_called && !pending_placeholder && !pending_position)) &&
+              (alias_of >= 0 || last_item(false) >= 0 || pronoun_item >= 0)) {
+            const int target = alias_of >= 0 ? alias_of
+                               : pronoun_item >= 0 && last_item(true) < 0 ? -2
+                                                                          : last_item(false);
+            if (target == -2) {
+              AddAliasToPlace(d_.last_place, k.text);
+            } else {
+              items[target].aliases.push_back(k.text);
+            }
+            alias_of = -1;
+            ++facts_;
+            break;
+          }
+          if (after_alias && pronoun_item >= 0) {
+            AddAliasToPlace(pronoun_item, k.text);
+            ++facts_;
+            break;
+          }
+          if (after_alias && d_.last_place >= 0 && items.empty()) {
+            AddAliasToPlace(d_.last_place, k.text);
+            ++facts_;
+            break;
+          }
+          if (!relations.empty() && relations.back().references.size() <
+                                        static_cast<size_t>(relations.back().needed)) {
+            relations.back().references.push_back(k.text);
+            relations.back().reference_spans.push_back({k.begin, k.end});
+            break;
+          }
+          if (in_parens && parens_item >= 0) {
+            items[parens_item].aliases.push_back(k.text);
+            ++facts_;
+            break;
+          }
+          // "Anna's office is room A": two names for one room.
+          if (prev != nullptr && Is(*prev, K::kCopula) && !pending_position &&
+              !pending_placeholder && last_item(true) >= 0 &&
+              items[last_item(true)].position == 0 && !saw_side_in_segment(segment_side, segment) &&
+              !k.indefinite) {
+            items[last_item(true)].aliases.push_back(k.text);
+            ++facts_;
+            break;
+          }
+          Item item;
+          item.name = k.text;
+          item.span = {k.begin, k.end};
+          item.segment = segment;
+          if (auto it = segment_side.find(segment); it != segment_side.end()) {
+            item.side = it->second;
+            item.side_before = true;
+          }
+          if (pending_placeholder && placeholder_side != Side::kNone) {
+            item.side = placeholder_side;
+            item.side_before = true;
+          }
+          if (pending_position != nullptr) {
+            item.position = pending_position->position;
+            item.middle = pending_position->middle;
+            item.door_number = pending_position->door_number;
+            item.position_stated = true;
+            pending_position = nullptr;
+          }
+          if (pending_size.has_value()) {
+            SetSize(&item, *pending_size);
+            pending_size.reset();
+          }
+          item.sequence = sequence_next;
+          item.after_exist = exist;
+          sequence_next = false;
+          pending_placeholder = false;
+          placeholder_side = Side::kNone;
+          items.push_back(item);
+          if (!relations.empty() && relations.back().subject == -1 &&
+              relations.back().references.size() >= static_cast<size_t>(relations.back().needed)) {
+            relations.back().subject = static_cast<int>(items.size()) - 1;
+          }
+          pronoun_item = -1;
+          break;
+        }
+        case K::kSide: {
+          placing = true;
+          saw_side = true;
+          Side side = k.side;
+          if (k.value == "other") {
+            // "on the other side": across from the side being told.
+            const Side told = !segment_side.empty() ? segment_side.rbegin()->second : d_.side;
+            side = Other(told);
+            if (side == Side::kNone) break;
+          }
+          segment_side[segment] = side;
+          if (pending_placeholder) placeholder_side = side;
+          if (!parity.empty()) {
+            (parity == "odd" ? d_.odd_side : d_.even_side) = side;
+            (parity == "odd" ? d_.even_side : d_.odd_side) = Other(side);
+            parity.clear();
+          }
+          // Items of this segment said before the side ("the kitchen is on
+          // your left").
+          for (Item& item : items) {
+            if (item.segment == segment && (item.side == Side::kNone || !item.side_before)) {
+              item.side = side;
+              item.side_before = false;
+            }
+          }
+          if (in_parens && parens_item >= 0 && items[parens_item].side == Side::kNone) {
+            items[parens_item].side = side;
+          }
+          // "the kitchen, on your left, ...": a remark on the item before.
+          if (last_item(true) < 0 && !items.empty() && items.back().side == Side::kNone &&
+              items.back().segment == segment - 1 && !name_ahead(i)) {
+            items.back().side = side;
+          }
+          if (pending_count > 0) {
+            reading_.side_counts[static_cast<int>(side)] = pending_count;
+            pending_count = 0;
+            ++facts_;
+          }
+          break;
+        }
+        case K::kPosition: {
+          placing = true;
+          if (k.item_marker) {
+            pending_position = &k;
+            break;
+          }
+          const int back = last_item(true) >= 0 ? last_item(true)
+                           : (!items.empty() && items.back().segment == segment - 1 &&
+                              !name_ahead(i))
+                               ? static_cast<int>(items.size()) - 1
+                               : -1;
+          const bool forward = name_ahead(i) &&
+                               (back < 0 || items[back].position_stated ||
+                                NextIsCopulaThenName(c, *used, i));
+          if (!forward && back >= 0 && !items[back].position_stated) {
+            items[back].position = k.position;
+            items[back].middle = k.middle;
+            items[back].door_number = k.door_number;
+            items[back].position_stated = true;
+          } else if (in_parens && parens_item >= 0 && !items[parens_item].position_stated) {
+            items[parens_item].position = k.position;
+            items[parens_item].position_stated = true;
+          } else {
+            pending_position = &k;
+          }
+          break;
+        }
+        case K::kSize: {
+          const int target = in_parens && parens_item >= 0 ? parens_item
+                             : last_item(false) >= 0       ? last_item(false)
+                                                           : -1;
+          if (pronoun_item >= 0 && last_item(true) < 0) {
+            SetSizeOfPlace(pronoun_item, k);
+          } else if (target >= 0) {
+            SetSize(&items[target], k);
+          } else if (d_.last_place >= 0 && !name_ahead(i)) {
+            SetSizeOfPlace(d_.last_place, k);
+          } else {
+            pending_size = k;
+          }
+          ++facts_;
+          break;
+        }
+        case K::kCount: {
+          // "three rooms on the left", "divided into six rooms".
+          if (auto it = segment_side.find(segment); it != segment_side.end()) {
+            reading_.side_counts[static_cast<int>(it->second)] = k.count;
+            ++facts_;
+          } else {
+            pending_count = k.count;
+            count_total = true;
+          }
+          break;
+        }
+        case K::kAlias: {
+          if (k.value == "reverse") {
+            reverse_of = last_item(false);
+            if (reverse_of < 0 && pronoun_item >= 0) {
+              // "It is another name for X": the place before.
+              Item item;
+              item.name = reading_.places[pronoun_item].name;
+              item.segment = segment;
+              item.placed = false;
+              items.push_back(item);
+              reverse_of = static_cast<int>(items.size()) - 1;
+            }
+            break;
+          }
+          alias_pending = true;
+          alias_of = pronoun_item >= 0 && last_item(true) < 0 ? -1 : last_item(false);
+          if (alias_of < 0 && pronoun_item < 0 && !items.empty()) alias_of = last_item(false);
+          break;
+        }
+        case K::kCalled:
+          called = true;
+          if (absl::StrContains(k.lower, "call ") || absl::EndsWith(k.lower, " call") ||
+              absl::StrContains(k.lower, "calls") || absl::StrContains(k.lower, "refer")) {
+            call_pending = true;
+            call_subject = -1;
+          }
+          break;
+        case K::kPronoun: {
+          if (k.lower == "it" || k.lower == "its" || k.lower == "this one" ||
+              k.lower == "that one" || k.lower == "that room" || k.lower == "this room" ||
+              k.lower == "the latter" || k.lower == "which" || k.lower == "that") {
+            if (!items.empty() && (k.lower == "which" || k.lower == "that")) {
+              pronoun_item = -1;  // "the kitchen, which is ..." -> the item
+            } else if (!relations.empty() && relations.back().references.size() <
+                                                  static_cast<size_t>(relations.back().needed)) {
+              // "opposite it", "after it"
+              const std::string ref = !items.empty() ? items.back().name
+                                      : d_.last_place >= 0 ? reading_.places[d_.last_place].name
+                                                           : "";
+              if (!ref.empty()) {
+                relations.back().references.push_back(ref);
+                relations.back().reference_spans.push_back({k.begin, k.end});
+              }
+            } else if (last_item(true) < 0) {
+              pronoun_item = d_.last_place;
+            }
+          }
+          break;
+        }
+        case K::kAfter: case K::kBefore: case K::kOpposite: case K::kBetween:
+        case K::kNextTo: case K::kEndOf: {
+          PendingRelation r;
+          r.kind = Is(k, K::kAfter)      ? RelationKind::kAfter
+                   : Is(k, K::kBefore)   ? RelationKind::kBefore
+                   : Is(k, K::kOpposite) ? RelationKind::kOpposite
+                   : Is(k, K::kBetween)  ? RelationKind::kBetween
+                   : Is(k, K::kEndOf)    ? RelationKind::kAtEndOf
+                                         : RelationKind::kNextTo;
+          r.words = Is(k, K::kAfter)      ? "after"
+                    : Is(k, K::kBefore)   ? "before"
+                    : Is(k, K::kOpposite) ? "opposite"
+                    : Is(k, K::kBetween)  ? "between"
+                    : Is(k, K::kEndOf)    ? "at the end of"
+                    : k.lower == "connects to" || k.lower == "connected to" ? "connects to"
+                                                                           : "next to";
+          r.needed = Is(k, K::kBetween) ? 2 : 1;
+          r.subject = last_item(true) >= 0 ? last_item(true) : -1;
+          relations.push_back(r);
+          placing = true;
+          break;
+        }
+        case K::kRelation: {
+          // A relation between places ("next to the lab", "in front of
+          // the archive") that the object reader left.
+          if (k.relation == v1::RELATION_NEXT_TO || k.relation == v1::RELATION_NEAR ||
+              k.relation == v1::RELATION_IN_FRONT_OF || k.relation == v1::RELATION_BEHIND) {
+            PendingRelation r;
+            r.kind = k.relation == v1::RELATION_NEAR ? RelationKind::kNear
+                     : k.relation == v1::RELATION_NEXT_TO ? RelationKind::kNextTo
+                                                          : RelationKind::kOpposite;
+            r.words = k.relation == v1::RELATION_NEAR      ? "near"
+                      : k.relation == v1::RELATION_NEXT_TO ? "next to"
+                                                           : "opposite";
+            r.subject = last_item(true) >= 0 ? last_item(true) : -1;
+            relations.push_back(r);
+          }
+          break;
+        }
+        case K::kFarEnd:
+          d_.from_far = true;
+          sentence_far = true;
+          placing = true;
+          break;
+        case K::kNearEnd:
+          d_.from_far = false;
+          break;
+        case K::kParity:
+          parity = k.value;
+          break;
+        case K::kSequence:
+          sequence_next = true;
+          placing = true;
+          break;
+        case K::kExist:
+          exist = true;
+          break;
+        case K::kLook:
+          break;
+        default:
+          break;
+      }
+      (void)called;
+      (void)equation_pending;
+      (void)equation_item;
+    }
+    (void)count_total;
+    (void)sentence_far;
+    // "There is the lab": a place in the side being told, or a place by its
+    // words; "there is a plant" says nothing about where.
+    if (exist && !placing) {
+      bool place_like = false;
+      for (const Item& item : items) {
+        for (size_t n = 0; n < c.size(); ++n) {
+          if (Is(c[n], K::kName) && c[n].text == item.name && IsPlaceName(c[n])) place_like = true;
+        }
+      }
+      placing = d_.side != Side::kNone || place_like;
+      if (!placing && !items.empty()) {
+        for (size_t n = 0; n < c.size(); ++n) {
+          if (Is(c[n], K::kName) && !c[n].generic && !(*used)[n]) {
+            object_without_place_ = {c[n].begin, c[n].end};
+            break;
+          }
+        }
+      }
+    }
+    // A count said with no side is the floor's: "this floor has five rooms".
+    if (pending_count > 0) {
+      reading_.room_count = pending_count;
+    }
+    // A position with no name after it: "the last one is the den" read
+    // before; "Last is the gym." with the name before.
+    if (pending_position != nullptr && !items.empty() && !items.back().position_stated) {
+      items.back().position = pending_position->position;
+      items.back().position_stated = true;
+    }
+    // A sentence of names alone continues the list told before ("Left
+    // side." then "The kitchen." "The lab.").
+    bool only_names = !items.empty();
+    for (size_t i = 0; i < c.size(); ++i) {
+      if ((*used)[i]) continue;
+      if (!(Is(c[i], K::kName) || Is(c[i], K::kPunct) || Is(c[i], K::kConj) ||
+            Is(c[i], K::kPosition) || Is(c[i], K::kOther))) {
+        only_names = false;
+      }
+    }
+    if (only_names && d_.side != Side::kNone) placing = true;
+    if (items.size() >= 2 && !placing) {
+      // "The kitchen, the lab and room 5" with no frame at all: a list on
+      // the side being told, if there is one.
+      placing = d_.side != Side::kNone && only_names;
+    }
+    // A name with nothing said about it, in a sentence that places
+    // nothing, is not a place fact ("The weather is nice today").
+    std::vector<Item> kept;
+    for (size_t n = 0; n < items.size(); ++n) {
+      const Item& item = items[n];
+      bool related = false;
+      for (const PendingRelation& r : relations) {
+        related |= !r.references.empty() &&
+                   (r.subject == static_cast<int>(n) ||
+                    (r.subject == -1 && n + 1 == items.size()));
+      }
+      if (placing || related || item.has_size || !item.aliases.empty() ||
+          item.position_stated || item.side != Side::kNone) {
+        kept.push_back(item);
+      }
+    }
+    const bool dropped = kept.size() < items.size();
+    items = std::move(kept);
+    (void)dropped;
+    if (items.empty() && !segment_side.empty()) {
+      // "Left side:", "Look to the left.": the side the next sentences tell.
+      d_.side = segment_side.rbegin()->second;
+      d_.listing = true;
+      ++facts_;
+    }
+    CommitItems(items, segment_side, placing, saw_side);
+    for (PendingRelation& r : relations) {
+      if (r.references.empty()) continue;
+      std::string subject;
+      if (r.subject >= 0 && r.subject < static_cast<int>(items.size())) {
+        subject = items[r.subject].name;
+      } else if (r.subject == -1 && !items.empty()) {
+        subject = items.back().name;
+      }
+      if (subject.empty()) continue;
+      for (size_t n = 0; n < r.references.size(); ++n) {
+        if (SameName(subject, r.references[n])) continue;
+        AddPlace(r.references[n], r.reference_spans[n]);
+        PlaceRelation rel;
+        rel.a = subject;
+        rel.b = r.references[n];
+        rel.kind = r.kind;
+        rel.words = r.words;
+        if (r.kind == RelationKind::kBetween && n > 0) {
+          rel.kind = RelationKind::kBetween;
+          rel.words = "next to";
+        }
+        // "after" and "before" only order places.
+        if (rel.kind == RelationKind::kAfter || rel.kind == RelationKind::kBefore) {
+          order_relations_.push_back(rel);
+        } else {
+          reading_.relations.push_back(rel);
+        }
+      }
+    }
+    (void)s;
+  }
+
+  static bool saw_side_in_segment(const std::map<int, Side>& sides, int segment) {
+    return sides.count(segment) > 0;
+  }
+
+  bool NextIsCopulaThenName(const Chunks& c, const std::vector<bool>& used, size_t i) const {
+    for (size_t n = i + 1; n < c.size(); ++n) {
+      if (used[n]) continue;
+      if (Is(c[n], K::kSide) || Is(c[n], K::kOther)) continue;
+      if (Is(c[n], K::kCopula) || Is(c[n], K::kExist) || IsPunct(c[n], Punct::kColon) ||
+          IsPunct(c[n], Punct::kDash) || IsPunct(c[n], Punct::kEquals)) {
+        for (size_t m = n + 1; m < c.size(); ++m) {
+          if (used[m]) continue;
+          if (Is(c[m], K::kName)) return !c[m].generic;
+          if (Is(c[m], K::kOther) || Is(c[m], K::kVerb)) continue;
+          return false;
+        }
+        return false;
+      }
+      return false;
+    }
+    return false;
+  }
+
+  void SetSize(Item* item, const Chunk& k) const {
+    item->has_size = true;
+    item->width = k.width;
+    item->length = k.length;
+    item->area = k.area;
+    item->approximate = k.approximate;
+  }
+
+  void SetSizeOfPlace(int index, const Chunk& k) {
+    if (index < 0) return;
+    PlaceFact& p = reading_.places[index];
+    p.has_size = true;
+    p.width = k.width;
+    p.length = k.length;
+    p.area = k.area;
+    p.size_approximate = k.approximate;
+  }
+
+  void AddAliasToPlace(int index, const std::string& alias) {
+    if (index < 0) return;
+    PlaceFact& p = reading_.places[index];
+    for (const std::string& a : p.aliases) {
+      if (SameName(a, alias)) return;
+    }
+    if (SameName(p.name, alias)) return;
+    p.aliases.push_back(alias);
+  }
+
+  // The place of this name (or alias), added when new.
+  int AddPlace(const std::string& name, Span span) {
+    for (size_t i = 0; i < reading_.places.size(); ++i) {
+      const PlaceFact& p = reading_.places[i];
+      if (SameName(p.name, name)) return static_cast<int>(i);
+      for (const std::string& a : p.aliases) {
+        if (SameName(a, name)) return static_cast<int>(i);
+      }
+    }
+    PlaceFact p;
+    p.name = name;
+    p.kind = KindOfName(name);
+    p.span = span;
+    reading_.places.push_back(p);
+    return static_cast<int>(reading_.places.size()) - 1;
+  }
+
+  void CommitItems(const std::vector<Item>& items, const std::map<int, Side>& segment_side,
+                   bool placing, bool saw_side) {
+    // The side of a segment with none: the one before it in the sentence,
+    // else (for a subject before its predicate) the one after it, else the
+    // side being told.
+    // `first`: the side was said before the name (a heading, a list).
+    auto side_for = [&](const Item& item, bool* first) -> Side {
+      *first = item.side_before;
+      if (item.side != Side::kNone) return item.side;
+      if (!placing) return Side::kNone;
+      Side before = Side::kNone, after = Side::kNone;
+      for (const auto& [seg, side] : segment_side) {
+        if (seg < item.segment) before = side;
+        if (seg > item.segment && after == Side::kNone) after = side;
+      }
+      *first = true;
+      if (before != Side::kNone) return before;
+      if (item.sequence && d_.side != Side::kNone) return d_.side;
+      *first = false;
+      if (after != Side::kNone) return after;
+      *first = true;
+      return d_.side;
+    };
+    Side last_side = d_.side;
+    for (const Item& item : items) {
+      const int index = AddPlace(item.name, item.span);
+      PlaceFact& p = reading_.places[index];
+      for (const std::string& alias : item.aliases) AddAliasToPlace(index, alias);
+      if (item.has_size) {
+        p.has_size = true;
+        p.width = item.width;
+        p.length = item.length;
+        p.area = item.area;
+        p.size_approximate = item.approximate;
+      }
+      d_.last_place = index;
+      bool side_first = false;
+      Side side = side_for(item, &side_first);
+      // Odd and even door numbers: the number says the side.
+      int position = item.position;
+      if (item.door_number && position > 0 && d_.odd_side != Side::kNone &&
+          (side == Side::kNone || !item.side_before)) {
+        const bool odd = position % 2 == 1;
+        side = odd ? d_.odd_side : d_.even_side;
+        position = (position + 1) / 2;
+      }
+      if (side == Side::kNone) continue;
+      if (p.side != Side::kNone && p.side != side) {
+        // Said again on another side: the later, stated one wins when the
+        // first was only carried over.
+        if (item.side == Side::kNone) continue;
+        p.contradicted = p.order_source == OrderSource::kStated;
+      }
+      p.side = side;
+      last_side = side;
+      const int s = static_cast<int>(side);
+      if (item.position_stated && (position != 0 || item.middle)) {
+        int order = position;
+        if (d_.from_far && order > 0 && !item.door_number) order = -order;
+        if (p.order != 0 && p.order != order && p.order_source == OrderSource::kStated) {
+          p.contradicted = true;
+        }
+        p.order = order;
+        p.middle = item.middle;
+        p.order_source = OrderSource::kStated;
+        if (order > 0) d_.last_near[s] = order;
+        if (order < 0) d_.last_far[s] = order;
+      } else if (p.order == 0 && !p.middle) {
+        // Its place in the list told.
+        if (d_.from_far) {
+          p.order = d_.last_far[s] - 1;
+          d_.last_far[s] = p.order;
+        } else if (d_.last_far[s] < 0 && d_.last_near[s] == 0) {
+          // After "the last one is X": the one before it.
+          p.order = d_.last_far[s] - 1;
+          d_.last_far[s] = p.order;
+        } else {
+          p.order = d_.last_near[s] + 1;
+          d_.last_near[s] = p.order;
+        }
+        p.order_source = OrderSource::kSequence;
+      }
+      p.confidence = item.side != Side::kNone ? 1.0 : 0.8;
+      side_first_[index] = side_first || item.sequence || item.after_exist;
+      (void)saw_side;
+    }
+    if (last_side != Side::kNone && placing) d_.side = last_side;
+    d_.listing = placing;
+  }
+
+  // ---------------------------------------------------------------------
+  // After the whole text.
+
+  void Resolve() {
+    ResolveRelations();
+    // Places in the order the text first names them.
+    std::vector<std::pair<PlaceFact, bool>> ordered;
+    for (size_t i = 0; i < reading_.places.size(); ++i) {
+      ordered.emplace_back(reading_.places[i], side_first_[static_cast<int>(i)]);
+    }
+    std::stable_sort(ordered.begin(), ordered.end(), [](const auto& a, const auto& b) {
+      return a.first.span.begin < b.first.span.begin;
+    });
+    side_first_.clear();
+    for (size_t i = 0; i < ordered.size(); ++i) {
+      reading_.places[i] = ordered[i].first;
+      side_first_[static_cast<int>(i)] = ordered[i].second;
+    }
+    // "The middle one": the side's count.
+    for (PlaceFact& p : reading_.places) {
+      if (!p.middle || p.side == Side::kNone) continue;
+      int n = reading_.side_counts[static_cast<int>(p.side)];
+      if (n == 0) {
+        for (const PlaceFact& q : reading_.places) n += q.side == p.side ? 1 : 0;
+      }
+      if (n % 2 == 1) p.order = (n + 1) / 2;
+      p.middle = false;
+    }
+    // A place alone on its side, said after its name ("room 7 is on the
+    // right"), gets no order: nothing was counted.
+    for (size_t i = 0; i < reading_.places.size(); ++i) {
+      PlaceFact& p = reading_.places[i];
+      if (p.side == Side::kNone || p.order_source != OrderSource::kSequence) continue;
+      int on_side = 0;
+      for (const PlaceFact& q : reading_.places) on_side += q.side == p.side ? 1 : 0;
+      if (on_side == 1 && !side_first_[i] &&
+          reading_.side_counts[static_cast<int>(p.side)] == 0) {
+        p.order = 0;
+        p.order_source = OrderSource::kNone;
+      }
+    }
+    // The robot's place, or namings of it.
+    bool described = !reading_.relations.empty() || reading_.room_count > 0;
+    for (const PlaceFact& p : reading_.places) {
+      described |= p.side != Side::kNone || p.has_size || !p.aliases.empty();
+    }
+    for (const auto& [naming, here] : here_) {
+      const bool corridor = Lexicon::Get().Is(ToLower(KindOfName(naming.name)), WordClass::kCorridor);
+      if ((described || corridor) && here) {
+        if (reading_.robot_place.empty()) reading_.robot_place = naming.name;
+        const int index = AddPlace(naming.name, naming.span);
+        reading_.places[index].robot_here = true;
+        for (const std::string& a : naming.aliases) AddAliasToPlace(index, a);
+        // The robot's place goes last, as the graph's anchor.
+        PlaceFact moved = reading_.places[index];
+        reading_.places.erase(reading_.places.begin() + index);
+        reading_.places.push_back(moved);
+      } else {
+        reading_.namings.push_back(naming);
+      }
+    }
+  }
+
+  int FindPlace(const std::string& name) const {
+    for (size_t i = 0; i < reading_.places.size(); ++i) {
+      if (SameName(reading_.places[i].name, name)) return static_cast<int>(i);
+      for (const std::string& a : reading_.places[i].aliases) {
+        if (SameName(a, name)) return static_cast<int>(i);
+      }
+    }
+    return -1;
+  }
+
+  void ResolveRelations() {
+    std::vector<PlaceRelation> all = reading_.relations;
+    all.insert(all.end(), order_relations_.begin(), order_relations_.end());
+    for (int pass = 0; pass < kMaxRelationPasses; ++pass) {
+      bool changed = false;
+      for (const PlaceRelation& r : all) {
+        const int a = FindPlace(r.a), b = FindPlace(r.b);
+        if (a < 0 || b < 0 || a == b) continue;
+        PlaceFact& pa = reading_.places[a];
+        PlaceFact& pb = reading_.places[b];
+        auto set = [&](PlaceFact& p, Side side, int order) {
+          if (p.side == Side::kNone && side != Side::kNone) {
+            p.side = side;
+            changed = true;
+          }
+          if (p.order == 0 && order != 0 && p.side == side) {
+            p.order = order;
+            p.order_source = OrderSource::kRelation;
+            changed = true;
+          }
+        };
+        switch (r.kind) {
+          case RelationKind::kAfter:
+            if (pb.side != Side::kNone) {
+              set(pa, pb.side, pb.order > 0 ? pb.order + 1 : pb.order < -1 ? pb.order + 1 : 0);
+            }
+            if (pa.side != Side::kNone && pa.order > 1) set(pb, pa.side, pa.order - 1);
+            break;
+          case RelationKind::kBefore:
+            if (pb.side != Side::kNone) {
+              set(pa, pb.side, pb.order > 1 ? pb.order - 1 : pb.order < 0 ? pb.order - 1 : 0);
+            }
+            if (pa.side != Side::kNone && pa.order > 0) set(pb, pa.side, pa.order + 1);
+            break;
+          case RelationKind::kOpposite:
+            if (pb.side == Side::kLeft || pb.side == Side::kRight) {
+              set(pa, Other(pb.side), pb.order);
+            }
+            if (pa.side == Side::kLeft || pa.side == Side::kRight) {
+              set(pb, Other(pa.side), pa.order);
+            }
+            break;
+          case RelationKind::kNextTo:
+            // "Next to the lab is the library": the door after it, or
+            // before it when that one is told.
+            if (pb.side != Side::kNone && pb.order > 0 && pa.order == 0) {
+              const bool taken = std::any_of(
+                  reading_.places.begin(), reading_.places.end(), [&](const PlaceFact& q) {
+                    return q.side == pb.side && q.order == pb.order + 1;
+                  });
+              set(pa, pb.side, taken ? (pb.order > 1 ? pb.order - 1 : 0) : pb.order + 1);
+            }
+            [[fallthrough]];
+          case RelationKind::kBetween:
+          case RelationKind::kNear:
+            if (pb.side != Side::kNone) set(pa, pb.side, 0);
+            if (pa.side != Side::kNone && pb.side == Side::kNone && r.kind != RelationKind::kNear) {
+              set(pb, pa.side, 0);
+            }
+            break;
+          default:
+            break;
+        }
+      }
+      // "Between the lab and the gym": the order between theirs.
+      for (size_t i = 0; i < reading_.relations.size(); ++i) {
+        const PlaceRelation& r = reading_.relations[i];
+        if (r.kind != RelationKind::kBetween || r.words != "between") continue;
+        if (i + 1 >= reading_.relations.size()) continue;
+        const PlaceRelation& r2 = reading_.relations[i + 1];
+        if (r2.a != r.a) continue;
+        const int a = FindPlace(r.a), b = FindPlace(r.b), c = FindPlace(r2.b);
+        if (a < 0 || b < 0 || c < 0) continue;
+        PlaceFact& pa = reading_.places[a];
+        const PlaceFact& pb = reading_.places[b];
+        const PlaceFact& pc = reading_.places[c];
+        if (pa.order == 0 && pb.order > 0 && pc.order > 0 && std::abs(pb.order - pc.order) == 2) {
+          pa.order = (pb.order + pc.order) / 2;
+          pa.order_source = OrderSource::kRelation;
+          changed = true;
+        }
+      }
+      if (!changed) break;
+    }
+  }
+
+  absl::string_view text_;
+  const ReadContext& context_;
+  Reading reading_;
+  Discourse d_;
+  std::vector<std::string> place_names_;
+  std::vector<std::pair<Naming, bool>> here_;  // the naming, and whether "you are in"
+  std::map<int, bool> side_first_;
+  Span object_without_place_;
+  // Places said after or before others: they order, they are no
+  // connections.
+  std::vector<PlaceRelation> order_relations_;
+  int facts_ = 0;
+};
+
+}  // namespace
+
+Reading Read(absl::string_view text, const ReadContext& context) {
+  return Reader(text, context).Run();
+}
+
+}  // namespace hyselam::language
