@@ -128,6 +128,7 @@ const char* ChunkKindName(ChunkKind kind) {
     case ChunkKind::kCalled: return "CALLED";
     case ChunkKind::kHere: return "HERE";
     case ChunkKind::kThisPlace: return "THIS";
+    case ChunkKind::kLabel: return "LABEL";
     case ChunkKind::kRelation: return "REL";
     case ChunkKind::kOpposite: return "OPPOSITE";
     case ChunkKind::kBetween: return "BETWEEN";
@@ -169,7 +170,7 @@ std::string DebugString(const std::vector<Chunk>& chunks) {
         break;
       case ChunkKind::kSize: detail = absl::StrCat(c.width, "x", c.length, "=", c.area); break;
       case ChunkKind::kCount: detail = absl::StrCat(c.count); break;
-      case ChunkKind::kPunct: detail = c.lower; break;
+      case ChunkKind::kPunct: detail = c.lower == "\n" ? "\\n" : c.lower; break;
       default: detail = c.lower; break;
     }
     parts.push_back(absl::StrCat(ChunkKindName(c.kind), "(", detail, ")"));
@@ -276,6 +277,7 @@ class Chunker {
   Chunk Make(ChunkKind kind, size_t first, size_t last) const {
     Chunk c;
     c.kind = kind;
+    c.name_begin = tokens_[first].begin;
     c.first = static_cast<int>(first);
     c.last = static_cast<int>(last);
     c.begin = tokens_[first].begin;
@@ -351,6 +353,10 @@ class Chunker {
     if (match.classes.Has(WC::kHedge)) return match.length;
     if (size_t n = TryInterjection(i, match)) return n;
     if (size_t n = TryHere(i)) return n;
+    if (AtClauseStart() && Lower(i) == "right" && IsPunct(i + 1, Punct::kComma) &&
+        IntensifyingRight(i)) {
+      return 1;  // "Right, robot, ...": a word to start with
+    }
     if (size_t n = TrySide(i)) return n;
     if (size_t n = TryPosition(i)) return n;
     if (size_t n = TrySize(i)) return n;
@@ -516,6 +522,14 @@ class Chunker {
         "i", "we", "you", "he", "she", "they", "someone", "somebody", "who", "that", "which",
         "was", "were", "been", "has", "have", "had", "just", "also", "is", "are", "be",
         "anyone", "everyone", "nobody", "people", "staff", "janitor", "cleaner", "guy"};
+    static const std::set<std::string> kRelationAfter = {"on", "in", "under", "at", "by",
+                                                         "next", "inside", "beside", "behind",
+                                                         "lying", "sitting", "there", "over"};
+    if (IsWord(k + 1) && kRelationAfter.count(Lower(k + 1)) && IsWord(k - 1) &&
+        !ClassesAt(k - 1).Has(WC::kSidePrep) && !ClassesAt(k - 1).Has(WC::kPossessive) &&
+        Lower(k - 1) != "the") {
+      return true;
+    }
     if (!kBefore.count(Lower(k - 1))) return false;
     const ClassSet n = ClassesAt(k + 1);
     return IsWord(k + 1) && !n.Has(WC::kSideNoun) && Lower(k + 1) != "of";
@@ -533,9 +547,9 @@ class Chunker {
         s.side = value == "left"    ? Side::kLeft
                  : value == "right" ? Side::kRight
                  : value == "front" ? Side::kFront
-                 : value == "other" ? Side::kNone
+                 : value == "other" || value == "same" ? Side::kNone
                                     : Side::kBehind;
-        if (value == "other") s.value = "other";
+        if (value == "other" || value == "same") s.value = value;
         chunks_.push_back(s);
         return whole.length;
       }
@@ -610,10 +624,10 @@ class Chunker {
     s.side = value == "left"    ? Side::kLeft
              : value == "right" ? Side::kRight
              : value == "front" ? Side::kFront
-             : value == "other" ? Side::kNone
+             : value == "other" || value == "same" ? Side::kNone
                                 : Side::kBehind;
-    // "the other side": the reader knows which side that is.
-    if (value == "other") s.value = "other";
+    // "the other side", "the same side": the reader knows which that is.
+    if (value == "other" || value == "same") s.value = value;
     chunks_.push_back(s);
     return end - i;
   }
@@ -665,19 +679,22 @@ class Chunker {
     } else if (m.classes.Has(WC::kOrdinal)) {
       std::string value = lexicon_.ValueOf(phrase, WC::kOrdinal);
       if (!absl::SimpleAtoi(value, &position)) return 0;
-    } else if (m.classes.Has(WC::kDoor) && !tokens_[k].capitalized && IsWord(k + 1)) {
+    } else if (m.classes.Has(WC::kDoor) && IsWord(k + 1)) {
       // "door 3", "door number 3", "door #3", "door one".
       size_t a = k + 1;
       if (ClassesAt(a).Has(WC::kNumberWord)) ++a;
       if (IsPunct(a, Punct::kHash)) ++a;
       if (IsWord(a) && tokens_[a].is_number && !markers_[a] &&
           (Lower(k) == "door" || Lower(k) == "doors" || Lower(k) == "entrance" ||
-           Lower(k) == "doorway" || a > k + 1) &&
-          tokens_[a].value >= 1 && tokens_[a].value <= 99 &&
-          std::floor(tokens_[a].value) == tokens_[a].value) {
+           Lower(k) == "doorway" || Lower(k) == "pair" || a > k + 1)) {
         Chunk c = Make(ChunkKind::kPosition, i, a + 1);
-        c.position = static_cast<int>(tokens_[a].value);
-        c.door_number = true;
+        if (Lower(k) == "pair") c.value = "pair";
+        // A door number no floor has ("door 2147483647") places nothing.
+        const bool plausible = tokens_[a].value >= 1 && tokens_[a].value <= 99 &&
+                               std::floor(tokens_[a].value) == tokens_[a].value;
+        c.position = plausible ? static_cast<int>(tokens_[a].value) : 0;
+        c.door_number = plausible;
+        if (!plausible) c.kind = ChunkKind::kOther;
         chunks_.push_back(c);
         return a + 1 - i;
       }
@@ -865,7 +882,8 @@ class Chunker {
     // Two numbers with no unit read as a size only when they look like one.
     if (!unit1 && !unit2 && (first > 60 || second > 60)) return 0;
     Chunk c = Make(ChunkKind::kSize, i, c_end);
-    if (first_wide) std::swap(first, second);
+    // "4 m long and 5 m wide": the long one is the length.
+    if (first_long) std::swap(first, second);
     c.width = first;
     c.length = second;
     c.area = first * second;
@@ -970,8 +988,22 @@ class Chunker {
     const bool after_name = !chunks_.empty() && chunks_.back().kind == ChunkKind::kName;
     // A capitalised word of a soft class inside a sentence is a name's.
     if (CapitalisedInside(i) && !IsStructural(c) && n == 1) return 0;
-    if (c.Has(WC::kHere) && (n > 1 || AtClauseStart())) return emit(ChunkKind::kHere);
+    // "Location: corridor": a one-word key only before a colon.
+    if (c.Has(WC::kHere) && (n > 1 || (AtClauseStart() && (IsPunct(i + n, Punct::kColon) ||
+                                                           IsPunct(i + n, Punct::kDash) ||
+                                                           IsPunct(i + n, Punct::kEquals))))) {
+      return emit(ChunkKind::kHere);
+    }
     if (c.Has(WC::kThisPlace)) return emit(ChunkKind::kThisPlace);
+    // "Object: pen, desk, room A", "Size: ...", "Alias: ...": a key.
+    if (c.Has(WC::kLabel) && AtClauseStart() &&
+        (IsPunct(i + n, Punct::kColon) || IsPunct(i + n, Punct::kDash) ||
+         IsPunct(i + n, Punct::kEquals) || IsPunct(i + n, Punct::kArrow))) {
+      Chunk l = Make(ChunkKind::kLabel, i, i + n);
+      l.value = lexicon_.ValueOf(Joined(i, n), WC::kLabel);
+      chunks_.push_back(l);
+      return n;
+    }
     if (c.Has(WC::kFarEnd)) return emit(ChunkKind::kFarEnd);
     if (c.Has(WC::kNearEnd) && n > 1) return emit(ChunkKind::kNearEnd);
     if (c.Has(WC::kParity) && (n > 1 || NextHasDoorOrSide(i + n))) {
@@ -986,6 +1018,13 @@ class Chunker {
       // "the den is another name for room A": the reverse of an alias.
       Chunk a = Make(ChunkKind::kAlias, i, i + n);
       a.value = "reverse";
+      chunks_.push_back(a);
+      return n;
+    }
+    if (c.Has(WC::kAlias) && lexicon_.ValueOf(Joined(i, n), WC::kAlias) == "same") {
+      // "X and Y are the same room"
+      Chunk a = Make(ChunkKind::kAlias, i, i + n);
+      a.value = "same";
       chunks_.push_back(a);
       return n;
     }
@@ -1115,7 +1154,7 @@ class Chunker {
     // After a code ("room A", "lab 3") a name goes on only with a place
     // word: "room D 5x4 m" is room D and a size, "room A John's office" two
     // names.
-    if (!first && k > start) {
+    if (!first && k > start + 1) {
       const Token& prev = tokens_[k - 1];
       const bool prev_code = prev.digits || IsRoomCode(prev.text) ||
                              (prev.text.size() == 1 && std::isalpha(static_cast<unsigned char>(prev.text[0])) &&
@@ -1273,6 +1312,7 @@ class Chunker {
     }
     is_code = any_code;
     Chunk c = Make(ChunkKind::kName, i, end);
+    c.name_begin = tokens_[start].begin;
     c.has_article = article;
     c.indefinite = indefinite;
     c.words = static_cast<int>(end - start);
@@ -1360,6 +1400,7 @@ class Chunker {
       if (IsPunct(a, Punct::kPeriod) && a + 1 < last) return 0;
     }
     Chunk c = Make(ChunkKind::kName, i, k + 1);
+    c.name_begin = tokens_[first].begin;
     std::string written =
         CollapseSpaces(text_.substr(tokens_[first].begin, tokens_[last - 1].end - tokens_[first].begin));
     while (!written.empty() && (written.back() == '.' || written.back() == ',')) written.pop_back();
@@ -1409,10 +1450,6 @@ class Chunker {
       Chunk p = Make(ChunkKind::kParity, i, i + n);
       p.value = absl::StrContains(p.lower, "odd") ? "odd" : "even";
       chunks_.push_back(p);
-      return n;
-    }
-    if (c.Has(WC::kHere)) {
-      chunks_.push_back(Make(ChunkKind::kHere, i, i + n));
       return n;
     }
     if (tokens_[i].is_number) {

@@ -32,6 +32,7 @@ enum class ChunkKind : uint8_t {
   kCalled,     // "called", "named"
   kHere,       // "you are in"
   kThisPlace,  // "this is", "welcome to"
+  kLabel,      // a note's key: "Object:", "Size:", "Alias:"
   kRelation,   // an object's relation: "on", "under", "next to"
   kOpposite,
   kBetween,
@@ -87,6 +88,7 @@ struct Chunk {
 
   // kName
   std::string text;         // as written, without a leading article
+  int name_begin = 0;       // where the name starts, after the article
   bool has_article = false;
   bool indefinite = false;  // "a", "an", "some"
   bool quoted = false;

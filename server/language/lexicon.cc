@@ -48,6 +48,7 @@ const std::map<std::string, WordClass>& ClassNames() {
       {"building", WordClass::kBuilding},
       {"place_head", WordClass::kPlaceHead},
       {"furniture", WordClass::kFurniture},
+      {"label", WordClass::kLabel},
       {"relation", WordClass::kRelation},
       {"opposite", WordClass::kOpposite},
       {"between", WordClass::kBetween},

@@ -48,6 +48,7 @@ enum class WordClass : uint8_t {
   kBuilding,
   kPlaceHead,
   kFurniture,
+  kLabel,
   kRelation,
   kOpposite,
   kBetween,

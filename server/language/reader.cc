@@ -48,6 +48,7 @@ bool SegmentBreak(const Chunk& c) {
 struct Sentence {
   Chunks chunks;
   bool question = false;
+  bool own_line = false;  // starts a line (a list item on its own line)
   int begin = 0, end = 0;
   bool merged_question = false;  // a question the next sentence answers
 };
@@ -70,6 +71,9 @@ struct Item {
   bool approximate = false;
   bool placed = true;  // said where it is (not only an alias or a size)
   bool after_exist = false;  // "you have X on your right"
+  bool related = false;      // said after, before, opposite... another place
+  bool related_before = false;  // ... before another: its mention order holds
+  bool attribute_only = false;  // its clause gives an alias or a size, not a place
 };
 
 struct PendingRelation {
@@ -118,6 +122,7 @@ class Reader {
     std::vector<Sentence> out;
     Sentence current;
     int boundary = static_cast<int>(text_.size());
+    bool own_line = true;
     auto flush = [&](bool question) {
       // Drop leading and trailing punctuation that carries nothing.
       Chunks& c = current.chunks;
@@ -132,6 +137,7 @@ class Reader {
       }
       if (!c.empty()) {
         current.question = question;
+        current.own_line = own_line;
         current.begin = c.front().begin;
         // To the end of the words before the boundary, dropped ones too.
         int end = std::max(boundary, c.back().end);
@@ -149,10 +155,13 @@ class Reader {
                                   c.punct == Punct::kSemicolon)) {
         boundary = c.begin;
         flush(false);
+        own_line = c.punct == Punct::kNewline || c.punct == Punct::kSemicolon;
       } else if (IsPunct(c, Punct::kQuestion)) {
         boundary = c.begin;
         flush(true);
+        own_line = false;
       } else {
+        if (current.chunks.empty() && IsPunct(c, Punct::kBullet)) own_line = true;
         current.chunks.push_back(c);
       }
     }
@@ -235,17 +244,44 @@ class Reader {
                    Is(c, K::kAlias) || Is(c, K::kHere) || Is(c, K::kThisPlace) ||
                    Is(c, K::kOpposite) || Is(c, K::kBetween);
       }
+      bool parens = false;
       for (size_t i = 0; i < s.chunks.size(); ++i) {
         const Chunk& c = s.chunks[i];
+        if (IsPunct(c, Punct::kOpen)) parens = true;
+        if (IsPunct(c, Punct::kClose)) parens = false;
         if (!Is(c, K::kName) || c.generic) continue;
         const bool after_relation = i > 0 && Is(s.chunks[i - 1], K::kRelation);
-        if (c.furniture) continue;
+        // "(projector on the trolley)": what stands on something is an object.
+        const bool before_relation = i + 1 < s.chunks.size() &&
+                                     (Is(s.chunks[i + 1], K::kRelation) ||
+                                      (i + 2 < s.chunks.size() && Is(s.chunks[i + 1], K::kCopula) &&
+                                       Is(s.chunks[i + 2], K::kRelation)));
+        if (c.furniture || (parens && !c.place_head) || (before_relation && !c.place_head)) continue;
         if ((placing && !after_relation) || c.code ||
             (c.place_head && !c.furniture && !after_relation)) {
           place_names_.push_back(c.text);
         }
       }
     }
+  }
+
+  bool IsPlaceText(const std::string& text) const {
+    for (const std::string& name : place_names_) {
+      if (SameName(name, text)) return true;
+    }
+    return IsRoomCode(text) || !KindOfName(text).empty();
+  }
+
+  // "room A", "lab 3", "B-214", "204": names that are codes.
+  static bool LooksLikeCode(const std::string& name) {
+    std::vector<std::string> words = absl::StrSplit(name, ' ', absl::SkipEmpty());
+    if (words.empty()) return false;
+    const std::string& last = words.back();
+    if (IsRoomCode(last)) return true;
+    if (std::all_of(last.begin(), last.end(), [](char ch) { return std::isdigit(ch) || ch == '.'; })) {
+      return true;
+    }
+    return words.size() == 2 && last.size() == 1;
   }
 
   bool IsPlaceName(const Chunk& c) const {
@@ -291,6 +327,15 @@ class Reader {
     if (ReadVirtualPlace(s)) return;
     if (ReadGlassWall(s)) return;
     for (size_t i = 0; i < start; ++i) used[i] = true;
+    // Notes with a key: "Object: pen, desk, room A", "Alias: room A = the
+    // den", "Size: room B 5 by 4 m".
+    if (start < c.size() && Is(c[start], K::kLabel)) {
+      used[start] = true;
+      if (start + 1 < c.size() && Is(c[start + 1], K::kPunct)) used[start + 1] = true;
+      const std::string key = c[start].value;
+      if (key == "alias" && ReadAliasNote(c, &used)) return;
+      if (key.empty() && ReadObjectNote(c, &used)) return;
+    }
     ReadHere(c, &used);
     ReadObjects(c, &used);
     ReadItems(c, &used, s);
@@ -523,7 +568,11 @@ class Reader {
   bool ReadMission(const Sentence& s, size_t start) {
     const Chunks& c = s.chunks;
     size_t i = start;
-    while (i < c.size() && (Is(c[i], K::kConj) || Is(c[i], K::kPunct))) ++i;
+    // "Turn left and go to the kitchen": the turn is part of the way.
+    while (i < c.size() && (Is(c[i], K::kConj) || Is(c[i], K::kPunct) || Is(c[i], K::kLook) ||
+                            Is(c[i], K::kSide))) {
+      ++i;
+    }
     if (i >= c.size() || !Is(c[i], K::kImperative)) return false;
     // "Turn left and you will find the kitchen": a side to look at, read
     // as a description.
@@ -737,13 +786,35 @@ class Reader {
   // The robot's place and namings of it.
 
   void ReadHere(const Chunks& c, std::vector<bool>* used) {
+    // "Corridor." as a note: where the robot is.
+    {
+      int names = 0, others = 0;
+      size_t at = 0;
+      for (size_t i = 0; i < c.size(); ++i) {
+        if (Is(c[i], K::kName)) {
+          ++names;
+          at = i;
+        } else if (!Is(c[i], K::kPunct)) {
+          ++others;
+        }
+      }
+      if (names == 1 && others == 0 && c[at].corridor && !c[at].indefinite) {
+        Naming naming;
+        naming.name = c[at].text;
+        naming.span = {c[at].name_begin, c[at].end};
+        (*used)[at] = true;
+        here_.push_back({naming, true});
+        ++facts_;
+        return;
+      }
+    }
     // "In this corridor, the first door ...": where the robot is.
     if (c.size() >= 3 && Is(c[0], K::kRelation) &&
         (c[0].relation == v1::RELATION_IN || c[0].relation == v1::RELATION_AT) &&
         Is(c[1], K::kName) && c[1].corridor && Is(c[2], K::kPunct)) {
       Naming naming;
       naming.name = c[1].text;
-      naming.span = {c[1].begin, c[1].end};
+      naming.span = {c[1].name_begin, c[1].end};
       (*used)[0] = (*used)[1] = true;
       here_.push_back({naming, true});
       ++facts_;
@@ -772,7 +843,7 @@ class Reader {
       if ((c[n].generic && !c[n].place_head) || c[n].indefinite) continue;
       Naming naming;
       naming.name = c[n].text;
-      naming.span = {c[n].begin, c[n].end};
+      naming.span = {c[n].name_begin, c[n].end};
       (*used)[i] = true;
       (*used)[n] = true;
       // "you are in room 3, also known as Sam's office".
@@ -822,7 +893,7 @@ class Reader {
         has_frame = true;
       }
     }
-    if (!any && !has_frame && !ObjectNoteFrame(c)) {
+    if (!any && !has_frame) {
       // "There is also a toaster." after a sentence that put things in a
       // place: the same place.
       ReadObjectsInContext(c, used);
@@ -886,8 +957,43 @@ class Reader {
             c[i - 1].count > 1) {
           np.count = c[i - 1].count;
         }
+        // "the reception's table": a table in the reception.
+        int owner_place = -1;
+        if (!np.pronoun && !np.place) {
+          const size_t mark = np.text.find("'s ");
+          if (mark != std::string::npos && IsPlaceText(np.text.substr(0, mark))) {
+            Np owner;
+            owner.at = i;
+            owner.text = np.text.substr(0, mark);
+            owner.place = true;
+            np.text = np.text.substr(mark + 3);
+            nps.push_back(owner);
+            owner_place = static_cast<int>(nps.size()) - 1;
+          }
+        }
+        // "the office 12 shelf": a place said right before a support.
+        int back_link = -1;  // a non-prefix link to the place right before
+        bool back_prefix = false;
+        for (size_t n = 0; n < chain.size(); ++n) {
+          if (chain[n].to == static_cast<int>(nps.size()) - 1) {
+            back_link = static_cast<int>(n);
+            back_prefix = chain[n].from < 0 ||
+                          std::find(prefix_links.begin(), prefix_links.end(), static_cast<int>(n)) !=
+                              prefix_links.end();
+          }
+        }
+        if (!np.pronoun && !np.place && k.furniture && !nps.empty() && nps.back().place &&
+            !nps.back().pronoun && nps.back().at + 1 == i && owner_place < 0 && !back_prefix &&
+            pending == v1::RELATION_WORD_UNSPECIFIED) {
+          owner_place = static_cast<int>(nps.size()) - 1;
+          subjects.erase(std::remove(subjects.begin(), subjects.end(), owner_place), subjects.end());
+          group.erase(std::remove(group.begin(), group.end(), owner_place), group.end());
+          // "a book is on the office 12 shelf": on the shelf, in office 12.
+          if (back_link >= 0) chain[back_link].to = static_cast<int>(nps.size());
+        }
         nps.push_back(np);
         const int index = static_cast<int>(nps.size()) - 1;
+        if (owner_place >= 0) chain.push_back({index, v1::RELATION_IN, owner_place});
         if (pending != v1::RELATION_WORD_UNSPECIFIED) {
           // "a lamp and one notebook over the desk": both over it, in the
           // order said.
@@ -1087,7 +1193,13 @@ class Reader {
     if (facts.empty()) return;
     for (const ObjectStatement& f : facts) reading_.objects.push_back(f);
     // Mark what the object frame used; the places it named are mentions.
-    for (const Np& np : nps) (*used)[np.at] = true;
+    for (size_t n = 0; n < nps.size(); ++n) {
+      const bool subject_place = nps[n].place &&
+                                 std::find(subjects.begin(), subjects.end(),
+                                           static_cast<int>(n)) != subjects.end() &&
+                                 !has_frame;
+      if (!subject_place) (*used)[nps[n].at] = true;
+    }
     for (size_t i = 0; i < c.size(); ++i) {
       if (Is(c[i], K::kRelation) || Is(c[i], K::kExist) || Is(c[i], K::kCount)) (*used)[i] = true;
     }
@@ -1095,9 +1207,57 @@ class Reader {
     d_.last_object = facts.back().object;
   }
 
-  // "Object: pen, desk, room A" / "pen @ desk @ reception": a note of an
-  // object, what it is on and its place.
-  bool ObjectNoteFrame(const Chunks& c) const { return false && !c.empty(); }
+  // "Object: pen, desk, room A": the object, what it is on, its place.
+  bool ReadObjectNote(const Chunks& c, std::vector<bool>* used) {
+    std::vector<size_t> names;
+    for (size_t i = 0; i < c.size(); ++i) {
+      if ((*used)[i]) continue;
+      if (Is(c[i], K::kRelation)) return false;  // an ordinary sentence: read as one
+      if (Is(c[i], K::kName) && !c[i].generic) names.push_back(i);
+    }
+    if (names.size() < 2) return false;
+    const Span span{c.front().begin, c.back().end};
+    Np object;
+    object.text = c[names[0]].text;
+    object.at = names[0];
+    const Chunk& last = c[names.back()];
+    const bool last_is_place = IsPlaceName(last);
+    std::vector<ObjectStatement> facts;
+    if (names.size() >= 3 && last_is_place) {
+      Np support;
+      support.text = c[names[1]].text;
+      support.at = names[1];
+      facts.push_back(MakeObject(support, v1::RELATION_AT, last.text, true, span));
+      facts.push_back(MakeObject(object, v1::RELATION_ON, support.text, false, span));
+    } else if (last_is_place) {
+      facts.push_back(MakeObject(object, v1::RELATION_AT, last.text, true, span));
+    } else {
+      Np support;
+      support.text = c[names[1]].text;
+      facts.push_back(MakeObject(object, v1::RELATION_ON, support.text, false, span));
+    }
+    for (const ObjectStatement& f : facts) reading_.objects.push_back(f);
+    for (size_t n : names) (*used)[n] = true;
+    d_.last_object = object.text;
+    if (last_is_place) d_.object_place = last.text;
+    return true;
+  }
+
+  // "Alias: room A = the den": the first name, and its other names.
+  bool ReadAliasNote(const Chunks& c, std::vector<bool>* used) {
+    std::vector<size_t> names;
+    for (size_t i = 0; i < c.size(); ++i) {
+      if ((*used)[i]) continue;
+      if (Is(c[i], K::kName) && !c[i].generic) names.push_back(i);
+      if (Is(c[i], K::kSide) || Is(c[i], K::kPosition) || Is(c[i], K::kSize)) return false;
+    }
+    if (names.size() < 2) return false;
+    const int index = AddPlace(c[names[0]].text, {c[names[0]].begin, c[names[0]].end});
+    for (size_t n = 1; n < names.size(); ++n) AddAliasToPlace(index, c[names[n]].text);
+    for (size_t n : names) (*used)[n] = true;
+    ++facts_;
+    return true;
+  }
 
   // "There is also a toaster." after objects were put in a place.
   void ReadObjectsInContext(const Chunks& c, std::vector<bool>* used) {
@@ -1176,6 +1336,7 @@ class Reader {
   // Places: sides, positions, aliases, sizes, relations, counts.
 
   void ReadItems(const Chunks& c, std::vector<bool>* used, const Sentence& s) {
+    last_reference_chunk_ = -1;
     std::vector<Item> items;
     std::vector<PendingRelation> relations;
     int segment = 0;
@@ -1201,6 +1362,21 @@ class Reader {
     bool exist = false;
     bool call_pending = false;
     bool alias_pending = false;
+    int pair_position = 0;      // "pair two": the second on both sides
+    // Which segment each chunk is in.
+    std::vector<int> segment_of(c.size(), 0);
+    {
+      int seg = 0;
+      bool parens = false;
+      for (size_t n = 0; n < c.size(); ++n) {
+        if (SegmentBreak(c[n])) {
+          if (IsPunct(c[n], Punct::kOpen)) parens = true;
+          if (IsPunct(c[n], Punct::kClose)) parens = false;
+          if (!parens) ++seg;
+        }
+        segment_of[n] = seg;
+      }
+    }
     int call_subject = -1;
     int reverse_of = -1;
 
@@ -1271,7 +1447,7 @@ class Reader {
             if (call_subject < 0) {
               Item item;
               item.name = k.text;
-              item.span = {k.begin, k.end};
+              item.span = {k.name_begin, k.end};
               item.segment = segment;
               item.placed = false;
               items.push_back(item);
@@ -1288,7 +1464,7 @@ class Reader {
           if (reverse_of >= 0 && prev != nullptr && Is(*prev, K::kAlias)) {
             Item item;
             item.name = k.text;
-            item.span = {k.begin, k.end};
+            item.span = {k.name_begin, k.end};
             item.segment = segment;
             item.placed = false;
             item.aliases.push_back(items[reverse_of].name);
@@ -1329,7 +1505,8 @@ class Reader {
           if (!relations.empty() && relations.back().references.size() <
                                         static_cast<size_t>(relations.back().needed)) {
             relations.back().references.push_back(k.text);
-            relations.back().reference_spans.push_back({k.begin, k.end});
+            relations.back().reference_spans.push_back({k.name_begin, k.end});
+            last_reference_chunk_ = static_cast<int>(i);
             break;
           }
           if (in_parens && parens_item >= 0) {
@@ -1342,13 +1519,21 @@ class Reader {
               !pending_placeholder && last_item(true) >= 0 &&
               items[last_item(true)].position == 0 && !saw_side_in_segment(segment_side, segment) &&
               !k.indefinite) {
-            items[last_item(true)].aliases.push_back(k.text);
+            Item& first = items[last_item(true)];
+            // "Anna's office is room A": the code is the room's name.
+            if (LooksLikeCode(k.text) && !LooksLikeCode(first.name)) {
+              first.aliases.push_back(first.name);
+              first.name = k.text;
+              first.span = {k.begin, k.end};
+            } else {
+              first.aliases.push_back(k.text);
+            }
             ++facts_;
             break;
           }
           Item item;
           item.name = k.text;
-          item.span = {k.begin, k.end};
+          item.span = {k.name_begin, k.end};
           item.segment = segment;
           if (auto it = segment_side.find(segment); it != segment_side.end()) {
             item.side = it->second;
@@ -1386,10 +1571,11 @@ class Reader {
           placing = true;
           saw_side = true;
           Side side = k.side;
-          if (k.value == "other") {
-            // "on the other side": across from the side being told.
+          if (k.value == "other" || k.value == "same") {
+            // "on the other side": across from the side being told; "on the
+            // same side": that side.
             const Side told = !segment_side.empty() ? segment_side.rbegin()->second : d_.side;
-            side = Other(told);
+            side = k.value == "other" ? Other(told) : told;
             if (side == Side::kNone) break;
           }
           segment_side[segment] = side;
@@ -1424,6 +1610,8 @@ class Reader {
         }
         case K::kPosition: {
           placing = true;
+          // "the fourth and last door": one place, said twice.
+          if (i >= 2 && Is(c[i - 1], K::kConj) && Is(c[i - 2], K::kPosition)) break;
           if (k.item_marker) {
             pending_position = &k;
             break;
@@ -1444,7 +1632,9 @@ class Reader {
           } else if (in_parens && parens_item >= 0 && !items[parens_item].position_stated) {
             items[parens_item].position = k.position;
             items[parens_item].position_stated = true;
-          } else {
+          } else if (k.value == "pair") {
+            pair_position = k.position;
+          } else if (pending_position == nullptr) {
             pending_position = &k;
           }
           break;
@@ -1467,8 +1657,9 @@ class Reader {
         }
         case K::kCount: {
           // "three rooms on the left", "divided into six rooms".
-          if (auto it = segment_side.find(segment); it != segment_side.end()) {
-            reading_.side_counts[static_cast<int>(it->second)] = k.count;
+          if (!segment_side.empty()) {
+            // "on the right, where there are two rooms"
+            reading_.side_counts[static_cast<int>(segment_side.rbegin()->second)] = k.count;
             ++facts_;
           } else {
             pending_count = k.count;
@@ -1477,6 +1668,24 @@ class Reader {
           break;
         }
         case K::kAlias: {
+          if (k.value == "same") {
+            // "Room 2.05 and Dr. Okafor's office are the same room": the
+            // second is another name of the first.
+            if (items.size() >= 2) {
+              Item second = items.back();
+              items.pop_back();
+              items.back().aliases.push_back(second.name);
+              for (const std::string& a : second.aliases) items.back().aliases.push_back(a);
+              ++facts_;
+            }
+            break;
+          }
+          if (k.value == "reverse" && last_item(false) < 0 && pronoun_item < 0) {
+            // "Another name for X is Y", "alias for X: Y".
+            call_pending = true;
+            call_subject = -1;
+            break;
+          }
           if (k.value == "reverse") {
             reverse_of = last_item(false);
             if (reverse_of < 0 && pronoun_item >= 0) {
@@ -1504,6 +1713,37 @@ class Reader {
           }
           break;
         case K::kPronoun: {
+          // "Between them is the gym": the two places told last.
+          if ((k.lower == "them" || k.lower == "these" || k.lower == "those" ||
+               k.lower == "both" || k.lower == "the two") &&
+              !relations.empty() && relations.back().kind == RelationKind::kBetween &&
+              relations.back().references.empty()) {
+            std::vector<std::string> last_two;
+            for (auto it = recent_places_.rbegin(); it != recent_places_.rend() && last_two.size() < 2;
+                 ++it) {
+              if (std::find(last_two.begin(), last_two.end(), *it) == last_two.end()) {
+                last_two.push_back(*it);
+              }
+            }
+            for (auto it = last_two.rbegin(); it != last_two.rend(); ++it) {
+              relations.back().references.push_back(*it);
+              relations.back().reference_spans.push_back({k.begin, k.end});
+            }
+            break;
+          }
+          // "..., the gym, which is the last room": the reference goes on
+          // being described.
+          if ((k.lower == "which" || k.lower == "that") && last_reference_chunk_ >= 0 &&
+              last_reference_chunk_ + 2 >= static_cast<int>(i)) {
+            const Chunk& ref = c[last_reference_chunk_];
+            Item item;
+            item.name = ref.text;
+            item.span = {ref.begin, ref.end};
+            item.segment = segment;
+            items.push_back(item);
+            last_reference_chunk_ = -1;
+            break;
+          }
           if (k.lower == "it" || k.lower == "its" || k.lower == "this one" ||
               k.lower == "that one" || k.lower == "that room" || k.lower == "this room" ||
               k.lower == "the latter" || k.lower == "which" || k.lower == "that") {
@@ -1512,9 +1752,14 @@ class Reader {
             } else if (!relations.empty() && relations.back().references.size() <
                                                   static_cast<size_t>(relations.back().needed)) {
               // "opposite it", "after it"
-              const std::string ref = !items.empty() ? items.back().name
-                                      : d_.last_place >= 0 ? reading_.places[d_.last_place].name
-                                                           : "";
+              // "The lab comes after it": the place told before the lab.
+              std::string ref;
+              const int subject = relations.back().subject;
+              if (!items.empty() && (subject < 0 || subject != static_cast<int>(items.size()) - 1)) {
+                ref = items.back().name;
+              } else if (d_.last_place >= 0) {
+                ref = reading_.places[d_.last_place].name;
+              }
               if (!ref.empty()) {
                 relations.back().references.push_back(ref);
                 relations.back().reference_spans.push_back({k.begin, k.end});
@@ -1616,27 +1861,45 @@ class Reader {
     if (pending_count > 0) {
       reading_.room_count = pending_count;
     }
-    // A position with no name after it: "the last one is the den" read
-    // before; "Last is the gym." with the name before.
+    // A position with no name after it: "Last is the gym." has the name
+    // before; "door 2." alone names nothing.
     if (pending_position != nullptr && !items.empty() && !items.back().position_stated) {
       items.back().position = pending_position->position;
       items.back().position_stated = true;
+    } else if (pending_position != nullptr && !pending_position->item_marker && !items.empty()) {
+      Unclear u;
+      u.span = {pending_position->begin, pending_position->end};
+      u.text = std::string(text_.substr(u.span.begin, u.span.end - u.span.begin));
+      u.reason = "a door without a name: what is it called?";
+      reading_.not_understood.push_back(u);
+    }
+    if (pair_position > 0) {
+      for (Item& item : items) {
+        if (!item.position_stated) {
+          item.position = pair_position;
+          item.position_stated = true;
+        }
+      }
     }
     // A sentence of names alone continues the list told before ("Left
     // side." then "The kitchen." "The lab.").
     bool only_names = !items.empty();
     for (size_t i = 0; i < c.size(); ++i) {
       if ((*used)[i]) continue;
+      const bool remark = i > 0 && (IsPunct(c[i - 1], Punct::kOpen) ||
+                                    IsPunct(c[i - 1], Punct::kComma));
+      const bool parenthesised = i > 0 && IsPunct(c[i - 1], Punct::kOpen);
       if (!(Is(c[i], K::kName) || Is(c[i], K::kPunct) || Is(c[i], K::kConj) ||
-            Is(c[i], K::kPosition) || Is(c[i], K::kOther))) {
+            Is(c[i], K::kPosition) || (Is(c[i], K::kOther) && c[i].count > 0) ||
+            (Is(c[i], K::kSize) && remark) || (Is(c[i], K::kAlias) && parenthesised))) {
         only_names = false;
       }
     }
-    if (only_names && d_.side != Side::kNone) placing = true;
-    if (items.size() >= 2 && !placing) {
-      // "The kitchen, the lab and room 5" with no frame at all: a list on
-      // the side being told, if there is one.
-      placing = d_.side != Side::kNone && only_names;
+    // Only a list item on its own line, or a lone name after a heading,
+    // goes on with the list ("Flibber the jabberwock." does not).
+    if (only_names && d_.side != Side::kNone && d_.listing &&
+        (s.own_line || items.size() == 1)) {
+      placing = true;
     }
     // A name with nothing said about it, in a sentence that places
     // nothing, is not a place fact ("The weather is nice today").
@@ -1655,15 +1918,60 @@ class Reader {
       }
     }
     const bool dropped = kept.size() < items.size();
-    items = std::move(kept);
     (void)dropped;
+    // Mark the places said relative to others.
+    std::vector<PlaceRelation> resolved_now;
+    for (const PendingRelation& r : relations) {
+      if (r.references.empty()) continue;
+      if (r.kind == RelationKind::kAtEndOf || r.kind == RelationKind::kNear ||
+          r.words == "connects to") {
+        continue;
+      }
+      const std::string* subject = nullptr;
+      if (r.subject >= 0 && r.subject < static_cast<int>(items.size())) {
+        subject = &items[r.subject].name;
+      } else if (r.subject == -1 && !items.empty()) {
+        subject = &items.back().name;
+      }
+      for (Item& item : kept) {
+        if (subject != nullptr && item.name == *subject) {
+          item.related = true;
+          item.related_before = r.kind == RelationKind::kBefore;
+        }
+      }
+      if (subject != nullptr) {
+        resolved_now.push_back({*subject, r.references[0], r.kind, r.words});
+      }
+    }
+    // "..., and room 3 is also known as X": an alias, not a place told.
+    std::vector<bool> in_parens_at(c.size(), false);
+    for (size_t n = 0, depth = 0; n < c.size(); ++n) {
+      if (IsPunct(c[n], Punct::kOpen)) ++depth;
+      if (IsPunct(c[n], Punct::kClose) && depth > 0) --depth;
+      in_parens_at[n] = depth > 0;
+    }
+    for (Item& item : kept) {
+      if (item.position_stated || !item.placed) continue;
+      bool place_word = false, attribute = false;
+      for (size_t n = 0; n < c.size(); ++n) {
+        if (segment_of[n] != item.segment || in_parens_at[n]) continue;
+        place_word |= Is(c[n], K::kSide) || Is(c[n], K::kPosition) || Is(c[n], K::kSequence) ||
+                      Is(c[n], K::kExist);
+        attribute |= Is(c[n], K::kAlias) || Is(c[n], K::kCalled) ||
+                     (Is(c[n], K::kSize) && !Is(c[n], K::kPunct));
+      }
+      if (attribute && !place_word && item.segment > 0 && item.side == Side::kNone) {
+        item.attribute_only = true;
+      }
+    }
+    items = std::move(kept);
     if (items.empty() && !segment_side.empty()) {
       // "Left side:", "Look to the left.": the side the next sentences tell.
       d_.side = segment_side.rbegin()->second;
       d_.listing = true;
       ++facts_;
     }
-    CommitItems(items, segment_side, placing, saw_side);
+    CommitItems(items, segment_side, placing, saw_side, resolved_now);
     for (PendingRelation& r : relations) {
       if (r.references.empty()) continue;
       std::string subject;
@@ -1750,10 +2058,13 @@ class Reader {
   // The place of this name (or alias), added when new.
   int AddPlace(const std::string& name, Span span) {
     for (size_t i = 0; i < reading_.places.size(); ++i) {
-      const PlaceFact& p = reading_.places[i];
-      if (SameName(p.name, name)) return static_cast<int>(i);
-      for (const std::string& a : p.aliases) {
-        if (SameName(a, name)) return static_cast<int>(i);
+      PlaceFact& p = reading_.places[i];
+      bool same = SameName(p.name, name);
+      for (const std::string& a : p.aliases) same |= SameName(a, name);
+      if (same) {
+        // The first mention orders the places.
+        if (span.end > 0 && (p.span.end == 0 || span.begin < p.span.begin)) p.span = span;
+        return static_cast<int>(i);
       }
     }
     PlaceFact p;
@@ -1765,7 +2076,8 @@ class Reader {
   }
 
   void CommitItems(const std::vector<Item>& items, const std::map<int, Side>& segment_side,
-                   bool placing, bool saw_side) {
+                   bool placing, bool saw_side,
+                   const std::vector<PlaceRelation>& pending_relations = {}) {
     // The side of a segment with none: the one before it in the sentence,
     // else (for a subject before its predicate) the one after it, else the
     // side being told.
@@ -1773,7 +2085,7 @@ class Reader {
     auto side_for = [&](const Item& item, bool* first) -> Side {
       *first = item.side_before;
       if (item.side != Side::kNone) return item.side;
-      if (!placing) return Side::kNone;
+      if (!placing || item.attribute_only || !item.placed) return Side::kNone;
       Side before = Side::kNone, after = Side::kNone;
       for (const auto& [seg, side] : segment_side) {
         if (seg < item.segment) before = side;
@@ -1785,11 +2097,13 @@ class Reader {
       *first = false;
       if (after != Side::kNone) return after;
       *first = true;
-      return d_.side;
+      // A place said relative to another takes its side from that one.
+      return item.related ? Side::kNone : d_.side;
     };
     Side last_side = d_.side;
     for (const Item& item : items) {
       const int index = AddPlace(item.name, item.span);
+      ++facts_;
       PlaceFact& p = reading_.places[index];
       for (const std::string& alias : item.aliases) AddAliasToPlace(index, alias);
       if (item.has_size) {
@@ -1800,8 +2114,40 @@ class Reader {
         p.size_approximate = item.approximate;
       }
       d_.last_place = index;
+      recent_places_.push_back(p.name);
       bool side_first = false;
       Side side = side_for(item, &side_first);
+      // "X comes after Y" with Y placed already: X's side and order now,
+      // so that "then Z" counts on from X.
+      if (item.related && !item.position_stated) {
+        for (const PlaceRelation& r : pending_relations) {
+          if (r.a != item.name) continue;
+          const int b = FindPlace(r.b);
+          if (b < 0) continue;
+          const PlaceFact& ref = reading_.places[b];
+          if (ref.side == Side::kNone) continue;
+          int order = 0;
+          Side s2 = ref.side;
+          if (r.kind == RelationKind::kAfter && ref.order > 0) order = ref.order + 1;
+          if (r.kind == RelationKind::kBefore && ref.order > 1) order = ref.order - 1;
+          if (r.kind == RelationKind::kOpposite) {
+            s2 = Other(ref.side);
+            order = ref.order;
+          }
+          if (r.kind != RelationKind::kAfter && r.kind != RelationKind::kBefore &&
+              r.kind != RelationKind::kOpposite) {
+            continue;
+          }
+          if (side == Side::kNone || side == s2) {
+            side = s2;
+            if (order != 0) {
+              p.order = order;
+              p.order_source = OrderSource::kRelation;
+              if (order > 0) d_.last_near[static_cast<int>(side)] = std::max(d_.last_near[static_cast<int>(side)], order);
+            }
+          }
+        }
+      }
       // Odd and even door numbers: the number says the side.
       int position = item.position;
       if (item.door_number && position > 0 && d_.odd_side != Side::kNone &&
@@ -1831,7 +2177,7 @@ class Reader {
         p.order_source = OrderSource::kStated;
         if (order > 0) d_.last_near[s] = order;
         if (order < 0) d_.last_far[s] = order;
-      } else if (p.order == 0 && !p.middle) {
+      } else if (p.order == 0 && !p.middle && (!item.related || item.related_before)) {
         // Its place in the list told.
         if (d_.from_far) {
           p.order = d_.last_far[s] - 1;
@@ -1953,13 +2299,13 @@ class Reader {
             if (pb.side != Side::kNone) {
               set(pa, pb.side, pb.order > 0 ? pb.order + 1 : pb.order < -1 ? pb.order + 1 : 0);
             }
-            if (pa.side != Side::kNone && pa.order > 1) set(pb, pa.side, pa.order - 1);
+            if (pa.side != Side::kNone) set(pb, pa.side, pa.order > 1 ? pa.order - 1 : 0);
             break;
           case RelationKind::kBefore:
             if (pb.side != Side::kNone) {
               set(pa, pb.side, pb.order > 1 ? pb.order - 1 : pb.order < 0 ? pb.order - 1 : 0);
             }
-            if (pa.side != Side::kNone && pa.order > 0) set(pb, pa.side, pa.order + 1);
+            if (pa.side != Side::kNone) set(pb, pa.side, pa.order > 0 ? pa.order + 1 : 0);
             break;
           case RelationKind::kOpposite:
             if (pb.side == Side::kLeft || pb.side == Side::kRight) {
@@ -2008,6 +2354,30 @@ class Reader {
           pa.order_source = OrderSource::kRelation;
           changed = true;
         }
+        if (pa.order == 0 && ((pb.order > 0 && pc.order == -1) || (pc.order > 0 && pb.order == -1))) {
+          // "between lab 3 and the gym, which is the last": after lab 3.
+          pa.order = std::max(pb.order, pc.order) + 1;
+          pa.order_source = OrderSource::kRelation;
+          changed = true;
+        }
+        // One end known: the place between is next to it, the other end
+        // after that ("between the library and room K, with the library
+        // nearest").
+        PlaceFact& pc_mutable = reading_.places[c];
+        PlaceFact& pb_mutable = reading_.places[b];
+        for (auto [known, unknown] : {std::pair<PlaceFact*, PlaceFact*>{&pb_mutable, &pc_mutable},
+                                      std::pair<PlaceFact*, PlaceFact*>{&pc_mutable, &pb_mutable}}) {
+          if (pa.order == 0 && known->order == 1 && unknown->order == 0) {
+            pa.order = 2;
+            pa.order_source = OrderSource::kRelation;
+            if (unknown->side == Side::kNone || unknown->side == known->side) {
+              unknown->side = known->side;
+              unknown->order = 3;
+              unknown->order_source = OrderSource::kRelation;
+            }
+            changed = true;
+          }
+        }
       }
       if (!changed) break;
     }
@@ -2024,6 +2394,8 @@ class Reader {
   // Places said after or before others: they order, they are no
   // connections.
   std::vector<PlaceRelation> order_relations_;
+  std::vector<std::string> recent_places_;  // every place committed, in order
+  int last_reference_chunk_ = -1;           // the last relation reference, in its sentence
   int facts_ = 0;
 };
 

@@ -388,7 +388,9 @@ class Tokenizer {
     int end = points_[i - 1].end;
     std::string lower = Lower(text_.substr(begin, end - begin));
     // An abbreviation keeps its dot ("Dr.", "approx.", "No. 3").
-    if (At(i) == '.' && (Abbreviations().count(lower) || absl::StrContains(lower, '.'))) {
+    const bool dotted_letters = absl::StrContains(lower, '.') &&
+                                std::none_of(lower.begin(), lower.end(), ::isdigit);
+    if (At(i) == '.' && (Abbreviations().count(lower) || dotted_letters)) {
       const bool number_word = lower == "no" || lower == "nr" || lower == "num";
       size_t k = i + 1;
       while (IsSpace(At(k))) ++k;
@@ -497,6 +499,7 @@ class Tokenizer {
                                 part.lower.substr(1)
                           : part.lower;
           part.line_start = token.line_start && k == 0;
+          part.capitalized = token.capitalized && k == 0;
           out.push_back(part);
         }
         continue;
