@@ -18,6 +18,7 @@
 // baseline.
 
 #include <algorithm>
+#include <random>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -471,6 +472,41 @@ int main(int argc, char** argv) {
   const double tokenize_us =
       MedianMicros(iterations, [&] { hyselam::language::Tokenize(ten); });
 
+  // Hostile inputs of 64 KiB (the server's limit): frame words with no
+  // punctuation, one word repeated, a list that never ends, noise.
+  std::vector<std::pair<std::string, std::string>> hostile;
+  {
+    const std::vector<std::string> frame = absl::StrSplit(
+        "on your left is the kitchen then room A and the lab which is also known as the den "
+        "first second last door between opposite after before 5 by 4 meters there is a pen on "
+        "the desk in",
+        ' ');
+    std::mt19937 random(1);
+    std::string words;
+    while (words.size() < 65000) words += frame[random() % frame.size()] + " ";
+    hostile.push_back({"frame words, no punctuation", words});
+    auto repeat = [](const std::string& unit) {
+      std::string out;
+      while (out.size() + unit.size() <= 65000) out += unit;
+      return out;
+    };
+    hostile.push_back({"'left' repeated", repeat("left ")});
+    hostile.push_back({"'a, ' repeated", repeat("a, ")});
+    hostile.push_back({"'between the kitchen and' repeated", repeat("between the kitchen and ")});
+    hostile.push_back({"one long list", "On your left: " + repeat("room 7, ")});
+    hostile.push_back({"sentences", repeat("On your left is room 1. ")});
+    hostile.push_back({"nonsense", repeat("blorp ")});
+  }
+  double worst_hostile_ms = 0;
+  std::string worst_hostile;
+  for (const auto& [what, text] : hostile) {
+    const double ms = MedianMicros(5, [&] { hyselam::language::Parse(text); }) / 1000;
+    if (ms > worst_hostile_ms) {
+      worst_hostile_ms = ms;
+      worst_hostile = what;
+    }
+  }
+
   auto report = [](const char* what, const Tally& tally) {
     std::printf("%-16s %4d/%-4d facts recovered (%.3f)\n", what, tally.recovered, tally.facts,
                 tally.facts ? static_cast<double>(tally.recovered) / tally.facts : 0.0);
@@ -482,7 +518,9 @@ int main(int argc, char** argv) {
               "tokenize alone %.1f us (parse/tokenize %.1f)\n",
               parsed_sentences, ten.size(), parse_us, tokenize_us,
               tokenize_us > 0 ? parse_us / tokenize_us : 0.0);
+  std::printf("64 KiB hostile inputs (%zu kinds): slowest %.1f ms median (%s; goal <= 50 ms)\n",
+              hostile.size(), worst_hostile_ms, worst_hostile.c_str());
   const bool all = floor_tally.recovered == floor_tally.facts &&
                    sentence_tally.recovered == sentence_tally.facts;
-  return all && parse_us < 1000 ? 0 : 1;
+  return all && parse_us < 1000 && worst_hostile_ms <= 50 ? 0 : 1;
 }

@@ -14,7 +14,7 @@ add_library(hyselam_language STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/lexicon_text.cc
 )
 target_link_libraries(hyselam_language PUBLIC
-  hyselam_proto hyselam_common absl::strings absl::str_format)
+  hyselam_proto hyselam_common absl::strings absl::str_format absl::flat_hash_map)
 
 hyselam_test(language_test
   SOURCES parser_test.cc

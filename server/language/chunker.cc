@@ -185,10 +185,40 @@ class Chunker {
   Chunker(absl::string_view text, const std::vector<Token>& tokens)
       : text_(text), tokens_(tokens), lexicon_(Lexicon::Get()) {
     for (const Token& t : tokens_) words_.push_back(t.lower);
+    // Each token's longest phrase and its own classes, looked up once.
+    matches_.resize(tokens_.size());
+    single_.resize(tokens_.size());
+    size_t run_end = 0;
+    for (size_t k = 0; k < tokens_.size(); ++k) {
+      if (tokens_[k].punct != Punct::kNone) continue;
+      if (run_end <= k) {
+        run_end = k;
+        while (run_end < tokens_.size() && tokens_[run_end].punct == Punct::kNone) ++run_end;
+      }
+      // A phrase does not run over punctuation.
+      matches_[k] = lexicon_.Longest(words_, k, run_end);
+      single_[k] = lexicon_.ClassesOf(tokens_[k].lower);
+    }
     MarkItemMarkers();
+    // Lines written in capitals, once per line.
+    caps_line_.assign(tokens_.size(), false);
+    for (size_t a = 0; a < tokens_.size();) {
+      size_t b = a;
+      int upper = 0, lower = 0;
+      while (b < tokens_.size() && tokens_[b].punct != Punct::kNewline) {
+        for (char ch : tokens_[b].text) {
+          if (std::isupper(static_cast<unsigned char>(ch))) ++upper;
+          if (std::islower(static_cast<unsigned char>(ch))) ++lower;
+        }
+        ++b;
+      }
+      for (size_t k = a; k < b; ++k) caps_line_[k] = upper > 3 && lower == 0;
+      a = b + 1;
+    }
   }
 
   std::vector<Chunk> Run() {
+    chunks_.reserve(tokens_.size());
     size_t i = 0;
     while (i < tokens_.size()) {
       const size_t used = Step(i);
@@ -208,18 +238,11 @@ class Chunker {
     static const std::string kEmpty;
     return k < tokens_.size() ? tokens_[k].lower : kEmpty;
   }
-  Lexicon::Match MatchAt(size_t k) const {
-    if (!IsWord(k)) return {};
-    // A phrase does not run over punctuation.
-    size_t end = k;
-    while (end < tokens_.size() && tokens_[end].punct == Punct::kNone) ++end;
-    std::vector<absl::string_view> slice(words_.begin() + k, words_.begin() + end);
-    return lexicon_.Longest(slice, 0);
+  const Lexicon::Match& MatchAt(size_t k) const {
+    static const Lexicon::Match kNone;
+    return IsWord(k) ? matches_[k] : kNone;
   }
-  ClassSet ClassesAt(size_t k) const {
-    if (!IsWord(k)) return {};
-    return lexicon_.ClassesOf(tokens_[k].lower);
-  }
+  ClassSet ClassesAt(size_t k) const { return IsWord(k) ? single_[k] : ClassSet(); }
   // Capitalised inside a sentence: a name's word.
   bool CapitalisedInside(size_t k) const {
     if (!IsWord(k) || !tokens_[k].capitalized || tokens_[k].line_start) return false;
@@ -230,7 +253,7 @@ class Chunker {
       return false;
     }
     // A whole line in capitals says nothing about names.
-    return !AllCapsLine(k);
+    return !caps_line_[k];
   }
   bool AllCapsLine(size_t k) const {
     int upper = 0, lower = 0;
@@ -282,13 +305,12 @@ class Chunker {
     c.last = static_cast<int>(last);
     c.begin = tokens_[first].begin;
     c.end = tokens_[last - 1].end;
-    std::vector<std::string> words;
     for (size_t k = first; k < last; ++k) {
-      words.push_back(tokens_[k].lower);
-      c.classes.Merge(lexicon_.ClassesOf(tokens_[k].lower));
+      if (k > first) c.lower += ' ';
+      c.lower += tokens_[k].lower;
+      c.classes.Merge(single_[k]);
     }
-    c.lower = absl::StrJoin(words, " ");
-    c.classes.Merge(lexicon_.ClassesOf(c.lower));
+    if (last > first + 1) c.classes.Merge(lexicon_.ClassesOf(c.lower));
     return c;
   }
 
@@ -314,7 +336,11 @@ class Chunker {
                                      IsPunct(k - 1, Punct::kOpen) || IsPunct(k - 1, Punct::kHash)));
       // The next number of the run on this line.
       bool run = false;
-      for (size_t a = k + 2; a < tokens_.size() && !IsPunct(a, Punct::kNewline); ++a) {
+      // List items are short: look a few words ahead and back only.
+      constexpr size_t kItemWords = 40;
+      for (size_t a = k + 2; a < tokens_.size() && a < k + 2 + kItemWords &&
+                             !IsPunct(a, Punct::kNewline);
+           ++a) {
         if (small_int(a) && tokens_[a].value == tokens_[k].value + 1 &&
             IsPunct(a + 1, tokens_[k + 1].punct)) {
           run = true;
@@ -322,7 +348,7 @@ class Chunker {
         }
       }
       bool previous_run = false;
-      for (size_t a = k; a-- > 0 && !IsPunct(a, Punct::kNewline);) {
+      for (size_t a = k; a-- > 0 && a + kItemWords > k && !IsPunct(a, Punct::kNewline);) {
         if (small_int(a) && tokens_[a].value + 1 == tokens_[k].value && markers_[a]) {
           previous_run = true;
           break;
@@ -345,7 +371,7 @@ class Chunker {
       c.position = static_cast<int>(tokens_[i].value);
       c.item_marker = true;
       c.door_number = true;
-      chunks_.push_back(c);
+      chunks_.push_back(std::move(c));
       // The marker's punctuation is part of it.
       return IsWord(i + 1) ? 1 : 2;
     }
@@ -377,21 +403,21 @@ class Chunker {
         !(ClassesAt(i + 1).Has(WC::kSide))) {
       Chunk c = Make(ChunkKind::kSide, i, i + 1);
       c.side = t.side_hint == 'l' ? Side::kLeft : Side::kRight;
-      chunks_.push_back(c);
+      chunks_.push_back(std::move(c));
       return 1;
     }
     if (t.punct == Punct::kHash && IsWord(i + 1) && tokens_[i + 1].digits) {
       Chunk c = Make(ChunkKind::kPosition, i, i + 2);
       c.position = static_cast<int>(tokens_[i + 1].value);
       c.door_number = true;
-      chunks_.push_back(c);
+      chunks_.push_back(std::move(c));
       return 2 + (IsPunct(i + 2, Punct::kColon) || IsPunct(i + 2, Punct::kClose) ? 0 : 0);
     }
     Chunk c = Make(ChunkKind::kPunct, i, i + 1);
     c.punct = t.punct;
     c.lower = t.text;
     // "!" ends a sentence as "." does.
-    chunks_.push_back(c);
+    chunks_.push_back(std::move(c));
     return 1;
   }
 
@@ -550,7 +576,7 @@ class Chunker {
                  : value == "other" || value == "same" ? Side::kNone
                                     : Side::kBehind;
         if (value == "other" || value == "same") s.value = value;
-        chunks_.push_back(s);
+        chunks_.push_back(std::move(s));
         return whole.length;
       }
     }
@@ -569,7 +595,7 @@ class Chunker {
           size_t end = after + 1;
           Chunk s = Make(ChunkKind::kSide, i, end);
           s.side = v == "left" ? Side::kLeft : Side::kRight;
-          chunks_.push_back(s);
+          chunks_.push_back(std::move(s));
           return end - i;
         }
         return 0;
@@ -628,7 +654,7 @@ class Chunker {
                                 : Side::kBehind;
     // "the other side", "the same side": the reader knows which that is.
     if (value == "other" || value == "same") s.value = value;
-    chunks_.push_back(s);
+    chunks_.push_back(std::move(s));
     return end - i;
   }
 
@@ -667,6 +693,11 @@ class Chunker {
     if (Lower(k) == "the" || Lower(k) == "your" || Lower(k) == "its") ++k;
     if (!IsWord(k)) return 0;
     const Lexicon::Match m = MatchAt(k);
+    if (!m.classes.Has(WC::kBeforeLast) && !m.classes.Has(WC::kLast) &&
+        !m.classes.Has(WC::kMiddle) && !m.classes.Has(WC::kOrdinal) &&
+        !m.classes.Has(WC::kDoor) && !m.classes.Has(WC::kNumberWord)) {
+      return 0;
+    }
     const std::string phrase = Joined(k, m.length);
     int position = 0;
     bool middle = false;
@@ -695,7 +726,7 @@ class Chunker {
         c.position = plausible ? static_cast<int>(tokens_[a].value) : 0;
         c.door_number = plausible;
         if (!plausible) c.kind = ChunkKind::kOther;
-        chunks_.push_back(c);
+        chunks_.push_back(std::move(c));
         return a + 1 - i;
       }
       return 0;
@@ -707,7 +738,7 @@ class Chunker {
       Chunk c = Make(ChunkKind::kPosition, i, k + m.length + 1);
       c.position = static_cast<int>(n.value);
       c.door_number = true;
-      chunks_.push_back(c);
+      chunks_.push_back(std::move(c));
       return k + m.length + 1 - i;
     } else {
       return 0;
@@ -758,7 +789,7 @@ class Chunker {
     Chunk c = Make(ChunkKind::kPosition, i, end);
     c.position = position;
     c.middle = middle;
-    chunks_.push_back(c);
+    chunks_.push_back(std::move(c));
     return end - i;
   }
 
@@ -766,7 +797,10 @@ class Chunker {
   // in one key.
   size_t TryKeySlot(size_t i) {
     const Token& t = tokens_[i];
-    if (!IsWord(i)) return 0;
+    if (!IsWord(i) || t.lower.size() < 2 || (t.lower[0] != 'l' && t.lower[0] != 'r') ||
+        !std::isdigit(static_cast<unsigned char>(t.lower.back()))) {
+      return 0;
+    }
     std::string w = t.lower;
     Side side = Side::kNone;
     std::string digits;
@@ -791,11 +825,11 @@ class Chunker {
     if (!key || digits.size() > 2) return 0;
     Chunk s = Make(ChunkKind::kSide, i, i + 1);
     s.side = side;
-    chunks_.push_back(s);
+    chunks_.push_back(std::move(s));
     Chunk p = Make(ChunkKind::kPosition, i, i + 1);
     p.position = std::stoi(digits);
     p.door_number = false;
-    chunks_.push_back(p);
+    chunks_.push_back(std::move(p));
     return 1;
   }
 
@@ -853,7 +887,7 @@ class Chunker {
       c.area = first;
       c.approximate = approximate || ApproxAfter(a);
       if (first < 0.5 || first > 5000) return 0;
-      chunks_.push_back(c);
+      chunks_.push_back(std::move(c));
       return SkipApproxAfter(a) - i;
     }
     size_t b = a;
@@ -888,7 +922,7 @@ class Chunker {
     c.length = second;
     c.area = first * second;
     c.approximate = approximate || ApproxAfter(c_end);
-    chunks_.push_back(c);
+    chunks_.push_back(std::move(c));
     return SkipApproxAfter(c_end) - i;
   }
   bool ApproxAfter(size_t k) const {
@@ -929,7 +963,7 @@ class Chunker {
       if (Lower(end) == "in" && Lower(end + 1) == "total") end += 2;
       Chunk c = Make(ChunkKind::kCount, i, end);
       c.count = static_cast<int>(value);
-      chunks_.push_back(c);
+      chunks_.push_back(std::move(c));
       return end - i;
     }
     // "one room", "a single door": one room is a count only when nothing
@@ -938,7 +972,7 @@ class Chunker {
         !IsWord(a + 1)) {
       Chunk c = Make(ChunkKind::kCount, i, a + 1);
       c.count = 1;
-      chunks_.push_back(c);
+      chunks_.push_back(std::move(c));
       return a + 1 - i;
     }
     // "Four are on your left", "three on the right", "the left has four:".
@@ -961,7 +995,7 @@ class Chunker {
         }
         Chunk c = Make(ChunkKind::kCount, i, a);
         c.count = static_cast<int>(value);
-        chunks_.push_back(c);
+        chunks_.push_back(std::move(c));
         return a - i;
       }
     }
@@ -1001,7 +1035,7 @@ class Chunker {
          IsPunct(i + n, Punct::kEquals) || IsPunct(i + n, Punct::kArrow))) {
       Chunk l = Make(ChunkKind::kLabel, i, i + n);
       l.value = lexicon_.ValueOf(Joined(i, n), WC::kLabel);
-      chunks_.push_back(l);
+      chunks_.push_back(std::move(l));
       return n;
     }
     if (c.Has(WC::kFarEnd)) return emit(ChunkKind::kFarEnd);
@@ -1011,21 +1045,21 @@ class Chunker {
       p.value = absl::StrContains(p.lower, "odd") || absl::StrContains(p.lower, "uneven")
                     ? "odd"
                     : "even";
-      chunks_.push_back(p);
+      chunks_.push_back(std::move(p));
       return n;
     }
     if (c.Has(WC::kAliasOf)) {
       // "the den is another name for room A": the reverse of an alias.
       Chunk a = Make(ChunkKind::kAlias, i, i + n);
       a.value = "reverse";
-      chunks_.push_back(a);
+      chunks_.push_back(std::move(a));
       return n;
     }
     if (c.Has(WC::kAlias) && lexicon_.ValueOf(Joined(i, n), WC::kAlias) == "same") {
       // "X and Y are the same room"
       Chunk a = Make(ChunkKind::kAlias, i, i + n);
       a.value = "same";
-      chunks_.push_back(a);
+      chunks_.push_back(std::move(a));
       return n;
     }
     if (c.Has(WC::kAlias)) {
@@ -1051,7 +1085,7 @@ class Chunker {
     if (c.Has(WC::kRelation)) {
       Chunk r = Make(ChunkKind::kRelation, i, i + n);
       r.relation = RelationOf(lexicon_.ValueOf(Joined(i, n), WC::kRelation));
-      chunks_.push_back(r);
+      chunks_.push_back(std::move(r));
       return n;
     }
     if (c.Has(WC::kNextTo)) return emit(ChunkKind::kNextTo);
@@ -1080,8 +1114,9 @@ class Chunker {
       return emit(ChunkKind::kVerb);
     }
     if (c.Has(WC::kFiller) && !c.Has(WC::kPlaceHead)) return n;
-    if (c.Has(WC::kInterjection) && !c.Has(WC::kPlaceHead) && !OpenWord(i + n) &&
-        !ClassesAt(i + n).Has(WC::kPlaceHead)) {
+    // An interjection inside a sentence goes only where no name can go on.
+    if (c.Has(WC::kInterjection) && !c.Has(WC::kPlaceHead) && !StartsName(i + n) &&
+        !MatchAt(i + n).classes.Has(WC::kPlaceHead)) {
       return n;
     }
     return 0;
@@ -1207,8 +1242,8 @@ class Chunker {
     if (c.Has(WC::kSizeWord) || c.Has(WC::kApprox) || c.Has(WC::kLook) ||
         c.Has(WC::kInterjection) || c.Has(WC::kUnit)) {
       return !IsStructural(c) && !c.Has(WC::kVerb) && (OpenWord(k + 1) ||
-             (IsWord(k + 1) && (ClassesAt(k + 1).Has(WC::kPlaceHead) ||
-                                ClassesAt(k + 1).Has(WC::kFurniture))));
+             (IsWord(k + 1) && (MatchAt(k + 1).classes.Has(WC::kPlaceHead) ||
+                                MatchAt(k + 1).classes.Has(WC::kFurniture))));
     }
     // An ordinal, side or "last" word inside a name ("first aid room"):
     // TryPosition let it through because an open word follows.
@@ -1351,7 +1386,7 @@ class Chunker {
     c.generic = door_only;
     c.capitalized = capitalized > 0 || CapitalisedInside(start);
     c.kind_word = KindOfName(c.text);
-    chunks_.push_back(c);
+    chunks_.push_back(std::move(c));
     return end - i;
   }
 
@@ -1417,7 +1452,7 @@ class Chunker {
     c.number = last == first + 1 && tokens_[first].digits;
     c.capitalized = tokens_[first].capitalized;
     c.kind_word = KindOfName(c.text);
-    chunks_.push_back(c);
+    chunks_.push_back(std::move(c));
     return k + 1 - i;
   }
   bool TryKeySlotText(size_t k) const {
@@ -1449,7 +1484,7 @@ class Chunker {
     if (c.Has(WC::kParity)) {
       Chunk p = Make(ChunkKind::kParity, i, i + n);
       p.value = absl::StrContains(p.lower, "odd") ? "odd" : "even";
-      chunks_.push_back(p);
+      chunks_.push_back(std::move(p));
       return n;
     }
     if (tokens_[i].is_number) {
@@ -1457,7 +1492,7 @@ class Chunker {
       if (std::floor(tokens_[i].value) == tokens_[i].value) {
         number.count = static_cast<int>(tokens_[i].value);
       }
-      chunks_.push_back(number);
+      chunks_.push_back(std::move(number));
       return 1;
     }
     chunks_.push_back(Make(ChunkKind::kOther, i, i + n));
@@ -1468,7 +1503,10 @@ class Chunker {
   const std::vector<Token>& tokens_;
   const Lexicon& lexicon_;
   std::vector<absl::string_view> words_;
+  std::vector<Lexicon::Match> matches_;
+  std::vector<ClassSet> single_;
   std::vector<bool> markers_;
+  std::vector<bool> caps_line_;
   std::vector<Chunk> chunks_;
 };
 

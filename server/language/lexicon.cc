@@ -148,6 +148,10 @@ void Lexicon::Add(const std::string& phrase, LexiconEntry entry, bool typos) {
     if (e.word_class == entry.word_class && e.value == entry.value) return;
   }
   entries.push_back(entry);
+  for (size_t space = phrase.find(' '); space != std::string::npos;
+       space = phrase.find(' ', space + 1)) {
+    prefixes_[phrase.substr(0, space)] = true;
+  }
   const int words = static_cast<int>(std::count(phrase.begin(), phrase.end(), ' ')) + 1;
   max_words_ = std::max(max_words_, words);
   if (typos && words == 1 && phrase.size() >= 4) {
@@ -161,7 +165,7 @@ void Lexicon::Add(const std::string& phrase, LexiconEntry entry, bool typos) {
 }
 
 const std::vector<LexiconEntry>* Lexicon::Find(absl::string_view phrase) const {
-  auto it = phrases_.find(std::string(phrase));
+  auto it = phrases_.find(phrase);
   return it == phrases_.end() ? nullptr : &it->second;
 }
 
@@ -208,11 +212,17 @@ std::string Lexicon::CorrectTypo(absl::string_view word_view) const {
   return found.size() == 1 ? *found.begin() : "";
 }
 
-Lexicon::Match Lexicon::Longest(const std::vector<absl::string_view>& words, size_t at) const {
+Lexicon::Match Lexicon::Longest(const std::vector<absl::string_view>& words, size_t at,
+                                size_t end) const {
   Match match;
   std::string phrase;
-  for (size_t n = 0; n < static_cast<size_t>(max_words_) && at + n < words.size(); ++n) {
-    if (n > 0) phrase += ' ';
+  end = std::min(end, words.size());
+  for (size_t n = 0; n < static_cast<size_t>(max_words_) && at + n < end; ++n) {
+    if (n > 0) {
+      // No phrase goes on from here.
+      if (!prefixes_.count(phrase)) break;
+      phrase += ' ';
+    }
     phrase.append(words[at + n].data(), words[at + n].size());
     if (const auto* entries = Find(phrase)) {
       match.length = static_cast<int>(n + 1);

@@ -8,7 +8,7 @@
 
 #include <cstdint>
 #include <string>
-#include <unordered_map>
+#include "absl/container/flat_hash_map.h"
 #include <vector>
 
 #include "absl/strings/string_view.h"
@@ -107,7 +107,11 @@ class Lexicon {
     ClassSet classes;
     bool by_typo = false;
   };
-  Match Longest(const std::vector<absl::string_view>& words, size_t at) const;
+  Match Longest(const std::vector<absl::string_view>& words, size_t at) const {
+    return Longest(words, at, words.size());
+  }
+  // The same, with no phrase running to words[end] or beyond.
+  Match Longest(const std::vector<absl::string_view>& words, size_t at, size_t end) const;
 
   // The entries of one exact phrase ("on top of"), or null.
   const std::vector<LexiconEntry>* Find(absl::string_view phrase) const;
@@ -128,9 +132,12 @@ class Lexicon {
  private:
   void Add(const std::string& phrase, LexiconEntry entry, bool typos);
 
-  std::unordered_map<std::string, std::vector<LexiconEntry>> phrases_;
+  absl::flat_hash_map<std::string, std::vector<LexiconEntry>> phrases_;
+  // Every phrase's first words ("on top" of "on top of"): a longer match
+  // is looked for only while its start is some phrase's start.
+  absl::flat_hash_map<std::string, bool> prefixes_;
   // Misspellings of typo-tolerant words -> the word.
-  std::unordered_map<std::string, std::string> typos_;
+  absl::flat_hash_map<std::string, std::string> typos_;
   int max_words_ = 1;
 };
 

@@ -5,7 +5,9 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <unordered_map>
 
+#include "absl/container/flat_hash_map.h"
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
@@ -105,10 +107,10 @@ class Reader {
 
   Reading Run() {
     const std::vector<Token> tokens = Tokenize(text_);
-    const Chunks chunks = ChunkTokens(text_, tokens);
-    std::vector<Sentence> sentences = Split(chunks);
+    std::vector<Sentence> sentences = Split(ChunkTokens(text_, tokens));
     MergeAnsweredQuestions(&sentences);
     CollectPlaceNames(sentences);
+    KeyPlaceNames();
     for (Sentence& sentence : sentences) ReadSentence(sentence);
     Resolve();
     return std::move(reading_);
@@ -118,7 +120,7 @@ class Reader {
   // ---------------------------------------------------------------------
   // Sentences.
 
-  std::vector<Sentence> Split(const Chunks& chunks) const {
+  std::vector<Sentence> Split(Chunks chunks) const {
     std::vector<Sentence> out;
     Sentence current;
     int boundary = static_cast<int>(text_.size());
@@ -126,12 +128,14 @@ class Reader {
     auto flush = [&](bool question) {
       // Drop leading and trailing punctuation that carries nothing.
       Chunks& c = current.chunks;
-      while (!c.empty() && c.front().kind == K::kPunct &&
-             (c.front().punct == Punct::kComma || c.front().punct == Punct::kColon ||
-              c.front().punct == Punct::kDash || c.front().punct == Punct::kBullet ||
-              c.front().punct == Punct::kClose || c.front().punct == Punct::kPipe)) {
-        c.erase(c.begin());
+      size_t lead = 0;
+      while (lead < c.size() && c[lead].kind == K::kPunct &&
+             (c[lead].punct == Punct::kComma || c[lead].punct == Punct::kColon ||
+              c[lead].punct == Punct::kDash || c[lead].punct == Punct::kBullet ||
+              c[lead].punct == Punct::kClose || c[lead].punct == Punct::kPipe)) {
+        ++lead;
       }
+      c.erase(c.begin(), c.begin() + lead);
       while (!c.empty() && c.back().kind == K::kPunct && c.back().punct != Punct::kClose) {
         c.pop_back();
       }
@@ -150,7 +154,7 @@ class Reader {
       }
       current = Sentence();
     };
-    for (const Chunk& c : chunks) {
+    for (Chunk& c : chunks) {
       if (c.kind == K::kPunct && (c.punct == Punct::kPeriod || c.punct == Punct::kNewline ||
                                   c.punct == Punct::kSemicolon)) {
         boundary = c.begin;
@@ -162,7 +166,7 @@ class Reader {
         own_line = false;
       } else {
         if (current.chunks.empty() && IsPunct(c, Punct::kBullet)) own_line = true;
-        current.chunks.push_back(c);
+        current.chunks.push_back(std::move(c));
       }
     }
     boundary = static_cast<int>(text_.size());
@@ -265,11 +269,26 @@ class Reader {
     }
   }
 
-  bool IsPlaceText(const std::string& text) const {
+  // NameKeys, computed once per name.
+  const std::vector<std::string>& Keys(const std::string& name) const {
+    auto it = keys_.find(name);
+    if (it == keys_.end()) it = keys_.emplace(name, NameKeys(name)).first;
+    return it->second;
+  }
+
+  void KeyPlaceNames() {
     for (const std::string& name : place_names_) {
-      if (SameName(name, text)) return true;
+      for (const std::string& key : Keys(name)) place_keys_.insert(key);
     }
-    return IsRoomCode(text) || !KindOfName(text).empty();
+  }
+  bool KnownPlaceName(const std::string& text) const {
+    for (const std::string& key : Keys(text)) {
+      if (place_keys_.count(key)) return true;
+    }
+    return false;
+  }
+  bool IsPlaceText(const std::string& text) const {
+    return KnownPlaceName(text) || IsRoomCode(text) || !KindOfName(text).empty();
   }
 
   // "room A", "lab 3", "B-214", "204": names that are codes.
@@ -286,9 +305,7 @@ class Reader {
 
   bool IsPlaceName(const Chunk& c) const {
     if (!Is(c, K::kName)) return false;
-    for (const std::string& name : place_names_) {
-      if (SameName(name, c.text)) return true;
-    }
+    if (KnownPlaceName(c.text)) return true;
     if (c.furniture) return false;
     return c.place_head || c.code || c.corridor;
   }
@@ -1063,22 +1080,41 @@ class Reader {
     if (nps.empty()) return;
     // Resolve pronouns: "in it" after a place is the place; "on it" is the
     // last object.
+    std::vector<std::vector<int>> links_from(nps.size());
+    std::vector<int> link_to(nps.size(), -1);
+    for (size_t n = 0; n < chain.size(); ++n) {
+      if (chain[n].from >= 0) links_from[chain[n].from].push_back(static_cast<int>(n));
+      if (chain[n].to >= 0) link_to[chain[n].to] = static_cast<int>(n);
+    }
+    // The objects and places before each noun phrase (the last two, so that
+    // one can be skipped).
+    std::vector<std::pair<int, int>> objects_before(nps.size(), {-1, -1});
+    std::vector<int> place_before(nps.size(), -1);
+    for (size_t n = 1; n < nps.size(); ++n) {
+      objects_before[n] = objects_before[n - 1];
+      place_before[n] = place_before[n - 1];
+      const Np& prev = nps[n - 1];
+      if (prev.pronoun) continue;
+      if (prev.place) {
+        place_before[n] = static_cast<int>(n - 1);
+      } else {
+        objects_before[n] = {static_cast<int>(n - 1), objects_before[n].first};
+      }
+    }
     for (size_t n = 0; n < nps.size(); ++n) {
       if (!nps[n].pronoun) continue;
       v1::RelationWord via = v1::RELATION_WORD_UNSPECIFIED;
       int subject = -1;
-      for (const Link& l : chain) {
-        if (l.to == static_cast<int>(n)) {
-          via = l.relation;
-          subject = l.from;
-        }
+      if (link_to[n] >= 0) {
+        via = chain[link_to[n]].relation;
+        subject = chain[link_to[n]].from;
       }
       // "a fridge next to it": not the fridge itself.
       std::string prior_object, prior_place;
-      for (size_t m = 0; m < n; ++m) {
-        if (nps[m].pronoun || static_cast<int>(m) == subject) continue;
-        (nps[m].place ? prior_place : prior_object) = nps[m].text;
-      }
+      const auto [last, second] = objects_before[n];
+      const int object = last == subject ? second : last;
+      if (object >= 0) prior_object = nps[object].text;
+      if (place_before[n] >= 0) prior_place = nps[place_before[n]].text;
       const bool into = via == v1::RELATION_IN || via == v1::RELATION_INSIDE ||
                         via == v1::RELATION_AT;
       if (!prior_object.empty() && !into) {
@@ -1142,9 +1178,7 @@ class Reader {
         // "On the shelf there are some books": the subjects with no
         // relation of their own.
         for (int s : subjects) {
-          bool own = false;
-          for (const Link& m : chain) own |= m.from == s;
-          if (!own) froms.push_back(s);
+          if (links_from[s].empty()) froms.push_back(s);
         }
       }
       for (int f : froms) {
@@ -1162,8 +1196,8 @@ class Reader {
             // The support's own place ("the desk in Anna's office"), else
             // the sentence's.
             std::string own;
-            for (const Link& m : chain) {
-              if (m.from == l.to && m.to >= 0 && nps[m.to].place) own = nps[m.to].text;
+            for (int m : links_from[l.to]) {
+              if (chain[m].to >= 0 && nps[chain[m].to].place) own = nps[chain[m].to].text;
             }
             if (!own.empty()) {
               object_at_place(target, own);
@@ -1185,9 +1219,7 @@ class Reader {
       if (np.place || np.text.empty() || described.count(s) || located.count(ToLower(np.text))) {
         continue;
       }
-      bool has_link = false;
-      for (const Link& l : chain) has_link |= l.from == s;
-      if (has_link) continue;
+      if (!links_from[s].empty()) continue;
       if (!place.empty()) object_at_place(np, place);
     }
     if (facts.empty()) return;
@@ -1904,14 +1936,14 @@ class Reader {
     // A name with nothing said about it, in a sentence that places
     // nothing, is not a place fact ("The weather is nice today").
     std::vector<Item> kept;
+    std::set<int> relation_subjects;
+    for (const PendingRelation& r : relations) {
+      if (r.references.empty()) continue;
+      relation_subjects.insert(r.subject >= 0 ? r.subject : static_cast<int>(items.size()) - 1);
+    }
     for (size_t n = 0; n < items.size(); ++n) {
       const Item& item = items[n];
-      bool related = false;
-      for (const PendingRelation& r : relations) {
-        related |= !r.references.empty() &&
-                   (r.subject == static_cast<int>(n) ||
-                    (r.subject == -1 && n + 1 == items.size()));
-      }
+      const bool related = relation_subjects.count(static_cast<int>(n)) > 0;
       if (placing || related || item.has_size || !item.aliases.empty() ||
           item.position_stated || item.side != Side::kNone) {
         kept.push_back(item);
@@ -1950,16 +1982,17 @@ class Reader {
       if (IsPunct(c[n], Punct::kClose) && depth > 0) --depth;
       in_parens_at[n] = depth > 0;
     }
+    std::map<int, std::pair<bool, bool>> segment_words;  // segment -> (place word, attribute)
+    for (size_t n = 0; n < c.size(); ++n) {
+      if (in_parens_at[n]) continue;
+      auto& [place_word, attribute] = segment_words[segment_of[n]];
+      place_word |= Is(c[n], K::kSide) || Is(c[n], K::kPosition) || Is(c[n], K::kSequence) ||
+                    Is(c[n], K::kExist);
+      attribute |= Is(c[n], K::kAlias) || Is(c[n], K::kCalled) || Is(c[n], K::kSize);
+    }
     for (Item& item : kept) {
       if (item.position_stated || !item.placed) continue;
-      bool place_word = false, attribute = false;
-      for (size_t n = 0; n < c.size(); ++n) {
-        if (segment_of[n] != item.segment || in_parens_at[n]) continue;
-        place_word |= Is(c[n], K::kSide) || Is(c[n], K::kPosition) || Is(c[n], K::kSequence) ||
-                      Is(c[n], K::kExist);
-        attribute |= Is(c[n], K::kAlias) || Is(c[n], K::kCalled) ||
-                     (Is(c[n], K::kSize) && !Is(c[n], K::kPunct));
-      }
+      const auto [place_word, attribute] = segment_words[item.segment];
       if (attribute && !place_word && item.segment > 0 && item.side == Side::kNone) {
         item.attribute_only = true;
       }
@@ -2053,20 +2086,18 @@ class Reader {
     }
     if (SameName(p.name, alias)) return;
     p.aliases.push_back(alias);
+    IndexName(alias, index);
   }
 
   // The place of this name (or alias), added when new.
   int AddPlace(const std::string& name, Span span) {
-    for (size_t i = 0; i < reading_.places.size(); ++i) {
+    if (const int i = FindPlace(name); i >= 0) {
       PlaceFact& p = reading_.places[i];
-      bool same = SameName(p.name, name);
-      for (const std::string& a : p.aliases) same |= SameName(a, name);
-      if (same) {
-        // The first mention orders the places.
-        if (span.end > 0 && (p.span.end == 0 || span.begin < p.span.begin)) p.span = span;
-        return static_cast<int>(i);
-      }
+      // The first mention orders the places.
+      if (span.end > 0 && (p.span.end == 0 || span.begin < p.span.begin)) p.span = span;
+      return i;
     }
+    IndexName(name, static_cast<int>(reading_.places.size()));
     PlaceFact p;
     p.name = name;
     p.kind = KindOfName(name);
@@ -2122,6 +2153,7 @@ class Reader {
       if (item.related && !item.position_stated) {
         for (const PlaceRelation& r : pending_relations) {
           if (r.a != item.name) continue;
+          if (&r - pending_relations.data() > 64) break;  // a sane sentence has a few
           const int b = FindPlace(r.b);
           if (b < 0) continue;
           const PlaceFact& ref = reading_.places[b];
@@ -2218,6 +2250,7 @@ class Reader {
       reading_.places[i] = ordered[i].first;
       side_first_[static_cast<int>(i)] = ordered[i].second;
     }
+    Reindex();
     // "The middle one": the side's count.
     for (PlaceFact& p : reading_.places) {
       if (!p.middle || p.side == Side::kNone) continue;
@@ -2257,6 +2290,7 @@ class Reader {
         PlaceFact moved = reading_.places[index];
         reading_.places.erase(reading_.places.begin() + index);
         reading_.places.push_back(moved);
+        Reindex();
       } else {
         reading_.namings.push_back(naming);
       }
@@ -2264,13 +2298,20 @@ class Reader {
   }
 
   int FindPlace(const std::string& name) const {
-    for (size_t i = 0; i < reading_.places.size(); ++i) {
-      if (SameName(reading_.places[i].name, name)) return static_cast<int>(i);
-      for (const std::string& a : reading_.places[i].aliases) {
-        if (SameName(a, name)) return static_cast<int>(i);
-      }
+    for (const std::string& key : Keys(name)) {
+      if (auto it = place_index_.find(key); it != place_index_.end()) return it->second;
     }
     return -1;
+  }
+  void IndexName(const std::string& name, int index) {
+    for (const std::string& key : Keys(name)) place_index_.emplace(key, index);
+  }
+  void Reindex() {
+    place_index_.clear();
+    for (size_t i = 0; i < reading_.places.size(); ++i) {
+      IndexName(reading_.places[i].name, static_cast<int>(i));
+      for (const std::string& a : reading_.places[i].aliases) IndexName(a, static_cast<int>(i));
+    }
   }
 
   void ResolveRelations() {
@@ -2388,6 +2429,9 @@ class Reader {
   Reading reading_;
   Discourse d_;
   std::vector<std::string> place_names_;
+  std::set<std::string> place_keys_;            // NameKeys of place_names_
+  std::unordered_map<std::string, int> place_index_;  // NameKeys -> places
+  mutable absl::flat_hash_map<std::string, std::vector<std::string>> keys_;
   std::vector<std::pair<Naming, bool>> here_;  // the naming, and whether "you are in"
   std::map<int, bool> side_first_;
   Span object_without_place_;

@@ -3,7 +3,9 @@
 #include <cctype>
 #include <map>
 #include <set>
+#include <unordered_map>
 
+#include "absl/container/flat_hash_map.h"
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
@@ -93,8 +95,8 @@ const std::set<std::string>& Abbreviations() {
   return *words;
 }
 
-const std::map<std::string, std::vector<std::string>>& Contractions() {
-  static const auto* table = new std::map<std::string, std::vector<std::string>>{
+const absl::flat_hash_map<std::string, std::vector<std::string>>& Contractions() {
+  static const auto* table = new absl::flat_hash_map<std::string, std::vector<std::string>>{
       {"you're", {"you", "are"}},   {"we're", {"we", "are"}},     {"they're", {"they", "are"}},
       {"i'm", {"i", "am"}},         {"it's", {"it", "is"}},       {"that's", {"that", "is"}},
       {"there's", {"there", "is"}}, {"here's", {"here", "is"}},   {"what's", {"what", "is"}},
@@ -116,8 +118,8 @@ const std::map<std::string, std::vector<std::string>>& Contractions() {
   return *table;
 }
 
-const std::map<std::string, double>& NumberWords() {
-  static const auto* table = new std::map<std::string, double>{
+const absl::flat_hash_map<std::string, double>& NumberWords() {
+  static const auto* table = new absl::flat_hash_map<std::string, double>{
       {"zero", 0},      {"one", 1},        {"two", 2},        {"three", 3},
       {"four", 4},      {"five", 5},       {"six", 6},        {"seven", 7},
       {"eight", 8},     {"nine", 9},       {"ten", 10},       {"eleven", 11},
@@ -132,11 +134,17 @@ const std::map<std::string, double>& NumberWords() {
 
 std::string Lower(absl::string_view text) {
   std::string out;
-  for (const CodePoint& c : Decode(text)) {
-    if (c.value == 0x2019 || c.value == 0x2018 || c.value == 0x60) {
+  out.reserve(text.size());
+  for (size_t i = 0; i < text.size(); ++i) {
+    // U+2018 and U+2019 (E2 80 98/99) and "`" as straight apostrophes.
+    if (text[i] == '\xE2' && i + 2 < text.size() && text[i + 1] == '\x80' &&
+        (text[i + 2] == '\x98' || text[i + 2] == '\x99')) {
+      out += '\'';
+      i += 2;
+    } else if (text[i] == '`') {
       out += '\'';
     } else {
-      out.append(text.data() + c.begin, c.end - c.begin);
+      out += text[i];
     }
   }
   // Upper-case letters of other scripts stay as written: lookups of names
@@ -146,12 +154,12 @@ std::string Lower(absl::string_view text) {
 
 class Tokenizer {
  public:
-  explicit Tokenizer(absl::string_view text) : text_(text), points_(Decode(text)) {}
+  explicit Tokenizer(absl::string_view text) : text_(text), points_(Decode(text)) {
+    tokens_.reserve(text.size() / 2 + 8);
+  }
 
   std::vector<Token> Run() {
     Scan();
-    SplitGlued();
-    ExpandContractions();
     JoinNumbers();
     Rewrite();
     return std::move(tokens_);
@@ -179,11 +187,11 @@ class Tokenizer {
         at_line_start_ = true;
         return;
       }
-      Push(token);
+      Push(std::move(token));
       at_line_start_ = true;
       return;
     }
-    Push(token);
+    Push(std::move(token));
   }
 
   void PushWord(int begin, int end) {
@@ -213,7 +221,9 @@ class Tokenizer {
         token.value = tens->second + ones->second;
       }
     }
-    Push(token);
+    token.line_start = at_line_start_;
+    at_line_start_ = false;
+    SplitGlued(std::move(token));
   }
 
   uint32_t At(size_t i) const { return i < points_.size() ? points_[i].value : 0; }
@@ -309,7 +319,7 @@ class Tokenizer {
           token.lower = token.text;
           token.begin = begin;
           token.end = end;
-          Push(token);
+          Push(std::move(token));
           break;
         }
         case '*':
@@ -318,7 +328,7 @@ class Tokenizer {
             token.text = token.lower = "x";
             token.begin = begin;
             token.end = end;
-            Push(token);
+            Push(std::move(token));
           }
           break;
         default:
@@ -414,13 +424,12 @@ class Tokenizer {
 
   // "5x4", "5x4m", "5mx4m", "4m", "20m2", "12ft": numbers and their units
   // as words of their own.
-  void SplitGlued() {
-    std::vector<Token> out;
-    for (Token& token : tokens_) {
-      if (token.punct != Punct::kNone || token.lower.empty() ||
-          !std::isdigit(static_cast<unsigned char>(token.lower[0]))) {
-        out.push_back(std::move(token));
-        continue;
+  void SplitGlued(Token token) {
+    std::vector<Token>& out = tokens_;
+    {
+      if (token.lower.empty() || !std::isdigit(static_cast<unsigned char>(token.lower[0]))) {
+        ExpandContraction(std::move(token));
+        return;
       }
       std::vector<std::pair<size_t, size_t>> pieces;  // [begin, end) in lower
       const std::string& w = token.lower;
@@ -449,7 +458,7 @@ class Tokenizer {
       // as "3d", "12b" or "1st" is not split.
       if (!ok || pieces.size() == 1) {
         out.push_back(std::move(token));
-        continue;
+        return;
       }
       for (auto [b, e] : pieces) {
         std::string part = w.substr(b, e - b);
@@ -479,16 +488,11 @@ class Tokenizer {
         }
       }
     }
-    tokens_ = std::move(out);
   }
 
-  void ExpandContractions() {
-    std::vector<Token> out;
-    for (Token& token : tokens_) {
-      if (token.punct != Punct::kNone) {
-        out.push_back(std::move(token));
-        continue;
-      }
+  void ExpandContraction(Token token) {
+    std::vector<Token>& out = tokens_;
+    {
       auto it = Contractions().find(token.lower);
       if (it != Contractions().end()) {
         for (size_t k = 0; k < it->second.size(); ++k) {
@@ -502,7 +506,7 @@ class Tokenizer {
           part.capitalized = token.capitalized && k == 0;
           out.push_back(part);
         }
-        continue;
+        return;
       }
       // "John's" -> "John" "'s"; the chunker decides whether it is a
       // possessive or "is".
@@ -520,7 +524,7 @@ class Tokenizer {
         s.line_start = false;
         out.push_back(stem);
         out.push_back(s);
-        continue;
+        return;
       }
       // Other "'ll", "'re", "'ve", "'d" after a word.
       static const std::vector<std::pair<std::string, std::string>> kSuffixes = {
@@ -543,16 +547,16 @@ class Tokenizer {
       }
       if (!split) out.push_back(std::move(token));
     }
-    tokens_ = std::move(out);
   }
 
   // "half a" -> 0.5, "one and a half" -> 1.5, "twenty five" -> 25, "four
   // point five" -> 4.5.
   void JoinNumbers() {
     std::vector<Token> out;
+    out.reserve(tokens_.size() + 16);
     auto lower = [&](size_t k) { return k < tokens_.size() ? tokens_[k].lower : std::string(); };
     for (size_t i = 0; i < tokens_.size(); ++i) {
-      Token token = tokens_[i];
+      Token token = std::move(tokens_[i]);
       if (token.lower == "half" && (lower(i + 1) == "a" || lower(i + 1) == "an")) {
         token.is_number = true;
         token.value = 0.5;
@@ -581,10 +585,11 @@ class Tokenizer {
         token.end = tokens_[i + 1].end;
         ++i;
       }
-      if (token.end != tokens_[i].end || token.begin != tokens_[i].begin) {
+      if (token.is_number && !token.digits) {
+        // Number words joined ("twenty five") keep the words they span.
         token.text = std::string(text_.substr(token.begin, token.end - token.begin));
       }
-      out.push_back(token);
+      out.push_back(std::move(token));
     }
     tokens_ = std::move(out);
   }
@@ -597,18 +602,28 @@ class Tokenizer {
         "level", "floor", "unit", "suite", "ward", "bay", "studio", "class", "door", "cell",
         "the", "a", "an", "letter", "sector", "hall", "bldg", "box", "dock", "pod", "gate"};
     std::vector<Token> out;
+    out.reserve(tokens_.size());
+    std::unordered_map<std::string, std::string> typos;
     std::vector<absl::string_view> words;
+    words.reserve(tokens_.size());
     for (const Token& token : tokens_) words.push_back(token.lower);
+    size_t run_end = 0;
     for (size_t i = 0; i < tokens_.size(); ++i) {
-      const Token& token = tokens_[i];
+      Token& token = tokens_[i];
       if (token.punct != Punct::kNone || token.digits) {
-        out.push_back(token);
+        out.push_back(std::move(token));
         continue;
       }
       // A capitalised word inside a line is a name's: no rewrite, no typo.
       const bool name_like = token.capitalized && !token.line_start && !out.empty() &&
                              out.back().punct == Punct::kNone && !out.back().is_number;
-      Lexicon::Match match = lexicon.Longest(words, i);
+      // A phrase does not run over punctuation (an apostrophe's word is
+      // one token already).
+      if (run_end <= i) {
+        run_end = i;
+        while (run_end < tokens_.size() && tokens_[run_end].punct == Punct::kNone) ++run_end;
+      }
+      Lexicon::Match match = lexicon.Longest(words, i, run_end);
       const LexiconEntry* rewrite = nullptr;
       if (match.entries != nullptr && !name_like) {
         for (const LexiconEntry& entry : *match.entries) {
@@ -637,15 +652,19 @@ class Tokenizer {
         i += match.length - 1;
         continue;
       }
-      Token copy = token;
       if (!name_like && lexicon.Find(token.lower) == nullptr && !token.is_number) {
-        const std::string corrected = lexicon.CorrectTypo(token.lower);
+        // The same word again: its correction is known.
+        auto known = typos.find(token.lower);
+        if (known == typos.end()) {
+          known = typos.emplace(token.lower, lexicon.CorrectTypo(token.lower)).first;
+        }
+        std::string corrected = known->second;
         if (!corrected.empty()) {
-          copy.lower = corrected;
-          copy.rewritten = true;
+          token.lower = std::move(corrected);
+          token.rewritten = true;
         }
       }
-      out.push_back(copy);
+      out.push_back(std::move(token));
     }
     tokens_ = std::move(out);
   }
