@@ -664,11 +664,21 @@ class Chunker {
     return absl::StrJoin(w, " ");
   }
 
+  // Only words that are no name alone ("new", "order"): open class.
+  static bool OnlyNotName(ClassSet c) {
+    ClassSet rest = c;
+    return c.Has(WC::kNotName) && Without(rest, WC::kNotName).Empty();
+  }
+  static ClassSet& Without(ClassSet& c, WC w) {
+    c.Remove(w);
+    return c;
+  }
+
   // A word that can only be part of a name here.
   bool OpenWord(size_t k) const {
     if (!IsWord(k) || tokens_[k].is_number) return false;
     const ClassSet c = MatchAt(k).classes;
-    if (c.Empty()) return true;
+    if (c.Empty() || OnlyNotName(c)) return true;
     if (CapitalisedInside(k) && !IsStructural(c) && !c.Has(WC::kDoor)) return true;
     return false;
   }
@@ -1228,7 +1238,7 @@ class Chunker {
       *is_code = true;
       return true;
     }
-    if (c.Empty()) return true;
+    if (c.Empty() || OnlyNotName(c)) return true;
     if (CapitalisedInside(k) && !IsStructural(c) && !c.Has(WC::kDoor)) return true;
     // "'s" of a possessive: "John's office".
     if (t.lower == "'s") return false;
@@ -1294,6 +1304,12 @@ class Chunker {
     int capitalized = 0;
     while (end < tokens_.size()) {
       bool code = false;
+      // "the gym John's office": a capitalised possessive after a word in
+      // lower case starts another name.
+      if (end > start && tokens_[end].capitalized && Lower(end + 1) == "'s" &&
+          !tokens_[end - 1].capitalized && !tokens_[end - 1].is_number) {
+        break;
+      }
       if (NameWordAt(end, start, &code)) {
         const ClassSet c = MatchAt(end).classes;
         any_code |= code;

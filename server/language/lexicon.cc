@@ -70,6 +70,7 @@ const std::map<std::string, WordClass>& ClassNames() {
       {"filler", WordClass::kFiller},
       {"verb", WordClass::kVerb},
       {"rewrite", WordClass::kRewrite},
+      {"not_name", WordClass::kNotName},
   };
   return *names;
 }

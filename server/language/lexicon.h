@@ -70,6 +70,7 @@ enum class WordClass : uint8_t {
   kFiller,
   kVerb,
   kRewrite,
+  kNotName,
   kNumClasses,
 };
 
@@ -80,6 +81,7 @@ class ClassSet {
   void Add(WordClass c) { bits_ |= uint64_t{1} << static_cast<int>(c); }
   bool Empty() const { return bits_ == 0; }
   void Merge(ClassSet other) { bits_ |= other.bits_; }
+  void Remove(WordClass c) { bits_ &= ~(uint64_t{1} << static_cast<int>(c)); }
 
  private:
   uint64_t bits_ = 0;

@@ -51,6 +51,7 @@ struct Sentence {
   Chunks chunks;
   bool question = false;
   bool own_line = false;  // starts a line (a list item on its own line)
+  bool bulleted = false;  // starts with a bullet ("- ", "* ", "•")
   int begin = 0, end = 0;
   bool merged_question = false;  // a question the next sentence answers
 };
@@ -129,6 +130,7 @@ class Reader {
       // Drop leading and trailing punctuation that carries nothing.
       Chunks& c = current.chunks;
       size_t lead = 0;
+      current.bulleted = !c.empty() && IsPunct(c[0], Punct::kBullet);
       while (lead < c.size() && c[lead].kind == K::kPunct &&
              (c[lead].punct == Punct::kComma || c[lead].punct == Punct::kColon ||
               c[lead].punct == Punct::kDash || c[lead].punct == Punct::kBullet ||
@@ -289,6 +291,97 @@ class Reader {
   }
   bool IsPlaceText(const std::string& text) const {
     return KnownPlaceName(text) || IsRoomCode(text) || !KindOfName(text).empty();
+  }
+
+  // How much a chunk looks like a room's name: strong (a place word, a
+  // code, a possessive, a capital, quotes), medium (an article and more
+  // than a word, or two words), weak (one word in lower case), junk (words
+  // that name nothing alone: "a confusing name", "the order", "standing").
+  enum class Plausible : uint8_t { kJunk, kWeak, kMedium, kStrong };
+  Plausible Plausibility(const Chunk& c) const {
+    std::vector<std::string> words = absl::StrSplit(ToLower(c.text), ' ', absl::SkipEmpty());
+    if (words.empty() || words.size() > 7) return Plausible::kJunk;
+    const Lexicon& lexicon = Lexicon::Get();
+    bool all_not_name = true;
+    for (const std::string& w : words) {
+      const ClassSet cs = lexicon.ClassesOf(w);
+      if (cs.Empty() || !(cs.Has(WordClass::kNotName) || cs.Has(WordClass::kPronoun) ||
+                          cs.Has(WordClass::kFiller) || cs.Has(WordClass::kVerb) ||
+                          cs.Has(WordClass::kDet))) {
+        all_not_name = false;
+      }
+    }
+    if (c.quoted) return Plausible::kStrong;
+    if (all_not_name && !c.code && !c.number) return Plausible::kJunk;
+    if ((c.place_head && !c.generic) || c.code || c.number || c.capitalized ||
+        absl::StrContains(c.text, "'s ") || absl::StrContains(c.text, "s' ")) {
+      return Plausible::kStrong;
+    }
+    if (words.size() >= 2 || c.has_article) return Plausible::kMedium;
+    return Plausible::kWeak;
+  }
+
+  // Whether a name at chunk i is in a slot a place's name can take: after
+  // "there is", a side, a position, "then", an alias word, a list
+  // separator, or as a subject; not after "you are", a verb the lexicon
+  // does not know, or inside an object frame. Weak names need a strong
+  // slot.
+  bool Licensed(const Chunks& c, const std::vector<bool>& used, size_t i, Plausible p) const {
+    if (p == Plausible::kJunk) return false;
+    size_t at = i;
+    const Chunk* prev = nullptr;
+    while (at-- > 0) {
+      if (used[at] && !Is(c[at], K::kPunct)) continue;
+      prev = &c[at];
+      break;
+    }
+    if (prev == nullptr) return true;  // a subject
+    switch (prev->kind) {
+      case K::kExist: case K::kSide: case K::kPosition: case K::kSequence: case K::kAlias:
+      case K::kCalled: case K::kAfter: case K::kBefore: case K::kOpposite: case K::kBetween:
+      case K::kNextTo: case K::kEndOf: case K::kHere: case K::kThisPlace: case K::kCount:
+      case K::kLabel: case K::kLook: case K::kFarEnd: case K::kNearEnd:
+        return true;
+      case K::kPunct:
+        return p >= Plausible::kWeak;
+      case K::kConj:
+        return p >= Plausible::kWeak;
+      case K::kCopula: {
+        // The copula's subject: "you are standing" names nothing; "it is
+        // room 5" needs a good name.
+        size_t s = at;
+        const Chunk* subject = nullptr;
+        while (s-- > 0) {
+          if (Is(c[s], K::kOther) || Is(c[s], K::kVerb)) continue;
+          subject = &c[s];
+          break;
+        }
+        if (subject == nullptr) return true;
+        if (Is(*subject, K::kPronoun)) {
+          const std::string& w = subject->lower;
+          if (w == "you" || w == "we" || w == "i" || w == "they" || w == "he" || w == "she" ||
+              w == "people" || w == "someone" || w == "everyone" || w == "somebody") {
+            return false;
+          }
+          return p >= Plausible::kMedium;
+        }
+        if (Is(*subject, K::kQuestion)) return p >= Plausible::kMedium;
+        return true;
+      }
+      case K::kName:
+        // Two names with nothing between ("the office the lab"): the second
+        // must stand on its own.
+        return p >= Plausible::kMedium && (c[i].has_article || p == Plausible::kStrong);
+      case K::kVerb: case K::kOther: case K::kQuestion: case K::kImperative: case K::kYes:
+      case K::kNo:
+        return p >= Plausible::kMedium;
+      case K::kPronoun:
+      case K::kNegation:
+      case K::kRelation:
+        return p == Plausible::kStrong && prev->kind != K::kNegation;
+      default:
+        return p >= Plausible::kMedium;
+    }
   }
 
   // "room A", "lab 3", "B-214", "204": names that are codes.
@@ -1394,6 +1487,13 @@ class Reader {
     bool exist = false;
     bool call_pending = false;
     bool alias_pending = false;
+    // A line that starts with a list marker or a key ("L-01", "3)", "- "):
+    // one room per line.
+    // (A key such as "L-01" or "R2" is a side and a position of one word.)
+    const bool marker_line = s.bulleted ||
+                             (!c.empty() && Is(c[0], K::kPosition) && c[0].item_marker) ||
+                             (c.size() > 1 && Is(c[0], K::kSide) && Is(c[1], K::kPosition) &&
+                              c[0].first == c[1].first);
     int pair_position = 0;      // "pair two": the second on both sides
     // Which segment each chunk is in.
     std::vector<int> segment_of(c.size(), 0);
@@ -1542,15 +1642,18 @@ class Reader {
             break;
           }
           if (in_parens && parens_item >= 0) {
-            items[parens_item].aliases.push_back(k.text);
-            ++facts_;
+            // "(John's office)" is another name; "(long story)" is not.
+            if (Plausibility(k) >= Plausible::kMedium) {
+              items[parens_item].aliases.push_back(k.text);
+              ++facts_;
+            }
             break;
           }
           // "Anna's office is room A": two names for one room.
           if (prev != nullptr && Is(*prev, K::kCopula) && !pending_position &&
               !pending_placeholder && last_item(true) >= 0 &&
               items[last_item(true)].position == 0 && !saw_side_in_segment(segment_side, segment) &&
-              !k.indefinite) {
+              !k.indefinite && Plausibility(k) >= Plausible::kMedium) {
             Item& first = items[last_item(true)];
             // "Anna's office is room A": the code is the room's name.
             if (LooksLikeCode(k.text) && !LooksLikeCode(first.name)) {
@@ -1561,6 +1664,16 @@ class Reader {
               first.aliases.push_back(k.text);
             }
             ++facts_;
+            break;
+          }
+          // A word that names nothing, or a name where no place is said
+          // ("it's not my fault", "as you walk away").
+          const Plausible plausible = Plausibility(k);
+          if (!Licensed(c, *used, i, plausible)) break;
+          // In a list line with a marker ("L-01 Plant Room 2B - HVAC,
+          // restricted access"), what follows the room is a remark.
+          if (marker_line && !items.empty() && pending_position == nullptr && !sequence_next &&
+              !(segment_side.count(segment) && items.back().segment != segment)) {
             break;
           }
           Item item;
