@@ -329,6 +329,10 @@ class Chunker {
              IsPunct(k, Punct::kColon) || IsPunct(k, Punct::kDash);
     };
     for (size_t k = 0; k < tokens_.size(); ++k) {
+      if (small_int(k) && tokens_[k].keycap) {
+        markers_[k] = true;  // "1️⃣ the lab"
+        continue;
+      }
       if (!small_int(k) || !marker_punct(k + 1)) continue;
       const bool starts = tokens_[k].line_start ||
                           (k > 0 && (IsPunct(k - 1, Punct::kBullet) ||
@@ -377,11 +381,19 @@ class Chunker {
     }
     const Lexicon::Match match = MatchAt(i);
     if (match.classes.Has(WC::kHedge)) return match.length;
+    // Adverbs the lexicon does not list ("affectionately", "officially"):
+    // a word in "-ly" that no name word follows.
+    if (match.classes.Empty() && t.lower.size() >= 6 && absl::EndsWith(t.lower, "ly") &&
+        !CapitalisedInside(i) && !t.is_number && !StartsName(i + 1) &&
+        !(IsWord(i + 1) && MatchAt(i + 1).classes.Has(WC::kPlaceHead))) {
+      return 1;
+    }
     if (size_t n = TryInterjection(i, match)) return n;
     if (size_t n = TryHere(i)) return n;
-    if (AtClauseStart() && Lower(i) == "right" && IsPunct(i + 1, Punct::kComma) &&
-        IntensifyingRight(i)) {
-      return 1;  // "Right, robot, ...": a word to start with
+    if (Lower(i) == "right" && match.length == 1 && IntensifyingRight(i) &&
+        !(i > 0 && (ClassesAt(i - 1).Has(WC::kSidePrep) || ClassesAt(i - 1).Has(WC::kPossessive) ||
+                    Lower(i - 1) == "the"))) {
+      return 1;  // "right at the end", "Right, robot, ...": no side
     }
     if (size_t n = TrySide(i)) return n;
     if (size_t n = TryPosition(i)) return n;
@@ -613,6 +625,21 @@ class Chunker {
       determiner = true;
     }
     if (!IsWord(k)) return 0;
+    // "L side", "R-hand side", "R wall".
+    if ((Lower(k) == "l" || Lower(k) == "r") && IsWord(k + 1) &&
+        ClassesAt(k + 1).Has(WC::kSideNoun)) {
+      size_t end = k + 1;
+      while (IsWord(end) && ClassesAt(end).Has(WC::kSideNoun)) ++end;
+      Chunk s = Make(ChunkKind::kSide, i, end);
+      s.side = Lower(k) == "l" ? Side::kLeft : Side::kRight;
+      chunks_.push_back(std::move(s));
+      return end - i;
+    }
+    // "the left luggage room" names a room.
+    if (preps == 0 && determiner && Lower(k - 1) == "the" && OpenWord(k + 1) &&
+        !ClassesAt(k + 1).Has(WC::kSideNoun)) {
+      return 0;
+    }
     Lexicon::Match m = MatchAt(k);
     if (!m.classes.Has(WC::kSide) && (preps > 0 || determiner) && ClassesAt(k).Has(WC::kSide)) {
       // "on your right there is ...": "right there" is no filler here.
@@ -700,7 +727,11 @@ class Chunker {
 
   size_t TryPosition(size_t i) {
     size_t k = i;
-    if (Lower(k) == "the" || Lower(k) == "your" || Lower(k) == "its") ++k;
+    // "the very last", "the one before the last": a phrase of its own.
+    const ClassSet whole = MatchAt(i).classes;
+    const bool phrase_here = whole.Has(WC::kLast) || whole.Has(WC::kBeforeLast) ||
+                             whole.Has(WC::kOrdinal) || whole.Has(WC::kMiddle);
+    if (!phrase_here && (Lower(k) == "the" || Lower(k) == "your" || Lower(k) == "its")) ++k;
     if (!IsWord(k)) return 0;
     const Lexicon::Match m = MatchAt(k);
     if (!m.classes.Has(WC::kBeforeLast) && !m.classes.Has(WC::kLast) &&
@@ -888,10 +919,15 @@ class Chunker {
     double first = 0, second = 0;
     bool unit1 = false, area1 = false, unit2 = false, area2 = false;
     ReadLength(&a, &first, &unit1, &area1);
-    // "long"/"wide" after the first number: "4 m long and 5 m wide".
+    // "long"/"wide" after the first number: "4 m long and 5 m wide", "5 m
+    // frontage x 4 m depth".
     bool first_long = false, first_wide = false;
-    if (Lower(a) == "long" || Lower(a) == "deep") first_long = true, ++a;
-    else if (Lower(a) == "wide" || Lower(a) == "across") first_wide = true, ++a;
+    if (Lower(a) == "long" || Lower(a) == "deep" || Lower(a) == "depth" || Lower(a) == "length") {
+      first_long = true, ++a;
+    } else if (Lower(a) == "wide" || Lower(a) == "across" || Lower(a) == "width" ||
+               Lower(a) == "frontage") {
+      first_wide = true, ++a;
+    }
     if (area1) {
       Chunk c = Make(ChunkKind::kSize, i, a);
       c.area = first;
@@ -903,7 +939,7 @@ class Chunker {
     size_t b = a;
     const std::string by = Lower(b);
     const bool by_word = by == "by" || by == "x" || by == "times" || by == "*" ||
-                         (by == "on" && unit1) ||
+                         ((by == "on" || by == "for") && (unit1 || IsUnitAfterNumber(b + 1))) ||
                          ((by == "and" || IsPunct(b, Punct::kComma)) && (first_long || first_wide));
     if (!by_word) return 0;
     ++b;
@@ -916,7 +952,8 @@ class Chunker {
     ReadLength(&c_end, &second, &unit2, &area2);
     if (area2) return 0;
     if (Lower(c_end) == "long" || Lower(c_end) == "deep" || Lower(c_end) == "wide" ||
-        Lower(c_end) == "across") {
+        Lower(c_end) == "across" || Lower(c_end) == "depth" || Lower(c_end) == "width" ||
+        Lower(c_end) == "length" || Lower(c_end) == "frontage") {
       ++c_end;
     }
     // A unit given once applies to both: "5 by 4 meters", "5 m x 4".
@@ -934,6 +971,10 @@ class Chunker {
     c.approximate = approximate || ApproxAfter(c_end);
     chunks_.push_back(std::move(c));
     return SkipApproxAfter(c_end) - i;
+  }
+  bool IsUnitAfterNumber(size_t k) const {
+    return IsWord(k) && tokens_[k].is_number && IsWord(k + 1) &&
+           (MatchAt(k + 1).classes.Has(WC::kUnit) || MatchAt(k + 1).classes.Has(WC::kAreaUnit));
   }
   bool ApproxAfter(size_t k) const {
     return Lower(k) == "ish" || Lower(k) == "-ish" ||
@@ -1247,6 +1288,9 @@ class Chunker {
       return !IsStructural(c) || c.Has(WC::kPlaceHead);
     }
     if (c.Has(WC::kDoor) && !IsStructural(c)) return true;  // "room", "space"
+    if (c.Has(WC::kSideNoun) && !IsStructural(c)) return true;   // "a silver hand bell"
+    // "the left luggage room": a side word opening a name.
+    if (first && c.Has(WC::kSide) && OpenWord(k + 1)) return true;
     // Adjectives of size, and words of soft classes, can start or be in a
     // name: "the big kitchen", "the Walking Lab".
     if (c.Has(WC::kSizeWord) || c.Has(WC::kApprox) || c.Has(WC::kLook) ||
@@ -1269,9 +1313,7 @@ class Chunker {
     if (IsWord(i + 1) && ClassesAt(i + 1).Has(WC::kBuilding) &&
         (Lower(i) == "this" || Lower(i) == "the" || Lower(i) == "our" || Lower(i) == "my" ||
          Lower(i) == "your" || Lower(i) == "whole" || Lower(i) == "entire") &&
-        !OpenWord(i + 2) &&
-        !(IsWord(i + 2) && (tokens_[i + 2].is_number || IsRoomCode(tokens_[i + 2].text) ||
-                            ClassesAt(i + 2).Has(WC::kPlaceHead)))) {
+        !StartsName(i + 2) && !(IsWord(i + 2) && MatchAt(i + 2).classes.Has(WC::kPlaceHead))) {
       chunks_.push_back(Make(ChunkKind::kOther, i, i + 2));
       return 2;
     }

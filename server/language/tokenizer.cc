@@ -201,6 +201,7 @@ class Tokenizer {
     token.begin = begin;
     token.end = end;
     token.capitalized = std::isupper(static_cast<unsigned char>(token.text[0])) != 0;
+    token.keycap = keycap_;
     double value = 0;
     std::string numeric = token.lower;
     std::replace(numeric.begin(), numeric.end(), ',', '.');
@@ -396,6 +397,17 @@ class Tokenizer {
     }
     int begin = points_[start].begin;
     int end = points_[i - 1].end;
+    // A clock time ("22:40") says nothing about places.
+    if (At(i) == ':' && IsDigit(At(i + 1)) && IsDigit(points_[i - 1].value) &&
+        i - start <= 2) {
+      size_t k = i + 1;
+      while (IsDigit(At(k))) ++k;
+      if (k - i - 1 == 2) return k;
+    }
+    // "1️⃣": a digit as a keycap is a list marker.
+    size_t after = i;
+    while (At(after) == 0xFE0F) ++after;
+    const bool keycap = At(after) == 0x20E3;
     std::string lower = Lower(text_.substr(begin, end - begin));
     // An abbreviation keeps its dot ("Dr.", "approx.", "No. 3").
     const bool dotted_letters = absl::StrContains(lower, '.') &&
@@ -410,6 +422,7 @@ class Tokenizer {
       }
     }
     // Underscores split keys: "left_side" -> left side.
+    keycap_ = keycap;
     std::string word(text_.substr(begin, end - begin));
     size_t piece = 0;
     for (size_t at = 0; at <= word.size(); ++at) {
@@ -673,6 +686,7 @@ class Tokenizer {
   std::vector<CodePoint> points_;
   std::vector<Token> tokens_;
   bool at_line_start_ = true;
+  bool keycap_ = false;  // the word being scanned is a keycap digit
 };
 
 }  // namespace

@@ -46,6 +46,7 @@ struct Token {
   bool line_start = false;    // first token of its line
   char side_hint = 0;         // 'l' or 'r' for an arrow or emoji pointing
   bool rewritten = false;     // produced by a rewrite or a typo correction
+  bool keycap = false;        // a keycap digit: "1️⃣"
 };
 
 // Tokenises a message: words (with inner apostrophes, hyphens and dots of
