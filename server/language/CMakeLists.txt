@@ -8,6 +8,7 @@ configure_file(lexicon_text.cc.in ${CMAKE_CURRENT_BINARY_DIR}/lexicon_text.cc @O
 add_library(hyselam_language STATIC
   chunker.cc
   lexicon.cc
+  notation.cc
   parser.cc
   reader.cc
   tokenizer.cc

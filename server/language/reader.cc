@@ -16,6 +16,7 @@
 #include "server/common/text.h"
 #include "server/language/chunker.h"
 #include "server/language/lexicon.h"
+#include "server/language/notation.h"
 #include "server/language/tokenizer.h"
 
 namespace hyselam::language {
@@ -99,6 +100,7 @@ struct Discourse {
   std::string object_place;      // where the last objects were said to be
   std::string last_object;
   bool listing = false;          // the last sentence listed places
+  bool list_open = false;        // a heading or a list line: the next lines may go on
 };
 
 class Reader {
@@ -335,7 +337,19 @@ class Reader {
       prev = &c[at];
       break;
     }
-    if (prev == nullptr) return true;  // a subject
+    if (prev == nullptr) {
+      // A subject: a lone word needs what a place is said to be after it
+      // ("Kitchen: left, first", "Lab is on the left"), not "Pasting the
+      // sheet".
+      if (p >= Plausible::kMedium) return true;
+      for (size_t n = i + 1; n < c.size(); ++n) {
+        if (used[n]) continue;
+        return Is(c[n], K::kCopula) || Is(c[n], K::kSide) || Is(c[n], K::kPosition) ||
+               IsPunct(c[n], Punct::kColon) || IsPunct(c[n], Punct::kDash) ||
+               Is(c[n], K::kAlias) || Is(c[n], K::kSize) || Is(c[n], K::kExist);
+      }
+      return true;
+    }
     switch (prev->kind) {
       case K::kExist: case K::kSide: case K::kPosition: case K::kSequence: case K::kAlias:
       case K::kCalled: case K::kAfter: case K::kBefore: case K::kOpposite: case K::kBetween:
@@ -376,9 +390,11 @@ class Reader {
       case K::kNo:
         return p >= Plausible::kMedium;
       case K::kPronoun:
+        return p == Plausible::kStrong;
       case K::kNegation:
       case K::kRelation:
-        return p == Plausible::kStrong && prev->kind != K::kNegation;
+        // "from the bot's POV", "on the desk": no place told here.
+        return false;
       default:
         return p >= Plausible::kMedium;
     }
@@ -2042,9 +2058,17 @@ class Reader {
     }
     // Only a list item on its own line, or a lone name after a heading,
     // goes on with the list ("Flibber the jabberwock." does not).
-    if (only_names && d_.side != Side::kNone && d_.listing &&
+    const bool list_open = d_.list_open;
+    d_.list_open = false;
+    if (only_names && d_.side != Side::kNone && list_open &&
         (s.own_line || items.size() == 1)) {
       placing = true;
+      d_.list_open = true;  // the next line may go on with it
+    }
+    // "Left side:" or "Left: the kitchen, the lab" opens a list the next
+    // lines may go on with.
+    if (!c.empty() && Is(c[0], K::kSide) && c.size() > 1 && IsPunct(c[1], Punct::kColon)) {
+      d_.list_open = true;
     }
     // A name with nothing said about it, in a sentence that places
     // nothing, is not a place fact ("The weather is nice today").
@@ -2115,6 +2139,7 @@ class Reader {
       // "Left side:", "Look to the left.": the side the next sentences tell.
       d_.side = segment_side.rbegin()->second;
       d_.listing = true;
+      d_.list_open = true;
       ++facts_;
     }
     CommitItems(items, segment_side, placing, saw_side, resolved_now);
@@ -2558,8 +2583,36 @@ class Reader {
 
 }  // namespace
 
+namespace {
+
+// A span of the rewritten text back on the message.
+Span BackToMessage(Span span, const std::vector<int>& origin) {
+  auto at = [&](int i) { return i >= 0 && i < static_cast<int>(origin.size()) ? origin[i] : -1; };
+  int begin = -1, end = -1;
+  for (int i = span.begin; i < span.end && begin < 0; ++i) begin = at(i);
+  for (int i = span.end - 1; i >= span.begin && end < 0; --i) end = at(i) >= 0 ? at(i) + 1 : -1;
+  if (begin < 0 || end < begin) return {0, 0};
+  return {begin, end};
+}
+
+}  // namespace
+
 Reading Read(absl::string_view text, const ReadContext& context) {
-  return Reader(text, context).Run();
+  // Data (JSON, key = value, tables) is read as the sentences it stands for.
+  const Normalized normalized = NormalizeNotation(text);
+  if (!normalized.changed) return Reader(text, context).Run();
+  Reading reading = Reader(normalized.text, context).Run();
+  auto map = [&](Span& span) { span = BackToMessage(span, normalized.origin); };
+  for (PlaceFact& p : reading.places) map(p.span);
+  for (Naming& n : reading.namings) map(n.span);
+  for (VirtualPlace& v : reading.virtual_places) map(v.span);
+  for (GlassWall& g : reading.glass_walls) map(g.span);
+  for (ObjectStatement& o : reading.objects) map(o.span);
+  for (QuestionStatement& q : reading.questions) map(q.span);
+  for (MissionStatement& m : reading.missions) map(m.span);
+  for (Span& s : reading.confirmation_spans) map(s);
+  for (Unclear& u : reading.not_understood) map(u.span);
+  return reading;
 }
 
 }  // namespace hyselam::language

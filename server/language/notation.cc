@@ -1,0 +1,1035 @@
+#include "server/language/notation.h"
+
+#include <algorithm>
+#include <cctype>
+#include <map>
+#include <optional>
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
+#include "absl/strings/strip.h"
+#include "google/protobuf/struct.pb.h"
+#include "google/protobuf/util/json_util.h"
+#include "server/language/lexicon.h"
+
+namespace hyselam::language {
+namespace {
+
+constexpr size_t kMaxNodes = 4096;  // a data block bigger than a floor's is prose
+
+// A value of the data: a scalar, fields in order, or a list.
+struct Node {
+  std::string scalar;
+  bool has_scalar = false;
+  std::vector<std::pair<std::string, Node>> fields;
+  std::vector<Node> items;
+
+  Node* Field(const std::string& key) {
+    for (auto& [k, v] : fields) {
+      if (k == key) return &v;
+    }
+    fields.emplace_back(key, Node());
+    return &fields.back().second;
+  }
+};
+
+// What a key means.
+enum class Role {
+  kUnknown,
+  kLeft,
+  kRight,
+  kName,
+  kAlias,
+  kSize,
+  kObject,
+  kSupport,
+  kObjectRoom,
+  kHere,
+  kIndex,
+  kSide,
+  kNotes,
+  kRooms,
+  kIgnore,
+};
+
+struct KeyMeaning {
+  Role role = Role::kUnknown;
+  int index = -1;  // "left.2", "left1": the number in the key
+};
+
+std::string NormaliseKey(absl::string_view key) {
+  std::string out;
+  for (char c : key) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    out += std::isalnum(u) ? static_cast<char>(std::tolower(u)) : ' ';
+  }
+  std::vector<absl::string_view> words = absl::StrSplit(out, ' ', absl::SkipEmpty());
+  return absl::StrJoin(words, " ");
+}
+
+KeyMeaning MeaningOf(absl::string_view raw) {
+  const std::string key = NormaliseKey(raw);
+  KeyMeaning m;
+  if (key.empty()) return m;
+  std::vector<std::string> words = absl::StrSplit(key, ' ', absl::SkipEmpty());
+  // A number in the key: "left 2", "left2", "l1", "r 3".
+  for (std::string& w : words) {
+    size_t d = 0;
+    while (d < w.size() && !std::isdigit(static_cast<unsigned char>(w[d]))) ++d;
+    if (d < w.size() && std::all_of(w.begin() + d, w.end(), ::isdigit) && w.size() - d <= 3) {
+      int n = 0;
+      if (absl::SimpleAtoi(w.substr(d), &n)) m.index = n;
+      w = w.substr(0, d);
+    }
+  }
+  auto has = [&](absl::string_view w) {
+    return std::find(words.begin(), words.end(), w) != words.end();
+  };
+  const std::string joined = absl::StrJoin(words, " ");
+  if (has("left") || has("l") || has("lhs") || has("leftside") || joined == "left side") {
+    m.role = Role::kLeft;
+  } else if (has("right") || has("r") || has("rhs") || has("rightside")) {
+    m.role = Role::kRight;
+  } else if (has("aka") || has("alias") || has("aliases") || has("nickname") ||
+             has("nicknames") || joined == "also called" || joined == "also known as" ||
+             joined == "other name" || joined == "other names" || joined == "a k a" ||
+             joined == "also" || has("alt")) {
+    m.role = Role::kAlias;
+  } else if (has("size") || has("sizes") || has("dims") || has("dimensions") || has("area") ||
+             has("m2") || has("sqm")) {
+    m.role = Role::kSize;
+  } else if (has("object") || has("objects") || has("item") || has("items") || has("thing") ||
+             has("things") || has("what") || has("obj") || has("contents") || has("stuff") ||
+             has("inventory")) {
+    m.role = Role::kObject;
+  } else if (has("on") || has("where") || has("support") || has("placement") || has("sits") ||
+             has("under") || has("spot")) {
+    m.role = Role::kSupport;
+  } else if (has("in") || joined == "room of" || has("inside")) {
+    m.role = Role::kObjectRoom;
+  } else if (has("rooms") || has("doors") || has("layout")) {
+    m.role = Role::kRooms;
+  } else if (has("name") || has("title") || has("label") || has("id") || has("code") ||
+             has("room")) {
+    m.role = Role::kName;
+  } else if (has("location") || has("position") || has("robot") || has("start") ||
+             has("pose") || has("here") || has("current") || has("at") || has("corridor") ||
+             has("hallway")) {
+    m.role = Role::kHere;
+  } else if (has("order") || has("index") || has("no") || has("number") || has("door") ||
+             has("pos") || has("idx") || has("n") || has("nr") || key == "#") {
+    m.role = Role::kIndex;
+  } else if (has("side")) {
+    m.role = Role::kSide;
+  } else if (has("notes") || has("note") || has("remarks") || has("remark") || has("comment") ||
+             has("comments") || has("details") || has("info") || has("description") ||
+             has("misc")) {
+    m.role = Role::kNotes;
+  } else if (has("floor") || has("level") || has("building") || has("map") || has("version")) {
+    m.role = Role::kIgnore;
+  }
+  return m;
+}
+
+std::string Trim(absl::string_view s) {
+  std::string out(absl::StripAsciiWhitespace(s));
+  // Quotes and trailing commas of data.
+  while (!out.empty() && (out.back() == ',' || out.back() == ';')) out.pop_back();
+  out = std::string(absl::StripAsciiWhitespace(out));
+  if (out.size() >= 2 && ((out.front() == '"' && out.back() == '"') ||
+                          (out.front() == '\'' && out.back() == '\''))) {
+    out = out.substr(1, out.size() - 2);
+  }
+  return std::string(absl::StripAsciiWhitespace(out));
+}
+
+// ---------------------------------------------------------------------------
+// Parsers into Node.
+
+bool FromJson(const google::protobuf::Value& v, Node* node, size_t* budget) {
+  if ((*budget)-- == 0) return false;
+  switch (v.kind_case()) {
+    case google::protobuf::Value::kStringValue:
+      node->scalar = v.string_value();
+      node->has_scalar = true;
+      return true;
+    case google::protobuf::Value::kNumberValue: {
+      node->scalar = absl::StrCat(v.number_value());
+      node->has_scalar = true;
+      return true;
+    }
+    case google::protobuf::Value::kBoolValue:
+      return true;
+    case google::protobuf::Value::kStructValue:
+      for (const auto& [key, value] : v.struct_value().fields()) {
+        if (!FromJson(value, node->Field(key), budget)) return false;
+      }
+      // The map loses the order of the fields; the reader only needs the
+      // order inside lists.
+      return true;
+    case google::protobuf::Value::kListValue:
+      for (const google::protobuf::Value& item : v.list_value().values()) {
+        node->items.emplace_back();
+        if (!FromJson(item, &node->items.back(), budget)) return false;
+      }
+      return true;
+    default:
+      return true;
+  }
+}
+
+// Parses JSON, also written loosely ('single quotes', trailing commas).
+std::optional<Node> ParseJson(absl::string_view text) {
+  auto attempt = [](const std::string& s) -> std::optional<Node> {
+    google::protobuf::Value value;
+    if (!google::protobuf::util::JsonStringToMessage(s, &value).ok()) return std::nullopt;
+    Node node;
+    size_t budget = kMaxNodes;
+    if (!FromJson(value, &node, &budget)) return std::nullopt;
+    return node;
+  };
+  if (auto n = attempt(std::string(text))) return n;
+  std::string loose;
+  bool in_double = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    char c = text[i];
+    if (c == '"' && (i == 0 || text[i - 1] != '\\')) in_double = !in_double;
+    if (c == '\'' && !in_double) {
+      // An apostrophe inside a word stays ("Ingrid's").
+      const bool inside = i > 0 && i + 1 < text.size() &&
+                          std::isalpha(static_cast<unsigned char>(text[i - 1])) &&
+                          std::isalpha(static_cast<unsigned char>(text[i + 1]));
+      if (!inside) c = '"';
+    }
+    loose += c;
+  }
+  // Trailing commas before a closing bracket.
+  std::string cleaned;
+  for (size_t i = 0; i < loose.size(); ++i) {
+    if (loose[i] == ',') {
+      size_t k = i + 1;
+      while (k < loose.size() && absl::ascii_isspace(static_cast<unsigned char>(loose[k]))) ++k;
+      if (k < loose.size() && (loose[k] == ']' || loose[k] == '}')) continue;
+    }
+    cleaned += loose[i];
+  }
+  return attempt(cleaned);
+}
+
+// ---------------------------------------------------------------------------
+// The floor the data tells, and its sentences.
+
+struct NoteRoom {
+  std::string name, alias, size;
+  int index = -1;
+  int order = 0;  // as listed
+};
+
+struct NoteObject {
+  std::string what, support, room;
+};
+
+struct FloorNote {
+  std::string here;
+  std::vector<NoteRoom> left, right;
+  std::vector<std::pair<std::string, std::string>> aliases;  // name, alias
+  std::vector<std::pair<std::string, std::string>> sizes;    // name, size
+  std::vector<NoteObject> objects;
+  std::vector<std::pair<std::string, std::string>> notes;    // name, note
+  bool any = false;
+};
+
+std::string ScalarOf(const Node& n) {
+  if (n.has_scalar) return Trim(n.scalar);
+  // A size as [5, 4].
+  if (n.items.size() == 2 && n.items[0].has_scalar && n.items[1].has_scalar) {
+    return absl::StrCat(n.items[0].scalar, " by ", n.items[1].scalar, " meters");
+  }
+  return "";
+}
+
+void ReadObjects(const Node& n, const std::string& room, FloorNote* floor);
+
+NoteRoom ReadRoom(const Node& n, FloorNote* floor) {
+  NoteRoom room;
+  // "left.2 = Marlowe Room" with "left.2.aka = The Library": a name and
+  // fields.
+  if (n.has_scalar) room.name = Trim(n.scalar);
+  for (const auto& [key, value] : n.fields) {
+    const KeyMeaning m = MeaningOf(key);
+    switch (m.role) {
+      case Role::kName: room.name = ScalarOf(value); break;
+      case Role::kAlias:
+        room.alias = ScalarOf(value);
+        if (room.alias.empty() && !value.items.empty()) room.alias = ScalarOf(value.items[0]);
+        break;
+      case Role::kSize: room.size = ScalarOf(value); break;
+      case Role::kIndex: {
+        int i = 0;
+        if (absl::SimpleAtoi(ScalarOf(value), &i)) room.index = i;
+        break;
+      }
+      default: break;
+    }
+  }
+  for (const auto& [key, value] : n.fields) {
+    const KeyMeaning m = MeaningOf(key);
+    if (m.role == Role::kObject) ReadObjects(value, room.name, floor);
+    if (m.role == Role::kNotes && !room.name.empty()) {
+      floor->notes.emplace_back(room.name, ScalarOf(value));
+    }
+  }
+  return room;
+}
+
+void ReadObject(const Node& n, const std::string& room, FloorNote* floor) {
+  NoteObject o;
+  o.room = room;
+  if (n.has_scalar) {
+    o.what = Trim(n.scalar);
+  }
+  for (const auto& [key, value] : n.fields) {
+    const KeyMeaning m = MeaningOf(key);
+    const std::string v = ScalarOf(value);
+    switch (m.role) {
+      case Role::kObject: case Role::kName: o.what = v; break;
+      case Role::kSupport: o.support = v; break;
+      case Role::kObjectRoom: case Role::kHere: o.room = v; break;
+      default:
+        // "room": in an object it is where the object is.
+        if (NormaliseKey(key) == "room" || NormaliseKey(key) == "place") o.room = v;
+        break;
+    }
+  }
+  for (const auto& [key, value] : n.fields) {
+    const std::string k = NormaliseKey(key);
+    if (k == "room" || k == "place" || k == "in room") o.room = ScalarOf(value);
+    if (k == "name" && o.what.empty()) o.what = ScalarOf(value);
+  }
+  if (!o.what.empty()) floor->objects.push_back(o);
+}
+
+void ReadObjects(const Node& n, const std::string& room, FloorNote* floor) {
+  if (!n.items.empty()) {
+    for (const Node& item : n.items) ReadObject(item, room, floor);
+  } else {
+    ReadObject(n, room, floor);
+  }
+}
+
+void ReadSide(const Node& n, std::vector<NoteRoom>* side, FloorNote* floor) {
+  int order = 0;
+  if (!n.items.empty()) {
+    for (const Node& item : n.items) {
+      NoteRoom room = ReadRoom(item, floor);
+      room.order = order++;
+      if (!room.name.empty()) side->push_back(room);
+    }
+    return;
+  }
+  if (n.has_scalar) {
+    // "left: A, B and C" as one value.
+    for (absl::string_view part : absl::StrSplit(n.scalar, absl::ByAnyChar(",;|"))) {
+      NoteRoom room;
+      room.name = Trim(part);
+      room.order = order++;
+      if (!room.name.empty()) side->push_back(room);
+    }
+  }
+  // "left": {"1": "A", "2": {"name": "B"}}
+  for (const auto& [key, value] : n.fields) {
+    const KeyMeaning m = MeaningOf(key);
+    int index = m.index;
+    if (index < 0) absl::SimpleAtoi(NormaliseKey(key), &index);
+    NoteRoom room = ReadRoom(value, floor);
+    room.index = index >= 0 ? index : room.index;
+    room.order = order++;
+    if (!room.name.empty()) side->push_back(room);
+  }
+}
+
+void ReadFloor(const Node& root, FloorNote* floor, int depth = 0) {
+  if (depth > 6) return;
+  // A list of rooms, each with a side: [{"side": "left", "name": ...}].
+  for (const Node& item : root.items) {
+    std::string side;
+    for (const auto& [key, value] : item.fields) {
+      if (MeaningOf(key).role == Role::kSide) side = NormaliseKey(ScalarOf(value));
+    }
+    NoteRoom room = ReadRoom(item, floor);
+    if (room.name.empty()) continue;
+    room.order = static_cast<int>(floor->left.size() + floor->right.size());
+    if (side == "left" || side == "l") floor->left.push_back(room), floor->any = true;
+    if (side == "right" || side == "r") floor->right.push_back(room), floor->any = true;
+  }
+  for (const auto& [key, value] : root.fields) {
+    const KeyMeaning m = MeaningOf(key);
+    switch (m.role) {
+      case Role::kLeft:
+      case Role::kRight: {
+        std::vector<NoteRoom>* side = m.role == Role::kLeft ? &floor->left : &floor->right;
+        if (m.index >= 0) {
+          // "left.2 = Marlowe Room"
+          NoteRoom room = ReadRoom(value, floor);
+          room.index = m.index;
+          room.order = static_cast<int>(side->size());
+          if (!room.name.empty()) side->push_back(room);
+        } else {
+          ReadSide(value, side, floor);
+        }
+        floor->any = true;
+        break;
+      }
+      case Role::kHere:
+        if (value.has_scalar) floor->here = Trim(value.scalar);
+        floor->any |= value.has_scalar;
+        break;
+      case Role::kAlias:
+        for (const auto& [name, alias] : value.fields) {
+          floor->aliases.emplace_back(Trim(name), ScalarOf(alias));
+        }
+        for (const Node& pair : value.items) {
+          if (pair.items.size() == 2) {
+            floor->aliases.emplace_back(ScalarOf(pair.items[0]), ScalarOf(pair.items[1]));
+          }
+        }
+        floor->any = true;
+        break;
+      case Role::kSize:
+        for (const auto& [name, size] : value.fields) {
+          floor->sizes.emplace_back(Trim(name), ScalarOf(size));
+        }
+        floor->any = true;
+        break;
+      case Role::kObject:
+        ReadObjects(value, "", floor);
+        floor->any = true;
+        break;
+      case Role::kRooms:
+        ReadFloor(value, floor, depth + 1);
+        break;
+      default:
+        break;
+    }
+  }
+}
+
+// The sentences of a floor note.
+std::string Render(FloorNote floor) {
+  std::vector<std::string> out;
+  auto quote = [](const std::string& name) { return absl::StrCat("\"", name, "\""); };
+  if (!floor.here.empty()) {
+    // "corridor (robot at the end, facing along it)": the corridor.
+    std::string here = floor.here;
+    const size_t paren = here.find('(');
+    if (paren != std::string::npos) here = std::string(absl::StripAsciiWhitespace(here.substr(0, paren)));
+    std::string lower = absl::AsciiStrToLower(here);
+    for (char& c : lower) if (c == '_') c = ' ';
+    for (absl::string_view word : {"corridor", "hallway", "hall", "passage"}) {
+      if (absl::StrContains(lower, word)) {
+        lower = std::string(word);
+        break;
+      }
+    }
+    out.push_back(absl::StrCat("You are in the ", lower, "."));
+  }
+  for (auto* side : {&floor.left, &floor.right}) {
+    if (side->empty()) continue;
+    const bool indexed = std::all_of(side->begin(), side->end(),
+                                     [](const NoteRoom& r) { return r.index >= 0; });
+    std::stable_sort(side->begin(), side->end(), [&](const NoteRoom& a, const NoteRoom& b) {
+      return indexed ? a.index < b.index : a.order < b.order;
+    });
+    std::vector<std::string> names;
+    for (const NoteRoom& r : *side) names.push_back(quote(r.name));
+    std::string list = names.size() == 1
+                           ? names[0]
+                           : absl::StrCat(absl::StrJoin(names.begin(), names.end() - 1, ", "),
+                                          " and ", names.back());
+    out.push_back(absl::StrCat(side == &floor.left ? "On your left, in order: "
+                                                   : "On your right, in order: ",
+                               list, "."));
+    for (const NoteRoom& r : *side) {
+      if (!r.alias.empty()) floor.aliases.emplace_back(r.name, r.alias);
+      if (!r.size.empty()) floor.sizes.emplace_back(r.name, r.size);
+    }
+  }
+  for (const auto& [name, alias] : floor.aliases) {
+    if (name.empty() || alias.empty()) continue;
+    out.push_back(absl::StrCat(quote(name), " is also known as ", quote(alias), "."));
+  }
+  for (const auto& [name, size] : floor.sizes) {
+    if (name.empty() || size.empty()) continue;
+    out.push_back(absl::StrCat(quote(name), " is ", size, "."));
+  }
+  for (const NoteObject& o : floor.objects) {
+    std::string support = o.support;
+    static const std::vector<std::string> kRelations = {
+        "on ", "in ", "under ", "inside ", "next to ", "beside ", "behind ", "above ", "by ",
+        "at ", "near ", "stacked ", "lying ", "sitting ", "left ", "kept ", "hanging ",
+        "in front of ", "against ", "underneath ", "beneath ", "atop ", "upon "};
+    std::string lower = absl::AsciiStrToLower(support);
+    // "stacked in the corner": the relation, without the verb.
+    for (absl::string_view verb : {"stacked ", "lying ", "sitting ", "kept ", "hanging ",
+                                   "left ", "stored ", "placed ", "standing ", "resting "}) {
+      if (absl::StartsWith(lower, verb)) {
+        support = support.substr(verb.size());
+        lower = lower.substr(verb.size());
+      }
+    }
+    bool has_relation = support.empty();
+    for (const std::string& r : kRelations) has_relation |= absl::StartsWith(lower, r);
+    if (!has_relation) support = "on the " + support;
+    std::string sentence = absl::StrCat("There is a ", o.what);
+    if (!support.empty()) absl::StrAppend(&sentence, " ", support);
+    if (!o.room.empty()) absl::StrAppend(&sentence, " in ", quote(o.room));
+    out.push_back(sentence + ".");
+  }
+  for (const auto& [name, note] : floor.notes) {
+    if (note.empty()) continue;
+    out.push_back(absl::StrCat(quote(name), ": ", note, "."));
+  }
+  return absl::StrJoin(out, " ");
+}
+
+// ---------------------------------------------------------------------------
+// Blocks of the message.
+
+struct Line {
+  absl::string_view text;
+  int begin = 0;
+  int indent = 0;
+};
+
+std::vector<Line> Lines(absl::string_view message) {
+  std::vector<Line> lines;
+  size_t at = 0;
+  while (at <= message.size()) {
+    size_t end = message.find('\n', at);
+    if (end == absl::string_view::npos) end = message.size();
+    Line line;
+    line.text = message.substr(at, end - at);
+    if (!line.text.empty() && line.text.back() == '\r') line.text.remove_suffix(1);
+    line.begin = static_cast<int>(at);
+    while (line.indent < static_cast<int>(line.text.size()) &&
+           (line.text[line.indent] == ' ' || line.text[line.indent] == '\t')) {
+      ++line.indent;
+    }
+    lines.push_back(line);
+    if (end == message.size()) break;
+    at = end + 1;
+  }
+  return lines;
+}
+
+// A comment to drop inside data: "// ...", "# ..." (not "#3").
+absl::string_view StripComment(absl::string_view line) {
+  size_t cut = line.find("//");
+  bool in_quote = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    if (line[i] == '"') in_quote = !in_quote;
+    if (in_quote) continue;
+    if (line[i] == '/' && i + 1 < line.size() && line[i + 1] == '/') {
+      cut = i;
+      break;
+    }
+    if (line[i] == '#' && (i + 1 >= line.size() || !std::isdigit(static_cast<unsigned char>(line[i + 1]))) &&
+        (i == 0 || line[i - 1] == ' ' || line[i - 1] == '\t')) {
+      cut = i;
+      break;
+    }
+    if (i + 1 == line.size()) cut = absl::string_view::npos;
+  }
+  return cut == absl::string_view::npos ? line : line.substr(0, cut);
+}
+
+// "key = value", "key: value", "- key: value", "- value", "key:".
+struct KeyValue {
+  bool dash = false;
+  std::string key;
+  std::string value;
+  bool has_value = false;
+};
+
+std::optional<KeyValue> ParseKeyValue(absl::string_view raw) {
+  absl::string_view line = absl::StripAsciiWhitespace(StripComment(raw));
+  if (line.empty()) return std::nullopt;
+  KeyValue kv;
+  if (absl::StartsWith(line, "- ") || line == "-") {
+    kv.dash = true;
+    line = absl::StripAsciiWhitespace(line.substr(1));
+  }
+  size_t sep = absl::string_view::npos;
+  bool in_quote = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    if (line[i] == '"') in_quote = !in_quote;
+    if (in_quote) continue;
+    if (line[i] == '=' || (line[i] == ':' && (i + 1 == line.size() || line[i + 1] == ' '))) {
+      sep = i;
+      break;
+    }
+  }
+  if (sep == absl::string_view::npos) {
+    if (!kv.dash) return std::nullopt;
+    kv.value = Trim(line);
+    kv.has_value = true;
+    return kv;
+  }
+  kv.key = std::string(absl::StripAsciiWhitespace(line.substr(0, sep)));
+  // A key is short: "left.2.aka", "robot position", "- name".
+  if (kv.key.empty() || kv.key.size() > 32 || std::count(kv.key.begin(), kv.key.end(), ' ') > 2) {
+    return std::nullopt;
+  }
+  kv.value = std::string(absl::StripAsciiWhitespace(line.substr(sep + 1)));
+  kv.has_value = !kv.value.empty();
+  return kv;
+}
+
+bool IsStructuralKey(const std::string& key) {
+  const Role r = MeaningOf(key).role;
+  return r == Role::kLeft || r == Role::kRight || r == Role::kAlias || r == Role::kSize ||
+         r == Role::kObject || r == Role::kHere || r == Role::kName;
+}
+
+// key paths ("left.2.aka", "rooms[0].name") into the tree.
+void SetPath(Node* root, const std::string& key, const std::string& value) {
+  std::vector<std::string> parts = absl::StrSplit(key, absl::ByAnyChar(".[]"), absl::SkipEmpty());
+  Node* node = root;
+  for (size_t i = 0; i < parts.size(); ++i) {
+    node = node->Field(std::string(absl::StripAsciiWhitespace(parts[i])));
+  }
+  if (!value.empty()) {
+    node->scalar = value;
+    node->has_scalar = true;
+  }
+}
+
+class Normaliser {
+ public:
+  explicit Normaliser(absl::string_view message) : message_(message), lines_(Lines(message)) {}
+
+  Normalized Run() {
+    size_t i = 0;
+    std::vector<size_t> prose;
+    while (i < lines_.size()) {
+      size_t used = 0;
+      if ((used = TryJson(i)) || (used = TryTable(i)) || (used = TryKeyValues(i)) ||
+          (used = TryCalls(i)) || (used = TryHereLine(i))) {
+        i += used;
+        continue;
+      }
+      Copy(lines_[i]);
+      ++i;
+    }
+    if (changed_) DropComments();
+    out_.changed = changed_;
+    return std::move(out_);
+  }
+
+ private:
+  // In a message with data, "// ..." and "# ..." lines are the writer's
+  // notes to themselves ("// index 0 = closest door"): not read.
+  void DropComments() {
+    Normalized kept;
+    size_t at = 0;
+    while (at < out_.text.size()) {
+      size_t end = out_.text.find('\n', at);
+      if (end == std::string::npos) end = out_.text.size();
+      absl::string_view line = absl::StripLeadingAsciiWhitespace(
+          absl::string_view(out_.text).substr(at, end - at));
+      const bool comment = absl::StartsWith(line, "//") ||
+                           (absl::StartsWith(line, "#") &&
+                            !(line.size() > 1 && std::isdigit(static_cast<unsigned char>(line[1]))));
+      if (!comment) {
+        for (size_t k = at; k < std::min(end + 1, out_.text.size()); ++k) {
+          kept.text += out_.text[k];
+          kept.origin.push_back(out_.origin[k]);
+        }
+      }
+      at = end + 1;
+    }
+    out_.text = std::move(kept.text);
+    out_.origin = std::move(kept.origin);
+  }
+
+  // "robot.pose = CORRIDOR_START": one line of data about where the robot
+  // is.
+  size_t TryHereLine(size_t i) {
+    std::optional<KeyValue> kv = ParseKeyValue(lines_[i].text);
+    if (!kv.has_value() || kv->key.find_first_of("._") == std::string::npos || !kv->has_value) {
+      return 0;
+    }
+    if (MeaningOf(kv->key).role != Role::kHere) return 0;
+    FloorNote floor;
+    floor.here = Trim(kv->value);
+    Write(Render(floor), lines_[i].begin);
+    return 1;
+  }
+
+  void Copy(const Line& line) {
+    for (size_t k = 0; k < line.text.size(); ++k) {
+      out_.text += line.text[k];
+      out_.origin.push_back(line.begin + static_cast<int>(k));
+    }
+    Newline(line.begin + static_cast<int>(line.text.size()));
+  }
+  void Newline(int origin) {
+    out_.text += '\n';
+    out_.origin.push_back(origin);
+  }
+  // Written text, each byte traced to the message where the same words are
+  // found there (a name's first occurrence at or after `from`).
+  void Write(const std::string& text, int from) {
+    size_t k = 0;
+    while (k < text.size()) {
+      if (text[k] == '"') {
+        const size_t close = text.find('"', k + 1);
+        if (close != std::string::npos) {
+          const std::string name = text.substr(k + 1, close - k - 1);
+          const size_t at = message_.find(name, static_cast<size_t>(std::max(from, 0)));
+          out_.text += '"';
+          out_.origin.push_back(-1);
+          for (size_t c = 0; c < name.size(); ++c) {
+            out_.text += name[c];
+            out_.origin.push_back(at == absl::string_view::npos ? -1 : static_cast<int>(at + c));
+          }
+          out_.text += '"';
+          out_.origin.push_back(-1);
+          k = close + 1;
+          continue;
+        }
+      }
+      out_.text += text[k];
+      out_.origin.push_back(-1);
+      ++k;
+    }
+    out_.text += '\n';
+    out_.origin.push_back(-1);
+    changed_ = true;
+  }
+
+  // A JSON object or list, over one or more lines; also "left = [...]".
+  size_t TryJson(size_t i) {
+    absl::string_view first = absl::StripAsciiWhitespace(lines_[i].text);
+    std::string prefix_key;
+    size_t open = 0;
+    if (first.empty()) return 0;
+    if (first[0] != '{' && first[0] != '[') {
+      // "left = [ ... ]", "right: [...]"
+      const size_t eq = first.find_first_of("=:");
+      if (eq == absl::string_view::npos || eq + 1 >= first.size()) return 0;
+      absl::string_view rest = absl::StripLeadingAsciiWhitespace(first.substr(eq + 1));
+      if (rest.empty() || (rest[0] != '[' && rest[0] != '{')) return 0;
+      prefix_key = std::string(absl::StripAsciiWhitespace(first.substr(0, eq)));
+      if (!IsStructuralKey(prefix_key)) return 0;
+      open = static_cast<size_t>(rest.data() - lines_[i].text.data());
+    } else {
+      open = static_cast<size_t>(first.data() - lines_[i].text.data());
+    }
+    // The block: brackets balanced, strings respected.
+    int depth = 0;
+    bool in_string = false;
+    std::string block;
+    size_t k = i;
+    size_t pos = open;
+    for (; k < lines_.size() && k < i + 400; ++k, pos = 0) {
+      absl::string_view text = lines_[k].text;
+      bool done = false;
+      for (size_t c = pos; c < text.size(); ++c) {
+        const char ch = text[c];
+        block += ch;
+        if (in_string) {
+          if (ch == '\\') {
+            if (c + 1 < text.size()) block += text[++c];
+          } else if (ch == '"') {
+            in_string = false;
+          }
+          continue;
+        }
+        if (ch == '"') in_string = true;
+        if (ch == '{' || ch == '[') ++depth;
+        if (ch == '}' || ch == ']') {
+          if (--depth == 0) {
+            done = true;
+            break;
+          }
+        }
+      }
+      block += '\n';
+      if (done) break;
+    }
+    if (depth != 0 || k >= lines_.size()) return 0;
+    std::optional<Node> node = ParseJson(block);
+    if (!node.has_value()) return 0;
+    Node root;
+    if (!prefix_key.empty()) {
+      *root.Field(prefix_key) = *node;
+    } else {
+      root = *node;
+    }
+    FloorNote floor;
+    ReadFloor(root, &floor);
+    if (!floor.any) return 0;
+    Write(Render(floor), lines_[i].begin);
+    return k - i + 1;
+  }
+
+  // Rows with a header: "| Side | # | Room | Notes |", "side,order,room",
+  // tab-separated.
+  size_t TryTable(size_t i) {
+    auto cells = [](absl::string_view line, char sep) {
+      absl::string_view t = absl::StripAsciiWhitespace(line);
+      if (sep == '|') {
+        t = absl::StripPrefix(t, "|");
+        t = absl::StripSuffix(t, "|");
+      }
+      std::vector<std::string> out;
+      for (absl::string_view c : absl::StrSplit(t, sep)) out.push_back(Trim(c));
+      return out;
+    };
+    absl::string_view head = absl::StripAsciiWhitespace(lines_[i].text);
+    char sep = 0;
+    if (absl::StartsWith(head, "|") && std::count(head.begin(), head.end(), '|') >= 3) sep = '|';
+    else if (std::count(head.begin(), head.end(), '\t') >= 1) sep = '\t';
+    else if (std::count(head.begin(), head.end(), ',') >= 2) sep = ',';
+    if (sep == 0) return 0;
+    const std::vector<std::string> header = cells(head, sep);
+    std::vector<Role> roles;
+    bool name_column = false, side_column = false;
+    for (const std::string& h : header) {
+      KeyMeaning m = MeaningOf(h);
+      Role r = m.role;
+      if (r == Role::kLeft || r == Role::kRight) r = Role::kSide;  // "left/right"
+      if (NormaliseKey(h) == "room" || NormaliseKey(h) == "room name") r = Role::kName;
+      if (r == Role::kObject) r = Role::kNotes;
+      roles.push_back(r);
+      name_column |= r == Role::kName;
+      side_column |= r == Role::kSide;
+    }
+    if (!name_column || !side_column) return 0;
+    const size_t columns = header.size();
+    size_t k = i + 1;
+    FloorNote floor;
+    int order = 0;
+    for (; k < lines_.size(); ++k) {
+      absl::string_view row = absl::StripAsciiWhitespace(lines_[k].text);
+      if (row.empty()) break;
+      const std::vector<std::string> values = cells(row, sep);
+      // "|---|---|"
+      if (sep == '|' && std::all_of(row.begin(), row.end(), [](char c) {
+            return c == '|' || c == '-' || c == ':' || c == ' ';
+          })) {
+        continue;
+      }
+      if (values.size() + 1 < columns || values.size() > columns + 1) break;
+      NoteRoom room;
+      std::string side;
+      for (size_t c = 0; c < std::min(values.size(), roles.size()); ++c) {
+        switch (roles[c]) {
+          case Role::kSide: side = NormaliseKey(values[c]); break;
+          case Role::kName: room.name = values[c]; break;
+          case Role::kAlias: room.alias = values[c]; break;
+          case Role::kSize: room.size = values[c]; break;
+          case Role::kIndex: absl::SimpleAtoi(values[c], &room.index); break;
+          case Role::kNotes:
+            if (!values[c].empty()) floor.notes.emplace_back("", values[c]);
+            break;
+          default: break;
+        }
+      }
+      for (auto& note : floor.notes) {
+        if (note.first.empty()) note.first = room.name;
+      }
+      room.order = order++;
+      if (room.name.empty()) continue;
+      if (side == "left" || side == "l") floor.left.push_back(room);
+      else if (side == "right" || side == "r") floor.right.push_back(room);
+      floor.any = true;
+    }
+    if (!floor.any) return 0;
+    Write(Render(floor), lines_[i].begin);
+    return k - i;
+  }
+
+  // Lines of keys and values (YAML, "key = value", dotted paths), two or
+  // more, at least one key about the floor.
+  size_t TryKeyValues(size_t i) {
+    std::vector<std::pair<size_t, KeyValue>> kvs;
+    size_t k = i;
+    bool structural = false;
+    for (; k < lines_.size(); ++k) {
+      absl::string_view t = absl::StripAsciiWhitespace(lines_[k].text);
+      if (t.empty()) break;
+      // Whole comment lines inside the data.
+      if (absl::StartsWith(t, "#") || absl::StartsWith(t, "//")) {
+        if (kvs.empty()) break;
+        continue;
+      }
+      std::optional<KeyValue> kv = ParseKeyValue(lines_[k].text);
+      if (!kv.has_value()) break;
+      // A value that is a sentence is prose ("Note: the pen is on the desk").
+      if (!kv->dash && kv->has_value && std::count(kv->value.begin(), kv->value.end(), ' ') > 8) break;
+      structural |= !kv->key.empty() && IsStructuralKey(kv->key);
+      kvs.emplace_back(k, *kv);
+    }
+    if (kvs.size() < 2 || !structural) return 0;
+    // Flat "key: value" lines are prose the reader reads as they are
+    // ("Left: the kitchen, the lab", "Alias: room A is the den"); data has
+    // paths, keyed list items or nesting.
+    bool data = false;
+    for (const auto& [line, kv] : kvs) {
+      data |= kv.key.find_first_of(".[") != std::string::npos;
+      data |= kv.dash && !kv.key.empty();
+      data |= lines_[line].indent > lines_[kvs.front().first].indent && !kv.dash;
+    }
+    if (!data) return 0;
+    // Into a tree: indentation nests, "- " starts a list item.
+    Node root;
+    struct Frame {
+      int indent;
+      Node* node;
+    };
+    std::vector<Frame> stack = {{-1, &root}};
+    for (const auto& [line, kv] : kvs) {
+      const int indent = lines_[line].indent;
+      while (stack.size() > 1 && stack.back().indent >= indent &&
+             !(kv.dash && stack.back().indent == indent && false)) {
+        stack.pop_back();
+      }
+      Node* parent = stack.back().node;
+      if (kv.dash) {
+        // A list item of the parent.
+        parent->items.emplace_back();
+        Node* item = &parent->items.back();
+        if (kv.key.empty()) {
+          item->scalar = kv.value;
+          item->has_scalar = true;
+        } else {
+          Node* field = item->Field(kv.key);
+          if (kv.has_value) {
+            field->scalar = Trim(kv.value);
+            field->has_scalar = true;
+          }
+          stack.push_back({indent, item});
+          if (!kv.has_value) stack.push_back({indent + 1, field});
+        }
+        continue;
+      }
+      const bool path = kv.key.find_first_of(".[") != std::string::npos;
+      if (path) {
+        SetPath(parent, kv.key, Trim(kv.value));
+        continue;
+      }
+      Node* field = parent->Field(kv.key);
+      if (kv.has_value) {
+        // "left: [A, B]" on one line.
+        if (!kv.value.empty() && (kv.value[0] == '[' || kv.value[0] == '{')) {
+          if (std::optional<Node> n = ParseJson(kv.value)) {
+            *field = *n;
+            continue;
+          }
+        }
+        field->scalar = Trim(kv.value);
+        field->has_scalar = true;
+      } else {
+        stack.push_back({indent, field});
+      }
+    }
+    FloorNote floor;
+    ReadFloor(root, &floor);
+    if (!floor.any) return 0;
+    Write(Render(floor), lines_[i].begin);
+    return k - i;
+  }
+
+  // "alias("the fishtank", "the aquarium")", "size("X") = 5m x 5m",
+  // "place(obj="...", where="...", room="...")".
+  size_t TryCalls(size_t i) {
+    absl::string_view t = absl::StripAsciiWhitespace(StripComment(lines_[i].text));
+    const size_t open = t.find('(');
+    const size_t close = t.rfind(')');
+    if (open == absl::string_view::npos || close == absl::string_view::npos || close < open ||
+        open == 0 || open > 24) {
+      return 0;
+    }
+    const std::string function = NormaliseKey(t.substr(0, open));
+    if (function.find(' ') != std::string::npos) return 0;
+    std::vector<std::string> args;
+    std::vector<std::pair<std::string, std::string>> named;
+    bool in_quote = false;
+    std::string current;
+    auto flush = [&]() {
+      std::string a = std::string(absl::StripAsciiWhitespace(current));
+      current.clear();
+      if (a.empty()) return;
+      const size_t eq = a.find('=');
+      if (eq != std::string::npos && a.find('"') > eq) {
+        named.emplace_back(NormaliseKey(a.substr(0, eq)), Trim(a.substr(eq + 1)));
+      } else {
+        args.push_back(Trim(a));
+      }
+    };
+    for (size_t c = open + 1; c < close; ++c) {
+      if (t[c] == '"') in_quote = !in_quote;
+      if (t[c] == ',' && !in_quote) {
+        flush();
+        continue;
+      }
+      current += t[c];
+    }
+    flush();
+    std::string after(absl::StripAsciiWhitespace(t.substr(close + 1)));
+    if (!after.empty() && after[0] == '=') after = Trim(after.substr(1));
+    const Role role = MeaningOf(function).role;
+    const auto quote = [](const std::string& s) { return absl::StrCat("\"", s, "\""); };
+    std::string sentence;
+    if (role == Role::kAlias && args.size() >= 2) {
+      sentence = absl::StrCat(quote(args[0]), " is also known as ", quote(args[1]), ".");
+    } else if (role == Role::kSize && !args.empty()) {
+      sentence = absl::StrCat(quote(args[0]), " is ", args.size() > 1 ? args[1] : after, ".");
+    } else if (function == "place" || function == "put" || role == Role::kObject) {
+      NoteObject o;
+      for (const auto& [key, value] : named) {
+        const Role r = MeaningOf(key).role;
+        if (r == Role::kObject || key == "name") o.what = value;
+        if (r == Role::kSupport) o.support = value;
+        if (r == Role::kObjectRoom || key == "room" || key == "place") o.room = value;
+      }
+      if (o.what.empty() && !args.empty()) o.what = args[0];
+      if (o.what.empty()) return 0;
+      FloorNote floor;
+      floor.objects.push_back(o);
+      sentence = Render(floor);
+    } else {
+      return 0;
+    }
+    Write(sentence, lines_[i].begin);
+    return 1;
+  }
+
+  absl::string_view message_;
+  std::vector<Line> lines_;
+  Normalized out_;
+  bool changed_ = false;
+};
+
+}  // namespace
+
+Normalized NormalizeNotation(absl::string_view message) {
+  Normalized normalized = Normaliser(message).Run();
+  if (!normalized.changed) {
+    normalized.text = std::string(message);
+    normalized.origin.clear();
+  } else if (!normalized.text.empty() && normalized.text.back() == '\n' &&
+             (message.empty() || message.back() != '\n')) {
+    normalized.text.pop_back();
+    normalized.origin.pop_back();
+  }
+  return normalized;
+}
+
+}  // namespace hyselam::language
