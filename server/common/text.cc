@@ -93,14 +93,17 @@ std::string NameKey(absl::string_view name) {
 std::vector<std::string> NameKeys(absl::string_view name) {
   std::vector<std::string> keys{NameKey(name)};
   const std::string lower = ToLower(StripArticle(name));
-  if (StartsWithWord(lower, "room")) {
-    std::string rest = NameKey(lower.substr(5));
-    bool has_digit = false, has_alpha = false;
+  // "room 3.17", "rm 3-Q" and "room I-109" are the codes alone.
+  for (absl::string_view head : {"room", "rm", "rm."}) {
+    if (!StartsWithWord(lower, head)) continue;
+    std::string rest = NameKey(lower.substr(head.size() + 1));
+    // A bare number ("room 204") is not a code; "3.17", "3-Q", "I-109" are.
+    bool has_digit = false, code = false;
     for (char c : rest) {
       has_digit |= std::isdigit(static_cast<unsigned char>(c)) != 0;
-      has_alpha |= std::isalpha(static_cast<unsigned char>(c)) != 0;
+      code |= std::isalpha(static_cast<unsigned char>(c)) != 0 || c == '.' || c == '-';
     }
-    if (has_digit && has_alpha && rest != keys[0]) keys.push_back(rest);
+    if (has_digit && code && rest != keys[0]) keys.push_back(rest);
   }
   return keys;
 }

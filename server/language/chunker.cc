@@ -320,6 +320,7 @@ class Chunker {
   // line: positions of list items, not names.
   void MarkItemMarkers() {
     markers_.assign(tokens_.size(), false);
+    letter_markers_.assign(tokens_.size(), 0);
     auto small_int = [&](size_t k) {
       return IsWord(k) && tokens_[k].digits && tokens_[k].value >= 1 && tokens_[k].value <= 20 &&
              std::floor(tokens_[k].value) == tokens_[k].value;
@@ -329,6 +330,14 @@ class Chunker {
              IsPunct(k, Punct::kColon) || IsPunct(k, Punct::kDash);
     };
     for (size_t k = 0; k < tokens_.size(); ++k) {
+      // "(a) Room 10.01; (b) the Archive", "a) the kitchen".
+      if (IsWord(k) && tokens_[k].text.size() == 1 && tokens_[k].lower[0] >= 'a' &&
+          tokens_[k].lower[0] <= 'h' && IsPunct(k + 1, Punct::kClose) &&
+          (IsPunct(k - 1, Punct::kOpen) || tokens_[k].line_start)) {
+        markers_[k] = true;
+        letter_markers_[k] = tokens_[k].lower[0] - 'a' + 1;
+        continue;
+      }
       if (small_int(k) && tokens_[k].keycap) {
         markers_[k] = true;  // "1️⃣ the lab"
         continue;
@@ -372,7 +381,7 @@ class Chunker {
     if (t.punct != Punct::kNone) return StepPunct(i);
     if (markers_[i]) {
       Chunk c = Make(ChunkKind::kPosition, i, i + 1);
-      c.position = static_cast<int>(tokens_[i].value);
+      c.position = letter_markers_[i] > 0 ? letter_markers_[i] : static_cast<int>(tokens_[i].value);
       c.item_marker = true;
       c.door_number = true;
       chunks_.push_back(std::move(c));
@@ -785,6 +794,11 @@ class Chunker {
       return 0;
     }
     size_t end = k + m.length;
+    // "the 8th floor", "the second level": which floor, no door.
+    if (position > 0 && IsWord(end) && ClassesAt(end).Has(WC::kBuilding)) {
+      chunks_.push_back(Make(ChunkKind::kOther, i, end + 1));
+      return end + 1 - i;
+    }
     // A word such as "first" inside a name: "the first aid room", "Last
     // Chance Saloon".
     if (m.length == 1 && (OpenWord(end) || (IsWord(end) && tokens_[end].capitalized &&
@@ -919,6 +933,21 @@ class Chunker {
     double first = 0, second = 0;
     bool unit1 = false, area1 = false, unit2 = false, area2 = false;
     ReadLength(&a, &first, &unit1, &area1);
+    if (Lower(a) != "long" && Lower(a) != "wide" && Lower(a) != "deep") a = SkipSizeWords(a, k);
+    // "five metres on each side", "5 m square": a square room.
+    if (unit1 && !area1 &&
+        ((Lower(a) == "on" && Lower(a + 1) == "each" && Lower(a + 2) == "side") ||
+         (Lower(a) == "each" && (Lower(a + 1) == "side" || Lower(a + 1) == "way")) ||
+         Lower(a) == "square")) {
+      const size_t end = Lower(a) == "square" ? a + 1 : Lower(a) == "on" ? a + 3 : a + 2;
+      Chunk c = Make(ChunkKind::kSize, i, end);
+      c.width = c.length = first;
+      c.area = first * first;
+      c.approximate = approximate;
+      if (first < 0.5 || first > 100) return 0;
+      chunks_.push_back(std::move(c));
+      return end - i;
+    }
     // "long"/"wide" after the first number: "4 m long and 5 m wide", "5 m
     // frontage x 4 m depth".
     bool first_long = false, first_wide = false;
@@ -951,6 +980,7 @@ class Chunker {
     size_t c_end = b;
     ReadLength(&c_end, &second, &unit2, &area2);
     if (area2) return 0;
+    c_end = SkipSizeWords(c_end, b);
     if (Lower(c_end) == "long" || Lower(c_end) == "deep" || Lower(c_end) == "wide" ||
         Lower(c_end) == "across" || Lower(c_end) == "depth" || Lower(c_end) == "width" ||
         Lower(c_end) == "length" || Lower(c_end) == "frontage") {
@@ -971,6 +1001,26 @@ class Chunker {
     c.approximate = approximate || ApproxAfter(c_end);
     chunks_.push_back(std::move(c));
     return SkipApproxAfter(c_end) - i;
+  }
+  // Words a size may carry after a length: "(5)" repeating the number,
+  // "along the corridor", "in depth".
+  size_t SkipSizeWords(size_t k, size_t number) const {
+    if (IsPunct(k, Punct::kOpen) && IsWord(k + 1) && tokens_[k + 1].is_number &&
+        tokens_[k + 1].value == tokens_[number].value && IsPunct(k + 2, Punct::kClose)) {
+      k += 3;
+      // The unit after the repeated number: "five (5) metres".
+      if (IsWord(k) && MatchAt(k).classes.Has(WC::kUnit)) k += MatchAt(k).length;
+    }
+    static const std::vector<std::vector<std::string>> kPhrases = {
+        {"along", "the", "corridor"}, {"along", "the", "hall"}, {"along", "the", "hallway"},
+        {"along", "the", "wall"},     {"in", "depth"},          {"in", "width"},
+        {"in", "length"},             {"in", "size"}};
+    for (const auto& phrase : kPhrases) {
+      bool all = true;
+      for (size_t a = 0; a < phrase.size(); ++a) all &= Lower(k + a) == phrase[a];
+      if (all) return k + phrase.size();
+    }
+    return k;
   }
   bool IsUnitAfterNumber(size_t k) const {
     return IsWord(k) && tokens_[k].is_number && IsWord(k + 1) &&
@@ -1379,11 +1429,29 @@ class Chunker {
           continue;
         }
       }
-      // "Department of Physics", "Hall of Fame".
-      if (Lower(end) == "of" && end > start && IsWord(end + 1) && tokens_[end + 1].capitalized &&
-          (tokens_[end - 1].capitalized || tokens_[start].capitalized)) {
-        ++end;
-        continue;
+      // "Department of Physics", "Hall of Fame", "the office of Dona
+      // Fátima", "a tin of cookies", "a scale model of the pavilion"; not
+      // "the desk of the reception" (a desk in a place).
+      if (Lower(end) == "of" && end > start && IsWord(end + 1)) {
+        size_t after = end + 1;
+        if (Lower(after) == "the" || Lower(after) == "a" || Lower(after) == "an") ++after;
+        const bool capital = tokens_[end + 1].capitalized &&
+                             (tokens_[end - 1].capitalized || tokens_[start].capitalized);
+        const ClassSet before = MatchAt(end - 1).classes;
+        const ClassSet next = MatchAt(after).classes;
+        // "the door of room X", "the end of the corridor": no name.
+        const bool door_of = before.Has(WC::kDoor) || before.Has(WC::kSideNoun) ||
+                             OnlyNotName(before);
+        const bool furniture_in_place = (before.Has(WC::kFurniture) || door_of) &&
+                                        next.Has(WC::kPlaceHead);
+        const bool frame = !OpenWord(after) && !next.Has(WC::kPlaceHead) &&
+                           !next.Has(WC::kFurniture) && !tokens_[after].capitalized;
+        if (capital || (!furniture_in_place && !frame && !door_of && IsWord(after) &&
+                        !ClassesAt(end - 1).Has(WC::kCorridor) &&
+                        !ClassesAt(end - 1).Has(WC::kBuilding) && !next.Has(WC::kCorridor))) {
+          end = after;
+          continue;
+        }
       }
       // "R & D lab"
       if (Lower(end) == "&" && end > start && tokens_[end - 1].capitalized && IsWord(end + 1) &&
@@ -1564,6 +1632,7 @@ class Chunker {
   std::vector<Lexicon::Match> matches_;
   std::vector<ClassSet> single_;
   std::vector<bool> markers_;
+  std::vector<int> letter_markers_;  // "(b)": 2
   std::vector<bool> caps_line_;
   std::vector<Chunk> chunks_;
 };

@@ -494,7 +494,7 @@ const Case kCases[] = {
     {"Turn left and go to the kitchen.",
      "missions { goals { action: ACTION_GO target: \"kitchen\" } } sentences: 1"},
     {"On your left: the study hall (projector on the trolley) and the den.",
-     "description { places { name: \"study hall\" kind: \"hall\" direction: DIRECTION_LEFT order: 1 } places { name: \"den\" kind: \"den\" direction: DIRECTION_LEFT order: 2 } } objects { object: \"projector\" type: \"projector\" count: 1 relation: RELATION_ON target: \"trolley\" } sentences: 1"},
+     "description { places { name: \"study hall\" kind: \"hall\" direction: DIRECTION_LEFT order: 1 } places { name: \"den\" kind: \"den\" direction: DIRECTION_LEFT order: 2 } } objects { object: \"trolley\" type: \"trolley\" count: 1 relation: RELATION_AT target: \"study hall\" target_is_place: true } objects { object: \"projector\" type: \"projector\" count: 1 relation: RELATION_ON target: \"trolley\" } sentences: 1"},
     {"Left side: 1st darkroom, 2nd room 4, 3rd pantry.",
      "description { places { name: \"darkroom\" kind: \"darkroom\" direction: DIRECTION_LEFT order: 1 } places { name: \"room 4\" kind: \"room\" direction: DIRECTION_LEFT order: 2 } places { name: \"pantry\" kind: \"pantry\" direction: DIRECTION_LEFT order: 3 } } sentences: 1"},
     {"On the right is the shop. Then room 8, second on the left, 3 by 4 meters.",

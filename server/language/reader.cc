@@ -315,6 +315,8 @@ class Reader {
     }
     if (c.quoted) return Plausible::kStrong;
     if (all_not_name && !c.code && !c.number) return Plausible::kJunk;
+    // "1", "12": a count or a list's number, not a room's ("204" is one).
+    if (c.number && c.text.size() <= 2) return Plausible::kJunk;
     if ((c.place_head && !c.generic) || c.code || c.number || c.capitalized ||
         absl::StrContains(c.text, "'s ") || absl::StrContains(c.text, "s' ")) {
       return Plausible::kStrong;
@@ -1255,6 +1257,16 @@ class Reader {
         }
       }
     }
+    // "the study, ..., where an hourglass sat on the mantelpiece": the
+    // place said before the objects.
+    if (place.empty()) {
+      for (size_t n = 0; n < nps.size(); ++n) {
+        if (!nps[n].place || nps[n].pronoun) continue;
+        bool before_objects = true;
+        for (size_t m = 0; m < n; ++m) before_objects &= nps[m].place;
+        if (before_objects) place = nps[n].text;
+      }
+    }
     // An object whose target is a place may stand in an unnamed place told
     // in the sentence before.
     std::vector<ObjectStatement> facts;
@@ -1686,10 +1698,20 @@ class Reader {
           // ("it's not my fault", "as you walk away").
           const Plausible plausible = Plausibility(k);
           if (!Licensed(c, *used, i, plausible)) break;
+          // "the Marigold Lounge - a generous space", "the study is a fine
+          // square room": a description of the place before, no name.
+          if (k.indefinite && prev != nullptr && !items.empty() &&
+              (Is(*prev, K::kCopula) || IsPunct(*prev, Punct::kDash) ||
+               IsPunct(*prev, Punct::kComma) || IsPunct(*prev, Punct::kOpen))) {
+            break;
+          }
           // In a list line with a marker ("L-01 Plant Room 2B - HVAC,
-          // restricted access"), what follows the room is a remark.
+          // restricted access"), what follows the room after a dash or a
+          // comma is a remark.
           if (marker_line && !items.empty() && pending_position == nullptr && !sequence_next &&
-              !(segment_side.count(segment) && items.back().segment != segment)) {
+              prev != nullptr &&
+              (IsPunct(*prev, Punct::kDash) || IsPunct(*prev, Punct::kComma) ||
+               IsPunct(*prev, Punct::kColon))) {
             break;
           }
           Item item;

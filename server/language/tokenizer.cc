@@ -271,6 +271,14 @@ class Tokenizer {
         i = k;
         continue;
       }
+      // "[ ]" and "[x]": a checklist's boxes are bullets.
+      if (c == '[' && (At(i + 1) == ' ' || At(i + 1) == 'x' || At(i + 1) == 'X' ||
+                       At(i + 1) == 0x2713 || At(i + 1) == 0x2714) &&
+          At(i + 2) == ']') {
+        PushPunct(Punct::kBullet, begin, points_[i + 2].end);
+        i += 3;
+        continue;
+      }
       if (IsBulletSymbol(c) || ((c == '-' || c == '*' || c == '+') && at_line_start_ &&
                                 IsSpace(At(i + 1)))) {
         PushPunct(Punct::kBullet, begin, end);
