@@ -486,9 +486,23 @@ class Chunker {
     if (Lower(k) == "the" && Lower(k + 1) == "robot") ++k;
     if (!IsWord(k) || !kSubjects.count(Lower(k))) return 0;
     ++k;
+    // "The robot (hereinafter "the Unit") is ...": an aside before the verb.
+    if (IsPunct(k, Punct::kOpen)) {
+      size_t close = k + 1;
+      while (close < tokens_.size() && close < k + 12 && !IsPunct(close, Punct::kClose)) ++close;
+      if (IsPunct(close, Punct::kClose)) k = close + 1;
+    }
+    // "Robot unit positioned in ...": a robot's name or kind before the verb.
+    if (IsWord(k) && (Lower(k) == "unit" || Lower(k) == "r1" || Lower(k) == "bot")) ++k;
     static const std::set<std::string> kBe = {"are", "is", "am", "'re", "'s", "were", "r"};
-    if (!IsWord(k) || !kBe.count(Lower(k))) return 0;
-    ++k;
+    // "you are", or a note without the verb: "Robot unit positioned in".
+    if (IsWord(k) && kBe.count(Lower(k))) {
+      ++k;
+    } else if (!(IsWord(k) && (Lower(k) == "positioned" || Lower(k) == "parked" ||
+                               Lower(k) == "located" || Lower(k) == "standing" ||
+                               Lower(k) == "placed" || Lower(k) == "stationed"))) {
+      return 0;
+    }
     static const std::set<std::string> kStanding = {
         "located", "standing", "stood", "sitting", "positioned", "parked", "placed", "currently",
         "now", "presently", "right", "just", "still", "already", "situated", "waiting", "at",

@@ -798,6 +798,12 @@ class Normaliser {
     else if (std::count(head.begin(), head.end(), ',') >= 2) sep = ',';
     if (sep == 0) return 0;
     const std::vector<std::string> header = cells(head, sep);
+    // A header is a few short labels, not a sentence with commas.
+    for (const std::string& h : header) {
+      if (std::count(h.begin(), h.end(), ' ') > 2 || h.find_first_of(".;:!?()") != std::string::npos) {
+        return 0;
+      }
+    }
     std::vector<Role> roles;
     bool name_column = false, side_column = false;
     for (const std::string& h : header) {

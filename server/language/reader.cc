@@ -440,6 +440,12 @@ class Reader {
       start = 1;
       if (OnlyAgreement(c, 1)) return;
     }
+    // "I think you're at the end of the corridor?": a statement said
+    // unsure, not a question (no question word opens it).
+    if (s.question && !s.merged_question && start < c.size() && !Is(c[start], K::kQuestion) &&
+        !StartsLikeQuestion(s)) {
+      s.question = false;
+    }
     if (s.question || (start < c.size() && Is(c[start], K::kQuestion) && !s.merged_question)) {
       if (ReadQuestion(s, start)) return;
       if (s.question) {
@@ -478,6 +484,19 @@ class Reader {
       NotUnderstood(s, UnclearReason(c));
     }
     object_without_place_ = {};
+  }
+
+  // "Is there a lab?", "Do you know where the pen is?", "Can you find it?"
+  bool StartsLikeQuestion(const Sentence& s) const {
+    const std::string all = ToLower(text_.substr(s.begin, s.end - s.begin));
+    static const std::vector<std::string> kStarts = {
+        "is ", "are ", "do ", "does ", "did ", "can ", "could ", "would ", "will ", "shall ",
+        "should ", "have ", "has ", "may ", "where", "what", "which", "how", "who", "why",
+        "when", "tell me", "any ", "anything"};
+    for (const std::string& w : kStarts) {
+      if (absl::StartsWith(all, w)) return true;
+    }
+    return false;
   }
 
   int Produced() const {
