@@ -393,10 +393,15 @@ class Chunker {
     // Adverbs the lexicon does not list ("affectionately", "officially"):
     // a word in "-ly" that no name word follows.
     if (match.classes.Empty() && t.lower.size() >= 6 && absl::EndsWith(t.lower, "ly") &&
-        !CapitalisedInside(i) && !t.is_number && !StartsName(i + 1) &&
-        !(IsWord(i + 1) && MatchAt(i + 1).classes.Has(WC::kPlaceHead))) {
+        !CapitalisedInside(i) && !t.is_number &&
+        !(IsWord(i + 1) && (MatchAt(i + 1).classes.Has(WC::kPlaceHead) ||
+                            MatchAt(i + 1).classes.Has(WC::kFurniture) ||
+                            CapitalisedInside(i + 1)))) {
       return 1;
     }
+    // "known below stairs as", "referred to by staff as": another name,
+    // with a few words between.
+    if (size_t n = TryAliasAs(i)) return n;
     if (size_t n = TryInterjection(i, match)) return n;
     if (size_t n = TryHere(i)) return n;
     if (Lower(i) == "right" && match.length == 1 && IntensifyingRight(i) &&
@@ -548,6 +553,22 @@ class Chunker {
     }
     chunks_.push_back(Make(ChunkKind::kHere, i, k));
     return k - i;
+  }
+
+  size_t TryAliasAs(size_t i) {
+    static const std::set<std::string> kVerbs = {
+        "known", "referred", "remembered", "listed", "signposted", "labelled", "labeled",
+        "marked", "designated", "called", "named", "described"};
+    if (!IsWord(i) || !kVerbs.count(Lower(i))) return 0;
+    for (size_t k = i + 1; k < i + 6 && IsWord(k); ++k) {
+      if (Lower(k) == "as" && k > i + 1 && StartsName(k + 1)) {
+        chunks_.push_back(Make(ChunkKind::kAlias, i, k + 1));
+        return k + 1 - i;
+      }
+      const ClassSet c = ClassesAt(k);
+      if (c.Has(WC::kSide) || c.Has(WC::kCopula) || c.Has(WC::kExist)) return 0;
+    }
+    return 0;
   }
 
   // "right" that only strengthens what follows: "right at the end".

@@ -185,6 +185,12 @@ class Reader {
       Sentence& q = (*sentences)[i];
       Sentence& a = (*sentences)[i + 1];
       if (!q.question || a.question) continue;
+      // "Does the pantry go by another name? Yes, most people say the
+      // kitchenette.": the answer after the "yes".
+      if (!a.chunks.empty() && Is(a.chunks[0], K::kYes) && a.chunks.size() > 2) {
+        a.chunks.erase(a.chunks.begin());
+        if (!a.chunks.empty() && IsPunct(a.chunks[0], Punct::kComma)) a.chunks.erase(a.chunks.begin());
+      }
       if (!a.chunks.empty() && (Is(a.chunks[0], K::kYes) || Is(a.chunks[0], K::kNo))) continue;
       // The answer is a fragment or restates: it has no question word and
       // the question asks about the floor, not the robot's map.
@@ -430,10 +436,13 @@ class Reader {
     std::vector<bool> used(c.size(), false);
     const int produced_before = Produced();
 
+    if (s.merged_question) return;  // read with its answer, the next sentence
     // Confirmations and corrections: "yes", "no, that is wrong", "no, the
-    // lab is the second on the left".
+    // lab is the second on the left". Only a message's first sentence
+    // answers the server; "Anything else? No." inside a description
+    // answers the writer's own question.
     size_t start = 0;
-    if (!c.empty() && (Is(c[0], K::kYes) || Is(c[0], K::kNo))) {
+    if (!c.empty() && (Is(c[0], K::kYes) || Is(c[0], K::kNo)) && reading_.sentences == 1) {
       reading_.confirmations.push_back(Is(c[0], K::kYes));
       reading_.confirmation_spans.push_back({c[0].begin, c[0].end});
       used[0] = true;
@@ -1094,6 +1103,8 @@ class Reader {
       if (Is(k, K::kName) || (Is(k, K::kPronoun) && (k.lower == "it" || k.lower == "them" ||
                                                      k.lower == "this" || k.lower == "that"))) {
         if (Is(k, K::kName) && k.generic && k.lower != "one") continue;
+        // "In what order?": words that name nothing are no objects.
+        if (Is(k, K::kName) && Plausibility(k) == Plausible::kJunk) continue;
         Np np;
         np.at = i;
         np.pronoun = Is(k, K::kPronoun);
@@ -1906,14 +1917,29 @@ class Reader {
           if (alias_of < 0 && pronoun_item < 0 && !items.empty()) alias_of = last_item(false);
           break;
         }
-        case K::kCalled:
+        case K::kCalled: {
           called = true;
-          if (absl::StrContains(k.lower, "call ") || absl::EndsWith(k.lower, " call") ||
-              absl::StrContains(k.lower, "calls") || absl::StrContains(k.lower, "refer")) {
+          const bool call = absl::StrContains(k.lower, "call ") || absl::EndsWith(k.lower, " call") ||
+                            absl::StrContains(k.lower, "calls") ||
+                            absl::StrContains(k.lower, "refer");
+          // "K-114, which the staff call the ink closet", "9.03, but we all
+          // call it the Armory": another name of the place before.
+          const Chunk* before = previous_significant(i);
+          const bool relative = before != nullptr &&
+                                (Is(*before, K::kPronoun) || Is(*before, K::kConj) ||
+                                 IsPunct(*before, Punct::kComma)) &&
+                                !items.empty();
+          const bool it_follows = i + 1 < c.size() && Is(c[i + 1], K::kPronoun) &&
+                                  (c[i + 1].lower == "it" || c[i + 1].lower == "them");
+          if (call && (relative || it_follows) && !items.empty()) {
+            alias_pending = true;
+            alias_of = static_cast<int>(items.size()) - 1;
+          } else if (call) {
             call_pending = true;
             call_subject = -1;
           }
           break;
+        }
         case K::kPronoun: {
           // "Between them is the gym": the two places told last.
           if ((k.lower == "them" || k.lower == "these" || k.lower == "those" ||
