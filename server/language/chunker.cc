@@ -199,6 +199,7 @@ class Chunker {
       matches_[k] = lexicon_.Longest(words_, k, run_end);
       single_[k] = lexicon_.ClassesOf(tokens_[k].lower);
     }
+    MatchOverFillers();
     MarkItemMarkers();
     // Lines written in capitals, once per line.
     caps_line_.assign(tokens_.size(), false);
@@ -238,6 +239,46 @@ class Chunker {
     static const std::string kEmpty;
     return k < tokens_.size() ? tokens_[k].lower : kEmpty;
   }
+  // A filler inside a phrase ("most people just say", "which the staff
+  // affectionately call", "we all call it"): the phrase is matched with
+  // the fillers left out, when that makes it longer.
+  bool SoftFiller(size_t k) const {
+    if (tokens_[k].punct != Punct::kNone || tokens_[k].is_number) return false;
+    const std::string& w = tokens_[k].lower;
+    if (w == "all" || w == "also" || w == "just" || w == "even" || w == "still" ||
+        w == "usually" || w == "sometimes" || w == "often" || w == "always" || w == "mostly" ||
+        w == "really" || w == "actually" || w == "now" || w == "simply" || w == "normally") {
+      return true;
+    }
+    return single_[k].Empty() && w.size() >= 6 && absl::EndsWith(w, "ly") && !tokens_[k].capitalized;
+  }
+  void MatchOverFillers() {
+    for (size_t k = 0; k < tokens_.size(); ++k) {
+      if (tokens_[k].punct != Punct::kNone || SoftFiller(k)) continue;
+      std::vector<absl::string_view> words;
+      std::vector<size_t> at;
+      int skipped = 0;
+      for (size_t a = k; a < tokens_.size() && a < k + 10 && tokens_[a].punct == Punct::kNone; ++a) {
+        if (a > k && SoftFiller(a)) {
+          if (++skipped > 2) break;
+          continue;
+        }
+        words.push_back(words_[a]);
+        at.push_back(a);
+      }
+      if (skipped == 0 || words.size() < 2) continue;
+      Lexicon::Match m = lexicon_.Longest(words, 0);
+      if (m.length < 2) continue;
+      const size_t span = at[m.length - 1] + 1 - k;
+      if (span <= static_cast<size_t>(matches_[k].length) ||
+          span == static_cast<size_t>(m.length)) {
+        continue;
+      }
+      m.length = static_cast<int>(span);
+      matches_[k] = m;
+    }
+  }
+
   const Lexicon::Match& MatchAt(size_t k) const {
     static const Lexicon::Match kNone;
     return IsWord(k) ? matches_[k] : kNone;
@@ -679,8 +720,14 @@ class Chunker {
       chunks_.push_back(std::move(s));
       return end - i;
     }
-    // "the left luggage room" names a room.
-    if (preps == 0 && determiner && Lower(k - 1) == "the" && OpenWord(k + 1) &&
+    // "the left luggage room", "4. left workshop", "Left Annex" name a
+    // room.
+    const bool item_start = !chunks_.empty() && chunks_.back().kind == ChunkKind::kPosition &&
+                            chunks_.back().item_marker;
+    if (preps == 0 && ((determiner && Lower(k - 1) == "the") || item_start ||
+                       (tokens_[k].capitalized && !caps_line_[k] && IsWord(k + 1) &&
+                        tokens_[k + 1].capitalized && !tokens_[k + 1].line_start)) &&
+        (OpenWord(k + 1) || (IsWord(k + 1) && MatchAt(k + 1).classes.Has(WC::kPlaceHead))) &&
         !ClassesAt(k + 1).Has(WC::kSideNoun)) {
       return 0;
     }
@@ -836,10 +883,22 @@ class Chunker {
     }
     // A word such as "first" inside a name: "the first aid room", "Last
     // Chance Saloon".
-    if (m.length == 1 && (OpenWord(end) || (IsWord(end) && tokens_[end].capitalized &&
-                                           tokens_[k].capitalized && !tokens_[k].line_start))) {
-      return 0;
+    // ... but not "the first R&D 1" (a position before a name in capitals)
+    // nor "would first pass the mailroom" (before a verb and its object).
+    bool inside_name = m.length == 1 &&
+                       (OpenWord(end) || (IsWord(end) && tokens_[end].capitalized &&
+                                          tokens_[k].capitalized && !tokens_[k].line_start));
+    if (inside_name && OpenWord(end) && tokens_[end].capitalized && !tokens_[k].capitalized) {
+      inside_name = false;
     }
+    if (inside_name) {
+      size_t a = end;
+      while (OpenWord(a)) ++a;
+      if (IsWord(a) && (ClassesAt(a).Has(WC::kDet) || ClassesAt(a).Has(WC::kPossessive))) {
+        inside_name = false;
+      }
+    }
+    if (inside_name) return 0;
     if (m.length == 1 && IsWord(end) && !ClassesAt(end).Has(WC::kDoor) &&
         (ClassesAt(end).Has(WC::kPlaceHead) || ClassesAt(end).Has(WC::kFurniture)) &&
         (OpenWord(end + 1) || ClassesAt(end + 1).Has(WC::kPlaceHead))) {
@@ -1364,6 +1423,12 @@ class Chunker {
       *is_code = true;
       return true;
     }
+    // "the staff affectionately call ...": an adverb ends a name.
+    if (c.Empty() && t.lower.size() >= 6 && absl::EndsWith(t.lower, "ly") && !CapitalisedInside(k) &&
+        !(IsWord(k + 1) && (MatchAt(k + 1).classes.Has(WC::kPlaceHead) ||
+                            CapitalisedInside(k + 1)))) {
+      return false;
+    }
     if (c.Empty() || OnlyNotName(c)) return true;
     if (CapitalisedInside(k) && !IsStructural(c) && !c.Has(WC::kDoor)) return true;
     // "'s" of a possessive: "John's office".
@@ -1374,8 +1439,16 @@ class Chunker {
     }
     if (c.Has(WC::kDoor) && !IsStructural(c)) return true;  // "room", "space"
     if (c.Has(WC::kSideNoun) && !IsStructural(c)) return true;   // "a silver hand bell"
-    // "the left luggage room": a side word opening a name.
-    if (first && c.Has(WC::kSide) && OpenWord(k + 1)) return true;
+    // "the left luggage room": a side word opening a name; "Conference
+    // Room Left": one closing a name of capitals.
+    if (first && c.Has(WC::kSide) &&
+        (OpenWord(k + 1) || (IsWord(k + 1) && MatchAt(k + 1).classes.Has(WC::kPlaceHead)))) {
+      return true;
+    }
+    if (!first && c.Has(WC::kSide) && CapitalisedInside(k) && tokens_[k - 1].capitalized &&
+        !IsWord(k + 1)) {
+      return true;
+    }
     // Adjectives of size, and words of soft classes, can start or be in a
     // name: "the big kitchen", "the Walking Lab".
     if (c.Has(WC::kSizeWord) || c.Has(WC::kApprox) || c.Has(WC::kLook) ||
@@ -1440,7 +1513,8 @@ class Chunker {
       if (NameWordAt(end, start, &code)) {
         const ClassSet c = MatchAt(end).classes;
         any_code |= code;
-        const bool door = c.Has(WC::kDoor) && !c.Has(WC::kPlaceHead);
+        const bool door = c.Has(WC::kDoor) && !c.Has(WC::kPlaceHead) &&
+                          !(end > start && (tokens_[end].is_number || code));
         door_only &= door || (c.Has(WC::kDoor) && c.Has(WC::kPlaceHead) &&
                               (Lower(end) == "room" || Lower(end) == "rooms" ||
                                Lower(end) == "space" || Lower(end) == "place" ||

@@ -1914,6 +1914,13 @@ class Reader {
           }
           alias_pending = true;
           alias_of = pronoun_item >= 0 && last_item(true) < 0 ? -1 : last_item(false);
+          // "the Dragon Cave but the grownups call it the library": who
+          // calls it so is no place; the name goes to the place before.
+          if (absl::StartsWith(k.lower, "call") && items.size() >= 2 && i > 0 &&
+              Is(c[i - 1], K::kName) && c[i - 1].text == items.back().name) {
+            items.pop_back();
+            alias_of = static_cast<int>(items.size()) - 1;
+          }
           if (alias_of < 0 && pronoun_item < 0 && !items.empty()) alias_of = last_item(false);
           break;
         }
