@@ -77,6 +77,7 @@ struct Item {
   bool after_exist = false;  // "you have X on your right"
   bool related = false;      // said after, before, opposite... another place
   bool related_before = false;  // ... before another: its mention order holds
+  int numbered = 0;  // "803 is Dr. Halvorsen's office": the number on its door
   bool attribute_only = false;  // its clause gives an alias or a size, not a place
 };
 
@@ -320,7 +321,8 @@ class Reader {
       }
     }
     if (c.quoted) return Plausible::kStrong;
-    if (all_not_name && !c.code && !c.number) return Plausible::kJunk;
+    // Capitals inside a sentence make a proper name ("Sunny Side").
+    if (all_not_name && !c.code && !c.number && !c.capitalized) return Plausible::kJunk;
     // "1", "12": a count or a list's number, not a room's ("204" is one).
     if (c.number && c.text.size() <= 2) return Plausible::kJunk;
     if ((c.place_head && !c.generic) || c.code || c.number || c.capitalized ||
@@ -1547,6 +1549,33 @@ class Reader {
     bool alias_pending = false;
     // A line that starts with a list marker or a key ("L-01", "3)", "- "):
     // one room per line.
+    // "803 is Dr. Halvorsen's office", "809, the last door on the left, is
+    // the Atrium Annex": a door's number, then the room's name.
+    int door_number = 0;
+    size_t number_at = c.size();
+    size_t first_name = 0;
+    while (first_name < c.size() &&
+           (Is(c[first_name], K::kSide) || Is(c[first_name], K::kPunct) ||
+            (Is(c[first_name], K::kPosition) && c[first_name].item_marker))) {
+      ++first_name;
+    }
+    if (first_name + 2 < c.size() && Is(c[first_name], K::kName) && c[first_name].number &&
+        !(*used)[first_name]) {
+      int value = 0;
+      if (absl::SimpleAtoi(c[first_name].text, &value) && value > 0) {
+        for (size_t n = first_name + 1; n < c.size(); ++n) {
+          if (Is(c[n], K::kName) && !c[n].generic) {
+            door_number = value;
+            number_at = first_name;
+            break;
+          }
+          if (!(Is(c[n], K::kCopula) || Is(c[n], K::kPunct) || Is(c[n], K::kPosition) ||
+                Is(c[n], K::kSide) || Is(c[n], K::kOther))) {
+            break;
+          }
+        }
+      }
+    }
     // (A key such as "L-01" or "R2" is a side and a position of one word.)
     const bool marker_line = s.bulleted ||
                              (!c.empty() && Is(c[0], K::kPosition) && c[0].item_marker) ||
@@ -1724,6 +1753,7 @@ class Reader {
             ++facts_;
             break;
           }
+          if (i == number_at) break;  // the door's number, not a name
           // A word that names nothing, or a name where no place is said
           // ("it's not my fault", "as you walk away").
           const Plausible plausible = Plausibility(k);
@@ -1769,6 +1799,11 @@ class Reader {
           }
           item.sequence = sequence_next;
           item.after_exist = exist;
+          if (door_number > 0 && items.empty()) {
+            item.numbered = door_number;
+            // "805 is just 805": the number is its name.
+            (void)0;
+          }
           sequence_next = false;
           pending_placeholder = false;
           placeholder_side = Side::kNone;
@@ -2156,7 +2191,7 @@ class Reader {
       const Item& item = items[n];
       const bool related = relation_subjects.count(static_cast<int>(n)) > 0;
       if (placing || related || item.has_size || !item.aliases.empty() ||
-          item.position_stated || item.side != Side::kNone) {
+          item.position_stated || item.side != Side::kNone || item.numbered > 0) {
         kept.push_back(item);
       }
     }
@@ -2400,6 +2435,14 @@ class Reader {
         side = odd ? d_.odd_side : d_.even_side;
         position = (position + 1) / 2;
       }
+      if (item.numbered > 0) {
+        // A room numbered on its door: its order comes from the numbers
+        // (Resolve), its side from odd and even when they were said.
+        if (d_.odd_side != Side::kNone) {
+          side = item.numbered % 2 == 1 ? d_.odd_side : d_.even_side;
+        }
+        door_numbers_[index] = item.numbered;
+      }
       if (side == Side::kNone) continue;
       if (p.side != Side::kNone && p.side != side) {
         // Said again on another side: the later, stated one wins when the
@@ -2421,7 +2464,8 @@ class Reader {
         p.order_source = OrderSource::kStated;
         if (order > 0) d_.last_near[s] = order;
         if (order < 0) d_.last_far[s] = order;
-      } else if (p.order == 0 && !p.middle && (!item.related || item.related_before)) {
+      } else if (p.order == 0 && !p.middle && item.numbered == 0 &&
+                 (!item.related || item.related_before)) {
         // Its place in the list told.
         if (d_.from_far) {
           p.order = d_.last_far[s] - 1;
@@ -2447,7 +2491,30 @@ class Reader {
   // ---------------------------------------------------------------------
   // After the whole text.
 
+  // Rooms numbered on their doors, in the order of their numbers along
+  // each side (numbers go up away from the robot).
+  void OrderDoorNumbers() {
+    for (Side side : {Side::kLeft, Side::kRight}) {
+      std::vector<std::pair<int, int>> numbered;  // number, place
+      for (const auto& [index, number] : door_numbers_) {
+        if (reading_.places[index].side == side) numbered.emplace_back(number, index);
+      }
+      if (numbered.size() < 2) continue;
+      std::sort(numbered.begin(), numbered.end());
+      for (size_t n = 0; n < numbered.size(); ++n) {
+        PlaceFact& p = reading_.places[numbered[n].second];
+        if (p.order_source == OrderSource::kStated && p.order > 0) continue;
+        if (p.order_source == OrderSource::kStated && p.order == -1 && n + 1 == numbered.size()) {
+          continue;  // "809, the last door", the highest number: both agree
+        }
+        p.order = static_cast<int>(n) + 1;
+        p.order_source = OrderSource::kSequence;
+      }
+    }
+  }
+
   void Resolve() {
+    OrderDoorNumbers();
     ResolveRelations();
     // Places in the order the text first names them.
     std::vector<std::pair<PlaceFact, bool>> ordered;
@@ -2646,6 +2713,7 @@ class Reader {
   mutable absl::flat_hash_map<std::string, std::vector<std::string>> keys_;
   std::vector<std::pair<Naming, bool>> here_;  // the naming, and whether "you are in"
   std::map<int, bool> side_first_;
+  std::map<int, int> door_numbers_;  // place -> its door's number
   Span object_without_place_;
   // Places said after or before others: they order, they are no
   // connections.
