@@ -323,8 +323,16 @@ class Reader {
     if (c.quoted) return Plausible::kStrong;
     // Capitals inside a sentence make a proper name ("Sunny Side").
     if (all_not_name && !c.code && !c.number && !c.capitalized) return Plausible::kJunk;
-    // "1", "12": a count or a list's number, not a room's ("204" is one).
+    // "1", "12": a count or a list's number, not a room's ("204" is one);
+    // "J." under a note is a signature.
     if (c.number && c.text.size() <= 2) return Plausible::kJunk;
+    if (c.text.size() == 1) return Plausible::kJunk;
+    // "a long corridor" is where the robot is, not a room beside it.
+    if (c.corridor && words.size() <= 3 &&
+        (c.head == "corridor" || c.head == "hallway" || c.head == "corridors" ||
+         c.head == "hallways" || c.head == "passage" || c.head == "passageway")) {
+      return Plausible::kJunk;
+    }
     if ((c.place_head && !c.generic) || c.code || c.number || c.capitalized ||
         absl::StrContains(c.text, "'s ") || absl::StrContains(c.text, "s' ")) {
       return Plausible::kStrong;

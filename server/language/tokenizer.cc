@@ -667,6 +667,7 @@ class Tokenizer {
           part.end = end;
           part.rewritten = true;
           part.is_number = false;
+          part.capitalized = false;  // a closed-class word, whatever its case
           part.line_start = token.line_start && k == 0;
           out.push_back(part);
         }
