@@ -724,7 +724,7 @@ class Chunker {
     // room.
     const bool item_start = !chunks_.empty() && chunks_.back().kind == ChunkKind::kPosition &&
                             chunks_.back().item_marker;
-    if (preps == 0 && ((determiner && Lower(k - 1) == "the") || item_start ||
+    if (((determiner && Lower(k - 1) == "the") || (preps == 0 && item_start) ||
                        (tokens_[k].capitalized && !caps_line_[k] && IsWord(k + 1) &&
                         tokens_[k + 1].capitalized && !tokens_[k + 1].line_start)) &&
         (OpenWord(k + 1) || (IsWord(k + 1) && MatchAt(k + 1).classes.Has(WC::kPlaceHead))) &&
@@ -794,7 +794,7 @@ class Chunker {
 
   // A word that can only be part of a name here.
   bool OpenWord(size_t k) const {
-    if (!IsWord(k) || tokens_[k].is_number) return false;
+    if (!IsWord(k) || tokens_[k].is_number || tokens_[k].lower == "i") return false;
     const ClassSet c = MatchAt(k).classes;
     if (c.Empty() || OnlyNotName(c)) return true;
     if (CapitalisedInside(k) && !IsStructural(c) && !c.Has(WC::kDoor)) return true;
@@ -1680,7 +1680,8 @@ class Chunker {
     c.words = static_cast<int>(last - first);
     c.head = Lower(last - 1);
     const ClassSet head = lexicon_.ClassesOf(c.head);
-    c.place_head = head.Has(WC::kPlaceHead) || IsRoomCode(tokens_[last - 1].text);
+    c.place_head = head.Has(WC::kPlaceHead) || IsRoomCode(tokens_[last - 1].text) ||
+                   !KindOfName(written).empty();
     c.furniture = head.Has(WC::kFurniture) && !head.Has(WC::kPlaceHead);
     c.corridor = head.Has(WC::kCorridor);
     c.code = IsRoomCode(tokens_[last - 1].text);

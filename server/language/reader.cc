@@ -272,6 +272,8 @@ class Reader {
                                       (i + 2 < s.chunks.size() && Is(s.chunks[i + 1], K::kCopula) &&
                                        Is(s.chunks[i + 2], K::kRelation)));
         if (c.furniture || (parens && !c.place_head) || (before_relation && !c.place_head)) continue;
+        // "a soldering station on the workbench": a thing, not a place.
+        if (c.indefinite && (before_relation || !placing)) continue;
         if ((placing && !after_relation) || c.code ||
             (c.place_head && !c.furniture && !after_relation)) {
           place_names_.push_back(c.text);
@@ -1120,6 +1122,10 @@ class Reader {
         np.pronoun = Is(k, K::kPronoun);
         np.text = np.pronoun ? "" : k.text;
         np.place = !np.pronoun && IsPlaceName(k);
+        // "there is a soldering station on the workbench", "a scale model
+        // of the pavilion": a thing said with "a" is an object, whatever its
+        // last word, unless the text names it as a place.
+        if (np.place && k.indefinite && !KnownPlaceName(k.text)) np.place = false;
         // "two chairs": the count before.
         if (i > 0 && (Is(c[i - 1], K::kCount) || Is(c[i - 1], K::kOther)) &&
             c[i - 1].count > 1) {
@@ -1236,6 +1242,15 @@ class Reader {
     for (size_t n = 0; n < chain.size(); ++n) {
       if (chain[n].from >= 0) links_from[chain[n].from].push_back(static_cast<int>(n));
       if (chain[n].to >= 0) link_to[chain[n].to] = static_cast<int>(n);
+    }
+    // "in the bottom cupboard in the Greenhouse": a place word that is
+    // itself in a place is a piece of furniture there.
+    for (size_t n = 0; n < nps.size(); ++n) {
+      if (!nps[n].place || nps[n].pronoun || KnownPlaceName(nps[n].text)) continue;
+      for (int m : links_from[n]) {
+        const int to = chain[m].to;
+        if (to >= 0 && nps[to].place && KnownPlaceName(nps[to].text)) nps[n].place = false;
+      }
     }
     // The objects and places before each noun phrase (the last two, so that
     // one can be skipped).
