@@ -444,6 +444,11 @@ class Reader {
 
   void ReadSentence(Sentence& s) {
     ++reading_.sentences;
+    // The place the previous sentence on this line told ("22:50 Right side,
+    // 1st door: the wellness room. Found a set of car keys on the
+    // beanbag."): what this sentence puts somewhere with no place is there.
+    line_place_ = s.own_line ? -1 : committed_place_;
+    committed_place_ = -1;
     Chunks& c = s.chunks;
     std::vector<bool> used(c.size(), false);
     const int produced_before = Produced();
@@ -1322,6 +1327,7 @@ class Reader {
         if (before_objects) place = nps[n].text;
       }
     }
+    if (place.empty() && line_place_ >= 0) place = reading_.places[line_place_].name;
     // An object whose target is a place may stand in an unnamed place told
     // in the sentence before.
     std::vector<ObjectStatement> facts;
@@ -2404,6 +2410,7 @@ class Reader {
     Side last_side = d_.side;
     for (const Item& item : items) {
       const int index = AddPlace(item.name, item.span);
+      committed_place_ = index;
       ++facts_;
       PlaceFact& p = reading_.places[index];
       for (const std::string& alias : item.aliases) AddAliasToPlace(index, alias);
@@ -2737,6 +2744,8 @@ class Reader {
   std::vector<std::pair<Naming, bool>> here_;  // the naming, and whether "you are in"
   std::map<int, bool> side_first_;
   std::map<int, int> door_numbers_;  // place -> its door's number
+  int committed_place_ = -1;  // the last place the current sentence told
+  int line_place_ = -1;       // ... the previous sentence on the same line
   Span object_without_place_;
   // Places said after or before others: they order, they are no
   // connections.

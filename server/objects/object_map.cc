@@ -231,6 +231,20 @@ Location LocationOf(const map::MapSnapshot& snapshot, const v1::ObjectInstance& 
   return location;
 }
 
+namespace {
+
+// True when the words of `tail` (two or more, articles aside) end `name`.
+bool EndsWithWords(absl::string_view name, absl::string_view tail) {
+  std::vector<std::string> a = absl::StrSplit(absl::AsciiStrToLower(StripArticle(name)), ' ',
+                                              absl::SkipEmpty());
+  std::vector<std::string> b = absl::StrSplit(absl::AsciiStrToLower(StripArticle(tail)), ' ',
+                                              absl::SkipEmpty());
+  if (b.size() < 2 || b.size() > a.size()) return false;
+  return std::equal(b.rbegin(), b.rend(), a.rbegin());
+}
+
+}  // namespace
+
 std::vector<Location> Locate(const map::MapSnapshot& snapshot, const Dictionary& dictionary,
                              absl::string_view what) {
   const std::string key = Key(what);
@@ -241,6 +255,10 @@ std::vector<Location> Locate(const map::MapSnapshot& snapshot, const Dictionary&
     if (Key(object.name()) == key || Key(Singular(absl::AsciiStrToLower(object.name()))) ==
                                          Key(Singular(absl::AsciiStrToLower(std::string(what))))) {
       score = 3;
+    } else if (EndsWithWords(object.name(), what) || EndsWithWords(what, object.name())) {
+      // "the bluetooth speaker" for "somebody's bluetooth speaker", "the
+      // old projector" for "the projector".
+      score = 2;
     } else if (!types.empty() && object.type() == types.front()) {
       score = 2;
     } else if (std::find(types.begin(), types.end(), object.type()) != types.end()) {
