@@ -254,6 +254,28 @@ absl::StatusOr<DescriptionMerge> MergeDescription(const MapSnapshot& snapshot,
   absl::StatusOr<merge::MergeSolution> solved = merge::SolveMerge(problem, options);
   if (!solved.ok()) return solved.status();
   const merge::MergeSolution& solution = *solved;
+
+  // Ask rather than guess: a place is named only when its room is better
+  // than any other room it could have, by the margin. Each place in turn is
+  // kept off its room and the matching searched again; as good a matching
+  // without that room means the words do not tell which room it is.
+  std::vector<bool> ambiguous(problem.human.size(), false);
+  if (options.ambiguity_margin() > 0 && problem.has_pose) {
+    config::MergeOptions quick = options;
+    quick.set_max_millis(std::max(1, options.max_millis() / 4));
+    for (size_t i = 0; i < problem.human.size(); ++i) {
+      if (static_cast<int>(i) == robot_human || solution.sets[i].empty()) continue;
+      if (!problem.pinned.empty() && problem.pinned[i] >= 0) continue;
+      merge::MergeProblem other = problem;
+      other.forbidden.assign(problem.human.size(), {});
+      other.forbidden[i] = solution.sets[i];
+      absl::StatusOr<merge::MergeSolution> alternative = merge::SolveMerge(other, quick);
+      if (alternative.ok() && !alternative->sets[i].empty() &&
+          alternative->fitness >= solution.fitness - options.ambiguity_margin()) {
+        ambiguous[i] = true;
+      }
+    }
+  }
   report.set_fitness(solution.fitness);
   report.set_proven_optimal(solution.proven_optimal);
   report.set_seconds(solution.seconds);
@@ -283,6 +305,11 @@ absl::StatusOr<DescriptionMerge> MergeDescription(const MapSnapshot& snapshot,
     match->set_human_place(said.name());
     if (set.empty()) {
       out.unmatched.push_back(said.name());
+      continue;
+    }
+    if (ambiguous[i]) {
+      match->add_disagreements("more than one room fits what was said: not named, asked");
+      out.ambiguous.push_back(said.name());
       continue;
     }
     const double confidence = solution.confidence[i] * confidence_factor;

@@ -23,6 +23,8 @@ struct DescriptionMerge {
   v1::MergeReport report;
   // Human places matched to nothing, and what did not agree.
   std::vector<std::string> unmatched;
+  // Human places that more than one room fits as well: left unnamed, to ask.
+  std::vector<std::string> ambiguous;
 };
 
 struct MergeRequest {

@@ -585,6 +585,7 @@ config::MergeOptions WithDefaults(config::MergeOptions o) {
   if (o.max_nodes() == 0) o.set_max_nodes(2'000'000);
   if (o.max_millis() == 0) o.set_max_millis(200);
   if (!o.has_area_tolerance()) o.set_area_tolerance(0.2);
+  if (!o.has_ambiguity_margin()) o.set_ambiguity_margin(0.004);
   return o;
 }
 
@@ -780,6 +781,10 @@ absl::StatusOr<MergeSolution> SolveMerge(const MergeProblem& problem,
         // A pinned place holds its vertex; nobody else may take a pin.
         if (pin >= 0 && !std::binary_search(set.begin(), set.end(), pin)) continue;
         if (Intersects(set, other_pins[i])) continue;
+        if (static_cast<size_t>(i) < problem.forbidden.size() &&
+            Intersects(set, problem.forbidden[i])) {
+          continue;
+        }
         Candidate c;
         c.vertices = set;
         Describe(model, &c);

@@ -93,6 +93,9 @@ struct MergeProblem {
   // knows by that name), or -1; empty means no pins. The robot's place is
   // pinned by the anchor instead.
   std::vector<int> pinned;
+  // Per human place, Mt vertices it may not hold (sorted); empty means none.
+  // Used to ask whether another matching is as good (an ambiguous place).
+  std::vector<std::vector<int>> forbidden;
   // How many Mt vertices one human place may cover (over-segmentation).
   int max_vertices_per_place = 3;
   int max_vertices_for_anchor = 5;
