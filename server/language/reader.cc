@@ -2771,7 +2771,120 @@ Span BackToMessage(Span span, const std::vector<int>& origin) {
 
 }  // namespace
 
-Reading Read(absl::string_view text, const ReadContext& context) {
+namespace {
+
+std::string Lowered(absl::string_view s) { return ToLower(CollapseSpaces(s)); }
+
+constexpr const char* kOrdinalWords[] = {"first", "second", "third", "fourth", "fifth",
+                                        "sixth", "seventh", "eighth", "ninth", "tenth"};
+
+// "I don't know", "it has no name": the speaker declines the question.
+bool Declines(absl::string_view answer) {
+  const std::string a = Lowered(answer);
+  for (const char* phrase :
+       {"don't know", "do not know", "dont know", "no idea", "not sure", "no name",
+        "doesn't have a name", "does not have a name", "has no name", "nobody knows",
+        "no clue", "dunno", "can't remember", "cannot remember", "don't remember",
+        "not named", "unnamed", "no one knows", "never named"}) {
+    if (absl::StrContains(a, phrase)) return true;
+  }
+  return a == "skip" || a == "pass" || a == "no" || a == "nope";
+}
+
+// The reading has what the question asked for.
+bool Answers(const Reading& r, const Expectation& e) {
+  switch (e.kind) {
+    case Expectation::Kind::kPlaceOfName:
+      for (const PlaceFact& p : r.places) {
+        bool same = SameName(p.name, e.subject);
+        for (const std::string& a : p.aliases) same |= SameName(a, e.subject);
+        if (same && (p.side != Side::kNone || p.order != 0)) return true;
+      }
+      return false;
+    case Expectation::Kind::kNameOfRoom:
+      for (const PlaceFact& p : r.places) {
+        if (p.side == e.side && !p.robot_here && (e.order == 0 || p.order == e.order)) return true;
+      }
+      return false;
+    case Expectation::Kind::kPlaceOfObject:
+      for (const ObjectStatement& o : r.objects) {
+        if (SameName(o.object, e.subject) || SameName(o.target, e.subject)) return true;
+      }
+      return false;
+  }
+  return false;
+}
+
+// A span of the completed answer back on the answer itself.
+void ShiftSpans(Reading* r, int prefix, int length) {
+  auto shift = [&](Span& s) {
+    s.begin = std::clamp(s.begin - prefix, 0, length);
+    s.end = std::clamp(s.end - prefix, 0, length);
+  };
+  for (PlaceFact& p : r->places) shift(p.span);
+  for (Naming& n : r->namings) shift(n.span);
+  for (ObjectStatement& o : r->objects) shift(o.span);
+  for (Unclear& u : r->not_understood) shift(u.span);
+  for (QuestionStatement& q : r->questions) shift(q.span);
+  for (MissionStatement& m : r->missions) shift(m.span);
+  for (Span& s : r->confirmation_spans) shift(s);
+}
+
+Reading ReadData(absl::string_view text, const ReadContext& context);
+
+}  // namespace
+
+std::string CompleteAnswer(absl::string_view answer, const Expectation& e) {
+  std::string a(absl::StripAsciiWhitespace(answer));
+  std::string lower = Lowered(a);
+  if (!e.subject.empty() && absl::StrContains(lower, Lowered(e.subject))) return "";
+  // What only points at the subject: "it's called X", "that's X".
+  static const std::vector<std::string> kPointers = {
+      "it's called ", "it is called ", "it's named ", "it is named ", "that's called ",
+      "that one is called ", "that one's called ", "that one is ", "the name is ",
+      "its name is ", "it's name is ", "we call it ", "they call it ", "people call it ",
+      "everyone calls it ", "that would be ", "that'd be ", "that's ", "that is ", "it's ",
+      "it is ", "its ", "called ", "named ", "it was ", "this is ", "that was "};
+  for (int pass = 0; pass < 2; ++pass) {
+    for (const std::string& p : kPointers) {
+      if (absl::StartsWith(lower, p)) {
+        a = a.substr(p.size());
+        lower = lower.substr(p.size());
+        break;
+      }
+    }
+    // "Oh, ", "Yes, ", "Sure - ".
+    for (const char* lead : {"oh ", "oh, ", "yes, ", "yes ", "yeah, ", "sure, ", "ok, ",
+                             "okay, ", "um, ", "well, ", "hmm, ", "ah, ", "right, "}) {
+      if (absl::StartsWith(lower, lead) && e.kind != Expectation::Kind::kPlaceOfName) {
+        a = a.substr(std::string(lead).size());
+        lower = lower.substr(std::string(lead).size());
+      }
+    }
+  }
+  if (a.empty()) return "";
+  switch (e.kind) {
+    case Expectation::Kind::kPlaceOfName:
+      return absl::StrCat("The ", e.subject, " is ", a);
+    case Expectation::Kind::kNameOfRoom: {
+      std::string room = "The room";
+      if (e.order > 0 && e.order <= 10) room = absl::StrCat("The ", kOrdinalWords[e.order - 1], " room");
+      if (e.order == -1) room = "The last room";
+      const char* side = e.side == Side::kLeft ? " on your left" : e.side == Side::kRight ? " on your right" : "";
+      // A name in quotes is taken whole.
+      std::string name = a;
+      while (!name.empty() && (name.back() == '.' || name.back() == '!')) name.pop_back();
+      return absl::StrCat(room, side, " is \"", name, "\".");
+    }
+    case Expectation::Kind::kPlaceOfObject:
+      return absl::StrCat("The ", e.subject, " is ", a);
+  }
+  return "";
+}
+
+namespace {
+
+Reading ReadData(absl::string_view text, const ReadContext& context) {
   // Data (JSON, key = value, tables) is read as the sentences it stands for.
   const Normalized normalized = NormalizeNotation(text);
   if (!normalized.changed) return Reader(text, context).Run();
@@ -2786,6 +2899,41 @@ Reading Read(absl::string_view text, const ReadContext& context) {
   for (MissionStatement& m : reading.missions) map(m.span);
   for (Span& s : reading.confirmation_spans) map(s);
   for (Unclear& u : reading.not_understood) map(u.span);
+  return reading;
+}
+
+}  // namespace
+
+Reading Read(absl::string_view text, const ReadContext& context) {
+  Reading reading = ReadData(text, context);
+  // An answer to a question the speaker was asked: as said, or completed
+  // with what it is about.
+  for (const Expectation& e : context.expecting) {
+    if (Answers(reading, e)) {
+      reading.answered.push_back(e.id);
+      return reading;
+    }
+  }
+  for (const Expectation& e : context.expecting) {
+    if (Declines(text)) {
+      reading.declined.push_back(e.id);
+      return reading;
+    }
+    const std::string completed = CompleteAnswer(text, e);
+    if (completed.empty()) continue;
+    ReadContext plain = context;
+    plain.expecting.clear();
+    Reading answer = ReadData(completed, plain);
+    if (!Answers(answer, e)) continue;
+    // The completion's words before the answer are not the speaker's.
+    const size_t at = completed.find(std::string(absl::StripAsciiWhitespace(text)).substr(0, 1));
+    (void)at;
+    ShiftSpans(&answer, static_cast<int>(completed.size() - text.size()),
+               static_cast<int>(text.size()));
+    answer.answered.push_back(e.id);
+    answer.sentences = reading.sentences;
+    return answer;
+  }
   return reading;
 }
 

@@ -16,21 +16,33 @@
 
 namespace hyselam::language {
 
+// A question the speaker was asked and may be answering.
+struct Expectation {
+  enum class Kind : uint8_t { kPlaceOfName, kNameOfRoom, kPlaceOfObject };
+  Kind kind = Kind::kPlaceOfName;
+  std::string id;       // the question's id
+  std::string subject;  // kPlaceOfName, kPlaceOfObject: what was asked about
+  Side side = Side::kNone;  // kNameOfRoom: the room asked about; kPlaceOfName:
+  int order = 0;            // the side, when it is known
+};
+
 // What the reader may know before it reads: names the map already has
 // (so "in Narnia" is read as a place), and what the speaker was just asked
-// (so "the third one" answers "which door is the library?").
+// (so "right, the third one" answers "which door is the library?").
 struct ReadContext {
   std::vector<std::string> known_places;
-  // The open question the message may answer, if any.
-  enum class Expecting : uint8_t { kNothing, kPlaceOfName, kNameOfRoom, kPlaceOfObject };
-  Expecting expecting = Expecting::kNothing;
-  std::string subject;         // kPlaceOfName, kPlaceOfObject: what was asked about
-  Side side = Side::kNone;     // kNameOfRoom: the room asked about
-  int order = 0;
+  // Open questions, the one asked first first.
+  std::vector<Expectation> expecting;
 };
 
 // REQUIRES: valid UTF-8.
 Reading Read(absl::string_view text, const ReadContext& context = {});
+
+// The sentence a short answer completes: "right, third one" to "which door
+// is the library?" reads as "The library is right, third one"; "the den" to
+// "what is the third room on your left called?" as "The third room on your
+// left is the den". Empty when the answer says who it is about already.
+std::string CompleteAnswer(absl::string_view answer, const Expectation& expectation);
 
 }  // namespace hyselam::language
 

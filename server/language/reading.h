@@ -146,6 +146,10 @@ struct Reading {
   std::vector<Span> confirmation_spans;
   std::vector<Unclear> not_understood;
   int sentences = 0;
+  // The open questions (ReadContext) the message answers, and those it
+  // declines ("I don't know", "it has no name").
+  std::vector<std::string> answered;
+  std::vector<std::string> declined;
 };
 
 }  // namespace hyselam::language
