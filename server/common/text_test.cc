@@ -32,6 +32,22 @@ TEST(SameNameTest, RoomCodesMatchWithOrWithoutRoom) {
   EXPECT_FALSE(SameName("room A", "A"));
 }
 
+TEST(SameNameTest, SpelledNumbersMatchDigits) {
+  EXPECT_TRUE(SameName("room one point oh seven", "Room 1.07"));
+  EXPECT_TRUE(SameName("lab twenty two", "lab 22"));
+  EXPECT_TRUE(SameName("bedroom two", "Bedroom 2"));
+  EXPECT_FALSE(SameName("bedroom two", "bedroom 3"));
+}
+
+TEST(SameNameTest, OwnersMatchWithOrWithoutTitleAndOf) {
+  EXPECT_TRUE(SameName("Halvorsen's office", "Professor Halvorsen's office"));
+  EXPECT_TRUE(SameName("the office of Dr. Albrecht", "Dr. Albrecht's office"));
+  EXPECT_TRUE(SameName("the office from Dr. Albrecht", "Albrecht's office"));
+  EXPECT_TRUE(SameName("office of the dean", "the dean's office"));
+  EXPECT_FALSE(SameName("Halvorsen's office", "Petrakis's office"));
+  EXPECT_FALSE(SameName("Dr. Smith", "Smith")) << "a person is not a place";
+}
+
 TEST(ValidateTextTest, AcceptsUtf8AndRejectsControlsAndBadBytes) {
   EXPECT_TRUE(ValidateText("caf\xC3\xA9 \xE2\x82\xAC\tok\n", "text").ok());
   EXPECT_EQ(ValidateText(std::string("a\0b", 3), "text").code(),

@@ -1476,11 +1476,12 @@ class Chunker {
       return 2;
     }
     size_t k = i;
-    bool article = false, indefinite = false;
+    bool article = false, indefinite = false, owned = false;
     while (IsWord(k) && (ClassesAt(k).Has(WC::kDet) || ClassesAt(k).Has(WC::kPossessive)) &&
            Lower(k) != "that" && Lower(k) != "this" && k < i + 2) {
       indefinite |= Lower(k) == "a" || Lower(k) == "an" || Lower(k) == "some" ||
                     Lower(k) == "any" || Lower(k) == "another";
+      owned |= ClassesAt(k).Has(WC::kPossessive);
       article = true;
       ++k;
     }
@@ -1585,6 +1586,7 @@ class Chunker {
     c.name_begin = tokens_[start].begin;
     c.has_article = article;
     c.indefinite = indefinite;
+    c.owned = owned;
     c.words = static_cast<int>(end - start);
     std::string written = CollapseSpaces(
         text_.substr(tokens_[start].begin, tokens_[end - 1].end - tokens_[start].begin));

@@ -91,6 +91,7 @@ struct Chunk {
   int name_begin = 0;       // where the name starts, after the article
   bool has_article = false;
   bool indefinite = false;  // "a", "an", "some"
+  bool owned = false;       // after "your", "my", "our", "her"...
   bool quoted = false;
   bool capitalized = false;   // some word after the first is capitalised
   bool place_head = false;    // ends in a place word: "kitchen", "room 3"

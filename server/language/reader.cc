@@ -309,7 +309,8 @@ class Reader {
   // than a word, or two words), weak (one word in lower case), junk (words
   // that name nothing alone: "a confusing name", "the order", "standing").
   enum class Plausible : uint8_t { kJunk, kWeak, kMedium, kStrong };
-  Plausible Plausibility(const Chunk& c) const {
+  // `as_place` false judges a thing's name: "my keys" is a fine object.
+  Plausible Plausibility(const Chunk& c, bool as_place = true) const {
     std::vector<std::string> words = absl::StrSplit(ToLower(c.text), ' ', absl::SkipEmpty());
     if (words.empty() || words.size() > 7) return Plausible::kJunk;
     const Lexicon& lexicon = Lexicon::Get();
@@ -333,6 +334,16 @@ class Reader {
     if (c.corridor && words.size() <= 3 &&
         (c.head == "corridor" || c.head == "hallway" || c.head == "corridors" ||
          c.head == "hallways" || c.head == "passage" || c.head == "passageway")) {
+      return Plausible::kJunk;
+    }
+    // "your eye", "my sister-in-law", "our oldest manuscripts": the
+    // speaker's things, not a room ("my office" has a place word).
+    const bool proper = c.place_head || c.code || c.number || c.capitalized;
+    if (as_place && c.owned && !proper) return Plausible::kJunk;
+    // "lovely classes", "the treasures": things in the plural name no room.
+    const std::string& h = c.head;
+    if (as_place && !proper && h.size() > 3 && h.back() == 's' && !absl::EndsWith(h, "ss") &&
+        !absl::EndsWith(h, "us") && !absl::EndsWith(h, "is") && !absl::EndsWith(h, "'s")) {
       return Plausible::kJunk;
     }
     if ((c.place_head && !c.generic) || c.code || c.number || c.capitalized ||
@@ -379,6 +390,8 @@ class Reader {
       case K::kPunct:
         return p >= Plausible::kWeak;
       case K::kConj:
+        // "cosy with the fire on": what a room has is no room.
+        if (prev->lower == "with") return p == Plausible::kStrong;
         return p >= Plausible::kWeak;
       case K::kCopula: {
         // The copula's subject: "you are standing" names nothing; "it is
@@ -1121,7 +1134,7 @@ class Reader {
                                                      k.lower == "this" || k.lower == "that"))) {
         if (Is(k, K::kName) && k.generic && k.lower != "one") continue;
         // "In what order?": words that name nothing are no objects.
-        if (Is(k, K::kName) && Plausibility(k) == Plausible::kJunk) continue;
+        if (Is(k, K::kName) && Plausibility(k, /*as_place=*/false) == Plausible::kJunk) continue;
         Np np;
         np.at = i;
         np.pronoun = Is(k, K::kPronoun);

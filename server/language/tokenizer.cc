@@ -195,6 +195,24 @@ class Tokenizer {
   }
 
   void PushWord(int begin, int end) {
+    // "five-ish", "20ish": a number, then the hedge.
+    const std::string whole = Lower(text_.substr(begin, end - begin));
+    for (absl::string_view suffix : {"-ish", "ish"}) {
+      if (whole.size() <= suffix.size() || !absl::EndsWith(whole, suffix)) continue;
+      const std::string stem = whole.substr(0, whole.size() - suffix.size());
+      double ignored = 0;
+      if (NumberWords().contains(stem) || absl::SimpleAtod(stem, &ignored)) {
+        const int cut = end - static_cast<int>(suffix.size());
+        PushWord(begin, cut);
+        Token hedge;
+        hedge.text = "ish";
+        hedge.lower = "ish";
+        hedge.begin = cut;
+        hedge.end = end;
+        Push(std::move(hedge));
+        return;
+      }
+    }
     Token token;
     token.text = std::string(text_.substr(begin, end - begin));
     token.lower = Lower(token.text);
@@ -572,6 +590,18 @@ class Tokenizer {
 
   // "half a" -> 0.5, "one and a half" -> 1.5, "twenty five" -> 25, "four
   // point five" -> 4.5.
+  // A word that is one digit after "point": "seven", "oh", "zero", "o".
+  bool IsDigitWord(size_t k) const {
+    if (k >= tokens_.size()) return false;
+    const Token& t = tokens_[k];
+    if (t.lower == "oh" || t.lower == "o") return true;
+    return t.is_number && !t.digits && t.value < 10 && t.value == static_cast<int>(t.value);
+  }
+  double DigitOf(size_t k) const {
+    const Token& t = tokens_[k];
+    return (t.lower == "oh" || t.lower == "o") ? 0 : t.value;
+  }
+
   void JoinNumbers() {
     std::vector<Token> out;
     out.reserve(tokens_.size() + 16);
@@ -594,10 +624,13 @@ class Tokenizer {
         token.end = tokens_[i + 3].end;
         i += 3;
       } else if (token.is_number && !token.digits && lower(i + 1) == "point" &&
-                 i + 2 < tokens_.size() && tokens_[i + 2].is_number && tokens_[i + 2].value < 10) {
-        token.value += tokens_[i + 2].value / 10;
-        token.end = tokens_[i + 2].end;
-        i += 2;
+                 IsDigitWord(i + 2)) {
+        // "one point oh seven" is 1.07: each word after "point" is a digit.
+        double scale = 0.1;
+        size_t k = i + 2;
+        for (; IsDigitWord(k); ++k, scale /= 10) token.value += DigitOf(k) * scale;
+        token.end = tokens_[k - 1].end;
+        i = k - 1;
       } else if (token.is_number && !token.digits && token.value >= 20 && token.value < 100 &&
                  static_cast<int>(token.value) % 10 == 0 && i + 1 < tokens_.size() &&
                  tokens_[i + 1].is_number && !tokens_[i + 1].digits &&
