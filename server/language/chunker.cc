@@ -85,7 +85,11 @@ std::string KindOfName(absl::string_view name) {
   const Lexicon& lexicon = Lexicon::Get();
   // A number or code after a place word: "lab 3" is a lab, "room 1.42" a
   // room.
-  while (words.size() > 1 && (IsRoomCode(words.back()) ||
+  // Or said in words: "bedroom two", "room one point oh seven".
+  static const auto* kSpelled = new std::set<std::string>{
+      "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten", "eleven",
+      "twelve", "oh", "zero", "point", "twenty", "thirty", "forty", "fifty", "hundred"};
+  while (words.size() > 1 && (IsRoomCode(words.back()) || kSpelled->count(words.back()) ||
                               std::all_of(words.back().begin(), words.back().end(),
                                           [](char c) { return std::isdigit(c) || c == '.'; }) ||
                               words.back().size() == 1)) {
@@ -225,10 +229,107 @@ class Chunker {
       const size_t used = Step(i);
       i += std::max<size_t>(used, 1);
     }
+    JoinOrdinalNames();
+    JoinKindWithOwner();
     return std::move(chunks_);
   }
 
  private:
+  // "then the second kitchen", "the second reading room is on the left":
+  // an ordinal before a place word that the rest of the clause does not
+  // make a position ("the second office on the left is Dr. Lee's", "the
+  // second kitchen is the tea hatch") is part of the name.
+  void JoinOrdinalNames() {
+    std::vector<Chunk> out;
+    out.reserve(chunks_.size());
+    for (size_t i = 0; i < chunks_.size(); ++i) {
+      if (i + 1 < chunks_.size() && OrdinalBeforeKind(i)) {
+        const Chunk& ordinal = chunks_[i];
+        Chunk name = chunks_[i + 1];
+        const int first = ordinal.first + (Lower(ordinal.first) == "the" ? 1 : 0);
+        name.first = ordinal.first;
+        name.begin = ordinal.begin;
+        name.name_begin = tokens_[first].begin;
+        name.has_article = name.has_article || first > ordinal.first;
+        name.text = CollapseSpaces(text_.substr(name.name_begin, name.end - name.name_begin));
+        name.lower = absl::StrCat(ordinal.lower, " ", name.lower);
+        name.words += 1;
+        out.push_back(std::move(name));
+        ++i;
+        continue;
+      }
+      out.push_back(std::move(chunks_[i]));
+    }
+    chunks_ = std::move(out);
+  }
+  // "the second office on the left is Dr. Lee's (office)": the kind after
+  // an ordinal says what the position holds, no name of its own; an owner
+  // with nothing after ("is the bursar's") owns a place of that kind.
+  void JoinKindWithOwner() {
+    for (size_t i = 0; i + 1 < chunks_.size(); ++i) {
+      if (chunks_[i].kind != ChunkKind::kPosition || chunks_[i].door_number) continue;
+      Chunk& kind = chunks_[i + 1];
+      if (kind.kind != ChunkKind::kName || kind.first != chunks_[i].last || kind.words != 1 ||
+          kind.has_article || !kind.place_head || kind.code || kind.capitalized) {
+        continue;
+      }
+      size_t k = i + 2;
+      if (k < chunks_.size() && chunks_[k].kind == ChunkKind::kSide) ++k;
+      if (k + 1 >= chunks_.size() || chunks_[k].kind != ChunkKind::kCopula ||
+          chunks_[k + 1].kind != ChunkKind::kName) {
+        continue;
+      }
+      Chunk& owner = chunks_[k + 1];
+      const bool owner_only = k + 2 < chunks_.size() && chunks_[k + 2].kind == ChunkKind::kCopula &&
+                              chunks_[k + 2].lower == "'s" &&
+                              (k + 3 == chunks_.size() || chunks_[k + 3].kind == ChunkKind::kPunct);
+      if (owner_only) {
+        // "is the bursar's" is "is the bursar's office".
+        owner.text = absl::StrCat(owner.text, "'s ", kind.text);
+        owner.lower = absl::StrCat(owner.lower, " 's ", kind.lower);
+        owner.end = chunks_[k + 2].end;
+        owner.last = chunks_[k + 2].last;
+        owner.head = kind.head;
+        owner.kind_word = kind.kind_word;
+        owner.place_head = true;
+        chunks_[k + 2].kind = ChunkKind::kOther;
+      }
+      // The kind joins the position: "the second office".
+      chunks_[i].last = kind.last;
+      chunks_[i].end = kind.end;
+      chunks_[i].lower = absl::StrCat(chunks_[i].lower, " ", kind.lower);
+      chunks_.erase(chunks_.begin() + static_cast<long>(i) + 1);
+    }
+  }
+
+  bool OrdinalBeforeKind(size_t i) const {
+    const Chunk& ordinal = chunks_[i];
+    const Chunk& name = chunks_[i + 1];
+    if (ordinal.kind != ChunkKind::kPosition || ordinal.door_number || ordinal.item_marker ||
+        ordinal.middle || ordinal.position < 2 || ordinal.position > 12) {
+      return false;
+    }
+    // "the second kitchen"; "2nd pantry" in a list is a marker.
+    if (ordinal.last - ordinal.first != 2 || Lower(ordinal.first) != "the" ||
+        !ClassesAt(ordinal.last - 1).Has(WC::kOrdinal)) {
+      return false;
+    }
+    if (name.kind != ChunkKind::kName || name.first != ordinal.last || !name.place_head ||
+        name.generic || name.has_article || name.code || name.quoted) {
+      return false;
+    }
+    // What follows: "on the left is ...", "is Dr. Lee's" make a position.
+    size_t k = i + 2;
+    if (k < chunks_.size() && chunks_[k].kind == ChunkKind::kSide) ++k;
+    if (k < chunks_.size() && chunks_[k].kind == ChunkKind::kCopula) {
+      const size_t after = k + 1;
+      return after < chunks_.size() && (chunks_[after].kind == ChunkKind::kSide ||
+                                         chunks_[after].kind == ChunkKind::kPosition) &&
+             k == i + 2;
+    }
+    return k == i + 2;
+  }
+
   // ---- token helpers
 
   bool IsWord(size_t k) const {
