@@ -6,6 +6,7 @@
 #include "google/protobuf/text_format.h"
 #include "server/common/text.h"
 #include "server/language/chunker.h"
+#include "server/language/notation.h"
 #include "server/language/parser.h"
 #include "server/language/tokenizer.h"
 
@@ -17,8 +18,12 @@ int Parse(Cli& cli, const Args& args) {
   absl::Status valid = ValidateText(text, "the text");
   if (!valid.ok()) return cli.Fail(std::string(valid.message()));
   if (args.Flag("chunks")) {
-    // The chunker's view: what each stretch of words was taken for.
-    std::cout << language::DebugString(language::ChunkTokens(text, language::Tokenize(text)))
+    // The chunker's view: what each stretch of words was taken for, after
+    // data (JSON, tables, key = value) was written as sentences.
+    const language::Normalized normalized = language::NormalizeNotation(text);
+    if (normalized.changed) std::cout << "as sentences: " << normalized.text << "\n";
+    std::cout << language::DebugString(
+                     language::ChunkTokens(normalized.text, language::Tokenize(normalized.text)))
               << "\n";
   }
   v1::ParseResult result = language::Parse(text);

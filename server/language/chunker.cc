@@ -532,6 +532,20 @@ class Chunker {
     }
     const Lexicon::Match match = MatchAt(i);
     if (match.classes.Has(WC::kHedge)) return match.length;
+    // "the windowsill of Seminar Room Hypatia": furniture in a place.
+    if (t.lower == "of" && !chunks_.empty() && chunks_.back().kind == ChunkKind::kName &&
+        chunks_.back().furniture && chunks_.back().last == static_cast<int>(i) &&
+        IsWord(i + 1)) {
+      size_t after = i + 1;
+      if (Lower(after) == "the") ++after;
+      if (IsWord(after) && (tokens_[after].capitalized ||
+                            MatchAt(after).classes.Has(WC::kPlaceHead))) {
+        Chunk r = Make(ChunkKind::kRelation, i, i + 1);
+        r.relation = v1::RELATION_IN;
+        chunks_.push_back(std::move(r));
+        return 1;
+      }
+    }
     // Adverbs the lexicon does not list ("affectionately", "officially"):
     // a word in "-ly" that no name word follows.
     if (match.classes.Empty() && t.lower.size() >= 6 && absl::EndsWith(t.lower, "ly") &&
@@ -1531,6 +1545,12 @@ class Chunker {
       return false;
     }
     if (c.Empty() || OnlyNotName(c)) return true;
+    // "the spare boiler key": a note's key word ("Key:") inside a name.
+    if (c.Has(WC::kLabel) && !first) {
+      ClassSet rest = c;
+      Without(rest, WC::kLabel);
+      if (Without(rest, WC::kNotName).Empty() && !IsPunct(k + 1, Punct::kColon)) return true;
+    }
     if (CapitalisedInside(k) && !IsStructural(c) && !c.Has(WC::kDoor)) return true;
     // "'s" of a possessive: "John's office".
     if (t.lower == "'s") return false;
@@ -1646,15 +1666,20 @@ class Chunker {
       if (Lower(end) == "of" && end > start && IsWord(end + 1)) {
         size_t after = end + 1;
         if (Lower(after) == "the" || Lower(after) == "a" || Lower(after) == "an") ++after;
+        const ClassSet before = MatchAt(end - 1).classes;
         const bool capital = tokens_[end + 1].capitalized &&
                              (tokens_[end - 1].capitalized || tokens_[start].capitalized);
-        const ClassSet before = MatchAt(end - 1).classes;
         const ClassSet next = MatchAt(after).classes;
         // "the door of room X", "the end of the corridor": no name.
         const bool door_of = before.Has(WC::kDoor) || before.Has(WC::kSideNoun) ||
                              OnlyNotName(before);
-        const bool furniture_in_place = (before.Has(WC::kFurniture) || door_of) &&
-                                        next.Has(WC::kPlaceHead);
+        // "the windowsill of Seminar Room Hypatia", "the desk of the Blue
+        // Room": furniture in a place ("the cabinet of curiosities" is a
+        // name).
+        const bool furniture_in_place =
+            (before.Has(WC::kFurniture) || door_of) &&
+            (next.Has(WC::kPlaceHead) ||
+             (tokens_[after].capitalized && !before.Has(WC::kPlaceHead)));
         const bool frame = !OpenWord(after) && !next.Has(WC::kPlaceHead) &&
                            !next.Has(WC::kFurniture) && !tokens_[after].capitalized;
         if (capital || (!furniture_in_place && !frame && !door_of && IsWord(after) &&

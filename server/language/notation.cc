@@ -12,8 +12,6 @@
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
-#include "google/protobuf/struct.pb.h"
-#include "google/protobuf/util/json_util.h"
 #include "server/language/lexicon.h"
 
 namespace hyselam::language {
@@ -150,75 +148,156 @@ std::string Trim(absl::string_view s) {
 // ---------------------------------------------------------------------------
 // Parsers into Node.
 
-bool FromJson(const google::protobuf::Value& v, Node* node, size_t* budget) {
-  if ((*budget)-- == 0) return false;
-  switch (v.kind_case()) {
-    case google::protobuf::Value::kStringValue:
-      node->scalar = v.string_value();
-      node->has_scalar = true;
-      return true;
-    case google::protobuf::Value::kNumberValue: {
-      node->scalar = absl::StrCat(v.number_value());
-      node->has_scalar = true;
-      return true;
-    }
-    case google::protobuf::Value::kBoolValue:
-      return true;
-    case google::protobuf::Value::kStructValue:
-      for (const auto& [key, value] : v.struct_value().fields()) {
-        if (!FromJson(value, node->Field(key), budget)) return false;
-      }
-      // The map loses the order of the fields; the reader only needs the
-      // order inside lists.
-      return true;
-    case google::protobuf::Value::kListValue:
-      for (const google::protobuf::Value& item : v.list_value().values()) {
-        node->items.emplace_back();
-        if (!FromJson(item, &node->items.back(), budget)) return false;
-      }
-      return true;
-    default:
-      return true;
-  }
-}
+// JSON, read in order (what people write first comes first: the objects of
+// a note keep their fields' order) and loosely: 'single quotes', trailing
+// commas and bare keys are fine. A bounded number of nodes and depth, so
+// hostile input costs little.
+class JsonReader {
+ public:
+  explicit JsonReader(absl::string_view text) : text_(text) {}
 
-// Parses JSON, also written loosely ('single quotes', trailing commas).
-std::optional<Node> ParseJson(absl::string_view text) {
-  auto attempt = [](const std::string& s) -> std::optional<Node> {
-    google::protobuf::Value value;
-    if (!google::protobuf::util::JsonStringToMessage(s, &value).ok()) return std::nullopt;
+  std::optional<Node> Read() {
     Node node;
-    size_t budget = kMaxNodes;
-    if (!FromJson(value, &node, &budget)) return std::nullopt;
+    SkipSpace();
+    if (at_ >= text_.size() || (text_[at_] != '{' && text_[at_] != '[')) return std::nullopt;
+    if (!Value(&node, 0)) return std::nullopt;
+    SkipSpace();
+    if (at_ != text_.size()) return std::nullopt;
     return node;
-  };
-  if (auto n = attempt(std::string(text))) return n;
-  std::string loose;
-  bool in_double = false;
-  for (size_t i = 0; i < text.size(); ++i) {
-    char c = text[i];
-    if (c == '"' && (i == 0 || text[i - 1] != '\\')) in_double = !in_double;
-    if (c == '\'' && !in_double) {
-      // An apostrophe inside a word stays ("Ingrid's").
-      const bool inside = i > 0 && i + 1 < text.size() &&
-                          std::isalpha(static_cast<unsigned char>(text[i - 1])) &&
-                          std::isalpha(static_cast<unsigned char>(text[i + 1]));
-      if (!inside) c = '"';
-    }
-    loose += c;
   }
-  // Trailing commas before a closing bracket.
-  std::string cleaned;
-  for (size_t i = 0; i < loose.size(); ++i) {
-    if (loose[i] == ',') {
-      size_t k = i + 1;
-      while (k < loose.size() && absl::ascii_isspace(static_cast<unsigned char>(loose[k]))) ++k;
-      if (k < loose.size() && (loose[k] == ']' || loose[k] == '}')) continue;
+
+ private:
+  static constexpr int kMaxDepth = 32;
+
+  void SkipSpace() {
+    while (at_ < text_.size() && absl::ascii_isspace(static_cast<unsigned char>(text_[at_]))) {
+      ++at_;
     }
-    cleaned += loose[i];
   }
-  return attempt(cleaned);
-}
+  bool Eat(char c) {
+    SkipSpace();
+    if (at_ < text_.size() && text_[at_] == c) {
+      ++at_;
+      return true;
+    }
+    return false;
+  }
+  bool Value(Node* node, int depth) {
+    if (depth > kMaxDepth || budget_-- == 0) return false;
+    SkipSpace();
+    if (at_ >= text_.size()) return false;
+    const char c = text_[at_];
+    if (c == '{') {
+      ++at_;
+      while (!Eat('}')) {
+        std::string key;
+        if (!String(&key) && !Bare(&key)) return false;
+        if (!Eat(':')) return false;
+        if (!Value(node->Field(key), depth + 1)) return false;
+        if (!Eat(',') && !(SkipSpace(), at_ < text_.size() && text_[at_] == '}')) return false;
+      }
+      return true;
+    }
+    if (c == '[') {
+      ++at_;
+      while (!Eat(']')) {
+        node->items.emplace_back();
+        if (!Value(&node->items.back(), depth + 1)) return false;
+        if (!Eat(',') && !(SkipSpace(), at_ < text_.size() && text_[at_] == ']')) return false;
+      }
+      return true;
+    }
+    std::string scalar;
+    if (String(&scalar) || Bare(&scalar)) {
+      if (scalar == "null" || scalar == "true" || scalar == "false") return true;
+      node->scalar = std::move(scalar);
+      node->has_scalar = true;
+      return true;
+    }
+    return false;
+  }
+  // "text" or 'text', with JSON's escapes.
+  bool String(std::string* out) {
+    SkipSpace();
+    if (at_ >= text_.size() || (text_[at_] != '"' && text_[at_] != '\'')) return false;
+    const char quote = text_[at_++];
+    while (at_ < text_.size()) {
+      const char c = text_[at_++];
+      if (c == quote) {
+        // An apostrophe inside a word stays ("Ingrid's").
+        if (quote == '\'' && at_ < text_.size() && out->size() > 0 &&
+            absl::ascii_isalpha(static_cast<unsigned char>(out->back())) &&
+            absl::ascii_isalpha(static_cast<unsigned char>(text_[at_]))) {
+          out->push_back(c);
+          continue;
+        }
+        return true;
+      }
+      if (c == '\n') return false;
+      if (c == '\\' && at_ < text_.size()) {
+        const char e = text_[at_++];
+        switch (e) {
+          case 'n': case 't': case 'r': out->push_back(' '); break;
+          case 'u': {
+            unsigned code = 0;
+            if (at_ + 4 > text_.size()) return false;
+            for (int k = 0; k < 4; ++k) {
+              const char h = text_[at_++];
+              code <<= 4;
+              if (h >= '0' && h <= '9') code |= h - '0';
+              else if (h >= 'a' && h <= 'f') code |= h - 'a' + 10;
+              else if (h >= 'A' && h <= 'F') code |= h - 'A' + 10;
+              else return false;
+            }
+            AppendUtf8(code, out);
+            break;
+          }
+          default: out->push_back(e);
+        }
+        continue;
+      }
+      out->push_back(c);
+    }
+    return false;
+  }
+  // A number, true/false/null, or a key written without quotes.
+  bool Bare(std::string* out) {
+    SkipSpace();
+    const size_t start = at_;
+    while (at_ < text_.size()) {
+      const char c = text_[at_];
+      if (absl::ascii_isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' ||
+          c == '.' || c == '+') {
+        ++at_;
+        continue;
+      }
+      break;
+    }
+    if (at_ == start) return false;
+    *out = std::string(text_.substr(start, at_ - start));
+    return true;
+  }
+  static void AppendUtf8(unsigned code, std::string* out) {
+    // Surrogates stay out: a lone half is no character.
+    if (code >= 0xD800 && code <= 0xDFFF) return;
+    if (code < 0x80) {
+      out->push_back(static_cast<char>(code));
+    } else if (code < 0x800) {
+      out->push_back(static_cast<char>(0xC0 | (code >> 6)));
+      out->push_back(static_cast<char>(0x80 | (code & 0x3F)));
+    } else {
+      out->push_back(static_cast<char>(0xE0 | (code >> 12)));
+      out->push_back(static_cast<char>(0x80 | ((code >> 6) & 0x3F)));
+      out->push_back(static_cast<char>(0x80 | (code & 0x3F)));
+    }
+  }
+
+  absl::string_view text_;
+  size_t at_ = 0;
+  size_t budget_ = kMaxNodes;
+};
+
+std::optional<Node> ParseJson(absl::string_view text) { return JsonReader(text).Read(); }
 
 // ---------------------------------------------------------------------------
 // The floor the data tells, and its sentences.
@@ -295,8 +374,14 @@ void ReadObject(const Node& n, const std::string& room, FloorNote* floor) {
   for (const auto& [key, value] : n.fields) {
     const KeyMeaning m = MeaningOf(key);
     const std::string v = ScalarOf(value);
+    const std::string k = NormaliseKey(key);
+    // "room" and "place" say where the object is, whatever their order.
+    if (k == "room" || k == "place" || k == "in room") continue;
     switch (m.role) {
-      case Role::kObject: case Role::kName: o.what = v; break;
+      case Role::kObject: o.what = v; break;
+      case Role::kName:
+        if (o.what.empty()) o.what = v;
+        break;
       case Role::kSupport: o.support = v; break;
       case Role::kObjectRoom: case Role::kHere: o.room = v; break;
       default:

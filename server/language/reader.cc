@@ -1240,7 +1240,7 @@ class Reader {
         pending_prefix = false;
         continue;
       }
-      if (Is(k, K::kConj) || IsPunct(k, Punct::kComma)) {
+      if (Is(k, K::kConj) || IsPunct(k, Punct::kComma) || IsPunct(k, Punct::kColon)) {
         close_pending();
         if (k.lower == "with" && last_np >= 0) {
           with_owner = last_np;
