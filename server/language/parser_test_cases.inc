@@ -525,4 +525,8 @@ const Case kCases[] = {
      "description { places { name: \"room two point oh four\" kind: \"room\" direction: DIRECTION_RIGHT order: 1 } } sentences: 1"},
     {"Through there you will see my sister-in-law's old desk, lovely pictures and the studio.",
      "description { places { name: \"studio\" kind: \"studio\" } } sentences: 1"},
+    {"I count from the far end, so bear with me: the last door on the left is the lab, then the den, and the door nearest to you is the gym.",
+     "description { places { name: \"lab\" kind: \"lab\" direction: DIRECTION_LEFT order: -1 } places { name: \"den\" kind: \"den\" direction: DIRECTION_LEFT order: -2 } places { name: \"gym\" kind: \"gym\" direction: DIRECTION_LEFT order: 1 } } sentences: 1"},
+    {"Just one room on the right, the store, handy for storage or a little office.",
+     "description { places { name: \"store\" kind: \"store\" direction: DIRECTION_RIGHT order: 1 } } sentences: 1"},
 };

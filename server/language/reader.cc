@@ -68,6 +68,7 @@ struct Item {
   bool position_stated = false;
   bool middle = false;
   bool door_number = false;
+  bool from_robot = false;  // "nearest to you": counted from the robot, always
   bool sequence = false;  // introduced by "then", "followed by"
   std::vector<std::string> aliases;
   bool has_size = false;
@@ -421,6 +422,9 @@ class Reader {
         return p >= Plausible::kMedium && (c[i].has_article || p == Plausible::kStrong);
       case K::kVerb: case K::kOther: case K::kQuestion: case K::kImperative: case K::kYes:
       case K::kNo:
+        // "the far end, where the fire exit is", "handy for storage": a
+        // landmark or a use, no room of the row.
+        if (Is(*prev, K::kOther) && (prev->lower == "where" || prev->lower == "for")) return false;
         return p >= Plausible::kMedium;
       case K::kPronoun:
         return p == Plausible::kStrong;
@@ -443,6 +447,15 @@ class Reader {
       return true;
     }
     return words.size() == 2 && last.size() == 1;
+  }
+
+  // "the door nearest to you", "the closest one": counted from the robot
+  // even while the speaker counts from the far end.
+  static bool FromRobot(const Chunk& position) {
+    for (absl::string_view w : {"you", " us", "nearest", "closest", "nearer", "closer"}) {
+      if (absl::StrContains(position.lower, w)) return true;
+    }
+    return false;
   }
 
   bool IsPlaceName(const Chunk& c) const {
@@ -1736,6 +1749,12 @@ class Reader {
             ++facts_;
             break;
           }
+          // "the box room, handy for storage or a little office": a thing
+          // said with "a" after "or" is a use, no other name.
+          if (prev != nullptr && Is(*prev, K::kAlias) && prev->lower == "or" && k.indefinite) {
+            alias_pending = false;
+            break;
+          }
           const bool after_alias = (prev != nullptr && Is(*prev, K::kAlias)) || alias_pending;
           alias_pending = false;
           const bool after_called = prev != nullptr && Is(*prev, K::kCalled);
@@ -1832,6 +1851,7 @@ class Reader {
             item.position = pending_position->position;
             item.middle = pending_position->middle;
             item.door_number = pending_position->door_number;
+            item.from_robot = FromRobot(*pending_position);
             item.position_stated = true;
             pending_position = nullptr;
           }
@@ -1918,6 +1938,7 @@ class Reader {
             items[back].position = k.position;
             items[back].middle = k.middle;
             items[back].door_number = k.door_number;
+            items[back].from_robot = FromRobot(k);
             items[back].position_stated = true;
           } else if (in_parens && parens_item >= 0 && !items[parens_item].position_stated) {
             items[parens_item].position = k.position;
@@ -2177,6 +2198,7 @@ class Reader {
     // before; "door 2." alone names nothing.
     if (pending_position != nullptr && !items.empty() && !items.back().position_stated) {
       items.back().position = pending_position->position;
+      items.back().from_robot = FromRobot(*pending_position);
       items.back().position_stated = true;
     } else if (pending_position != nullptr && !pending_position->item_marker && !items.empty()) {
       Unclear u;
@@ -2498,7 +2520,7 @@ class Reader {
       const int s = static_cast<int>(side);
       if (item.position_stated && (position != 0 || item.middle)) {
         int order = position;
-        if (d_.from_far && order > 0 && !item.door_number) order = -order;
+        if (d_.from_far && order > 0 && !item.door_number && !item.from_robot) order = -order;
         if (p.order != 0 && p.order != order && p.order_source == OrderSource::kStated) {
           p.contradicted = true;
         }
