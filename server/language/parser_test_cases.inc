@@ -529,4 +529,8 @@ const Case kCases[] = {
      "description { places { name: \"lab\" kind: \"lab\" direction: DIRECTION_LEFT order: -1 } places { name: \"den\" kind: \"den\" direction: DIRECTION_LEFT order: -2 } places { name: \"gym\" kind: \"gym\" direction: DIRECTION_LEFT order: 1 } } sentences: 1"},
     {"Just one room on the right, the store, handy for storage or a little office.",
      "description { places { name: \"store\" kind: \"store\" direction: DIRECTION_RIGHT order: 1 } } sentences: 1"},
+    {"Numbers go odd on the left and even on the right: 101, 103 on the left, 102, 104 on the right. 101 is the lab. 104 is the den (the students call it the cave).",
+     "description { places { name: \"lab\" kind: \"lab\" direction: DIRECTION_LEFT order: 1 } places { name: \"103\" direction: DIRECTION_LEFT order: 2 } places { name: \"102\" direction: DIRECTION_RIGHT order: 1 } places { name: \"den\" aliases: \"cave\" kind: \"den\" direction: DIRECTION_RIGHT order: 2 } } sentences: 3"},
+    {"On the right is room 5, which people also call the blue room.",
+     "description { places { name: \"room 5\" aliases: \"blue room\" kind: \"room\" direction: DIRECTION_RIGHT order: 1 } } sentences: 1"},
 };

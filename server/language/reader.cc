@@ -325,6 +325,10 @@ class Reader {
       }
     }
     if (c.quoted) return Plausible::kStrong;
+    // "door numbers", "the numbering": words that together name nothing.
+    if (lexicon.Is(ToLower(c.text), WordClass::kNotName) && !c.capitalized) {
+      return Plausible::kJunk;
+    }
     // Capitals inside a sentence make a proper name ("Sunny Side").
     if (all_not_name && !c.code && !c.number && !c.capitalized) return Plausible::kJunk;
     // "1", "12": a count or a list's number, not a room's ("204" is one);
@@ -1789,6 +1793,16 @@ class Reader {
             last_reference_chunk_ = static_cast<int>(i);
             break;
           }
+          // "the art people call it the pottery", "(the kids call it the
+          // fort)": who calls it so, no name.
+          if (i + 1 < c.size() && (Is(c[i + 1], K::kAlias) || Is(c[i + 1], K::kCalled)) &&
+              absl::StrContains(c[i + 1].lower, "call") &&
+              !absl::StartsWith(c[i + 1].lower, "which") &&
+              !absl::StartsWith(c[i + 1].lower, "that") &&
+              !absl::StartsWith(c[i + 1].lower, "what") && !k.capitalized && !k.code &&
+              !k.place_head) {
+            break;
+          }
           if (in_parens && parens_item >= 0) {
             // "(John's office)" is another name; "(long story)" is not.
             if (Plausibility(k) >= Plausible::kMedium) {
@@ -1897,11 +1911,21 @@ class Reader {
           }
           // Items of this segment said before the side ("the kitchen is on
           // your left").
-          for (Item& item : items) {
+          int trailing = -1;
+          for (size_t n = 0; n < items.size(); ++n) {
+            Item& item = items[n];
             if (item.segment == segment && (item.side == Side::kNone || !item.side_before)) {
               item.side = side;
               item.side_before = false;
+              if (trailing < 0) trailing = static_cast<int>(n);
             }
+          }
+          // "301, 303, 305 on the left": the side closes a run of names with
+          // none of their own.
+          for (int n = trailing - 1; n >= 0; --n) {
+            Item& item = items[n];
+            if (item.side != Side::kNone || item.segment != items[n + 1].segment - 1) break;
+            item.side = side;
           }
           if (in_parens && parens_item >= 0 && items[parens_item].side == Side::kNone) {
             items[parens_item].side = side;
@@ -2417,6 +2441,21 @@ class Reader {
     return static_cast<int>(reading_.places.size()) - 1;
   }
 
+  // "301, 303, 305 on the left. 301 is the sewing room": the door told by
+  // its number gets its name, where it was told.
+  int NameNumberedDoor(const Item& item) {
+    const std::string number = absl::StrCat(item.numbered);
+    const int door = FindPlace(number);
+    if (door < 0 || FindPlace(item.name) >= 0 || reading_.places[door].name != number) {
+      return AddPlace(item.name, item.span);
+    }
+    PlaceFact& p = reading_.places[door];
+    p.name = item.name;
+    p.kind = KindOfName(item.name);
+    IndexName(item.name, door);
+    return door;
+  }
+
   void CommitItems(const std::vector<Item>& items, const std::map<int, Side>& segment_side,
                    bool placing, bool saw_side,
                    const std::vector<PlaceRelation>& pending_relations = {}) {
@@ -2444,7 +2483,7 @@ class Reader {
     };
     Side last_side = d_.side;
     for (const Item& item : items) {
-      const int index = AddPlace(item.name, item.span);
+      const int index = item.numbered > 0 ? NameNumberedDoor(item) : AddPlace(item.name, item.span);
       committed_place_ = index;
       ++facts_;
       PlaceFact& p = reading_.places[index];
@@ -2563,6 +2602,16 @@ class Reader {
       std::vector<std::pair<int, int>> numbered;  // number, place
       for (const auto& [index, number] : door_numbers_) {
         if (reading_.places[index].side == side) numbered.emplace_back(number, index);
+      }
+      // Doors told by their number alone ("302, 304, 306 on the right").
+      for (size_t i = 0; i < reading_.places.size(); ++i) {
+        const PlaceFact& p = reading_.places[i];
+        int number = 0;
+        if (numbered.empty() || p.side != side || door_numbers_.count(static_cast<int>(i)) ||
+            p.name.size() < 3 || !absl::SimpleAtoi(p.name, &number)) {
+          continue;
+        }
+        numbered.emplace_back(number, static_cast<int>(i));
       }
       if (numbered.size() < 2) continue;
       std::sort(numbered.begin(), numbered.end());
