@@ -703,7 +703,7 @@ class Normaliser {
     while (i < lines_.size()) {
       size_t used = 0;
       if ((used = TryJson(i)) || (used = TryTable(i)) || (used = TryKeyValues(i)) ||
-          (used = TryCalls(i)) || (used = TryHereLine(i))) {
+          (used = TryCalls(i)) || (used = TryHereLine(i)) || (used = TryRecordLine(i))) {
         i += used;
         continue;
       }
@@ -753,6 +753,50 @@ class Normaliser {
     floor.here = Trim(kv->value);
     Write(Render(floor), lines_[i].begin);
     return 1;
+  }
+
+  // One line of data: "object: label printer | where: on the filing
+  // cabinet | room: Lab 3B" (fields split by "|" or ";"), "alias: Pebble =
+  // storage annex".
+  size_t TryRecordLine(size_t i) {
+    absl::string_view line = absl::StripAsciiWhitespace(lines_[i].text);
+    FloorNote floor;
+    for (char sep : {'|', ';'}) {
+      if (std::count(line.begin(), line.end(), sep) == 0) continue;
+      Node record;
+      bool object = false;
+      for (absl::string_view cell : absl::StrSplit(line, sep)) {
+        std::optional<KeyValue> kv = ParseKeyValue(cell);
+        if (!kv.has_value() || kv->dash || kv->key.empty() || !kv->has_value ||
+            MeaningOf(kv->key).role == Role::kUnknown) {
+          return 0;
+        }
+        object |= MeaningOf(kv->key).role == Role::kObject;
+        Node* field = record.Field(kv->key);
+        field->scalar = kv->value;
+        field->has_scalar = true;
+      }
+      if (!object) return 0;
+      ReadObject(record, "", &floor);
+      if (floor.objects.empty()) return 0;
+      Write(Render(floor), lines_[i].begin);
+      return 1;
+    }
+    std::optional<KeyValue> kv = ParseKeyValue(line);
+    if (!kv.has_value() || kv->dash || MeaningOf(kv->key).role != Role::kAlias) return 0;
+    for (absl::string_view link : {" = ", " -> ", " => ", " \xE2\x86\x92 ", " is "}) {
+      const size_t at = kv->value.find(std::string(link));
+      if (at == std::string::npos) continue;
+      const std::string name = Trim(kv->value.substr(0, at));
+      const std::string alias = Trim(kv->value.substr(at + link.size()));
+      if (name.empty() || alias.empty() || alias.find_first_of("=>") != std::string::npos) {
+        return 0;
+      }
+      floor.aliases.emplace_back(name, alias);
+      Write(Render(floor), lines_[i].begin);
+      return 1;
+    }
+    return 0;
   }
 
   void Copy(const Line& line) {

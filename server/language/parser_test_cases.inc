@@ -533,4 +533,12 @@ const Case kCases[] = {
      "description { places { name: \"lab\" kind: \"lab\" direction: DIRECTION_LEFT order: 1 } places { name: \"103\" direction: DIRECTION_LEFT order: 2 } places { name: \"102\" direction: DIRECTION_RIGHT order: 1 } places { name: \"den\" aliases: \"cave\" kind: \"den\" direction: DIRECTION_RIGHT order: 2 } } sentences: 3"},
     {"On the right is room 5, which people also call the blue room.",
      "description { places { name: \"room 5\" aliases: \"blue room\" kind: \"room\" direction: DIRECTION_RIGHT order: 1 } } sentences: 1"},
+    {"Left: the den, the lab. Mug on shelf, lab.",
+     "description { places { name: \"den\" kind: \"den\" direction: DIRECTION_LEFT order: 1 } places { name: \"lab\" kind: \"lab\" direction: DIRECTION_LEFT order: 2 } } objects { object: \"shelf\" type: \"shelf\" count: 1 relation: RELATION_AT target: \"lab\" target_is_place: true } objects { object: \"Mug\" type: \"mug\" count: 1 relation: RELATION_ON target: \"shelf\" } sentences: 2"},
+    {"Right: Wellness room. Items: a wet vac, in the cleaning cupboard, Wellness room.",
+     "description { places { name: \"Wellness room\" kind: \"room\" direction: DIRECTION_RIGHT order: 1 } } objects { object: \"cleaning cupboard\" type: \"cupboard\" attributes: \"cleaning\" count: 1 relation: RELATION_AT target: \"Wellness room\" target_is_place: true } objects { object: \"wet vac\" type: \"vac\" attributes: \"wet\" count: 1 relation: RELATION_IN target: \"cleaning cupboard\" } sentences: 2"},
+    {"object: stapler | where: on the desk | room: Lab 4",
+     "objects { object: \"desk\" type: \"desk\" count: 1 relation: RELATION_AT target: \"Lab 4\" target_is_place: true } objects { object: \"stapler\" type: \"stapler\" count: 1 relation: RELATION_ON target: \"desk\" } sentences: 1"},
+    {"alias: Pebble = the storage annex",
+     "description { places { name: \"Pebble\" aliases: \"storage annex\" } } sentences: 1"},
 };

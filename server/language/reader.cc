@@ -1263,6 +1263,19 @@ class Reader {
           with_owner = last_np;
           group.clear();
         }
+        // "Kettle on fridge, nook.", "a wet vac, in the cleaning cupboard,
+        // Wellness room": a place closing the sentence is where the last
+        // thing is.
+        if (IsPunct(k, Punct::kComma) && pending == v1::RELATION_WORD_UNSPECIFIED &&
+            last_np >= 0 && !(nps[last_np].place && KnownPlaceName(nps[last_np].text)) &&
+            !nps[last_np].pronoun && i + 1 < c.size() && Is(c[i + 1], K::kName) &&
+            (IsPlaceName(c[i + 1]) || KnownPlaceName(c[i + 1].text)) && !c[i + 1].indefinite &&
+            (i + 2 == c.size() || Is(c[i + 2], K::kPunct))) {
+          pending = v1::RELATION_IN;
+          pending_from = last_np;
+          pending_prefix = false;
+          continue;
+        }
         // "a mug on the table and a fridge": the next NP is a subject.
         if (pending == v1::RELATION_WORD_UNSPECIFIED) last_np = -1;
         continue;
