@@ -33,6 +33,14 @@ bool IsStructural(ClassSet c) {
   return false;
 }
 
+// "Dr.", "Prof", "Mrs": a person's title.
+bool IsTitle(absl::string_view lower) {
+  static const std::set<std::string> kTitles = {
+      "dr", "dr.", "doctor", "prof", "prof.", "professor", "mr", "mr.", "mrs", "mrs.", "ms",
+      "ms.", "miss", "mme", "mme.", "madame", "herr", "frau", "sister", "dame", "sir"};
+  return kTitles.count(std::string(lower)) > 0;
+}
+
 // Words after which a single letter or a number belongs to the name ("room
 // B", "lab 3").
 bool TakesCode(absl::string_view lower) {
@@ -83,6 +91,14 @@ std::string KindOfName(absl::string_view name) {
   std::vector<std::string> words = absl::StrSplit(ToLower(name), ' ', absl::SkipEmpty());
   if (words.empty()) return "";
   const Lexicon& lexicon = Lexicon::Get();
+  // "the office of Mme Lefèvre", "office from Dr. Hahn": the kind is before.
+  for (size_t w = 1; w + 1 < words.size(); ++w) {
+    if (words[w] != "of" && words[w] != "from") continue;
+    const std::string before = absl::StrJoin(words.begin(), words.begin() + w, " ");
+    const std::string kind = KindOfName(before);
+    if (!kind.empty()) return kind;
+    break;
+  }
   // A number or code after a place word: "lab 3" is a lab, "room 1.42" a
   // room.
   // Or said in words: "bedroom two", "room one point oh seven".
@@ -1514,8 +1530,11 @@ class Chunker {
     // Numbers and codes: after a word that takes them, or as the name.
     if (t.is_number || IsRoomCode(t.text)) {
       if (!t.digits && !first) {
-        // "room twelve" / "lab two"
-        return TakesCode(Lower(k - 1));
+        // "room twelve" / "lab two"; "Gallery 2B", "Archive One" in
+        // capitals.
+        return TakesCode(Lower(k - 1)) ||
+               (tokens_[k - 1].capitalized && (t.capitalized || IsRoomCode(t.text)) &&
+                !ClassesAt(k - 1).Has(WC::kSide) && !IsStructural(ClassesAt(k - 1)));
       }
       *is_code = IsRoomCode(t.text);
       if (first) {
@@ -1688,6 +1707,12 @@ class Chunker {
           end = after;
           continue;
         }
+      }
+      // "the office from Dr. Albrecht": a non-native "of".
+      if (Lower(end) == "from" && end > start && IsWord(end + 1) && tokens_[end + 1].capitalized &&
+          MatchAt(end - 1).classes.Has(WC::kPlaceHead) && IsTitle(Lower(end + 1))) {
+        end += 1;
+        continue;
       }
       // "R & D lab"
       if (Lower(end) == "&" && end > start && tokens_[end - 1].capitalized && IsWord(end + 1) &&

@@ -541,4 +541,10 @@ const Case kCases[] = {
      "objects { object: \"desk\" type: \"desk\" count: 1 relation: RELATION_AT target: \"Lab 4\" target_is_place: true } objects { object: \"stapler\" type: \"stapler\" count: 1 relation: RELATION_ON target: \"desk\" } sentences: 1"},
     {"alias: Pebble = the storage annex",
      "description { places { name: \"Pebble\" aliases: \"storage annex\" } } sentences: 1"},
+    {"Second, Gallery 4C, then Archive Two.",
+     "description { places { name: \"Gallery 4C\" kind: \"gallery\" } places { name: \"Archive Two\" kind: \"archive\" } } sentences: 1"},
+    {"and the third, at the end, is the office from Dr. Hahn.",
+     "description { places { name: \"office from Dr. Hahn\" kind: \"office\" } } sentences: 1"},
+    {"Third, the cabinet of wonders: a modest space of some four metres by five.",
+     "description { places { name: \"cabinet of wonders\" has_size: true width_m: 4 length_m: 5 area_m2: 20 size_approximate: true } } sentences: 1"},
 };

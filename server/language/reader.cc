@@ -336,9 +336,7 @@ class Reader {
     if (c.number && c.text.size() <= 2) return Plausible::kJunk;
     if (c.text.size() == 1) return Plausible::kJunk;
     // "a long corridor" is where the robot is, not a room beside it.
-    if (c.corridor && words.size() <= 3 &&
-        (c.head == "corridor" || c.head == "hallway" || c.head == "corridors" ||
-         c.head == "hallways" || c.head == "passage" || c.head == "passageway")) {
+    if (c.corridor && !lexicon.Is(c.head, WordClass::kPlaceHead) && words.size() <= 3 && !c.capitalized && !c.code) {
       return Plausible::kJunk;
     }
     // "your eye", "my sister-in-law", "our oldest manuscripts": the
@@ -346,7 +344,14 @@ class Reader {
     const bool proper = c.place_head || c.code || c.number || c.capitalized;
     if (as_place && c.owned && !proper) return Plausible::kJunk;
     // "lovely classes", "the treasures": things in the plural name no room.
-    const std::string& h = c.head;
+    // "the cabinet of curiosities": the head is before "of".
+    std::string h = c.head;
+    for (size_t w = 1; w + 1 < words.size(); ++w) {
+      if (words[w] == "of") {
+        h = words[w - 1];
+        break;
+      }
+    }
     if (as_place && !proper && h.size() > 3 && h.back() == 's' && !absl::EndsWith(h, "ss") &&
         !absl::EndsWith(h, "us") && !absl::EndsWith(h, "is") && !absl::EndsWith(h, "'s")) {
       return Plausible::kJunk;
@@ -1850,7 +1855,8 @@ class Reader {
           // square room": a description of the place before, no name.
           if (k.indefinite && prev != nullptr && !items.empty() &&
               (Is(*prev, K::kCopula) || IsPunct(*prev, Punct::kDash) ||
-               IsPunct(*prev, Punct::kComma) || IsPunct(*prev, Punct::kOpen))) {
+               IsPunct(*prev, Punct::kComma) || IsPunct(*prev, Punct::kOpen) ||
+               IsPunct(*prev, Punct::kColon))) {
             break;
           }
           // In a list line with a marker ("L-01 Plant Room 2B - HVAC,
