@@ -247,6 +247,7 @@ class Chunker {
     }
     JoinOrdinalNames();
     JoinKindWithOwner();
+    MarkAsTheyCallIt();
     return std::move(chunks_);
   }
 
@@ -315,6 +316,37 @@ class Chunker {
       chunks_[i].end = kind.end;
       chunks_[i].lower = absl::StrCat(chunks_[i].lower, " ", kind.lower);
       chunks_.erase(chunks_.begin() + static_cast<long>(i) + 1);
+    }
+  }
+
+  // "the bullpen, or the pit as the regulars call it": the name before "as
+  // ... call it" is another name of the one before.
+  void MarkAsTheyCallIt() {
+    for (size_t i = 2; i + 1 < chunks_.size(); ++i) {
+      if (chunks_[i].kind != ChunkKind::kConj || chunks_[i].lower != "as" ||
+          chunks_[i - 1].kind != ChunkKind::kName) {
+        continue;
+      }
+      size_t call = i + 1;
+      if (chunks_[call].kind == ChunkKind::kName && call + 1 < chunks_.size()) ++call;
+      if (chunks_[call].kind != ChunkKind::kAlias && chunks_[call].kind != ChunkKind::kCalled) {
+        continue;
+      }
+      if (!absl::StrContains(chunks_[call].lower, "call") &&
+          !absl::StrContains(chunks_[call].lower, "know")) {
+        continue;
+      }
+      if (call + 1 < chunks_.size() && chunks_[call + 1].kind == ChunkKind::kName) continue;
+      Chunk& before = chunks_[i - 2];
+      if (before.kind == ChunkKind::kConj && before.lower == "or") {
+        before.kind = ChunkKind::kAlias;
+      } else if (before.kind == ChunkKind::kPunct && before.punct == Punct::kComma) {
+        before.kind = ChunkKind::kAlias;
+        before.punct = Punct::kNone;
+      } else {
+        continue;
+      }
+      for (size_t k = i; k <= call; ++k) chunks_[k].kind = ChunkKind::kOther;
     }
   }
 
@@ -546,6 +578,24 @@ class Chunker {
       // The marker's punctuation is part of it.
       return IsWord(i + 1) ? 1 : 2;
     }
+    // "count them with me: one, Beaver Room; two, Room 3; ... and five, the
+    // first aid room": number words counting the doors.
+    if (t.is_number && !t.digits && t.value >= 1 && t.value <= 12 &&
+        t.value == static_cast<int>(t.value) && IsPunct(i + 1, Punct::kComma) &&
+        IsWord(i + 2) && !tokens_[i + 2].is_number) {
+      const bool opens = (AtClauseStart() && !(!chunks_.empty() && chunks_.back().kind ==
+                                                                       ChunkKind::kPunct &&
+                                               chunks_.back().punct == Punct::kComma)) ||
+                         (!chunks_.empty() && chunks_.back().kind == ChunkKind::kConj &&
+                          chunks_.back().lower == "and");
+      if (opens) {
+        Chunk c = Make(ChunkKind::kPosition, i, i + 2);
+        c.position = static_cast<int>(t.value);
+        c.item_marker = true;
+        chunks_.push_back(std::move(c));
+        return 2;
+      }
+    }
     const Lexicon::Match match = MatchAt(i);
     if (match.classes.Has(WC::kHedge)) return match.length;
     // "the windowsill of Seminar Room Hypatia": furniture in a place.
@@ -765,6 +815,22 @@ class Chunker {
           Lower(k + 2) == "let's" || Lower(k + 2) == "let") {
         return true;
       }
+      // "Right, quick handover before I go home.": nothing in the sentence
+      // that a side could hold.
+      bool place = false;
+      size_t at = k + 2;
+      for (; at < tokens_.size() && at < k + 40; ++at) {
+        const Token& t = tokens_[at];
+        if (t.punct == Punct::kPeriod ||
+            t.punct == Punct::kQuestion || t.punct == Punct::kNewline) {
+          break;
+        }
+        if (t.punct != Punct::kNone || t.lower == "i") continue;
+        const ClassSet c = MatchAt(at).classes;
+        place |= c.Has(WC::kPlaceHead) || c.Has(WC::kOrdinal) || c.Has(WC::kDoor) ||
+                 c.Has(WC::kSide) || t.is_number || IsRoomCode(t.text) || t.capitalized;
+      }
+      if (!place && at > k + 2) return true;
     }
     return false;
   }

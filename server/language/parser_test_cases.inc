@@ -547,4 +547,10 @@ const Case kCases[] = {
      "description { places { name: \"office from Dr. Hahn\" kind: \"office\" } } sentences: 1"},
     {"Third, the cabinet of wonders: a modest space of some four metres by five.",
      "description { places { name: \"cabinet of wonders\" has_size: true width_m: 4 length_m: 5 area_m2: 20 size_approximate: true } } sentences: 1"},
+    {"Right side, three rooms: one, the lab; two, Room 9; and three, last on the right, the den.",
+     "description { places { name: \"lab\" kind: \"lab\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Room 9\" kind: \"room\" direction: DIRECTION_RIGHT order: 2 } places { name: \"den\" kind: \"den\" direction: DIRECTION_RIGHT order: 3 } } sentences: 3"},
+    {"Leading off, it's the studio, or the box as the staff call it! Third in line, the gym, and closing it out at the far end, the office.",
+     "description { places { name: \"studio\" aliases: \"box\" kind: \"studio\" } places { name: \"gym\" kind: \"gym\" } places { name: \"office\" kind: \"office\" } } sentences: 2"},
+    {"Right, quick note before I go home.",
+     "not_understood { text: \"before I go home\" reason: \"not a statement about places, objects or missions that I know\" } sentences: 1"},
 };
