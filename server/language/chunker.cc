@@ -781,6 +781,18 @@ class Chunker {
     static const std::set<std::string> kVerbs = {
         "known", "referred", "remembered", "listed", "signposted", "labelled", "labeled",
         "marked", "designated", "called", "named", "described"};
+    // "which half the people here call the glass box": whoever calls it.
+    if (IsWord(i) && (Lower(i) == "which" || Lower(i) == "that") && i > 0 &&
+        IsPunct(i - 1, Punct::kComma)) {
+      for (size_t k = i + 1; k < i + 8 && IsWord(k); ++k) {
+        if (Lower(k) != "call" && Lower(k) != "calls") continue;
+        size_t end = k + 1;
+        if (Lower(end) == "it") ++end;
+        if (!StartsName(end)) return 0;
+        chunks_.push_back(Make(ChunkKind::kAlias, i, end));
+        return end - i;
+      }
+    }
     if (!IsWord(i) || !kVerbs.count(Lower(i))) return 0;
     for (size_t k = i + 1; k < i + 6 && IsWord(k); ++k) {
       if (Lower(k) == "as" && k > i + 1 && StartsName(k + 1)) {

@@ -553,4 +553,8 @@ const Case kCases[] = {
      "description { places { name: \"studio\" aliases: \"box\" kind: \"studio\" } places { name: \"gym\" kind: \"gym\" } places { name: \"office\" kind: \"office\" } } sentences: 2"},
     {"Right, quick note before I go home.",
      "not_understood { text: \"before I go home\" reason: \"not a statement about places, objects or missions that I know\" } sentences: 1"},
+    {"On the right: the lab, then the den... no wait, I got those backwards. It's the den, then the lab.",
+     "description { places { name: \"lab\" kind: \"lab\" direction: DIRECTION_RIGHT order: 2 } places { name: \"den\" kind: \"den\" direction: DIRECTION_RIGHT order: 1 } } sentences: 3"},
+    {"The kitchen is on the left, which half the people here call the canteen.",
+     "description { places { name: \"kitchen\" aliases: \"canteen\" kind: \"kitchen\" direction: DIRECTION_LEFT } } sentences: 1"},
 };

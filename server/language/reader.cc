@@ -103,6 +103,10 @@ struct Discourse {
   std::string last_object;
   bool listing = false;          // the last sentence listed places
   bool list_open = false;        // a heading or a list line: the next lines may go on
+  // "no wait, sorry, I got those two backwards": the next list of a side
+  // replaces the one before.
+  bool correcting = false;
+  bool corrected_side[5] = {false, false, false, false, false};
 };
 
 class Reader {
@@ -531,9 +535,15 @@ class Reader {
       if (key == "alias" && ReadAliasNote(c, &used)) return;
       if (key.empty() && ReadObjectNote(c, &used)) return;
     }
+    if (CorrectsItself(s)) {
+      d_.correcting = true;
+      for (bool& side : d_.corrected_side) side = false;
+      return;
+    }
     ReadHere(c, &used);
     ReadObjects(c, &used);
     ReadItems(c, &used, s);
+    if (Produced() > produced_before) d_.correcting = false;
     const bool unnamed_count = UnclearReason(c).rfind("places without names", 0) == 0;
     if (object_without_place_.end > 0 && Produced() == produced_before) {
       Unclear u;
@@ -545,6 +555,20 @@ class Reader {
       NotUnderstood(s, UnclearReason(c));
     }
     object_without_place_ = {};
+  }
+
+  // "no wait, sorry, I got those two backwards", "scratch that": the
+  // speaker takes back what they just said, and says it again next.
+  bool CorrectsItself(const Sentence& s) const {
+    const std::string all = ToLower(text_.substr(s.begin, s.end - s.begin));
+    for (absl::string_view cue : {"backwards", "back to front", "mixed up", "mixed them up",
+                                  "got it wrong", "got that wrong", "got those wrong",
+                                  "scratch that", "let me start again", "let me start over",
+                                  "start again", "correction:", "i mixed", "the other way round",
+                                  "the other way around"}) {
+      if (absl::StrContains(all, cue)) return reading_.places.size() > 0;
+    }
+    return false;
   }
 
   // "Is there a lab?", "Do you know where the pen is?", "Can you find it?"
@@ -2576,6 +2600,19 @@ class Reader {
       p.side = side;
       last_side = side;
       const int s = static_cast<int>(side);
+      // Told again after "I got those backwards": the side's count starts
+      // over and the new order wins.
+      const bool retold = d_.correcting;
+      if (retold && !d_.corrected_side[s]) {
+        d_.corrected_side[s] = true;
+        d_.last_near[s] = 0;
+        d_.last_far[s] = 0;
+      }
+      if (retold && !item.position_stated && p.order != 0) {
+        p.order = 0;
+        p.order_source = OrderSource::kNone;
+        p.contradicted = false;
+      }
       if (item.position_stated && (position != 0 || item.middle)) {
         int order = position;
         if (d_.from_far && order > 0 && !item.door_number && !item.from_robot) order = -order;
