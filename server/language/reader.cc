@@ -1626,6 +1626,8 @@ class Reader {
     std::vector<Item> items;
     std::vector<PendingRelation> relations;
     int segment = 0;
+    int clause_segment = 0;  // the first segment after the last colon
+    std::set<int> trailing_sides;  // segments whose side closed the names before it
     std::map<int, Side> segment_side;
     const Chunk* pending_position = nullptr;
     bool pending_placeholder = false;
@@ -1752,6 +1754,7 @@ class Reader {
         }
         // A colon after a name is "is": "Reception: left, first".
         if (!in_parens) ++segment;
+        if (IsPunct(k, Punct::kColon)) clause_segment = segment;
         continue;
       }
       switch (k.kind) {
@@ -1955,7 +1958,13 @@ class Reader {
           // Items of this segment said before the side ("the kitchen is on
           // your left").
           int trailing = -1;
-          for (size_t n = 0; n < items.size(); ++n) {
+          // "... the corner lab at the very end on your right side there are
+          // two rooms": a side before "there are" opens what follows.
+          size_t next = i + 1;
+          while (next < c.size() && (*used)[next]) ++next;
+          const bool opens = next < c.size() && (Is(c[next], K::kExist) || Is(c[next], K::kCount) ||
+                                                  IsPunct(c[next], Punct::kColon));
+          for (size_t n = 0; n < items.size() && !opens; ++n) {
             Item& item = items[n];
             if (item.segment == segment && (item.side == Side::kNone || !item.side_before)) {
               item.side = side;
@@ -1965,9 +1974,19 @@ class Reader {
           }
           // "301, 303, 305 on the left": the side closes a run of names with
           // none of their own.
+          if (trailing >= 0) trailing_sides.insert(segment);
           for (int n = trailing - 1; n >= 0; --n) {
             Item& item = items[n];
-            if (item.side != Side::kNone || item.segment != items[n + 1].segment - 1) break;
+            if (item.side != Side::kNone || item.segment != items[n + 1].segment - 1 ||
+                item.sequence || items[n + 1].sequence) {
+              break;
+            }
+            bool side_before = false;
+            for (const auto& [seg, told] : segment_side) {
+              side_before |= seg >= clause_segment && seg < item.segment &&
+                             !trailing_sides.count(seg);
+            }
+            if (side_before) break;
             item.side = side;
           }
           if (in_parens && parens_item >= 0 && items[parens_item].side == Side::kNone) {
