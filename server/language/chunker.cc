@@ -1726,7 +1726,8 @@ class Chunker {
       // "the gym John's office": a capitalised possessive after a word in
       // lower case starts another name.
       if (end > start && tokens_[end].capitalized && Lower(end + 1) == "'s" &&
-          !tokens_[end - 1].capitalized && !tokens_[end - 1].is_number) {
+          !tokens_[end - 1].capitalized && !tokens_[end - 1].is_number &&
+          !IsTitle(Lower(end - 1))) {
         break;
       }
       if (NameWordAt(end, start, &code)) {

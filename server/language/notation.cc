@@ -38,6 +38,7 @@ struct Node {
 // What a key means.
 enum class Role {
   kUnknown,
+  kCount,  // "right.count = 1": how many, no room
   kLeft,
   kRight,
   kName,
@@ -97,6 +98,9 @@ KeyMeaning MeaningOf(absl::string_view raw) {
              joined == "other name" || joined == "other names" || joined == "a k a" ||
              joined == "also" || has("alt")) {
     m.role = Role::kAlias;
+  } else if (has("count") || has("number") || has("total") || has("rooms count") ||
+             joined == "how many") {
+    m.role = Role::kCount;
   } else if (has("size") || has("sizes") || has("dims") || has("dimensions") || has("area") ||
              has("m2") || has("sqm")) {
     m.role = Role::kSize;
@@ -428,6 +432,8 @@ void ReadSide(const Node& n, std::vector<NoteRoom>* side, FloorNote* floor) {
   // "left": {"1": "A", "2": {"name": "B"}}
   for (const auto& [key, value] : n.fields) {
     const KeyMeaning m = MeaningOf(key);
+    // "right.count = 1": how many rooms, not one of them.
+    if (m.role == Role::kCount) continue;
     int index = m.index;
     if (index < 0) absl::SimpleAtoi(NormaliseKey(key), &index);
     NoteRoom room = ReadRoom(value, floor);

@@ -557,4 +557,10 @@ const Case kCases[] = {
      "description { places { name: \"lab\" kind: \"lab\" direction: DIRECTION_RIGHT order: 2 } places { name: \"den\" kind: \"den\" direction: DIRECTION_RIGHT order: 1 } } sentences: 3"},
     {"The kitchen is on the left, which half the people here call the canteen.",
      "description { places { name: \"kitchen\" aliases: \"canteen\" kind: \"kitchen\" direction: DIRECTION_LEFT } } sentences: 1"},
+    {"on ur left theres 2 rooms, first is the band room, then mr Pham's room",
+     "description { places { name: \"band room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"mr Pham\\'s room\" kind: \"room\" direction: DIRECTION_LEFT order: 2 } } sentences: 1"},
+    {"The doors are numbered from here. You've learnt the whole floor!",
+     "not_understood { text: \"The doors are numbered from here\" reason: \"not a statement about places, objects or missions that I know\" } not_understood { text: \"learnt\" reason: \"where is it? say which place it is in, or what it is on\" } sentences: 2"},
+    {"The first, more near to you, is the office of Dr. Ruiz, everybody say also \"the boss office\".",
+     "description { places { name: \"office of Dr. Ruiz\" aliases: \"boss office\" kind: \"office\" } } sentences: 1"},
 };

@@ -338,6 +338,12 @@ class Reader {
     // "1", "12": a count or a list's number, not a room's ("204" is one);
     // "J." under a note is a signature.
     if (c.number && c.text.size() <= 2) return Plausible::kJunk;
+    // "numbered", "laughed", "learnt", "keeping": one word in lower case
+    // that reads as a verb names no room.
+    if (words.size() == 1 && !c.has_article && !c.capitalized && !c.quoted && !c.code &&
+        !c.place_head && LooksLikeVerb(words[0])) {
+      return Plausible::kJunk;
+    }
     if (c.text.size() == 1) return Plausible::kJunk;
     // "a long corridor" is where the robot is, not a room beside it.
     if (c.corridor && !lexicon.Is(c.head, WordClass::kPlaceHead) && words.size() <= 3 && !c.capitalized && !c.code) {
@@ -460,6 +466,19 @@ class Reader {
       return true;
     }
     return words.size() == 2 && last.size() == 1;
+  }
+
+  static bool LooksLikeVerb(const std::string& w) {
+    static const std::set<std::string> kIrregular = {
+        "learnt", "burnt", "spelt", "dreamt", "meant", "went", "said", "told", "thought",
+        "brought", "bought", "taught", "caught", "left", "kept", "slept", "felt", "built",
+        "sent", "spent", "lent", "found", "made", "put", "let", "got", "gotten", "done",
+        "gone", "seen", "known", "shown", "given", "taken", "written", "add", "keep", "ask",
+        "tell", "say", "see", "look", "check", "remember", "forget", "note", "mind", "why",
+        "how", "what", "when", "who", "more", "less", "most"};
+    if (kIrregular.count(w)) return true;
+    if (w.size() < 5) return false;
+    return absl::EndsWith(w, "ed") || absl::EndsWith(w, "ing");
   }
 
   // "the door nearest to you", "the closest one": counted from the robot
