@@ -709,7 +709,8 @@ class Chunker {
   // preposition.
   size_t TryHere(size_t i) {
     size_t k = i;
-    static const std::set<std::string> kSubjects = {"you", "we", "robot", "i", "u"};
+    // Not "I": "here I am at the kitchen table" is where the writer is.
+    static const std::set<std::string> kSubjects = {"you", "we", "robot", "u"};
     if (Lower(k) == "the" && Lower(k + 1) == "robot") ++k;
     if (!IsWord(k) || !kSubjects.count(Lower(k))) return 0;
     ++k;
@@ -787,7 +788,7 @@ class Chunker {
       for (size_t k = i + 1; k < i + 8 && IsWord(k); ++k) {
         if (Lower(k) != "call" && Lower(k) != "calls") continue;
         size_t end = k + 1;
-        if (Lower(end) == "it") ++end;
+        while (end < k + 3 && (Lower(end) == "it" || Lower(end) == "also")) ++end;
         if (!StartsName(end)) return 0;
         chunks_.push_back(Make(ChunkKind::kAlias, i, end));
         return end - i;

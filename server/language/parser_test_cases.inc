@@ -563,4 +563,12 @@ const Case kCases[] = {
      "not_understood { text: \"The doors are numbered from here\" reason: \"not a statement about places, objects or missions that I know\" } not_understood { text: \"learnt\" reason: \"where is it? say which place it is in, or what it is on\" } sentences: 2"},
     {"The first, more near to you, is the office of Dr. Ruiz, everybody say also \"the boss office\".",
      "description { places { name: \"office of Dr. Ruiz\" aliases: \"boss office\" kind: \"office\" } } sentences: 1"},
+    {"Here I am at the kitchen table. On your right is the office, lovely space (we keep the fridge with the gelato there).",
+     "description { places { name: \"office\" kind: \"office\" direction: DIRECTION_RIGHT order: 1 } places { name: \"lovely space\" kind: \"space\" direction: DIRECTION_RIGHT order: 2 } } not_understood { text: \"Here I am at the kitchen table\" reason: \"not a statement about places, objects or missions that I know\" } sentences: 2"},
+    {"Size: the wellness room ≈ 5 m × 4 m",
+     "description { places { name: \"wellness room\" kind: \"room\" has_size: true width_m: 5 length_m: 4 area_m2: 20 size_approximate: true } } sentences: 1"},
+    {"My late husband Jerzy always has a biscuit for me.",
+     "not_understood { text: \"My late husband Jerzy always has a biscuit for me\" reason: \"not a statement about places, objects or missions that I know\" } sentences: 1"},
+    {"Third is the lounge, lovely space, about five by five metres.",
+     "description { places { name: \"lounge\" kind: \"lounge\" } places { name: \"lovely space\" kind: \"space\" has_size: true width_m: 5 length_m: 5 area_m2: 25 size_approximate: true } } sentences: 1"},
 };

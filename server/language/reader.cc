@@ -80,6 +80,7 @@ struct Item {
   bool related_before = false;  // ... before another: its mention order holds
   int numbered = 0;  // "803 is Dr. Halvorsen's office": the number on its door
   bool attribute_only = false;  // its clause gives an alias or a size, not a place
+  bool single_slot = false;  // named by "third is ...": one room, no list
 };
 
 struct PendingRelation {
@@ -324,7 +325,7 @@ class Reader {
       const ClassSet cs = lexicon.ClassesOf(w);
       if (cs.Empty() || !(cs.Has(WordClass::kNotName) || cs.Has(WordClass::kPronoun) ||
                           cs.Has(WordClass::kFiller) || cs.Has(WordClass::kVerb) ||
-                          cs.Has(WordClass::kDet))) {
+                          cs.Has(WordClass::kDet) || cs.Has(WordClass::kLabel))) {
         all_not_name = false;
       }
     }
@@ -352,7 +353,7 @@ class Reader {
     // "your eye", "my sister-in-law", "our oldest manuscripts": the
     // speaker's things, not a room ("my office" has a place word).
     const bool proper = c.place_head || c.code || c.number || c.capitalized;
-    if (as_place && c.owned && !proper) return Plausible::kJunk;
+    if (as_place && c.owned && !c.place_head && !c.code && !c.number) return Plausible::kJunk;
     // "lovely classes", "the treasures": things in the plural name no room.
     // "the cabinet of curiosities": the head is before "of".
     std::string h = c.head;
@@ -400,6 +401,21 @@ class Reader {
                Is(c[n], K::kAlias) || Is(c[n], K::kSize) || Is(c[n], K::kExist);
       }
       return true;
+    }
+    // "He always has a biscuit for me": what a person has is no room.
+    if (Is(*prev, K::kExist) && (prev->lower == "has" || prev->lower == "have" ||
+                                 prev->lower == "had")) {
+      size_t s = at;
+      while (s-- > 0 && (Is(c[s], K::kOther) || Is(c[s], K::kVerb))) {
+      }
+      if (s < c.size() && Is(c[s], K::kPronoun) &&
+          (c[s].lower == "he" || c[s].lower == "she" || c[s].lower == "i" ||
+           c[s].lower == "they" || c[s].lower == "we")) {
+        return false;
+      }
+      // "Jerzy has a biscuit": a thing said with "a" that something has,
+      // unless a side has it ("the left side has a lab").
+      if (c[i].indefinite && !(s < c.size() && Is(c[s], K::kSide))) return false;
     }
     switch (prev->kind) {
       case K::kExist: case K::kSide: case K::kPosition: case K::kSequence: case K::kAlias:
@@ -1868,8 +1884,18 @@ class Reader {
             break;
           }
           if (in_parens && parens_item >= 0) {
-            // "(John's office)" is another name; "(long story)" is not.
-            if (Plausibility(k) >= Plausible::kMedium) {
+            // "(John's office)" is another name; "(long story)" is not, nor
+            // the things of a remark ("(we keep the fridge there)").
+            bool opens = prev != nullptr && (Is(*prev, K::kAlias) || Is(*prev, K::kCalled));
+            for (size_t b = i; !opens && b-- > 0;) {
+              if (IsPunct(c[b], Punct::kOpen)) {
+                opens = true;
+              } else if (Is(c[b], K::kName) || Is(c[b], K::kVerb) || Is(c[b], K::kPronoun) ||
+                         Is(c[b], K::kExist) || Is(c[b], K::kCopula) || Is(c[b], K::kYes)) {
+                break;
+              }
+            }
+            if (opens && Plausibility(k) >= Plausible::kMedium) {
               items[parens_item].aliases.push_back(k.text);
               ++facts_;
             }
@@ -1905,6 +1931,19 @@ class Reader {
                IsPunct(*prev, Punct::kColon))) {
             break;
           }
+          // "Third is the second lounge, lovely space, about 5 by 5": after
+          // the one room a position names, a name that is no proper name
+          // describes it.
+          if (prev != nullptr && IsPunct(*prev, Punct::kComma) && !items.empty() &&
+              items.back().single_slot && items.back().segment == segment - 1 &&
+              plausible < Plausible::kStrong && !sequence_next && pending_position == nullptr) {
+            size_t next = i + 1;
+            while (next < c.size() && (*used)[next]) ++next;
+            const bool subject = next < c.size() && (Is(c[next], K::kCopula) ||
+                                                     Is(c[next], K::kSide) ||
+                                                     Is(c[next], K::kPosition));
+            if (!subject) break;
+          }
           // In a list line with a marker ("L-01 Plant Room 2B - HVAC,
           // restricted access"), what follows the room after a dash or a
           // comma is a remark.
@@ -1932,6 +1971,8 @@ class Reader {
             item.door_number = pending_position->door_number;
             item.from_robot = FromRobot(*pending_position);
             item.position_stated = true;
+            // "Third is X", "The first one, nearest to us, is X": one room.
+            item.single_slot = prev != nullptr && Is(*prev, K::kCopula) && !pending_position->item_marker;
             pending_position = nullptr;
           }
           if (pending_size.has_value()) {

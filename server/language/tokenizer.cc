@@ -349,6 +349,16 @@ class Tokenizer {
           Push(std::move(token));
           break;
         }
+        case 0x2248: case 0x223C: case 0x2243: {
+          // "≈ 5 m": about.
+          Token token;
+          token.text = token.lower = "about";
+          token.begin = begin;
+          token.end = end;
+          token.rewritten = true;
+          Push(std::move(token));
+          break;
+        }
         case '*':
           if (!tokens_.empty() && tokens_.back().is_number) {
             Token token;
