@@ -570,5 +570,5 @@ const Case kCases[] = {
     {"My late husband Jerzy always has a biscuit for me.",
      "not_understood { text: \"My late husband Jerzy always has a biscuit for me\" reason: \"not a statement about places, objects or missions that I know\" } sentences: 1"},
     {"Third is the lounge, lovely space, about five by five metres.",
-     "description { places { name: \"lounge\" kind: \"lounge\" } places { name: \"lovely space\" kind: \"space\" has_size: true width_m: 5 length_m: 5 area_m2: 25 size_approximate: true } } sentences: 1"},
+     "description { places { name: \"lounge\" kind: \"lounge\" has_size: true width_m: 5 length_m: 5 area_m2: 25 size_approximate: true } } sentences: 1"},
 };

@@ -367,6 +367,18 @@ class Reader {
         !absl::EndsWith(h, "us") && !absl::EndsWith(h, "is") && !absl::EndsWith(h, "'s")) {
       return Plausible::kJunk;
     }
+    // "lovely space", "the big room": a word for any room with words that
+    // only describe it.
+    if (!c.capitalized && !c.code && words.size() >= 2 &&
+        lexicon.ClassesOf(words.back()).Has(WordClass::kDoor)) {
+      bool describing = true;
+      for (size_t w = 0; w + 1 < words.size(); ++w) {
+        const ClassSet cs = lexicon.ClassesOf(words[w]);
+        describing &= cs.Has(WordClass::kNotName) || cs.Has(WordClass::kSizeWord) ||
+                      cs.Has(WordClass::kDet);
+      }
+      if (describing) return Plausible::kWeak;
+    }
     if ((c.place_head && !c.generic) || c.code || c.number || c.capitalized ||
         absl::StrContains(c.text, "'s ") || absl::StrContains(c.text, "s' ")) {
       return Plausible::kStrong;
@@ -1972,7 +1984,7 @@ class Reader {
             item.from_robot = FromRobot(*pending_position);
             item.position_stated = true;
             // "Third is X", "The first one, nearest to us, is X": one room.
-            item.single_slot = prev != nullptr && Is(*prev, K::kCopula) && !pending_position->item_marker;
+            item.single_slot = i > 0 && Is(c[i - 1], K::kCopula) && !pending_position->item_marker;
             pending_position = nullptr;
           }
           if (pending_size.has_value()) {
