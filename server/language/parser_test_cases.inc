@@ -571,4 +571,6 @@ const Case kCases[] = {
      "not_understood { text: \"My late husband Jerzy always has a biscuit for me\" reason: \"not a statement about places, objects or missions that I know\" } sentences: 1"},
     {"Third is the lounge, lovely space, about five by five metres.",
      "description { places { name: \"lounge\" kind: \"lounge\" has_size: true width_m: 5 length_m: 5 area_m2: 25 size_approximate: true } } sentences: 1"},
+    {"on your left the first room is room 108 and then the corner lab at the very end on your right side there are two rooms first the phone booth oh and there is a waffle iron on the counter in the corner lab",
+     "description { places { name: \"room 108\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"corner lab\" kind: \"lab\" direction: DIRECTION_LEFT order: -1 } places { name: \"phone booth\" kind: \"booth\" direction: DIRECTION_RIGHT order: 1 } } objects { object: \"counter\" type: \"counter\" count: 1 relation: RELATION_AT target: \"corner lab\" target_is_place: true } objects { object: \"waffle iron\" type: \"iron\" attributes: \"waffle\" count: 1 relation: RELATION_ON target: \"counter\" } sentences: 1"},
 };

@@ -2020,6 +2020,16 @@ class Reader {
             side = k.value == "other" ? Other(told) : told;
             if (side == Side::kNone) break;
           }
+          // "... the corner lab at the very end on your right side there are
+          // two rooms": a side before "there are" opens what follows.
+          const size_t next = i + 1;
+          const bool opens = next < c.size() && (Is(c[next], K::kExist) || Is(c[next], K::kCount) ||
+                                                  IsPunct(c[next], Punct::kColon));
+          if (opens) {
+            bool before = false;
+            for (const Item& item : items) before |= item.segment == segment;
+            if (before) ++segment;
+          }
           segment_side[segment] = side;
           if (pending_placeholder) placeholder_side = side;
           if (!parity.empty()) {
@@ -2030,12 +2040,6 @@ class Reader {
           // Items of this segment said before the side ("the kitchen is on
           // your left").
           int trailing = -1;
-          // "... the corner lab at the very end on your right side there are
-          // two rooms": a side before "there are" opens what follows.
-          size_t next = i + 1;
-          while (next < c.size() && (*used)[next]) ++next;
-          const bool opens = next < c.size() && (Is(c[next], K::kExist) || Is(c[next], K::kCount) ||
-                                                  IsPunct(c[next], Punct::kColon));
           for (size_t n = 0; n < items.size() && !opens; ++n) {
             Item& item = items[n];
             if (item.segment == segment && (item.side == Side::kNone || !item.side_before)) {
@@ -2065,8 +2069,9 @@ class Reader {
             items[parens_item].side = side;
           }
           // "the kitchen, on your left, ...": a remark on the item before.
-          if (last_item(true) < 0 && !items.empty() && items.back().side == Side::kNone &&
-              items.back().segment == segment - 1 && !name_ahead(i)) {
+          if (!opens && last_item(true) < 0 && !items.empty() &&
+              items.back().side == Side::kNone && items.back().segment == segment - 1 &&
+              !name_ahead(i)) {
             items.back().side = side;
           }
           if (pending_count > 0) {
