@@ -2097,6 +2097,13 @@ class Reader {
           const bool forward = name_ahead(i) &&
                                (back < 0 || items[back].position_stated ||
                                 NextIsCopulaThenName(c, *used, i));
+          // "the first door on your right, closest to you": said twice, and
+          // the second says it counts from the robot.
+          if (!forward && back >= 0 && items[back].position_stated && FromRobot(k) &&
+              std::abs(items[back].position) == std::abs(k.position)) {
+            items[back].from_robot = true;
+            items[back].position = k.position;
+          }
           if (!forward && back >= 0 && !items[back].position_stated) {
             items[back].position = k.position;
             items[back].middle = k.middle;
@@ -2110,6 +2117,8 @@ class Reader {
             pair_position = k.position;
           } else if (pending_position == nullptr) {
             pending_position = &k;
+          } else if (FromRobot(k) && std::abs(pending_position->position) == std::abs(k.position)) {
+            pending_position = &k;  // "the first door, closest to you, is ..."
           }
           break;
         }
@@ -2403,8 +2412,14 @@ class Reader {
     }
     // "Left side:" or "Left: the kitchen, the lab" opens a list the next
     // lines may go on with.
-    if (!c.empty() && Is(c[0], K::kSide) && c.size() > 1 && IsPunct(c[1], Punct::kColon)) {
-      d_.list_open = true;
+    // So does "left side, nearest first: the Hatchery".
+    if (!c.empty() && Is(c[0], K::kSide)) {
+      for (size_t n = 1; n < c.size() && !Is(c[n], K::kName); ++n) {
+        if (IsPunct(c[n], Punct::kColon)) {
+          d_.list_open = true;
+          break;
+        }
+      }
     }
     // A name with nothing said about it, in a sentence that places
     // nothing, is not a place fact ("The weather is nice today").
