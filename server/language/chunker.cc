@@ -580,14 +580,18 @@ class Chunker {
     }
     // "count them with me: one, Beaver Room; two, Room 3; ... and five, the
     // first aid room": number words counting the doors.
+    // "One! Studio 1!" on its own line, shouted.
+    const bool line_marker = t.line_start && (IsPunct(i + 1, Punct::kPeriod) ||
+                                              IsPunct(i + 1, Punct::kColon));
     if (t.is_number && !t.digits && t.value >= 1 && t.value <= 12 &&
-        t.value == static_cast<int>(t.value) && IsPunct(i + 1, Punct::kComma) &&
+        t.value == static_cast<int>(t.value) && (IsPunct(i + 1, Punct::kComma) || line_marker) &&
         IsWord(i + 2) && !tokens_[i + 2].is_number) {
       const bool opens = (AtClauseStart() && !(!chunks_.empty() && chunks_.back().kind ==
                                                                        ChunkKind::kPunct &&
                                                chunks_.back().punct == Punct::kComma)) ||
                          (!chunks_.empty() && chunks_.back().kind == ChunkKind::kConj &&
-                          chunks_.back().lower == "and");
+                          chunks_.back().lower == "and") ||
+                         line_marker;
       if (opens) {
         Chunk c = Make(ChunkKind::kPosition, i, i + 2);
         c.position = static_cast<int>(t.value);

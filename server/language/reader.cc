@@ -2405,6 +2405,16 @@ class Reader {
     // goes on with the list ("Flibber the jabberwock." does not).
     const bool list_open = d_.list_open;
     d_.list_open = false;
+    // "Left side! ONE room! The Engine Room!": a count or "nearest first"
+    // after a heading keeps the list open.
+    if (list_open && items.empty() && !c.empty() &&
+        std::all_of(c.begin(), c.end(), [](const Chunk& k) {
+          return Is(k, K::kCount) || Is(k, K::kNearEnd) || Is(k, K::kFarEnd) ||
+                 Is(k, K::kPunct);
+        })) {
+      d_.list_open = true;
+      return;
+    }
     if (only_names && d_.side != Side::kNone && list_open &&
         (s.own_line || items.size() == 1)) {
       placing = true;
