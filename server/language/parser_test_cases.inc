@@ -577,9 +577,6 @@ const Case kCases[] = {
      "description { places { name: \"room 9.40\" kind: \"room\" direction: DIRECTION_RIGHT order: -1 } places { name: \"9.21\" kind: \"room\" direction: DIRECTION_RIGHT order: -2 } places { name: \"nap pod\" kind: \"pod\" direction: DIRECTION_RIGHT order: 1 } } sentences: 1"},
     {"left side, nearest first: the Hatchery; 10-B; the sofa room; right side, nearest first: the Fridge; Room 1.42",
      "description { places { name: \"Hatchery\" direction: DIRECTION_LEFT order: 1 } places { name: \"10-B\" kind: \"room\" direction: DIRECTION_LEFT order: 2 } places { name: \"sofa room\" kind: \"room\" direction: DIRECTION_LEFT order: 3 } places { name: \"Fridge\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Room 1.42\" kind: \"room\" direction: DIRECTION_RIGHT order: 2 } } sentences: 5"},
-    {"Left side! ONE room! The boiler room!
-Right side! TWO rooms! Nearest first!
-One! Studio 4!
-Two! The gym!",
-     "description { places { name: \"boiler room\" kind: \"boiler room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Studio 4\" kind: \"studio\" direction: DIRECTION_RIGHT order: 1 } places { name: \"gym\" kind: \"gym\" direction: DIRECTION_RIGHT order: 2 } room_count: 2 } not_understood { text: \"Nearest first\" reason: \"not a statement about places, objects or missions that I know\" } sentences: 8"},
+    {"Left side! ONE room! The boiler room!\nRight side! TWO rooms! Nearest first!\nOne! Studio 4!\nTwo! The gym!",
+     "description { places { name: \"boiler room\" kind: \"boiler room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Studio 4\" kind: \"studio\" direction: DIRECTION_RIGHT order: 1 } places { name: \"gym\" kind: \"gym\" direction: DIRECTION_RIGHT order: 2 } room_count: 2 } sentences: 8"},
 };

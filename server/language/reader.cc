@@ -2413,6 +2413,7 @@ class Reader {
                  Is(k, K::kPunct);
         })) {
       d_.list_open = true;
+      ++facts_;
       return;
     }
     if (only_names && d_.side != Side::kNone && list_open &&
