@@ -341,8 +341,8 @@ class Reader {
     if (c.number && c.text.size() <= 2) return Plausible::kJunk;
     // "numbered", "laughed", "learnt", "keeping": one word in lower case
     // that reads as a verb names no room.
-    if (words.size() == 1 && !c.has_article && !c.capitalized && !c.quoted && !c.code &&
-        !c.place_head && LooksLikeVerb(words[0])) {
+    if (words.size() == 1 && !c.capitalized && !c.quoted && !c.code && !c.place_head &&
+        LooksLikeVerb(words[0]) && (!c.has_article || absl::EndsWith(words[0], "ed"))) {
       return Plausible::kJunk;
     }
     if (c.text.size() == 1) return Plausible::kJunk;
