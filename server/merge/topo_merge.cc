@@ -245,6 +245,19 @@ void Relate(const Model& model, const std::vector<int>& anchor,
     const double angle = std::atan2(to.y - from.y, to.x - from.x) - problem.heading;
     const double difference = std::abs(NormalizeAngle(angle - ExpectedAngle(human.direction)));
     c->direction = 1 - difference / M_PI;  // eq. 5.4
+    // Through a door of the robot's corridor ahead, "on your left" is a
+    // side, not an angle: every room whose door opens on that side fits
+    // as well (where its door sits in its wall says nothing), and the
+    // order, when said, tells them apart.
+    if (c->touches_anchor && c->along >= kAhead &&
+        (human.direction == v1::DIRECTION_LEFT || human.direction == v1::DIRECTION_RIGHT)) {
+      // Only for a place that lies beside the corridor: one straight ahead
+      // through the door (the corridor's next piece) has no side.
+      const Vec2 inward = c->centroid - door;
+      const double lateral = Cross(heading, inward);
+      const bool beside = std::abs(lateral) > 0.5 * std::hypot(inward.x, inward.y);
+      if (beside && (lateral > 0) == (human.direction == v1::DIRECTION_LEFT)) c->direction = 1;
+    }
   }
   // The rank among the doors ahead on the same side: 1 for the first.
   c->rank = 0;
