@@ -17,6 +17,7 @@ inline constexpr absl::string_view kRobotIdPrefix = "robot_";
 inline constexpr absl::string_view kSignatureIdPrefix = "sig_";
 inline constexpr absl::string_view kDescriptionIdPrefix = "desc_";
 inline constexpr absl::string_view kEventIdPrefix = "evt_";
+inline constexpr absl::string_view kQuestionIdPrefix = "q_";
 
 // Returns prefix followed by 12 random hex digits. Thread-safe.
 std::string NewId(absl::string_view prefix);

@@ -139,6 +139,13 @@ StatementResult NameHere(const MapSnapshot& snapshot, const v1::Naming& naming,
   if (here == nullptr) {
     return Conflict(absl::StrCat("I could not name this place ", naming.name(), ": ", why, "."));
   }
+  return NamePlace(snapshot, *here, naming, speaker, "this place");
+}
+
+StatementResult NamePlace(const MapSnapshot& snapshot, const v1::Place& target,
+                          const v1::Naming& naming, const Speaker& speaker,
+                          const std::string& what) {
+  const v1::Place* here = &target;
   v1::Place place = *here;
   const v1::Word* existing = map::FindWord(place, naming.name());
   const bool already = existing != nullptr && existing->confirmed();
@@ -163,12 +170,13 @@ StatementResult NameHere(const MapSnapshot& snapshot, const v1::Naming& naming,
     return result;
   }
   if (already && naming.aliases().empty()) {
-    message = absl::StrCat("I know: this is ", naming.name(), ".");
+    message = absl::StrCat("I know: ", what == "this place" ? "this" : what, " is ",
+                           naming.name(), ".");
   } else if (!demoted.empty()) {
-    message = absl::StrCat("This place is already called ", demoted.front(), "; I keep ",
+    message = absl::StrCat(Capitalise(what), " is already called ", demoted.front(), "; I keep ",
                            naming.name(), " as another name for it.");
   } else {
-    message = absl::StrCat("Thank you: this place is ", naming.name(), ".");
+    message = absl::StrCat("Thank you: ", what, " is ", naming.name(), ".");
   }
   for (const std::string& conflict : conflicts) absl::StrAppend(&message, " But ", conflict, ".");
   for (const auto& [id, other] : others) result.effect.add_place_ids(id);

@@ -40,6 +40,12 @@ double BearingOf(v1::Direction direction, double yaw);
 StatementResult NameHere(const map::MapSnapshot& snapshot, const v1::Naming& naming,
                          const Speaker& speaker);
 
+// As NameHere, for `target` ("the second door on your left", as `what`,
+// in the reply).
+StatementResult NamePlace(const map::MapSnapshot& snapshot, const v1::Place& target,
+                          const v1::Naming& naming, const Speaker& speaker,
+                          const std::string& what);
+
 // A circular place of virtual walls centred on the robot.
 // REQUIRES: `new_id` is a fresh place id.
 StatementResult AddVirtualPlace(const map::MapSnapshot& snapshot,

@@ -12,12 +12,15 @@
 #include "server/common/status_macros.h"
 #include "server/common/text.h"
 #include "server/conversation/answers.h"
+#include "server/conversation/dialogue.h"
 #include "server/conversation/statements.h"
 #include "server/handlers/map_handlers.h"
 #include "server/handlers/object_handlers.h"
 #include "server/language/parser.h"
 #include "server/map/description_merge.h"
 #include "server/map/edits.h"
+#include "server/map/side_view.h"
+#include "server/map/words.h"
 #include "server/merge/topo_merge.h"
 #include "server/objects/object_map.h"
 
@@ -85,17 +88,24 @@ std::vector<std::string> PlaceNames(const v1::HumanGraph& graph) {
 class Conversation {
  public:
   Conversation(ServerContext& context, SnapshotPtr snapshot, Speaker speaker,
-               const v1::ConverseRequest& request, v1::ConverseResponse* response)
+               const v1::ConverseRequest& request, v1::ConverseResponse* response,
+               std::vector<v1::StoredDescription> asked)
       : context_(context),
         map_id_(snapshot->id()),
         latest_(std::move(snapshot)),
         speaker_(std::move(speaker)),
         request_(request),
-        response_(response) {}
+        response_(response),
+        asked_(std::move(asked)) {}
 
   absl::Status Run(const v1::ParseResult& parse) {
-    if (parse.has_description() && parse.description().places_size() > 0) {
-      RETURN_IF_ERROR(Describe(parse.description()));
+    // Answers to what was asked first: the rest of the description is
+    // what they did not cover.
+    v1::HumanGraph rest = parse.description();
+    RETURN_IF_ERROR(TakeAnswers(parse, &rest));
+    if (rest.places_size() > 0) {
+      RETURN_IF_ERROR(Describe(rest));
+      RETURN_IF_ERROR(AskBack(rest));
     }
     for (const v1::Naming& naming : parse.namings()) {
       RETURN_IF_ERROR(ApplyStatement([&](const MapSnapshot& snapshot) {
@@ -236,7 +246,7 @@ class Conversation {
       v1::StoredDescription stored = told;
       stored.set_status(kMerged);
       *stored.mutable_merge() = merged->report;
-      merged->change.told = std::move(stored);
+      merged->change.told = stored;
       return merged->change;
     }));
     if (!refused.ok()) {
@@ -250,6 +260,9 @@ class Conversation {
     }
     const v1::MergeReport& report = merged->report;
     *response_->mutable_merge() = report;
+    unplaced_ = merged->unmatched;
+    unplaced_.insert(unplaced_.end(), merged->ambiguous.begin(), merged->ambiguous.end());
+    if (!map::IsEmpty(merged->change)) told_ = *merged->change.told;
     std::vector<std::string> named;
     v1::Effect stored = MakeEffect(v1::Effect::KIND_STORED, "");
     for (const v1::MergeMatch& match : report.matches()) {
@@ -282,8 +295,151 @@ class Conversation {
       told.set_status(kPending);
       told.set_reason("nothing of the description matched the map");
       *told.mutable_merge() = report;
+      told_ = told;
       return context_.store->PutDescription(map_id_, told);
     }
+    return absl::OkStatus();
+  }
+
+  // The questions about what the description left open, asked in the
+  // reply and kept on the description until answered. Questions asked
+  // this speaker before are withdrawn: the newest description is the one
+  // talked about.
+  absl::Status AskBack(const v1::HumanGraph& graph) {
+    if (!told_.has_value()) return absl::OkStatus();
+    std::vector<std::string> ids;
+    for (int i = 0; i < conversation::kMaxQuestions; ++i) ids.push_back(NewId(kQuestionIdPrefix));
+    std::vector<v1::OpenQuestion> questions = conversation::AskAfterDescription(
+        *latest_, graph, unplaced_, speaker_.pose, speaker_.who, ids);
+    for (v1::StoredDescription& before : asked_) {
+      if (before.id() == told_->id() || before.questions().empty()) continue;
+      before.clear_questions();
+      RETURN_IF_ERROR(context_.store->PutDescription(map_id_, before));
+    }
+    asked_.clear();
+    if (questions.empty()) return absl::OkStatus();
+    told_->clear_questions();
+    for (const v1::OpenQuestion& q : questions) *told_->add_questions() = q;
+    if (speaker_.pose.has_value()) *told_->mutable_pose() = *speaker_.pose;
+    RETURN_IF_ERROR(context_.store->PutDescription(map_id_, *told_));
+    for (const v1::OpenQuestion& q : questions) *response_->add_questions() = q;
+    return absl::OkStatus();
+  }
+
+  // Applies the answers the parse found to open questions, and drops the
+  // questions answered or declined from their descriptions. Places that
+  // answered are taken out of `rest`.
+  absl::Status TakeAnswers(const v1::ParseResult& parse, v1::HumanGraph* rest) {
+    const std::set<std::string> answered(parse.answered().begin(), parse.answered().end());
+    const std::set<std::string> declined(parse.declined().begin(), parse.declined().end());
+    if (answered.empty() && declined.empty()) return absl::OkStatus();
+    std::set<std::string> used_places;
+    for (v1::StoredDescription& told : asked_) {
+      bool changed = false;
+      std::vector<v1::OpenQuestion> still_open;
+      for (const v1::OpenQuestion& q : told.questions()) {
+        if (declined.count(q.id())) {
+          Add(MakeEffect(v1::Effect::KIND_NOTE,
+                         absl::StrCat("All right, I leave that open (", q.text(), ").")));
+          changed = true;
+          continue;
+        }
+        if (!answered.count(q.id())) {
+          still_open.push_back(q);
+          continue;
+        }
+        changed = true;
+        const v1::HumanPlace* place = conversation::AnsweringPlace(parse, q);
+        if (place == nullptr) continue;
+        used_places.insert(NameKey(place->name()));
+        RETURN_IF_ERROR(Answer(told, q, *place));
+      }
+      if (!changed) continue;
+      told.clear_questions();
+      for (v1::OpenQuestion& q : still_open) *told.add_questions() = std::move(q);
+      RETURN_IF_ERROR(context_.store->PutDescription(map_id_, told));
+    }
+    v1::HumanGraph kept = *rest;
+    kept.clear_places();
+    for (const v1::HumanPlace& p : rest->places()) {
+      if (!used_places.count(NameKey(p.name())) || p.robot_is_here()) *kept.add_places() = p;
+    }
+    // Only the robot's own place left: nothing more was described.
+    bool described = false;
+    for (const v1::HumanPlace& p : kept.places()) described |= !p.robot_is_here();
+    if (!described) kept.clear_places();
+    *rest = std::move(kept);
+    return absl::OkStatus();
+  }
+
+  absl::Status Answer(const v1::StoredDescription& told, const v1::OpenQuestion& q,
+                      const v1::HumanPlace& place) {
+    const std::string stale = conversation::StaleReason(*latest_, q);
+    if (!stale.empty()) {
+      Add(MakeEffect(v1::Effect::KIND_CONFLICT,
+                     absl::StrCat("Thank you, but ", stale, ", so I left it (", place.name(),
+                                  ").")));
+      return absl::OkStatus();
+    }
+    if (q.kind() == v1::OpenQuestion::KIND_NAME_OF_ROOM) {
+      const v1::Place* target = latest_->FindPlace(q.place_id());
+      if (target == nullptr) return absl::OkStatus();
+      v1::Naming naming;
+      naming.set_name(place.name());
+      for (const std::string& alias : place.aliases()) naming.add_aliases(alias);
+      naming.set_kind(place.kind());
+      std::string what = "that room";
+      if (told.has_pose()) {
+        const std::vector<map::SeenDoor> doors = map::SideView(*latest_, told.pose().pose());
+        int on_side = 0;
+        for (const map::SeenDoor& d : doors) on_side += d.side == q.direction() ? 1 : 0;
+        for (const map::SeenDoor& d : doors) {
+          if (d.place_id == q.place_id()) what = absl::StrCat("the room behind ", map::DoorWords(d, on_side));
+        }
+      }
+      const v1::Place copy = *target;
+      return ApplyStatement([&](const MapSnapshot& snapshot) {
+        return conversation::NamePlace(snapshot, copy, naming, speaker_, what);
+      });
+    }
+    // A name placed by the answer: merged as told from where the robot
+    // stood when it was asked.
+    v1::HumanGraph graph;
+    *graph.add_places() = place;
+    map::MergeRequest merge_request;
+    merge_request.graph = graph;
+    if (told.has_pose()) merge_request.pose = told.pose();
+    else merge_request.pose = speaker_.pose;
+    merge_request.speaker = speaker_.who;
+    merge_request.description_id = told.id();
+    merge_request.text = request_.text();
+    const config::MergeOptions options = merge::WithDefaults(context_.config.merge());
+    std::optional<map::DescriptionMerge> merged;
+    absl::Status refused;
+    RETURN_IF_ERROR(Commit([&](const MapSnapshot& snapshot) -> absl::StatusOr<storage::MapChange> {
+      absl::StatusOr<map::DescriptionMerge> result =
+          map::MergeDescription(snapshot, merge_request, options);
+      if (absl::IsFailedPrecondition(result.status())) {
+        refused = result.status();
+        return NoChange(snapshot);
+      }
+      RETURN_IF_ERROR(result.status());
+      merged = *std::move(result);
+      return merged->change;
+    }));
+    if (!refused.ok() || !merged.has_value() || map::IsEmpty(merged->change)) {
+      Add(MakeEffect(v1::Effect::KIND_CONFLICT,
+                     absl::StrCat("I still cannot find the ", place.name(), " on the map",
+                                  refused.ok() ? "" : absl::StrCat(": ", refused.message()), ".")));
+      return absl::OkStatus();
+    }
+    names_changed_ = true;
+    v1::Effect effect = MakeEffect(v1::Effect::KIND_STORED,
+                                   absl::StrCat("Thank you: I named the ", place.name(), "."));
+    for (const v1::MergeMatch& match : merged->report.matches()) {
+      for (const std::string& id : match.place_ids()) effect.add_place_ids(id);
+    }
+    Add(std::move(effect));
     return absl::OkStatus();
   }
 
@@ -494,6 +650,12 @@ class Conversation {
   void Reply(const v1::ParseResult& parse) {
     std::vector<std::string> sentences;
     for (const v1::Effect& effect : response_->effects()) sentences.push_back(effect.message());
+    std::vector<std::string> asking;
+    for (const v1::OpenQuestion& q : response_->questions()) asking.push_back(q.text());
+    if (sentences.empty() && !asking.empty()) {
+      // Nothing stored yet: all of it depends on the answers.
+      sentences.push_back("I could not tell every room apart from that.");
+    }
     std::vector<std::string> unused;
     for (const v1::NotUnderstood& part : parse.not_understood()) {
       unused.push_back(absl::StrCat("\"", part.text(), "\"",
@@ -511,6 +673,7 @@ class Conversation {
     if (!unused.empty()) {
       sentences.push_back(absl::StrCat("I did not understand ", absl::StrJoin(unused, ", "), "."));
     }
+    sentences.insert(sentences.end(), asking.begin(), asking.end());
     response_->set_reply(absl::StrJoin(sentences, " "));
   }
 
@@ -522,6 +685,12 @@ class Conversation {
   v1::ConverseResponse* const response_;
   std::optional<objects::Dictionary> dictionary_;
   bool names_changed_ = false;
+  // The speaker's descriptions with open questions (read before the
+  // message), the description this message stored, and the names its merge
+  // placed nowhere.
+  std::vector<v1::StoredDescription> asked_;
+  std::optional<v1::StoredDescription> told_;
+  std::vector<std::string> unplaced_;
 };
 
 absl::StatusOr<v1::UndoMergeResponse> Conversation::Undo(ServerContext& context,
@@ -626,10 +795,32 @@ absl::StatusOr<v1::ConverseResponse> HandleConverse(ServerContext& context,
   if (!request.user().empty()) RETURN_IF_ERROR(ValidateName(request.user(), "the user"));
   speaker.who = !request.user().empty() ? request.user() : speaker.robot_name;
 
+  // What this speaker was asked and has not answered yet, and the names
+  // the map knows: the message is read with them.
+  ASSIGN_OR_RETURN(std::vector<v1::StoredDescription> told,
+                   context.store->ListDescriptions(snapshot->id()));
+  std::vector<v1::StoredDescription> asked;
+  language::ReadContext read_context;
+  for (v1::StoredDescription& description : told) {
+    bool mine = false;
+    for (const v1::OpenQuestion& q : description.questions()) {
+      if (q.speaker() != speaker.who) continue;
+      mine = true;
+      read_context.expecting.push_back(conversation::ToExpectation(q));
+    }
+    if (mine) asked.push_back(std::move(description));
+  }
+  for (const auto& [id, place] : snapshot->places()) {
+    if (const v1::Word* name = map::NameWord(place); name != nullptr && !name->text().empty()) {
+      read_context.known_places.push_back(name->text());
+    }
+  }
+
   v1::ConverseResponse response;
-  const v1::ParseResult parse = language::Parse(request.text());
+  const v1::ParseResult parse = language::Parse(request.text(), read_context);
   *response.mutable_parse() = parse;
-  Conversation conversation(context, std::move(snapshot), std::move(speaker), request, &response);
+  Conversation conversation(context, std::move(snapshot), std::move(speaker), request, &response,
+                            std::move(asked));
   RETURN_IF_ERROR(conversation.Run(parse));
   return response;
 }

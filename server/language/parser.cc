@@ -148,10 +148,16 @@ v1::ParseResult ToProto(const Reading& reading) {
     *n->mutable_span() = ToSpan(u.span);
   }
   out.set_sentences(reading.sentences);
+  for (const std::string& id : reading.answered) out.add_answered(id);
+  for (const std::string& id : reading.declined) out.add_declined(id);
   return out;
 }
 
 v1::ParseResult Parse(absl::string_view text) { return ToProto(Read(text)); }
+
+v1::ParseResult Parse(absl::string_view text, const ReadContext& context) {
+  return ToProto(Read(text, context));
+}
 
 std::string PlaceKind(absl::string_view name) { return KindOfName(name); }
 

@@ -16,12 +16,18 @@
 
 #include "absl/strings/string_view.h"
 #include "hyselam/v1/language.pb.h"
+#include "server/language/reader.h"
 #include "server/language/reading.h"
 
 namespace hyselam::language {
 
 // REQUIRES: valid UTF-8 (the caller checks limits and encoding).
 v1::ParseResult Parse(absl::string_view text);
+
+// As Parse, knowing the map's place names and the questions the speaker
+// was asked: a short answer ("the second on the left") is read as the
+// answer to them, and their ids come back in `answered` and `declined`.
+v1::ParseResult Parse(absl::string_view text, const ReadContext& context);
 
 // The API's form of a reading.
 v1::ParseResult ToProto(const Reading& reading);

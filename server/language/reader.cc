@@ -3050,7 +3050,8 @@ bool Declines(absl::string_view answer) {
         "not named", "unnamed", "no one knows", "never named"}) {
     if (absl::StrContains(a, phrase)) return true;
   }
-  return a == "skip" || a == "pass" || a == "no" || a == "nope";
+  // A bare "no" says the last merge is wrong; it declines nothing.
+  return a == "skip" || a == "pass";
 }
 
 // The reading has what the question asked for.
@@ -3126,8 +3127,16 @@ std::string CompleteAnswer(absl::string_view answer, const Expectation& e) {
   }
   if (a.empty()) return "";
   switch (e.kind) {
-    case Expectation::Kind::kPlaceOfName:
-      return absl::StrCat("The ", e.subject, " is ", a);
+    case Expectation::Kind::kPlaceOfName: {
+      // "the second one" to "which door on your right is the gym?".
+      std::string said = absl::StrCat("The ", e.subject, " is ", a);
+      const bool has_side = absl::StrContains(lower, "left") || absl::StrContains(lower, "right");
+      if (!has_side && (e.side == Side::kLeft || e.side == Side::kRight)) {
+        while (!said.empty() && (said.back() == '.' || said.back() == '!')) said.pop_back();
+        absl::StrAppend(&said, e.side == Side::kLeft ? " on your left." : " on your right.");
+      }
+      return said;
+    }
     case Expectation::Kind::kNameOfRoom: {
       std::string room = "The room";
       if (e.order > 0 && e.order <= 10) room = absl::StrCat("The ", kOrdinalWords[e.order - 1], " room");
@@ -3168,6 +3177,9 @@ Reading ReadData(absl::string_view text, const ReadContext& context) {
 
 Reading Read(absl::string_view text, const ReadContext& context) {
   Reading reading = ReadData(text, context);
+  // A question asks; it answers nothing ("where is the ukulele?").
+  const absl::string_view trimmed = absl::StripAsciiWhitespace(text);
+  if (!reading.questions.empty() || absl::EndsWith(trimmed, "?")) return reading;
   // An answer to a question the speaker was asked: as said, or completed
   // with what it is about.
   for (const Expectation& e : context.expecting) {
@@ -3178,9 +3190,15 @@ Reading Read(absl::string_view text, const ReadContext& context) {
   }
   for (const Expectation& e : context.expecting) {
     if (Declines(text)) {
-      reading.declined.push_back(e.id);
+      // "No idea, sorry" is about the questions, not the last merge.
+      for (const Expectation& asked : context.expecting) reading.declined.push_back(asked.id);
+      reading.confirmations.clear();
+      reading.confirmation_spans.clear();
+      reading.not_understood.clear();
       return reading;
     }
+    // A short answer is completed; a long message says what it says.
+    if (std::count(trimmed.begin(), trimmed.end(), ' ') >= 8) break;
     const std::string completed = CompleteAnswer(text, e);
     if (completed.empty()) continue;
     ReadContext plain = context;

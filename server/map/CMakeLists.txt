@@ -3,6 +3,7 @@ add_library(hyselam_map STATIC
   edits.cc
   map_snapshot.cc
   routing.cc
+  side_view.cc
   topology_places.cc
   words.cc
 )

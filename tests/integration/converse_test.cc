@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -327,6 +328,108 @@ TEST_F(ConverseTest, QuestionsAreAnsweredFromTheMap) {
   EXPECT_THAT(route.out, HasSubstr(StripArticle(target)));
   RunResult what = Hy({"ask", "office", "what is in " + description.object_room});
   EXPECT_THAT(what.out, HasSubstr(description.object));
+}
+
+// The rooms of one side in the order a robot facing +x meets them.
+std::vector<int> SideRooms(const SyntheticFloor& floor, bool above) {
+  std::vector<int> side;
+  for (size_t i = 0; i < floor.rooms.size(); ++i) {
+    if (floor.room_above[i] == above) side.push_back(static_cast<int>(i));
+  }
+  std::sort(side.begin(), side.end(),
+            [&](int a, int b) { return floor.rooms[a].x0 < floor.rooms[b].x0; });
+  return side;
+}
+
+TEST_F(ConverseTest, TheServerAsksAboutWhatItCouldNotPlaceAndTakesTheAnswers) {
+  FloorSpec spec;
+  spec.seed = 31;
+  spec.rooms_above = 3;
+  spec.rooms_below = 2;
+  const SyntheticFloor floor = Upload("office", spec);
+  const FloorDescription description = DescribeFloor(floor, 31, 0, false);
+  const std::vector<int> left = SideRooms(floor, true), right = SideRooms(floor, false);
+  Pose("office", "r1", description.x, description.y, description.yaw);
+
+  // The left side told with a gap; the right side not told at all.
+  const v1::ConverseResponse told = Tell(
+      "office", "r1",
+      "You are in the corridor. On your left, the first door is the lab and the third is the "
+      "den.");
+  ASSERT_EQ(told.questions_size(), 1) << told.reply();
+  const v1::OpenQuestion& asked = told.questions(0);
+  EXPECT_EQ(asked.kind(), v1::OpenQuestion::KIND_NAME_OF_ROOM);
+  EXPECT_EQ(asked.direction(), v1::DIRECTION_LEFT);
+  EXPECT_EQ(asked.order(), 2);
+  EXPECT_THAT(told.reply(), HasSubstr("second door on your left"));
+  EXPECT_EQ(asked.place_id(), PlaceAt("office", floor.rooms[left[1]].Center()).id());
+
+  // The answer survives a restart, and a short answer is enough.
+  EXPECT_EQ(daemon_->Stop(), 0);
+  daemon_ = std::make_unique<Daemon>(dir_.File("h.db"), dir_.path());
+  const v1::ConverseResponse answer = Tell("office", "r1", "the print room");
+  EXPECT_THAT(answer.parse().answered(), ::testing::ElementsAre(asked.id()));
+  EXPECT_TRUE(map::HasWord(PlaceAt("office", floor.rooms[left[1]].Center()), "print room"))
+      << answer.reply();
+  EXPECT_THAT(answer.reply(), HasSubstr("print room"));
+  EXPECT_EQ(answer.questions_size(), 0);
+  // Answered is closed: the same words again are no answer.
+  const v1::ConverseResponse again = Tell("office", "r1", "the print room");
+  EXPECT_TRUE(again.parse().answered().empty());
+
+  // A name it cannot put on one door is asked about by side; the answer
+  // places it.
+  const v1::ConverseResponse gym = Tell("office", "r1", "The gym is on your right.");
+  ASSERT_GE(gym.questions_size(), 1) << gym.reply();
+  EXPECT_EQ(gym.questions(0).kind(), v1::OpenQuestion::KIND_PLACE_OF_NAME);
+  EXPECT_EQ(gym.questions(0).subject(), "gym");
+  EXPECT_THAT(gym.reply(), HasSubstr("Which door on your right is the gym?"));
+  const v1::ConverseResponse placed = Tell("office", "r1", "the second one");
+  EXPECT_THAT(placed.parse().answered(), ::testing::Contains(gym.questions(0).id()))
+      << placed.reply();
+  EXPECT_TRUE(map::HasWord(PlaceAt("office", floor.rooms[right[1]].Center()), "gym"))
+      << placed.reply();
+  EXPECT_FALSE(map::HasWord(PlaceAt("office", floor.rooms[right[0]].Center()), "gym"));
+}
+
+TEST_F(ConverseTest, StaleAndDeclinedAnswersAreSaidAndChangeNothing) {
+  FloorSpec spec;
+  spec.seed = 32;
+  spec.rooms_above = 3;
+  spec.rooms_below = 2;
+  const SyntheticFloor floor = Upload("office", spec);
+  const FloorDescription description = DescribeFloor(floor, 32, 0, false);
+  const std::vector<int> left = SideRooms(floor, true);
+  Pose("office", "r1", description.x, description.y, description.yaw);
+  const v1::ConverseResponse told = Tell(
+      "office", "r1", "On your left, the first door is the lab and the last one is the den. "
+                      "Nothing on the right.");
+  ASSERT_EQ(told.questions_size(), 1) << told.reply();
+  const std::string middle = PlaceAt("office", floor.rooms[left[1]].Center()).id();
+  EXPECT_EQ(told.questions(0).place_id(), middle);
+
+  // Meanwhile a robot standing in that room names it.
+  const Vec2 inside = floor.rooms[left[1]].Center();
+  Pose("office", "r2", inside.x, inside.y, 0);
+  Tell("office", "r2", "This is the archive.");
+  const v1::ConverseResponse late = Tell("office", "r1", "the studio");
+  EXPECT_THAT(late.reply(), HasSubstr("meanwhile that room was named archive"));
+  const v1::Place place = PlaceAt("office", inside);
+  EXPECT_TRUE(map::HasWord(place, "archive"));
+  EXPECT_FALSE(map::HasWord(place, "studio"));
+
+  // "No idea" closes a question without naming anything.
+  Pose("office", "r3", description.x, description.y, description.yaw);
+  const v1::ConverseResponse second =
+      Tell("office", "r3", "On your right, the first door is the workshop.");
+  ASSERT_GE(second.questions_size(), 1) << second.reply();
+  const int64_t before = Version("office");
+  const v1::ConverseResponse declined = Tell("office", "r3", "no idea, sorry");
+  EXPECT_THAT(declined.parse().declined(), ::testing::Contains(second.questions(0).id()));
+  EXPECT_EQ(Version("office"), before);
+  // Another speaker's message is no answer to r3's questions.
+  const v1::ConverseResponse other = Tell("office", "r2", "the second one");
+  EXPECT_TRUE(other.parse().answered().empty());
 }
 
 TEST_F(ConverseTest, BadInputGetsClearErrorsAndGibberishChangesNothing) {

@@ -1,0 +1,54 @@
+// The server asks back: after a description it asks about what it could
+// not place ("Which door on your left is the library?") and about rooms of
+// the sides it was told that got no name ("What is the room behind the
+// third door on your left called?"); the speaker's next message is read as
+// the answer (language::ReadContext) and applied here.
+//
+// Questions stay open on the description they are about; "your left" is
+// seen from where the robot stood when it was told. An answer that comes
+// after the room got a name, or after the room left the map, is stale and
+// said to be.
+//
+// Thread-safety: pure functions.
+#ifndef HYSELAM_SERVER_CONVERSATION_DIALOGUE_H_
+#define HYSELAM_SERVER_CONVERSATION_DIALOGUE_H_
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hyselam/v1/conversation_service.pb.h"
+#include "hyselam/v1/language.pb.h"
+#include "server/language/reader.h"
+#include "server/map/map_snapshot.h"
+
+namespace hyselam::conversation {
+
+// At most this many questions a message: more would drown the reply.
+inline constexpr int kMaxQuestions = 3;
+
+// The questions to ask about a description, once merged into `after`:
+// first the names it placed nowhere (`unplaced`, in the order said), then
+// the doors without a name on the sides it told, nearest first. No NAME_OF_ROOM
+// question without the robot's pose (there is no "your left" then).
+// REQUIRES: `id_for(n)` gives a fresh id for the n-th question.
+std::vector<v1::OpenQuestion> AskAfterDescription(
+    const map::MapSnapshot& after, const v1::HumanGraph& graph,
+    const std::vector<std::string>& unplaced, const std::optional<v1::RobotPose>& pose,
+    const std::string& speaker, const std::vector<std::string>& fresh_ids);
+
+// What the reader expects from the answer to `question`.
+language::Expectation ToExpectation(const v1::OpenQuestion& question);
+
+// The place of the parse that answers a PLACE_OF_NAME or NAME_OF_ROOM
+// question, or nullptr.
+const v1::HumanPlace* AnsweringPlace(const v1::ParseResult& parse,
+                                     const v1::OpenQuestion& question);
+
+// Why an answer to `question` no longer applies to the map, or "" when it
+// does: the room asked about is gone or has a name now.
+std::string StaleReason(const map::MapSnapshot& snapshot, const v1::OpenQuestion& question);
+
+}  // namespace hyselam::conversation
+
+#endif  // HYSELAM_SERVER_CONVERSATION_DIALOGUE_H_
