@@ -618,8 +618,11 @@ class Chunker {
     }
     // Adverbs the lexicon does not list ("affectionately", "officially"):
     // a word in "-ly" that no name word follows.
+    // Not one said as the subject: "Ferngully is 5 by 5" (adverbs do not
+    // stand before a copula).
     if (match.classes.Empty() && t.lower.size() >= 6 && absl::EndsWith(t.lower, "ly") &&
         !CapitalisedInside(i) && !t.is_number &&
+        !(IsWord(i + 1) && MatchAt(i + 1).classes.Has(WC::kCopula)) &&
         !(IsWord(i + 1) && (MatchAt(i + 1).classes.Has(WC::kPlaceHead) ||
                             MatchAt(i + 1).classes.Has(WC::kFurniture) ||
                             CapitalisedInside(i + 1)))) {
@@ -1536,6 +1539,13 @@ class Chunker {
     if (n != 1) return false;
     const std::string& w = Lower(i);
     if (w != "that" && w != "this" && w != "these" && w != "those") return false;
+    // "before that Quarry", "after this the gym": the place told before.
+    if (i > 0 && IsWord(i - 1) &&
+        (Lower(i - 1) == "before" || Lower(i - 1) == "after" || Lower(i - 1) == "past" ||
+         Lower(i - 1) == "beyond") &&
+        !(IsWord(i + 1) && ClassesAt(i + 1).Has(WC::kPlaceHead))) {
+      return false;
+    }
     return OpenWord(i + 1) || (IsWord(i + 1) && ClassesAt(i + 1).Has(WC::kPlaceHead) &&
                                !ClassesAt(i + 1).Has(WC::kDoor));
   }

@@ -2218,6 +2218,13 @@ class Reader {
           break;
         }
         case K::kPronoun: {
+          // "people might call it that": the other name was said before.
+          if (alias_pending && i > 0 && Is(c[i - 1], K::kAlias) &&
+              (k.lower == "that" || k.lower == "this" || k.lower == "so" || k.lower == "the same")) {
+            alias_pending = false;
+            alias_of = -1;
+            break;
+          }
           // "Between them is the gym": the two places told last.
           if ((k.lower == "them" || k.lower == "these" || k.lower == "those" ||
                k.lower == "both" || k.lower == "the two") &&
@@ -2235,6 +2242,24 @@ class Reader {
               relations.back().reference_spans.push_back({k.begin, k.end});
             }
             break;
+          }
+          // "before that the sluice room", "after that, the gym": the place
+          // told before is the reference, the next one the subject.
+          if ((k.lower == "that" || k.lower == "this" || k.lower == "it") && i > 0 &&
+              (Is(c[i - 1], K::kBefore) || Is(c[i - 1], K::kAfter)) && !relations.empty() &&
+              relations.back().references.empty()) {
+            std::string ref;
+            if (!items.empty()) {
+              ref = items.back().name;
+            } else if (d_.last_place >= 0) {
+              ref = reading_.places[d_.last_place].name;
+            }
+            if (!ref.empty()) {
+              relations.back().references.push_back(ref);
+              relations.back().reference_spans.push_back({k.begin, k.end});
+              relations.back().subject = static_cast<int>(items.size());
+              break;
+            }
           }
           // "..., the gym, which is the last room": the reference goes on
           // being described.
