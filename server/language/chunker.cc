@@ -399,7 +399,8 @@ class Chunker {
         w == "really" || w == "actually" || w == "now" || w == "simply" || w == "normally") {
       return true;
     }
-    return single_[k].Empty() && w.size() >= 6 && absl::EndsWith(w, "ly") && !tokens_[k].capitalized;
+    return single_[k].Empty() && w.size() >= 6 && absl::EndsWith(w, "ly") && !tokens_[k].capitalized &&
+           !(IsWord(k + 1) && MatchAt(k + 1).classes.Has(WC::kCopula));
   }
   void MatchOverFillers() {
     for (size_t k = 0; k < tokens_.size(); ++k) {
@@ -1653,6 +1654,7 @@ class Chunker {
     // "the staff affectionately call ...": an adverb ends a name.
     if (c.Empty() && t.lower.size() >= 6 && absl::EndsWith(t.lower, "ly") && !CapitalisedInside(k) &&
         !(IsWord(k + 1) && (MatchAt(k + 1).classes.Has(WC::kPlaceHead) ||
+                            MatchAt(k + 1).classes.Has(WC::kCopula) ||
                             CapitalisedInside(k + 1)))) {
       return false;
     }
