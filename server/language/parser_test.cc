@@ -98,5 +98,56 @@ TEST(PlaceWordsTest, KindsAndPlaceLikeNames) {
   EXPECT_FALSE(IsPlaceLike("PC monitor"));
 }
 
+ReadContext Asked(Expectation::Kind kind, const std::string& id, const std::string& subject,
+                  Side side = Side::kNone, int order = 0) {
+  ReadContext context;
+  Expectation e;
+  e.kind = kind;
+  e.id = id;
+  e.subject = subject;
+  e.side = side;
+  e.order = order;
+  context.expecting.push_back(e);
+  return context;
+}
+
+TEST(AnswerTest, ShortAnswersAreCompletedWithTheQuestion) {
+  const v1::ParseResult r = Parse("third one", Asked(Expectation::Kind::kPlaceOfName, "q_1",
+                                                     "library", Side::kLeft));
+  ASSERT_EQ(r.answered_size(), 1);
+  EXPECT_EQ(r.answered(0), "q_1");
+  ASSERT_EQ(r.description().places_size(), 1);
+  EXPECT_EQ(r.description().places(0).direction(), v1::DIRECTION_LEFT);
+  EXPECT_EQ(r.description().places(0).order(), 3);
+  const v1::ParseResult right = Parse("right, the third one", Asked(Expectation::Kind::kPlaceOfName,
+                                                                   "q_1", "library", Side::kLeft));
+  ASSERT_EQ(right.answered_size(), 1);
+  ASSERT_EQ(right.description().places_size(), 1);
+  EXPECT_EQ(right.description().places(0).order(), 3);
+}
+
+TEST(AnswerTest, ANoInsideAnAnswerIsAboutTheQuestionNotTheLastMerge) {
+  ReadContext context = Asked(Expectation::Kind::kPlaceOfName, "q_1", "bicycle room", Side::kLeft);
+  const v1::ParseResult r =
+      Parse("No, the bicycle room is not at the left, it is on your right, the second door.",
+            context);
+  EXPECT_EQ(r.confirmations_size(), 0);
+  // Alone, "no" still takes the last merge back.
+  const v1::ParseResult alone = Parse("no, wrong", context);
+  ASSERT_EQ(alone.confirmations_size(), 1);
+  EXPECT_FALSE(alone.confirmations(0).affirmative());
+}
+
+TEST(AnswerTest, NotARoomDeclinesTheQuestionAboutIt) {
+  ReadContext context = Asked(Expectation::Kind::kPlaceOfName, "q_1", "audience");
+  context.expecting.push_back(context.expecting[0]);
+  context.expecting[1].id = "q_2";
+  context.expecting[1].subject = "Kevin's office";
+  const v1::ParseResult r = Parse("Ha, the audience isn't a room, buddy, that was you.", context);
+  ASSERT_EQ(r.declined_size(), 1);
+  EXPECT_EQ(r.declined(0), "q_1");
+  EXPECT_EQ(r.confirmations_size(), 0);
+}
+
 }  // namespace
 }  // namespace hyselam::language

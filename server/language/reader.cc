@@ -3072,7 +3072,10 @@ bool Declines(absl::string_view answer) {
        {"don't know", "do not know", "dont know", "no idea", "not sure", "no name",
         "doesn't have a name", "does not have a name", "has no name", "nobody knows",
         "no clue", "dunno", "can't remember", "cannot remember", "don't remember",
-        "not named", "unnamed", "no one knows", "never named"}) {
+        "not named", "unnamed", "no one knows", "never named", "not a room", "isn't a room",
+        "is not a room", "aren't rooms", "are not rooms", "not one of the rooms",
+        "isn't one of the rooms", "no such room", "not a place", "isn't a place",
+        "never mind", "nevermind", "ignore that", "forget it", "forget that"}) {
     if (absl::StrContains(a, phrase)) return true;
   }
   // A bare "no" says the last merge is wrong; it declines nothing.
@@ -3200,7 +3203,35 @@ Reading ReadData(absl::string_view text, const ReadContext& context) {
 
 }  // namespace
 
+// While the speaker has questions open, a "no" inside a longer message
+// ("no, the bicycle room is on your right", "nah, 4 is not a room") is
+// about the question, not the last merge: only "no" said alone (or nearly)
+// takes the merge back.
+static void KeepNoForTheQuestion(absl::string_view text, const ReadContext& context, Reading* r) {
+  if (context.expecting.empty()) return;
+  const std::string a = Lowered(text);
+  const bool alone = std::count(a.begin(), a.end(), ' ') < 4;
+  if (alone && r->answered.empty() && r->declined.empty()) return;
+  std::vector<bool> kept;
+  std::vector<Span> spans;
+  for (size_t i = 0; i < r->confirmations.size(); ++i) {
+    if (!r->confirmations[i]) continue;
+    kept.push_back(true);
+    if (i < r->confirmation_spans.size()) spans.push_back(r->confirmation_spans[i]);
+  }
+  r->confirmations = std::move(kept);
+  r->confirmation_spans = std::move(spans);
+}
+
+static Reading ReadAnswering(absl::string_view text, const ReadContext& context);
+
 Reading Read(absl::string_view text, const ReadContext& context) {
+  Reading reading = ReadAnswering(text, context);
+  KeepNoForTheQuestion(text, context, &reading);
+  return reading;
+}
+
+static Reading ReadAnswering(absl::string_view text, const ReadContext& context) {
   Reading reading = ReadData(text, context);
   // A question asks; it answers nothing ("where is the ukulele?").
   const absl::string_view trimmed = absl::StripAsciiWhitespace(text);
@@ -3215,15 +3246,30 @@ Reading Read(absl::string_view text, const ReadContext& context) {
   }
   for (const Expectation& e : context.expecting) {
     if (Declines(text)) {
-      // "No idea, sorry" is about the questions, not the last merge.
-      for (const Expectation& asked : context.expecting) reading.declined.push_back(asked.id);
+      // "No idea, sorry" is about the questions, not the last merge; "the
+      // audience isn't a room" about the one question on the audience.
+      const std::string lowered = Lowered(text);
+      for (const Expectation& asked : context.expecting) {
+        if (!asked.subject.empty() && absl::StrContains(lowered, Lowered(asked.subject))) {
+          reading.declined.push_back(asked.id);
+        }
+      }
+      if (reading.declined.empty()) {
+        for (const Expectation& asked : context.expecting) reading.declined.push_back(asked.id);
+      }
       reading.confirmations.clear();
       reading.confirmation_spans.clear();
       reading.not_understood.clear();
       return reading;
     }
-    // A short answer is completed; a long message says what it says.
+    // A short answer is completed; a long message says what it says, and
+    // "no, wrong" is about the last merge.
     if (std::count(trimmed.begin(), trimmed.end(), ' ') >= 8) break;
+    if (reading.places.empty() && std::find(reading.confirmations.begin(),
+                                            reading.confirmations.end(),
+                                            false) != reading.confirmations.end()) {
+      break;
+    }
     const std::string completed = CompleteAnswer(text, e);
     if (completed.empty()) continue;
     ReadContext plain = context;
