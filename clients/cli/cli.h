@@ -52,9 +52,17 @@ struct RegisterCommand {
   explicit RegisterCommand(Command command) { Registry().push_back(std::move(command)); }
 };
 
+// How to reach the server: its address, and when it asks for them a token
+// and the CA that signed its TLS certificate.
+struct Connection {
+  std::string server = "127.0.0.1:50051";
+  std::string token;     // sent as "authorization: Bearer TOKEN"
+  std::string tls_root;  // PEM file; when set the channel uses TLS
+};
+
 class Cli {
  public:
-  Cli(std::string server, bool json) : server_(std::move(server)), json_(json) {}
+  Cli(Connection connection, bool json) : connection_(std::move(connection)), json_(json) {}
 
   bool json() const { return json_; }
   std::shared_ptr<grpc::Channel> channel();
@@ -69,7 +77,7 @@ class Cli {
   int Fail(const std::string& message) const;
 
  private:
-  std::string server_;
+  Connection connection_;
   bool json_;
   std::shared_ptr<grpc::Channel> channel_;
 };

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <set>
 #include <string>
@@ -18,8 +19,12 @@ namespace hyselam::cli {
 namespace {
 
 void PrintUsage() {
-  std::cerr << "usage: hyselam [--server ADDR] [--json] COMMAND ...\n\n"
+  std::cerr << "usage: hyselam [--server ADDR] [--token T | --token-file F] [--tls-root F]\n"
+               "               [--json] COMMAND ...\n\n"
                "  --server ADDR  the server (default 127.0.0.1:50051)\n"
+               "  --token T      the token to call with (or HYSELAM_TOKEN)\n"
+               "  --token-file F read the token from this file (its first line)\n"
+               "  --tls-root F   use TLS, trusting the CA certificate in this PEM file\n"
                "  --json         print the response as one JSON document\n\ncommands:\n";
   for (const Command& command : Registry()) {
     std::fprintf(stderr, "  %-22s %s\n", command.path.c_str(), command.help.c_str());
@@ -52,20 +57,37 @@ bool IsOption(const std::string& token) {
 }
 
 int Main(int argc, char** argv) {
-  std::string server = "127.0.0.1:50051";
+  Connection connection;
+  std::string token_file;
+  if (const char* from_environment = std::getenv("HYSELAM_TOKEN")) {
+    connection.token = from_environment;
+  }
   bool json = false, help = false;
   std::vector<std::string> tokens;
+  // The options before the command: "--name VALUE" or "--name=VALUE".
+  const std::vector<std::pair<std::string, std::string*>> global = {
+      {"server", &connection.server},
+      {"token", &connection.token},
+      {"token-file", &token_file},
+      {"tls-root", &connection.tls_root}};
   for (int i = 1; i < argc; ++i) {
     const std::string token = argv[i];
-    if (token == "--server") {
-      if (i + 1 >= argc) {
-        std::cerr << "error: --server needs an address\n";
-        return kUsage;
+    bool taken = false;
+    for (const auto& [name, target] : global) {
+      if (token == "--" + name) {
+        if (i + 1 >= argc) {
+          std::cerr << "error: --" << name << " needs a value\n";
+          return kUsage;
+        }
+        *target = argv[++i];
+        taken = true;
+      } else if (token.rfind("--" + name + "=", 0) == 0) {
+        *target = token.substr(name.size() + 3);
+        taken = true;
       }
-      server = argv[++i];
-    } else if (token.rfind("--server=", 0) == 0) {
-      server = token.substr(9);
-    } else if (token == "--json") {
+    }
+    if (taken) continue;
+    if (token == "--json") {
       json = true;
     } else if (token == "--help" || token == "-h") {
       help = true;
@@ -151,7 +173,15 @@ int Main(int argc, char** argv) {
     PrintCommandUsage(*command);
     return kUsage;
   }
-  Cli cli(server, json);
+  if (!token_file.empty()) {
+    std::string contents;
+    if (!ReadFile(token_file, &contents)) {
+      std::cerr << "error: cannot read the token file " << token_file << "\n";
+      return kUsage;
+    }
+    connection.token = contents.substr(0, contents.find_first_of("\r\n"));
+  }
+  Cli cli(connection, json);
   return command->run(cli, args);
 }
 

@@ -13,8 +13,15 @@ std::shared_ptr<grpc::Channel> Cli::channel() {
     grpc::ChannelArguments arguments;
     arguments.SetMaxReceiveMessageSize(256 << 20);
     arguments.SetMaxSendMessageSize(256 << 20);
-    channel_ = grpc::CreateCustomChannel(server_, grpc::InsecureChannelCredentials(),
-                                         arguments);
+    std::shared_ptr<grpc::ChannelCredentials> credentials = grpc::InsecureChannelCredentials();
+    if (!connection_.tls_root.empty()) {
+      grpc::SslCredentialsOptions options;
+      if (!ReadFile(connection_.tls_root, &options.pem_root_certs)) {
+        std::cerr << "error: cannot read the TLS root " << connection_.tls_root << "\n";
+      }
+      credentials = grpc::SslCredentials(options);
+    }
+    channel_ = grpc::CreateCustomChannel(connection_.server, credentials, arguments);
     // Calls fail fast when the channel is not connected; a first connection
     // attempt can fail on a busy machine, so give it a few seconds (and its
     // retry) before the first call. A server that is down still gets the
@@ -26,6 +33,7 @@ std::shared_ptr<grpc::Channel> Cli::channel() {
 
 std::unique_ptr<grpc::ClientContext> Cli::Context(double seconds) const {
   auto context = std::make_unique<grpc::ClientContext>();
+  if (!connection_.token.empty()) context->AddMetadata("authorization", "Bearer " + connection_.token);
   if (seconds > 0) {
     context->set_deadline(std::chrono::system_clock::now() +
                           std::chrono::milliseconds(static_cast<int64_t>(seconds * 1000)));
@@ -58,7 +66,7 @@ const char* CodeName(grpc::StatusCode code) {
 
 int Cli::Fail(const grpc::Status& status) const {
   if (status.error_code() == grpc::StatusCode::UNAVAILABLE) {
-    std::cerr << "error: cannot reach the server at " << server_ << ": "
+    std::cerr << "error: cannot reach the server at " << connection_.server << ": "
               << status.error_message() << "\n";
   } else if (status.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED) {
     std::cerr << "error: the server did not answer in time\n";

@@ -1,7 +1,9 @@
+find_package(OpenSSL REQUIRED)
 add_library(hyselam_service STATIC
+  auth.cc
   grpc_status.cc
   server.cc
   services.cc
 )
 target_link_libraries(hyselam_service PUBLIC
-  hyselam_handlers hyselam_core hyselam_proto gRPC::grpc++ gRPC::grpc++_reflection)
+  hyselam_handlers hyselam_core hyselam_proto gRPC::grpc++ gRPC::grpc++_reflection OpenSSL::Crypto)

@@ -29,6 +29,9 @@ class HyselamServer {
   int port() const { return port_; }
   core::ServerContext& context() { return *context_; }
 
+  // Reads the tokens file again; on an error the tokens in use stay.
+  absl::Status ReloadTokens();
+
   // Reports NOT_SERVING on the health service, lets calls in flight finish
   // for up to the configured grace period, cancels the rest, and closes the
   // database. Idempotent.

@@ -37,22 +37,60 @@ void LogOutcome(const char* rpc, const absl::Status& status,
   }
 }
 
+// Checks the caller's token and role for `rpc`; a refusal is returned as
+// it should reach the client, and written to the audit log with the peer
+// (never the token).
+absl::Status Admit(const Authorizer& authorizer, const grpc::ServerContext& call,
+                   const char* rpc, Principal* who) {
+  absl::StatusOr<Principal> principal = authorizer.Check(call, rpc);
+  if (!principal.ok()) {
+    LOG_WARNING << "audit: refused " << rpc << " from " << call.peer() << ": "
+                << principal.status().message();
+    return principal.status();
+  }
+  *who = std::move(*principal);
+  return absl::OkStatus();
+}
+
+// The audit line of a call that may change something: who did what, and
+// how it ended.
+void Audit(const Authorizer& authorizer, const Principal& who, const char* rpc,
+           const absl::Status& status) {
+  if (!authorizer.enabled() || IsReadRpc(rpc)) return;
+  LOG_INFO << "audit: " << who.subject << " (" << RoleName(who.role) << ") " << rpc << ": "
+           << (status.ok() ? "ok" : absl::StatusCodeToString(status.code()));
+}
+
 template <typename Request, typename Response, typename Handler>
 grpc::Status Unary(const char* rpc, grpc::ServerContext* call, ServerContext* context,
-                   Handler handler, const Request& request, Response* response) {
+                   const Authorizer& authorizer, Handler handler, const Request& request,
+                   Response* response) {
   const auto start = std::chrono::steady_clock::now();
+  Principal who;
+  if (absl::Status admitted = Admit(authorizer, *call, rpc, &who); !admitted.ok()) {
+    return ToGrpcStatus(admitted);
+  }
   if (call->IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled");
   absl::StatusOr<Response> result = handler(*context, request);
   LogOutcome(rpc, result.status(), start);
+  Audit(authorizer, who, rpc, result.status());
   if (!result.ok()) return ToGrpcStatus(result.status());
   *response = std::move(*result);
   return grpc::Status::OK;
 }
 
-#define HYSELAM_UNARY(Service, Rpc)                                              \
+#define HYSELAM_UNARY(Service, Rpc)                                                      \
   grpc::Status Service::Rpc(grpc::ServerContext* call, const v1::Rpc##Request* request, \
-                            v1::Rpc##Response* response) {                       \
-    return Unary(#Rpc, call, context_, handlers::Handle##Rpc, *request, response); \
+                            v1::Rpc##Response* response) {                               \
+    return Unary(#Rpc, call, context_, *authorizer_, handlers::Handle##Rpc, *request,    \
+                 response);                                                              \
+  }
+
+// For the streaming methods: returns the refusal from the enclosing method.
+#define HYSELAM_ADMIT(call, rpc, who)                                             \
+  Principal who;                                                                  \
+  if (absl::Status admitted = Admit(*authorizer_, *(call), rpc, &who); !admitted.ok()) { \
+    return ToGrpcStatus(admitted);                                                \
   }
 
 }  // namespace
@@ -70,6 +108,7 @@ grpc::Status MapServiceImpl::UploadGridmap(
     grpc::ServerContext* call,
     grpc::ServerReaderWriter<v1::UploadGridmapResponse, v1::UploadGridmapRequest>* stream) {
   const auto start = std::chrono::steady_clock::now();
+  HYSELAM_ADMIT(call, "UploadGridmap", who);
   const int64_t limit = context_->config.limits().max_upload_bytes();
   handlers::GridmapUpload upload;
   v1::UploadGridmapRequest request;
@@ -115,6 +154,7 @@ grpc::Status MapServiceImpl::UploadGridmap(
         stream->Write(message);
       });
   LogOutcome("UploadGridmap", result.status(), start);
+  Audit(*authorizer_, who, "UploadGridmap", result.status());
   if (!result.ok()) return ToGrpcStatus(result.status());
   v1::UploadGridmapResponse message;
   *message.mutable_result() = std::move(*result);
@@ -123,9 +163,10 @@ grpc::Status MapServiceImpl::UploadGridmap(
 }
 
 grpc::Status MapServiceImpl::DownloadGridmap(
-    grpc::ServerContext*, const v1::DownloadGridmapRequest* request,
+    grpc::ServerContext* call, const v1::DownloadGridmapRequest* request,
     grpc::ServerWriter<v1::DownloadGridmapResponse>* writer) {
   const auto start = std::chrono::steady_clock::now();
+  HYSELAM_ADMIT(call, "DownloadGridmap", who);
   absl::StatusOr<storage::GridmapBlob> blob =
       handlers::HandleDownloadGridmap(*context_, *request);
   LogOutcome("DownloadGridmap", blob.status(), start);
@@ -148,6 +189,7 @@ grpc::Status MapServiceImpl::DownloadGridmap(
 grpc::Status MapServiceImpl::Watch(grpc::ServerContext* call, const v1::WatchRequest* request,
                                   grpc::ServerWriter<v1::WatchResponse>* writer) {
   const auto start_time = std::chrono::steady_clock::now();
+  HYSELAM_ADMIT(call, "Watch", who);
   absl::StatusOr<handlers::WatchStart> start = handlers::HandleWatchStart(*context_, *request);
   LogOutcome("Watch", start.status(), start_time);
   if (!start.ok()) return ToGrpcStatus(start.status());
@@ -213,9 +255,10 @@ HYSELAM_UNARY(RobotServiceImpl, ListVisits)
 HYSELAM_UNARY(RobotServiceImpl, WhereWas)
 HYSELAM_UNARY(RobotServiceImpl, RobotsInPlace)
 
-grpc::Status RobotServiceImpl::StreamPoses(grpc::ServerContext*,
+grpc::Status RobotServiceImpl::StreamPoses(grpc::ServerContext* call,
                                            grpc::ServerReader<v1::ReportPoseRequest>* reader,
                                            v1::StreamPosesResponse* response) {
+  HYSELAM_ADMIT(call, "StreamPoses", who);
   v1::ReportPoseRequest request;
   while (reader->Read(&request)) {
     absl::StatusOr<v1::ReportPoseResponse> result =
@@ -260,6 +303,7 @@ grpc::Status LocalizationServiceImpl::Train(grpc::ServerContext* call,
                                             const v1::TrainRequest* request,
                                             grpc::ServerWriter<v1::TrainResponse>* writer) {
   const auto start = std::chrono::steady_clock::now();
+  HYSELAM_ADMIT(call, "Train", who);
   if (call->IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled");
   // One message per stage or whole percent: enough for a progress bar.
   std::string last_stage;
@@ -275,6 +319,7 @@ grpc::Status LocalizationServiceImpl::Train(grpc::ServerContext* call,
         writer->Write(message);
       });
   LogOutcome("Train", result.status(), start);
+  Audit(*authorizer_, who, "Train", result.status());
   if (!result.ok()) return ToGrpcStatus(result.status());
   v1::TrainResponse message;
   *message.mutable_result() = std::move(*result);

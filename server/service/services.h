@@ -11,6 +11,7 @@
 #include "hyselam/v1/place_service.grpc.pb.h"
 #include "hyselam/v1/robot_service.grpc.pb.h"
 #include "server/core/server_context.h"
+#include "server/service/auth.h"
 
 namespace hyselam::service {
 
@@ -18,7 +19,8 @@ using core::ServerContext;
 
 class MapServiceImpl final : public v1::MapService::Service {
  public:
-  explicit MapServiceImpl(ServerContext* context) : context_(context) {}
+  MapServiceImpl(ServerContext* context, const Authorizer* authorizer)
+      : context_(context), authorizer_(authorizer) {}
 
   grpc::Status CreateMap(grpc::ServerContext*, const v1::CreateMapRequest*,
                          v1::CreateMapResponse*) override;
@@ -43,11 +45,13 @@ class MapServiceImpl final : public v1::MapService::Service {
 
  private:
   ServerContext* const context_;
+  const Authorizer* const authorizer_;
 };
 
 class PlaceServiceImpl final : public v1::PlaceService::Service {
  public:
-  explicit PlaceServiceImpl(ServerContext* context) : context_(context) {}
+  PlaceServiceImpl(ServerContext* context, const Authorizer* authorizer)
+      : context_(context), authorizer_(authorizer) {}
 
   grpc::Status AddPlace(grpc::ServerContext*, const v1::AddPlaceRequest*,
                         v1::AddPlaceResponse*) override;
@@ -86,11 +90,13 @@ class PlaceServiceImpl final : public v1::PlaceService::Service {
 
  private:
   ServerContext* const context_;
+  const Authorizer* const authorizer_;
 };
 
 class RobotServiceImpl final : public v1::RobotService::Service {
  public:
-  explicit RobotServiceImpl(ServerContext* context) : context_(context) {}
+  RobotServiceImpl(ServerContext* context, const Authorizer* authorizer)
+      : context_(context), authorizer_(authorizer) {}
 
   grpc::Status RegisterRobot(grpc::ServerContext*, const v1::RegisterRobotRequest*,
                              v1::RegisterRobotResponse*) override;
@@ -111,11 +117,13 @@ class RobotServiceImpl final : public v1::RobotService::Service {
 
  private:
   ServerContext* const context_;
+  const Authorizer* const authorizer_;
 };
 
 class ConversationServiceImpl final : public v1::ConversationService::Service {
  public:
-  explicit ConversationServiceImpl(ServerContext* context) : context_(context) {}
+  ConversationServiceImpl(ServerContext* context, const Authorizer* authorizer)
+      : context_(context), authorizer_(authorizer) {}
 
   grpc::Status Parse(grpc::ServerContext*, const v1::ParseRequest*,
                      v1::ParseResponse*) override;
@@ -128,11 +136,13 @@ class ConversationServiceImpl final : public v1::ConversationService::Service {
 
  private:
   ServerContext* const context_;
+  const Authorizer* const authorizer_;
 };
 
 class ObjectServiceImpl final : public v1::ObjectService::Service {
  public:
-  explicit ObjectServiceImpl(ServerContext* context) : context_(context) {}
+  ObjectServiceImpl(ServerContext* context, const Authorizer* authorizer)
+      : context_(context), authorizer_(authorizer) {}
 
   grpc::Status AddObject(grpc::ServerContext*, const v1::AddObjectRequest*,
                          v1::AddObjectResponse*) override;
@@ -155,11 +165,13 @@ class ObjectServiceImpl final : public v1::ObjectService::Service {
 
  private:
   ServerContext* const context_;
+  const Authorizer* const authorizer_;
 };
 
 class LocalizationServiceImpl final : public v1::LocalizationService::Service {
  public:
-  explicit LocalizationServiceImpl(ServerContext* context) : context_(context) {}
+  LocalizationServiceImpl(ServerContext* context, const Authorizer* authorizer)
+      : context_(context), authorizer_(authorizer) {}
 
   grpc::Status AddSignature(grpc::ServerContext*, const v1::AddSignatureRequest*,
                             v1::AddSignatureResponse*) override;
@@ -172,6 +184,7 @@ class LocalizationServiceImpl final : public v1::LocalizationService::Service {
 
  private:
   ServerContext* const context_;
+  const Authorizer* const authorizer_;
 };
 
 }  // namespace hyselam::service
