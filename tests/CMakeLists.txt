@@ -25,3 +25,8 @@ hyselam_test(selovis_integration_test
   SOURCES integration/selovis_test.cc
   LIBS hyselam_testing hyselam_proto OpenCVParts::imgcodecs)
 add_dependencies(selovis_integration_test hyselamd hyselam)
+
+hyselam_test(security_integration_test
+  SOURCES integration/security_test.cc
+  LIBS hyselam_service hyselam_testing)
+add_dependencies(security_integration_test hyselamd hyselam)

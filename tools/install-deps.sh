@@ -8,7 +8,7 @@ PACKAGES="
   protobuf-compiler libprotobuf-dev protobuf-compiler-grpc libgrpc++-dev
   libabsl-dev libeigen3-dev liboctomap-dev libsqlite3-dev libpng-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
-  libopencv-ml-dev libgtest-dev libgmock-dev
+  libopencv-ml-dev libgtest-dev libgmock-dev libssl-dev
 "
 # Extra groups, asked for by name: "fuzz" adds clang and libFuzzer's runtime.
 for group in "$@"; do

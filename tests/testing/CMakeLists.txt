@@ -1,4 +1,6 @@
+find_package(OpenSSL REQUIRED)
 add_library(hyselam_testing STATIC
+  certificates.cc
   process.cc
   synthetic_description.cc
   synthetic_floor.cc
@@ -7,7 +9,7 @@ add_library(hyselam_testing STATIC
   test_context.cc
 )
 target_link_libraries(hyselam_testing PUBLIC
-  hyselam_core OpenCVParts::OpenCVParts octomap octomath absl::str_format GTest::gtest)
+  hyselam_core OpenCVParts::OpenCVParts octomap octomath absl::str_format GTest::gtest OpenSSL::Crypto)
 target_compile_definitions(hyselam_testing PRIVATE
   HYSELAMD_PATH="$<TARGET_FILE:hyselamd>"
   HYSELAM_CLI_PATH="$<TARGET_FILE:hyselam>")

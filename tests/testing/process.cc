@@ -140,6 +140,10 @@ int Daemon::Stop() {
   return ExitCode(status);
 }
 
+void Daemon::Signal(int signal) const {
+  if (pid_ > 0) kill(pid_, signal);
+}
+
 std::string Daemon::Log() const { return ReadAll(log_path_); }
 
 RunResult Cli(const Daemon& daemon, const std::vector<std::string>& args) {

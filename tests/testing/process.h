@@ -37,6 +37,8 @@ class Daemon {
   bool running() const { return pid_ > 0; }
   // Sends SIGTERM and returns the exit code.
   int Stop();
+  // Sends `signal` (SIGHUP: reload the tokens) and returns at once.
+  void Signal(int signal) const;
   // The daemon's stderr so far.
   std::string Log() const;
 
