@@ -2,10 +2,6 @@
 # hand (docs/benchmarks.md has the commands and the figures).
 add_custom_target(benchmarks)
 
-add_executable(load_generator EXCLUDE_FROM_ALL load_generator.cc)
-target_link_libraries(load_generator PRIVATE hyselam_service)
-set_target_properties(load_generator PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
-add_dependencies(benchmarks load_generator)
 
 add_library(hyselam_segmentation_metric STATIC segmentation_metric.cc)
 target_link_libraries(hyselam_segmentation_metric PUBLIC OpenCVParts::imgcodecs)
@@ -24,6 +20,12 @@ add_dependencies(benchmarks segmentation_view)
 
 # Benchmarks that drive the real binaries reuse the tests' process helpers.
 if(HYSELAM_TESTS)
+  # Makes its TLS certificate with the tests' helper.
+  add_executable(load_generator EXCLUDE_FROM_ALL load_generator.cc)
+  target_link_libraries(load_generator PRIVATE hyselam_service hyselam_testing)
+  set_target_properties(load_generator PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+  add_dependencies(benchmarks load_generator)
+
   add_executable(merge_floors EXCLUDE_FROM_ALL merge_floors.cc)
   target_link_libraries(merge_floors PRIVATE hyselam_testing hyselam_proto hyselam_common)
   set_target_properties(merge_floors PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

@@ -10,9 +10,11 @@
 //   3. the same queries while R robots (default 8) report poses at H Hz
 //      (default 20) each, one client tells object facts and descriptions
 //      and another asks questions in English, all on the same map.
+//   4. (in-process only) the queries of 2. against a second server with
+//      TLS and tokens, as a robot over the network would call it.
 // Prints QPS and p50/p99 latency per phase, the ratio of query QPS to
-// health-check QPS, and the ratio of the query p99 under load to the quiet
-// one.
+// health-check QPS, the ratio of the query p99 under load to the quiet
+// one, and the cost of TLS and tokens as ratios to phase 2.
 
 #include <grpcpp/grpcpp.h>
 
@@ -22,6 +24,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <random>
 #include <string>
 #include <thread>
@@ -33,11 +36,22 @@
 #include "hyselam/v1/robot_service.grpc.pb.h"
 #include "hyselam/v1/place_service.grpc.pb.h"
 #include "server/core/options.h"
+#include "server/service/auth.h"
 #include "server/service/server.h"
+#include "tests/testing/certificates.h"
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// How every client of this run connects: plaintext, or TLS with a token
+// (phase 4).
+std::shared_ptr<grpc::ChannelCredentials> g_credentials = grpc::InsecureChannelCredentials();
+std::string g_token;
+
+void Authorize(grpc::ClientContext* context) {
+  if (!g_token.empty()) context->AddMetadata("authorization", "Bearer " + g_token);
+}
 
 struct Phase {
   double qps = 0;
@@ -60,8 +74,7 @@ Phase RunPhase(int clients, double seconds, const std::string& address, Call cal
       // One channel per client, as separate processes would have.
       grpc::ChannelArguments arguments;
       arguments.SetInt("grpc.use_local_subchannel_pool", 1);
-      auto channel = grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(),
-                                               arguments);
+      auto channel = grpc::CreateCustomChannel(address, g_credentials, arguments);
       std::mt19937 random(1234 + i);
       while (!start) std::this_thread::yield();
       while (Clock::now() < end) {
@@ -95,6 +108,40 @@ bool Check(const grpc::Status& status, const char* what) {
   if (status.ok()) return true;
   std::fprintf(stderr, "%s failed: %s\n", what, status.error_message().c_str());
   return false;
+}
+
+// A map of `places` rooms, 4 m squares on a grid, on the server at
+// `server_address`.
+bool BuildMap(const std::string& server_address, const std::string& map_name, int places) {
+  auto channel = grpc::CreateChannel(server_address, g_credentials);
+  auto maps = hyselam::v1::MapService::NewStub(channel);
+  auto place_stub = hyselam::v1::PlaceService::NewStub(channel);
+  {
+    grpc::ClientContext context;
+    Authorize(&context);
+    hyselam::v1::CreateMapRequest request;
+    request.set_name(map_name);
+    hyselam::v1::CreateMapResponse response;
+    if (!Check(maps->CreateMap(&context, request, &response), "CreateMap")) return false;
+  }
+  const int side = static_cast<int>(std::ceil(std::sqrt(places)));
+  for (int k = 0; k < places; ++k) {
+    const double x = 4.0 * (k % side), y = 4.0 * (k / side);
+    grpc::ClientContext context;
+    Authorize(&context);
+    hyselam::v1::AddPlaceRequest request;
+    request.set_map(map_name);
+    request.set_name("room " + std::to_string(k));
+    for (auto [px, py] : std::vector<std::pair<double, double>>{
+             {x, y}, {x + 4, y}, {x + 4, y + 4}, {x, y + 4}}) {
+      auto* p = request.mutable_polygon()->add_points();
+      p->set_x(px);
+      p->set_y(py);
+    }
+    hyselam::v1::AddPlaceResponse response;
+    if (!Check(place_stub->AddPlace(&context, request, &response), "AddPlace")) return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -140,35 +187,9 @@ int main(int argc, char** argv) {
     server_address = "127.0.0.1:" + std::to_string(server->port());
   }
 
-  // A map of `places` rooms, 4 m squares on a grid, each connected to its
-  // right and upper neighbours.
-  auto channel = grpc::CreateChannel(server_address, grpc::InsecureChannelCredentials());
-  auto maps = hyselam::v1::MapService::NewStub(channel);
-  auto place_stub = hyselam::v1::PlaceService::NewStub(channel);
   const std::string map_name = "bench-" + std::to_string(::getpid());
-  {
-    grpc::ClientContext context;
-    hyselam::v1::CreateMapRequest request;
-    request.set_name(map_name);
-    hyselam::v1::CreateMapResponse response;
-    if (!Check(maps->CreateMap(&context, request, &response), "CreateMap")) return 1;
-  }
+  if (!BuildMap(server_address, map_name, places)) return 1;
   const int side = static_cast<int>(std::ceil(std::sqrt(places)));
-  for (int k = 0; k < places; ++k) {
-    const double x = 4.0 * (k % side), y = 4.0 * (k / side);
-    grpc::ClientContext context;
-    hyselam::v1::AddPlaceRequest request;
-    request.set_map(map_name);
-    request.set_name("room " + std::to_string(k));
-    for (auto [px, py] : std::vector<std::pair<double, double>>{
-             {x, y}, {x + 4, y}, {x + 4, y + 4}, {x, y + 4}}) {
-      auto* p = request.mutable_polygon()->add_points();
-      p->set_x(px);
-      p->set_y(py);
-    }
-    hyselam::v1::AddPlaceResponse response;
-    if (!Check(place_stub->AddPlace(&context, request, &response), "AddPlace")) return 1;
-  }
   const double extent = 4.0 * side;
 
   std::printf("server %s, map of %d places, %d clients, %.1f s per phase\n",
@@ -178,6 +199,7 @@ int main(int argc, char** argv) {
       [](const std::shared_ptr<grpc::Channel>& ch, std::mt19937&) {
         static thread_local auto stub = grpc::health::v1::Health::NewStub(ch);
         grpc::ClientContext context;
+        Authorize(&context);
         grpc::health::v1::HealthCheckResponse response;
         return stub->Check(&context, grpc::health::v1::HealthCheckRequest(), &response).ok();
       });
@@ -186,6 +208,7 @@ int main(int argc, char** argv) {
         static thread_local auto stub = hyselam::v1::PlaceService::NewStub(ch);
         static thread_local int64_t n = 0;
         grpc::ClientContext context;
+        Authorize(&context);
         if (n++ % 2 == 0) {
           std::uniform_real_distribution<double> coordinate(0, extent);
           hyselam::v1::PlaceAtRequest request;
@@ -212,7 +235,7 @@ int main(int argc, char** argv) {
   std::vector<std::thread> background;
   for (int r = 0; r < robots; ++r) {
     background.emplace_back([&, r] {
-      auto ch = grpc::CreateChannel(server_address, grpc::InsecureChannelCredentials());
+      auto ch = grpc::CreateChannel(server_address, g_credentials);
       auto stub = hyselam::v1::RobotService::NewStub(ch);
       std::mt19937 random(500 + r);
       std::uniform_real_distribution<double> coordinate(0, extent);
@@ -220,6 +243,7 @@ int main(int argc, char** argv) {
       auto next = Clock::now();
       while (!stop) {
         grpc::ClientContext context;
+        Authorize(&context);
         hyselam::v1::ReportPoseRequest request;
         request.set_map(map_name);
         request.set_robot("robot" + std::to_string(r));
@@ -236,12 +260,13 @@ int main(int argc, char** argv) {
   }
   for (int talker = 0; talker < 2; ++talker) {
     background.emplace_back([&, talker] {
-      auto ch = grpc::CreateChannel(server_address, grpc::InsecureChannelCredentials());
+      auto ch = grpc::CreateChannel(server_address, g_credentials);
       auto stub = hyselam::v1::ConversationService::NewStub(ch);
       std::mt19937 random(900 + talker);
       std::uniform_int_distribution<int> pick(0, places - 1);
       for (int64_t n = 0; !stop; ++n) {
         grpc::ClientContext context;
+        Authorize(&context);
         hyselam::v1::ConverseRequest request;
         request.set_map(map_name);
         if (talker == 0) {
@@ -292,6 +317,40 @@ int main(int argc, char** argv) {
   std::printf("query p99 under load %.3f ms (goal < 10 ms), %.2f x the quiet p99\n",
               loaded.p99_ms, queries.p99_ms > 0 ? loaded.p99_ms / queries.p99_ms : 0.0);
   if (server != nullptr) {
+    // Phase 4: the same queries over TLS with a token, on a second server.
+    const hyselam::testing::Certificate certificate = hyselam::testing::MakeCertificate({});
+    const std::string token = "bench-token";
+    std::ofstream(dir / "server.crt") << certificate.cert_pem;
+    std::ofstream(dir / "server.key") << certificate.key_pem;
+    std::ofstream(dir / "tokens") << "sha256:" << hyselam::service::Sha256Hex(token)
+                                  << " bench operator\n";
+    hyselam::config::ServerConfig secure;
+    secure.set_listen("127.0.0.1:0");
+    secure.set_db((dir / "secure.db").string());
+    secure.set_log_level("warning");
+    secure.set_tls_cert((dir / "server.crt").string());
+    secure.set_tls_key((dir / "server.key").string());
+    secure.set_tokens_file((dir / "tokens").string());
+    auto started = hyselam::service::HyselamServer::Start(hyselam::core::WithDefaults(secure));
+    if (!started.ok()) {
+      std::fprintf(stderr, "cannot start the TLS server: %s\n",
+                   std::string(started.status().message()).c_str());
+      return 1;
+    }
+    grpc::SslCredentialsOptions options;
+    options.pem_root_certs = certificate.cert_pem;
+    g_credentials = grpc::SslCredentials(options);
+    g_token = token;
+    const std::string secure_address = "127.0.0.1:" + std::to_string((*started)->port());
+    if (!BuildMap(secure_address, map_name, places)) return 1;
+    const Phase secured = RunPhase(clients, seconds, secure_address, query);
+    print("queries, TLS + tokens", secured);
+    std::printf("TLS + tokens: %.2f x the plaintext QPS, p99 %.3f ms (goal < 5 ms), "
+                "%.2f x the plaintext p99\n",
+                queries.qps > 0 ? secured.qps / queries.qps : 0.0, secured.p99_ms,
+                queries.p99_ms > 0 ? secured.p99_ms / queries.p99_ms : 0.0);
+    (*started)->Shutdown();
+    if (secured.errors > 0) return 1;
     server->Shutdown();
     std::error_code error;
     std::filesystem::remove_all(dir, error);
