@@ -8,7 +8,8 @@ PACKAGES="
   protobuf-compiler libprotobuf-dev protobuf-compiler-grpc libgrpc++-dev
   libabsl-dev libeigen3-dev liboctomap-dev libsqlite3-dev libpng-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
-  libopencv-ml-dev libgtest-dev libgmock-dev libssl-dev
+  libopencv-ml-dev libgtest-dev libgmock-dev libssl-dev openssl
+  python3-grpcio python3-protobuf
 "
 # Extra groups, asked for by name: "fuzz" adds clang and libFuzzer's runtime.
 for group in "$@"; do
