@@ -26,6 +26,11 @@ if(HYSELAM_TESTS)
   set_target_properties(load_generator PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
   add_dependencies(benchmarks load_generator)
 
+  add_executable(query_roundtrip EXCLUDE_FROM_ALL query_roundtrip.cc)
+  target_link_libraries(query_roundtrip PRIVATE hyselam_proto)
+  set_target_properties(query_roundtrip PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+  add_dependencies(benchmarks query_roundtrip)
+
   add_executable(merge_floors EXCLUDE_FROM_ALL merge_floors.cc)
   target_link_libraries(merge_floors PRIVATE hyselam_testing hyselam_proto hyselam_common)
   set_target_properties(merge_floors PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
