@@ -65,3 +65,5 @@ add_subdirectory(storage)
 add_subdirectory(clients)
 add_subdirectory(tests)
 add_subdirectory(bench)
+
+include(${CMAKE_SOURCE_DIR}/deploy/packaging.cmake)

@@ -6,7 +6,7 @@ LISTEN ?= 127.0.0.1:50051
 DB ?= var/hyselam.db
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build run test bench fuzz format clean
+.PHONY: all deps configure build run test bench fuzz format clean package
 
 all: build
 
@@ -27,6 +27,9 @@ run: build
 
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+package: build
+	cd $(BUILD_DIR) && cpack -G DEB
 
 bench: build
 	cmake --build $(BUILD_DIR) -j $(JOBS) --target benchmarks

@@ -30,3 +30,8 @@ hyselam_test(security_integration_test
   SOURCES integration/security_test.cc
   LIBS hyselam_service hyselam_testing)
 add_dependencies(security_integration_test hyselamd hyselam)
+
+# deploy/: the systemd unit, the example configuration, the Debian package.
+add_test(NAME deploy_check
+  COMMAND ${CMAKE_SOURCE_DIR}/deploy/check.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(deploy_check PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)

@@ -9,7 +9,7 @@ PACKAGES="
   libabsl-dev libeigen3-dev liboctomap-dev libsqlite3-dev libpng-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libopencv-ml-dev libgtest-dev libgmock-dev libssl-dev openssl
-  python3-grpcio python3-protobuf
+  python3-grpcio python3-protobuf systemd lintian
 "
 # Extra groups, asked for by name: "fuzz" adds clang and libFuzzer's runtime.
 for group in "$@"; do
