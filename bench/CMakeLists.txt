@@ -20,6 +20,11 @@ add_dependencies(benchmarks segmentation_view)
 
 # Benchmarks that drive the real binaries reuse the tests' process helpers.
 if(HYSELAM_TESTS)
+  # The README's example floor (examples/), made with the tests' generator.
+  add_executable(make_example_floor EXCLUDE_FROM_ALL ${CMAKE_SOURCE_DIR}/examples/make_example_floor.cc)
+  target_link_libraries(make_example_floor PRIVATE hyselam_testing OpenCVParts::imgcodecs)
+  set_target_properties(make_example_floor PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
   # Makes its TLS certificate with the tests' helper.
   add_executable(load_generator EXCLUDE_FROM_ALL load_generator.cc)
   target_link_libraries(load_generator PRIVATE hyselam_service hyselam_testing)

@@ -35,3 +35,10 @@ add_dependencies(security_integration_test hyselamd hyselam)
 add_test(NAME deploy_check
   COMMAND ${CMAKE_SOURCE_DIR}/deploy/check.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(deploy_check PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+
+hyselam_test(readme_test
+  SOURCES integration/readme_test.cc
+  LIBS hyselam_testing OpenCVParts::imgcodecs)
+target_compile_definitions(readme_test PRIVATE
+  HYSELAM_SOURCE_DIR="${CMAKE_SOURCE_DIR}" HYSELAM_BINARY_DIR="${CMAKE_BINARY_DIR}")
+add_dependencies(readme_test hyselamd hyselam make_example_floor)

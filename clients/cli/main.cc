@@ -21,7 +21,7 @@ namespace {
 void PrintUsage() {
   std::cerr << "usage: hyselam [--server ADDR] [--token T | --token-file F] [--tls-root F]\n"
                "               [--json] COMMAND ...\n\n"
-               "  --server ADDR  the server (default 127.0.0.1:50051)\n"
+               "  --server ADDR  the server (default HYSELAM_SERVER, or 127.0.0.1:50051)\n"
                "  --token T      the token to call with (or HYSELAM_TOKEN)\n"
                "  --token-file F read the token from this file (its first line)\n"
                "  --tls-root F   use TLS, trusting the CA certificate in this PEM file\n"
@@ -61,6 +61,9 @@ int Main(int argc, char** argv) {
   std::string token_file;
   if (const char* from_environment = std::getenv("HYSELAM_TOKEN")) {
     connection.token = from_environment;
+  }
+  if (const char* from_environment = std::getenv("HYSELAM_SERVER")) {
+    connection.server = from_environment;
   }
   bool json = false, help = false;
   std::vector<std::string> tokens;
