@@ -1,6 +1,7 @@
 # The public API (hyselam.v1), the options (hyselam.config) and the standard
 # health protocol, compiled into one library.
-set(HYSELAM_PROTOS
+# The project's own protos (the Python client generates these too).
+set(HYSELAM_API_PROTOS
   hyselam/v1/geometry.proto
   hyselam/v1/semantic_map.proto
   hyselam/v1/language.proto
@@ -11,8 +12,8 @@ set(HYSELAM_PROTOS
   hyselam/v1/object_service.proto
   hyselam/v1/localization_service.proto
   hyselam/config/options.proto
-  grpc/health/v1/health.proto
-)
+  CACHE INTERNAL "the .proto files of hyselam.v1 and hyselam.config")
+set(HYSELAM_PROTOS ${HYSELAM_API_PROTOS} grpc/health/v1/health.proto)
 
 add_library(hyselam_proto STATIC ${HYSELAM_PROTOS})
 target_link_libraries(hyselam_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)

@@ -11,18 +11,8 @@ endif()
 
 set(PYTHON_OUT ${CMAKE_BINARY_DIR}/python)
 set(PROTO_DIR ${CMAKE_SOURCE_DIR}/proto)
-set(PYTHON_PROTOS
-  hyselam/v1/geometry.proto
-  hyselam/v1/semantic_map.proto
-  hyselam/v1/language.proto
-  hyselam/v1/map_service.proto
-  hyselam/v1/place_service.proto
-  hyselam/v1/conversation_service.proto
-  hyselam/v1/robot_service.proto
-  hyselam/v1/object_service.proto
-  hyselam/v1/localization_service.proto
-  hyselam/config/options.proto
-)
+# Not grpc/health: a package named "grpc" would hide grpcio.
+set(PYTHON_PROTOS ${HYSELAM_API_PROTOS})
 set(generated)
 set(sources)
 foreach(proto ${PYTHON_PROTOS})
