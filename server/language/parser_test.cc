@@ -126,6 +126,15 @@ TEST(AnswerTest, ShortAnswersAreCompletedWithTheQuestion) {
   EXPECT_EQ(right.description().places(0).order(), 3);
 }
 
+TEST(AnswerTest, APositionIsNoNameForTheRoomBehindADoor) {
+  ReadContext context = Asked(Expectation::Kind::kNameOfRoom, "q_1", "", Side::kLeft, 2);
+  EXPECT_EQ(Parse("the first one", context).answered_size(), 0);
+  const v1::ParseResult named = Parse("that's the pantry", context);
+  ASSERT_EQ(named.answered_size(), 1);
+  ASSERT_EQ(named.description().places_size(), 1);
+  EXPECT_EQ(named.description().places(0).name(), "pantry");
+}
+
 TEST(AnswerTest, ANoInsideAnAnswerIsAboutTheQuestionNotTheLastMerge) {
   ReadContext context = Asked(Expectation::Kind::kPlaceOfName, "q_1", "bicycle room", Side::kLeft);
   const v1::ParseResult r =

@@ -3082,6 +3082,21 @@ bool Declines(absl::string_view answer) {
   return a == "skip" || a == "pass";
 }
 
+// "the first one", "the last door": a position, not the name a question
+// about a door asked for.
+bool NamesARoom(const std::string& name) {
+  const Lexicon& lexicon = Lexicon::Get();
+  for (absl::string_view word : absl::StrSplit(name, ' ', absl::SkipEmpty())) {
+    const ClassSet classes = lexicon.ClassesOf(ToLower(word));
+    if (!(classes.Has(WordClass::kOrdinal) || classes.Has(WordClass::kDoor) ||
+          classes.Has(WordClass::kLast) || classes.Has(WordClass::kDet) ||
+          classes.Has(WordClass::kSide))) {
+      return true;
+    }
+  }
+  return false;
+}
+
 // The reading has what the question asked for.
 bool Answers(const Reading& r, const Expectation& e) {
   switch (e.kind) {
@@ -3094,7 +3109,10 @@ bool Answers(const Reading& r, const Expectation& e) {
       return false;
     case Expectation::Kind::kNameOfRoom:
       for (const PlaceFact& p : r.places) {
-        if (p.side == e.side && !p.robot_here && (e.order == 0 || p.order == e.order)) return true;
+        if (p.side == e.side && !p.robot_here && (e.order == 0 || p.order == e.order) &&
+            NamesARoom(p.name)) {
+          return true;
+        }
       }
       return false;
     case Expectation::Kind::kPlaceOfObject:

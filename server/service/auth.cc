@@ -30,7 +30,8 @@ const std::set<std::string, std::less<>>& ReadRpcs() {
 const std::set<std::string, std::less<>>& RpcsOf(Role role) {
   static const auto* robot = new std::set<std::string, std::less<>>{
       "RegisterRobot", "ReportPose", "StreamPoses", "AddSignature", "Classify"};
-  static const auto* chat = new std::set<std::string, std::less<>>{"Converse", "Watch"};
+  // A chat bridge also names the place a robot asked about ("AddName").
+  static const auto* chat = new std::set<std::string, std::less<>>{"Converse", "Watch", "AddName"};
   static const auto* planner = new std::set<std::string, std::less<>>{"Watch"};
   static const auto* none = new std::set<std::string, std::less<>>{};
   switch (role) {
