@@ -19,3 +19,12 @@ target_link_libraries(hyselam-xmpp PRIVATE hyselam_chat hyselam_proto gRPC::grpc
 hyselam_test(chat_test
   SOURCES chat_test.cc
   LIBS hyselam_chat)
+
+if(HYSELAM_TESTS)
+  # A real Prosody, a real hyselamd, people played by slixmpp clients.
+  add_test(NAME xmpp_bridge_test
+    COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/tests -v)
+  set_tests_properties(xmpp_bridge_test PROPERTIES
+    ENVIRONMENT "HYSELAMD=$<TARGET_FILE:hyselamd>;HYSELAM_CLI=$<TARGET_FILE:hyselam>;HYSELAM_XMPP=$<TARGET_FILE:hyselam-xmpp>;EXAMPLES=${CMAKE_SOURCE_DIR}/examples"
+    TIMEOUT 300 RUN_SERIAL TRUE)
+endif()

@@ -387,6 +387,29 @@ struct Bridge::State {
 
   // --- The XMPP thread ---------------------------------------------------
 
+  static constexpr double kPingEvery = 10;
+  static constexpr double kPingTimeout = 10;
+  double ping_sent_at = 0;  // 0: no ping waiting for its answer
+
+  void SendPing() {
+    xmpp_stanza_t* iq = xmpp_iq_new(ctx, "get", "hyselam-ping");
+    const std::string domain = config.jid().substr(config.jid().find('@') + 1);
+    xmpp_stanza_set_to(iq, domain.c_str());
+    xmpp_stanza_t* ping = xmpp_stanza_new(ctx);
+    xmpp_stanza_set_name(ping, "ping");
+    xmpp_stanza_set_ns(ping, "urn:xmpp:ping");
+    xmpp_stanza_add_child(iq, ping);
+    xmpp_stanza_release(ping);
+    xmpp_send(conn, iq);
+    xmpp_stanza_release(iq);
+    ping_sent_at = Now();
+  }
+
+  static int PingAnswered(xmpp_conn_t*, xmpp_stanza_t*, void* data) {
+    static_cast<State*>(data)->ping_sent_at = 0;
+    return 1;
+  }
+
   void Queue(const std::string& bare, const std::string& body) {
     Worker& worker = *workers[std::hash<std::string>()(bare) % workers.size()];
     {
@@ -538,6 +561,7 @@ struct Bridge::State {
       xmpp_handler_add(conn, MessageHandler, nullptr, "message", nullptr, self);
       xmpp_handler_add(conn, PresenceHandler, nullptr, "presence", nullptr, self);
       xmpp_handler_add(conn, IqHandler, nullptr, "iq", nullptr, self);
+      xmpp_id_handler_add(conn, PingAnswered, "hyselam-ping", self);
       xmpp_stanza_t* presence = xmpp_presence_new(self->ctx);
       xmpp_send(conn, presence);  // online
       xmpp_stanza_release(presence);
@@ -629,13 +653,26 @@ void Bridge::Run() {
                             State::ConnectionHandler, &s) != XMPP_EOK) {
       s.connection_ended = true;
     }
+    double last_ping = Now();
     while (!s.stopping && !s.connection_ended) {
       xmpp_run_once(s.ctx, 20);
+      if (s.connected && xmpp_conn_is_disconnected(s.conn)) s.connection_ended = true;
       if (s.connected) {
         s.FlushOutbox();
         backoff = 1;
+        // A server that went away without closing the stream shows up
+        // here: no answer to a ping within kPingTimeout seconds.
+        const double now = Now();
+        if (s.ping_sent_at > 0 && now - s.ping_sent_at > State::kPingTimeout) {
+          Log("the XMPP server does not answer pings");
+          s.connection_ended = true;
+        } else if (s.ping_sent_at == 0 && now - last_ping > State::kPingEvery) {
+          s.SendPing();
+          last_ping = now;
+        }
       }
     }
+    s.ping_sent_at = 0;
     if (s.connected) {
       s.FlushOutbox();
       xmpp_disconnect(s.conn);
