@@ -1,7 +1,10 @@
 #include "clients/xmpp/bridge.h"
 
 #include <grpcpp/grpcpp.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
 #include <strophe.h>
+#include <sys/socket.h>
 
 #include <chrono>
 #include <condition_variable>
@@ -44,6 +47,15 @@ bool ReadFirstLine(const std::string& path, std::string* line) {
   std::getline(in, *line);
   while (!line->empty() && (line->back() == '\r' || line->back() == ' ')) line->pop_back();
   return true;
+}
+
+// Chat lines are small: send them at once (no Nagle delay), and keep the
+// connection alive.
+int SocketOptions(xmpp_conn_t* conn, void* socket) {
+  const int fd = *static_cast<int*>(socket);
+  const int on = 1;
+  setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &on, sizeof on);
+  return xmpp_sockopt_cb_keepalive(conn, socket);
 }
 
 struct Incoming {
@@ -645,7 +657,7 @@ void Bridge::Run() {
     xmpp_conn_set_flags(s.conn, flags);
     xmpp_conn_set_jid(s.conn, s.config.jid().c_str());
     xmpp_conn_set_pass(s.conn, s.password.c_str());
-    xmpp_conn_set_keepalive(s.conn, 60, 30);
+    xmpp_conn_set_sockopt_callback(s.conn, SocketOptions);
     s.connected = false;
     s.connection_ended = false;
     const char* host = s.config.xmpp_host().empty() ? nullptr : s.config.xmpp_host().c_str();
@@ -655,7 +667,8 @@ void Bridge::Run() {
     }
     double last_ping = Now();
     while (!s.stopping && !s.connection_ended) {
-      xmpp_run_once(s.ctx, 20);
+      // Short: replies the workers queued go out within a few ms.
+      xmpp_run_once(s.ctx, 5);
       if (s.connected && xmpp_conn_is_disconnected(s.conn)) s.connection_ended = true;
       if (s.connected) {
         s.FlushOutbox();

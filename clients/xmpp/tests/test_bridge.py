@@ -42,6 +42,55 @@ def wait_for_port(port, seconds=15):
     return False
 
 
+def write_prosody_config(directory, port, users):
+    """A private Prosody for loopback tests, with `users` registered
+    (password: USER-password); returns the config's path."""
+    data = os.path.join(directory, "prosody")
+    os.makedirs(data)
+    path = os.path.join(directory, "prosody.cfg.lua")
+    with open(path, "w") as f:
+        f.write(f"""
+run_as_root = true
+data_path = "{data}"
+pidfile = "{directory}/prosody.pid"
+interfaces = {{ "127.0.0.1" }}
+c2s_ports = {{ {port} }}
+s2s_ports = {{}}
+http_ports = {{}}
+https_ports = {{}}
+modules_enabled = {{ "roster"; "saslauth"; "disco"; "ping"; "offline"; "presence"; "message" }}
+modules_disabled = {{ "s2s"; "tls" }}
+c2s_require_encryption = false
+allow_unencrypted_plain_auth = true
+authentication = "internal_hashed"
+network_settings = {{ nagle = false }}
+log = {{ info = "{directory}/prosody.log" }}
+VirtualHost "localhost"
+""")
+    for user in users:
+        subprocess.run([PROSODYCTL, "--config", path, "register", user, "localhost",
+                        user + "-password"], check=True, capture_output=True)
+    return path
+
+
+def write_bridge_config(directory, xmpp_port, server_port, allow, extra=""):
+    """hyselam-xmpp's config for the bot bot@localhost; returns its path."""
+    password = os.path.join(directory, "bot.password")
+    with open(password, "w") as f:
+        f.write("bot-password\n")
+    path = os.path.join(directory, "bridge.conf")
+    with open(path, "w") as f:
+        f.write(f"""
+jid: "bot@localhost"
+password_file: "{password}"
+xmpp_host: "127.0.0.1"
+xmpp_port: {xmpp_port}
+tls: "optional"
+server: "127.0.0.1:{server_port}"
+""" + "".join(f'allow: "{a}"\n' for a in allow) + extra)
+    return path
+
+
 class Person(slixmpp.ClientXMPP if slixmpp else object):
     """A chat user: sends lines, collects the bot's replies."""
 
@@ -96,30 +145,8 @@ class BridgeTest(unittest.TestCase):
         cls.processes = []
         cls.xmpp_port = free_port()
         cls.server_port = free_port()
-        data = os.path.join(cls.dir, "prosody")
-        os.makedirs(data)
-        cls.prosody_config = os.path.join(cls.dir, "prosody.cfg.lua")
-        with open(cls.prosody_config, "w") as f:
-            f.write(f"""
-run_as_root = true
-data_path = "{data}"
-pidfile = "{cls.dir}/prosody.pid"
-interfaces = {{ "127.0.0.1" }}
-c2s_ports = {{ {cls.xmpp_port} }}
-s2s_ports = {{}}
-http_ports = {{}}
-https_ports = {{}}
-modules_enabled = {{ "roster"; "saslauth"; "disco"; "ping"; "offline"; "presence"; "message" }}
-modules_disabled = {{ "s2s"; "tls" }}
-c2s_require_encryption = false
-allow_unencrypted_plain_auth = true
-authentication = "internal_hashed"
-log = {{ info = "{cls.dir}/prosody.log" }}
-VirtualHost "localhost"
-""")
-        for user in ("bot", "ana", "bo", "eve"):
-            subprocess.run([PROSODYCTL, "--config", cls.prosody_config, "register", user,
-                            "localhost", user + "-password"], check=True, capture_output=True)
+        cls.prosody_config = write_prosody_config(cls.dir, cls.xmpp_port,
+                                                  ["bot", "ana", "bo", "eve"])
         cls.start_prosody()
         cls.start_hyselamd()
         cli = [os.environ["HYSELAM_CLI"], "--server", f"127.0.0.1:{cls.server_port}"]
@@ -135,23 +162,9 @@ VirtualHost "localhost"
                            capture_output=True)
         subprocess.run(cli + ["robot", "pose", "office", "r1"] + robot, check=True,
                        capture_output=True)
-        password = os.path.join(cls.dir, "bot.password")
-        with open(password, "w") as f:
-            f.write("bot-password\n")
-        config = os.path.join(cls.dir, "bridge.conf")
-        with open(config, "w") as f:
-            f.write(f"""
-jid: "bot@localhost"
-password_file: "{password}"
-xmpp_host: "127.0.0.1"
-xmpp_port: {cls.xmpp_port}
-tls: "optional"
-server: "127.0.0.1:{cls.server_port}"
-default_map: "office"
-allow: "ana@localhost"
-allow: "bo@localhost"
-max_messages_per_second: 3
-""")
+        config = write_bridge_config(cls.dir, cls.xmpp_port, cls.server_port,
+                                     ["ana@localhost", "bo@localhost"],
+                                     'default_map: "office"\nmax_messages_per_second: 3\n')
         cls.bridge_log = open(os.path.join(cls.dir, "bridge.log"), "w")
         cls.bridge = subprocess.Popen([os.environ["HYSELAM_XMPP"], "--config", config],
                                       stdout=cls.bridge_log, stderr=subprocess.STDOUT)
