@@ -22,6 +22,9 @@ if command -v systemd-analyze >/dev/null; then
           sed -n 's/.*Overall exposure level for hyselamd.service: \([0-9.]*\).*/\1/p')
   echo "systemd-analyze security: exposure $score (0 best, 10 worst; goal <= 2.0)"
   awk -v s="$score" 'BEGIN { exit !(s != "" && s <= 2.0) }'
+  sed "s|/usr/bin/hyselam-xmpp|$build/bin/hyselam-xmpp|" "$src/deploy/hyselam-xmpp.service" \
+    > "$work/hyselam-xmpp.service"
+  systemd-analyze verify "$work/hyselam-xmpp.service"
 else
   missing systemd-analyze
 fi

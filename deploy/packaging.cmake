@@ -3,6 +3,11 @@
 include(GNUInstallDirs)
 install(TARGETS hyselamd hyselam hyselam-client RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ${CMAKE_SOURCE_DIR}/deploy/hyselamd.service DESTINATION lib/systemd/system)
+if(TARGET hyselam-xmpp)
+  install(TARGETS hyselam-xmpp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(FILES ${CMAKE_SOURCE_DIR}/deploy/hyselam-xmpp.service DESTINATION lib/systemd/system)
+  install(FILES ${CMAKE_SOURCE_DIR}/docs/chat.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+endif()
 install(FILES ${CMAKE_SOURCE_DIR}/deploy/hyselamd.conf DESTINATION /etc/hyselam)
 install(FILES ${CMAKE_SOURCE_DIR}/deploy/tokens.example ${CMAKE_SOURCE_DIR}/README.md
               ${CMAKE_SOURCE_DIR}/docs/security.md ${CMAKE_SOURCE_DIR}/docs/cli.md
