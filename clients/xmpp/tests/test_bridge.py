@@ -309,6 +309,28 @@ class BridgeTest(unittest.TestCase):
         reply = self.ask("ana", "\u2603\u2603 zzzz qqq <b>bold</b> &amp; \ufffd", seconds=10)
         self.assertTrue(reply)
 
+    def test_85_subscription_presence_disco_and_ping(self):
+        bo = self.people["bo"]
+        bo.register_plugin("xep_0030")
+        bo.register_plugin("xep_0199")
+        online = asyncio.Event()
+        full = []
+
+        def presence(p):
+            if p["from"].bare == "bot@localhost" and p["type"] in ("available", ""):
+                full.append(p["from"].full)
+                online.set()
+
+        bo.add_event_handler("presence_available", presence)
+        bo.send_presence(pto="bot@localhost", ptype="subscribe")
+        self.run_async(asyncio.wait_for(online.wait(), 10))
+        self.assertTrue(full[0].startswith("bot@localhost/"))
+        info = self.run_async(bo["xep_0030"].get_info(jid=full[0], timeout=10))
+        features = info["disco_info"]["features"]
+        self.assertIn("urn:xmpp:ping", features)
+        self.assertIn(("client", "bot", None, "HySeLAM map"), info["disco_info"]["identities"])
+        self.run_async(bo["xep_0199"].ping(jid=full[0], timeout=10))
+
     def test_9_the_xmpp_server_restarted(self):
         for person in self.people.values():
             person.disconnect()
