@@ -171,6 +171,39 @@ class Conversation {
     return absl::OkStatus();
   }
 
+  // Merges `request` on the snapshot current at commit time and commits
+  // the change; `told`, when given, is stored with it as merged. TopoMerg's
+  // refusal (FAILED_PRECONDITION) changes nothing: `refused` says why and
+  // the result is empty.
+  absl::StatusOr<std::optional<map::DescriptionMerge>> CommitMerge(
+      const map::MergeRequest& request, const v1::StoredDescription* told,
+      absl::Status* refused) {
+    const config::MergeOptions options = merge::WithDefaults(context_.config.merge());
+    std::optional<map::DescriptionMerge> merged;
+    RETURN_IF_ERROR(Commit([&](const MapSnapshot& snapshot) -> absl::StatusOr<storage::MapChange> {
+      absl::StatusOr<map::DescriptionMerge> result =
+          map::MergeDescription(snapshot, request, options);
+      if (absl::IsFailedPrecondition(result.status())) {
+        *refused = result.status();
+        merged.reset();
+        return NoChange(snapshot);
+      }
+      RETURN_IF_ERROR(result.status());
+      merged = *std::move(result);
+      if (told == nullptr) return merged->change;
+      if (map::IsEmpty(merged->change)) {
+        merged->report.set_version(0);
+        return merged->change;
+      }
+      v1::StoredDescription stored = *told;
+      stored.set_status(kMerged);
+      *stored.mutable_merge() = merged->report;
+      merged->change.told = stored;
+      return merged->change;
+    }));
+    return merged;
+  }
+
   template <typename Compute>
   absl::Status ApplyStatement(Compute compute) {
     StatementResult result;
@@ -227,28 +260,9 @@ class Conversation {
     merge_request.speaker = speaker_.who;
     merge_request.description_id = told.id();
     merge_request.text = request_.text();
-    const config::MergeOptions options = merge::WithDefaults(context_.config.merge());
-    std::optional<map::DescriptionMerge> merged;
     absl::Status refused;
-    RETURN_IF_ERROR(Commit([&](const MapSnapshot& snapshot) -> absl::StatusOr<storage::MapChange> {
-      absl::StatusOr<map::DescriptionMerge> result =
-          map::MergeDescription(snapshot, merge_request, options);
-      if (absl::IsFailedPrecondition(result.status())) {
-        refused = result.status();
-        return NoChange(snapshot);
-      }
-      RETURN_IF_ERROR(result.status());
-      merged = *std::move(result);
-      if (map::IsEmpty(merged->change)) {
-        merged->report.set_version(0);
-        return merged->change;
-      }
-      v1::StoredDescription stored = told;
-      stored.set_status(kMerged);
-      *stored.mutable_merge() = merged->report;
-      merged->change.told = stored;
-      return merged->change;
-    }));
+    ASSIGN_OR_RETURN(std::optional<map::DescriptionMerge> merged,
+                     CommitMerge(merge_request, &told, &refused));
     if (!refused.ok()) {
       Add(MakeEffect(v1::Effect::KIND_CONFLICT,
                      absl::StrCat("I could not merge your description: ", refused.message(),
@@ -413,20 +427,9 @@ class Conversation {
     merge_request.speaker = speaker_.who;
     merge_request.description_id = told.id();
     merge_request.text = request_.text();
-    const config::MergeOptions options = merge::WithDefaults(context_.config.merge());
-    std::optional<map::DescriptionMerge> merged;
     absl::Status refused;
-    RETURN_IF_ERROR(Commit([&](const MapSnapshot& snapshot) -> absl::StatusOr<storage::MapChange> {
-      absl::StatusOr<map::DescriptionMerge> result =
-          map::MergeDescription(snapshot, merge_request, options);
-      if (absl::IsFailedPrecondition(result.status())) {
-        refused = result.status();
-        return NoChange(snapshot);
-      }
-      RETURN_IF_ERROR(result.status());
-      merged = *std::move(result);
-      return merged->change;
-    }));
+    ASSIGN_OR_RETURN(std::optional<map::DescriptionMerge> merged,
+                     CommitMerge(merge_request, nullptr, &refused));
     if (!refused.ok() || !merged.has_value() || map::IsEmpty(merged->change)) {
       Add(MakeEffect(v1::Effect::KIND_CONFLICT,
                      absl::StrCat("I still cannot find the ", place.name(), " on the map",
