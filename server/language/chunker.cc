@@ -15,6 +15,10 @@
 #include "server/common/text.h"
 
 namespace hyselam::language {
+
+// Compares with a literal by size first (std::string == const char*
+// measures the literal each time): the reader compares words a lot.
+inline absl::string_view SV(const std::string& s) { return s; }
 namespace {
 
 using WC = WordClass;
@@ -190,7 +194,7 @@ std::string DebugString(const std::vector<Chunk>& chunks) {
         break;
       case ChunkKind::kSize: detail = absl::StrCat(c.width, "x", c.length, "=", c.area); break;
       case ChunkKind::kCount: detail = absl::StrCat(c.count); break;
-      case ChunkKind::kPunct: detail = c.lower == "\n" ? "\\n" : c.lower; break;
+      case ChunkKind::kPunct: detail = SV(c.lower) == "\n" ? "\\n" : c.lower; break;
       default: detail = c.lower; break;
     }
     parts.push_back(absl::StrCat(ChunkKindName(c.kind), "(", detail, ")"));
@@ -263,7 +267,7 @@ class Chunker {
       if (i + 1 < chunks_.size() && OrdinalBeforeKind(i)) {
         const Chunk& ordinal = chunks_[i];
         Chunk name = chunks_[i + 1];
-        const int first = ordinal.first + (Lower(ordinal.first) == "the" ? 1 : 0);
+        const int first = ordinal.first + (SV(Lower(ordinal.first)) == "the" ? 1 : 0);
         name.first = ordinal.first;
         name.begin = ordinal.begin;
         name.name_begin = tokens_[first].begin;
@@ -298,7 +302,7 @@ class Chunker {
       }
       Chunk& owner = chunks_[k + 1];
       const bool owner_only = k + 2 < chunks_.size() && chunks_[k + 2].kind == ChunkKind::kCopula &&
-                              chunks_[k + 2].lower == "'s" &&
+                              SV(chunks_[k + 2].lower) == "'s" &&
                               (k + 3 == chunks_.size() || chunks_[k + 3].kind == ChunkKind::kPunct);
       if (owner_only) {
         // "is the bursar's" is "is the bursar's office".
@@ -323,7 +327,7 @@ class Chunker {
   // ... call it" is another name of the one before.
   void MarkAsTheyCallIt() {
     for (size_t i = 2; i + 1 < chunks_.size(); ++i) {
-      if (chunks_[i].kind != ChunkKind::kConj || chunks_[i].lower != "as" ||
+      if (chunks_[i].kind != ChunkKind::kConj || SV(chunks_[i].lower) != "as" ||
           chunks_[i - 1].kind != ChunkKind::kName) {
         continue;
       }
@@ -338,7 +342,7 @@ class Chunker {
       }
       if (call + 1 < chunks_.size() && chunks_[call + 1].kind == ChunkKind::kName) continue;
       Chunk& before = chunks_[i - 2];
-      if (before.kind == ChunkKind::kConj && before.lower == "or") {
+      if (before.kind == ChunkKind::kConj && SV(before.lower) == "or") {
         before.kind = ChunkKind::kAlias;
       } else if (before.kind == ChunkKind::kPunct && before.punct == Punct::kComma) {
         before.kind = ChunkKind::kAlias;
@@ -358,7 +362,7 @@ class Chunker {
       return false;
     }
     // "the second kitchen"; "2nd pantry" in a list is a marker.
-    if (ordinal.last - ordinal.first != 2 || Lower(ordinal.first) != "the" ||
+    if (ordinal.last - ordinal.first != 2 || SV(Lower(ordinal.first)) != "the" ||
         !ClassesAt(ordinal.last - 1).Has(WC::kOrdinal)) {
       return false;
     }
@@ -394,9 +398,9 @@ class Chunker {
   bool SoftFiller(size_t k) const {
     if (tokens_[k].punct != Punct::kNone || tokens_[k].is_number) return false;
     const std::string& w = tokens_[k].lower;
-    if (w == "all" || w == "also" || w == "just" || w == "even" || w == "still" ||
-        w == "usually" || w == "sometimes" || w == "often" || w == "always" || w == "mostly" ||
-        w == "really" || w == "actually" || w == "now" || w == "simply" || w == "normally") {
+    if (SV(w) == "all" || SV(w) == "also" || SV(w) == "just" || SV(w) == "even" || SV(w) == "still" ||
+        SV(w) == "usually" || SV(w) == "sometimes" || SV(w) == "often" || SV(w) == "always" || SV(w) == "mostly" ||
+        SV(w) == "really" || SV(w) == "actually" || SV(w) == "now" || SV(w) == "simply" || SV(w) == "normally") {
       return true;
     }
     return single_[k].Empty() && w.size() >= 6 && absl::EndsWith(w, "ly") && !tokens_[k].capitalized &&
@@ -604,11 +608,11 @@ class Chunker {
     const Lexicon::Match match = MatchAt(i);
     if (match.classes.Has(WC::kHedge)) return match.length;
     // "the windowsill of Seminar Room Hypatia": furniture in a place.
-    if (t.lower == "of" && !chunks_.empty() && chunks_.back().kind == ChunkKind::kName &&
+    if (SV(t.lower) == "of" && !chunks_.empty() && chunks_.back().kind == ChunkKind::kName &&
         chunks_.back().furniture && chunks_.back().last == static_cast<int>(i) &&
         IsWord(i + 1)) {
       size_t after = i + 1;
-      if (Lower(after) == "the") ++after;
+      if (SV(Lower(after)) == "the") ++after;
       if (IsWord(after) && (tokens_[after].capitalized ||
                             MatchAt(after).classes.Has(WC::kPlaceHead))) {
         Chunk r = Make(ChunkKind::kRelation, i, i + 1);
@@ -634,9 +638,9 @@ class Chunker {
     if (size_t n = TryAliasAs(i)) return n;
     if (size_t n = TryInterjection(i, match)) return n;
     if (size_t n = TryHere(i)) return n;
-    if (Lower(i) == "right" && match.length == 1 && IntensifyingRight(i) &&
+    if (SV(Lower(i)) == "right" && match.length == 1 && IntensifyingRight(i) &&
         !(i > 0 && (ClassesAt(i - 1).Has(WC::kSidePrep) || ClassesAt(i - 1).Has(WC::kPossessive) ||
-                    Lower(i - 1) == "the"))) {
+                    SV(Lower(i - 1)) == "the"))) {
       return 1;  // "right at the end", "Right, robot, ...": no side
     }
     if (size_t n = TrySide(i)) return n;
@@ -706,7 +710,7 @@ class Chunker {
         n.Has(WC::kQuestion) || n.Has(WC::kImperative) || n.Has(WC::kLook) ||
         n.Has(WC::kOrdinal) || n.Has(WC::kLast) || n.Has(WC::kSequence) || n.Has(WC::kYes) ||
         n.Has(WC::kNo) || n.Has(WC::kFiller) || n.Has(WC::kConj) || n.Has(WC::kVerb) ||
-        Lower(after) == "you" || Lower(after) == "we" || Lower(after) == "i") {
+        SV(Lower(after)) == "you" || SV(Lower(after)) == "we" || SV(Lower(after)) == "i") {
       return match.length;
     }
     return 0;
@@ -719,7 +723,7 @@ class Chunker {
     size_t k = i;
     // Not "I": "here I am at the kitchen table" is where the writer is.
     static const std::set<std::string> kSubjects = {"you", "we", "robot", "u"};
-    if (Lower(k) == "the" && Lower(k + 1) == "robot") ++k;
+    if (SV(Lower(k)) == "the" && SV(Lower(k + 1)) == "robot") ++k;
     if (!IsWord(k) || !kSubjects.count(Lower(k))) return 0;
     ++k;
     // "The robot (hereinafter "the Unit") is ...": an aside before the verb.
@@ -729,14 +733,14 @@ class Chunker {
       if (IsPunct(close, Punct::kClose)) k = close + 1;
     }
     // "Robot unit positioned in ...": a robot's name or kind before the verb.
-    if (IsWord(k) && (Lower(k) == "unit" || Lower(k) == "r1" || Lower(k) == "bot")) ++k;
+    if (IsWord(k) && (SV(Lower(k)) == "unit" || SV(Lower(k)) == "r1" || SV(Lower(k)) == "bot")) ++k;
     static const std::set<std::string> kBe = {"are", "is", "am", "'re", "'s", "were", "r"};
     // "you are", or a note without the verb: "Robot unit positioned in".
     if (IsWord(k) && kBe.count(Lower(k))) {
       ++k;
-    } else if (!(IsWord(k) && (Lower(k) == "positioned" || Lower(k) == "parked" ||
-                               Lower(k) == "located" || Lower(k) == "standing" ||
-                               Lower(k) == "placed" || Lower(k) == "stationed"))) {
+    } else if (!(IsWord(k) && (SV(Lower(k)) == "positioned" || SV(Lower(k)) == "parked" ||
+                               SV(Lower(k)) == "located" || SV(Lower(k)) == "standing" ||
+                               SV(Lower(k)) == "placed" || SV(Lower(k)) == "stationed"))) {
       return 0;
     }
     static const std::set<std::string> kStanding = {
@@ -747,14 +751,14 @@ class Chunker {
         "rolling", "facing"};
     int skipped = 0;
     while (IsWord(k) && kStanding.count(Lower(k)) && skipped < 4) {
-      if (Lower(k) == "at" || Lower(k) == "right") {
+      if (SV(Lower(k)) == "at" || SV(Lower(k)) == "right") {
         // "right now", "at the moment", or the preposition itself.
-        if (Lower(k) == "right" && Lower(k + 1) == "now") {
+        if (SV(Lower(k)) == "right" && SV(Lower(k + 1)) == "now") {
           k += 2;
           ++skipped;
           continue;
         }
-        if (Lower(k) == "at" && Lower(k + 1) == "the" && Lower(k + 2) == "moment") {
+        if (SV(Lower(k)) == "at" && SV(Lower(k + 1)) == "the" && SV(Lower(k + 2)) == "moment") {
           k += 3;
           ++skipped;
           continue;
@@ -791,12 +795,12 @@ class Chunker {
         "known", "referred", "remembered", "listed", "signposted", "labelled", "labeled",
         "marked", "designated", "called", "named", "described"};
     // "which half the people here call the glass box": whoever calls it.
-    if (IsWord(i) && (Lower(i) == "which" || Lower(i) == "that") && i > 0 &&
+    if (IsWord(i) && (SV(Lower(i)) == "which" || SV(Lower(i)) == "that") && i > 0 &&
         IsPunct(i - 1, Punct::kComma)) {
       for (size_t k = i + 1; k < i + 8 && IsWord(k); ++k) {
-        if (Lower(k) != "call" && Lower(k) != "calls") continue;
+        if (SV(Lower(k)) != "call" && SV(Lower(k)) != "calls") continue;
         size_t end = k + 1;
-        while (end < k + 3 && (Lower(end) == "it" || Lower(end) == "also")) ++end;
+        while (end < k + 3 && (SV(Lower(end)) == "it" || SV(Lower(end)) == "also")) ++end;
         if (!StartsName(end)) return 0;
         chunks_.push_back(Make(ChunkKind::kAlias, i, end));
         return end - i;
@@ -804,7 +808,7 @@ class Chunker {
     }
     if (!IsWord(i) || !kVerbs.count(Lower(i))) return 0;
     for (size_t k = i + 1; k < i + 6 && IsWord(k); ++k) {
-      if (Lower(k) == "as" && k > i + 1 && StartsName(k + 1)) {
+      if (SV(Lower(k)) == "as" && k > i + 1 && StartsName(k + 1)) {
         chunks_.push_back(Make(ChunkKind::kAlias, i, k + 1));
         return k + 1 - i;
       }
@@ -821,7 +825,7 @@ class Chunker {
         "into", "where", "as", "when", "under", "over", "away", "after", "before", "next",
         "there", "here", "now", "then", "in", "behind", "opposite", "across", "through", "off",
         "until", "till", "along", "towards", "toward"};
-    if (Lower(k) != "right") return false;
+    if (SV(Lower(k)) != "right") return false;
     if (IsWord(k + 1) && kNext.count(Lower(k + 1))) {
       // "right in front of you" is a side (a longer phrase matched first).
       return true;
@@ -832,8 +836,8 @@ class Chunker {
     if (AtClauseStart() && IsPunct(k + 1, Punct::kComma)) {
       const ClassSet n = MatchAt(k + 2).classes;
       if (n.Has(WC::kInterjection) || n.Has(WC::kHedge) || n.Has(WC::kPronoun) ||
-          Lower(k + 2) == "we" || Lower(k + 2) == "i" || Lower(k + 2) == "you" ||
-          Lower(k + 2) == "let's" || Lower(k + 2) == "let") {
+          SV(Lower(k + 2)) == "we" || SV(Lower(k + 2)) == "i" || SV(Lower(k + 2)) == "you" ||
+          SV(Lower(k + 2)) == "let's" || SV(Lower(k + 2)) == "let") {
         return true;
       }
       // "Right, quick handover before I go home.": nothing in the sentence
@@ -846,7 +850,7 @@ class Chunker {
             t.punct == Punct::kQuestion || t.punct == Punct::kNewline) {
           break;
         }
-        if (t.punct != Punct::kNone || t.lower == "i") continue;
+        if (t.punct != Punct::kNone || SV(t.lower) == "i") continue;
         const ClassSet c = MatchAt(at).classes;
         place |= c.Has(WC::kPlaceHead) || c.Has(WC::kOrdinal) || c.Has(WC::kDoor) ||
                  c.Has(WC::kSide) || t.is_number || IsRoomCode(t.text) || t.capitalized;
@@ -858,7 +862,7 @@ class Chunker {
 
   // "I left a pen on the desk".
   bool VerbLeft(size_t k) const {
-    if (Lower(k) != "left" || k == 0) return false;
+    if (SV(Lower(k)) != "left" || k == 0) return false;
     static const std::set<std::string> kBefore = {
         "i", "we", "you", "he", "she", "they", "someone", "somebody", "who", "that", "which",
         "was", "were", "been", "has", "have", "had", "just", "also", "is", "are", "be",
@@ -868,12 +872,12 @@ class Chunker {
                                                          "lying", "sitting", "there", "over"};
     if (IsWord(k + 1) && kRelationAfter.count(Lower(k + 1)) && IsWord(k - 1) &&
         !ClassesAt(k - 1).Has(WC::kSidePrep) && !ClassesAt(k - 1).Has(WC::kPossessive) &&
-        Lower(k - 1) != "the") {
+        SV(Lower(k - 1)) != "the") {
       return true;
     }
     if (!kBefore.count(Lower(k - 1))) return false;
     const ClassSet n = ClassesAt(k + 1);
-    return IsWord(k + 1) && !n.Has(WC::kSideNoun) && Lower(k + 1) != "of";
+    return IsWord(k + 1) && !n.Has(WC::kSideNoun) && SV(Lower(k + 1)) != "of";
   }
 
   size_t TrySide(size_t i) {
@@ -903,10 +907,10 @@ class Chunker {
                                               WC::kRelation);
       if (v == "left" || v == "right") {
         size_t after = i + here.length;
-        if (IsWord(after) && (Lower(after) == "the" || Lower(after) == "your")) ++after;
+        if (IsWord(after) && (SV(Lower(after)) == "the" || SV(Lower(after)) == "your")) ++after;
         const ClassSet c = ClassesAt(after);
-        if (c.Has(WC::kCorridor) || Lower(after) == "you" || Lower(after) == "robot" ||
-            Lower(after) == "me" || Lower(after) == "us") {
+        if (c.Has(WC::kCorridor) || SV(Lower(after)) == "you" || SV(Lower(after)) == "robot" ||
+            SV(Lower(after)) == "me" || SV(Lower(after)) == "us") {
           size_t end = after + 1;
           Chunk s = Make(ChunkKind::kSide, i, end);
           s.side = v == "left" ? Side::kLeft : Side::kRight;
@@ -923,18 +927,18 @@ class Chunker {
       ++preps;
     }
     bool determiner = false;
-    if (IsWord(k) && (ClassesAt(k).Has(WC::kPossessive) || Lower(k) == "the")) {
+    if (IsWord(k) && (ClassesAt(k).Has(WC::kPossessive) || SV(Lower(k)) == "the")) {
       ++k;
       determiner = true;
     }
     if (!IsWord(k)) return 0;
     // "L side", "R-hand side", "R wall".
-    if ((Lower(k) == "l" || Lower(k) == "r") && IsWord(k + 1) &&
+    if ((SV(Lower(k)) == "l" || SV(Lower(k)) == "r") && IsWord(k + 1) &&
         ClassesAt(k + 1).Has(WC::kSideNoun)) {
       size_t end = k + 1;
       while (IsWord(end) && ClassesAt(end).Has(WC::kSideNoun)) ++end;
       Chunk s = Make(ChunkKind::kSide, i, end);
-      s.side = Lower(k) == "l" ? Side::kLeft : Side::kRight;
+      s.side = SV(Lower(k)) == "l" ? Side::kLeft : Side::kRight;
       chunks_.push_back(std::move(s));
       return end - i;
     }
@@ -942,7 +946,7 @@ class Chunker {
     // room.
     const bool item_start = !chunks_.empty() && chunks_.back().kind == ChunkKind::kPosition &&
                             chunks_.back().item_marker;
-    if (((determiner && Lower(k - 1) == "the") || (preps == 0 && item_start) ||
+    if (((determiner && SV(Lower(k - 1)) == "the") || (preps == 0 && item_start) ||
                        (tokens_[k].capitalized && !caps_line_[k] && IsWord(k + 1) &&
                         tokens_[k + 1].capitalized && !tokens_[k + 1].line_start)) &&
         (OpenWord(k + 1) || (IsWord(k + 1) && MatchAt(k + 1).classes.Has(WC::kPlaceHead))) &&
@@ -968,17 +972,17 @@ class Chunker {
     size_t end = k + m.length;
     // "left-hand side", "left wall", "left side of the corridor".
     while (IsWord(end) && ClassesAt(end).Has(WC::kSideNoun) &&
-           !(Lower(end) == "hand" && false)) {
+           !(SV(Lower(end)) == "hand" && false)) {
       ++end;
     }
-    if (IsWord(end) && Lower(end) == "of") {
+    if (IsWord(end) && SV(Lower(end)) == "of") {
       size_t a = end + 1;
-      if (IsWord(a) && (Lower(a) == "the" || Lower(a) == "your" || Lower(a) == "this")) ++a;
-      if (IsWord(a) && (ClassesAt(a).Has(WC::kCorridor) || Lower(a) == "you" ||
-                        Lower(a) == "robot" || Lower(a) == "me")) {
+      if (IsWord(a) && (SV(Lower(a)) == "the" || SV(Lower(a)) == "your" || SV(Lower(a)) == "this")) ++a;
+      if (IsWord(a) && (ClassesAt(a).Has(WC::kCorridor) || SV(Lower(a)) == "you" ||
+                        SV(Lower(a)) == "robot" || SV(Lower(a)) == "me")) {
         end = a + 1;
       }
-    } else if (IsWord(end) && (Lower(end) == "of") == false && end < tokens_.size() &&
+    } else if (IsWord(end) && (SV(Lower(end)) == "of") == false && end < tokens_.size() &&
                preps == 0 && !determiner && IsWord(end) && ClassesAt(end).Has(WC::kCorridor) &&
                false) {
     }
@@ -1012,7 +1016,7 @@ class Chunker {
 
   // A word that can only be part of a name here.
   bool OpenWord(size_t k) const {
-    if (!IsWord(k) || tokens_[k].is_number || tokens_[k].lower == "i") return false;
+    if (!IsWord(k) || tokens_[k].is_number || SV(tokens_[k].lower) == "i") return false;
     const ClassSet c = MatchAt(k).classes;
     if (c.Empty() || OnlyNotName(c)) return true;
     if (CapitalisedInside(k) && !IsStructural(c) && !c.Has(WC::kDoor)) return true;
@@ -1040,7 +1044,7 @@ class Chunker {
     const ClassSet whole = MatchAt(i).classes;
     const bool phrase_here = whole.Has(WC::kLast) || whole.Has(WC::kBeforeLast) ||
                              whole.Has(WC::kOrdinal) || whole.Has(WC::kMiddle);
-    if (!phrase_here && (Lower(k) == "the" || Lower(k) == "your" || Lower(k) == "its")) ++k;
+    if (!phrase_here && (SV(Lower(k)) == "the" || SV(Lower(k)) == "your" || SV(Lower(k)) == "its")) ++k;
     if (!IsWord(k)) return 0;
     const Lexicon::Match m = MatchAt(k);
     if (!m.classes.Has(WC::kBeforeLast) && !m.classes.Has(WC::kLast) &&
@@ -1066,10 +1070,10 @@ class Chunker {
       if (ClassesAt(a).Has(WC::kNumberWord)) ++a;
       if (IsPunct(a, Punct::kHash)) ++a;
       if (IsWord(a) && tokens_[a].is_number && !markers_[a] &&
-          (Lower(k) == "door" || Lower(k) == "doors" || Lower(k) == "entrance" ||
-           Lower(k) == "doorway" || Lower(k) == "pair" || a > k + 1)) {
+          (SV(Lower(k)) == "door" || SV(Lower(k)) == "doors" || SV(Lower(k)) == "entrance" ||
+           SV(Lower(k)) == "doorway" || SV(Lower(k)) == "pair" || a > k + 1)) {
         Chunk c = Make(ChunkKind::kPosition, i, a + 1);
-        if (Lower(k) == "pair") c.value = "pair";
+        if (SV(Lower(k)) == "pair") c.value = "pair";
         // A door number no floor has ("door 2147483647") places nothing.
         const bool plausible = tokens_[a].value >= 1 && tokens_[a].value <= 99 &&
                                std::floor(tokens_[a].value) == tokens_[a].value;
@@ -1130,27 +1134,27 @@ class Chunker {
       }
     }
     // "the third from the end", "second from last".
-    if (position > 0 && IsWord(end) && Lower(end) == "from") {
+    if (position > 0 && IsWord(end) && SV(Lower(end)) == "from") {
       size_t a = end + 1;
-      if (Lower(a) == "the") ++a;
-      if (Lower(a) == "end" || Lower(a) == "last" || Lower(a) == "back" ||
-          (Lower(a) == "far" && Lower(a + 1) == "end")) {
+      if (SV(Lower(a)) == "the") ++a;
+      if (SV(Lower(a)) == "end" || SV(Lower(a)) == "last" || SV(Lower(a)) == "back" ||
+          (SV(Lower(a)) == "far" && SV(Lower(a + 1)) == "end")) {
         position = -position;
-        end = (Lower(a) == "far" ? a + 2 : a + 1);
+        end = (SV(Lower(a)) == "far" ? a + 2 : a + 1);
       }
     }
     const size_t before_doors = end;
     end = SkipDoorWords(end);
-    if (position > 0 && end == before_doors && IsWord(end) && Lower(end) == "from") {
+    if (position > 0 && end == before_doors && IsWord(end) && SV(Lower(end)) == "from") {
       // "the second from the end" after the door word.
     }
-    if (position > 0 && IsWord(end) && Lower(end) == "from") {
+    if (position > 0 && IsWord(end) && SV(Lower(end)) == "from") {
       size_t a = end + 1;
-      if (Lower(a) == "the") ++a;
-      if (Lower(a) == "end" || Lower(a) == "last" || Lower(a) == "back" ||
-          (Lower(a) == "far" && Lower(a + 1) == "end")) {
+      if (SV(Lower(a)) == "the") ++a;
+      if (SV(Lower(a)) == "end" || SV(Lower(a)) == "last" || SV(Lower(a)) == "back" ||
+          (SV(Lower(a)) == "far" && SV(Lower(a + 1)) == "end")) {
         position = -position;
-        end = (Lower(a) == "far" ? a + 2 : a + 1);
+        end = (SV(Lower(a)) == "far" ? a + 2 : a + 1);
       }
     }
     Chunk c = Make(ChunkKind::kPosition, i, end);
@@ -1220,7 +1224,7 @@ class Chunker {
       *has_unit = true;
       a += m.length;
       // "5 meters squared"
-      if (Lower(a) == "squared" || Lower(a) == "square") {
+      if (SV(Lower(a)) == "squared" || SV(Lower(a)) == "square") {
         *area_unit = true;
         factor *= factor;
         ++a;
@@ -1245,13 +1249,13 @@ class Chunker {
     double first = 0, second = 0;
     bool unit1 = false, area1 = false, unit2 = false, area2 = false;
     ReadLength(&a, &first, &unit1, &area1);
-    if (Lower(a) != "long" && Lower(a) != "wide" && Lower(a) != "deep") a = SkipSizeWords(a, k);
+    if (SV(Lower(a)) != "long" && SV(Lower(a)) != "wide" && SV(Lower(a)) != "deep") a = SkipSizeWords(a, k);
     // "five metres on each side", "5 m square": a square room.
     if (unit1 && !area1 &&
-        ((Lower(a) == "on" && Lower(a + 1) == "each" && Lower(a + 2) == "side") ||
-         (Lower(a) == "each" && (Lower(a + 1) == "side" || Lower(a + 1) == "way")) ||
-         Lower(a) == "square")) {
-      const size_t end = Lower(a) == "square" ? a + 1 : Lower(a) == "on" ? a + 3 : a + 2;
+        ((SV(Lower(a)) == "on" && SV(Lower(a + 1)) == "each" && SV(Lower(a + 2)) == "side") ||
+         (SV(Lower(a)) == "each" && (SV(Lower(a + 1)) == "side" || SV(Lower(a + 1)) == "way")) ||
+         SV(Lower(a)) == "square")) {
+      const size_t end = SV(Lower(a)) == "square" ? a + 1 : SV(Lower(a)) == "on" ? a + 3 : a + 2;
       Chunk c = Make(ChunkKind::kSize, i, end);
       c.width = c.length = first;
       c.area = first * first;
@@ -1263,10 +1267,10 @@ class Chunker {
     // "long"/"wide" after the first number: "4 m long and 5 m wide", "5 m
     // frontage x 4 m depth".
     bool first_long = false, first_wide = false;
-    if (Lower(a) == "long" || Lower(a) == "deep" || Lower(a) == "depth" || Lower(a) == "length") {
+    if (SV(Lower(a)) == "long" || SV(Lower(a)) == "deep" || SV(Lower(a)) == "depth" || SV(Lower(a)) == "length") {
       first_long = true, ++a;
-    } else if (Lower(a) == "wide" || Lower(a) == "across" || Lower(a) == "width" ||
-               Lower(a) == "frontage") {
+    } else if (SV(Lower(a)) == "wide" || SV(Lower(a)) == "across" || SV(Lower(a)) == "width" ||
+               SV(Lower(a)) == "frontage") {
       first_wide = true, ++a;
     }
     if (area1) {
@@ -1293,9 +1297,9 @@ class Chunker {
     ReadLength(&c_end, &second, &unit2, &area2);
     if (area2) return 0;
     c_end = SkipSizeWords(c_end, b);
-    if (Lower(c_end) == "long" || Lower(c_end) == "deep" || Lower(c_end) == "wide" ||
-        Lower(c_end) == "across" || Lower(c_end) == "depth" || Lower(c_end) == "width" ||
-        Lower(c_end) == "length" || Lower(c_end) == "frontage") {
+    if (SV(Lower(c_end)) == "long" || SV(Lower(c_end)) == "deep" || SV(Lower(c_end)) == "wide" ||
+        SV(Lower(c_end)) == "across" || SV(Lower(c_end)) == "depth" || SV(Lower(c_end)) == "width" ||
+        SV(Lower(c_end)) == "length" || SV(Lower(c_end)) == "frontage") {
       ++c_end;
     }
     // A unit given once applies to both: "5 by 4 meters", "5 m x 4".
@@ -1339,15 +1343,15 @@ class Chunker {
            (MatchAt(k + 1).classes.Has(WC::kUnit) || MatchAt(k + 1).classes.Has(WC::kAreaUnit));
   }
   bool ApproxAfter(size_t k) const {
-    return Lower(k) == "ish" || Lower(k) == "-ish" ||
-           (Lower(k) == "or" && Lower(k + 1) == "so") || Lower(k) == "approximately" ||
-           Lower(k) == "roughly" || Lower(k) == "give";
+    return SV(Lower(k)) == "ish" || SV(Lower(k)) == "-ish" ||
+           (SV(Lower(k)) == "or" && SV(Lower(k + 1)) == "so") || SV(Lower(k)) == "approximately" ||
+           SV(Lower(k)) == "roughly" || SV(Lower(k)) == "give";
   }
   size_t SkipApproxAfter(size_t k) const {
-    if (Lower(k) == "ish" || Lower(k) == "-ish") return k + 1;
-    if (Lower(k) == "or" && Lower(k + 1) == "so") return k + 2;
-    if (Lower(k) == "approximately" || Lower(k) == "roughly") return k + 1;
-    if (Lower(k) == "give" && Lower(k + 1) == "or" && Lower(k + 2) == "take") return k + 3;
+    if (SV(Lower(k)) == "ish" || SV(Lower(k)) == "-ish") return k + 1;
+    if (SV(Lower(k)) == "or" && SV(Lower(k + 1)) == "so") return k + 2;
+    if (SV(Lower(k)) == "approximately" || SV(Lower(k)) == "roughly") return k + 1;
+    if (SV(Lower(k)) == "give" && SV(Lower(k + 1)) == "or" && SV(Lower(k + 2)) == "take") return k + 3;
     return k;
   }
 
@@ -1359,10 +1363,10 @@ class Chunker {
     if (value < 0 || value > 50 || std::floor(value) != value) return 0;
     size_t a = k + 1;
     // "three more rooms", "two other doors", "3 small rooms".
-    while (IsWord(a) && (Lower(a) == "more" || Lower(a) == "other" || Lower(a) == "small" ||
-                         Lower(a) == "big" || Lower(a) == "large" || Lower(a) == "separate" ||
-                         Lower(a) == "different" || Lower(a) == "further" ||
-                         Lower(a) == "additional" || Lower(a) == "main")) {
+    while (IsWord(a) && (SV(Lower(a)) == "more" || SV(Lower(a)) == "other" || SV(Lower(a)) == "small" ||
+                         SV(Lower(a)) == "big" || SV(Lower(a)) == "large" || SV(Lower(a)) == "separate" ||
+                         SV(Lower(a)) == "different" || SV(Lower(a)) == "further" ||
+                         SV(Lower(a)) == "additional" || SV(Lower(a)) == "main")) {
       ++a;
     }
     const Lexicon::Match m = MatchAt(a);
@@ -1373,7 +1377,7 @@ class Chunker {
       size_t end = a + m.length;
       if (m.length == 0) end = a + 1;
       // "rooms in total"
-      if (Lower(end) == "in" && Lower(end + 1) == "total") end += 2;
+      if (SV(Lower(end)) == "in" && SV(Lower(end + 1)) == "total") end += 2;
       Chunk c = Make(ChunkKind::kCount, i, end);
       c.count = static_cast<int>(value);
       chunks_.push_back(std::move(c));
@@ -1381,7 +1385,7 @@ class Chunker {
     }
     // "one room", "a single door": one room is a count only when nothing
     // names it ("one room on the right").
-    if ((value == 1) && IsWord(a) && (Lower(a) == "room" || Lower(a) == "door") &&
+    if ((value == 1) && IsWord(a) && (SV(Lower(a)) == "room" || SV(Lower(a)) == "door") &&
         !IsWord(a + 1)) {
       Chunk c = Make(ChunkKind::kCount, i, a + 1);
       c.count = 1;
@@ -1424,7 +1428,7 @@ class Chunker {
   size_t TryFrameWord(size_t i, const Lexicon::Match& match) {
     const ClassSet c = match.classes;
     if (c.Empty()) {
-      if (Lower(i) == "'s") return PossessiveOrIs(i);
+      if (SV(Lower(i)) == "'s") return PossessiveOrIs(i);
       return 0;
     }
     const size_t n = match.length;
@@ -1477,9 +1481,9 @@ class Chunker {
     }
     if (c.Has(WC::kAlias)) {
       // "or" and "also" name something else only between two names.
-      if (match.length == 1 && (Lower(i) == "or" || Lower(i) == "also")) {
+      if (match.length == 1 && (SV(Lower(i)) == "or" || SV(Lower(i)) == "also")) {
         if (after_name && StartsName(i + 1)) return emit(ChunkKind::kAlias);
-        if (Lower(i) == "or") return emit(ChunkKind::kConj);
+        if (SV(Lower(i)) == "or") return emit(ChunkKind::kConj);
         return 1;  // "also" is a filler here
       }
       // "alias:" as a label.
@@ -1517,7 +1521,7 @@ class Chunker {
         !(IsWord(i + n) && tokens_[i + n].is_number)) {
       return emit(ChunkKind::kNo);
     }
-    if (c.Has(WC::kNo) && Lower(i) == "no" && !(IsWord(i + 1) && tokens_[i + 1].is_number)) {
+    if (c.Has(WC::kNo) && SV(Lower(i)) == "no" && !(IsWord(i + 1) && tokens_[i + 1].is_number)) {
       return emit(ChunkKind::kNegation);
     }
     if (c.Has(WC::kNegation)) return emit(ChunkKind::kNegation);
@@ -1539,11 +1543,11 @@ class Chunker {
   bool StartsNameAfterDet(size_t i, size_t n) const {
     if (n != 1) return false;
     const std::string& w = Lower(i);
-    if (w != "that" && w != "this" && w != "these" && w != "those") return false;
+    if (SV(w) != "that" && SV(w) != "this" && SV(w) != "these" && SV(w) != "those") return false;
     // "before that Quarry", "after this the gym": the place told before.
     if (i > 0 && IsWord(i - 1) &&
-        (Lower(i - 1) == "before" || Lower(i - 1) == "after" || Lower(i - 1) == "past" ||
-         Lower(i - 1) == "beyond") &&
+        (SV(Lower(i - 1)) == "before" || SV(Lower(i - 1)) == "after" || SV(Lower(i - 1)) == "past" ||
+         SV(Lower(i - 1)) == "beyond") &&
         !(IsWord(i + 1) && ClassesAt(i + 1).Has(WC::kPlaceHead))) {
       return false;
     }
@@ -1583,7 +1587,7 @@ class Chunker {
   // A name can start at k (after an optional article).
   bool StartsName(size_t k) const {
     if (IsPunct(k, Punct::kQuote)) return true;
-    if (IsWord(k) && (Lower(k) == "the" || Lower(k) == "a" || Lower(k) == "an")) ++k;
+    if (IsWord(k) && (SV(Lower(k)) == "the" || SV(Lower(k)) == "a" || SV(Lower(k)) == "an")) ++k;
     if (!IsWord(k)) return false;
     const ClassSet c = MatchAt(k).classes;
     return OpenWord(k) || tokens_[k].is_number || IsRoomCode(tokens_[k].text) ||
@@ -1617,7 +1621,7 @@ class Chunker {
       if (prev_code && !c.Has(WC::kPlaceHead)) return false;
     }
     // A number that starts a size ("5 x 4") is no part of a name.
-    if (t.is_number && IsWord(k + 1) && (Lower(k + 1) == "x" || Lower(k + 1) == "by") &&
+    if (t.is_number && IsWord(k + 1) && (SV(Lower(k + 1)) == "x" || SV(Lower(k + 1)) == "by") &&
         IsWord(k + 2) && tokens_[k + 2].is_number) {
       return false;
     }
@@ -1667,7 +1671,7 @@ class Chunker {
     }
     if (CapitalisedInside(k) && !IsStructural(c) && !c.Has(WC::kDoor)) return true;
     // "'s" of a possessive: "John's office".
-    if (t.lower == "'s") return false;
+    if (SV(t.lower) == "'s") return false;
     if (c.Has(WC::kPlaceHead) || c.Has(WC::kFurniture) || c.Has(WC::kCorridor)) {
       // "office" is a name's word unless a frame word claims it.
       return !IsStructural(c) || c.Has(WC::kPlaceHead);
@@ -1704,8 +1708,8 @@ class Chunker {
   size_t TryName(size_t i) {
     // "this floor", "the building": the whole, not a place of it.
     if (IsWord(i + 1) && ClassesAt(i + 1).Has(WC::kBuilding) &&
-        (Lower(i) == "this" || Lower(i) == "the" || Lower(i) == "our" || Lower(i) == "my" ||
-         Lower(i) == "your" || Lower(i) == "whole" || Lower(i) == "entire") &&
+        (SV(Lower(i)) == "this" || SV(Lower(i)) == "the" || SV(Lower(i)) == "our" || SV(Lower(i)) == "my" ||
+         SV(Lower(i)) == "your" || SV(Lower(i)) == "whole" || SV(Lower(i)) == "entire") &&
         !StartsName(i + 2) && !(IsWord(i + 2) && MatchAt(i + 2).classes.Has(WC::kPlaceHead))) {
       chunks_.push_back(Make(ChunkKind::kOther, i, i + 2));
       return 2;
@@ -1713,14 +1717,14 @@ class Chunker {
     size_t k = i;
     bool article = false, indefinite = false, owned = false;
     while (IsWord(k) && (ClassesAt(k).Has(WC::kDet) || ClassesAt(k).Has(WC::kPossessive)) &&
-           Lower(k) != "that" && Lower(k) != "this" && k < i + 2) {
-      indefinite |= Lower(k) == "a" || Lower(k) == "an" || Lower(k) == "some" ||
-                    Lower(k) == "any" || Lower(k) == "another";
+           SV(Lower(k)) != "that" && SV(Lower(k)) != "this" && k < i + 2) {
+      indefinite |= SV(Lower(k)) == "a" || SV(Lower(k)) == "an" || SV(Lower(k)) == "some" ||
+                    SV(Lower(k)) == "any" || SV(Lower(k)) == "another";
       owned |= ClassesAt(k).Has(WC::kPossessive);
       article = true;
       ++k;
     }
-    if (IsWord(k) && (Lower(k) == "that" || Lower(k) == "this") && StartsNameAfterDet(k, 1)) {
+    if (IsWord(k) && (SV(Lower(k)) == "that" || SV(Lower(k)) == "this") && StartsNameAfterDet(k, 1)) {
       article = true;
       ++k;
     }
@@ -1728,8 +1732,8 @@ class Chunker {
     if (article && IsWord(k) && ClassesAt(k).Has(WC::kBuilding) && !OpenWord(k + 1) &&
         !(IsWord(k + 1) && (tokens_[k + 1].is_number || IsRoomCode(tokens_[k + 1].text) ||
                             ClassesAt(k + 1).Has(WC::kPlaceHead))) &&
-        (Lower(i) == "this" || Lower(i) == "the" || Lower(i) == "our" || Lower(i) == "my" ||
-         Lower(i) == "your")) {
+        (SV(Lower(i)) == "this" || SV(Lower(i)) == "the" || SV(Lower(i)) == "our" || SV(Lower(i)) == "my" ||
+         SV(Lower(i)) == "your")) {
       chunks_.push_back(Make(ChunkKind::kOther, i, k + 1));
       return k + 1 - i;
     }
@@ -1742,7 +1746,7 @@ class Chunker {
       bool code = false;
       // "the gym John's office": a capitalised possessive after a word in
       // lower case starts another name.
-      if (end > start && tokens_[end].capitalized && Lower(end + 1) == "'s" &&
+      if (end > start && tokens_[end].capitalized && SV(Lower(end + 1)) == "'s" &&
           !tokens_[end - 1].capitalized && !tokens_[end - 1].is_number &&
           !IsTitle(Lower(end - 1))) {
         break;
@@ -1753,16 +1757,16 @@ class Chunker {
         const bool door = c.Has(WC::kDoor) && !c.Has(WC::kPlaceHead) &&
                           !(end > start && (tokens_[end].is_number || code));
         door_only &= door || (c.Has(WC::kDoor) && c.Has(WC::kPlaceHead) &&
-                              (Lower(end) == "room" || Lower(end) == "rooms" ||
-                               Lower(end) == "space" || Lower(end) == "place" ||
-                               Lower(end) == "entrance" || Lower(end) == "spot"));
+                              (SV(Lower(end)) == "room" || SV(Lower(end)) == "rooms" ||
+                               SV(Lower(end)) == "space" || SV(Lower(end)) == "place" ||
+                               SV(Lower(end)) == "entrance" || SV(Lower(end)) == "spot"));
         if (end > start && tokens_[end].capitalized) ++capitalized;
         ++end;
         // A multi-word place word ("meeting room") is taken whole.
         continue;
       }
       // "John's office", "the nurse's station": "'s" before a name word.
-      if (Lower(end) == "'s" && end > start && !(IsWord(end + 1) && tokens_[end + 1].is_number)) {
+      if (SV(Lower(end)) == "'s" && end > start && !(IsWord(end + 1) && tokens_[end + 1].is_number)) {
         bool code2 = false;
         if (NameWordAt(end + 1, start, &code2) && !ClassesAt(end + 1).Has(WC::kDoor)) {
           end += 1;
@@ -1778,9 +1782,9 @@ class Chunker {
       // "Department of Physics", "Hall of Fame", "the office of Dona
       // Fátima", "a tin of cookies", "a scale model of the pavilion"; not
       // "the desk of the reception" (a desk in a place).
-      if (Lower(end) == "of" && end > start && IsWord(end + 1)) {
+      if (SV(Lower(end)) == "of" && end > start && IsWord(end + 1)) {
         size_t after = end + 1;
-        if (Lower(after) == "the" || Lower(after) == "a" || Lower(after) == "an") ++after;
+        if (SV(Lower(after)) == "the" || SV(Lower(after)) == "a" || SV(Lower(after)) == "an") ++after;
         const ClassSet before = MatchAt(end - 1).classes;
         const bool capital = tokens_[end + 1].capitalized &&
                              (tokens_[end - 1].capitalized || tokens_[start].capitalized);
@@ -1805,13 +1809,13 @@ class Chunker {
         }
       }
       // "the office from Dr. Albrecht": a non-native "of".
-      if (Lower(end) == "from" && end > start && IsWord(end + 1) && tokens_[end + 1].capitalized &&
+      if (SV(Lower(end)) == "from" && end > start && IsWord(end + 1) && tokens_[end + 1].capitalized &&
           MatchAt(end - 1).classes.Has(WC::kPlaceHead) && IsTitle(Lower(end + 1))) {
         end += 1;
         continue;
       }
       // "R & D lab"
-      if (Lower(end) == "&" && end > start && tokens_[end - 1].capitalized && IsWord(end + 1) &&
+      if (SV(Lower(end)) == "&" && end > start && tokens_[end - 1].capitalized && IsWord(end + 1) &&
           tokens_[end + 1].capitalized) {
         ++end;
         continue;
@@ -1913,7 +1917,7 @@ class Chunker {
     }
     // Keys such as "L1".
     if (last == first + 1 && TryKeySlotText(first)) return 1;
-    if (first < tokens_.size() && (Lower(first) == "the" || Lower(first) == "a")) ++first;
+    if (first < tokens_.size() && (SV(Lower(first)) == "the" || SV(Lower(first)) == "a")) ++first;
     if (first >= last) return 0;
     for (size_t a = first; a < last; ++a) {
       if (IsPunct(a, Punct::kPeriod) && a + 1 < last) return 0;
@@ -1952,7 +1956,7 @@ class Chunker {
     if (c.Has(WC::kFiller) || c.Has(WC::kInterjection)) return n;
     if (c.Has(WC::kDet) || c.Has(WC::kPossessive)) {
       // A determiner with nothing after it.
-      if (Lower(i) == "its" || Lower(i) == "their" || Lower(i) == "his" || Lower(i) == "her") {
+      if (SV(Lower(i)) == "its" || SV(Lower(i)) == "their" || SV(Lower(i)) == "his" || SV(Lower(i)) == "her") {
         chunks_.push_back(Make(ChunkKind::kPronoun, i, i + 1));
       }
       return 1;

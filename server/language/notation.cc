@@ -933,7 +933,10 @@ class Normaliser {
     else if (std::count(head.begin(), head.end(), ',') >= 2) sep = ',';
     if (sep == 0) return 0;
     const std::vector<std::string> header = cells(head, sep);
-    // A header is a few short labels, not a sentence with commas.
+    // A header is a few short labels, not a sentence with commas (nor a
+    // list of thousands).
+    constexpr size_t kMaxColumns = 24;
+    if (header.size() > kMaxColumns) return 0;
     for (const std::string& h : header) {
       if (std::count(h.begin(), h.end(), ' ') > 2 || h.find_first_of(".;:!?()") != std::string::npos) {
         return 0;

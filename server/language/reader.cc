@@ -20,6 +20,10 @@
 #include "server/language/tokenizer.h"
 
 namespace hyselam::language {
+
+// Compares with a literal by size first (std::string == const char*
+// measures the literal each time): the reader compares words a lot.
+inline absl::string_view SV(const std::string& s) { return s; }
 namespace {
 
 using Chunks = std::vector<Chunk>;
@@ -206,24 +210,24 @@ class Reader {
         if (Is(c, K::kSide) || Is(c, K::kPosition) || Is(c, K::kSequence) ||
             Is(c, K::kAlias) || Is(c, K::kCalled) || Is(c, K::kSize) || Is(c, K::kRelation) ||
             Is(c, K::kOpposite) || Is(c, K::kAfter) || Is(c, K::kBefore) ||
-            c.classes.Has(WordClass::kSizeWord) || c.lower == "else" || c.lower == "next" ||
-            c.lower == "big" || c.lower == "large" || c.lower == "name" || c.lower == "called" ||
-            Is(c, K::kHere) || c.lower == "you" || c.lower == "we") {
+            c.classes.Has(WordClass::kSizeWord) || SV(c.lower) == "else" || SV(c.lower) == "next" ||
+            SV(c.lower) == "big" || SV(c.lower) == "large" || SV(c.lower) == "name" || SV(c.lower) == "called" ||
+            Is(c, K::kHere) || SV(c.lower) == "you" || SV(c.lower) == "we") {
           asks_floor = true;
         }
       }
       if (!asks_floor) continue;
       Chunks merged;
       for (const Chunk& c : q.chunks) {
-        if (Is(c, K::kQuestion) || c.lower == "else") continue;
+        if (Is(c, K::kQuestion) || SV(c.lower) == "else") continue;
         merged.push_back(c);
       }
       // "Where are you? In the corridor." -> you are in the corridor.
       const bool where_you = !q.chunks.empty() && Is(q.chunks[0], K::kQuestion) &&
-                             q.chunks[0].lower == "where" &&
+                             SV(q.chunks[0].lower) == "where" &&
                              std::any_of(q.chunks.begin(), q.chunks.end(), [](const Chunk& c) {
-                               return c.lower == "you" || c.lower == "we" ||
-                                      c.lower == "are you" || c.lower == "the robot";
+                               return SV(c.lower) == "you" || SV(c.lower) == "we" ||
+                                      SV(c.lower) == "are you" || SV(c.lower) == "the robot";
                              });
       if (where_you) {
         merged.clear();
@@ -415,14 +419,14 @@ class Reader {
       return true;
     }
     // "He always has a biscuit for me": what a person has is no room.
-    if (Is(*prev, K::kExist) && (prev->lower == "has" || prev->lower == "have" ||
-                                 prev->lower == "had")) {
+    if (Is(*prev, K::kExist) && (SV(prev->lower) == "has" || SV(prev->lower) == "have" ||
+                                 SV(prev->lower) == "had")) {
       size_t s = at;
       while (s-- > 0 && (Is(c[s], K::kOther) || Is(c[s], K::kVerb))) {
       }
       if (s < c.size() && Is(c[s], K::kPronoun) &&
-          (c[s].lower == "he" || c[s].lower == "she" || c[s].lower == "i" ||
-           c[s].lower == "they" || c[s].lower == "we")) {
+          (SV(c[s].lower) == "he" || SV(c[s].lower) == "she" || SV(c[s].lower) == "i" ||
+           SV(c[s].lower) == "they" || SV(c[s].lower) == "we")) {
         return false;
       }
       // "Jerzy has a biscuit": a thing said with "a" that something has,
@@ -439,7 +443,7 @@ class Reader {
         return p >= Plausible::kWeak;
       case K::kConj:
         // "cosy with the fire on": what a room has is no room.
-        if (prev->lower == "with") return p == Plausible::kStrong;
+        if (SV(prev->lower) == "with") return p == Plausible::kStrong;
         return p >= Plausible::kWeak;
       case K::kCopula: {
         // The copula's subject: "you are standing" names nothing; "it is
@@ -454,8 +458,8 @@ class Reader {
         if (subject == nullptr) return true;
         if (Is(*subject, K::kPronoun)) {
           const std::string& w = subject->lower;
-          if (w == "you" || w == "we" || w == "i" || w == "they" || w == "he" || w == "she" ||
-              w == "people" || w == "someone" || w == "everyone" || w == "somebody") {
+          if (SV(w) == "you" || SV(w) == "we" || SV(w) == "i" || SV(w) == "they" || SV(w) == "he" || SV(w) == "she" ||
+              SV(w) == "people" || SV(w) == "someone" || SV(w) == "everyone" || SV(w) == "somebody") {
             return false;
           }
           return p >= Plausible::kMedium;
@@ -471,7 +475,7 @@ class Reader {
       case K::kNo:
         // "the far end, where the fire exit is", "handy for storage": a
         // landmark or a use, no room of the row.
-        if (Is(*prev, K::kOther) && (prev->lower == "where" || prev->lower == "for")) return false;
+        if (Is(*prev, K::kOther) && (SV(prev->lower) == "where" || SV(prev->lower) == "for")) return false;
         return p >= Plausible::kMedium;
       case K::kPronoun:
         return p == Plausible::kStrong;
@@ -646,7 +650,7 @@ class Reader {
           Is(c[i], K::kOther) || Is(c[i], K::kVerb)) {
         continue;
       }
-      if (Is(c[i], K::kSide) && c[i].lower == "right") continue;  // "that is right"
+      if (Is(c[i], K::kSide) && SV(c[i].lower) == "right") continue;  // "that is right"
       return false;
     }
     return true;
@@ -733,7 +737,7 @@ class Reader {
         if (Is(k, K::kName) || Is(k, K::kCount) || Is(k, K::kOther)) {
           const std::vector<std::string> words = absl::StrSplit(k.lower, ' ');
           const std::string& w = words.back();
-          if (absl::EndsWith(w, "s") && w != "is" && w != "does" && w != "this") {
+          if (absl::EndsWith(w, "s") && SV(w) != "is" && SV(w) != "does" && SV(w) != "this") {
             q.counted = w;
             break;
           }
@@ -874,7 +878,7 @@ class Reader {
       const Chunk* name = NameAfter(part, 0, &at);
       // "bring it to Anna" after "pick up the red mug".
       if (verb == "bring" && !part.empty() && Is(part[0], K::kPronoun) &&
-          (part[0].lower == "it" || part[0].lower == "them") && !last_object.empty()) {
+          (SV(part[0].lower) == "it" || SV(part[0].lower) == "them") && !last_object.empty()) {
         Goal to;
         to.action = GoalAction::kBring;
         to.target = "speaker";
@@ -891,7 +895,7 @@ class Reader {
         Goal goal;
         goal.action = find ? GoalAction::kFind : GoalAction::kFetch;
         const bool me = absl::StrContains(c[k].lower, "me") ||
-                        (!part.empty() && (part[0].lower == "me" || part[0].lower == "us"));
+                        (!part.empty() && (SV(part[0].lower) == "me" || SV(part[0].lower) == "us"));
         size_t object_at = at;
         if (name != nullptr) {
           goal.object = name->text;
@@ -919,7 +923,7 @@ class Reader {
           to.action = GoalAction::kBring;
           to.target = "speaker";
           for (size_t r = 0; r < part.size(); ++r) {
-            if (part[r].lower == "to" || (Is(part[r], K::kOther) && part[r].lower == "to")) {
+            if (SV(part[r].lower) == "to" || (Is(part[r], K::kOther) && SV(part[r].lower) == "to")) {
               if (const Chunk* who = NameAfter(part, r + 1)) to.target = who->text;
             }
           }
@@ -954,8 +958,8 @@ class Reader {
           if (Is(part[r], K::kName) && !part[r].generic && r > at + 1 &&
               (Is(part[r - 1], K::kOther) || Is(part[r - 1], K::kSequence) ||
                Is(part[r - 1], K::kConj))) {
-            bool after_to = part[r - 1].lower == "to" ||
-                            (r >= 2 && part[r - 2].lower == "to");
+            bool after_to = SV(part[r - 1].lower) == "to" ||
+                            (r >= 2 && SV(part[r - 2].lower) == "to");
             if (!after_to) break;
             Goal more;
             more.action = GoalAction::kGo;
@@ -1166,9 +1170,9 @@ class Reader {
     bool has_frame = false;
     for (size_t i = 0; i + 2 <= c.size(); ++i) {
       if (Is(c[i], K::kName) && IsPlaceName(c[i]) && i + 1 < c.size() && Is(c[i + 1], K::kExist) &&
-          (c[i + 1].lower == "has" || c[i + 1].lower == "have" || c[i + 1].lower == "contains" ||
-           c[i + 1].lower == "holds" || c[i + 1].lower == "houses" || c[i + 1].lower == "hosts" ||
-           c[i + 1].lower == "features" || c[i + 1].lower == "includes")) {
+          (SV(c[i + 1].lower) == "has" || SV(c[i + 1].lower) == "have" || SV(c[i + 1].lower) == "contains" ||
+           SV(c[i + 1].lower) == "holds" || SV(c[i + 1].lower) == "houses" || SV(c[i + 1].lower) == "hosts" ||
+           SV(c[i + 1].lower) == "features" || SV(c[i + 1].lower) == "includes")) {
         has_frame = true;
       }
     }
@@ -1223,9 +1227,9 @@ class Reader {
         if (!prefix && last_np < 0) pending_from = -1;
         continue;
       }
-      if (Is(k, K::kName) || (Is(k, K::kPronoun) && (k.lower == "it" || k.lower == "them" ||
-                                                     k.lower == "this" || k.lower == "that"))) {
-        if (Is(k, K::kName) && k.generic && k.lower != "one") continue;
+      if (Is(k, K::kName) || (Is(k, K::kPronoun) && (SV(k.lower) == "it" || SV(k.lower) == "them" ||
+                                                     SV(k.lower) == "this" || SV(k.lower) == "that"))) {
+        if (Is(k, K::kName) && k.generic && SV(k.lower) != "one") continue;
         // "In what order?": words that name nothing are no objects.
         if (Is(k, K::kName) && Plausibility(k, /*as_place=*/false) == Plausible::kJunk) continue;
         Np np;
@@ -1325,7 +1329,7 @@ class Reader {
         group.clear();
         continue;
       }
-      if (Is(k, K::kOther) && k.lower == "of" && last_np >= 0 &&
+      if (Is(k, K::kOther) && SV(k.lower) == "of" && last_np >= 0 &&
           pending == v1::RELATION_WORD_UNSPECIFIED) {
         // "the desk of the reception"
         pending = v1::RELATION_IN;
@@ -1335,7 +1339,7 @@ class Reader {
       }
       if (Is(k, K::kConj) || IsPunct(k, Punct::kComma) || IsPunct(k, Punct::kColon)) {
         close_pending();
-        if (k.lower == "with" && last_np >= 0) {
+        if (SV(k.lower) == "with" && last_np >= 0) {
           with_owner = last_np;
           group.clear();
         }
@@ -1847,7 +1851,7 @@ class Reader {
           }
           // "the box room, handy for storage or a little office": a thing
           // said with "a" after "or" is a use, no other name.
-          if (prev != nullptr && Is(*prev, K::kAlias) && prev->lower == "or" && k.indefinite) {
+          if (prev != nullptr && Is(*prev, K::kAlias) && SV(prev->lower) == "or" && k.indefinite) {
             alias_pending = false;
             break;
           }
@@ -2207,7 +2211,7 @@ class Reader {
                                  IsPunct(*before, Punct::kComma)) &&
                                 !items.empty();
           const bool it_follows = i + 1 < c.size() && Is(c[i + 1], K::kPronoun) &&
-                                  (c[i + 1].lower == "it" || c[i + 1].lower == "them");
+                                  (SV(c[i + 1].lower) == "it" || SV(c[i + 1].lower) == "them");
           if (call && (relative || it_follows) && !items.empty()) {
             alias_pending = true;
             alias_of = static_cast<int>(items.size()) - 1;
@@ -2220,14 +2224,14 @@ class Reader {
         case K::kPronoun: {
           // "people might call it that": the other name was said before.
           if (alias_pending && i > 0 && Is(c[i - 1], K::kAlias) &&
-              (k.lower == "that" || k.lower == "this" || k.lower == "so" || k.lower == "the same")) {
+              (SV(k.lower) == "that" || SV(k.lower) == "this" || SV(k.lower) == "so" || SV(k.lower) == "the same")) {
             alias_pending = false;
             alias_of = -1;
             break;
           }
           // "Between them is the gym": the two places told last.
-          if ((k.lower == "them" || k.lower == "these" || k.lower == "those" ||
-               k.lower == "both" || k.lower == "the two") &&
+          if ((SV(k.lower) == "them" || SV(k.lower) == "these" || SV(k.lower) == "those" ||
+               SV(k.lower) == "both" || SV(k.lower) == "the two") &&
               !relations.empty() && relations.back().kind == RelationKind::kBetween &&
               relations.back().references.empty()) {
             std::vector<std::string> last_two;
@@ -2245,7 +2249,7 @@ class Reader {
           }
           // "before that the sluice room", "after that, the gym": the place
           // told before is the reference, the next one the subject.
-          if ((k.lower == "that" || k.lower == "this" || k.lower == "it") && i > 0 &&
+          if ((SV(k.lower) == "that" || SV(k.lower) == "this" || SV(k.lower) == "it") && i > 0 &&
               (Is(c[i - 1], K::kBefore) || Is(c[i - 1], K::kAfter)) && !relations.empty() &&
               relations.back().references.empty()) {
             std::string ref;
@@ -2263,7 +2267,7 @@ class Reader {
           }
           // "..., the gym, which is the last room": the reference goes on
           // being described.
-          if ((k.lower == "which" || k.lower == "that") && last_reference_chunk_ >= 0 &&
+          if ((SV(k.lower) == "which" || SV(k.lower) == "that") && last_reference_chunk_ >= 0 &&
               last_reference_chunk_ + 2 >= static_cast<int>(i)) {
             const Chunk& ref = c[last_reference_chunk_];
             Item item;
@@ -2274,10 +2278,10 @@ class Reader {
             last_reference_chunk_ = -1;
             break;
           }
-          if (k.lower == "it" || k.lower == "its" || k.lower == "this one" ||
-              k.lower == "that one" || k.lower == "that room" || k.lower == "this room" ||
-              k.lower == "the latter" || k.lower == "which" || k.lower == "that") {
-            if (!items.empty() && (k.lower == "which" || k.lower == "that")) {
+          if (SV(k.lower) == "it" || SV(k.lower) == "its" || SV(k.lower) == "this one" ||
+              SV(k.lower) == "that one" || SV(k.lower) == "that room" || SV(k.lower) == "this room" ||
+              SV(k.lower) == "the latter" || SV(k.lower) == "which" || SV(k.lower) == "that") {
+            if (!items.empty() && (SV(k.lower) == "which" || SV(k.lower) == "that")) {
               pronoun_item = -1;  // "the kitchen, which is ..." -> the item
             } else if (!relations.empty() && relations.back().references.size() <
                                                   static_cast<size_t>(relations.back().needed)) {
@@ -2314,7 +2318,7 @@ class Reader {
                     : Is(k, K::kOpposite) ? "opposite"
                     : Is(k, K::kBetween)  ? "between"
                     : Is(k, K::kEndOf)    ? "at the end of"
-                    : k.lower == "connects to" || k.lower == "connected to" ? "connects to"
+                    : SV(k.lower) == "connects to" || SV(k.lower) == "connected to" ? "connects to"
                                                                            : "next to";
           r.needed = Is(k, K::kBetween) ? 2 : 1;
           r.subject = last_item(true) >= 0 ? last_item(true) : -1;
