@@ -252,6 +252,7 @@ class Chunker {
     JoinOrdinalNames();
     JoinKindWithOwner();
     MarkAsTheyCallIt();
+    DropDoorLabels();
     return std::move(chunks_);
   }
 
@@ -283,6 +284,30 @@ class Chunker {
     }
     chunks_ = std::move(out);
   }
+  // "Door L-1: Plant Room 6A", "Door B - the lab": a door's label before
+  // the name of the room behind it names no room; the list's order places
+  // the room. (A door number, "Door 3:", is a position already.)
+  void DropDoorLabels() {
+    std::vector<Chunk> out;
+    out.reserve(chunks_.size());
+    for (size_t i = 0; i < chunks_.size(); ++i) {
+      const Chunk& c = chunks_[i];
+      const bool label = c.kind == ChunkKind::kName && c.words == 2 && !c.has_article &&
+                         (absl::StartsWith(c.lower, "door ") ||
+                          absl::StartsWith(c.lower, "doorway ")) &&
+                         i + 2 < chunks_.size() && chunks_[i + 1].kind == ChunkKind::kPunct &&
+                         (chunks_[i + 1].punct == Punct::kColon ||
+                          chunks_[i + 1].punct == Punct::kDash) &&
+                         chunks_[i + 2].kind == ChunkKind::kName;
+      if (label) {
+        ++i;  // the label and its colon
+        continue;
+      }
+      out.push_back(std::move(chunks_[i]));
+    }
+    chunks_ = std::move(out);
+  }
+
   // "the second office on the left is Dr. Lee's (office)": the kind after
   // an ordinal says what the position holds, no name of its own; an owner
   // with nothing after ("is the bursar's") owns a place of that kind.

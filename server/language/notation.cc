@@ -1026,6 +1026,10 @@ class Normaliser {
     // paths, keyed list items or nesting.
     bool data = false;
     for (const auto& [line, kv] : kvs) {
+      // "[x] Door L-1: ..." is a checklist's line, not a path.
+      const bool checkbox = kv.key.size() >= 3 && kv.key[0] == '[' &&
+                            (kv.key[2] == ']' || (kv.key[1] == ']'));
+      if (checkbox) continue;
       data |= kv.key.find_first_of(".[") != std::string::npos;
       data |= kv.dash && !kv.key.empty();
       data |= lines_[line].indent > lines_[kvs.front().first].indent && !kv.dash;

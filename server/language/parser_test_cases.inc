@@ -589,4 +589,8 @@ const Case kCases[] = {
      "description { places { name: \"Q12\" kind: \"room\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Ferngully\" direction: DIRECTION_RIGHT order: 2 has_size: true area_m2: 25 size_approximate: true } places { name: \"room 2.88\" kind: \"room\" direction: DIRECTION_RIGHT order: 3 } } sentences: 2"},
     {"On your left: 11-A, which used to be the old library so people might call it that, then the Calm Room.",
      "description { places { name: \"11-A\" aliases: \"old library\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Calm Room\" kind: \"room\" direction: DIRECTION_LEFT order: 2 } } sentences: 1"},
+    {"LEFT SIDE:\n[x] Door L-1: Plant Room 6A\n[x] Door L-2: Records Archive",
+     "description { places { name: \"Plant Room 6A\" kind: \"plant room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Records Archive\" kind: \"archive\" direction: DIRECTION_LEFT order: 2 } } sentences: 3"},
+    {"side = robot's left/right, pos = counting from the robot.\nside,pos,room\nL,1,Finance 2.10\nR,1,Payroll",
+     "description { places { name: \"Finance 2.10\" direction: DIRECTION_LEFT order: 1 } places { name: \"Payroll\" direction: DIRECTION_RIGHT order: 1 } } sentences: 3"},
 };
