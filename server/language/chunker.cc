@@ -253,6 +253,7 @@ class Chunker {
     JoinKindWithOwner();
     MarkAsTheyCallIt();
     DropDoorLabels();
+    DropWhereRemarks();
     return std::move(chunks_);
   }
 
@@ -284,6 +285,33 @@ class Chunker {
     }
     chunks_ = std::move(out);
   }
+  // "second the Orchard, where the plants lean toward the glass; third
+  // ...": a remark on the place before, up to the next comma or stop.
+  void DropWhereRemarks() {
+    std::vector<Chunk> out;
+    out.reserve(chunks_.size());
+    for (size_t i = 0; i < chunks_.size(); ++i) {
+      if (i > 1 && chunks_[i].kind != ChunkKind::kPunct && SV(chunks_[i].lower) == "where" &&
+          chunks_[i - 1].kind == ChunkKind::kPunct && chunks_[i - 1].punct == Punct::kComma &&
+          chunks_[i - 2].kind == ChunkKind::kName) {
+        size_t end = i;
+        bool fact = false;  // "where you will find a bell on the desk" tells an object
+        while (end + 1 < chunks_.size() && chunks_[end + 1].kind != ChunkKind::kPunct) {
+          ++end;
+          const Chunk& k = chunks_[end];
+          fact |= k.kind == ChunkKind::kExist || k.kind == ChunkKind::kRelation ||
+                  SV(k.lower) == "find" || SV(k.lower) == "keep" || SV(k.lower) == "keeps";
+        }
+        if (!fact) {
+          i = end;
+          continue;
+        }
+      }
+      out.push_back(std::move(chunks_[i]));
+    }
+    chunks_ = std::move(out);
+  }
+
   // "Door L-1: Plant Room 6A", "Door B - the lab": a door's label before
   // the name of the room behind it names no room; the list's order places
   // the room. (A door number, "Door 3:", is a position already.)

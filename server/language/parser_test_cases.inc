@@ -593,4 +593,12 @@ const Case kCases[] = {
      "description { places { name: \"Plant Room 6A\" kind: \"plant room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Records Archive\" kind: \"archive\" direction: DIRECTION_LEFT order: 2 } } sentences: 3"},
     {"side = robot's left/right, pos = counting from the robot.\nside,pos,room\nL,1,Finance 2.10\nR,1,Payroll",
      "description { places { name: \"Finance 2.10\" direction: DIRECTION_LEFT order: 1 } places { name: \"Payroll\" direction: DIRECTION_RIGHT order: 1 } } sentences: 3"},
+    {"On your left: first the Quiet Room, second the Orchard, where the plants lean toward the glass; third Room 10.3.",
+     "description { places { name: \"Quiet Room\" kind: \"quiet room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Orchard\" direction: DIRECTION_LEFT order: 2 } places { name: \"Room 10.3\" kind: \"room\" direction: DIRECTION_LEFT order: 3 } } sentences: 2"},
+    {"On your left, the first door opens onto the Morning Room, where you will find a silver hand bell upon the writing desk.",
+     "description { places { name: \"Morning Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } } objects { object: \"writing desk\" type: \"desk\" attributes: \"writing\" count: 1 relation: RELATION_AT target: \"Morning Room\" target_is_place: true } objects { object: \"silver hand bell\" type: \"bell\" attributes: \"silver\" attributes: \"hand\" count: 1 relation: RELATION_ON target: \"writing desk\" } sentences: 1"},
+    {"Q: And on my right? A: Just one room, the Supply Nook.",
+     "description { places { name: \"Supply Nook\" kind: \"nook\" direction: DIRECTION_RIGHT order: 1 } } sentences: 2"},
+    {"Nearest you on the left is the Mess. We called it that in '79.",
+     "description { places { name: \"Mess\" kind: \"mess\" direction: DIRECTION_LEFT order: 1 } } not_understood { text: \"We called it that in \\'79\" reason: \"not a statement about places, objects or missions that I know\" } sentences: 2"},
 };

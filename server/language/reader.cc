@@ -338,8 +338,12 @@ class Reader {
     if (lexicon.Is(ToLower(c.text), WordClass::kNotName) && !c.capitalized) {
       return Plausible::kJunk;
     }
-    // Capitals inside a sentence make a proper name ("Sunny Side").
-    if (all_not_name && !c.code && !c.number && !c.capitalized) return Plausible::kJunk;
+    // Capitals inside a sentence make a proper name ("Sunny Side"); one
+    // such word alone is a sentence's first word ("A: Just one room").
+    if (all_not_name && !c.code && !c.number &&
+        (!c.capitalized || (words.size() == 1 && !c.has_article))) {
+      return Plausible::kJunk;
+    }
     // "1", "12": a count or a list's number, not a room's ("204" is one);
     // "J." under a note is a signature.
     if (c.number && c.text.size() <= 2) return Plausible::kJunk;
@@ -2223,9 +2227,16 @@ class Reader {
         }
         case K::kPronoun: {
           // "people might call it that": the other name was said before.
-          if (alias_pending && i > 0 && Is(c[i - 1], K::kAlias) &&
-              (SV(k.lower) == "that" || SV(k.lower) == "this" || SV(k.lower) == "so" || SV(k.lower) == "the same")) {
+          // "we called it that": the same, with the "it".
+          const bool after_call =
+              i > 0 && (Is(c[i - 1], K::kAlias) || Is(c[i - 1], K::kCalled) ||
+                        (i > 1 && Is(c[i - 1], K::kPronoun) && SV(c[i - 1].lower) == "it" &&
+                         (Is(c[i - 2], K::kAlias) || Is(c[i - 2], K::kCalled))));
+          if ((alias_pending || call_pending) && after_call &&
+              (SV(k.lower) == "that" || SV(k.lower) == "this" || SV(k.lower) == "so" ||
+               SV(k.lower) == "the same")) {
             alias_pending = false;
+            call_pending = false;
             alias_of = -1;
             break;
           }
