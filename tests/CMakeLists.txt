@@ -42,3 +42,8 @@ hyselam_test(readme_test
 target_compile_definitions(readme_test PRIVATE
   HYSELAM_SOURCE_DIR="${CMAKE_SOURCE_DIR}" HYSELAM_BINARY_DIR="${CMAKE_BINARY_DIR}")
 add_dependencies(readme_test hyselamd hyselam make_example_floor)
+
+hyselam_test(options_defaults_test
+  SOURCES options_defaults_test.cc
+  LIBS hyselam_core hyselam_gr2to hyselam_merge hyselam_localization)
+target_compile_definitions(options_defaults_test PRIVATE HYSELAM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
