@@ -127,6 +127,15 @@ struct Bridge::State {
     return context;
   }
 
+  // One unary call to hyselamd, with the token and the configured deadline.
+  template <typename Stub, typename Request, typename Response>
+  grpc::Status Call(Stub& stub,
+                    grpc::Status (Stub::*method)(grpc::ClientContext*, const Request&, Response*),
+                    const Request& request, Response* response) const {
+    auto context = Context(config.converse_timeout_seconds());
+    return (stub.*method)(context.get(), request, response);
+  }
+
   void Say(const std::string& to, const std::string& text) {
     std::lock_guard<std::mutex> lock(outbox_mutex);
     for (std::string& part : SplitReply(text, config.max_reply_chars())) {
@@ -172,8 +181,7 @@ struct Bridge::State {
         v1::GetMapRequest request;
         request.set_map(command.argument);
         v1::GetMapResponse response;
-        auto context = Context(config.converse_timeout_seconds());
-        const grpc::Status status = maps->GetMap(context.get(), request, &response);
+        const grpc::Status status = Call(*maps, &v1::MapService::Stub::GetMap, request, &response);
         if (!status.ok()) {
           Say(in.bare, status.error_code() == grpc::StatusCode::NOT_FOUND
                            ? "I know no map called " + command.argument + "."
@@ -201,8 +209,8 @@ struct Bridge::State {
         v1::GetRobotRequest request;
         request.set_robot(command.argument);
         v1::GetRobotResponse response;
-        auto context = Context(config.converse_timeout_seconds());
-        const grpc::Status status = robots->GetRobot(context.get(), request, &response);
+        const grpc::Status status =
+            Call(*robots, &v1::RobotService::Stub::GetRobot, request, &response);
         if (!status.ok()) {
           Say(in.bare, status.error_code() == grpc::StatusCode::NOT_FOUND
                            ? "I know no robot called " + command.argument +
@@ -228,8 +236,8 @@ struct Bridge::State {
         v1::ListRobotsRequest request;
         request.set_map(user.map);
         v1::ListRobotsResponse response;
-        auto context = Context(config.converse_timeout_seconds());
-        const grpc::Status status = robots->ListRobots(context.get(), request, &response);
+        const grpc::Status status =
+            Call(*robots, &v1::RobotService::Stub::ListRobots, request, &response);
         if (!status.ok()) {
           Say(in.bare, Failure(status));
           return;
@@ -277,8 +285,8 @@ struct Bridge::State {
     request.set_user(in.bare);
     request.set_text(in.body);
     v1::ConverseResponse response;
-    auto context = Context(config.converse_timeout_seconds());
-    const grpc::Status status = conversation->Converse(context.get(), request, &response);
+    const grpc::Status status =
+        Call(*conversation, &v1::ConversationService::Stub::Converse, request, &response);
     if (!status.ok()) {
       Say(in.bare, status.error_code() == grpc::StatusCode::NOT_FOUND
                        ? "Sorry: " + status.error_message() + ". Say \"use map NAME\"."
@@ -298,8 +306,7 @@ struct Bridge::State {
     request.set_text(name);
     request.set_role(v1::WORD_ROLE_NAME);
     v1::AddNameResponse response;
-    auto context = Context(config.converse_timeout_seconds());
-    const grpc::Status status = places->AddName(context.get(), request, &response);
+    const grpc::Status status = Call(*places, &v1::PlaceService::Stub::AddName, request, &response);
     {
       std::lock_guard<std::mutex> lock(users_mutex);
       User& u = users[in.bare];

@@ -15,10 +15,6 @@
 #include "server/common/text.h"
 
 namespace hyselam::language {
-
-// Compares with a literal by size first (std::string == const char*
-// measures the literal each time): the reader compares words a lot.
-inline absl::string_view SV(const std::string& s) { return s; }
 namespace {
 
 using WC = WordClass;

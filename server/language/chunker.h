@@ -17,6 +17,11 @@
 
 namespace hyselam::language {
 
+// A word as a string_view, so that comparing it with a literal checks the
+// size first (std::string == const char* measures the literal each time);
+// the chunker and the reader compare words a lot.
+inline absl::string_view SV(const std::string& s) { return s; }
+
 enum class Side : uint8_t { kNone, kLeft, kRight, kFront, kBehind };
 
 enum class ChunkKind : uint8_t {

@@ -20,10 +20,6 @@
 #include "server/language/tokenizer.h"
 
 namespace hyselam::language {
-
-// Compares with a literal by size first (std::string == const char*
-// measures the literal each time): the reader compares words a lot.
-inline absl::string_view SV(const std::string& s) { return s; }
 namespace {
 
 using Chunks = std::vector<Chunk>;
@@ -1770,6 +1766,21 @@ class Reader {
       }
       return nullptr;
     };
+    // "opposite it", "before that": the last relation's reference is the
+    // place told before (the last item unless it is the relation's own
+    // subject, else the last place of the text); false when there is none.
+    auto refer_to_place_before = [&](const Chunk& k, int subject) -> bool {
+      std::string ref;
+      if (!items.empty() && (subject < 0 || subject != static_cast<int>(items.size()) - 1)) {
+        ref = items.back().name;
+      } else if (d_.last_place >= 0) {
+        ref = reading_.places[d_.last_place].name;
+      }
+      if (ref.empty()) return false;
+      relations.back().references.push_back(ref);
+      relations.back().reference_spans.push_back({k.begin, k.end});
+      return true;
+    };
     // Is there a name ahead in this clause before the segment ends (for a
     // position said before its name: "the first door on the left is X")?
     auto name_ahead = [&](size_t i) -> bool {
@@ -2263,15 +2274,7 @@ class Reader {
           if ((SV(k.lower) == "that" || SV(k.lower) == "this" || SV(k.lower) == "it") && i > 0 &&
               (Is(c[i - 1], K::kBefore) || Is(c[i - 1], K::kAfter)) && !relations.empty() &&
               relations.back().references.empty()) {
-            std::string ref;
-            if (!items.empty()) {
-              ref = items.back().name;
-            } else if (d_.last_place >= 0) {
-              ref = reading_.places[d_.last_place].name;
-            }
-            if (!ref.empty()) {
-              relations.back().references.push_back(ref);
-              relations.back().reference_spans.push_back({k.begin, k.end});
+            if (refer_to_place_before(k, -1)) {
               relations.back().subject = static_cast<int>(items.size());
               break;
             }
@@ -2298,17 +2301,7 @@ class Reader {
                                                   static_cast<size_t>(relations.back().needed)) {
               // "opposite it", "after it"
               // "The lab comes after it": the place told before the lab.
-              std::string ref;
-              const int subject = relations.back().subject;
-              if (!items.empty() && (subject < 0 || subject != static_cast<int>(items.size()) - 1)) {
-                ref = items.back().name;
-              } else if (d_.last_place >= 0) {
-                ref = reading_.places[d_.last_place].name;
-              }
-              if (!ref.empty()) {
-                relations.back().references.push_back(ref);
-                relations.back().reference_spans.push_back({k.begin, k.end});
-              }
+              refer_to_place_before(k, relations.back().subject);
             } else if (last_item(true) < 0) {
               pronoun_item = d_.last_place;
             }
