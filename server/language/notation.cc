@@ -913,8 +913,9 @@ class Normaliser {
     return k - i + 1;
   }
 
-  // Rows with a header: "| Side | # | Room | Notes |", "side,order,room",
-  // tab-separated.
+  // Rows with a header. Long layout: a side column and a name column
+  // ("| Side | # | Room | Notes |", "side,order,room", tab-separated). Wide
+  // layout: one column per side, a row per position ("# | Left | Right").
   size_t TryTable(size_t i) {
     auto cells = [](absl::string_view line, char sep) {
       absl::string_view t = absl::StripAsciiWhitespace(line);
@@ -928,25 +929,33 @@ class Normaliser {
     };
     absl::string_view head = absl::StripAsciiWhitespace(lines_[i].text);
     char sep = 0;
-    if (absl::StartsWith(head, "|") && std::count(head.begin(), head.end(), '|') >= 3) sep = '|';
-    else if (std::count(head.begin(), head.end(), '\t') >= 1) sep = '\t';
-    else if (std::count(head.begin(), head.end(), ',') >= 2) sep = ',';
+    if (std::count(head.begin(), head.end(), '|') >= (absl::StartsWith(head, "|") ? 3 : 2)) {
+      sep = '|';
+    } else if (std::count(head.begin(), head.end(), '\t') >= 1) {
+      sep = '\t';
+    } else if (std::count(head.begin(), head.end(), ',') >= 2) {
+      sep = ',';
+    }
     if (sep == 0) return 0;
-    const std::vector<std::string> header = cells(head, sep);
+    std::vector<std::string> header = cells(head, sep);
     // A header is a few short labels, not a sentence with commas (nor a
-    // list of thousands).
+    // list of thousands); "(nearest first)" only explains its label.
     constexpr size_t kMaxColumns = 24;
     if (header.size() > kMaxColumns) return 0;
-    for (const std::string& h : header) {
+    for (std::string& h : header) {
+      h = WithoutBrackets(h);
       if (std::count(h.begin(), h.end(), ' ') > 2 || h.find_first_of(".;:!?()") != std::string::npos) {
         return 0;
       }
     }
     std::vector<Role> roles;
     bool name_column = false, side_column = false;
+    int left_column = -1, right_column = -1;
     for (const std::string& h : header) {
       KeyMeaning m = MeaningOf(h);
       Role r = m.role;
+      if (r == Role::kLeft && left_column < 0) left_column = static_cast<int>(roles.size());
+      if (r == Role::kRight && right_column < 0) right_column = static_cast<int>(roles.size());
       if (r == Role::kLeft || r == Role::kRight) r = Role::kSide;  // "left/right"
       if (NormaliseKey(h) == "room" || NormaliseKey(h) == "room name") r = Role::kName;
       if (r == Role::kObject) r = Role::kNotes;
@@ -954,7 +963,9 @@ class Normaliser {
       name_column |= r == Role::kName;
       side_column |= r == Role::kSide;
     }
-    if (!name_column || !side_column) return 0;
+    // Wide: the sides' own columns hold the names.
+    const bool wide = !name_column && left_column >= 0 && right_column >= 0;
+    if (!wide && (!name_column || !side_column)) return 0;
     const size_t columns = header.size();
     size_t k = i + 1;
     FloorNote floor;
@@ -970,12 +981,29 @@ class Normaliser {
         continue;
       }
       if (values.size() + 1 < columns || values.size() > columns + 1) break;
+      if (wide) {
+        int index = -1;
+        for (size_t c = 0; c < std::min(values.size(), roles.size()); ++c) {
+          if (roles[c] == Role::kIndex) absl::SimpleAtoi(values[c], &index);
+        }
+        for (const int c : {left_column, right_column}) {
+          if (c >= static_cast<int>(values.size())) continue;
+          NoteRoom room = CellRoom(values[c], &floor);
+          if (room.name.empty()) continue;
+          room.index = index;
+          room.order = order;
+          (c == left_column ? floor.left : floor.right).push_back(room);
+          floor.any = true;
+        }
+        ++order;
+        continue;
+      }
       NoteRoom room;
       std::string side;
       for (size_t c = 0; c < std::min(values.size(), roles.size()); ++c) {
         switch (roles[c]) {
           case Role::kSide: side = NormaliseKey(values[c]); break;
-          case Role::kName: room.name = values[c]; break;
+          case Role::kName: room = CellRoom(values[c], &floor); break;
           case Role::kAlias: room.alias = values[c]; break;
           case Role::kSize: room.size = values[c]; break;
           case Role::kIndex: absl::SimpleAtoi(values[c], &room.index); break;
@@ -997,6 +1025,39 @@ class Normaliser {
     if (!floor.any) return 0;
     Write(Render(floor), lines_[i].begin);
     return k - i;
+  }
+
+  // A cell that names a room: "-", "n/a" or "(none)" name none; words in
+  // brackets after the name are a note about it ("the den (aka the cave)").
+  static NoteRoom CellRoom(const std::string& cell, FloorNote* floor) {
+    NoteRoom room;
+    room.name = Trim(WithoutBrackets(cell));
+    const std::string lower = absl::AsciiStrToLower(room.name);
+    if (lower.empty() || lower == "n/a" || lower == "none" || lower == "empty" ||
+        std::all_of(lower.begin(), lower.end(), [](char c) { return c == '-' || c == '_'; }) ||
+        lower == "\xe2\x80\x94" || lower == "\xe2\x80\x93") {
+      room.name.clear();
+      return room;
+    }
+    const size_t open = cell.find('(');
+    const size_t close = cell.rfind(')');
+    if (open != std::string::npos && close != std::string::npos && close > open) {
+      const std::string note = Trim(cell.substr(open + 1, close - open - 1));
+      if (!note.empty()) floor->notes.emplace_back(room.name, note);
+    }
+    return room;
+  }
+
+  // "Door order (nearest first)" -> "Door order".
+  static std::string WithoutBrackets(absl::string_view s) {
+    std::string out;
+    int depth = 0;
+    for (char c : s) {
+      if (c == '(') ++depth;
+      else if (c == ')' && depth > 0) --depth;
+      else if (depth == 0) out += c;
+    }
+    return std::string(absl::StripAsciiWhitespace(out));
   }
 
   // Lines of keys and values (YAML, "key = value", dotted paths), two or

@@ -601,4 +601,8 @@ const Case kCases[] = {
      "description { places { name: \"Supply Nook\" kind: \"nook\" direction: DIRECTION_RIGHT order: 1 } } sentences: 2"},
     {"Nearest you on the left is the Mess. We called it that in '79.",
      "description { places { name: \"Mess\" kind: \"mess\" direction: DIRECTION_LEFT order: 1 } } not_understood { text: \"We called it that in \\'79\" reason: \"not a statement about places, objects or missions that I know\" } sentences: 2"},
+    {"ok so robot youre in the hallway right now at the end facing down it on your left theres the supply room then the quiet room",
+     "description { places { name: \"supply room\" kind: \"supply room\" direction: DIRECTION_LEFT order: 1 } places { name: \"quiet room\" kind: \"quiet room\" direction: DIRECTION_LEFT order: 2 } places { name: \"hallway\" kind: \"hallway\" robot_is_here: true } robot_place: \"hallway\" } sentences: 1"},
+    {"You're at the west end, facing east.\n\nDoor | Left side | Right side\n1 | B-201 | B-202\n2 | the snug (aka the den) | -\n3 | - | the lab",
+     "description { places { name: \"B-201\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"snug\" aliases: \"den\" direction: DIRECTION_LEFT order: 2 } places { name: \"B-202\" kind: \"room\" direction: DIRECTION_RIGHT order: 1 } places { name: \"lab\" kind: \"lab\" direction: DIRECTION_RIGHT order: 2 } places { name: \"west end\" robot_is_here: true } robot_place: \"west end\" } sentences: 4"},
 };

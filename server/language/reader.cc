@@ -1141,6 +1141,47 @@ class Reader {
       }
       here_.push_back({naming, here || c[n].corridor});
       ++facts_;
+      if (here) UseRobotsQualifiers(c, n + 1, used);
+    }
+  }
+
+  // After "you are in the hallway": where in it and which way the robot
+  // looks ("at the end", "facing down it", "looking towards the windows")
+  // are the robot's, not the next room's.
+  void UseRobotsQualifiers(const Chunks& c, size_t from, std::vector<bool>* used) const {
+    auto boundary = [&](size_t k) {
+      return k >= c.size() || Is(c[k], K::kSide) || Is(c[k], K::kExist) ||
+             Is(c[k], K::kSequence) || Is(c[k], K::kHere) || Is(c[k], K::kLabel) ||
+             (Is(c[k], K::kPunct) && c[k].punct != Punct::kComma);
+    };
+    auto heading = [&](size_t k) {
+      for (absl::string_view w : {"facing", "looking", "heading", "pointing", "pointed",
+                                  "oriented", "turned", "with your back", "your back"}) {
+        if (absl::StartsWith(c[k].lower, w)) return true;
+      }
+      return false;
+    };
+    size_t k = from;
+    while (k < c.size()) {
+      if ((*used)[k] || (Is(c[k], K::kPunct) && c[k].punct == Punct::kComma)) {
+        ++k;
+        continue;
+      }
+      if (Is(c[k], K::kPosition) && !c[k].door_number && !c[k].item_marker &&
+          (absl::StrContains(c[k].lower, "end") || absl::StrContains(c[k].lower, "start"))) {
+        size_t next = k + 1;
+        while (next < c.size() && IsPunct(c[next], Punct::kComma)) ++next;
+        if (!boundary(next) && !heading(next)) return;
+        (*used)[k] = true;
+        k = next;
+        continue;
+      }
+      if (heading(k)) {
+        (*used)[k] = true;
+        for (++k; !boundary(k); ++k) (*used)[k] = true;
+        continue;
+      }
+      return;
     }
   }
 
