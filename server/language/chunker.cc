@@ -246,6 +246,8 @@ class Chunker {
       i += std::max<size_t>(used, 1);
     }
     JoinOrdinalNames();
+    JoinOrdinalAndLast();
+    DropCompassNames();
     JoinKindWithOwner();
     MarkAsTheyCallIt();
     DropDoorLabels();
@@ -281,6 +283,44 @@ class Chunker {
     }
     chunks_ = std::move(out);
   }
+  // "the third and last pair", "fifth and final": the third, which is
+  // also the last.
+  void JoinOrdinalAndLast() {
+    std::vector<Chunk> out;
+    out.reserve(chunks_.size());
+    for (size_t i = 0; i < chunks_.size(); ++i) {
+      if (i + 2 < chunks_.size() && chunks_[i].kind == ChunkKind::kPosition &&
+          chunks_[i].position > 0 && !chunks_[i].door_number && !chunks_[i].item_marker &&
+          chunks_[i + 1].kind == ChunkKind::kConj && SV(chunks_[i + 1].lower) == "and" &&
+          chunks_[i + 2].kind == ChunkKind::kPosition && chunks_[i + 2].position == -1) {
+        Chunk joined = chunks_[i];
+        joined.last = chunks_[i + 2].last;
+        joined.end = chunks_[i + 2].end;
+        joined.lower = absl::StrCat(joined.lower, " and ", chunks_[i + 2].lower);
+        if (joined.value.empty()) joined.value = chunks_[i + 2].value;  // "pair"
+        out.push_back(std::move(joined));
+        i += 2;
+        continue;
+      }
+      out.push_back(std::move(chunks_[i]));
+    }
+    chunks_ = std::move(out);
+  }
+
+  // "Left (east) side", "facing south": a compass point alone names no
+  // room here.
+  void DropCompassNames() {
+    for (Chunk& c : chunks_) {
+      if (c.kind != ChunkKind::kName || c.quoted || c.words != 1) continue;
+      std::string w = absl::AsciiStrToLower(c.text);
+      if (w == "north" || w == "south" || w == "east" || w == "west" || w == "northeast" ||
+          w == "northwest" || w == "southeast" || w == "southwest" || w == "north-east" ||
+          w == "north-west" || w == "south-east" || w == "south-west") {
+        c.kind = ChunkKind::kOther;
+      }
+    }
+  }
+
   // "second the Orchard, where the plants lean toward the glass; third
   // ...": a remark on the place before, up to the next comma or stop.
   void DropWhereRemarks() {
@@ -407,12 +447,15 @@ class Chunker {
     const Chunk& ordinal = chunks_[i];
     const Chunk& name = chunks_[i + 1];
     if (ordinal.kind != ChunkKind::kPosition || ordinal.door_number || ordinal.item_marker ||
-        ordinal.middle || ordinal.position < 2 || ordinal.position > 12) {
+        ordinal.middle || ordinal.position > 12) {
       return false;
     }
-    // "the second kitchen"; "2nd pantry" in a list is a marker.
+    // "the second kitchen", "the end office"; "2nd pantry" in a list is a
+    // marker.
+    const bool end_word = ordinal.position == -1 && SV(Lower(ordinal.last - 1)) == "end";
+    if (ordinal.position < 2 && !end_word) return false;
     if (ordinal.last - ordinal.first != 2 || SV(Lower(ordinal.first)) != "the" ||
-        !ClassesAt(ordinal.last - 1).Has(WC::kOrdinal)) {
+        !(ClassesAt(ordinal.last - 1).Has(WC::kOrdinal) || end_word)) {
       return false;
     }
     if (name.kind != ChunkKind::kName || name.first != ordinal.last || !name.place_head ||
@@ -1209,6 +1252,10 @@ class Chunker {
     Chunk c = Make(ChunkKind::kPosition, i, end);
     c.position = position;
     c.middle = middle;
+    // "the second pair (of doors)": the second on both sides.
+    for (size_t w = before_doors; w < end; ++w) {
+      if (SV(Lower(w)) == "pair" || SV(Lower(w)) == "pairs") c.value = "pair";
+    }
     chunks_.push_back(std::move(c));
     return end - i;
   }
