@@ -367,9 +367,37 @@ class Chunker {
         ++i;  // the label and its colon
         continue;
       }
+      // "D3 - the lab", "Dr4: ...": a door's number, as plans write it.
+      if (c.kind == ChunkKind::kName && c.words == 1 && c.code && !c.has_article &&
+          i + 2 < chunks_.size() && chunks_[i + 1].kind == ChunkKind::kPunct &&
+          (chunks_[i + 1].punct == Punct::kColon || chunks_[i + 1].punct == Punct::kDash) &&
+          chunks_[i + 2].kind == ChunkKind::kName) {
+        const int number = DoorCodeNumber(c.lower);
+        if (number > 0) {
+          Chunk door = c;
+          door.kind = ChunkKind::kPosition;
+          door.position = number;
+          door.door_number = true;
+          out.push_back(std::move(door));
+          ++i;
+          continue;
+        }
+      }
       out.push_back(std::move(chunks_[i]));
     }
     chunks_ = std::move(out);
+  }
+
+  // "d3", "dr12", "d-4": the number of a door label, or 0.
+  static int DoorCodeNumber(absl::string_view code) {
+    for (absl::string_view prefix : {"door-", "dr-", "dr", "d-", "d"}) {
+      if (!absl::StartsWith(code, prefix)) continue;
+      absl::string_view digits = code.substr(prefix.size());
+      int n = 0;
+      if (digits.size() <= 2 && absl::SimpleAtoi(digits, &n) && n >= 1) return n;
+      return 0;
+    }
+    return 0;
   }
 
   // "the second office on the left is Dr. Lee's (office)": the kind after
@@ -1748,6 +1776,14 @@ class Chunker {
     if (!first && t.text.size() == 1 && std::isalpha(static_cast<unsigned char>(t.text[0])) &&
         TakesCode(Lower(k - 1)) &&
         (t.capitalized || NextIsBoundary(k + 1) || !OpenWord(k + 1))) {
+      *is_code = true;
+      return true;
+    }
+    // "Staging A", "Bay C.": a capital letter after a capitalised word ends
+    // its name.
+    if (!first && t.text.size() == 1 && std::isupper(static_cast<unsigned char>(t.text[0])) &&
+        SV(t.lower) != "i" && CapitalisedInside(k) && tokens_[k - 1].capitalized &&
+        tokens_[k - 1].punct == Punct::kNone && !IsWord(k + 1)) {
       *is_code = true;
       return true;
     }

@@ -609,4 +609,6 @@ const Case kCases[] = {
      "description { places { name: \"Room 7A\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"staffroom\" direction: DIRECTION_RIGHT order: 1 } places { name: \"craft room\" kind: \"room\" direction: DIRECTION_LEFT order: 2 } places { name: \"office\" kind: \"office\" direction: DIRECTION_RIGHT order: 2 } places { name: \"music room\" kind: \"music room\" direction: DIRECTION_LEFT order: 3 } places { name: \"Lab One\" kind: \"lab\" direction: DIRECTION_RIGHT order: 3 } connections { place_a: \"craft room\" place_b: \"office\" relation: \"opposite\" } } sentences: 3"},
     {"Right (west) side, one room only: the end office, first and only door on that side.",
      "description { places { name: \"end office\" kind: \"office\" direction: DIRECTION_RIGHT order: 1 } } sentences: 1"},
+    {"Door numbering: odd doors on the left, even doors on the right.\nD1 - Staging A\nD2 - Cold Store 1\nD3 - QC-02\nD4 - the lab",
+     "description { places { name: \"Staging A\" direction: DIRECTION_LEFT order: 1 } places { name: \"Cold Store 1\" kind: \"store\" direction: DIRECTION_RIGHT order: 1 } places { name: \"QC-02\" kind: \"room\" direction: DIRECTION_LEFT order: 2 } places { name: \"lab\" kind: \"lab\" direction: DIRECTION_RIGHT order: 2 } } sentences: 5"},
 };
