@@ -611,4 +611,6 @@ const Case kCases[] = {
      "description { places { name: \"end office\" kind: \"office\" direction: DIRECTION_RIGHT order: 1 } } sentences: 1"},
     {"Door numbering: odd doors on the left, even doors on the right.\nD1 - Staging A\nD2 - Cold Store 1\nD3 - QC-02\nD4 - the lab",
      "description { places { name: \"Staging A\" direction: DIRECTION_LEFT order: 1 } places { name: \"Cold Store 1\" kind: \"store\" direction: DIRECTION_RIGHT order: 1 } places { name: \"QC-02\" kind: \"room\" direction: DIRECTION_LEFT order: 2 } places { name: \"lab\" kind: \"lab\" direction: DIRECTION_RIGHT order: 2 } } sentences: 5"},
+    {"hello robot this is Margaret so forgive the punctuation you are standing in the upstairs hallway at the top of the stairs looking down toward the bathroom window now on your left hand side there are two doors the sewing room and then the study",
+     "description { places { name: \"forgive\" } places { name: \"punctuation\" } places { name: \"sewing room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"study\" kind: \"study\" direction: DIRECTION_LEFT order: 2 } places { name: \"upstairs hallway\" kind: \"hallway\" robot_is_here: true } robot_place: \"upstairs hallway\" } namings { name: \"Margaret\" } sentences: 1"},
 };

@@ -1176,9 +1176,20 @@ class Reader {
         k = next;
         continue;
       }
-      if (heading(k)) {
+      if (heading(k) || Is(c[k], K::kLook)) {
         (*used)[k] = true;
         for (++k; !boundary(k); ++k) (*used)[k] = true;
+        continue;
+      }
+      // "at the top of the stairs", "by the lifts" before the way it looks.
+      if ((Is(c[k], K::kEndOf) || Is(c[k], K::kNextTo) ||
+           (Is(c[k], K::kRelation) && (c[k].relation == v1::RELATION_AT ||
+                                       c[k].relation == v1::RELATION_NEAR ||
+                                       c[k].relation == v1::RELATION_NEXT_TO))) &&
+          k + 2 < c.size() && Is(c[k + 1], K::kName) && !c[k + 1].indefinite &&
+          (heading(k + 2) || Is(c[k + 2], K::kLook))) {
+        (*used)[k] = (*used)[k + 1] = true;
+        k += 2;
         continue;
       }
       return;
@@ -1846,8 +1857,15 @@ class Reader {
       return false;
     };
 
+    clause_starts_.clear();
     for (size_t i = 0; i < c.size(); ++i) {
-      if ((*used)[i]) continue;
+      if ((*used)[i]) {
+        // "so forgive the punctuation you are standing in the hallway ...
+        // on your left": the robot's clause starts another; no side
+        // crosses it.
+        if (Is(c[i], K::kHere) && !in_parens) clause_starts_.insert(++segment);
+        continue;
+      }
       const Chunk& k = c[i];
       if (SegmentBreak(k)) {
         if (IsPunct(k, Punct::kOpen)) {
@@ -2611,6 +2629,9 @@ class Reader {
     (void)s;
   }
 
+  // Segments of the sentence being read that start a clause of their own.
+  std::set<int> clause_starts_;
+
   static bool saw_side_in_segment(const std::map<int, Side>& sides, int segment) {
     return sides.count(segment) > 0;
   }
@@ -2707,9 +2728,15 @@ class Reader {
       if (item.side != Side::kNone) return item.side;
       if (!placing || item.attribute_only || !item.placed) return Side::kNone;
       Side before = Side::kNone, after = Side::kNone;
+      auto crosses_clause = [&](int from, int to) {  // a clause starts in (from, to]
+        auto it = clause_starts_.upper_bound(from);
+        return it != clause_starts_.end() && *it <= to;
+      };
       for (const auto& [seg, side] : segment_side) {
-        if (seg < item.segment) before = side;
-        if (seg > item.segment && after == Side::kNone) after = side;
+        if (seg < item.segment && !crosses_clause(seg, item.segment)) before = side;
+        if (seg > item.segment && after == Side::kNone && !crosses_clause(item.segment, seg)) {
+          after = side;
+        }
       }
       *first = true;
       if (before != Side::kNone) return before;
