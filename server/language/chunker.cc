@@ -250,6 +250,7 @@ class Chunker {
     DropCompassNames();
     JoinKindWithOwner();
     MarkAsTheyCallIt();
+    JoinWhoCallsIt();
     DropDoorLabels();
     DropWhereRemarks();
     return std::move(chunks_);
@@ -468,6 +469,68 @@ class Chunker {
         continue;
       }
       for (size_t k = i; k <= call; ++k) chunks_[k].kind = ChunkKind::kOther;
+    }
+  }
+
+  // "which a lot of people just call X", "my grandson calls it X", "some
+  // people are calling it also X", "folk call it X": whoever calls it, the
+  // words up to the verb say another name.
+  void JoinWhoCallsIt() {
+    auto calls = [](const Chunk& c) {
+      if (c.kind == ChunkKind::kName || c.kind == ChunkKind::kPunct) return false;
+      for (absl::string_view verb : {"call", "calls", "calling"}) {
+        if (absl::EndsWith(c.lower, verb) || absl::EndsWith(c.lower, absl::StrCat(verb, " it"))) {
+          return true;
+        }
+      }
+      return false;
+    };
+    auto opens = [](const Chunk& c) {
+      return c.kind == ChunkKind::kPunct &&
+             (c.punct == Punct::kComma || c.punct == Punct::kDash || c.punct == Punct::kOpen ||
+              c.punct == Punct::kPeriod || c.punct == Punct::kSemicolon);
+    };
+    for (size_t j = 1; j + 1 < chunks_.size(); ++j) {
+      if (!calls(chunks_[j])) continue;
+      size_t name = j + 1;
+      if (name < chunks_.size() && chunks_[name].kind == ChunkKind::kPronoun &&
+          SV(chunks_[name].lower) == "it") {
+        ++name;
+      }
+      if (name >= chunks_.size() || chunks_[name].kind != ChunkKind::kName) continue;
+      if (name + 1 < chunks_.size() && chunks_[name + 1].kind == ChunkKind::kName) continue;
+      // Back over who calls it, to "which", a comma or the place named.
+      size_t start = j;
+      bool bounded = false;
+      for (size_t back = 0; back < 6 && start > 0; ++back) {
+        const Chunk& b = chunks_[start - 1];
+        if (opens(b) || (b.kind == ChunkKind::kName && (b.place_head || b.quoted || b.code ||
+                                                        b.capitalized || b.words > 3))) {
+          bounded = true;
+          break;
+        }
+        if (b.kind == ChunkKind::kPronoun &&
+            (SV(b.lower) == "which" || SV(b.lower) == "that" || SV(b.lower) == "who")) {
+          --start;
+          bounded = true;
+          break;
+        }
+        if (b.kind != ChunkKind::kName && b.kind != ChunkKind::kPronoun &&
+            b.kind != ChunkKind::kOther && b.kind != ChunkKind::kCopula &&
+            b.kind != ChunkKind::kVerb) {
+          break;
+        }
+        --start;
+      }
+      if (!bounded || start == 0 || (start == j && chunks_[j].kind == ChunkKind::kAlias)) continue;
+      Chunk alias = chunks_[start];
+      alias.kind = ChunkKind::kAlias;
+      alias.last = chunks_[name - 1].last;
+      alias.end = chunks_[name - 1].end;
+      alias.lower = absl::AsciiStrToLower(text_.substr(alias.begin, alias.end - alias.begin));
+      chunks_.erase(chunks_.begin() + start, chunks_.begin() + name);
+      chunks_.insert(chunks_.begin() + start, std::move(alias));
+      j = start;
     }
   }
 

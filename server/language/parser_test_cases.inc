@@ -613,4 +613,8 @@ const Case kCases[] = {
      "description { places { name: \"Staging A\" direction: DIRECTION_LEFT order: 1 } places { name: \"Cold Store 1\" kind: \"store\" direction: DIRECTION_RIGHT order: 1 } places { name: \"QC-02\" kind: \"room\" direction: DIRECTION_LEFT order: 2 } places { name: \"lab\" kind: \"lab\" direction: DIRECTION_RIGHT order: 2 } } sentences: 5"},
     {"hello robot this is Margaret so forgive the punctuation you are standing in the upstairs hallway at the top of the stairs looking down toward the bathroom window now on your left hand side there are two doors the sewing room and then the study",
      "description { places { name: \"forgive\" } places { name: \"punctuation\" } places { name: \"sewing room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"study\" kind: \"study\" direction: DIRECTION_LEFT order: 2 } places { name: \"upstairs hallway\" kind: \"hallway\" robot_is_here: true } robot_place: \"upstairs hallway\" } namings { name: \"Margaret\" } sentences: 1"},
+    {"On your right: the studio, then Kestrel, which a lot of people just call the big meeting room.",
+     "description { places { name: \"studio\" kind: \"studio\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Kestrel\" aliases: \"big meeting room\" direction: DIRECTION_RIGHT order: 2 } } sentences: 1"},
+    {"On the left hand you have two rooms. First is room 3.11. After it is the Amber Room, some people are calling it also \"the big one\".",
+     "description { places { name: \"room 3.11\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Amber Room\" aliases: \"big one\" kind: \"room\" direction: DIRECTION_LEFT order: 2 } } sentences: 3"},
 };
