@@ -617,4 +617,6 @@ const Case kCases[] = {
      "description { places { name: \"studio\" kind: \"studio\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Kestrel\" aliases: \"big meeting room\" direction: DIRECTION_RIGHT order: 2 } } sentences: 1"},
     {"On the left hand you have two rooms. First is room 3.11. After it is the Amber Room, some people are calling it also \"the big one\".",
      "description { places { name: \"room 3.11\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Amber Room\" aliases: \"big one\" kind: \"room\" direction: DIRECTION_LEFT order: 2 } } sentences: 3"},
+    {"okay um so you're in the corridor right now, at one end, looking down it. there's only one room on your left and that's the quiet room.",
+     "description { places { name: \"quiet room\" kind: \"quiet room\" direction: DIRECTION_LEFT order: 1 } places { name: \"corridor\" kind: \"corridor\" robot_is_here: true } robot_place: \"corridor\" } sentences: 2"},
 };

@@ -462,6 +462,15 @@ class Reader {
               SV(w) == "people" || SV(w) == "someone" || SV(w) == "everyone" || SV(w) == "somebody") {
             return false;
           }
+          // "on your left there is one room and that's the quiet room": the
+          // room just told, named.
+          if (p == Plausible::kWeak && c[i].has_article &&
+              (SV(subject->lower) == "that" || SV(subject->lower) == "it" ||
+               SV(subject->lower) == "this")) {
+            bool told = false;
+            for (size_t b = 0; b < s; ++b) told |= Is(c[b], K::kSide) || Is(c[b], K::kExist);
+            if (told) return true;
+          }
           return p >= Plausible::kMedium;
         }
         if (Is(*subject, K::kQuestion)) return p >= Plausible::kMedium;
