@@ -135,6 +135,16 @@ TEST(AnswerTest, APositionIsNoNameForTheRoomBehindADoor) {
   EXPECT_EQ(named.description().places(0).name(), "pantry");
 }
 
+TEST(AnswerTest, ASentenceThatNamesTheRoomGivesItsNameNotItsWords) {
+  ReadContext context = Asked(Expectation::Kind::kNameOfRoom, "q_1", "", Side::kLeft, 2);
+  const v1::ParseResult r = Parse("There is a room called the den.", context);
+  ASSERT_EQ(r.answered_size(), 1);
+  ASSERT_EQ(r.description().places_size(), 1);
+  EXPECT_EQ(r.description().places(0).name(), "den");
+  EXPECT_EQ(r.description().places(0).direction(), v1::DIRECTION_LEFT);
+  EXPECT_EQ(r.description().places(0).order(), 2);
+}
+
 TEST(AnswerTest, ANoInsideAnAnswerIsAboutTheQuestionNotTheLastMerge) {
   ReadContext context = Asked(Expectation::Kind::kPlaceOfName, "q_1", "bicycle room", Side::kLeft);
   const v1::ParseResult r =

@@ -619,4 +619,6 @@ const Case kCases[] = {
      "description { places { name: \"room 3.11\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Amber Room\" aliases: \"big one\" kind: \"room\" direction: DIRECTION_LEFT order: 2 } } sentences: 3"},
     {"okay um so you're in the corridor right now, at one end, looking down it. there's only one room on your left and that's the quiet room.",
      "description { places { name: \"quiet room\" kind: \"quiet room\" direction: DIRECTION_LEFT order: 1 } places { name: \"corridor\" kind: \"corridor\" robot_is_here: true } robot_place: \"corridor\" } sentences: 2"},
+    {"You're in the hallway, yeah? OK: on your left, first is the Ferncliff room, then K-118 - people call it the ink closet - then the office.",
+     "description { places { name: \"Ferncliff room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"K-118\" aliases: \"ink closet\" kind: \"room\" direction: DIRECTION_LEFT order: 2 } places { name: \"office\" kind: \"office\" direction: DIRECTION_LEFT order: 3 } places { name: \"hallway\" kind: \"hallway\" robot_is_here: true } robot_place: \"hallway\" } sentences: 2"},
 };

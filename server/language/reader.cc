@@ -55,6 +55,7 @@ struct Sentence {
   bool bulleted = false;  // starts with a bullet ("- ", "* ", "•")
   int begin = 0, end = 0;
   bool merged_question = false;  // a question the next sentence answers
+  bool tagged = false;           // a statement with a question tag
 };
 
 // A place named in one sentence, before the discourse places it.
@@ -147,6 +148,9 @@ class Reader {
         ++lead;
       }
       c.erase(c.begin(), c.begin() + lead);
+      // "You're in the hallway, yeah?": the tag (a filler, dropped) after a
+      // comma makes a statement.
+      current.tagged = question && !c.empty() && IsPunct(c.back(), Punct::kComma);
       while (!c.empty() && c.back().kind == K::kPunct && c.back().punct != Punct::kClose) {
         c.pop_back();
       }
@@ -187,11 +191,25 @@ class Reader {
 
   // "What's on your left? The kitchen." / "How big is the lab? 5 by 4 m.":
   // a question the writer answers at once is read with its answer.
+  // "..., yeah?", "..., right?", "..., ok?": the tag of a statement.
+  static bool EndsWithTag(const Sentence& q) {
+    if (q.tagged) return true;
+    const size_t n = q.chunks.size();
+    if (n < 3 || !IsPunct(q.chunks[n - 2], Punct::kComma)) return false;
+    const Chunk& tag = q.chunks[n - 1];
+    const absl::string_view w = tag.lower;
+    return Is(tag, K::kYes) || Is(tag, K::kNo) || w == "right" || w == "ok" || w == "okay" ||
+           w == "eh" || w == "correct" || w == "innit";
+  }
+
   void MergeAnsweredQuestions(std::vector<Sentence>* sentences) const {
     for (size_t i = 0; i + 1 < sentences->size(); ++i) {
       Sentence& q = (*sentences)[i];
       Sentence& a = (*sentences)[i + 1];
       if (!q.question || a.question) continue;
+      // "You're in the hallway, yeah?": a statement with a tag, no
+      // question the next sentence answers.
+      if (EndsWithTag(q)) continue;
       // "Does the pantry go by another name? Yes, most people say the
       // kitchenette.": the answer after the "yes".
       if (!a.chunks.empty() && Is(a.chunks[0], K::kYes) && a.chunks.size() > 2) {
@@ -3238,7 +3256,10 @@ std::string CompleteAnswer(absl::string_view answer, const Expectation& e) {
       "that one is called ", "that one's called ", "that one is ", "the name is ",
       "its name is ", "it's name is ", "we call it ", "they call it ", "people call it ",
       "everyone calls it ", "that would be ", "that'd be ", "that's ", "that is ", "it's ",
-      "it is ", "its ", "called ", "named ", "it was ", "this is ", "that was "};
+      "it is ", "its ", "called ", "named ", "it was ", "this is ", "that was ",
+      "there is a room called ", "there's a room called ", "there is a room named ",
+      "there's a room named ", "a room called ", "a room named ", "the room is called ",
+      "the room's called ", "that room is called ", "that room's called ", "it's a room called "};
   for (int pass = 0; pass < 2; ++pass) {
     for (const std::string& p : kPointers) {
       if (absl::StartsWith(lower, p)) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numeric>
 #include <set>
 #include <tuple>
 
@@ -251,6 +252,31 @@ absl::StatusOr<DescriptionMerge> MergeDescription(const MapSnapshot& snapshot,
     if (any) problem.pinned = std::move(pinned);
   }
 
+  // Ask rather than guess: a name said with nothing that places it (no
+  // side, position, size or connection; not the robot's place, not a name
+  // the map knows) would land on whichever room is left over. It is kept
+  // off every room, and asked about.
+  {
+    std::set<std::string> related;
+    for (const v1::HumanConnection& connection : graph.connections()) {
+      related.insert(NameKey(connection.place_a()));
+      related.insert(NameKey(connection.place_b()));
+    }
+    std::vector<int> every_place(problem.mt.size());
+    std::iota(every_place.begin(), every_place.end(), 0);
+    for (int i = 0; i < graph.places_size(); ++i) {
+      const v1::HumanPlace& said = graph.places(i);
+      if (i == robot_human || said.direction() != v1::DIRECTION_UNSPECIFIED ||
+          said.order() != 0 || said.has_size() || said.robot_is_here() ||
+          CorridorWord(said.kind()) || related.count(NameKey(said.name())) ||
+          (!problem.pinned.empty() && problem.pinned[i] >= 0)) {
+        continue;
+      }
+      problem.forbidden.resize(problem.human.size());
+      problem.forbidden[i] = every_place;
+    }
+  }
+
   absl::StatusOr<merge::MergeSolution> solved = merge::SolveMerge(problem, options);
   if (!solved.ok()) return solved.status();
   const merge::MergeSolution& solution = *solved;
@@ -267,7 +293,8 @@ absl::StatusOr<DescriptionMerge> MergeDescription(const MapSnapshot& snapshot,
       if (static_cast<int>(i) == robot_human || solution.sets[i].empty()) continue;
       if (!problem.pinned.empty() && problem.pinned[i] >= 0) continue;
       merge::MergeProblem other = problem;
-      other.forbidden.assign(problem.human.size(), {});
+      other.forbidden = problem.forbidden;
+      other.forbidden.resize(problem.human.size());
       other.forbidden[i] = solution.sets[i];
       absl::StatusOr<merge::MergeSolution> alternative = merge::SolveMerge(other, quick);
       if (alternative.ok() && !alternative->sets[i].empty() &&

@@ -392,6 +392,32 @@ TEST_F(ConverseTest, TheServerAsksAboutWhatItCouldNotPlaceAndTakesTheAnswers) {
   EXPECT_FALSE(map::HasWord(PlaceAt("office", floor.rooms[right[0]].Center()), "gym"));
 }
 
+TEST_F(ConverseTest, ANameWithNothingThatPlacesItIsAskedAboutNotPutOnTheRoomLeftOver) {
+  FloorSpec spec;
+  spec.seed = 33;
+  spec.rooms_above = 2;
+  spec.rooms_below = 0;
+  const SyntheticFloor floor = Upload("office", spec);
+  const FloorDescription description = DescribeFloor(floor, 33, 0, false);
+  const std::vector<int> left = SideRooms(floor, true);
+  ASSERT_EQ(left.size(), 2u);
+  Pose("office", "r1", description.x, description.y, description.yaw);
+  // The first door is placed; "the den" is said with no side or position,
+  // and only the second door is left for it: a guess, so a question.
+  const v1::ConverseResponse told = Tell(
+      "office", "r1", "There is a room called the den. You are in the corridor. On your left, "
+                      "the first door is the lab.");
+  EXPECT_TRUE(map::HasWord(PlaceAt("office", floor.rooms[left[0]].Center()), "lab"))
+      << told.reply();
+  EXPECT_FALSE(map::HasWord(PlaceAt("office", floor.rooms[left[1]].Center()), "den"))
+      << told.reply();
+  bool asked_for_den = false;
+  for (const v1::OpenQuestion& q : told.questions()) {
+    asked_for_den |= q.kind() == v1::OpenQuestion::KIND_PLACE_OF_NAME && q.subject() == "den";
+  }
+  EXPECT_TRUE(asked_for_den) << told.reply();
+}
+
 TEST_F(ConverseTest, StaleAndDeclinedAnswersAreSaidAndChangeNothing) {
   FloorSpec spec;
   spec.seed = 32;
