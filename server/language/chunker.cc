@@ -759,6 +759,14 @@ class Chunker {
     if (t.punct != Punct::kNone) return StepPunct(i);
     if (markers_[i]) {
       Chunk c = Make(ChunkKind::kPosition, i, i + 1);
+      // "(2) the lab": the brackets are the marker's, no remark opens.
+      if (IsPunct(i + 1, Punct::kClose) && !chunks_.empty() &&
+          chunks_.back().kind == ChunkKind::kPunct && chunks_.back().punct == Punct::kOpen &&
+          chunks_.back().last == static_cast<int>(i)) {
+        c.first = chunks_.back().first;
+        c.begin = chunks_.back().begin;
+        chunks_.pop_back();
+      }
       c.position = letter_markers_[i] > 0 ? letter_markers_[i] : static_cast<int>(tokens_[i].value);
       c.item_marker = true;
       c.door_number = true;

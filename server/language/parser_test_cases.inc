@@ -621,4 +621,6 @@ const Case kCases[] = {
      "description { places { name: \"quiet room\" kind: \"quiet room\" direction: DIRECTION_LEFT order: 1 } places { name: \"corridor\" kind: \"corridor\" robot_is_here: true } robot_place: \"corridor\" } sentences: 2"},
     {"You're in the hallway, yeah? OK: on your left, first is the Ferncliff room, then K-118 - people call it the ink closet - then the office.",
      "description { places { name: \"Ferncliff room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"K-118\" aliases: \"ink closet\" kind: \"room\" direction: DIRECTION_LEFT order: 2 } places { name: \"office\" kind: \"office\" direction: DIRECTION_LEFT order: 3 } places { name: \"hallway\" kind: \"hallway\" robot_is_here: true } robot_place: \"hallway\" } sentences: 2"},
+    {"Left side, in order from robot: (1) B-05, (2) the boiler cupboard, (3) the orchid room (staff call it the greenhouse), (4) Lab 1.",
+     "description { places { name: \"B-05\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"boiler cupboard\" kind: \"cupboard\" direction: DIRECTION_LEFT order: 2 } places { name: \"orchid room\" aliases: \"greenhouse\" kind: \"room\" direction: DIRECTION_LEFT order: 3 } places { name: \"Lab 1\" kind: \"lab\" direction: DIRECTION_LEFT order: 4 } } sentences: 1"},
 };
