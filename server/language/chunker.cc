@@ -1363,6 +1363,14 @@ class Chunker {
   // in one key.
   size_t TryKeySlot(size_t i) {
     const Token& t = tokens_[i];
+    // "L: F-9, then the moose room. R: Nadia's office": a side's key.
+    if (IsWord(i) && (t.text == "L" || t.text == "R") && IsPunct(i + 1, Punct::kColon) &&
+        AtClauseStart()) {
+      Chunk s = Make(ChunkKind::kSide, i, i + 1);
+      s.side = t.text == "L" ? Side::kLeft : Side::kRight;
+      chunks_.push_back(std::move(s));
+      return 1;
+    }
     if (!IsWord(i) || t.lower.size() < 2 || (t.lower[0] != 'l' && t.lower[0] != 'r') ||
         !std::isdigit(static_cast<unsigned char>(t.lower.back()))) {
       return 0;

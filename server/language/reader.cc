@@ -1119,9 +1119,10 @@ class Reader {
       }
     }
     // "In this corridor, the first door ...": where the robot is.
-    if (c.size() >= 3 && Is(c[0], K::kRelation) &&
+    // "in corridor." alone, as a note.
+    if (c.size() >= 2 && Is(c[0], K::kRelation) &&
         (c[0].relation == v1::RELATION_IN || c[0].relation == v1::RELATION_AT) &&
-        Is(c[1], K::kName) && c[1].corridor && Is(c[2], K::kPunct)) {
+        Is(c[1], K::kName) && c[1].corridor && (c.size() == 2 || Is(c[2], K::kPunct))) {
       Naming naming;
       naming.name = c[1].text;
       naming.span = {c[1].name_begin, c[1].end};
@@ -2128,8 +2129,17 @@ class Reader {
           // "... the corner lab at the very end on your right side there are
           // two rooms": a side before "there are" opens what follows.
           const size_t next = i + 1;
+          // "... on your right side the first one is room 904": so does a
+          // position said as the subject of what follows.
+          bool position_subject = false;
+          if (next < c.size() && Is(c[next], K::kPosition) && !c[next].item_marker) {
+            size_t after = next + 1;
+            while (after < c.size() && Is(c[after], K::kName) && c[after].generic) ++after;
+            position_subject = after < c.size() && Is(c[after], K::kCopula);
+          }
           const bool opens = next < c.size() && (Is(c[next], K::kExist) || Is(c[next], K::kCount) ||
-                                                  IsPunct(c[next], Punct::kColon));
+                                                  IsPunct(c[next], Punct::kColon) ||
+                                                  position_subject);
           if (opens) {
             bool before = false;
             for (const Item& item : items) before |= item.segment == segment;
@@ -2224,6 +2234,11 @@ class Reader {
             pending_position = &k;
           } else if (FromRobot(k) && std::abs(pending_position->position) == std::abs(k.position)) {
             pending_position = &k;  // "the first door, closest to you, is ..."
+          } else if (pending_position->item_marker && !k.item_marker && !k.door_number &&
+                     k.position > 0) {
+            // "3. Left, second: B-19": the list counts both sides, the
+            // words count this one.
+            pending_position = &k;
           }
           break;
         }
