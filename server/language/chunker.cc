@@ -265,6 +265,28 @@ class Chunker {
     std::vector<Chunk> out;
     out.reserve(chunks_.size());
     for (size_t i = 0; i < chunks_.size(); ++i) {
+      // "3. Second archive": after a list's marker, a capitalised ordinal
+      // starts the name (the marker says the position).
+      const bool after_marker =
+          i > 0 && i + 1 < chunks_.size() && chunks_[i - 1].kind == ChunkKind::kPosition &&
+          chunks_[i - 1].item_marker && chunks_[i].kind == ChunkKind::kPosition &&
+          !chunks_[i].door_number && !chunks_[i].item_marker &&
+          chunks_[i].last - chunks_[i].first == 1 && tokens_[chunks_[i].first].capitalized &&
+          chunks_[i + 1].kind == ChunkKind::kName && chunks_[i + 1].first == chunks_[i].last &&
+          !chunks_[i + 1].has_article;
+      if (after_marker) {
+        const Chunk& ordinal = chunks_[i];
+        Chunk name = chunks_[i + 1];
+        name.first = ordinal.first;
+        name.begin = ordinal.begin;
+        name.name_begin = ordinal.begin;
+        name.text = CollapseSpaces(text_.substr(name.name_begin, name.end - name.name_begin));
+        name.lower = absl::StrCat(ordinal.lower, " ", name.lower);
+        name.words += 1;
+        out.push_back(std::move(name));
+        ++i;
+        continue;
+      }
       if (i + 1 < chunks_.size() && OrdinalBeforeKind(i)) {
         const Chunk& ordinal = chunks_[i];
         Chunk name = chunks_[i + 1];
@@ -367,6 +389,23 @@ class Chunker {
       if (label) {
         ++i;  // the label and its colon
         continue;
+      }
+      // "Right: 2 is Ines's office, 4 is the hatchery": a small number that
+      // opens a clause naming a room is its door's number.
+      if (c.kind == ChunkKind::kName && c.number && c.words == 1 && !c.has_article &&
+          i + 2 < chunks_.size() && chunks_[i + 1].kind == ChunkKind::kCopula &&
+          SV(chunks_[i + 1].lower) == "is" && chunks_[i + 2].kind == ChunkKind::kName &&
+          (i == 0 || chunks_[i - 1].kind == ChunkKind::kPunct ||
+           (chunks_[i - 1].kind == ChunkKind::kConj && SV(chunks_[i - 1].lower) == "and"))) {
+        int number = 0;
+        if (absl::SimpleAtoi(c.text, &number) && number >= 1 && number <= 9) {
+          Chunk door = c;
+          door.kind = ChunkKind::kPosition;
+          door.position = number;
+          door.door_number = true;
+          out.push_back(std::move(door));
+          continue;
+        }
       }
       // "D3 - the lab", "Dr4: ...": a door's number, as plans write it.
       if (c.kind == ChunkKind::kName && c.words == 1 && c.code && !c.has_article &&
