@@ -309,13 +309,19 @@ class Chunker {
   // "the third and last pair", "fifth and final": the third, which is
   // also the last.
   void JoinOrdinalAndLast() {
+    auto joins = [&](size_t i) {
+      return i + 2 < chunks_.size() && chunks_[i].kind == ChunkKind::kPosition &&
+             chunks_[i].position > 0 && !chunks_[i].door_number && !chunks_[i].item_marker &&
+             chunks_[i + 1].kind == ChunkKind::kConj && SV(chunks_[i + 1].lower) == "and" &&
+             chunks_[i + 2].kind == ChunkKind::kPosition && chunks_[i + 2].position == -1;
+    };
+    size_t first = 0;
+    while (first < chunks_.size() && !joins(first)) ++first;
+    if (first == chunks_.size()) return;  // the common case: nothing to move
     std::vector<Chunk> out;
     out.reserve(chunks_.size());
     for (size_t i = 0; i < chunks_.size(); ++i) {
-      if (i + 2 < chunks_.size() && chunks_[i].kind == ChunkKind::kPosition &&
-          chunks_[i].position > 0 && !chunks_[i].door_number && !chunks_[i].item_marker &&
-          chunks_[i + 1].kind == ChunkKind::kConj && SV(chunks_[i + 1].lower) == "and" &&
-          chunks_[i + 2].kind == ChunkKind::kPosition && chunks_[i + 2].position == -1) {
+      if (joins(i)) {
         Chunk joined = chunks_[i];
         joined.last = chunks_[i + 2].last;
         joined.end = chunks_[i + 2].end;
