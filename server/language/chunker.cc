@@ -253,6 +253,7 @@ class Chunker {
     JoinWhoCallsIt();
     DropDoorLabels();
     DropWhereRemarks();
+    DropReasons();
     return std::move(chunks_);
   }
 
@@ -348,6 +349,43 @@ class Chunker {
         c.kind = ChunkKind::kOther;
       }
     }
+  }
+
+  // "aka the sweatbox because the aircon is dead", "the interview room when
+  // HR borrow it": a reason or a time says nothing of the floor, unless
+  // it places something ("because it is on your left").
+  void DropReasons() {
+    auto opens_reason = [](const Chunk& c) {
+      if (c.kind != ChunkKind::kConj) return false;
+      const absl::string_view w = c.lower;
+      return w == "because" || w == "when" || w == "while" || w == "since" || w == "although" ||
+             w == "though" || w == "whereas" || w == "unless" || w == "whenever";
+    };
+    bool any = false;
+    for (const Chunk& c : chunks_) any |= opens_reason(c);
+    if (!any) return;
+    std::vector<Chunk> out;
+    out.reserve(chunks_.size());
+    for (size_t i = 0; i < chunks_.size(); ++i) {
+      if (i > 0 && opens_reason(chunks_[i])) {
+        size_t end = i;
+        bool places = false;
+        while (end + 1 < chunks_.size() && chunks_[end + 1].kind != ChunkKind::kPunct) {
+          ++end;
+          const ChunkKind k = chunks_[end].kind;
+          places |= k == ChunkKind::kSide || k == ChunkKind::kPosition || k == ChunkKind::kExist ||
+                    k == ChunkKind::kHere || k == ChunkKind::kRelation ||
+                    k == ChunkKind::kSequence || k == ChunkKind::kAlias ||
+                    k == ChunkKind::kCalled || k == ChunkKind::kSize;
+        }
+        if (!places && end > i) {
+          i = end;
+          continue;
+        }
+      }
+      out.push_back(std::move(chunks_[i]));
+    }
+    chunks_ = std::move(out);
   }
 
   // "second the Orchard, where the plants lean toward the glass; third
@@ -1241,9 +1279,11 @@ class Chunker {
   }
 
   // Only words that are no name alone ("new", "order"): open class.
+  // Words of a name's kind only: they describe, and can be part of a name.
   static bool OnlyNotName(ClassSet c) {
     ClassSet rest = c;
-    return c.Has(WC::kNotName) && Without(rest, WC::kNotName).Empty();
+    return (c.Has(WC::kNotName) || c.Has(WC::kPraise)) &&
+           Without(Without(rest, WC::kNotName), WC::kPraise).Empty();
   }
   static ClassSet& Without(ClassSet& c, WC w) {
     c.Remove(w);
@@ -1993,7 +2033,7 @@ class Chunker {
       chunks_.push_back(Make(ChunkKind::kOther, i, k + 1));
       return k + 1 - i;
     }
-    const size_t start = k;
+    size_t start = k;
     bool is_code = false, any_code = false;
     size_t end = k;
     bool place_head = false, furniture = false, corridor = false, door_only = true;
@@ -2087,6 +2127,23 @@ class Chunker {
         continue;
       }
       break;
+    }
+    // "the charming morning room": praise before a place word is no part
+    // of the name.
+    size_t praise = start;
+    while (end - praise >= 2 && !tokens_[praise].capitalized) {
+      const Lexicon::Match m = MatchAt(praise);
+      // "lovely space" keeps its praise: a word for any room is no name.
+      if (!m.classes.Has(WC::kPraise) || praise + m.length >= end ||
+          !MatchAt(end - 1).classes.Has(WC::kPlaceHead) ||
+          (praise + m.length + 1 == end && ClassesAt(end - 1).Has(WC::kDoor))) {
+        break;
+      }
+      praise += m.length;
+    }
+    if (praise > start) {
+      start = praise;
+      article = true;  // "charming morning room" reads as "the morning room"
     }
     is_code = any_code;
     Chunk c = Make(ChunkKind::kName, i, end);

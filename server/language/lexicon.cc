@@ -71,6 +71,7 @@ const std::map<std::string, WordClass>& ClassNames() {
       {"verb", WordClass::kVerb},
       {"rewrite", WordClass::kRewrite},
       {"not_name", WordClass::kNotName},
+      {"praise", WordClass::kPraise},
   };
   return *names;
 }

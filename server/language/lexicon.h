@@ -71,6 +71,7 @@ enum class WordClass : uint8_t {
   kVerb,
   kRewrite,
   kNotName,
+  kPraise,
   kNumClasses,
 };
 
