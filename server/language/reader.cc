@@ -393,12 +393,15 @@ class Reader {
     // only describe it.
     if (!c.capitalized && !c.code && words.size() >= 2 &&
         lexicon.ClassesOf(words.back()).Has(WordClass::kDoor)) {
-      bool describing = true;
+      bool describing = true, praising = false;
       for (size_t w = 0; w + 1 < words.size(); ++w) {
         const ClassSet cs = lexicon.ClassesOf(words[w]);
+        praising |= cs.Has(WordClass::kPraise);
         describing &= cs.Has(WordClass::kNotName) || cs.Has(WordClass::kSizeWord) ||
-                      cs.Has(WordClass::kDet);
+                      cs.Has(WordClass::kDet) || cs.Has(WordClass::kPraise);
       }
+      // "lovely space" praises a room, it names none.
+      if (describing && praising) return Plausible::kJunk;
       if (describing) return Plausible::kWeak;
     }
     if ((c.place_head && !c.generic) || c.code || c.number || c.capitalized ||
