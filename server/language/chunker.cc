@@ -799,6 +799,15 @@ class Chunker {
         letter_markers_[k] = tokens_[k].lower[0] - 'a' + 1;
         continue;
       }
+      // "2a. Hangar Office", "3b) the lab": a sub-item's letter is its
+      // position in the list under "2.", "3.".
+      if (IsWord(k) && tokens_[k].line_start && marker_punct(k + 1) && tokens_[k].text.size() == 2 &&
+          std::isdigit(static_cast<unsigned char>(tokens_[k].text[0])) &&
+          tokens_[k].lower[1] >= 'a' && tokens_[k].lower[1] <= 'h') {
+        markers_[k] = true;
+        letter_markers_[k] = tokens_[k].lower[1] - 'a' + 1;
+        continue;
+      }
       if (small_int(k) && tokens_[k].keycap) {
         markers_[k] = true;  // "1️⃣ the lab"
         continue;
@@ -2128,14 +2137,13 @@ class Chunker {
       }
       break;
     }
-    // "the charming morning room": praise before a place word is no part
-    // of the name.
+    // "the charming morning room", "the cosy snug", "a generous Studio 4B":
+    // praise opening a name is no part of it.
     size_t praise = start;
     while (end - praise >= 2 && !tokens_[praise].capitalized) {
       const Lexicon::Match m = MatchAt(praise);
       // "lovely space" keeps its praise: a word for any room is no name.
       if (!m.classes.Has(WC::kPraise) || praise + m.length >= end ||
-          !MatchAt(end - 1).classes.Has(WC::kPlaceHead) ||
           (praise + m.length + 1 == end && ClassesAt(end - 1).Has(WC::kDoor))) {
         break;
       }

@@ -929,7 +929,15 @@ class Normaliser {
     };
     absl::string_view head = absl::StripAsciiWhitespace(lines_[i].text);
     char sep = 0;
-    if (std::count(head.begin(), head.end(), '|') >= (absl::StartsWith(head, "|") ? 3 : 2)) {
+    const size_t pipes = std::count(head.begin(), head.end(), '|');
+    // "left | right": two sides need no more columns.
+    const bool two_sides =
+        pipes == 1 && [&] {
+          const std::vector<std::string> two = absl::StrSplit(head, '|');
+          const Role a = MeaningOf(two[0]).role, b = MeaningOf(two[1]).role;
+          return (a == Role::kLeft && b == Role::kRight) || (a == Role::kRight && b == Role::kLeft);
+        }();
+    if (pipes >= (absl::StartsWith(head, "|") ? 3u : 2u) || two_sides) {
       sep = '|';
     } else if (std::count(head.begin(), head.end(), '\t') >= 1) {
       sep = '\t';

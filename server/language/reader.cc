@@ -609,6 +609,12 @@ class Reader {
     for (size_t i = 0; i < start; ++i) used[i] = true;
     // Notes with a key: "Object: pen, desk, room A", "Alias: room A = the
     // den", "Size: room B 5 by 4 m".
+    // "4. Equipment: the headset ...": a list's marker before the key.
+    if (start + 1 < c.size() && Is(c[start], K::kPosition) && c[start].item_marker &&
+        Is(c[start + 1], K::kLabel)) {
+      used[start] = true;
+      ++start;
+    }
     if (start < c.size() && Is(c[start], K::kLabel)) {
       used[start] = true;
       if (start + 1 < c.size() && Is(c[start + 1], K::kPunct)) used[start + 1] = true;
