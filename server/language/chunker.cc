@@ -37,7 +37,11 @@ bool IsStructural(ClassSet c) {
 bool IsTitle(absl::string_view lower) {
   static const std::set<std::string> kTitles = {
       "dr", "dr.", "doctor", "prof", "prof.", "professor", "mr", "mr.", "mrs", "mrs.", "ms",
-      "ms.", "miss", "mme", "mme.", "madame", "herr", "frau", "sister", "dame", "sir"};
+      "ms.", "miss", "mme", "mme.", "madame", "herr", "frau", "sister", "dame", "sir", "engr",
+      "engr.", "eng.", "rev", "rev.", "reverend", "fr.", "father", "brother", "br.", "capt",
+      "capt.", "captain", "maj.", "major", "sgt.", "nurse", "matron", "coach", "dean", "chef",
+      "lady", "lord", "judge", "mx", "mx.", "señor", "señora", "sra.", "senhor", "senhora", "insp.",
+      "inspector", "pastor", "imam", "rabbi"};
   return kTitles.count(std::string(lower)) > 0;
 }
 
@@ -275,20 +279,7 @@ class Chunker {
           chunks_[i].last - chunks_[i].first == 1 && tokens_[chunks_[i].first].capitalized &&
           chunks_[i + 1].kind == ChunkKind::kName && chunks_[i + 1].first == chunks_[i].last &&
           !chunks_[i + 1].has_article;
-      if (after_marker) {
-        const Chunk& ordinal = chunks_[i];
-        Chunk name = chunks_[i + 1];
-        name.first = ordinal.first;
-        name.begin = ordinal.begin;
-        name.name_begin = ordinal.begin;
-        name.text = CollapseSpaces(text_.substr(name.name_begin, name.end - name.name_begin));
-        name.lower = absl::StrCat(ordinal.lower, " ", name.lower);
-        name.words += 1;
-        out.push_back(std::move(name));
-        ++i;
-        continue;
-      }
-      if (i + 1 < chunks_.size() && OrdinalBeforeKind(i)) {
+      if (after_marker || (i + 1 < chunks_.size() && OrdinalBeforeKind(i))) {
         const Chunk& ordinal = chunks_[i];
         Chunk name = chunks_[i + 1];
         const int first = ordinal.first + (SV(Lower(ordinal.first)) == "the" ? 1 : 0);

@@ -645,4 +645,6 @@ const Case kCases[] = {
      "description { places { name: \"Hangar Office\" kind: \"office\" direction: DIRECTION_LEFT order: 1 } places { name: \"Room 2.17\" kind: \"room\" direction: DIRECTION_LEFT order: 2 } places { name: \"De-icing closet\" kind: \"closet\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Briefing Room Bravo\" aliases: \"ready room\" direction: DIRECTION_RIGHT order: 2 } } sentences: 6"},
     {"On your left: the cosy snug, then a generous Studio 4B.",
      "description { places { name: \"snug\" direction: DIRECTION_LEFT order: 1 } places { name: \"Studio 4B\" kind: \"studio\" direction: DIRECTION_LEFT order: 2 } } sentences: 1"},
+    {"On your left tehre are 2 rooms: the Meter room, then Engr. Obiageli's office.",
+     "description { places { name: \"Meter room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Engr. Obiageli\\'s office\" kind: \"office\" direction: DIRECTION_LEFT order: 2 } } sentences: 1"},
 };

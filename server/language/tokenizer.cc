@@ -91,7 +91,8 @@ const std::set<std::string>& Abbreviations() {
       "dr", "mr", "mrs", "ms", "prof", "st", "mt", "no", "nr", "approx", "ca", "sq", "ft",
       "vs", "etc", "e.g", "i.e", "a.k.a", "aka", "appr", "dept", "est", "jr", "sr", "rm",
       "bldg", "num", "fig", "cf", "min", "max", "incl", "n.b", "p.s", "r.h.s", "l.h.s", "lt",
-      "capt", "sgt", "gen", "col", "rev", "fr", "sen", "gov", "hon", "ing", "mx", "ext"};
+      "capt", "sgt", "gen", "col", "rev", "fr", "sen", "gov", "hon", "ing", "mx", "ext",
+      "engr", "eng", "maj", "br", "sra", "arch", "insp", "supt", "pr"};
   return *words;
 }
 
