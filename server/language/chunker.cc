@@ -342,34 +342,25 @@ class Chunker {
     }
   }
 
-  // "aka the sweatbox because the aircon is dead", "the interview room when
-  // HR borrow it": a reason or a time says nothing of the floor, unless
-  // it places something ("because it is on your left").
-  void DropReasons() {
-    auto opens_reason = [](const Chunk& c) {
-      if (c.kind != ChunkKind::kConj) return false;
-      const absl::string_view w = c.lower;
-      return w == "because" || w == "when" || w == "while" || w == "since" || w == "although" ||
-             w == "though" || w == "whereas" || w == "unless" || w == "whenever";
-    };
-    bool any = false;
-    for (const Chunk& c : chunks_) any |= opens_reason(c);
-    if (!any) return;
+  // Remarks that run from an opening chunk to the next punctuation mark,
+  // dropped unless a chunk in them tells a fact (`keeps`). `lone`: the
+  // opening word is dropped even with nothing after it.
+  template <typename Opens, typename Keeps>
+  void DropRemarks(Opens opens, Keeps keeps, bool lone) {
+    size_t first = 0;
+    while (first < chunks_.size() && !opens(first)) ++first;
+    if (first == chunks_.size()) return;  // the common case: nothing to move
     std::vector<Chunk> out;
     out.reserve(chunks_.size());
     for (size_t i = 0; i < chunks_.size(); ++i) {
-      if (i > 0 && opens_reason(chunks_[i])) {
+      if (opens(i)) {
         size_t end = i;
-        bool places = false;
+        bool kept = false;
         while (end + 1 < chunks_.size() && chunks_[end + 1].kind != ChunkKind::kPunct) {
           ++end;
-          const ChunkKind k = chunks_[end].kind;
-          places |= k == ChunkKind::kSide || k == ChunkKind::kPosition || k == ChunkKind::kExist ||
-                    k == ChunkKind::kHere || k == ChunkKind::kRelation ||
-                    k == ChunkKind::kSequence || k == ChunkKind::kAlias ||
-                    k == ChunkKind::kCalled || k == ChunkKind::kSize;
+          kept |= keeps(chunks_[end]);
         }
-        if (!places && end > i) {
+        if (!kept && (lone || end > i)) {
           i = end;
           continue;
         }
@@ -379,31 +370,44 @@ class Chunker {
     chunks_ = std::move(out);
   }
 
+  // "aka the sweatbox because the aircon is dead", "the interview room when
+  // HR borrow it": a reason or a time says nothing of the floor, unless
+  // it places something ("because it is on your left").
+  void DropReasons() {
+    DropRemarks(
+        [&](size_t i) {
+          const Chunk& c = chunks_[i];
+          if (i == 0 || c.kind != ChunkKind::kConj) return false;
+          const absl::string_view w = c.lower;
+          return w == "because" || w == "when" || w == "while" || w == "since" ||
+                 w == "although" || w == "though" || w == "whereas" || w == "unless" ||
+                 w == "whenever";
+        },
+        [](const Chunk& k) {
+          return k.kind == ChunkKind::kSide || k.kind == ChunkKind::kPosition ||
+                 k.kind == ChunkKind::kExist || k.kind == ChunkKind::kHere ||
+                 k.kind == ChunkKind::kRelation || k.kind == ChunkKind::kSequence ||
+                 k.kind == ChunkKind::kAlias || k.kind == ChunkKind::kCalled ||
+                 k.kind == ChunkKind::kSize;
+        },
+        /*lone=*/false);
+  }
+
   // "second the Orchard, where the plants lean toward the glass; third
   // ...": a remark on the place before, up to the next comma or stop.
   void DropWhereRemarks() {
-    std::vector<Chunk> out;
-    out.reserve(chunks_.size());
-    for (size_t i = 0; i < chunks_.size(); ++i) {
-      if (i > 1 && chunks_[i].kind != ChunkKind::kPunct && SV(chunks_[i].lower) == "where" &&
-          chunks_[i - 1].kind == ChunkKind::kPunct && chunks_[i - 1].punct == Punct::kComma &&
-          chunks_[i - 2].kind == ChunkKind::kName) {
-        size_t end = i;
-        bool fact = false;  // "where you will find a bell on the desk" tells an object
-        while (end + 1 < chunks_.size() && chunks_[end + 1].kind != ChunkKind::kPunct) {
-          ++end;
-          const Chunk& k = chunks_[end];
-          fact |= k.kind == ChunkKind::kExist || k.kind == ChunkKind::kRelation ||
-                  SV(k.lower) == "find" || SV(k.lower) == "keep" || SV(k.lower) == "keeps";
-        }
-        if (!fact) {
-          i = end;
-          continue;
-        }
-      }
-      out.push_back(std::move(chunks_[i]));
-    }
-    chunks_ = std::move(out);
+    DropRemarks(
+        [&](size_t i) {
+          return i > 1 && chunks_[i].kind != ChunkKind::kPunct && SV(chunks_[i].lower) == "where" &&
+                 chunks_[i - 1].kind == ChunkKind::kPunct &&
+                 chunks_[i - 1].punct == Punct::kComma && chunks_[i - 2].kind == ChunkKind::kName;
+        },
+        // "where you will find a bell on the desk" tells an object.
+        [](const Chunk& k) {
+          return k.kind == ChunkKind::kExist || k.kind == ChunkKind::kRelation ||
+                 SV(k.lower) == "find" || SV(k.lower) == "keep" || SV(k.lower) == "keeps";
+        },
+        /*lone=*/true);
   }
 
   // "Door L-1: Plant Room 6A", "Door B - the lab": a door's label before
@@ -434,11 +438,7 @@ class Chunker {
            (chunks_[i - 1].kind == ChunkKind::kConj && SV(chunks_[i - 1].lower) == "and"))) {
         int number = 0;
         if (absl::SimpleAtoi(c.text, &number) && number >= 1 && number <= 9) {
-          Chunk door = c;
-          door.kind = ChunkKind::kPosition;
-          door.position = number;
-          door.door_number = true;
-          out.push_back(std::move(door));
+          out.push_back(DoorNumber(c, number));
           continue;
         }
       }
@@ -449,11 +449,7 @@ class Chunker {
           chunks_[i + 2].kind == ChunkKind::kName) {
         const int number = DoorCodeNumber(c.lower);
         if (number > 0) {
-          Chunk door = c;
-          door.kind = ChunkKind::kPosition;
-          door.position = number;
-          door.door_number = true;
-          out.push_back(std::move(door));
+          out.push_back(DoorNumber(c, number));
           ++i;
           continue;
         }
@@ -461,6 +457,15 @@ class Chunker {
       out.push_back(std::move(chunks_[i]));
     }
     chunks_ = std::move(out);
+  }
+
+  // A name chunk read as the number of its door.
+  static Chunk DoorNumber(const Chunk& name, int number) {
+    Chunk door = name;
+    door.kind = ChunkKind::kPosition;
+    door.position = number;
+    door.door_number = true;
+    return door;
   }
 
   // "d3", "dr12", "d-4": the number of a door label, or 0.
