@@ -520,17 +520,24 @@ class Chunker {
     }
   }
 
-  // "the bullpen, or the pit as the regulars call it": the name before "as
-  // ... call it" is another name of the one before.
+  // "the bullpen, or the pit as the regulars call it", "the morning room,
+  // or the breakfast parlour, as the owners so charmingly called it": the
+  // name before "as ... call it" is another name of the one before.
   void MarkAsTheyCallIt() {
     for (size_t i = 2; i + 1 < chunks_.size(); ++i) {
-      if (chunks_[i].kind != ChunkKind::kConj || SV(chunks_[i].lower) != "as" ||
-          chunks_[i - 1].kind != ChunkKind::kName) {
-        continue;
-      }
+      if (chunks_[i].kind != ChunkKind::kConj || SV(chunks_[i].lower) != "as") continue;
+      size_t name = i - 1;
+      if (chunks_[name].kind == ChunkKind::kPunct && chunks_[name].punct == Punct::kComma) --name;
+      if (name < 1 || chunks_[name].kind != ChunkKind::kName) continue;
+      // Who calls it, and how ("the owners so charmingly"), up to the verb.
       size_t call = i + 1;
-      if (chunks_[call].kind == ChunkKind::kName && call + 1 < chunks_.size()) ++call;
-      if (chunks_[call].kind != ChunkKind::kAlias && chunks_[call].kind != ChunkKind::kCalled) {
+      while (call < chunks_.size() && call <= i + 3 &&
+             (chunks_[call].kind == ChunkKind::kName || chunks_[call].kind == ChunkKind::kConj ||
+              chunks_[call].kind == ChunkKind::kOther)) {
+        ++call;
+      }
+      if (call >= chunks_.size() ||
+          (chunks_[call].kind != ChunkKind::kAlias && chunks_[call].kind != ChunkKind::kCalled)) {
         continue;
       }
       if (!absl::StrContains(chunks_[call].lower, "call") &&
@@ -538,7 +545,14 @@ class Chunker {
         continue;
       }
       if (call + 1 < chunks_.size() && chunks_[call + 1].kind == ChunkKind::kName) continue;
-      Chunk& before = chunks_[i - 2];
+      size_t marker = name - 1;
+      // "the morning room - or the breakfast parlour": the dash is a pause.
+      if (chunks_[marker].kind == ChunkKind::kConj && SV(chunks_[marker].lower) == "or" &&
+          marker >= 1 && chunks_[marker - 1].kind == ChunkKind::kPunct &&
+          (chunks_[marker - 1].punct == Punct::kComma || chunks_[marker - 1].punct == Punct::kDash)) {
+        chunks_[marker - 1].kind = ChunkKind::kOther;
+      }
+      Chunk& before = chunks_[marker];
       if (before.kind == ChunkKind::kConj && SV(before.lower) == "or") {
         before.kind = ChunkKind::kAlias;
       } else if (before.kind == ChunkKind::kPunct && before.punct == Punct::kComma) {
@@ -547,7 +561,7 @@ class Chunker {
       } else {
         continue;
       }
-      for (size_t k = i; k <= call; ++k) chunks_[k].kind = ChunkKind::kOther;
+      for (size_t k = name + 1; k <= call; ++k) chunks_[k].kind = ChunkKind::kOther;
     }
   }
 
@@ -865,8 +879,12 @@ class Chunker {
     // "count them with me: one, Beaver Room; two, Room 3; ... and five, the
     // first aid room": number words counting the doors.
     // "One! Studio 1!" on its own line, shouted.
-    const bool line_marker = t.line_start && (IsPunct(i + 1, Punct::kPeriod) ||
-                                              IsPunct(i + 1, Punct::kColon));
+    // "Right side, five rooms. One: the hub. Two: C-217.": keys counting
+    // from one ("What's on your right? Three: the Hub, ..." counts rooms).
+    const bool line_marker = (t.line_start && (IsPunct(i + 1, Punct::kPeriod) ||
+                                               IsPunct(i + 1, Punct::kColon))) ||
+                             (IsPunct(i + 1, Punct::kColon) && AtSentenceStart() &&
+                              (t.value == 1 || t.value == last_word_key_ + 1));
     if (t.is_number && !t.digits && t.value >= 1 && t.value <= 12 &&
         t.value == static_cast<int>(t.value) && (IsPunct(i + 1, Punct::kComma) || line_marker) &&
         IsWord(i + 2) && !tokens_[i + 2].is_number) {
@@ -879,6 +897,7 @@ class Chunker {
       if (opens) {
         Chunk c = Make(ChunkKind::kPosition, i, i + 2);
         c.position = static_cast<int>(t.value);
+        last_word_key_ = c.position;
         c.item_marker = true;
         chunks_.push_back(std::move(c));
         return 2;
@@ -1250,9 +1269,12 @@ class Chunker {
     if (value == "left" && m.length == 1 && preps == 0 && !determiner && VerbLeft(k)) return 0;
     size_t end = k + m.length;
     // "left-hand side", "left wall", "left side of the corridor".
-    while (IsWord(end) && ClassesAt(end).Has(WC::kSideNoun) &&
-           !(SV(Lower(end)) == "hand" && false)) {
-      ++end;
+    while (IsWord(end) && ClassesAt(end).Has(WC::kSideNoun)) ++end;
+    // "West (left) elevation": the side in brackets, then its noun.
+    if (end == k + m.length && k > 0 && IsPunct(k - 1, Punct::kOpen) && IsPunct(end, Punct::kClose) &&
+        IsWord(end + 1) && ClassesAt(end + 1).Has(WC::kSideNoun)) {
+      end += 2;
+      while (IsWord(end) && ClassesAt(end).Has(WC::kSideNoun)) ++end;
     }
     if (IsWord(end) && SV(Lower(end)) == "of") {
       size_t a = end + 1;
@@ -1261,9 +1283,6 @@ class Chunker {
                         SV(Lower(a)) == "robot" || SV(Lower(a)) == "me")) {
         end = a + 1;
       }
-    } else if (IsWord(end) && (SV(Lower(end)) == "of") == false && end < tokens_.size() &&
-               preps == 0 && !determiner && IsWord(end) && ClassesAt(end).Has(WC::kCorridor) &&
-               false) {
     }
     Chunk s = Make(ChunkKind::kSide, i, end);
     s.side = value == "left"    ? Side::kLeft
@@ -1522,7 +1541,6 @@ class Chunker {
         factor *= factor;
         ++a;
       }
-    } else if (IsPunct(a, Punct::kQuote) && false) {
     }
     *metres = value * factor;
     *k = a;
@@ -2228,8 +2246,7 @@ class Chunker {
     // A key in quotes ("left", "alias") is read as its class.
     const Lexicon::Match m = MatchAt(first);
     if (m.length == static_cast<int>(last - first) && !m.classes.Empty() &&
-        !m.classes.Has(WC::kPlaceHead) && !m.classes.Has(WC::kFurniture) &&
-        !(m.classes.Has(WC::kCorridor) && false)) {
+        !m.classes.Has(WC::kPlaceHead) && !m.classes.Has(WC::kFurniture)) {
       return 1;  // drop the quote; the words are chunked as usual
     }
     // Keys such as "L1".
@@ -2312,6 +2329,7 @@ class Chunker {
   std::vector<Lexicon::Match> matches_;
   std::vector<ClassSet> single_;
   std::vector<bool> markers_;
+  int last_word_key_ = 0;  // the last number word read as a list key
   std::vector<int> letter_markers_;  // "(b)": 2
   std::vector<bool> caps_line_;
   std::vector<Chunk> chunks_;

@@ -944,8 +944,25 @@ class Normaliser {
     } else if (std::count(head.begin(), head.end(), ',') >= 2) {
       sep = ',';
     }
-    if (sep == 0) return 0;
-    std::vector<std::string> header = cells(head, sep);
+    // Plain text aligned in columns ("#   LEFT SIDE      RIGHT SIDE"): a
+    // column starts where its header label starts, after two spaces or more.
+    std::vector<size_t> starts;
+    if (sep == 0) {
+      starts = AlignedColumns(lines_[i].text);
+      if (starts.size() < 2) return 0;
+      sep = ' ';
+    }
+    auto split = [&](absl::string_view line) {
+      if (sep != ' ') return cells(line, sep);
+      std::vector<std::string> out;
+      for (size_t c = 0; c < starts.size(); ++c) {
+        const size_t from = starts[c];
+        const size_t to = c + 1 < starts.size() ? starts[c + 1] : line.size();
+        out.push_back(from < line.size() ? Trim(line.substr(from, to - from)) : "");
+      }
+      return out;
+    };
+    std::vector<std::string> header = split(lines_[i].text);
     // A header is a few short labels, not a sentence with commas (nor a
     // list of thousands); "(nearest first)" only explains its label.
     constexpr size_t kMaxColumns = 24;
@@ -974,6 +991,9 @@ class Normaliser {
     // Wide: the sides' own columns hold the names.
     const bool wide = !name_column && left_column >= 0 && right_column >= 0;
     if (!wide && (!name_column || !side_column)) return 0;
+    // Aligned text: only a column per side ("#  LEFT  RIGHT") is safe to
+    // tell from a line of a list ("L-01  Conference Room Alder").
+    if (sep == ' ' && !wide) return 0;
     const size_t columns = header.size();
     size_t k = i + 1;
     FloorNote floor;
@@ -981,7 +1001,10 @@ class Normaliser {
     for (; k < lines_.size(); ++k) {
       absl::string_view row = absl::StripAsciiWhitespace(lines_[k].text);
       if (row.empty()) break;
-      const std::vector<std::string> values = cells(row, sep);
+      // An aligned row breaks only at spaces: text across a column start
+      // is a sentence, not a row.
+      if (sep == ' ' && !RowFitsColumns(lines_[k].text, starts)) break;
+      const std::vector<std::string> values = split(lines_[k].text);
       // "|---|---|"
       if (sep == '|' && std::all_of(row.begin(), row.end(), [](char c) {
             return c == '|' || c == '-' || c == ':' || c == ' ';
@@ -1028,11 +1051,44 @@ class Normaliser {
       if (room.name.empty()) continue;
       if (side == "left" || side == "l") floor.left.push_back(room);
       else if (side == "right" || side == "r") floor.right.push_back(room);
+      else continue;
       floor.any = true;
     }
     if (!floor.any) return 0;
     Write(Render(floor), lines_[i].begin);
     return k - i;
+  }
+
+  // Where the columns of an aligned header start: each label after a gap
+  // of two spaces or more (or at the line's indent). Empty when the line
+  // has fewer than two such columns.
+  static std::vector<size_t> AlignedColumns(absl::string_view line) {
+    std::vector<size_t> starts;
+    size_t k = 0;
+    while (k < line.size() && line[k] == ' ') ++k;
+    if (k < line.size()) starts.push_back(k);
+    while (k < line.size()) {
+      size_t gap = k;
+      while (gap < line.size() && line[gap] != ' ') ++gap;
+      size_t next = gap;
+      while (next < line.size() && line[next] == ' ') ++next;
+      if (next >= line.size()) break;
+      if (next - gap >= 2) starts.push_back(next);
+      k = next;
+    }
+    if (starts.size() < 2) starts.clear();
+    return starts;
+  }
+
+  // Every column start of `starts` falls on a space of `row` (or past its
+  // end), or on the first letter of a word.
+  static bool RowFitsColumns(absl::string_view row, const std::vector<size_t>& starts) {
+    for (size_t c = 1; c < starts.size(); ++c) {
+      const size_t at = starts[c];
+      if (at >= row.size()) return true;
+      if (row[at - 1] != ' ') return false;
+    }
+    return true;
   }
 
   // A cell that names a room: "-", "n/a" or "(none)" name none; words in
@@ -1113,10 +1169,7 @@ class Normaliser {
     std::vector<Frame> stack = {{-1, &root}};
     for (const auto& [line, kv] : kvs) {
       const int indent = lines_[line].indent;
-      while (stack.size() > 1 && stack.back().indent >= indent &&
-             !(kv.dash && stack.back().indent == indent && false)) {
-        stack.pop_back();
-      }
+      while (stack.size() > 1 && stack.back().indent >= indent) stack.pop_back();
       Node* parent = stack.back().node;
       if (kv.dash) {
         // A list item of the parent.

@@ -219,8 +219,22 @@ class Reader {
       if (!a.chunks.empty() && (Is(a.chunks[0], K::kYes) || Is(a.chunks[0], K::kNo))) continue;
       // The answer is a fragment or restates: it has no question word and
       // the question asks about the floor, not the robot's map.
+      // "..., look down it, isn't the light divine?": when the question is
+      // a yes/no clause after a break, only that clause is the question.
+      size_t asked_from = 0;
+      for (size_t j = 0; j + 1 < q.chunks.size(); ++j) {
+        const Chunk& c = q.chunks[j];
+        if (IsPunct(c, Punct::kComma) || IsPunct(c, Punct::kDash) || IsPunct(c, Punct::kSemicolon)) {
+          asked_from = j + 1;
+        }
+      }
+      if (asked_from == 0 || asked_from >= q.chunks.size() ||
+          !(Is(q.chunks[asked_from], K::kCopula) || Is(q.chunks[asked_from], K::kVerb))) {
+        asked_from = 0;
+      }
       bool asks_floor = false;
-      for (const Chunk& c : q.chunks) {
+      for (size_t j = asked_from; j < q.chunks.size(); ++j) {
+        const Chunk& c = q.chunks[j];
         if (Is(c, K::kSide) || Is(c, K::kPosition) || Is(c, K::kSequence) ||
             Is(c, K::kAlias) || Is(c, K::kCalled) || Is(c, K::kSize) || Is(c, K::kRelation) ||
             Is(c, K::kOpposite) || Is(c, K::kAfter) || Is(c, K::kBefore) ||
