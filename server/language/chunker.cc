@@ -183,10 +183,15 @@ std::string DebugString(const std::vector<Chunk>& chunks) {
   for (const Chunk& c : chunks) {
     std::string detail;
     switch (c.kind) {
-      case ChunkKind::kName: detail = c.text + (c.generic ? "*" : ""); break;
+      case ChunkKind::kName:
+        detail = (c.indefinite ? "a " : "") + c.text + (c.generic ? "*" : "");
+        break;
       case ChunkKind::kSide:
-        detail = c.side == Side::kLeft ? "left" : c.side == Side::kRight ? "right"
-                 : c.side == Side::kFront ? "front" : "behind";
+        detail = c.side == Side::kLeft    ? "left"
+                 : c.side == Side::kRight ? "right"
+                 : c.side == Side::kFront ? "front"
+                 : c.side == Side::kBehind ? "behind"
+                 : c.value;  // "same", "other"
         break;
       case ChunkKind::kPosition:
         detail = c.middle ? "middle" : absl::StrCat(c.position, c.door_number ? "#" : "",
@@ -258,6 +263,7 @@ class Chunker {
     DropDoorLabels();
     DropWhereRemarks();
     DropReasons();
+    DropPeople();
     return std::move(chunks_);
   }
 
@@ -562,6 +568,31 @@ class Chunker {
         continue;
       }
       for (size_t k = name + 1; k <= call; ++k) chunks_[k].kind = ChunkKind::kOther;
+    }
+  }
+
+  // "after the cat who slept on the bed", "Mr Lee, who": someone, not a
+  // room ("the office who" is no English).
+  void DropPeople() {
+    for (size_t i = 0; i + 1 < chunks_.size(); ++i) {
+      if (chunks_[i].kind != ChunkKind::kName || chunks_[i].place_head || chunks_[i].code) continue;
+      size_t next = i + 1;
+      if (chunks_[next].kind == ChunkKind::kPunct && chunks_[next].punct == Punct::kComma &&
+          next + 1 < chunks_.size()) {
+        ++next;
+      }
+      const absl::string_view w = chunks_[next].lower;
+      if ((chunks_[next].kind == ChunkKind::kOther || chunks_[next].kind == ChunkKind::kPronoun) &&
+          (w == "who" || w == "whom")) {
+        // The person and what the clause says of them, to its end.
+        for (size_t k = i; k < chunks_.size() && chunks_[k].kind != ChunkKind::kPunct; ++k) {
+          if (k > next && chunks_[k].kind == ChunkKind::kName &&
+              (chunks_[k].place_head || chunks_[k].code || chunks_[k].capitalized)) {
+            break;
+          }
+          chunks_[k].kind = ChunkKind::kOther;
+        }
+      }
     }
   }
 
@@ -2055,6 +2086,15 @@ class Chunker {
          SV(Lower(i)) == "your")) {
       chunks_.push_back(Make(ChunkKind::kOther, i, k + 1));
       return k + 1 - i;
+    }
+    // "a lovely big room": praise after the article opens the name's words.
+    if (article) {
+      while (IsWord(k) && !tokens_[k].capitalized && MatchAt(k).classes.Has(WC::kPraise)) {
+        const size_t after = k + MatchAt(k).length;
+        bool code = false;
+        if (!NameWordAt(after, after, &code)) break;
+        k = after;
+      }
     }
     size_t start = k;
     bool is_code = false, any_code = false;

@@ -415,7 +415,7 @@ class Reader {
                       cs.Has(WordClass::kDet) || cs.Has(WordClass::kPraise);
       }
       // "lovely space" praises a room, it names none.
-      if (describing && praising) return Plausible::kJunk;
+      if (describing && (praising || c.indefinite)) return Plausible::kJunk;
       if (describing) return Plausible::kWeak;
     }
     if ((c.place_head && !c.generic) || c.code || c.number || c.capitalized ||
@@ -426,6 +426,17 @@ class Reader {
     return Plausible::kWeak;
   }
 
+  // "anything else", "somewhere": every word of a class that names nothing.
+  static bool OnlyWordsThatNameNothing(const std::string& text) {
+    const Lexicon& lexicon = Lexicon::Get();
+    std::vector<std::string> words = absl::StrSplit(ToLower(text), ' ', absl::SkipEmpty());
+    if (words.empty()) return true;
+    for (const std::string& w : words) {
+      if (!lexicon.ClassesOf(w).Has(WordClass::kNotName)) return false;
+    }
+    return true;
+  }
+
   // Whether a name at chunk i is in a slot a place's name can take: after
   // "there is", a side, a position, "then", an alias word, a list
   // separator, or as a subject; not after "you are", a verb the lexicon
@@ -433,6 +444,11 @@ class Reader {
   // slot.
   bool Licensed(const Chunks& c, const std::vector<bool>& used, size_t i, Plausible p) const {
     if (p == Plausible::kJunk) return false;
+    // "after the cat who slept on the bed": someone, not a room.
+    if (i + 1 < c.size() && Is(c[i + 1], K::kOther) &&
+        (SV(c[i + 1].lower) == "who" || SV(c[i + 1].lower) == "whom")) {
+      return false;
+    }
     size_t at = i;
     const Chunk* prev = nullptr;
     while (at-- > 0) {
@@ -457,7 +473,7 @@ class Reader {
     if (Is(*prev, K::kExist) && (SV(prev->lower) == "has" || SV(prev->lower) == "have" ||
                                  SV(prev->lower) == "had")) {
       size_t s = at;
-      while (s-- > 0 && (Is(c[s], K::kOther) || Is(c[s], K::kVerb))) {
+      while (s-- > 0 && (Is(c[s], K::kOther) || Is(c[s], K::kVerb) || Is(c[s], K::kNegation))) {
       }
       if (s < c.size() && Is(c[s], K::kPronoun) &&
           (SV(c[s].lower) == "he" || SV(c[s].lower) == "she" || SV(c[s].lower) == "i" ||
@@ -499,9 +515,11 @@ class Reader {
           }
           // "on your left there is one room and that's the quiet room": the
           // room just told, named.
-          if (p == Plausible::kWeak && c[i].has_article &&
-              (SV(subject->lower) == "that" || SV(subject->lower) == "it" ||
-               SV(subject->lower) == "this")) {
+          const bool it = SV(subject->lower) == "that" || SV(subject->lower) == "it" ||
+                          SV(subject->lower) == "this" || SV(subject->lower) == "which";
+          // "It is a dreadful mess": what the room is like, no other room.
+          if (it && c[i].indefinite) return false;
+          if (p == Plausible::kWeak && c[i].has_article && it) {
             bool told = false;
             for (size_t b = 0; b < s; ++b) told |= Is(c[b], K::kSide) || Is(c[b], K::kExist);
             if (told) return true;
@@ -514,12 +532,15 @@ class Reader {
       case K::kName:
         // Two names with nothing between ("the office the lab"): the second
         // must stand on its own.
-        return p >= Plausible::kMedium && (c[i].has_article || p == Plausible::kStrong);
+        return p >= Plausible::kMedium && !c[i].indefinite &&
+               (c[i].has_article || p == Plausible::kStrong);
       case K::kVerb: case K::kOther: case K::kQuestion: case K::kImperative: case K::kYes:
       case K::kNo:
         // "the far end, where the fire exit is", "handy for storage": a
         // landmark or a use, no room of the row.
         if (Is(*prev, K::kOther) && (SV(prev->lower) == "where" || SV(prev->lower) == "for")) return false;
+        // "I am halfway through a quilt": a thing after a verb, no room.
+        if (c[i].indefinite && (Is(*prev, K::kVerb) || Is(*prev, K::kOther))) return false;
         return p >= Plausible::kMedium;
       case K::kPronoun:
         return p == Plausible::kStrong;
@@ -1977,6 +1998,12 @@ class Reader {
           // "the box room, handy for storage or a little office": a thing
           // said with "a" after "or" is a use, no other name.
           if (prev != nullptr && Is(*prev, K::kAlias) && SV(prev->lower) == "or" && k.indefinite) {
+            alias_pending = false;
+            break;
+          }
+          // "we never had the heart to call it anything else": no name.
+          if (prev != nullptr && absl::StrContains(prev->lower, "call") && !k.quoted &&
+              !k.capitalized && !k.code && OnlyWordsThatNameNothing(k.text)) {
             alias_pending = false;
             break;
           }
