@@ -671,4 +671,8 @@ const Case kCases[] = {
      "description { places { name: \"linen nook\" kind: \"nook\" direction: DIRECTION_LEFT order: 1 } places { name: \"den\" kind: \"den\" direction: DIRECTION_LEFT order: 2 } } sentences: 2"},
     {"On the left is the den. We never had the heart to call it anything else.",
      "description { places { name: \"den\" kind: \"den\" direction: DIRECTION_LEFT order: 1 } } not_understood { text: \"We never had the heart to call it anything else\" reason: \"not a statement about places, objects or missions that I know\" } sentences: 2"},
+    {"ok so ur in the hallway rn rite\nrigth side only 2. first right is the fishtank (ppl also call it the aquarium lol bc glass walls) and after that the study room",
+     "description { places { name: \"fishtank\" aliases: \"aquarium\" direction: DIRECTION_RIGHT order: 1 } places { name: \"study room\" kind: \"room\" direction: DIRECTION_RIGHT order: 2 } places { name: \"hallway\" kind: \"hallway\" robot_is_here: true } robot_place: \"hallway\" } sentences: 3"},
+    {"The corridor has a glass wall on the left.",
+     "glass_walls { direction: DIRECTION_LEFT } sentences: 1"},
 };

@@ -1126,6 +1126,11 @@ class Reader {
     wall.span = {s.begin, s.end};
     for (const Chunk& k : s.chunks) {
       if (Is(k, K::kSide)) wall.side = k.side;
+      // "first right is the fishtank (... bc glass walls) and after that
+      // the study": rooms told, the glass is a remark about one.
+      if (Is(k, K::kPosition) || Is(k, K::kSequence) || Is(k, K::kAlias) || Is(k, K::kCalled)) {
+        return false;
+      }
     }
     if (wall.side == Side::kNone) {
       if (absl::StrContains(all, "front")) wall.side = Side::kFront;
