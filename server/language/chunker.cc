@@ -840,6 +840,15 @@ class Chunker {
         letter_markers_[k] = tokens_[k].lower[0] - 'a' + 1;
         continue;
       }
+      // "   a. Room 3.51\n   b. the Snug": letters of sub-items, in a run
+      // from "a." ("a. tin of fuses" alone is an article).
+      if (IsWord(k) && tokens_[k].line_start && tokens_[k].text.size() == 1 &&
+          tokens_[k].lower[0] >= 'a' && tokens_[k].lower[0] <= 'h' && IsPunct(k + 1, Punct::kPeriod) &&
+          LetterRunAt(k)) {
+        markers_[k] = true;
+        letter_markers_[k] = tokens_[k].lower[0] - 'a' + 1;
+        continue;
+      }
       // "2a. Hangar Office", "3b) the lab": a sub-item's letter is its
       // position in the list under "2.", "3.".
       if (IsWord(k) && tokens_[k].line_start && marker_punct(k + 1) && tokens_[k].text.size() == 2 &&
@@ -883,6 +892,26 @@ class Chunker {
                              (k == 0 || !IsWord(k - 1) || !TakesCode(Lower(k - 1)));
       if (starts || run_start || previous_run) markers_[k] = true;
     }
+  }
+
+  // Whether the line-start letter at k ("a", "b") belongs to a run of
+  // lettered lines: "a." with a "b." below it, or the letter before it
+  // above it.
+  bool LetterRunAt(size_t k) const {
+    const char letter = tokens_[k].lower[0];
+    auto letter_line = [&](size_t a, char want) {
+      return IsWord(a) && tokens_[a].line_start && tokens_[a].text.size() == 1 &&
+             tokens_[a].lower[0] == want && IsPunct(a + 1, Punct::kPeriod);
+    };
+    constexpr size_t kItemWords = 60;
+    for (size_t a = k + 2; a < tokens_.size() && a < k + kItemWords; ++a) {
+      if (letter_line(a, static_cast<char>(letter + 1))) return true;
+    }
+    if (letter == 'a') return false;
+    for (size_t a = k; a-- > 0 && a + kItemWords > k;) {
+      if (letter_line(a, static_cast<char>(letter - 1))) return true;
+    }
+    return false;
   }
 
   // ---- the steps
