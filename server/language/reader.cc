@@ -539,6 +539,11 @@ class Reader {
         // "the far end, where the fire exit is", "handy for storage": a
         // landmark or a use, no room of the row.
         if (Is(*prev, K::kOther) && (SV(prev->lower) == "where" || SV(prev->lower) == "for")) return false;
+        // "as you go down the hall": the way the robot goes, no room.
+        if (Is(*prev, K::kOther) && (SV(prev->lower) == "down" || SV(prev->lower) == "along") &&
+            c[i].has_article && !c[i].capitalized && !c[i].code) {
+          return false;
+        }
         // "I am halfway through a quilt": a thing after a verb, no room.
         if (c[i].indefinite && (Is(*prev, K::kVerb) || Is(*prev, K::kOther))) return false;
         return p >= Plausible::kMedium;
