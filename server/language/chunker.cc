@@ -2166,6 +2166,19 @@ class Chunker {
           door_only = false;
           continue;
         }
+        // "then Chef Bastide's pass, then": after a possessive, a word that
+        // could be a verb is the thing owned when the item ends with it.
+        ClassSet owned = IsWord(end + 1) ? MatchAt(end + 1).classes : ClassSet();
+        if (IsWord(end + 1) && tokens_[end - 1].capitalized && !tokens_[end + 1].is_number &&
+            owned.Has(WC::kVerb) &&
+            Without(owned, WC::kVerb).Empty() && MatchAt(end + 1).length == 1 &&
+            (end + 2 >= tokens_.size() || IsPunct(end + 2, Punct::kComma) ||
+             IsPunct(end + 2, Punct::kPeriod) || IsPunct(end + 2, Punct::kNewline) ||
+             MatchAt(end + 2).classes.Has(WC::kSequence))) {
+          end += 2;
+          door_only = false;
+          break;
+        }
       }
       // "Department of Physics", "Hall of Fame", "the office of Dona
       // Fátima", "a tin of cookies", "a scale model of the pavilion"; not
