@@ -255,6 +255,7 @@ class Chunker {
       i += std::max<size_t>(used, 1);
     }
     JoinOrdinalNames();
+    JoinOrdinalsInsideNames();
     JoinOrdinalAndLast();
     DropCompassNames();
     JoinKindWithOwner();
@@ -304,6 +305,59 @@ class Chunker {
     }
     chunks_ = std::move(out);
   }
+  // "Fourth right, last one - the second dock office", "the vault of
+  // second editions": an ordinal the clause has no use for, or one after
+  // "of", is a word of the name that follows it.
+  void JoinOrdinalsInsideNames() {
+    auto ordinal_word = [&](int token) {
+      return ClassesAt(static_cast<size_t>(token)).Has(WC::kOrdinal);
+    };
+    std::vector<Chunk> out;
+    out.reserve(chunks_.size());
+    for (size_t i = 0; i < chunks_.size(); ++i) {
+      Chunk& c = chunks_[i];
+      const bool spare_ordinal = c.kind == ChunkKind::kOther && i + 1 < chunks_.size() &&
+                                 c.last - c.first >= 1 && ordinal_word(c.last - 1) &&
+                                 chunks_[i + 1].kind == ChunkKind::kName &&
+                                 chunks_[i + 1].first == c.last && !chunks_[i + 1].has_article &&
+                                 !chunks_[i + 1].quoted && chunks_[i + 1].place_head &&
+                                 !chunks_[i + 1].number && !chunks_[i + 1].code;
+      if (spare_ordinal) {
+        Chunk name = chunks_[i + 1];
+        const int first = c.last - 1;
+        name.first = c.first;
+        name.begin = c.begin;
+        name.name_begin = tokens_[first].begin;
+        name.has_article = name.has_article || (first > c.first && SV(Lower(c.first)) == "the");
+        name.text = CollapseSpaces(text_.substr(name.name_begin, name.end - name.name_begin));
+        name.lower = absl::StrCat(Lower(first), " ", name.lower);
+        name.words += 1;
+        out.push_back(std::move(name));
+        ++i;
+        continue;
+      }
+      const bool of_ordinal = c.kind == ChunkKind::kName && !c.quoted && i + 2 < chunks_.size() &&
+                              chunks_[i + 1].kind == ChunkKind::kOther &&
+                              SV(chunks_[i + 1].lower) == "of" && chunks_[i + 1].first == c.last &&
+                              chunks_[i + 2].kind == ChunkKind::kName &&
+                              chunks_[i + 2].first == chunks_[i + 1].last &&
+                              ordinal_word(chunks_[i + 2].first);
+      if (of_ordinal) {
+        const Chunk& rest = chunks_[i + 2];
+        c.last = rest.last;
+        c.end = rest.end;
+        c.text = CollapseSpaces(text_.substr(c.name_begin, c.end - c.name_begin));
+        c.lower = absl::StrCat(c.lower, " of ", rest.lower);
+        c.words += 1 + rest.words;
+        out.push_back(std::move(c));
+        i += 2;
+        continue;
+      }
+      out.push_back(std::move(c));
+    }
+    chunks_ = std::move(out);
+  }
+
   // "the third and last pair", "fifth and final": the third, which is
   // also the last.
   void JoinOrdinalAndLast() {

@@ -681,4 +681,10 @@ const Case kCases[] = {
      "description { places { name: \"Tin Room\" kind: \"room\" direction: DIRECTION_RIGHT order: 1 } places { name: \"darkroom\" kind: \"darkroom\" direction: DIRECTION_LEFT order: 1 } places { name: \"Suite 3A\" kind: \"suite\" direction: DIRECTION_RIGHT order: 2 } } sentences: 4"},
     {"On your left, going in: first the cold room, then Chef Bastide's pass, then the garde manger at the end.",
      "description { places { name: \"cold room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Chef Bastide\\'s pass\" direction: DIRECTION_LEFT order: 2 } places { name: \"garde manger\" direction: DIRECTION_LEFT order: -1 } } sentences: 1"},
+    {"Fourth right, last one - the second dock office.",
+     "description { places { name: \"second dock office\" kind: \"office\" direction: DIRECTION_RIGHT order: 4 } } sentences: 1"},
+    {"On the left: first, the Larkin Room; second, Microfiche; third, the vault of second editions.",
+     "description { places { name: \"Larkin Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Microfiche\" direction: DIRECTION_LEFT order: 2 } places { name: \"vault of second editions\" kind: \"vault\" direction: DIRECTION_LEFT order: 3 } } sentences: 3"},
+    {"Right side, only 2 rooms: the tuck shop and the den.",
+     "description { places { name: \"tuck shop\" kind: \"shop\" direction: DIRECTION_RIGHT order: 1 } places { name: \"den\" kind: \"den\" direction: DIRECTION_RIGHT order: 2 } } sentences: 1"},
 };
