@@ -265,6 +265,7 @@ class Chunker {
     DropWhereRemarks();
     DropReasons();
     DropPeople();
+    DropWhoCallsItBy();
     return std::move(chunks_);
   }
 
@@ -622,6 +623,24 @@ class Chunker {
         continue;
       }
       for (size_t k = name + 1; k <= call; ++k) chunks_[k].kind = ChunkKind::kOther;
+    }
+  }
+
+  // "is also called "the rest place" by staff": who calls it, no name.
+  void DropWhoCallsItBy() {
+    for (size_t i = 2; i + 1 < chunks_.size(); ++i) {
+      const Chunk& by = chunks_[i];
+      if (by.kind != ChunkKind::kRelation || SV(by.lower) != "by") continue;
+      const Chunk& alias = chunks_[i - 1];
+      const Chunk& marker = chunks_[i - 2];
+      Chunk& agent = chunks_[i + 1];
+      if (alias.kind != ChunkKind::kName ||
+          (marker.kind != ChunkKind::kAlias && marker.kind != ChunkKind::kCalled) ||
+          agent.kind != ChunkKind::kName || agent.place_head || agent.code || agent.quoted) {
+        continue;
+      }
+      chunks_[i].kind = ChunkKind::kOther;
+      agent.kind = ChunkKind::kOther;
     }
   }
 
@@ -2044,6 +2063,14 @@ class Chunker {
                              (prev.text.size() == 1 && std::isalpha(static_cast<unsigned char>(prev.text[0])) &&
                               k - 1 > start);
       if (prev_code && !c.Has(WC::kPlaceHead)) return false;
+    }
+    // "the count shed", "the drop zone": after "the", a word that could be
+    // a verb is a name's word when a place word follows it.
+    if (first && k > 0 && SV(Lower(k - 1)) == "the" && c.Has(WC::kVerb) && !t.capitalized &&
+        IsWord(k + 1) && MatchAt(k + 1).classes.Has(WC::kPlaceHead) &&
+        !MatchAt(k + 1).classes.Has(WC::kDoor)) {
+      ClassSet rest = c;
+      if (Without(rest, WC::kVerb).Empty()) return true;
     }
     // A number that starts a size ("5 x 4") is no part of a name.
     if (t.is_number && IsWord(k + 1) && (SV(Lower(k + 1)) == "x" || SV(Lower(k + 1)) == "by") &&

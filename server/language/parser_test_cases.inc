@@ -687,4 +687,6 @@ const Case kCases[] = {
      "description { places { name: \"Larkin Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Microfiche\" direction: DIRECTION_LEFT order: 2 } places { name: \"vault of second editions\" kind: \"vault\" direction: DIRECTION_LEFT order: 3 } } sentences: 3"},
     {"Right side, only 2 rooms: the tuck shop and the den.",
      "description { places { name: \"tuck shop\" kind: \"shop\" direction: DIRECTION_RIGHT order: 1 } places { name: \"den\" kind: \"den\" direction: DIRECTION_RIGHT order: 2 } } sentences: 1"},
+    {"On the left is the tatami lounge. The tatami lounge is also called \"the rest place\" by staff.",
+     "description { places { name: \"tatami lounge\" aliases: \"rest place\" kind: \"lounge\" direction: DIRECTION_LEFT order: 1 } } sentences: 2"},
 };
