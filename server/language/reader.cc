@@ -444,11 +444,6 @@ class Reader {
   // slot.
   bool Licensed(const Chunks& c, const std::vector<bool>& used, size_t i, Plausible p) const {
     if (p == Plausible::kJunk) return false;
-    // "after the cat who slept on the bed": someone, not a room.
-    if (i + 1 < c.size() && Is(c[i + 1], K::kOther) &&
-        (SV(c[i + 1].lower) == "who" || SV(c[i + 1].lower) == "whom")) {
-      return false;
-    }
     size_t at = i;
     const Chunk* prev = nullptr;
     while (at-- > 0) {
