@@ -2067,8 +2067,7 @@ class Chunker {
     // "the count shed", "the drop zone": after "the", a word that could be
     // a verb is a name's word when a place word follows it.
     if (first && k > 0 && SV(Lower(k - 1)) == "the" && c.Has(WC::kVerb) && !t.capitalized &&
-        IsWord(k + 1) && MatchAt(k + 1).classes.Has(WC::kPlaceHead) &&
-        !MatchAt(k + 1).classes.Has(WC::kDoor)) {
+        IsWord(k + 1) && MatchAt(k + 1).classes.Has(WC::kPlaceHead)) {
       ClassSet rest = c;
       if (Without(rest, WC::kVerb).Empty()) return true;
     }

@@ -689,4 +689,6 @@ const Case kCases[] = {
      "description { places { name: \"tuck shop\" kind: \"shop\" direction: DIRECTION_RIGHT order: 1 } places { name: \"den\" kind: \"den\" direction: DIRECTION_RIGHT order: 2 } } sentences: 1"},
     {"On the left is the tatami lounge. The tatami lounge is also called \"the rest place\" by staff.",
      "description { places { name: \"tatami lounge\" aliases: \"rest place\" kind: \"lounge\" direction: DIRECTION_LEFT order: 1 } } sentences: 2"},
+    {"On the left is the pass room, then the walk closet, then the den.",
+     "description { places { name: \"pass room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"walk closet\" kind: \"closet\" direction: DIRECTION_LEFT order: 2 } places { name: \"den\" kind: \"den\" direction: DIRECTION_LEFT order: 3 } } sentences: 1"},
 };
