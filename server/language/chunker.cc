@@ -289,16 +289,8 @@ class Chunker {
           !chunks_[i + 1].has_article;
       if (after_marker || (i + 1 < chunks_.size() && OrdinalBeforeKind(i))) {
         const Chunk& ordinal = chunks_[i];
-        Chunk name = chunks_[i + 1];
         const int first = ordinal.first + (SV(Lower(ordinal.first)) == "the" ? 1 : 0);
-        name.first = ordinal.first;
-        name.begin = ordinal.begin;
-        name.name_begin = tokens_[first].begin;
-        name.has_article = name.has_article || first > ordinal.first;
-        name.text = CollapseSpaces(text_.substr(name.name_begin, name.end - name.name_begin));
-        name.lower = absl::StrCat(ordinal.lower, " ", name.lower);
-        name.words += 1;
-        out.push_back(std::move(name));
+        out.push_back(WithOrdinalWord(ordinal, first, ordinal.lower, chunks_[i + 1]));
         ++i;
         continue;
       }
@@ -306,6 +298,20 @@ class Chunker {
     }
     chunks_ = std::move(out);
   }
+  // `name` with the words of `ordinal` from token `first` on in front of
+  // it: "the second" + "kitchen" is "second kitchen" (with its article).
+  Chunk WithOrdinalWord(const Chunk& ordinal, int first, absl::string_view ordinal_lower,
+                        Chunk name) const {
+    name.first = ordinal.first;
+    name.begin = ordinal.begin;
+    name.name_begin = tokens_[first].begin;
+    name.has_article = name.has_article || first > ordinal.first;
+    name.text = CollapseSpaces(text_.substr(name.name_begin, name.end - name.name_begin));
+    name.lower = absl::StrCat(ordinal_lower, " ", name.lower);
+    name.words += 1;
+    return name;
+  }
+
   // "Fourth right, last one - the second dock office", "the vault of
   // second editions": an ordinal the clause has no use for, or one after
   // "of", is a word of the name that follows it.
@@ -324,15 +330,9 @@ class Chunker {
                                  !chunks_[i + 1].quoted && chunks_[i + 1].place_head &&
                                  !chunks_[i + 1].number && !chunks_[i + 1].code;
       if (spare_ordinal) {
-        Chunk name = chunks_[i + 1];
         const int first = c.last - 1;
-        name.first = c.first;
-        name.begin = c.begin;
-        name.name_begin = tokens_[first].begin;
-        name.has_article = name.has_article || (first > c.first && SV(Lower(c.first)) == "the");
-        name.text = CollapseSpaces(text_.substr(name.name_begin, name.end - name.name_begin));
-        name.lower = absl::StrCat(Lower(first), " ", name.lower);
-        name.words += 1;
+        Chunk name = WithOrdinalWord(c, first, Lower(first), chunks_[i + 1]);
+        name.has_article = chunks_[i + 1].has_article || (first > c.first && SV(Lower(c.first)) == "the");
         out.push_back(std::move(name));
         ++i;
         continue;
@@ -2249,9 +2249,9 @@ class Chunker {
         // "then Chef Bastide's pass, then": after a possessive, a word that
         // could be a verb is the thing owned when the item ends with it.
         ClassSet owned = IsWord(end + 1) ? MatchAt(end + 1).classes : ClassSet();
-        if (IsWord(end + 1) && tokens_[end - 1].capitalized && !tokens_[end + 1].is_number &&
-            owned.Has(WC::kVerb) &&
-            Without(owned, WC::kVerb).Empty() && MatchAt(end + 1).length == 1 &&
+        if (owned.Has(WC::kVerb) && Without(owned, WC::kVerb).Empty() &&
+            tokens_[end - 1].capitalized && !tokens_[end + 1].is_number &&
+            MatchAt(end + 1).length == 1 &&
             (end + 2 >= tokens_.size() || IsPunct(end + 2, Punct::kComma) ||
              IsPunct(end + 2, Punct::kPeriod) || IsPunct(end + 2, Punct::kNewline) ||
              MatchAt(end + 2).classes.Has(WC::kSequence))) {
