@@ -10,7 +10,7 @@ PACKAGES="
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libopencv-ml-dev libgtest-dev libgmock-dev libssl-dev openssl
   python3-grpcio python3-protobuf systemd lintian
-  libstrophe-dev prosody python3-slixmpp
+  libstrophe-dev prosody python3-slixmpp wordnet-base
 "
 # Extra groups, asked for by name: "fuzz" adds clang and libFuzzer's runtime.
 for group in "$@"; do

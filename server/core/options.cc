@@ -75,6 +75,9 @@ absl::StatusOr<config::ServerConfig> ParseServerConfig(const std::string& text) 
   if (!(merge.area_tolerance() >= 0 && merge.area_tolerance() < 1)) {
     return absl::InvalidArgumentError("merge.area_tolerance must be in [0, 1)");
   }
+  if (!(merge.min_name_likelihood() >= 0 && merge.min_name_likelihood() <= 1)) {
+    return absl::InvalidArgumentError("merge.min_name_likelihood must be in [0, 1]");
+  }
   return config;
 }
 

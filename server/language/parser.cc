@@ -4,6 +4,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_split.h"
 #include "server/language/chunker.h"
+#include "server/language/name_likelihood.h"
 #include "server/language/reader.h"
 
 namespace hyselam::language {
@@ -61,7 +62,11 @@ v1::ParseResult ToProto(const Reading& reading) {
     for (const PlaceFact& p : reading.places) {
       v1::HumanPlace* place = graph->add_places();
       place->set_name(p.name);
-      for (const std::string& alias : p.aliases) place->add_aliases(alias);
+      place->set_name_likelihood(NameLikelihood(p.name));
+      // Another name is a noun phrase at least ("i.e.", "likewise" are not).
+      for (const std::string& alias : p.aliases) {
+        if (NameLikelihood(alias) >= kNoName) place->add_aliases(alias);
+      }
       place->set_kind(p.kind);
       place->set_direction(ToDirection(p.side));
       place->set_order(p.order);

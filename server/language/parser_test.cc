@@ -29,6 +29,13 @@ TEST_P(ParserCaseTest, ParsesExactly) {
   ASSERT_TRUE(google::protobuf::TextFormat::ParseFromString(c.expected, &expected)) << c.expected;
   v1::ParseResult actual = Parse(c.text);
   ClearSpans(&actual);
+  // The name likelihood is a score of the words, tested on its own
+  // (name_likelihood_test.cc); the cases say what was read.
+  if (actual.has_description()) {
+    for (v1::HumanPlace& place : *actual.mutable_description()->mutable_places()) {
+      place.clear_name_likelihood();
+    }
+  }
   // One line each, so that a failure reads at a glance.
   google::protobuf::TextFormat::Printer printer;
   printer.SetSingleLineMode(true);

@@ -121,6 +121,12 @@ absl::StatusOr<DescriptionMerge> MergeDescription(const MapSnapshot& snapshot,
     human.direction = place.direction();
     human.order = place.order();
     human.corridor = CorridorWord(place.kind());
+    const double likelihood = place.name_likelihood();
+    if (!(likelihood >= 0 && likelihood <= 1)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("the name likelihood of '", place.name(), "' must be in [0, 1]"));
+    }
+    human.prior = likelihood > 0 ? likelihood : 1;  // 0: not assessed
     human_index[NameKey(place.name())] = static_cast<int>(problem.human.size());
     problem.human.push_back(human);
   }
@@ -266,6 +272,16 @@ absl::StatusOr<DescriptionMerge> MergeDescription(const MapSnapshot& snapshot,
     std::iota(every_place.begin(), every_place.end(), 0);
     for (int i = 0; i < graph.places_size(); ++i) {
       const v1::HumanPlace& said = graph.places(i);
+      // Words that name nothing ("planted closer together") go on no room,
+      // however they were placed.
+      const bool no_name = problem.human[i].prior < options.min_name_likelihood() &&
+                           i != robot_human && !said.robot_is_here() &&
+                           (problem.pinned.empty() || problem.pinned[i] < 0);
+      if (no_name) {
+        problem.forbidden.resize(problem.human.size());
+        problem.forbidden[i] = every_place;
+        continue;
+      }
       if (i == robot_human || said.direction() != v1::DIRECTION_UNSPECIFIED ||
           said.order() != 0 || said.has_size() || said.robot_is_here() ||
           CorridorWord(said.kind()) || related.count(NameKey(said.name())) ||

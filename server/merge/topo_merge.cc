@@ -295,13 +295,17 @@ double AreaScore(const Model& model, const HumanVertex& human, double area) {
   return 1 - std::max(0.0, difference - tolerance) / (1 - tolerance);
 }
 
+// A place's own terms. Being matched and its rank are scaled by how much
+// its words name a place, so a junk name loses its position to a likely
+// one; its side and size are not, so a likely name does not take a room
+// on the other side from it.
 double Unary(const Model& model, const HumanVertex& human, const Candidate& c) {
-  double score = model.per_vertex;
+  double score = model.per_vertex * human.prior;
   if (human.has_area) score += model.per_area * AreaScore(model, human, c.area);
   if (model.use_directions && human.direction != v1::DIRECTION_UNSPECIFIED) {
     score += model.per_direction * c.direction;
   }
-  if (IsRanked(model, human)) score += model.per_rank * c.rank;
+  if (IsRanked(model, human)) score += model.per_rank * human.prior * c.rank;
   return score;
 }
 
@@ -373,6 +377,21 @@ double PairAgreement(const Model& model, const OrderPair& pair,
   return std::max(0.0, 1 - apart / kFadeM);
 }
 
+// A pair is worth as much as the less likely of its two names.
+double PairPrior(const Model& model, int pair) {
+  const MergeProblem& problem = *model.problem;
+  const int edges = static_cast<int>(problem.human_edges.size());
+  int a, b;
+  if (pair < edges) {
+    a = problem.human_edges[pair].a;
+    b = problem.human_edges[pair].b;
+  } else {
+    a = model.order_pairs[pair - edges].first;
+    b = model.order_pairs[pair - edges].second;
+  }
+  return std::min(problem.human[a].prior, problem.human[b].prior);
+}
+
 // The pairwise terms between two matched sets.
 double PairScore(const Model& model, int pair, const std::vector<Candidate>& chosen) {
   const MergeProblem& problem = *model.problem;
@@ -380,12 +399,13 @@ double PairScore(const Model& model, int pair, const std::vector<Candidate>& cho
   if (pair < edges) {
     const HumanEdge& e = problem.human_edges[pair];
     if (chosen[e.a].vertices.empty() || chosen[e.b].vertices.empty()) return 0;
-    return Adjacent(model, chosen[e.a].vertices, chosen[e.b].vertices, nullptr) ? model.per_edge
-                                                                                  : 0;
+    return Adjacent(model, chosen[e.a].vertices, chosen[e.b].vertices, nullptr)
+               ? model.per_edge * PairPrior(model, pair)
+               : 0;
   }
   const OrderPair& order = model.order_pairs[pair - edges];
   if (chosen[order.first].vertices.empty() || chosen[order.second].vertices.empty()) return 0;
-  return model.per_order * PairAgreement(model, order, chosen);
+  return model.per_order * PairPrior(model, pair) * PairAgreement(model, order, chosen);
 }
 
 int OtherEnd(const Model& model, int pair, int human) {
@@ -399,8 +419,9 @@ int OtherEnd(const Model& model, int pair, int human) {
 }
 
 double PairWeight(const Model& model, int pair) {
-  return pair < static_cast<int>(model.problem->human_edges.size()) ? model.per_edge
-                                                                    : model.per_order;
+  return PairPrior(model, pair) *
+         (pair < static_cast<int>(model.problem->human_edges.size()) ? model.per_edge
+                                                                     : model.per_order);
 }
 
 // Branch and bound over the human places, for one set of the robot's place.
@@ -562,6 +583,11 @@ absl::Status Check(const MergeProblem& problem) {
       problem.anchor_mt >= n) {
     return absl::InvalidArgumentError("the a-priori pair is incomplete");
   }
+  for (const HumanVertex& human : problem.human) {
+    if (!(human.prior > 0 && human.prior <= 1)) {
+      return absl::InvalidArgumentError("a human place's prior must be in (0, 1]");
+    }
+  }
   if (!problem.pinned.empty() && static_cast<int>(problem.pinned.size()) != m) {
     return absl::InvalidArgumentError("pins must be given for every human place or none");
   }
@@ -599,6 +625,7 @@ config::MergeOptions WithDefaults(config::MergeOptions o) {
   if (o.max_millis() == 0) o.set_max_millis(200);
   if (!o.has_area_tolerance()) o.set_area_tolerance(0.2);
   if (!o.has_ambiguity_margin()) o.set_ambiguity_margin(0.004);
+  if (!o.has_min_name_likelihood()) o.set_min_name_likelihood(0.2);
   return o;
 }
 
@@ -643,8 +670,8 @@ FitnessTerms Fitness(const MergeProblem& problem, const std::vector<std::vector<
   const std::vector<int> empty;
   const std::vector<int>& anchor = problem.anchor_human >= 0 ? sets[problem.anchor_human] : empty;
   const std::vector<AnchorDoor> doors = AnchorDoors(model, anchor);
-  int matched = 0, with_area = 0, with_direction = 0;
-  double area = 0, direction = 0, rank = 0;
+  int with_area = 0, with_direction = 0;
+  double matched = 0, area = 0, direction = 0, rank = 0;
   for (size_t i = 0; i < sets.size(); ++i) {
     const HumanVertex& human = problem.human[i];
     with_area += human.has_area;
@@ -655,24 +682,27 @@ FitnessTerms Fitness(const MergeProblem& problem, const std::vector<std::vector<
     Describe(model, &chosen[i]);
     Relate(model, static_cast<int>(i) == problem.anchor_human ? empty : anchor, doors, human,
            &chosen[i]);
-    ++matched;
+    matched += human.prior;
     area += AreaScore(model, human, chosen[i].area);
     if (directional) direction += chosen[i].direction;
-    if (IsRanked(model, human)) rank += chosen[i].rank;
+    if (IsRanked(model, human)) rank += human.prior * chosen[i].rank;
   }
-  int connections = 0;
+  double connections = 0;
   for (const HumanEdge& e : problem.human_edges) {
-    connections += !chosen[e.a].vertices.empty() && !chosen[e.b].vertices.empty() &&
-                   Adjacent(model, chosen[e.a].vertices, chosen[e.b].vertices, nullptr);
+    if (!chosen[e.a].vertices.empty() && !chosen[e.b].vertices.empty() &&
+        Adjacent(model, chosen[e.a].vertices, chosen[e.b].vertices, nullptr)) {
+      connections += std::min(problem.human[e.a].prior, problem.human[e.b].prior);
+    }
   }
   double ordered = 0;
   for (const OrderPair& pair : model.order_pairs) {
     if (chosen[pair.first].vertices.empty() || chosen[pair.second].vertices.empty()) continue;
-    ordered += PairAgreement(model, pair, chosen);
+    ordered += std::min(problem.human[pair.first].prior, problem.human[pair.second].prior) *
+               PairAgreement(model, pair, chosen);
   }
-  terms.vertices = problem.human.empty() ? 0 : double(matched) / problem.human.size();
+  terms.vertices = problem.human.empty() ? 0 : matched / problem.human.size();
   terms.area = with_area ? area / with_area : 0;
-  terms.connections = problem.human_edges.empty() ? 0 : double(connections) / problem.human_edges.size();
+  terms.connections = problem.human_edges.empty() ? 0 : connections / problem.human_edges.size();
   terms.directions = with_direction ? direction / with_direction : 0;
   const double pairs_in_order =
       model.order_pairs.empty() ? 0 : ordered / model.order_pairs.size();
@@ -885,7 +915,7 @@ absl::StatusOr<MergeSolution> SolveMerge(const MergeProblem& problem,
         ++count;
       }
     }
-    solution.confidence[i] = sum / count;
+    solution.confidence[i] = human.prior * sum / count;
   }
   solution.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return solution;

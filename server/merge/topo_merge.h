@@ -11,7 +11,8 @@
 //   f = gv (1/nv) sum E(i) + ga (1/nva) sum A(i) + ge (1/Ne) sum C(i,j)
 //     + gd (1/Nd) sum D(i) + go (1/No) sum O(i,j)
 //
-// E(i) = 1 when human place i is matched; A(i) = 1 - |Ah - Am| / max(Ah, Am)
+// E(i) = p(i) when human place i is matched, p(i) the prior that its words
+// name a place (1 unless the language front end says less); A(i) = 1 - |Ah - Am| / max(Ah, Am)
 // (eq. 5.3) for places with a stated size; C(i,j) = 1 when human edge (i,j)
 // exists between the matched sets (edges: a place described from the robot
 // is connected to the robot's place; explicit connections); D(i) = 1 -
@@ -66,6 +67,9 @@ struct HumanVertex {
   // it; 0 unknown.
   int order = 0;
   bool corridor = false;  // the human calls it a corridor or hallway
+  // How much its name looks like a place's name, in (0, 1]: what matching
+  // it is worth (its E(i), rank and order terms are scaled by it).
+  double prior = 1;
 };
 
 struct HumanEdge {

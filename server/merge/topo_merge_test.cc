@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 namespace hyselam::merge {
@@ -42,6 +43,8 @@ MergeProblem RandomProblem(std::mt19937& random, int n, int m, bool sizes, bool 
       human.has_area = true;
       human.area = 5 + 40 * unit(random);
     }
+    // Some names look less like a place's name (the bound must hold).
+    if (unit(random) < 0.3) human.prior = 0.15 + 0.85 * unit(random);
     if (directions && i > 0 && unit(random) < 0.8) {
       human.direction = sides[random() % 3];
       // 1, 2, 3 from the robot; -1, -2 from the far end.
@@ -315,6 +318,33 @@ TEST(TopoMergeTest, WeightsAreRenormalisedOverTheTermsPresent) {
   EXPECT_EQ(terms.total, 0) << "nothing matched";
 }
 
+// Two names said for the third door on the left: the one whose words look
+// like a place's name gets it ("the office", not "better heating").
+TEST(TopoMergeTest, TheLikelierNameTakesAPositionTwoWereGiven) {
+  for (bool junk_first : {true, false}) {
+    MergeProblem problem = CorridorFloor();
+    HumanVertex junk = problem.human[3];
+    junk.name = "better heating";
+    junk.prior = 0.65;
+    problem.human.insert(problem.human.begin() + (junk_first ? 3 : 4), junk);
+    const int office = junk_first ? 4 : 3;
+    const int heating = junk_first ? 3 : 4;
+    problem.human_edges.clear();
+    for (int i = 1; i < static_cast<int>(problem.human.size()); ++i) {
+      problem.human_edges.push_back({0, i});
+    }
+    auto solution = SolveMerge(problem, Options());
+    ASSERT_TRUE(solution.ok()) << solution.status();
+    EXPECT_EQ(solution->sets[office], (std::vector<int>{4})) << junk_first;
+    EXPECT_TRUE(solution->sets[heating].empty()) << junk_first;
+    // With the same prior, the same reading is worth more.
+    problem.human[heating].prior = 1;
+    auto even = SolveMerge(problem, Options());
+    ASSERT_TRUE(even.ok());
+    EXPECT_GT(even->fitness, solution->fitness);
+  }
+}
+
 TEST(TopoMergeTest, BadProblemsAreRefused) {
   MergeProblem problem = CorridorFloor();
   problem.human_edges.push_back({0, 9});
@@ -322,6 +352,12 @@ TEST(TopoMergeTest, BadProblemsAreRefused) {
   problem = CorridorFloor();
   problem.anchor_mt = -1;
   EXPECT_EQ(SolveMerge(problem, Options()).status().code(), absl::StatusCode::kInvalidArgument);
+  for (double prior : {0.0, -0.5, 1.5, std::nan("")}) {
+    problem = CorridorFloor();
+    problem.human[2].prior = prior;
+    EXPECT_EQ(SolveMerge(problem, Options()).status().code(), absl::StatusCode::kInvalidArgument)
+        << prior;
+  }
 }
 
 }  // namespace

@@ -418,6 +418,31 @@ TEST_F(ConverseTest, ANameWithNothingThatPlacesItIsAskedAboutNotPutOnTheRoomLeft
   EXPECT_TRUE(asked_for_den) << told.reply();
 }
 
+// A reading that takes a few words for a room ("planted closer together")
+// gives a side more names than the map has rooms: the words that name
+// nothing are put on no room, the names go where they were said.
+TEST_F(ConverseTest, WordsThatNameNothingGetNoRoom) {
+  FloorSpec spec;
+  spec.seed = 35;
+  spec.rooms_above = 2;
+  spec.rooms_below = 0;
+  const SyntheticFloor floor = Upload("office", spec);
+  const FloorDescription description = DescribeFloor(floor, 35, 0, false);
+  const std::vector<int> left = SideRooms(floor, true);
+  ASSERT_EQ(left.size(), 2u);
+  Pose("office", "r1", description.x, description.y, description.yaw);
+  const v1::ConverseResponse told = Tell(
+      "office", "r1",
+      "You are in the corridor. On your left there are two, planted closer together: the "
+      "pantry first, then the den.");
+  const v1::Place first = PlaceAt("office", floor.rooms[left[0]].Center());
+  const v1::Place second = PlaceAt("office", floor.rooms[left[1]].Center());
+  EXPECT_TRUE(map::HasWord(first, "pantry")) << told.reply();
+  EXPECT_TRUE(map::HasWord(second, "den")) << told.reply();
+  EXPECT_FALSE(map::HasWord(first, "planted closer together")) << told.reply();
+  EXPECT_FALSE(map::HasWord(second, "planted closer together")) << told.reply();
+}
+
 TEST_F(ConverseTest, StaleAndDeclinedAnswersAreSaidAndChangeNothing) {
   FloorSpec spec;
   spec.seed = 32;

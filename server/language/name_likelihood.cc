@@ -1,0 +1,213 @@
+#include "server/language/name_likelihood.h"
+
+#include <algorithm>
+#include <cctype>
+#include <string>
+#include <vector>
+
+#include "absl/container/flat_hash_map.h"
+#include "absl/container/flat_hash_set.h"
+#include "absl/strings/ascii.h"
+#include "absl/strings/match.h"
+#include "absl/strings/str_split.h"
+#include "server/language/lexicon.h"
+
+namespace hyselam::language {
+
+extern const char kWordSensesText[];
+
+namespace {
+
+const absl::flat_hash_map<std::string, char>& Senses() {
+  static const auto* senses = [] {
+    auto* table = new absl::flat_hash_map<std::string, char>();
+    for (absl::string_view line :
+         absl::StrSplit(kWordSensesText, '\n', absl::SkipEmpty())) {
+      if (line.size() < 3 || line[line.size() - 2] != ' ') continue;
+      (*table)[line.substr(0, line.size() - 2)] = line.back();
+    }
+    return table;
+  }();
+  return *senses;
+}
+
+char Lookup(absl::string_view word) {
+  const auto& senses = Senses();
+  auto it = senses.find(word);
+  return it == senses.end() ? 0 : it->second;
+}
+
+bool HasUpper(absl::string_view word) {
+  return std::any_of(word.begin(), word.end(),
+                     [](unsigned char c) { return std::isupper(c) != 0; });
+}
+
+bool HasDigit(absl::string_view word) {
+  return std::any_of(word.begin(), word.end(),
+                     [](unsigned char c) { return std::isdigit(c) != 0; });
+}
+
+absl::string_view StripPunctuation(absl::string_view word) {
+  constexpr absl::string_view kPunctuation = ",;:!?()[]{}\"'`*_";
+  while (!word.empty() && absl::StrContains(kPunctuation, word.front()))
+    word.remove_prefix(1);
+  while (!word.empty() &&
+         (absl::StrContains(kPunctuation, word.back()) || word.back() == '.')) {
+    word.remove_suffix(1);
+  }
+  return word;
+}
+
+// Words of grammar, which WordNet does not list: no name ends in one ("known
+// unto"), and one inside a name ("smells like toner") makes it a clause.
+// Kept here, not in the lexicon, since the chunker reads every lexicon word
+// as closed class, and some of these open names ("Over the Moon").
+bool IsGrammarWord(absl::string_view word) {
+  static const auto* words = new absl::flat_hash_set<std::string>{
+      "about",   "above",      "across",  "after",   "against",  "along",
+      "amid",    "among",      "around",  "as",      "at",       "before",
+      "behind",  "below",      "beneath", "beside",  "besides",  "between",
+      "beyond",  "but",        "by",      "despite", "down",     "during",
+      "except",  "for",        "from",    "in",      "inside",   "into",
+      "like",    "near",       "off",     "on",      "onto",     "out",
+      "outside", "over",       "past",    "per",     "since",    "than",
+      "through", "throughout", "till",    "to",      "toward",   "towards",
+      "under",   "until",      "unto",    "up",      "upon",     "via",
+      "with",    "within",     "without", "and",     "or",       "nor",
+      "so",      "yet",        "if",      "because", "though",   "although",
+      "while",   "whereas",    "unless",  "whether", "that",     "which",
+      "who",     "whom",       "whose",   "what",    "whatever", "whichever",
+      "whoever", "it",         "its",     "they",    "them",     "their",
+      "this",    "these",      "those",   "he",      "she",      "him",
+      "her",     "his",        "we",      "us",      "our",      "you",
+      "your",    "i",          "me",      "my",      "is",       "are",
+      "was",     "were",       "be",      "been",    "being",    "am",
+      "do",      "does",       "did",     "have",    "has",      "had",
+      "will",    "would",      "shall",   "should",  "can",      "could",
+      "may",     "might",      "must",    "not",     "there",    "here",
+      "then",    "also",       "too",     "very",    "just",     "only",
+      "even",    "still",      "known",   "called",  "named",    "a",
+      "an",      "the",        "some",    "any",     "each",     "every",
+      "no",      "all",        "both",    "either",  "neither",  "such"};
+  return words->contains(word);
+}
+
+// Words that may sit inside a name without making it a clause.
+bool IsNameParticle(absl::string_view word) {
+  static const auto* words = new absl::flat_hash_set<std::string>{
+      "of",  "the", "and", "&",   "a",   "an", "de", "du", "la", "le", "les",
+      "von", "van", "der", "den", "del", "da", "di", "in", "on", "at"};
+  return words->contains(word);
+}
+
+// A title alone ("Cmdr") is what opens a person's name, not a place's.
+bool IsTitle(absl::string_view word) {
+  static const auto* words = new absl::flat_hash_set<std::string>{
+      "dr", "mr",  "mrs", "ms",  "mx", "prof", "cmdr", "capt", "sgt",
+      "lt", "col", "gen", "rev", "fr", "st",   "sr",   "jr"};
+  return words->contains(word);
+}
+
+bool IsPlaceWord(const Lexicon& lexicon, absl::string_view phrase) {
+  const ClassSet classes = lexicon.ClassesOf(phrase);
+  return classes.Has(WordClass::kPlaceHead) ||
+         classes.Has(WordClass::kCorridor) || classes.Has(WordClass::kBuilding);
+}
+
+}  // namespace
+
+WordSense SenseOf(absl::string_view word) {
+  char sense = Lookup(word);
+  // A plural: "quarters" is listed, "labs" is read as "lab".
+  if (sense == 0 && absl::EndsWith(word, "ies")) {
+    sense = Lookup(std::string(word.substr(0, word.size() - 3)) + "y");
+  }
+  if (sense == 0 && absl::EndsWith(word, "es"))
+    sense = Lookup(word.substr(0, word.size() - 2));
+  if (sense == 0 && absl::EndsWith(word, "s"))
+    sense = Lookup(word.substr(0, word.size() - 1));
+  return static_cast<WordSense>(sense);
+}
+
+double NameLikelihood(absl::string_view name) {
+  std::vector<absl::string_view> words;
+  for (absl::string_view word :
+       absl::StrSplit(name, absl::ByAnyChar(" \t\n"), absl::SkipEmpty())) {
+    word = StripPunctuation(word);
+    if (!word.empty()) words.push_back(word);
+  }
+  if (words.empty()) return 0;
+  // Codes and numbers ("B-214", "Lab 2", "3.04") and possessives ("Dr.
+  // Ito's office") are names whatever their words.
+  for (absl::string_view word : words) {
+    if (HasDigit(word)) return 1;
+  }
+  // A label letter after a word: "Bay A", "Meeting Room B".
+  if (words.size() > 1 && words.back().size() == 1 &&
+      std::isupper(static_cast<unsigned char>(words.back()[0]))) {
+    return 1;
+  }
+  for (absl::string_view word : words) {
+    if (absl::EndsWith(word, "'s") || absl::EndsWith(word, "s'") ||
+        absl::EndsWith(word, "\xE2\x80\x99s")) {
+      return 0.95;
+    }
+  }
+  size_t head = words.size() - 1;
+  for (size_t i = 1; i + 1 < words.size(); ++i) {
+    if (absl::AsciiStrToLower(words[i]) == "of") {
+      head = i - 1;  // "the vault of second editions"
+      break;
+    }
+  }
+  const Lexicon& lexicon = Lexicon::Get();
+  const std::string head_word = absl::AsciiStrToLower(words[head]);
+  double likelihood;
+  const WordSense sense = SenseOf(head_word);
+  const bool place_word =
+      IsPlaceWord(lexicon, head_word) ||
+      (head > 0 &&
+       IsPlaceWord(lexicon, absl::AsciiStrToLower(absl::StrCat(
+                                words[head - 1], " ", words[head]))));
+  if (place_word || sense == WordSense::kPlace) {
+    likelihood = 1;
+  } else if (IsGrammarWord(head_word) ||
+             (words.size() == 1 && IsTitle(head_word))) {
+    likelihood = 0.15;
+  } else if (HasUpper(words[head]) || (head > 0 && HasUpper(words[head - 1]))) {
+    likelihood = 0.9;  // a proper name: "Narnia", "the Blue Lagoon"
+  } else if (absl::StrContains(head_word, '.')) {
+    likelihood = 0.15;  // "i.e.", "etc."
+  } else if (lexicon.Is(head_word, WordClass::kFurniture)) {
+    likelihood = 0.35;  // what objects stand on: "the bed", "the desk"
+  } else {
+    switch (sense) {
+      case WordSense::kThing:
+        likelihood = 0.45;
+        break;
+      case WordSense::kPerson:
+        likelihood = 0.3;
+        break;
+      case WordSense::kAdverbOrVerb:
+      case WordSense::kAdjective:
+        likelihood = 0.15;
+        break;
+      default:
+        likelihood = 0.65;  // any noun, or a word nobody listed
+    }
+  }
+  // A verb or an adverb before the head ("smells like toner", "just
+  // past the lab") makes it a clause more than a name.
+  for (size_t i = 0; i < head; ++i) {
+    const std::string word = absl::AsciiStrToLower(words[i]);
+    if (lexicon.Is(word, WordClass::kVerb) ||
+        SenseOf(word) == WordSense::kAdverbOrVerb ||
+        (IsGrammarWord(word) && !IsNameParticle(word))) {
+      likelihood *= 0.6;
+      break;
+    }
+  }
+  return likelihood;
+}
+
+}  // namespace hyselam::language

@@ -1,0 +1,43 @@
+// How much a phrase looks like the name of a place, from its words alone.
+//
+// A reading can take a few words for a room that name nothing ("planted
+// closer together", "likewise", "the blue door", "the audience"). The
+// merge weighs each said name by this likelihood, so when a side of the
+// corridor gets more names than it has rooms, or two names one position,
+// the words that look least like a place's name are the ones left out (and
+// asked about); a phrase that is no noun at all is put on no room.
+//
+// The head word (the last, or the one before "of") decides: a code or a
+// number, a possessive ("Dr. Ito's office") or a place word of the lexicon
+// or of WordNet ("pantry", "airlock") is a place's name; a capitalised
+// name may be anything ("Narnia", "the Kiln"); a thing ("tray"), a person
+// ("fool") or a word that is no noun ("together") is less and less likely.
+//
+// Thread-safety: the tables are built once and immutable afterwards.
+#ifndef HYSELAM_SERVER_LANGUAGE_NAME_LIKELIHOOD_H_
+#define HYSELAM_SERVER_LANGUAGE_NAME_LIKELIHOOD_H_
+
+#include "absl/strings/string_view.h"
+
+namespace hyselam::language {
+
+// What WordNet's commonest senses of a word are (word_senses_gen.cc).
+enum class WordSense : char {
+  kUnknown = 0,   // not in WordNet, or a noun of another kind
+  kPlace = 'P',   // a room, a building, a chamber
+  kThing = 'T',   // furniture, a container, a device
+  kPerson = 'H',  // a person
+  kAdverbOrVerb = 'V',
+  kAdjective = 'A',
+};
+
+// `word` in lower case; plural nouns are read as their singular.
+WordSense SenseOf(absl::string_view word);
+
+// In (0, 1]; 0 for an empty phrase. Below kNoName the phrase names no place.
+double NameLikelihood(absl::string_view name);
+inline constexpr double kNoName = 0.2;
+
+}  // namespace hyselam::language
+
+#endif  // HYSELAM_SERVER_LANGUAGE_NAME_LIKELIHOOD_H_

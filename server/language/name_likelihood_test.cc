@@ -1,0 +1,63 @@
+// The name likelihood on names testers invented and on words that name
+// nothing, as readings have taken them for rooms.
+
+#include "server/language/name_likelihood.h"
+
+#include <gtest/gtest.h>
+
+namespace hyselam::language {
+namespace {
+
+TEST(WordSenseTest, ReadsWordNetsSenses) {
+  EXPECT_EQ(SenseOf("pantry"), WordSense::kPlace);
+  EXPECT_EQ(SenseOf("airlock"), WordSense::kPlace);
+  EXPECT_EQ(SenseOf("labs"), WordSense::kPlace);  // a plural as its singular
+  EXPECT_EQ(SenseOf("tray"), WordSense::kThing);
+  EXPECT_EQ(SenseOf("door"), WordSense::kThing);  // a barrier, not a place
+  EXPECT_EQ(SenseOf("fool"), WordSense::kPerson);
+  EXPECT_EQ(SenseOf("likewise"), WordSense::kAdverbOrVerb);
+  EXPECT_EQ(SenseOf("xqzzy"), WordSense::kUnknown);
+}
+
+TEST(NameLikelihoodTest, NamesOfPlacesAreLikely) {
+  for (const char* name :
+       {"B-214", "room 1.42", "Lab 2", "Bay A", "Dr. Nakamura's office",
+        "the quiet study room", "the orangery", "the sweatbox", "the hub",
+        "vault of second editions", "the fika room"}) {
+    EXPECT_GE(NameLikelihood(name), 0.95) << name;
+  }
+  // Proper names may be anything.
+  for (const char* name :
+       {"Narnia", "the Kiln", "Bramble", "the Last Chance Lounge"}) {
+    EXPECT_GE(NameLikelihood(name), 0.9) << name;
+  }
+  // A noun nobody listed is a possible name.
+  EXPECT_NEAR(NameLikelihood("the bilge"), 0.65, 1e-9);
+}
+
+TEST(NameLikelihoodTest, WordsThatNameNothingAreUnlikely) {
+  EXPECT_LT(NameLikelihood("planted closer together"), kNoName);
+  EXPECT_LT(NameLikelihood("likewise"), kNoName);
+  EXPECT_LT(NameLikelihood("known unto"), kNoName);
+  EXPECT_LT(NameLikelihood("i.e."), kNoName);
+  EXPECT_LT(NameLikelihood("Cmdr"), kNoName);  // a title alone
+  EXPECT_EQ(NameLikelihood(""), 0);
+  EXPECT_EQ(NameLikelihood("  , "), 0);
+}
+
+TEST(NameLikelihoodTest, ThingsAndPeopleRankBelowPlaces) {
+  const double place = NameLikelihood("the pantry");
+  const double thing = NameLikelihood("the seedling tray");
+  const double furniture = NameLikelihood("the bed");
+  const double person = NameLikelihood("the iron servant");
+  EXPECT_GT(place, thing);
+  EXPECT_GT(thing, person);
+  EXPECT_GT(furniture, person);
+  EXPECT_GE(person,
+            kNoName);  // less likely, still placed when nothing competes
+  // A verb or a preposition inside makes a clause of it.
+  EXPECT_LT(NameLikelihood("smells like toner"), NameLikelihood("the toner"));
+}
+
+}  // namespace
+}  // namespace hyselam::language
