@@ -1,6 +1,7 @@
 // signature add, train, classify, classifier: semantic localization from
 // images (SeLoViS).
 
+#include <cmath>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -135,6 +136,16 @@ int Classify(Cli& cli, const Args& args) {
     request.set_has_yaw(true);
     request.set_yaw(value);
   }
+  // When the image was taken, in seconds since 1970 (replaying a log): the
+  // robot's filter moves by the time between its frames.
+  if (auto taken = args.Option("taken")) {
+    double seconds;
+    if (!ParseDouble(*taken, "--taken", &seconds)) return kUsage;
+    const double whole = std::floor(seconds);
+    request.mutable_taken()->set_seconds(static_cast<int64_t>(whole));
+    request.mutable_taken()->set_nanos(static_cast<int32_t>(std::round((seconds - whole) * 1e9)) %
+                                       1'000'000'000);
+  }
   auto stub = v1::LocalizationService::NewStub(cli.channel());
   v1::ClassifyResponse response;
   grpc::Status status = stub->Classify(cli.Context(60).get(), request, &response);
@@ -179,9 +190,9 @@ const RegisterCommand kCommands[] = {
     RegisterCommand({"train", "MAP [--kernel linear|rbf]",
                      "train the map's place classifier on its signatures", 1, 1, {"kernel"},
                      {}, Train}),
-    RegisterCommand({"classify", "MAP IMAGE [--robot ROBOT] [--yaw YAW]",
+    RegisterCommand({"classify", "MAP IMAGE [--robot ROBOT] [--yaw YAW] [--taken SECONDS]",
                      "which place an image shows; with a robot, its filtered belief", 2, 2,
-                     {"robot", "yaw"}, {}, Classify}),
+                     {"robot", "yaw", "taken"}, {}, Classify}),
     RegisterCommand({"classifier", "MAP", "the map's trained classifier", 1, 1, {}, {},
                      ClassifierShow}),
 };

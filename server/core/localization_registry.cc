@@ -14,24 +14,28 @@ LoadedClassifier::LoadedClassifier(v1::ClassifierInfo info_in,
       extractor(classifier.descriptor()),
       generation(generation_in) {}
 
-absl::StatusOr<std::unique_ptr<LocalizationRegistry>> LocalizationRegistry::Create(
-    storage::Store* store, const config::LocalizationOptions& options) {
+absl::StatusOr<std::unique_ptr<LocalizationRegistry>>
+LocalizationRegistry::Create(storage::Store* store,
+                             const config::LocalizationOptions& options) {
   RETURN_IF_ERROR(localization::ValidateLocalizationOptions(options));
   ASSIGN_OR_RETURN(localization::DescriptorOptions descriptor,
                    localization::DescriptorOptionsFrom(options));
   std::unique_ptr<LocalizationRegistry> registry(
       new LocalizationRegistry(store, options, descriptor));
-  ASSIGN_OR_RETURN(registry->train_options_, localization::TrainOptionsFrom(options));
-  ASSIGN_OR_RETURN(registry->filter_options_, localization::FilterOptionsFrom(options));
+  ASSIGN_OR_RETURN(registry->train_options_,
+                   localization::TrainOptionsFrom(options));
+  ASSIGN_OR_RETURN(registry->filter_options_,
+                   localization::FilterOptionsFrom(options));
   return registry;
 }
 
-LocalizationRegistry::LocalizationRegistry(storage::Store* store,
-                                           config::LocalizationOptions options,
-                                           const localization::DescriptorOptions& descriptor)
+LocalizationRegistry::LocalizationRegistry(
+    storage::Store* store, config::LocalizationOptions options,
+    const localization::DescriptorOptions& descriptor)
     : store_(store), options_(std::move(options)), extractor_(descriptor) {}
 
-absl::StatusOr<ClassifierPtr> LocalizationRegistry::Classifier(const std::string& map_id) {
+absl::StatusOr<ClassifierPtr> LocalizationRegistry::Classifier(
+    const std::string& map_id) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     auto it = classifiers_.find(map_id);
@@ -51,9 +55,9 @@ absl::StatusOr<ClassifierPtr> LocalizationRegistry::Classifier(const std::string
   return it->second;
 }
 
-ClassifierPtr LocalizationRegistry::Publish(const std::string& map_id,
-                                            v1::ClassifierInfo info,
-                                            localization::PlaceClassifier classifier) {
+ClassifierPtr LocalizationRegistry::Publish(
+    const std::string& map_id, v1::ClassifierInfo info,
+    localization::PlaceClassifier classifier) {
   std::lock_guard<std::mutex> lock(mutex_);
   auto loaded = std::make_shared<const LoadedClassifier>(
       std::move(info), std::move(classifier), next_generation_++);
@@ -67,13 +71,15 @@ void LocalizationRegistry::ForgetMap(const std::string& map_id) {
   const std::string suffix = "\n" + map_id;
   for (auto it = filters_.begin(); it != filters_.end();) {
     const std::string& key = it->first;
-    const bool on_map = key.size() >= suffix.size() &&
-                        key.compare(key.size() - suffix.size(), suffix.size(), suffix) == 0;
+    const bool on_map =
+        key.size() >= suffix.size() &&
+        key.compare(key.size() - suffix.size(), suffix.size(), suffix) == 0;
     it = on_map ? filters_.erase(it) : std::next(it);
   }
 }
 
-std::unique_lock<std::mutex> LocalizationRegistry::LockTraining(const std::string& map_id) {
+std::unique_lock<std::mutex> LocalizationRegistry::LockTraining(
+    const std::string& map_id) {
   std::shared_ptr<std::mutex> map_mutex;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -87,7 +93,8 @@ std::unique_lock<std::mutex> LocalizationRegistry::LockTraining(const std::strin
 
 absl::StatusOr<localization::FilterStep> LocalizationRegistry::StepFilter(
     const std::string& robot_id, const std::string& map_id, uint64_t generation,
-    const localization::TransitionModel& transitions, absl::Span<const double> observation,
+    double seconds, const std::optional<Vec2>& position,
+    const TransitionsFor& transitions_for, absl::Span<const double> observation,
     std::optional<int> pose_state) {
   std::shared_ptr<FilterEntry> entry;
   {
@@ -97,12 +104,32 @@ absl::StatusOr<localization::FilterStep> LocalizationRegistry::StepFilter(
     entry = slot;
   }
   std::lock_guard<std::mutex> lock(entry->mutex);
+  const int states = static_cast<int>(observation.size());
   if (!entry->filter.has_value() || entry->generation != generation ||
-      static_cast<int>(entry->filter->belief().size()) != transitions.states()) {
-    entry->filter.emplace(transitions.states());
+      static_cast<int>(entry->filter->belief().size()) != states) {
+    entry->filter.emplace(states);
     entry->generation = generation;
+    entry->seconds.reset();
+    entry->position.reset();
   }
-  return entry->filter->Update(transitions, observation, pose_state, filter_options_);
+  std::optional<localization::Motion> motion;
+  if (entry->seconds.has_value()) {
+    motion.emplace();
+    // A frame older than the last one moved nothing.
+    motion->seconds = std::max(0.0, seconds - *entry->seconds);
+    if (position.has_value() && entry->position.has_value()) {
+      motion->metres = std::hypot(position->x - entry->position->x,
+                                  position->y - entry->position->y);
+    }
+  }
+  ASSIGN_OR_RETURN(localization::TransitionModel transitions,
+                   transitions_for(motion, entry->position));
+  ASSIGN_OR_RETURN(localization::FilterStep step,
+                   entry->filter->Update(transitions, observation, pose_state,
+                                         filter_options_));
+  entry->seconds = std::max(seconds, entry->seconds.value_or(seconds));
+  entry->position = position;
+  return step;
 }
 
 }  // namespace hyselam::core

@@ -9,6 +9,7 @@
 #define HYSELAM_SERVER_CORE_LOCALIZATION_REGISTRY_H_
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -19,6 +20,7 @@
 #include "absl/types/span.h"
 #include "hyselam/config/options.pb.h"
 #include "hyselam/v1/localization_service.pb.h"
+#include "server/common/geometry.h"
 #include "server/localization/classifier.h"
 #include "server/localization/descriptor.h"
 #include "server/localization/place_filter.h"
@@ -27,7 +29,8 @@
 namespace hyselam::core {
 
 struct LoadedClassifier {
-  LoadedClassifier(v1::ClassifierInfo info, localization::PlaceClassifier classifier,
+  LoadedClassifier(v1::ClassifierInfo info,
+                   localization::PlaceClassifier classifier,
                    uint64_t generation);
 
   v1::ClassifierInfo info;
@@ -49,9 +52,15 @@ class LocalizationRegistry {
 
   const config::LocalizationOptions& options() const { return options_; }
   // The configured descriptor, for new signatures.
-  const localization::DescriptorExtractor& extractor() const { return extractor_; }
-  const localization::TrainOptions& train_options() const { return train_options_; }
-  const localization::FilterOptions& filter_options() const { return filter_options_; }
+  const localization::DescriptorExtractor& extractor() const {
+    return extractor_;
+  }
+  const localization::TrainOptions& train_options() const {
+    return train_options_;
+  }
+  const localization::FilterOptions& filter_options() const {
+    return filter_options_;
+  }
 
   // The map's classifier, loaded from the store the first time. NOT_FOUND
   // when the map has none; INVALID_ARGUMENT when the stored model cannot be
@@ -71,9 +80,21 @@ class LocalizationRegistry {
   // pose is in, when known. The filter starts from a uniform belief when
   // the robot has none yet, or one made for another generation or number
   // of places.
+  //
+  // The transitions depend on what the robot did since its previous frame
+  // on this map: `transitions_for` gets the motion (seconds between the
+  // frames' times, and metres between their positions when both are known;
+  // none on the first frame) and the previous position, and returns the
+  // model for this frame. `seconds` is the frame's time, `position` the
+  // robot's pose when known.
+  using TransitionsFor =
+      std::function<absl::StatusOr<localization::TransitionModel>(
+          const std::optional<localization::Motion>& motion,
+          const std::optional<Vec2>& previous)>;
   absl::StatusOr<localization::FilterStep> StepFilter(
-      const std::string& robot_id, const std::string& map_id, uint64_t generation,
-      const localization::TransitionModel& transitions,
+      const std::string& robot_id, const std::string& map_id,
+      uint64_t generation, double seconds, const std::optional<Vec2>& position,
+      const TransitionsFor& transitions_for,
       absl::Span<const double> observation, std::optional<int> pose_state);
 
  private:
@@ -81,9 +102,13 @@ class LocalizationRegistry {
     std::mutex mutex;
     uint64_t generation = 0;                          // GUARDED_BY(mutex)
     std::optional<localization::PlaceFilter> filter;  // GUARDED_BY(mutex)
+    // The previous frame's time and the robot's position then.
+    std::optional<double> seconds;  // GUARDED_BY(mutex)
+    std::optional<Vec2> position;   // GUARDED_BY(mutex)
   };
 
-  LocalizationRegistry(storage::Store* store, config::LocalizationOptions options,
+  LocalizationRegistry(storage::Store* store,
+                       config::LocalizationOptions options,
                        const localization::DescriptorOptions& descriptor);
 
   storage::Store* const store_;
@@ -93,11 +118,13 @@ class LocalizationRegistry {
   localization::FilterOptions filter_options_;
 
   std::mutex mutex_;
-  uint64_t next_generation_ = 1;                               // GUARDED_BY(mutex_)
-  std::map<std::string, ClassifierPtr> classifiers_;           // GUARDED_BY(mutex_)
-  std::map<std::string, std::shared_ptr<std::mutex>> training_;  // GUARDED_BY(mutex_)
+  uint64_t next_generation_ = 1;                      // GUARDED_BY(mutex_)
+  std::map<std::string, ClassifierPtr> classifiers_;  // GUARDED_BY(mutex_)
+  std::map<std::string, std::shared_ptr<std::mutex>>
+      training_;  // GUARDED_BY(mutex_)
   // Key: robot id, '\n', map id.
-  std::map<std::string, std::shared_ptr<FilterEntry>> filters_;  // GUARDED_BY(mutex_)
+  std::map<std::string, std::shared_ptr<FilterEntry>>
+      filters_;  // GUARDED_BY(mutex_)
 };
 
 }  // namespace hyselam::core

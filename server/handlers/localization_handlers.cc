@@ -234,6 +234,13 @@ absl::StatusOr<v1::ClassifyResponse> HandleClassify(ServerContext& context,
   if (!request.robot().empty()) {
     ASSIGN_OR_RETURN(robot, context.robots->Resolve(request.robot()));
   }
+  if (request.has_taken() &&
+      (request.taken().nanos() < 0 || request.taken().nanos() >= 1'000'000'000 ||
+       request.taken().seconds() < 0 || request.taken().seconds() > 253'402'300'799)) {
+    return absl::InvalidArgumentError(
+        "taken must be a valid timestamp (seconds since 1970 up to year 9999, nanos in "
+        "[0, 1e9))");
+  }
   // Bad bytes are INVALID_ARGUMENT whatever the map's state.
   RETURN_IF_ERROR(imaging::CheckImageHeader(request.image(),
                                             context.localization->options().max_pixels())
@@ -304,8 +311,12 @@ absl::StatusOr<v1::ClassifyResponse> HandleClassify(ServerContext& context,
     state_of_node[node_of_place.at(labels[classes[s]])] = static_cast<int>(s);
   }
   std::vector<std::pair<int, int>> node_edges;
-  // With a pose, the doors between two known places and their distance.
-  std::vector<localization::DoorNearPose> doors;
+  // With a pose, the doors between two known places.
+  struct Door {
+    int state_a, state_b;
+    Vec2 center;
+  };
+  std::vector<Door> doors;
   for (const auto& [id, connection] : snapshot->connections()) {
     auto a = node_of_place.find(connection.place_a());
     auto b = node_of_place.find(connection.place_b());
@@ -314,19 +325,37 @@ absl::StatusOr<v1::ClassifyResponse> HandleClassify(ServerContext& context,
     const int state_a = state_of_node[a->second], state_b = state_of_node[b->second];
     if (pose.has_value() && connection.has_door() && state_a >= 0 && state_b >= 0) {
       const v1::Point3& center = connection.door().center();
-      doors.push_back({state_a, state_b,
-                       std::hypot(pose->pose().x() - center.x(), pose->pose().y() - center.y())});
+      doors.push_back({state_a, state_b, {center.x(), center.y()}});
     }
   }
   const std::vector<std::pair<int, int>> edges =
       localization::StateEdges(state_of_node, node_edges);
   const int states = static_cast<int>(classes.size());
   const localization::FilterOptions& filter_options = context.localization->filter_options();
-  ASSIGN_OR_RETURN(localization::TransitionModel transitions,
-                   pose.has_value() ? localization::TransitionModel::CreateAtPose(
-                                          states, edges, doors, filter_options)
-                                    : localization::TransitionModel::Create(
-                                          states, edges, filter_options));
+  std::optional<Vec2> position;
+  if (pose.has_value()) position = Vec2{pose->pose().x(), pose->pose().y()};
+  // Without a pose the filter moves by the time since the robot's previous
+  // frame; with one, a door counts by its distance to the path walked since.
+  auto transitions_for = [&](const std::optional<localization::Motion>& motion,
+                             const std::optional<Vec2>& previous)
+      -> absl::StatusOr<localization::TransitionModel> {
+    if (!position.has_value()) {
+      return localization::TransitionModel::CreateForMotion(states, edges, motion,
+                                                            filter_options);
+    }
+    const Vec2 from = previous.value_or(*position);
+    std::vector<localization::DoorNearPose> near;
+    for (const Door& door : doors) {
+      near.push_back({door.state_a, door.state_b,
+                      localization::DistanceToSegment(door.center.x, door.center.y, from.x, from.y,
+                                                      position->x, position->y)});
+    }
+    return localization::TransitionModel::CreateAtPose(states, edges, near, filter_options,
+                                                       motion);
+  };
+  const double taken_seconds =
+      1e-9 * static_cast<double>(request.has_taken() ? TimestampToNanos(request.taken())
+                                                     : NowNanos());
   std::optional<int> pose_state;
   std::string pose_place;
   if (pose.has_value() && !pose->place_id().empty()) {
@@ -337,9 +366,10 @@ absl::StatusOr<v1::ClassifyResponse> HandleClassify(ServerContext& context,
     }
   }
   ASSIGN_OR_RETURN(localization::FilterStep step,
-                   context.localization->StepFilter(robot->id(), snapshot->id(),
-                                                    model.generation, transitions,
-                                                    observation, pose_state));
+                   context.localization->StepFilter(
+                       robot->id(), snapshot->id(), model.generation,
+                       taken_seconds, position,
+                       transitions_for, observation, pose_state));
   const v1::Place& believed = *snapshot->FindPlace(labels[classes[step.place]]);
   v1::Belief* belief = response.mutable_belief();
   belief->set_place_id(believed.id());

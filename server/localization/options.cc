@@ -22,6 +22,9 @@ config::LocalizationOptions WithDefaults(config::LocalizationOptions o) {
   if (o.holdout_fraction() == 0) o.set_holdout_fraction(0.2);
   if (o.folds() == 0) o.set_folds(3);
   if (o.stay_probability() == 0) o.set_stay_probability(0.98);
+  if (o.place_length_m() == 0) o.set_place_length_m(2);
+  if (o.independent_frames_m() == 0) o.set_independent_frames_m(1);
+  if (o.assumed_speed_m_s() == 0) o.set_assumed_speed_m_s(0.5);
   if (!o.has_jump_probability()) o.set_jump_probability(0.001);
   if (!o.has_observation_floor()) o.set_observation_floor(0.3);
   if (o.stay_probability_away_from_doors() == 0) o.set_stay_probability_away_from_doors(0.998);
@@ -122,6 +125,9 @@ absl::StatusOr<TrainOptions> TrainOptionsFrom(
 absl::StatusOr<FilterOptions> FilterOptionsFrom(const config::LocalizationOptions& o) {
   FilterOptions f;
   f.stay_probability = o.stay_probability();
+  f.place_length_m = o.place_length_m();
+  f.assumed_speed_m_s = o.assumed_speed_m_s();
+  f.independent_frames_m = o.independent_frames_m();
   f.jump_probability = o.jump_probability();
   f.observation_floor = o.observation_floor();
   f.stay_probability_away_from_doors = o.stay_probability_away_from_doors();

@@ -61,9 +61,12 @@ TEST(PlaceFilterTest, TransitionRowsSumToOneAndFollowConnections) {
 
 // The chain's transitions for a robot at `metres` from the door between 0
 // and 1, far from the others.
-TransitionModel ChainAtPose(double metres, const FilterOptions& options = ExampleOptions()) {
-  const std::vector<DoorNearPose> doors = {{0, 1, metres}, {1, 2, 20}, {2, 3, 40}};
-  auto model = TransitionModel::CreateAtPose(4, {{0, 1}, {1, 2}, {2, 3}}, doors, options);
+TransitionModel ChainAtPose(double metres,
+                            const FilterOptions& options = ExampleOptions()) {
+  const std::vector<DoorNearPose> doors = {
+      {0, 1, metres}, {1, 2, 20}, {2, 3, 40}};
+  auto model = TransitionModel::CreateAtPose(4, {{0, 1}, {1, 2}, {2, 3}}, doors,
+                                             options);
   EXPECT_TRUE(model.ok()) << model.status();
   return *model;
 }
@@ -83,7 +86,8 @@ TEST(PlaceFilterTest, WithAPoseOnlyTheDoorAtThePoseIsEasyToCross) {
   EXPECT_NEAR(at_door(0, 1), (1 - 0.985 - 0.01) + 0.4, 1e-12);
   EXPECT_NEAR(at_door(1, 0), (1 - 0.985 - 0.01) / 2 + 0.4, 1e-12);
   // Half a radius away the pull is exp(-1/8) of it; ten radii away, none.
-  EXPECT_NEAR(ChainAtPose(0.25)(0, 1), (1 - 0.985 - 0.01) + 0.4 * std::exp(-0.125), 1e-12);
+  EXPECT_NEAR(ChainAtPose(0.25)(0, 1),
+              (1 - 0.985 - 0.01) + 0.4 * std::exp(-0.125), 1e-12);
   EXPECT_NEAR(away(0, 0), 0.985, 1e-9);
   EXPECT_NEAR(away(2, 2), 0.985, 1e-12);
   EXPECT_NEAR(away(1, 3), 0.01, 1e-12);
@@ -93,7 +97,8 @@ TEST(PlaceFilterTest, DoorsSideBySideLeaveHalfTheStay) {
   FilterOptions options = ExampleOptions();
   options.door_crossing_probability = 0.9;
   const std::vector<DoorNearPose> doors = {{1, 0, 0}, {1, 2, 0}};
-  auto model = TransitionModel::CreateAtPose(4, {{0, 1}, {1, 2}, {2, 3}}, doors, options);
+  auto model = TransitionModel::CreateAtPose(4, {{0, 1}, {1, 2}, {2, 3}}, doors,
+                                             options);
   ASSERT_TRUE(model.ok()) << model.status();
   EXPECT_NEAR((*model)(1, 1), 0.985 / 2, 1e-12);
   EXPECT_NEAR((*model)(1, 0), (*model)(1, 2), 1e-12);
@@ -109,7 +114,8 @@ TEST(PlaceFilterTest, WithAPoseTheBeliefCrossesAtTheDoorAndHoldsAwayFromIt) {
       EXPECT_TRUE(filter.Update(model, Sure(0), std::nullopt, options).ok());
     }
     for (int frame = 1; frame <= 30; ++frame) {
-      if (filter.Update(model, Sure(1), std::nullopt, options)->place == 1) return frame;
+      if (filter.Update(model, Sure(1), std::nullopt, options)->place == 1)
+        return frame;
     }
     return 1000;
   };
@@ -138,7 +144,9 @@ TEST(PlaceFilterTest, RecoversFromOneWrongFrame) {
   EXPECT_EQ(wrong->place, 0);
   EXPECT_GT(wrong->probability, 0.5);
   EXPECT_EQ(filter.Update(model, Sure(0), std::nullopt, options)->place, 0);
-  EXPECT_NEAR(std::accumulate(filter.belief().begin(), filter.belief().end(), 0.0), 1.0, 1e-12);
+  EXPECT_NEAR(
+      std::accumulate(filter.belief().begin(), filter.belief().end(), 0.0), 1.0,
+      1e-12);
 }
 
 TEST(PlaceFilterTest, AmbiguousFramesResolveToTheConnectedPlace) {
@@ -195,24 +203,94 @@ TEST(PlaceFilterTest, StateEdgesPassThroughPlacesTheClassifierDoesNotKnow) {
   // Nodes: 0 (state 0) - 1 (unknown) - 2 (state 1) - 3 (state 2), and an
   // unknown node 4 hanging off node 3.
   const std::vector<int> state_of_node = {0, -1, 1, 2, -1};
-  const auto edges = StateEdges(state_of_node, {{0, 1}, {1, 2}, {2, 3}, {3, 4}, {4, 4}});
+  const auto edges =
+      StateEdges(state_of_node, {{0, 1}, {1, 2}, {2, 3}, {3, 4}, {4, 4}});
   EXPECT_THAT(edges, ElementsAre(Pair(0, 1), Pair(1, 2)));
+}
+
+TEST(PlaceFilterTest, TheStayFollowsTheDistanceNotTheFrames) {
+  const FilterOptions options;  // place length 2 m, 0.5 m/s without poses
+  EXPECT_DOUBLE_EQ(StayProbability(std::nullopt, options),
+                   options.stay_probability);
+  EXPECT_NEAR(StayProbability(Motion{0, 1.0}, options), std::exp(-0.5), 1e-12);
+  // Without a pose, seconds at the assumed speed: 2 s is 1 m.
+  EXPECT_NEAR(StayProbability(Motion{2, std::nullopt}, options), std::exp(-0.5),
+              1e-12);
+  // A robot standing still keeps at most stay_probability; a long way
+  // leaves at least 0.05.
+  EXPECT_DOUBLE_EQ(StayProbability(Motion{0, 0.0}, options),
+                   options.stay_probability);
+  EXPECT_DOUBLE_EQ(StayProbability(Motion{0, 100.0}, options), 0.05);
+  EXPECT_DOUBLE_EQ(StayProbability(Motion{-3, std::nullopt}, options),
+                   options.stay_probability);
+  // Frames further apart: a lower floor, so one frame says more.
+  EXPECT_DOUBLE_EQ(ObservationFloor(std::nullopt, options),
+                   options.observation_floor);
+  EXPECT_LT(ObservationFloor(Motion{0, 2.0}, options),
+            ObservationFloor(Motion{0, 0.1}, options));
+  EXPECT_GE(ObservationFloor(Motion{0, 50.0}, options), 0.05);
+}
+
+// Rooms 1 and 2 open on corridor 0, across from each other: in one frame
+// 2 m later the robot can be in the room across, which a one-step chain
+// reaches only by a jump.
+TEST(PlaceFilterTest, AFrameFarFromTheLastCanReachTheRoomAcrossTheCorridor) {
+  const FilterOptions options;
+  const std::vector<std::pair<int, int>> edges = {{0, 1}, {0, 2}};
+  auto one_step = TransitionModel::Create(3, edges, options);
+  auto walked =
+      TransitionModel::CreateForMotion(3, edges, Motion{0, 2.0}, options);
+  ASSERT_TRUE(one_step.ok());
+  ASSERT_TRUE(walked.ok());
+  EXPECT_EQ(one_step->repeats(), 1);
+  EXPECT_EQ(walked->repeats(), 4);  // in pieces of 0.5 m
+  std::vector<double> from_room_1 = {0, 1, 0}, a, b;
+  one_step->Predict(from_room_1, &a);
+  walked->Predict(from_room_1, &b);
+  EXPECT_LE(a[2], options.jump_probability + 1e-15);  // only by a jump
+  EXPECT_GT(b[2], 0.05);
+  EXPECT_NEAR(std::accumulate(b.begin(), b.end(), 0.0), 1.0, 1e-12);
+  // And with the robot's frames 0.1 m apart, it stays as before.
+  auto close =
+      TransitionModel::CreateForMotion(3, edges, Motion{0, 0.1}, options);
+  ASSERT_TRUE(close.ok());
+  EXPECT_NEAR((*close)(1, 1), std::exp(-0.1 / options.place_length_m), 1e-12);
+}
+
+TEST(PlaceFilterTest, DoorsCountByTheirDistanceToThePathSinceTheLastFrame) {
+  EXPECT_DOUBLE_EQ(DistanceToSegment(1, 1, 0, 0, 2, 0), 1);
+  EXPECT_DOUBLE_EQ(DistanceToSegment(3, 0, 0, 0, 2, 0), 1);  // past the end
+  EXPECT_DOUBLE_EQ(DistanceToSegment(0, 2, 0, 0, 0, 0), 2);  // no motion
 }
 
 TEST(PlaceFilterTest, BadInputIsRefused) {
   FilterOptions options = ExampleOptions();
   options.stay_probability = 1.0;
-  EXPECT_TRUE(absl::IsInvalidArgument(TransitionModel::Create(3, {}, options).status()));
+  EXPECT_TRUE(absl::IsInvalidArgument(
+      TransitionModel::Create(3, {}, options).status()));
   options = FilterOptions();
   options.jump_probability = 0.2;  // more than 1 - stay
-  EXPECT_TRUE(absl::IsInvalidArgument(TransitionModel::Create(3, {}, options).status()));
+  EXPECT_TRUE(absl::IsInvalidArgument(
+      TransitionModel::Create(3, {}, options).status()));
   EXPECT_TRUE(absl::IsInvalidArgument(
       TransitionModel::Create(3, {{0, 5}}, FilterOptions()).status()));
   EXPECT_TRUE(absl::IsInvalidArgument(
-      TransitionModel::CreateAtPose(3, {{0, 1}}, {{0, 3, 1.0}}, FilterOptions()).status()));
+      TransitionModel::CreateAtPose(3, {{0, 1}}, {{0, 3, 1.0}}, FilterOptions())
+          .status()));
   options = FilterOptions();
   options.door_radius = 0;
   EXPECT_TRUE(absl::IsInvalidArgument(ValidateFilterOptions(options)));
+  for (double bad : {0.0, -1.0, std::nan("")}) {
+    options = FilterOptions();
+    options.place_length_m = bad;
+    EXPECT_TRUE(absl::IsInvalidArgument(ValidateFilterOptions(options))) << bad;
+    options = FilterOptions();
+    options.assumed_speed_m_s = bad;
+    EXPECT_TRUE(absl::IsInvalidArgument(ValidateFilterOptions(options))) << bad;
+    options = FilterOptions();
+    options.independent_frames_m = bad;
+    EXPECT_TRUE(absl::IsInvalidArgument(ValidateFilterOptions(options))) << bad;
+  }
   options = FilterOptions();
   options.door_crossing_probability = 1;
   EXPECT_TRUE(absl::IsInvalidArgument(ValidateFilterOptions(options)));
@@ -221,11 +299,13 @@ TEST(PlaceFilterTest, BadInputIsRefused) {
   EXPECT_TRUE(absl::IsInvalidArgument(ValidateFilterOptions(options)));
   PlaceFilter filter(4);
   EXPECT_TRUE(absl::IsInvalidArgument(
-      filter.Update(Chain(), {0.5, 0.5}, std::nullopt, FilterOptions()).status()));
+      filter.Update(Chain(), {0.5, 0.5}, std::nullopt, FilterOptions())
+          .status()));
   // An all-zero observation with no floor starts again from uniform.
   options = FilterOptions();
   options.observation_floor = 0;
-  auto step = filter.Update(Chain(options), {0, 0, 0, 0}, std::nullopt, options);
+  auto step =
+      filter.Update(Chain(options), {0, 0, 0, 0}, std::nullopt, options);
   ASSERT_TRUE(step.ok());
   EXPECT_DOUBLE_EQ(filter.belief()[2], 0.25);
 }

@@ -302,6 +302,11 @@ TEST_F(SelovisTest, BadInputGetsTheRightCodes) {
   ASSERT_EQ(train.exit_code, 0) << train.err;
   bad_images({"classify", "office"}, {});
   expect({"classify", "office", good, "--robot", "ghost"}, "NOT_FOUND", "unknown robot");
+  expect({"classify", "office", good, "--taken", "-5"}, "INVALID_ARGUMENT", "taken");
+  // A frame taken before the robot's last one moves its filter by nothing.
+  ASSERT_EQ(Hy({"robot", "register", "r9"}).exit_code, 0);
+  EXPECT_EQ(Hy({"classify", "office", good, "--robot", "r9", "--taken", "2000"}).exit_code, 0);
+  EXPECT_EQ(Hy({"classify", "office", good, "--robot", "r9", "--taken", "1000.5"}).exit_code, 0);
   EXPECT_TRUE(daemon_->running());
 }
 
