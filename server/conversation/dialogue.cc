@@ -33,7 +33,7 @@ std::string Definite(const std::string& name) {
   static const std::set<std::string> kNumbers = {"One", "Two", "Three", "Four", "Five", "Six",
                                                  "Seven", "Eight", "Nine", "Ten"};
   code |= kNumbers.count(last) > 0;
-  if (code || language::PlaceKind(name) == "room" && words.size() == 1) return name;
+  if (code || (language::PlaceKind(name) == "room" && words.size() == 1)) return name;
   // "Narnia", "Pebble": a proper name of one word.
   if (words.size() == 1 && std::isupper(static_cast<unsigned char>(name[0]))) return name;
   return absl::StrCat("the ", name);

@@ -65,6 +65,8 @@ class ConverseTest : public ::testing::Test {
     return FromJson<v1::PlaceAtResponse>(at).place();
   }
 
+  std::vector<Vec2> TwoRoomsOnTheLeft(uint32_t seed);
+
   int64_t Version(const std::string& map) {
     return FromJson<v1::GetMapResponse>(Hy({"--json", "map", "show", map})).map().version();
   }
@@ -392,25 +394,31 @@ TEST_F(ConverseTest, TheServerAsksAboutWhatItCouldNotPlaceAndTakesTheAnswers) {
   EXPECT_FALSE(map::HasWord(PlaceAt("office", floor.rooms[right[0]].Center()), "gym"));
 }
 
-TEST_F(ConverseTest, ANameWithNothingThatPlacesItIsAskedAboutNotPutOnTheRoomLeftOver) {
+// Map "office": a corridor with two rooms on the robot's left, robot r1 at
+// the corridor's start; returns the rooms' centres, nearest first.
+std::vector<Vec2> ConverseTest::TwoRoomsOnTheLeft(uint32_t seed) {
   FloorSpec spec;
-  spec.seed = 33;
+  spec.seed = seed;
   spec.rooms_above = 2;
   spec.rooms_below = 0;
   const SyntheticFloor floor = Upload("office", spec);
-  const FloorDescription description = DescribeFloor(floor, 33, 0, false);
-  const std::vector<int> left = SideRooms(floor, true);
-  ASSERT_EQ(left.size(), 2u);
+  const FloorDescription description = DescribeFloor(floor, seed, 0, false);
   Pose("office", "r1", description.x, description.y, description.yaw);
+  std::vector<Vec2> centres;
+  for (int room : SideRooms(floor, true)) centres.push_back(floor.rooms[room].Center());
+  return centres;
+}
+
+TEST_F(ConverseTest, ANameWithNothingThatPlacesItIsAskedAboutNotPutOnTheRoomLeftOver) {
+  const std::vector<Vec2> left = TwoRoomsOnTheLeft(33);
+  ASSERT_EQ(left.size(), 2u);
   // The first door is placed; "the den" is said with no side or position,
   // and only the second door is left for it: a guess, so a question.
   const v1::ConverseResponse told = Tell(
       "office", "r1", "There is a room called the den. You are in the corridor. On your left, "
                       "the first door is the lab.");
-  EXPECT_TRUE(map::HasWord(PlaceAt("office", floor.rooms[left[0]].Center()), "lab"))
-      << told.reply();
-  EXPECT_FALSE(map::HasWord(PlaceAt("office", floor.rooms[left[1]].Center()), "den"))
-      << told.reply();
+  EXPECT_TRUE(map::HasWord(PlaceAt("office", left[0]), "lab")) << told.reply();
+  EXPECT_FALSE(map::HasWord(PlaceAt("office", left[1]), "den")) << told.reply();
   bool asked_for_den = false;
   for (const v1::OpenQuestion& q : told.questions()) {
     asked_for_den |= q.kind() == v1::OpenQuestion::KIND_PLACE_OF_NAME && q.subject() == "den";
@@ -422,21 +430,14 @@ TEST_F(ConverseTest, ANameWithNothingThatPlacesItIsAskedAboutNotPutOnTheRoomLeft
 // gives a side more names than the map has rooms: the words that name
 // nothing are put on no room, the names go where they were said.
 TEST_F(ConverseTest, WordsThatNameNothingGetNoRoom) {
-  FloorSpec spec;
-  spec.seed = 35;
-  spec.rooms_above = 2;
-  spec.rooms_below = 0;
-  const SyntheticFloor floor = Upload("office", spec);
-  const FloorDescription description = DescribeFloor(floor, 35, 0, false);
-  const std::vector<int> left = SideRooms(floor, true);
+  const std::vector<Vec2> left = TwoRoomsOnTheLeft(35);
   ASSERT_EQ(left.size(), 2u);
-  Pose("office", "r1", description.x, description.y, description.yaw);
   const v1::ConverseResponse told = Tell(
       "office", "r1",
       "You are in the corridor. On your left there are two, planted closer together: the "
       "pantry first, then the den.");
-  const v1::Place first = PlaceAt("office", floor.rooms[left[0]].Center());
-  const v1::Place second = PlaceAt("office", floor.rooms[left[1]].Center());
+  const v1::Place first = PlaceAt("office", left[0]);
+  const v1::Place second = PlaceAt("office", left[1]);
   EXPECT_TRUE(map::HasWord(first, "pantry")) << told.reply();
   EXPECT_TRUE(map::HasWord(second, "den")) << told.reply();
   EXPECT_FALSE(map::HasWord(first, "planted closer together")) << told.reply();
