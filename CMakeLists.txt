@@ -14,7 +14,7 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 
-option(HYSELAM_WERROR "Treat warnings as errors" OFF)
+option(HYSELAM_WERROR "Treat warnings as errors (GCC; the fuzz build with clang keeps them warnings)" ON)
 option(HYSELAM_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(HYSELAM_TESTS "Build the tests" ON)
 
@@ -25,7 +25,7 @@ if(HYSELAM_FUZZ)
   add_link_options(-fsanitize=address,undefined)
   set(HYSELAM_TESTS OFF)
 endif()
-if(HYSELAM_WERROR)
+if(HYSELAM_WERROR AND NOT HYSELAM_FUZZ)
   add_compile_options(-Werror)
 endif()
 
