@@ -378,18 +378,16 @@ double PairAgreement(const Model& model, const OrderPair& pair,
 }
 
 // A pair is worth as much as the less likely of its two names.
+// The two human places of a pair: an edge, then an order pair.
+std::pair<int, int> PairEnds(const Model& model, int pair) {
+  const int edges = static_cast<int>(model.problem->human_edges.size());
+  if (pair < edges) return {model.problem->human_edges[pair].a, model.problem->human_edges[pair].b};
+  return {model.order_pairs[pair - edges].first, model.order_pairs[pair - edges].second};
+}
+
 double PairPrior(const Model& model, int pair) {
-  const MergeProblem& problem = *model.problem;
-  const int edges = static_cast<int>(problem.human_edges.size());
-  int a, b;
-  if (pair < edges) {
-    a = problem.human_edges[pair].a;
-    b = problem.human_edges[pair].b;
-  } else {
-    a = model.order_pairs[pair - edges].first;
-    b = model.order_pairs[pair - edges].second;
-  }
-  return std::min(problem.human[a].prior, problem.human[b].prior);
+  const auto [a, b] = PairEnds(model, pair);
+  return std::min(model.problem->human[a].prior, model.problem->human[b].prior);
 }
 
 // The pairwise terms between two matched sets.
@@ -409,13 +407,8 @@ double PairScore(const Model& model, int pair, const std::vector<Candidate>& cho
 }
 
 int OtherEnd(const Model& model, int pair, int human) {
-  const int edges = static_cast<int>(model.problem->human_edges.size());
-  if (pair < edges) {
-    const HumanEdge& e = model.problem->human_edges[pair];
-    return e.a == human ? e.b : e.a;
-  }
-  const auto& p = model.order_pairs[pair - edges];
-  return p.first == human ? p.second : p.first;
+  const auto [a, b] = PairEnds(model, pair);
+  return a == human ? b : a;
 }
 
 double PairWeight(const Model& model, int pair) {
@@ -451,14 +444,7 @@ class Search {
     std::vector<double> at(order_.size() + 1, 0);
     const int pairs = static_cast<int>(model.problem->human_edges.size() + model.order_pairs.size());
     for (int pair = 0; pair < pairs; ++pair) {
-      int a, b;
-      if (pair < static_cast<int>(model.problem->human_edges.size())) {
-        a = model.problem->human_edges[pair].a;
-        b = model.problem->human_edges[pair].b;
-      } else {
-        a = model.order_pairs[pair - model.problem->human_edges.size()].first;
-        b = model.order_pairs[pair - model.problem->human_edges.size()].second;
-      }
+      const auto [a, b] = PairEnds(model, pair);
       const int later = std::max(position[a], position[b]);
       if (later >= 0) at[later] += PairWeight(model, pair);
     }
