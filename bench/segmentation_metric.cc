@@ -9,7 +9,8 @@ namespace hyselam::bench {
 cv::Mat GroundTruthRooms(const cv::Mat& ground_truth, int* rooms) {
   const cv::Mat free = ground_truth > 250;
   cv::Mat components, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(free, components, stats, centroids, 8, CV_32S);
+  const int n = cv::connectedComponentsWithStats(free, components, stats,
+                                                 centroids, 8, CV_32S);
   std::vector<int> renumber(n, 0);
   int kept = 0;
   for (int k = 1; k < n; ++k) {
@@ -23,10 +24,44 @@ cv::Mat GroundTruthRooms(const cv::Mat& ground_truth, int* rooms) {
   return components;
 }
 
-SegmentationScore ScoreSegmentation(const cv::Mat& ground_truth, const cv::Mat& labels) {
-  SegmentationScore score;
+cv::Mat ColouredGroundTruthRooms(const cv::Mat& coloured, int min_pixels,
+                                 int* rooms) {
+  std::map<int, int64_t> count;
+  cv::Mat packed(coloured.size(), CV_32S);
+  for (int r = 0; r < coloured.rows; ++r) {
+    const cv::Vec3b* pixel = coloured.ptr<cv::Vec3b>(r);
+    int* out = packed.ptr<int>(r);
+    for (int c = 0; c < coloured.cols; ++c) {
+      out[c] = pixel[c][0] + 256 * pixel[c][1] + 65536 * pixel[c][2];
+      ++count[out[c]];
+    }
+  }
+  std::map<int, int> renumber;
+  int kept = 0;
+  for (const auto& [colour, pixels] : count) {
+    if (colour != 0 && pixels > min_pixels) renumber[colour] = ++kept;
+  }
+  for (int r = 0; r < packed.rows; ++r) {
+    int* row = packed.ptr<int>(r);
+    for (int c = 0; c < packed.cols; ++c) {
+      const auto it = renumber.find(row[c]);
+      row[c] = it == renumber.end() ? 0 : it->second;
+    }
+  }
+  *rooms = kept;
+  return packed;
+}
+
+SegmentationScore ScoreSegmentation(const cv::Mat& ground_truth,
+                                    const cv::Mat& labels) {
   int rooms = 0;
   const cv::Mat truth = GroundTruthRooms(ground_truth, &rooms);
+  return ScoreAgainstRooms(truth, rooms, labels);
+}
+
+SegmentationScore ScoreAgainstRooms(const cv::Mat& truth, int rooms,
+                                    const cv::Mat& labels) {
+  SegmentationScore score;
   std::map<int, int64_t> segment_size;
   std::vector<int64_t> room_size(rooms + 1, 0);
   std::map<std::pair<int, int>, int64_t> overlap;  // (segment, room)

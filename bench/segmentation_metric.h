@@ -24,8 +24,18 @@ struct SegmentationScore {
 // REQUIRES: `ground_truth` CV_8U grey, `labels` CV_16U, the same size.
 SegmentationScore ScoreSegmentation(const cv::Mat& ground_truth, const cv::Mat& labels);
 
+// The same metric against rooms already labelled.
+// REQUIRES: `rooms` CV_32S with values 0 (no room) and 1..room_count,
+// `labels` CV_16U, the same size.
+SegmentationScore ScoreAgainstRooms(const cv::Mat& rooms, int room_count, const cv::Mat& labels);
+
 // The ground-truth rooms as a CV_32S label image (0 none, 1..n rooms).
 cv::Mat GroundTruthRooms(const cv::Mat& ground_truth, int* rooms);
+
+// Rooms from a colour-coded ground truth (the real set's gt_colored/): one
+// colour per room, label B + 256 G + 65536 R, black and colours of
+// `min_pixels` or fewer dropped. REQUIRES: `coloured` CV_8UC3 (BGR).
+cv::Mat ColouredGroundTruthRooms(const cv::Mat& coloured, int min_pixels, int* rooms);
 
 }  // namespace hyselam::bench
 

@@ -89,7 +89,7 @@ int Segment(Cli& cli, const Args& args) {
     }
   }
   if (labels_path) {
-    if (!WriteFile(*labels_path, gr2to::EncodePng(result->labels))) return kFailed;
+    if (!WriteFile(*labels_path, gr2to::EncodePng(result->regions))) return kFailed;
   }
   if (render_path) {
     const cv::Mat picture =

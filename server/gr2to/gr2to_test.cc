@@ -351,6 +351,53 @@ TEST(Gr2ToTest, CompressionFollowsEquation41) {
   EXPECT_DOUBLE_EQ(grid->frame.origin_y, 0);
 }
 
+// A walled room of `width` by `height` metres (0.05 m cells, 0.1 m walls)
+// in unknown space, for placing unknown patches inside.
+OccupancyGrid WalledRoom(double width, double height) {
+  constexpr double kResolution = 0.05;
+  const int cols = static_cast<int>(width / kResolution) + 8;
+  const int rows = static_cast<int>(height / kResolution) + 8;
+  OccupancyGrid grid;
+  grid.frame = {cols, rows, kResolution, 0, 0, 0};
+  grid.cells = cv::Mat(rows, cols, CV_8U, cv::Scalar(kUnknown));
+  grid.cells(cv::Rect(2, 2, cols - 4, rows - 4)).setTo(kOccupied);
+  grid.cells(cv::Rect(4, 4, cols - 8, rows - 8)).setTo(kFree);
+  return grid;
+}
+
+// Metres to a cell rectangle of the grid above (walls start at 0.2 m).
+cv::Rect CellsOf(double x, double y, double w, double h) {
+  return cv::Rect(4 + static_cast<int>(x / 0.05), 4 + static_cast<int>(y / 0.05),
+                  static_cast<int>(w / 0.05), static_cast<int>(h / 0.05));
+}
+
+TEST(Gr2ToTest, AnUnknownHoleAgainstAWallIsPartOfTheRoomAndNotAJamb) {
+  // 8 x 3 m; from the bottom wall a 0.6 x 2.0 m patch the scan never saw
+  // (behind a cabinet) leaves a 1 m gap: with the patch taken as wall, a
+  // door-like neck would split the room in two.
+  OccupancyGrid grid = WalledRoom(8, 3);
+  grid.cells(CellsOf(3.7, 1.0, 0.6, 2.0)).setTo(kUnknown);
+  auto result = Segment(grid, Defaults());
+  ASSERT_TRUE(result.ok()) << result.status();
+  ASSERT_EQ(result->places.size(), 1u);
+  EXPECT_TRUE(result->doors.empty());
+  // The hole shapes the place but is not one of its cells.
+  const cv::Rect hole = CellsOf(3.7, 1.0, 0.6, 2.0);
+  EXPECT_EQ(cv::countNonZero(result->regions(hole)), 0);
+  EXPECT_EQ(result->regions.at<uint16_t>(20, 20), 1);
+}
+
+TEST(Gr2ToTest, AWallDrawnInGreyStillSeparatesRooms) {
+  // Some maps draw thin walls in mid grey (unknown): 0.15 m thick across
+  // the room with a 0.9 m door, it stays a wall.
+  OccupancyGrid grid = WalledRoom(8, 3);
+  grid.cells(CellsOf(4.0, 0, 0.15, 2.1)).setTo(kUnknown);
+  auto result = Segment(grid, Defaults());
+  ASSERT_TRUE(result.ok()) << result.status();
+  EXPECT_EQ(result->places.size(), 2u);
+  EXPECT_EQ(result->doors.size(), 1u);
+}
+
 TEST(Gr2ToTest, EmptyOrWallOnlyGridsAreRefused) {
   OccupancyGrid grid;
   EXPECT_EQ(Segment(grid, Defaults()).status().code(), absl::StatusCode::kInvalidArgument);

@@ -16,6 +16,9 @@ namespace hyselam::gr2to::internal {
 struct FilteredGrid {
   cv::Mat free;
   cv::Mat open;
+  // Open cells never seen (unknown holes inside rooms): they shape places
+  // as free space does, and belong to none.
+  cv::Mat unseen;
 };
 FilteredGrid FilterGrid(const OccupancyGrid& grid, const config::Gr2ToOptions& options);
 

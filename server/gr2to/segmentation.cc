@@ -586,6 +586,7 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
   std::vector<float> radius;
   for (int r = 0; r < rows; ++r) {
     const uint8_t* free = filtered.free.ptr<uint8_t>(r);
+    const uint8_t* unseen = filtered.unseen.ptr<uint8_t>(r);
     const float* d = distance.ptr<float>(r);
     uint16_t* out = result.labels.ptr<uint16_t>(r);
     uint16_t* out_region = result.regions.ptr<uint16_t>(r);
@@ -620,7 +621,7 @@ absl::StatusOr<Result> Segment(const OccupancyGrid& grid, const config::Gr2ToOpt
       const int k = label_of[component];
       region[c] = k;
       if (k == 0) continue;
-      out_region[c] = static_cast<uint16_t>(k);
+      if (!unseen[c]) out_region[c] = static_cast<uint16_t>(k);
       const int i = k - 1;
       ++open_cells[i];
       sum_d[i] += d[c];
