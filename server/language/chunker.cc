@@ -245,6 +245,7 @@ class Chunker {
       for (size_t k = a; k < b; ++k) caps_line_[k] = upper > 3 && lower == 0;
       a = b + 1;
     }
+    StopPhrasesAtCapitalisedNames();
   }
 
   std::vector<Chunk> Run() {
@@ -254,6 +255,7 @@ class Chunker {
       const size_t used = Step(i);
       i += std::max<size_t>(used, 1);
     }
+    SplitSideKeys();
     JoinOrdinalNames();
     JoinOrdinalsInsideNames();
     JoinOrdinalAndLast();
@@ -270,6 +272,38 @@ class Chunker {
   }
 
  private:
+  // "(4) Left room 1: Electrical Riser ER-6.", "Right door 2: the lab":
+  // a side, a room word and a number before a colon and a name are a key
+  // (the side and the position), not a name.
+  void SplitSideKeys() {
+    std::vector<Chunk> out;
+    out.reserve(chunks_.size());
+    for (size_t i = 0; i < chunks_.size(); ++i) {
+      const Chunk& c = chunks_[i];
+      const size_t a = static_cast<size_t>(c.first);
+      const bool key = c.kind == ChunkKind::kName && !c.quoted && c.last - c.first == 3 &&
+                       i + 2 < chunks_.size() && chunks_[i + 1].kind == ChunkKind::kPunct &&
+                       chunks_[i + 1].punct == Punct::kColon &&
+                       chunks_[i + 2].kind == ChunkKind::kName &&
+                       (SV(Lower(a)) == "left" || SV(Lower(a)) == "right") &&
+                       (SV(Lower(a + 1)) == "room" || SV(Lower(a + 1)) == "door") &&
+                       tokens_[a + 2].is_number && tokens_[a + 2].value >= 1 &&
+                       tokens_[a + 2].value <= 50 &&
+                       tokens_[a + 2].value == std::floor(tokens_[a + 2].value);
+      if (!key) {
+        out.push_back(std::move(chunks_[i]));
+        continue;
+      }
+      Chunk side = Make(ChunkKind::kSide, a, a + 1);
+      side.side = SV(Lower(a)) == "left" ? Side::kLeft : Side::kRight;
+      Chunk position = Make(ChunkKind::kPosition, a + 1, a + 3);
+      position.position = static_cast<int>(tokens_[a + 2].value);
+      out.push_back(std::move(side));
+      out.push_back(std::move(position));
+    }
+    chunks_ = std::move(out);
+  }
+
   // "then the second kitchen", "the second reading room is on the left":
   // an ordinal before a place word that the rest of the clause does not
   // make a position ("the second office on the left is Dr. Lee's", "the
@@ -392,15 +426,37 @@ class Chunker {
   // "Left (east) side", "facing south": a compass point alone names no
   // room here.
   void DropCompassNames() {
+    std::vector<Chunk> out;
+    out.reserve(chunks_.size());
     for (Chunk& c : chunks_) {
-      if (c.kind != ChunkKind::kName || c.quoted || c.words != 1) continue;
       std::string w = absl::AsciiStrToLower(c.text);
-      if (w == "north" || w == "south" || w == "east" || w == "west" || w == "northeast" ||
-          w == "northwest" || w == "southeast" || w == "southwest" || w == "north-east" ||
-          w == "north-west" || w == "south-east" || w == "south-west") {
-        c.kind = ChunkKind::kOther;
+      const bool compass =
+          c.kind == ChunkKind::kName && !c.quoted && c.words == 1 &&
+          (w == "north" || w == "south" || w == "east" || w == "west" || w == "northeast" ||
+           w == "northwest" || w == "southeast" || w == "southwest" || w == "north-east" ||
+           w == "north-west" || w == "south-east" || w == "south-west");
+      if (!compass) {
+        out.push_back(std::move(c));
+        continue;
       }
+      // "Room 1 North", "Block C East": capitalised right after a name,
+      // the compass word is the name's last word.
+      if (!out.empty() && out.back().kind == ChunkKind::kName && !out.back().quoted &&
+          out.back().last == c.first && tokens_[c.first].capitalized &&
+          !tokens_[c.first].line_start) {
+        Chunk& name = out.back();
+        name.last = c.last;
+        name.end = c.end;
+        name.text = CollapseSpaces(text_.substr(name.name_begin, name.end - name.name_begin));
+        name.lower = absl::StrCat(name.lower, " ", c.lower);
+        name.words += 1;
+        name.capitalized = true;
+        continue;
+      }
+      c.kind = ChunkKind::kOther;
+      out.push_back(std::move(c));
     }
+    chunks_ = std::move(out);
   }
 
   // Remarks that run from an opening chunk to the next punctuation mark,
@@ -786,6 +842,23 @@ class Chunker {
     return single_[k].Empty() && w.size() >= 6 && absl::EndsWith(w, "ly") && !tokens_[k].capitalized &&
            !(IsWord(k + 1) && MatchAt(k + 1).classes.Has(WC::kCopula));
   }
+  // "and it's Left Luggage", "then it is Right Wing Lab": inside a
+  // sentence, capitalised words one after another are a name, and a
+  // phrase of the lexicon ("is left") does not take its first word.
+  void StopPhrasesAtCapitalisedNames() {
+    for (size_t k = 0; k < tokens_.size(); ++k) {
+      const int length = matches_[k].length;
+      if (tokens_[k].punct != Punct::kNone || length < 2) continue;
+      for (size_t j = k + 1; j < k + static_cast<size_t>(length) && j + 1 < tokens_.size(); ++j) {
+        if (CapitalisedInside(j) && IsWord(j + 1) && tokens_[j + 1].capitalized &&
+            !tokens_[j + 1].line_start) {
+          matches_[k] = lexicon_.Longest(words_, k, j);
+          break;
+        }
+      }
+    }
+  }
+
   void MatchOverFillers() {
     for (size_t k = 0; k < tokens_.size(); ++k) {
       if (tokens_[k].punct != Punct::kNone || SoftFiller(k)) continue;
@@ -813,6 +886,10 @@ class Chunker {
     }
   }
 
+  // Token k as the message has it (before the lexicon's rewrites).
+  absl::string_view Written(size_t k) const {
+    return text_.substr(tokens_[k].begin, tokens_[k].end - tokens_[k].begin);
+  }
   const Lexicon::Match& MatchAt(size_t k) const {
     static const Lexicon::Match kNone;
     return IsWord(k) ? matches_[k] : kNone;
@@ -1384,6 +1461,13 @@ class Chunker {
         !ClassesAt(k + 1).Has(WC::kSideNoun)) {
       return 0;
     }
+    // "then the Left Bank", "the Right Wing": capitalised inside a
+    // sentence, with no preposition before it, a side word and the word
+    // after it are a name, even a word that can follow a side ("bank").
+    if (preps == 0 && CapitalisedInside(k) && CapitalisedInside(k + 1) &&
+        !(IsWord(k + 2) && (ClassesAt(k + 2).Has(WC::kSideNoun) || SV(Lower(k + 2)) == "of"))) {
+      return 0;
+    }
     Lexicon::Match m = MatchAt(k);
     if (!m.classes.Has(WC::kSide) && (preps > 0 || determiner) && ClassesAt(k).Has(WC::kSide)) {
       // "on your right there is ...": "right there" is no filler here.
@@ -1802,6 +1886,11 @@ class Chunker {
   // "three rooms", "2 doors", "four are on your left", "one on the right".
   size_t TryCount(size_t i) {
     size_t k = i;
+    // "only 2 rooms", "just three doors": the count is the number on.
+    if (IsWord(k) && (SV(Lower(k)) == "only" || SV(Lower(k)) == "just") && IsWord(k + 1) &&
+        tokens_[k + 1].is_number) {
+      ++k;
+    }
     if (!IsWord(k) || !tokens_[k].is_number || markers_[k]) return 0;
     const double value = tokens_[k].value;
     if (value < 0 || value > 50 || std::floor(value) != value) return 0;
@@ -1822,16 +1911,28 @@ class Chunker {
       if (m.length == 0) end = a + 1;
       // "rooms in total"
       if (SV(Lower(end)) == "in" && SV(Lower(end + 1)) == "total") end += 2;
-      Chunk c = Make(ChunkKind::kCount, i, end);
+      Chunk c = Make(ChunkKind::kCount, k, end);
       c.count = static_cast<int>(value);
       chunks_.push_back(std::move(c));
       return end - i;
+    }
+    // "On your left side have 4 room.": above one, a singular room word
+    // that nothing names counts rooms (a writer whose language has no
+    // plural).
+    if (value > 1 && IsWord(a) &&
+        (SV(Lower(a)) == "room" || SV(Lower(a)) == "door" || SV(Lower(a)) == "office") &&
+        (!IsWord(a + 1) || MatchAt(a + 1).classes.Has(WC::kSidePrep)) &&
+        !IsRoomNumberContext(i)) {
+      Chunk c = Make(ChunkKind::kCount, k, a + 1);
+      c.count = static_cast<int>(value);
+      chunks_.push_back(std::move(c));
+      return a + 1 - i;
     }
     // "one room", "a single door": one room is a count only when nothing
     // names it ("one room on the right").
     if ((value == 1) && IsWord(a) && (SV(Lower(a)) == "room" || SV(Lower(a)) == "door") &&
         !IsWord(a + 1)) {
-      Chunk c = Make(ChunkKind::kCount, i, a + 1);
+      Chunk c = Make(ChunkKind::kCount, k, a + 1);
       c.count = 1;
       chunks_.push_back(std::move(c));
       return a + 1 - i;
@@ -1854,7 +1955,7 @@ class Chunker {
                             MatchAt(b).classes.Has(WC::kSide);
           if (!side) return 0;
         }
-        Chunk c = Make(ChunkKind::kCount, i, a);
+        Chunk c = Make(ChunkKind::kCount, k, a);
         c.count = static_cast<int>(value);
         chunks_.push_back(std::move(c));
         return a - i;
@@ -2216,7 +2317,7 @@ class Chunker {
       // lower case starts another name.
       if (end > start && tokens_[end].capitalized && SV(Lower(end + 1)) == "'s" &&
           !tokens_[end - 1].capitalized && !tokens_[end - 1].is_number &&
-          !IsTitle(Lower(end - 1))) {
+          !IsTitle(Lower(end - 1)) && Written(end - 1) != "&") {
         break;
       }
       if (NameWordAt(end, start, &code)) {
@@ -2260,6 +2361,30 @@ class Chunker {
           break;
         }
       }
+      // "first the coat check, then", "the bag drop.": after an article
+      // and a noun, a word that could be a verb or an order is the
+      // name's last noun when the item ends with it.
+      if (article && !owned && end > start && IsWord(end) && !tokens_[end].is_number &&
+          MatchAt(end).length == 1) {
+        const ClassSet w = MatchAt(end).classes;
+        const bool verbal = w.Has(WC::kVerb) || w.Has(WC::kLook) || w.Has(WC::kImperative);
+        ClassSet rest = w;
+        Without(Without(Without(rest, WC::kVerb), WC::kLook), WC::kImperative);
+        const size_t next = end + 1;
+        const bool item_ends = next >= tokens_.size() || IsPunct(next, Punct::kComma) ||
+                               IsPunct(next, Punct::kPeriod) || IsPunct(next, Punct::kNewline) ||
+                               IsPunct(next, Punct::kClose) ||
+                               MatchAt(next).classes.Has(WC::kSequence);
+        // Not "if the door opens,": a verb with its -s has a subject.
+        // Nor "the robot remembered,": a past tense tells what happened.
+        const bool third_person = (absl::EndsWith(Lower(end), "s") && !absl::EndsWith(Lower(end), "ss")) ||
+                                  absl::EndsWith(Lower(end), "ed");
+        if (verbal && rest.Empty() && item_ends && !third_person) {
+          end += 1;
+          door_only = false;
+          break;
+        }
+      }
       // "Department of Physics", "Hall of Fame", "the office of Dona
       // Fátima", "a tin of cookies", "a scale model of the pavilion"; not
       // "the desk of the reception" (a desk in a place).
@@ -2295,8 +2420,10 @@ class Chunker {
         end += 1;
         continue;
       }
-      // "R & D lab"
-      if (SV(Lower(end)) == "&" && end > start && tokens_[end - 1].capitalized && IsWord(end + 1) &&
+      // "R & D lab", "Okafor & Lindqvist's office": an ampersand (as
+      // written: the lexicon reads it as "and") between capitalised words
+      // joins one name.
+      if (Written(end) == "&" && end > start && tokens_[end - 1].capitalized && IsWord(end + 1) &&
           tokens_[end + 1].capitalized) {
         ++end;
         continue;
@@ -2338,13 +2465,15 @@ class Chunker {
     c.words = static_cast<int>(end - start);
     std::string written = CollapseSpaces(
         text_.substr(tokens_[start].begin, tokens_[end - 1].end - tokens_[start].begin));
-    // Rewritten words (chat spellings, typos) are kept as read.
+    // Rewritten words (chat spellings, typos) are kept as read; an
+    // ampersand stays one ("Okafor & Lindqvist's office").
     bool rewritten = false;
-    for (size_t a = start; a < end; ++a) rewritten |= tokens_[a].rewritten;
+    for (size_t a = start; a < end; ++a) rewritten |= tokens_[a].rewritten && Written(a) != "&";
     if (rewritten) {
       std::vector<std::string> words;
       for (size_t a = start; a < end; ++a) {
-        words.push_back(tokens_[a].rewritten ? tokens_[a].lower : tokens_[a].text);
+        if (Written(a) == "&") words.push_back("&");
+        else words.push_back(tokens_[a].rewritten ? tokens_[a].lower : tokens_[a].text);
       }
       written = absl::StrJoin(words, " ");
       absl::StrReplaceAll({{" 's", "'s"}}, &written);

@@ -217,6 +217,18 @@ class Reader {
         if (!a.chunks.empty() && IsPunct(a.chunks[0], Punct::kComma)) a.chunks.erase(a.chunks.begin());
       }
       if (!a.chunks.empty() && (Is(a.chunks[0], K::kYes) || Is(a.chunks[0], K::kNo))) continue;
+      // "Q: Does any room have another name? A: Yes, the library nook is
+      // also called the reading corner.": an answer that says it all
+      // itself (a name, then another name for it or its side) needs
+      // nothing of the question.
+      {
+        bool named = false, says = false;
+        for (const Chunk& c : a.chunks) {
+          if (Is(c, K::kName)) named = true;
+          else if (named && (Is(c, K::kAlias) || Is(c, K::kCalled) || Is(c, K::kSide))) says = true;
+        }
+        if (says) continue;
+      }
       // The answer is a fragment or restates: it has no question word and
       // the question asks about the floor, not the robot's map.
       // "..., look down it, isn't the light divine?": when the question is
@@ -738,6 +750,7 @@ class Reader {
     bool kind = false;
     for (const Chunk& k : c) {
       if (Is(k, K::kCount) && !absl::EndsWith(k.lower, "rooms") && !absl::EndsWith(k.lower, "doors") &&
+          !absl::EndsWith(k.lower, " room") && !absl::EndsWith(k.lower, " door") &&
           !absl::EndsWith(k.lower, "ones") && absl::StrContains(k.lower, " ")) {
         kind = true;
       }
@@ -1757,6 +1770,9 @@ class Reader {
         (noun == "rooms" || noun == "doors" || noun == "offices" || noun == "places")) {
       return "";
     }
+    // "have 4 room": the chunker counts a singular room word after a
+    // number above one only for a writer with no plural.
+    if (noun == "room" || noun == "door" || noun == "office") return "";
     return Singular(noun);
   }
 
@@ -2328,8 +2344,10 @@ class Reader {
         case K::kAlias: {
           if (k.value == "same") {
             // "Room 2.05 and Dr. Okafor's office are the same room": the
-            // second is another name of the first.
-            if (items.size() >= 2) {
+            // second is another name of the first. "(we call it the
+            // playroom, it's the same room)" only says so again.
+            const bool pronoun_subject = i > 0 && Is(c[i - 1], K::kPronoun);
+            if (items.size() >= 2 && !pronoun_subject) {
               Item second = items.back();
               items.pop_back();
               items.back().aliases.push_back(second.name);
