@@ -798,12 +798,21 @@ class Chunker {
     // marker.
     const bool end_word = ordinal.position == -1 && SV(Lower(ordinal.last - 1)) == "end";
     if (ordinal.position < 2 && !end_word) return false;
-    if (ordinal.last - ordinal.first != 2 || SV(Lower(ordinal.first)) != "the" ||
-        !(ClassesAt(ordinal.last - 1).Has(WC::kOrdinal) || end_word)) {
+    // The article may have gone with the conjunction: "..., and the
+    // second archive".
+    const bool article_in_conj = ordinal.last - ordinal.first == 1 && i > 0 &&
+                                 chunks_[i - 1].kind == ChunkKind::kConj &&
+                                 chunks_[i - 1].last == ordinal.first &&
+                                 chunks_[i - 1].last - chunks_[i - 1].first >= 2 &&
+                                 SV(Lower(ordinal.first - 1)) == "the";
+    if (!article_in_conj &&
+        (ordinal.last - ordinal.first != 2 || SV(Lower(ordinal.first)) != "the")) {
       return false;
     }
-    if (name.kind != ChunkKind::kName || name.first != ordinal.last || !name.place_head ||
-        name.generic || name.has_article || name.code || name.quoted) {
+    if (!(ClassesAt(ordinal.last - 1).Has(WC::kOrdinal) || end_word)) return false;
+    if (name.kind != ChunkKind::kName || name.first != ordinal.last ||
+        !(name.place_head || article_in_conj) || (name.generic && !article_in_conj) ||
+        name.has_article || name.code || name.quoted) {
       return false;
     }
     // What follows: "on the left is ...", "is Dr. Lee's" make a position.
@@ -2166,9 +2175,17 @@ class Chunker {
       if (prev_code && !c.Has(WC::kPlaceHead)) return false;
     }
     // "the count shed", "the drop zone": after "the", a word that could be
-    // a verb is a name's word when a place word follows it.
+    // a verb is a name's word when a place word follows it, or a noun
+    // that ends the item ("we call it the think tank.").
+    auto item_ends = [&](size_t at) {
+      return at >= tokens_.size() || IsPunct(at, Punct::kComma) || IsPunct(at, Punct::kPeriod) ||
+             IsPunct(at, Punct::kNewline) || IsPunct(at, Punct::kClose) ||
+             IsPunct(at, Punct::kSemicolon) || MatchAt(at).classes.Has(WC::kSequence);
+    };
     if (first && k > 0 && SV(Lower(k - 1)) == "the" && c.Has(WC::kVerb) && !t.capitalized &&
-        IsWord(k + 1) && MatchAt(k + 1).classes.Has(WC::kPlaceHead)) {
+        IsWord(k + 1) &&
+        (MatchAt(k + 1).classes.Has(WC::kPlaceHead) ||
+         (MatchAt(k + 1).classes.Empty() && !tokens_[k + 1].is_number && item_ends(k + 2)))) {
       ClassSet rest = c;
       if (Without(rest, WC::kVerb).Empty()) return true;
     }
@@ -2418,6 +2435,12 @@ class Chunker {
       if (SV(Lower(end)) == "from" && end > start && IsWord(end + 1) && tokens_[end + 1].capitalized &&
           MatchAt(end - 1).classes.Has(WC::kPlaceHead) && IsTitle(Lower(end + 1))) {
         end += 1;
+        continue;
+      }
+      // "room twelve oh three": "oh" between number words is a zero.
+      if ((SV(Lower(end)) == "oh" || SV(Lower(end)) == "o") && end > start &&
+          tokens_[end - 1].is_number && IsWord(end + 1) && tokens_[end + 1].is_number) {
+        end += 2;
         continue;
       }
       // "R & D lab", "Okafor & Lindqvist's office": an ampersand (as

@@ -222,12 +222,18 @@ class Reader {
       // itself (a name, then another name for it or its side) needs
       // nothing of the question.
       {
-        bool named = false, says = false;
+        bool named = false, says = false, asks_where = false;
         for (const Chunk& c : a.chunks) {
           if (Is(c, K::kName)) named = true;
           else if (named && (Is(c, K::kAlias) || Is(c, K::kCalled) || Is(c, K::kSide))) says = true;
         }
-        if (says) continue;
+        // "What's on your left? Two rooms: first K-3.11, which we also call
+        // the print room, ...": the side is the question's.
+        for (const Chunk& c : q.chunks) {
+          asks_where |= Is(c, K::kSide) || Is(c, K::kPosition) || Is(c, K::kSequence) ||
+                        Is(c, K::kHere) || Is(c, K::kSize);
+        }
+        if (says && !asks_where) continue;
       }
       // The answer is a fragment or restates: it has no question word and
       // the question asks about the floor, not the robot's map.
