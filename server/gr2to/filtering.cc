@@ -7,6 +7,16 @@
 namespace hyselam::gr2to::internal {
 namespace {
 
+// Whether component k (of connectedComponentsWithStats) reaches the edge
+// of a cols x rows image: the outside of the map, not something in it.
+bool TouchesEdge(const cv::Mat& stats, int k, int cols, int rows) {
+  const int x = stats.at<int>(k, cv::CC_STAT_LEFT),
+            y = stats.at<int>(k, cv::CC_STAT_TOP);
+  const int w = stats.at<int>(k, cv::CC_STAT_WIDTH),
+            h = stats.at<int>(k, cv::CC_STAT_HEIGHT);
+  return x == 0 || y == 0 || x + w == cols || y + h == rows;
+}
+
 // A thin, long piece is a stretch of wall (drawn in grey on some maps), not
 // a hole: across a strip w cells thick, the distances to its border run 1,
 // 2, .., w/2, .., 1, so w is about 4 * mean - 2; its length is its area
@@ -48,11 +58,9 @@ cv::Mat UnseenHoles(const cv::Mat& cells, const config::Gr2ToOptions& options,
   std::vector<uint8_t> candidate(n, 0);
   bool any = false;
   for (int k = 1; k < n; ++k) {
-    const int x = stats.at<int>(k, cv::CC_STAT_LEFT),
-              y = stats.at<int>(k, cv::CC_STAT_TOP);
     const int w = stats.at<int>(k, cv::CC_STAT_WIDTH),
               h = stats.at<int>(k, cv::CC_STAT_HEIGHT);
-    const bool at_edge = x == 0 || y == 0 || x + w == cols || y + h == rows;
+    const bool at_edge = TouchesEdge(stats, k, cols, rows);
     const double area =
         stats.at<int>(k, cv::CC_STAT_AREA) * resolution * resolution;
     if (at_edge || area > options.clutter_area() ||
@@ -129,14 +137,10 @@ FilteredGrid FilterGrid(const OccupancyGrid& grid,
   std::vector<bool> candidate(n, false);  // small enough to be clutter
   bool any_candidate = false;
   for (int k = 1; k < n; ++k) {
-    const int x = stats.at<int>(k, cv::CC_STAT_LEFT),
-              y = stats.at<int>(k, cv::CC_STAT_TOP);
     const int w = stats.at<int>(k, cv::CC_STAT_WIDTH),
               h = stats.at<int>(k, cv::CC_STAT_HEIGHT);
     const int64_t area = stats.at<int>(k, cv::CC_STAT_AREA);
-    const bool at_edge = x == 0 || y == 0 || x + w == grid.cells.cols ||
-                         y + h == grid.cells.rows;
-    if (at_edge) continue;
+    if (TouchesEdge(stats, k, grid.cells.cols, grid.cells.rows)) continue;
     if (area <= speckle_cells) {
       kind[k] = 1;
     } else if (area <= clutter_cells && std::max(w, h) <= clutter_extent) {

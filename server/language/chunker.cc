@@ -1473,7 +1473,18 @@ class Chunker {
     // "then the Left Bank", "the Right Wing": capitalised inside a
     // sentence, with no preposition before it, a side word and the word
     // after it are a name, even a word that can follow a side ("bank").
-    if (preps == 0 && CapitalisedInside(k) && CapitalisedInside(k + 1) &&
+    // Not a heading: "LEFT SIDE:", "Left Side: ...".
+    auto all_caps = [&](size_t at) {
+      bool upper = false;
+      for (char ch : tokens_[at].text) {
+        if (std::islower(static_cast<unsigned char>(ch))) return false;
+        upper |= std::isupper(static_cast<unsigned char>(ch)) != 0;
+      }
+      return upper;
+    };
+    const bool heading = IsPunct(k + 2, Punct::kColon) || IsPunct(k + 2, Punct::kNewline) ||
+                         (IsWord(k + 1) && all_caps(k) && all_caps(k + 1));
+    if (preps == 0 && CapitalisedInside(k) && CapitalisedInside(k + 1) && !heading &&
         !(IsWord(k + 2) && (ClassesAt(k + 2).Has(WC::kSideNoun) || SV(Lower(k + 2)) == "of"))) {
       return 0;
     }

@@ -715,4 +715,6 @@ const Case kCases[] = {
      "description { places { name: \"bilge\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Lab 2\" kind: \"lab\" direction: DIRECTION_RIGHT order: 2 } places { name: \"map room\" kind: \"room\" direction: DIRECTION_RIGHT order: 3 } places { name: \"second archive\" kind: \"archive\" direction: DIRECTION_RIGHT order: 4 } } sentences: 1"},
     {"What's on your left? Two rooms: first K-3.11, which we also call the print room, and after that the pickle jar.",
      "description { places { name: \"K-3.11\" aliases: \"print room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"pickle jar\" direction: DIRECTION_LEFT order: 2 } } sentences: 2"},
+    {"It says: \"LEFT SIDE: 1. Quiet Study Room, 2. B-5.22. RIGHT SIDE: 1. First Aid Room.\"",
+     "description { places { name: \"Quiet Study Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"B-5.22\" kind: \"room\" direction: DIRECTION_LEFT order: 2 } places { name: \"First Aid Room\" kind: \"room\" direction: DIRECTION_RIGHT order: 1 } } sentences: 3"},
 };
