@@ -47,3 +47,10 @@ hyselam_test(options_defaults_test
   SOURCES options_defaults_test.cc
   LIBS hyselam_core hyselam_gr2to hyselam_merge hyselam_localization)
 target_compile_definitions(options_defaults_test PRIVATE HYSELAM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# Lock annotations (ABSL_GUARDED_BY and friends) are promises only when
+# checked: GCC ignores them, clang's thread-safety analysis reads them.
+add_test(NAME ThreadSafetyAnalysis
+  COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/thread-safety-check.py ${CMAKE_BINARY_DIR}
+          ${CMAKE_SOURCE_DIR}/server/core/map_registry.cc
+          ${CMAKE_SOURCE_DIR}/server/core/robot_registry.cc)

@@ -11,11 +11,13 @@ PACKAGES="
   libopencv-ml-dev libgtest-dev libgmock-dev libssl-dev openssl
   python3-grpcio python3-protobuf systemd lintian
   libstrophe-dev prosody python3-slixmpp wordnet-base
+  clang
 "
-# Extra groups, asked for by name: "fuzz" adds clang and libFuzzer's runtime.
+# clang checks the lock annotations (tests: ThreadSafetyAnalysis).
+# Extra groups, asked for by name: "fuzz" adds libFuzzer's runtime.
 for group in "$@"; do
   case "$group" in
-    fuzz) PACKAGES="$PACKAGES clang libclang-rt-14-dev" ;;
+    fuzz) PACKAGES="$PACKAGES libclang-rt-14-dev" ;;
     *) echo "install-deps: unknown group '$group'" >&2; exit 2 ;;
   esac
 done

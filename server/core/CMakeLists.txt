@@ -6,4 +6,5 @@ add_library(hyselam_core STATIC
   robot_registry.cc
 )
 target_link_libraries(hyselam_core PUBLIC
-  hyselam_map hyselam_storage hyselam_proto hyselam_common hyselam_localization)
+  hyselam_map hyselam_storage hyselam_proto hyselam_common hyselam_localization
+  absl::synchronization)

@@ -25,12 +25,12 @@ absl::StatusOr<SnapshotPtr> MapRegistry::BuildSnapshot(
 
 absl::Status MapRegistry::LoadAll() {
   ASSIGN_OR_RETURN(std::vector<v1::MapInfo> maps, store_->ListMaps());
-  std::unique_lock<std::shared_mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   for (const v1::MapInfo& info : maps) {
     ASSIGN_OR_RETURN(storage::MapContents contents, store_->LoadMap(info.id()));
     ASSIGN_OR_RETURN(SnapshotPtr snapshot, BuildSnapshot(std::move(contents)));
     auto entry = std::make_shared<Entry>();
-    entry->snapshot = std::move(snapshot);
+    entry->Publish(std::move(snapshot));
     by_id_[info.id()] = entry;
     id_by_name_[info.name()] = info.id();
   }
@@ -38,7 +38,7 @@ absl::Status MapRegistry::LoadAll() {
 }
 
 void MapRegistry::AddListener(Listener listener) {
-  std::unique_lock<std::shared_mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   listeners_.push_back(std::move(listener));
 }
 
@@ -55,23 +55,24 @@ absl::StatusOr<SnapshotPtr> MapRegistry::Create(const std::string& name,
   *info.mutable_updated() = info.created();
   // Holding the registry lock across the insert keeps two creates of one
   // name from racing; creating maps is rare.
-  std::unique_lock<std::shared_mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   if (id_by_name_.count(info.name()) > 0) {
     return absl::AlreadyExistsError(
         absl::StrCat("a map named '", info.name(), "' already exists"));
   }
   RETURN_IF_ERROR(store_->CreateMap(info));
   auto entry = std::make_shared<Entry>();
-  entry->snapshot = std::make_shared<const MapSnapshot>(
+  SnapshotPtr first = std::make_shared<const MapSnapshot>(
       info, std::vector<v1::Place>{}, std::vector<v1::Connection>{},
       std::vector<v1::ObjectInstance>{}, nullptr);
+  entry->Publish(first);
   by_id_[info.id()] = entry;
   id_by_name_[info.name()] = info.id();
-  return entry->snapshot;
+  return first;
 }
 
 std::vector<SnapshotPtr> MapRegistry::List() const {
-  std::shared_lock<std::shared_mutex> lock(mutex_);
+  absl::ReaderMutexLock lock(&mutex_);
   std::vector<SnapshotPtr> maps;
   for (const auto& [name, id] : id_by_name_) {
     maps.push_back(by_id_.at(id)->Current());
@@ -81,7 +82,7 @@ std::vector<SnapshotPtr> MapRegistry::List() const {
 
 std::shared_ptr<MapRegistry::Entry> MapRegistry::FindEntry(
     absl::string_view ref) const {
-  std::shared_lock<std::shared_mutex> lock(mutex_);
+  absl::ReaderMutexLock lock(&mutex_);
   auto it = by_id_.find(std::string(ref));
   if (it != by_id_.end()) return it->second;
   auto named = id_by_name_.find(CollapseSpaces(ref));
@@ -102,14 +103,14 @@ absl::Status MapRegistry::Delete(absl::string_view ref) {
   if (entry == nullptr) {
     return absl::NotFoundError(absl::StrCat("unknown map '", ref, "'"));
   }
-  std::lock_guard<std::mutex> write(entry->write_mutex);
+  absl::MutexLock write(&entry->write_mutex);
   if (entry->deleted) {
     return absl::NotFoundError(absl::StrCat("unknown map '", ref, "'"));
   }
   const SnapshotPtr snapshot = entry->Current();
   RETURN_IF_ERROR(store_->DeleteMap(snapshot->id()));
   entry->deleted = true;
-  std::unique_lock<std::shared_mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   by_id_.erase(snapshot->id());
   // The name may already belong to the same map only.
   auto named = id_by_name_.find(snapshot->info().name());
@@ -125,7 +126,7 @@ absl::StatusOr<SnapshotPtr> MapRegistry::Mutate(absl::string_view ref,
   if (entry == nullptr) {
     return absl::NotFoundError(absl::StrCat("unknown map '", ref, "'"));
   }
-  std::lock_guard<std::mutex> write(entry->write_mutex);
+  absl::MutexLock write(&entry->write_mutex);
   if (entry->deleted) {
     return absl::NotFoundError(absl::StrCat("unknown map '", ref, "'"));
   }
@@ -145,13 +146,10 @@ absl::StatusOr<SnapshotPtr> MapRegistry::Mutate(absl::string_view ref,
                    store_->CommitMapChange(current->id(), std::move(change)));
   SnapshotPtr next =
       current->Apply(delta, std::move(topology), gridmap ? &*gridmap : nullptr);
-  {
-    std::lock_guard<std::mutex> lock(entry->snapshot_mutex);
-    entry->snapshot = next;
-  }
+  entry->Publish(next);
   std::vector<Listener> listeners;
   {
-    std::shared_lock<std::shared_mutex> lock(mutex_);
+    absl::ReaderMutexLock lock(&mutex_);
     listeners = listeners_;
   }
   for (const Listener& listener : listeners) listener(next, delta);

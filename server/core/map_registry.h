@@ -11,13 +11,13 @@
 #include <functional>
 #include <map>
 #include <memory>
-#include <mutex>
-#include <shared_mutex>
 #include <string>
 #include <vector>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "absl/synchronization/mutex.h"
 #include "server/map/map_snapshot.h"
 #include "storage/store.h"
 
@@ -60,25 +60,29 @@ class MapRegistry {
 
  private:
   struct Entry {
-    std::mutex write_mutex;  // serialises Mutate and Delete of this map
-    mutable std::mutex snapshot_mutex;
-    SnapshotPtr snapshot;  // GUARDED_BY(snapshot_mutex)
-    bool deleted = false;  // GUARDED_BY(write_mutex)
+    absl::Mutex write_mutex;  // serialises Mutate and Delete of this map
+    mutable absl::Mutex snapshot_mutex;
+    SnapshotPtr snapshot ABSL_GUARDED_BY(snapshot_mutex);
+    bool deleted ABSL_GUARDED_BY(write_mutex) = false;
 
-    SnapshotPtr Current() const {
-      std::lock_guard<std::mutex> lock(snapshot_mutex);
+    SnapshotPtr Current() const ABSL_LOCKS_EXCLUDED(snapshot_mutex) {
+      absl::MutexLock lock(&snapshot_mutex);
       return snapshot;
+    }
+    void Publish(SnapshotPtr next) ABSL_LOCKS_EXCLUDED(snapshot_mutex) {
+      absl::MutexLock lock(&snapshot_mutex);
+      snapshot = std::move(next);
     }
   };
 
-  std::shared_ptr<Entry> FindEntry(absl::string_view ref) const;
+  std::shared_ptr<Entry> FindEntry(absl::string_view ref) const ABSL_LOCKS_EXCLUDED(mutex_);
   absl::StatusOr<SnapshotPtr> BuildSnapshot(storage::MapContents contents) const;
 
   storage::Store* const store_;
-  mutable std::shared_mutex mutex_;
-  std::map<std::string, std::shared_ptr<Entry>> by_id_;  // GUARDED_BY(mutex_)
-  std::map<std::string, std::string> id_by_name_;        // GUARDED_BY(mutex_)
-  std::vector<Listener> listeners_;                      // GUARDED_BY(mutex_)
+  mutable absl::Mutex mutex_;
+  std::map<std::string, std::shared_ptr<Entry>> by_id_ ABSL_GUARDED_BY(mutex_);
+  std::map<std::string, std::string> id_by_name_ ABSL_GUARDED_BY(mutex_);
+  std::vector<Listener> listeners_ ABSL_GUARDED_BY(mutex_);
 };
 
 }  // namespace hyselam::core

@@ -17,7 +17,7 @@ RobotRegistry::RobotRegistry(storage::Store* store, MapRegistry* maps)
 absl::Status RobotRegistry::LoadAll() {
   ASSIGN_OR_RETURN(std::vector<v1::Robot> robots, store_->ListRobots());
   ASSIGN_OR_RETURN(std::vector<v1::RobotPose> poses, store_->ListLastPoses());
-  std::unique_lock<std::shared_mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   for (v1::Robot& robot : robots) {
     auto entry = std::make_shared<Entry>();
     id_by_name_[robot.name()] = robot.id();
@@ -28,6 +28,7 @@ absl::Status RobotRegistry::LoadAll() {
     auto it = by_id_.find(pose.robot_id());
     if (it == by_id_.end()) continue;
     Entry& entry = *it->second;
+    absl::MutexLock robot_lock(&entry.mutex);  // no one else sees it yet
     entry.sequence = std::max(entry.sequence, pose.sequence());
     entry.poses[pose.map_id()] = std::move(pose);
   }
@@ -35,7 +36,7 @@ absl::Status RobotRegistry::LoadAll() {
 }
 
 void RobotRegistry::AddPoseListener(PoseListener listener) {
-  std::unique_lock<std::shared_mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   listeners_.push_back(std::move(listener));
 }
 
@@ -47,7 +48,7 @@ absl::StatusOr<v1::Robot> RobotRegistry::Register(const std::string& name,
   robot.set_name(CollapseSpaces(name));
   robot.set_kind(kind == v1::AGENT_KIND_UNSPECIFIED ? v1::AGENT_KIND_ROBOT : kind);
   *robot.mutable_registered() = NowTimestamp();
-  std::unique_lock<std::shared_mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   if (id_by_name_.count(robot.name()) > 0) {
     return absl::AlreadyExistsError(
         absl::StrCat("a robot named '", robot.name(), "' already exists"));
@@ -62,7 +63,7 @@ absl::StatusOr<v1::Robot> RobotRegistry::Register(const std::string& name,
 
 std::shared_ptr<RobotRegistry::Entry> RobotRegistry::FindEntry(
     absl::string_view ref) const {
-  std::shared_lock<std::shared_mutex> lock(mutex_);
+  absl::ReaderMutexLock lock(&mutex_);
   auto it = by_id_.find(std::string(ref));
   if (it != by_id_.end()) return it->second;
   auto named = id_by_name_.find(CollapseSpaces(ref));
@@ -120,7 +121,7 @@ absl::StatusOr<PoseOutcome> RobotRegistry::ReportPose(const PoseReport& report) 
 
   std::vector<PoseListener> listeners;
   {
-    std::lock_guard<std::mutex> robot_lock(entry->mutex);
+    absl::MutexLock robot_lock(&entry->mutex);
     stored.set_sequence(entry->sequence + 1);
     storage::PoseRecord record;
     record.pose = stored;
@@ -147,7 +148,7 @@ absl::StatusOr<PoseOutcome> RobotRegistry::ReportPose(const PoseReport& report) 
     entry->sequence = stored.sequence();
     entry->poses[snapshot->id()] = stored;
     {
-      std::shared_lock<std::shared_mutex> lock(mutex_);
+      absl::ReaderMutexLock lock(&mutex_);
       listeners = listeners_;
     }
     // Still under the robot's lock, so listeners see its poses in order.
@@ -160,7 +161,7 @@ v1::RobotState RobotRegistry::StateOf(const Entry& entry,
                                       const std::string& only_map) const {
   v1::RobotState state;
   *state.mutable_robot() = entry.robot;
-  std::lock_guard<std::mutex> lock(entry.mutex);
+  absl::MutexLock lock(&entry.mutex);
   for (const auto& [map_id, pose] : entry.poses) {
     if (!only_map.empty() && map_id != only_map) continue;
     absl::StatusOr<SnapshotPtr> snapshot = maps_->Get(map_id);
@@ -184,7 +185,7 @@ absl::StatusOr<v1::RobotState> RobotRegistry::State(absl::string_view ref) const
 std::vector<v1::RobotState> RobotRegistry::List(const std::string& map_id) const {
   std::vector<std::shared_ptr<Entry>> entries;
   {
-    std::shared_lock<std::shared_mutex> lock(mutex_);
+    absl::ReaderMutexLock lock(&mutex_);
     for (const auto& [name, id] : id_by_name_) entries.push_back(by_id_.at(id));
   }
   std::vector<v1::RobotState> states;
@@ -200,7 +201,7 @@ std::optional<v1::RobotPose> RobotRegistry::LastPose(
     const std::string& robot_id, const MapSnapshot& snapshot) const {
   std::shared_ptr<Entry> entry = FindEntry(robot_id);
   if (entry == nullptr) return std::nullopt;
-  std::lock_guard<std::mutex> lock(entry->mutex);
+  absl::MutexLock lock(&entry->mutex);
   auto it = entry->poses.find(snapshot.id());
   if (it == entry->poses.end()) return std::nullopt;
   v1::RobotPose pose = it->second;

@@ -12,13 +12,13 @@
 #include <functional>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <optional>
-#include <shared_mutex>
 #include <string>
 #include <vector>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
 #include "hyselam/v1/robot_service.pb.h"
 #include "server/core/map_registry.h"
 
@@ -75,21 +75,21 @@ class RobotRegistry {
 
  private:
   struct Entry {
-    mutable std::mutex mutex;
+    mutable absl::Mutex mutex;
     v1::Robot robot;
-    int64_t sequence = 0;                       // GUARDED_BY(mutex)
-    std::map<std::string, v1::RobotPose> poses;  // by map id; GUARDED_BY(mutex)
+    int64_t sequence ABSL_GUARDED_BY(mutex) = 0;
+    std::map<std::string, v1::RobotPose> poses ABSL_GUARDED_BY(mutex);  // by map id
   };
 
-  std::shared_ptr<Entry> FindEntry(absl::string_view ref) const;
+  std::shared_ptr<Entry> FindEntry(absl::string_view ref) const ABSL_LOCKS_EXCLUDED(mutex_);
   v1::RobotState StateOf(const Entry& entry, const std::string& only_map) const;
 
   storage::Store* const store_;
   MapRegistry* const maps_;
-  mutable std::shared_mutex mutex_;
-  std::map<std::string, std::shared_ptr<Entry>> by_id_;  // GUARDED_BY(mutex_)
-  std::map<std::string, std::string> id_by_name_;        // GUARDED_BY(mutex_)
-  std::vector<PoseListener> listeners_;                  // GUARDED_BY(mutex_)
+  mutable absl::Mutex mutex_;
+  std::map<std::string, std::shared_ptr<Entry>> by_id_ ABSL_GUARDED_BY(mutex_);
+  std::map<std::string, std::string> id_by_name_ ABSL_GUARDED_BY(mutex_);
+  std::vector<PoseListener> listeners_ ABSL_GUARDED_BY(mutex_);
 };
 
 }  // namespace hyselam::core
