@@ -53,4 +53,6 @@ target_compile_definitions(options_defaults_test PRIVATE HYSELAM_SOURCE_DIR="${C
 add_test(NAME ThreadSafetyAnalysis
   COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/thread-safety-check.py ${CMAKE_BINARY_DIR}
           ${CMAKE_SOURCE_DIR}/server/core/map_registry.cc
-          ${CMAKE_SOURCE_DIR}/server/core/robot_registry.cc)
+          ${CMAKE_SOURCE_DIR}/server/core/robot_registry.cc
+          ${CMAKE_SOURCE_DIR}/server/core/event_hub.cc
+          ${CMAKE_SOURCE_DIR}/server/core/localization_registry.cc)

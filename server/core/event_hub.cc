@@ -1,16 +1,18 @@
 #include "server/core/event_hub.h"
 
-#include <chrono>
 #include <set>
 
+#include "absl/time/time.h"
 #include "server/common/ids.h"
 
 namespace hyselam::core {
 
 std::optional<v1::WatchResponse> EventHub::Subscription::Next(int timeout_ms) {
-  std::unique_lock<std::mutex> lock(mutex_);
-  ready_.wait_for(lock, std::chrono::milliseconds(timeout_ms),
-                  [&] { return !queue_.empty() || dropped_; });
+  absl::MutexLock lock(&mutex_);
+  const absl::Time deadline = absl::Now() + absl::Milliseconds(timeout_ms);
+  while (queue_.empty() && !dropped_) {
+    if (ready_.WaitWithDeadline(&mutex_, deadline)) break;  // timed out
+  }
   if (dropped_ || queue_.empty()) return std::nullopt;
   v1::WatchResponse event = std::move(queue_.front());
   queue_.pop_front();
@@ -18,7 +20,7 @@ std::optional<v1::WatchResponse> EventHub::Subscription::Next(int timeout_ms) {
 }
 
 bool EventHub::Subscription::dropped() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   return dropped_;
 }
 
@@ -37,13 +39,13 @@ std::shared_ptr<EventHub::Subscription> EventHub::Subscribe(const std::string& m
   subscription->map_id_ = map_id;
   subscription->include_poses_ = include_poses;
   subscription->capacity_ = capacity_;
-  std::lock_guard<std::mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   watchers_.emplace(map_id, subscription);
   return subscription;
 }
 
 void EventHub::Unsubscribe(const std::shared_ptr<Subscription>& subscription) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   auto [begin, end] = watchers_.equal_range(subscription->map_id_);
   for (auto it = begin; it != end; ++it) {
     if (it->second == subscription) {
@@ -54,7 +56,7 @@ void EventHub::Unsubscribe(const std::shared_ptr<Subscription>& subscription) {
 }
 
 std::vector<v1::AskForName> EventHub::OpenAsks(const std::string& map_id) const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   std::vector<v1::AskForName> open;
   auto it = asks_.find(map_id);
   if (it == asks_.end()) return open;
@@ -63,18 +65,17 @@ std::vector<v1::AskForName> EventHub::OpenAsks(const std::string& map_id) const 
 }
 
 size_t EventHub::WatcherCount(const std::string& map_id) const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   return watchers_.count(map_id);
 }
 
-// REQUIRES: mutex_ held.
 void EventHub::Publish(const std::string& map_id, const v1::WatchResponse& event, bool is_pose) {
   auto [begin, end] = watchers_.equal_range(map_id);
   for (auto it = begin; it != end; ++it) {
     Subscription& watcher = *it->second;
     if (is_pose && !watcher.include_poses_) continue;
     {
-      std::lock_guard<std::mutex> lock(watcher.mutex_);
+      absl::MutexLock lock(&watcher.mutex_);
       if (watcher.dropped_) continue;
       if (watcher.queue_.size() >= watcher.capacity_) {
         // It stopped reading: drop it rather than wait or grow.
@@ -84,13 +85,13 @@ void EventHub::Publish(const std::string& map_id, const v1::WatchResponse& event
         watcher.queue_.push_back(event);
       }
     }
-    watcher.ready_.notify_one();
+    watcher.ready_.Signal();
   }
 }
 
 void EventHub::OnDelta(const SnapshotPtr& snapshot, const v1::MapDelta& delta) {
   const std::string& map_id = snapshot->id();
-  std::lock_guard<std::mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   v1::WatchResponse event;
   *event.mutable_delta() = delta;
   Publish(map_id, event, /*is_pose=*/false);
@@ -124,7 +125,7 @@ void EventHub::OnDelta(const SnapshotPtr& snapshot, const v1::MapDelta& delta) {
 void EventHub::OnPose(const SnapshotPtr& snapshot, const PoseOutcome& outcome) {
   const std::string& map_id = snapshot->id();
   const std::string& robot_id = outcome.pose.robot_id();
-  std::lock_guard<std::mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   v1::WatchResponse pose;
   *pose.mutable_pose() = outcome.pose;
   Publish(map_id, pose, /*is_pose=*/true);

@@ -14,16 +14,16 @@
 #ifndef HYSELAM_SERVER_CORE_EVENT_HUB_H_
 #define HYSELAM_SERVER_CORE_EVENT_HUB_H_
 
-#include <condition_variable>
 #include <cstdint>
 #include <deque>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "absl/base/thread_annotations.h"
+#include "absl/synchronization/mutex.h"
 #include "hyselam/v1/map_service.pb.h"
 #include "server/core/map_registry.h"
 #include "server/core/robot_registry.h"
@@ -45,10 +45,10 @@ class EventHub {
     std::string map_id_;
     bool include_poses_ = false;
     size_t capacity_ = 0;
-    mutable std::mutex mutex_;
-    std::condition_variable ready_;
-    std::deque<v1::WatchResponse> queue_;  // GUARDED_BY(mutex_)
-    bool dropped_ = false;                 // GUARDED_BY(mutex_)
+    mutable absl::Mutex mutex_;
+    absl::CondVar ready_;
+    std::deque<v1::WatchResponse> queue_ ABSL_GUARDED_BY(mutex_);
+    bool dropped_ ABSL_GUARDED_BY(mutex_) = false;
   };
 
   // `capacity`: events buffered per watcher before it is dropped.
@@ -71,13 +71,14 @@ class EventHub {
  private:
   void OnDelta(const SnapshotPtr& snapshot, const v1::MapDelta& delta);
   void OnPose(const SnapshotPtr& snapshot, const PoseOutcome& outcome);
-  void Publish(const std::string& map_id, const v1::WatchResponse& event, bool is_pose);
+  void Publish(const std::string& map_id, const v1::WatchResponse& event, bool is_pose)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
 
   const size_t capacity_;
-  mutable std::mutex mutex_;
-  std::multimap<std::string, std::shared_ptr<Subscription>> watchers_;  // GUARDED_BY(mutex_)
+  mutable absl::Mutex mutex_;
+  std::multimap<std::string, std::shared_ptr<Subscription>> watchers_ ABSL_GUARDED_BY(mutex_);
   // Open asks by map id, then robot id.
-  std::map<std::string, std::map<std::string, v1::AskForName>> asks_;  // GUARDED_BY(mutex_)
+  std::map<std::string, std::map<std::string, v1::AskForName>> asks_ ABSL_GUARDED_BY(mutex_);
 };
 
 }  // namespace hyselam::core

@@ -37,7 +37,7 @@ LocalizationRegistry::LocalizationRegistry(
 absl::StatusOr<ClassifierPtr> LocalizationRegistry::Classifier(
     const std::string& map_id) {
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    absl::MutexLock lock(&mutex_);
     auto it = classifiers_.find(map_id);
     if (it != classifiers_.end()) return it->second;
   }
@@ -46,7 +46,7 @@ absl::StatusOr<ClassifierPtr> LocalizationRegistry::Classifier(
   ASSIGN_OR_RETURN(auto stored, store_->LoadClassifier(map_id));
   ASSIGN_OR_RETURN(localization::PlaceClassifier classifier,
                    localization::PlaceClassifier::Deserialize(stored.second));
-  std::lock_guard<std::mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   auto [it, inserted] = classifiers_.emplace(map_id, nullptr);
   if (inserted) {
     it->second = std::make_shared<const LoadedClassifier>(
@@ -58,7 +58,7 @@ absl::StatusOr<ClassifierPtr> LocalizationRegistry::Classifier(
 ClassifierPtr LocalizationRegistry::Publish(
     const std::string& map_id, v1::ClassifierInfo info,
     localization::PlaceClassifier classifier) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   auto loaded = std::make_shared<const LoadedClassifier>(
       std::move(info), std::move(classifier), next_generation_++);
   classifiers_[map_id] = loaded;
@@ -66,7 +66,7 @@ ClassifierPtr LocalizationRegistry::Publish(
 }
 
 void LocalizationRegistry::ForgetMap(const std::string& map_id) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   classifiers_.erase(map_id);
   const std::string suffix = "\n" + map_id;
   for (auto it = filters_.begin(); it != filters_.end();) {
@@ -82,7 +82,7 @@ std::unique_lock<std::mutex> LocalizationRegistry::LockTraining(
     const std::string& map_id) {
   std::shared_ptr<std::mutex> map_mutex;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    absl::MutexLock lock(&mutex_);
     auto& slot = training_[map_id];
     if (slot == nullptr) slot = std::make_shared<std::mutex>();
     map_mutex = slot;
@@ -98,12 +98,12 @@ absl::StatusOr<localization::FilterStep> LocalizationRegistry::StepFilter(
     std::optional<int> pose_state) {
   std::shared_ptr<FilterEntry> entry;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    absl::MutexLock lock(&mutex_);
     auto& slot = filters_[absl::StrCat(robot_id, "\n", map_id)];
     if (slot == nullptr) slot = std::make_shared<FilterEntry>();
     entry = slot;
   }
-  std::lock_guard<std::mutex> lock(entry->mutex);
+  absl::MutexLock lock(&entry->mutex);
   const int states = static_cast<int>(observation.size());
   if (!entry->filter.has_value() || entry->generation != generation ||
       static_cast<int>(entry->filter->belief().size()) != states) {

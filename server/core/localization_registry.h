@@ -16,7 +16,9 @@
 #include <optional>
 #include <string>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
 #include "absl/types/span.h"
 #include "hyselam/config/options.pb.h"
 #include "hyselam/v1/localization_service.pb.h"
@@ -99,12 +101,12 @@ class LocalizationRegistry {
 
  private:
   struct FilterEntry {
-    std::mutex mutex;
-    uint64_t generation = 0;                          // GUARDED_BY(mutex)
-    std::optional<localization::PlaceFilter> filter;  // GUARDED_BY(mutex)
+    absl::Mutex mutex;
+    uint64_t generation ABSL_GUARDED_BY(mutex) = 0;
+    std::optional<localization::PlaceFilter> filter ABSL_GUARDED_BY(mutex);
     // The previous frame's time and the robot's position then.
-    std::optional<double> seconds;  // GUARDED_BY(mutex)
-    std::optional<Vec2> position;   // GUARDED_BY(mutex)
+    std::optional<double> seconds ABSL_GUARDED_BY(mutex);
+    std::optional<Vec2> position ABSL_GUARDED_BY(mutex);
   };
 
   LocalizationRegistry(storage::Store* store,
@@ -117,14 +119,14 @@ class LocalizationRegistry {
   localization::TrainOptions train_options_;
   localization::FilterOptions filter_options_;
 
-  std::mutex mutex_;
-  uint64_t next_generation_ = 1;                      // GUARDED_BY(mutex_)
-  std::map<std::string, ClassifierPtr> classifiers_;  // GUARDED_BY(mutex_)
-  std::map<std::string, std::shared_ptr<std::mutex>>
-      training_;  // GUARDED_BY(mutex_)
+  absl::Mutex mutex_;
+  uint64_t next_generation_ ABSL_GUARDED_BY(mutex_) = 1;
+  std::map<std::string, ClassifierPtr> classifiers_ ABSL_GUARDED_BY(mutex_);
+  // One lock per map, handed to the trainer as a std::unique_lock (a lock
+  // that leaves the registry is beyond the analysis: kept a std::mutex).
+  std::map<std::string, std::shared_ptr<std::mutex>> training_ ABSL_GUARDED_BY(mutex_);
   // Key: robot id, '\n', map id.
-  std::map<std::string, std::shared_ptr<FilterEntry>>
-      filters_;  // GUARDED_BY(mutex_)
+  std::map<std::string, std::shared_ptr<FilterEntry>> filters_ ABSL_GUARDED_BY(mutex_);
 };
 
 }  // namespace hyselam::core
