@@ -371,31 +371,34 @@ cv::Rect CellsOf(double x, double y, double w, double h) {
                   static_cast<int>(w / 0.05), static_cast<int>(h / 0.05));
 }
 
+// The 8 x 3 m walled room with `unknown` cells never seen, segmented.
+Result SegmentRoomWithUnknown(const cv::Rect& unknown) {
+  OccupancyGrid grid = WalledRoom(8, 3);
+  grid.cells(unknown).setTo(kUnknown);
+  auto result = Segment(grid, Defaults());
+  EXPECT_TRUE(result.ok()) << result.status();
+  return result.ok() ? *std::move(result) : Result();
+}
+
 TEST(Gr2ToTest, AnUnknownHoleAgainstAWallIsPartOfTheRoomAndNotAJamb) {
   // 8 x 3 m; from the bottom wall a 0.6 x 2.0 m patch the scan never saw
   // (behind a cabinet) leaves a 1 m gap: with the patch taken as wall, a
   // door-like neck would split the room in two.
-  OccupancyGrid grid = WalledRoom(8, 3);
-  grid.cells(CellsOf(3.7, 1.0, 0.6, 2.0)).setTo(kUnknown);
-  auto result = Segment(grid, Defaults());
-  ASSERT_TRUE(result.ok()) << result.status();
-  ASSERT_EQ(result->places.size(), 1u);
-  EXPECT_TRUE(result->doors.empty());
-  // The hole shapes the place but is not one of its cells.
   const cv::Rect hole = CellsOf(3.7, 1.0, 0.6, 2.0);
-  EXPECT_EQ(cv::countNonZero(result->regions(hole)), 0);
-  EXPECT_EQ(result->regions.at<uint16_t>(20, 20), 1);
+  const Result result = SegmentRoomWithUnknown(hole);
+  ASSERT_EQ(result.places.size(), 1u);
+  EXPECT_TRUE(result.doors.empty());
+  // The hole shapes the place but is not one of its cells.
+  EXPECT_EQ(cv::countNonZero(result.regions(hole)), 0);
+  EXPECT_EQ(result.regions.at<uint16_t>(20, 20), 1);
 }
 
 TEST(Gr2ToTest, AWallDrawnInGreyStillSeparatesRooms) {
   // Some maps draw thin walls in mid grey (unknown): 0.15 m thick across
   // the room with a 0.9 m door, it stays a wall.
-  OccupancyGrid grid = WalledRoom(8, 3);
-  grid.cells(CellsOf(4.0, 0, 0.15, 2.1)).setTo(kUnknown);
-  auto result = Segment(grid, Defaults());
-  ASSERT_TRUE(result.ok()) << result.status();
-  EXPECT_EQ(result->places.size(), 2u);
-  EXPECT_EQ(result->doors.size(), 1u);
+  const Result result = SegmentRoomWithUnknown(CellsOf(4.0, 0, 0.15, 2.1));
+  EXPECT_EQ(result.places.size(), 2u);
+  EXPECT_EQ(result.doors.size(), 1u);
 }
 
 TEST(Gr2ToTest, EmptyOrWallOnlyGridsAreRefused) {

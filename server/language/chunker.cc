@@ -895,6 +895,13 @@ class Chunker {
     }
   }
 
+  // Whether a list item or clause ends before token k: the end, a comma,
+  // full stop, line break, closing bracket or semicolon, or "then".
+  bool ItemEndsAt(size_t k) const {
+    return k >= tokens_.size() || IsPunct(k, Punct::kComma) || IsPunct(k, Punct::kPeriod) ||
+           IsPunct(k, Punct::kNewline) || IsPunct(k, Punct::kClose) ||
+           IsPunct(k, Punct::kSemicolon) || MatchAt(k).classes.Has(WC::kSequence);
+  }
   // Token k as the message has it (before the lexicon's rewrites).
   absl::string_view Written(size_t k) const {
     return text_.substr(tokens_[k].begin, tokens_[k].end - tokens_[k].begin);
@@ -2188,15 +2195,10 @@ class Chunker {
     // "the count shed", "the drop zone": after "the", a word that could be
     // a verb is a name's word when a place word follows it, or a noun
     // that ends the item ("we call it the think tank.").
-    auto item_ends = [&](size_t at) {
-      return at >= tokens_.size() || IsPunct(at, Punct::kComma) || IsPunct(at, Punct::kPeriod) ||
-             IsPunct(at, Punct::kNewline) || IsPunct(at, Punct::kClose) ||
-             IsPunct(at, Punct::kSemicolon) || MatchAt(at).classes.Has(WC::kSequence);
-    };
     if (first && k > 0 && SV(Lower(k - 1)) == "the" && c.Has(WC::kVerb) && !t.capitalized &&
         IsWord(k + 1) &&
         (MatchAt(k + 1).classes.Has(WC::kPlaceHead) ||
-         (MatchAt(k + 1).classes.Empty() && !tokens_[k + 1].is_number && item_ends(k + 2)))) {
+         (MatchAt(k + 1).classes.Empty() && !tokens_[k + 1].is_number && ItemEndsAt(k + 2)))) {
       ClassSet rest = c;
       if (Without(rest, WC::kVerb).Empty()) return true;
     }
@@ -2398,16 +2400,11 @@ class Chunker {
         const bool verbal = w.Has(WC::kVerb) || w.Has(WC::kLook) || w.Has(WC::kImperative);
         ClassSet rest = w;
         Without(Without(Without(rest, WC::kVerb), WC::kLook), WC::kImperative);
-        const size_t next = end + 1;
-        const bool item_ends = next >= tokens_.size() || IsPunct(next, Punct::kComma) ||
-                               IsPunct(next, Punct::kPeriod) || IsPunct(next, Punct::kNewline) ||
-                               IsPunct(next, Punct::kClose) ||
-                               MatchAt(next).classes.Has(WC::kSequence);
         // Not "if the door opens,": a verb with its -s has a subject.
         // Nor "the robot remembered,": a past tense tells what happened.
         const bool third_person = (absl::EndsWith(Lower(end), "s") && !absl::EndsWith(Lower(end), "ss")) ||
                                   absl::EndsWith(Lower(end), "ed");
-        if (verbal && rest.Empty() && item_ends && !third_person) {
+        if (verbal && rest.Empty() && ItemEndsAt(end + 1) && !third_person) {
           end += 1;
           door_only = false;
           break;
