@@ -717,4 +717,6 @@ const Case kCases[] = {
      "description { places { name: \"K-3.11\" aliases: \"print room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"pickle jar\" direction: DIRECTION_LEFT order: 2 } } sentences: 2"},
     {"It says: \"LEFT SIDE: 1. Quiet Study Room, 2. B-5.22. RIGHT SIDE: 1. First Aid Room.\"",
      "description { places { name: \"Quiet Study Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"B-5.22\" kind: \"room\" direction: DIRECTION_LEFT order: 2 } places { name: \"First Aid Room\" kind: \"room\" direction: DIRECTION_RIGHT order: 1 } } sentences: 3"},
+    {"The first on the left is B-214. The second on the right is the fishbowl, it is about 4 by 5 metres.",
+     "description { places { name: \"B-214\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"fishbowl\" direction: DIRECTION_RIGHT order: 2 has_size: true width_m: 4 length_m: 5 area_m2: 20 size_approximate: true } } sentences: 2"},
 };

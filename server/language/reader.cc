@@ -2482,7 +2482,9 @@ class Reader {
               // "opposite it", "after it"
               // "The lab comes after it": the place told before the lab.
               refer_to_place_before(k, relations.back().subject);
-            } else if (last_item(true) < 0) {
+            } else if (items.empty()) {
+              // "it" after a comma is the item told before it in this
+              // sentence ("the second is the fishbowl, it is 4 by 5 m").
               pronoun_item = d_.last_place;
             }
           }

@@ -594,7 +594,7 @@ config::MergeOptions WithDefaults(config::MergeOptions o) {
   if (o.gamma_v() == 0 && o.gamma_a() == 0 && o.gamma_e() == 0 && o.gamma_d() == 0 &&
       o.gamma_o() == 0) {
     o.set_gamma_v(0.3);
-    o.set_gamma_a(0.15);
+    o.set_gamma_a(0.05);
     o.set_gamma_e(0.15);
     o.set_gamma_d(0.25);
     o.set_gamma_o(0.15);
