@@ -9,6 +9,7 @@ add_subdirectory(objects)
 add_subdirectory(conversation)
 add_subdirectory(core)
 add_subdirectory(handlers)
+add_subdirectory(http)
 add_subdirectory(service)
 
 add_executable(hyselamd main.cc)

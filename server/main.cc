@@ -25,6 +25,7 @@ void Usage() {
                "                [--log-level debug|info|warning|error] [--reflection]\n"
                "                [--port-file PATH] [--tls-cert F --tls-key F]\n"
                "                [--tls-client-ca F] [--tokens F] [--insecure]\n"
+               "                [--http ADDR] [--http-root DIR]\n"
                "       hyselamd --new-token SUBJECT ROLE\n"
                "  --listen     address to serve on (default 127.0.0.1:50051; port 0\n"
                "               picks a free one)\n"
@@ -32,7 +33,13 @@ void Usage() {
                "               (default var/hyselam.db)\n"
                "  --config     a ServerConfig in protobuf text format\n"
                "  --reflection serve gRPC server reflection\n"
-               "  --port-file  write the bound port to this file once serving\n"
+               "  --port-file  write the bound port to this file once serving (and\n"
+               "               the HTTP port on a second line with --http)\n"
+               "  --http ADDR  also serve the HTTP port: JSON, live events, /metrics\n"
+               "               and the web viewer (docs/http.md; off by default,\n"
+               "               127.0.0.1:8080 is the usual choice)\n"
+               "  --http-root DIR\n"
+               "               serve the web viewer from this folder\n"
                "  --tls-cert F, --tls-key F\n"
                "               serve TLS with this PEM certificate chain and key\n"
                "  --tls-client-ca F\n"
@@ -50,7 +57,7 @@ void Usage() {
 
 int main(int argc, char** argv) {
   std::string listen, db, config_path, log_level, port_file, tls_cert, tls_key, tls_client_ca,
-      tokens;
+      tokens, http, http_root;
   bool reflection = false, insecure = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -71,6 +78,8 @@ int main(int argc, char** argv) {
     else if (arg == "--tls-key") value(&tls_key);
     else if (arg == "--tls-client-ca") value(&tls_client_ca);
     else if (arg == "--tokens") value(&tokens);
+    else if (arg == "--http") value(&http);
+    else if (arg == "--http-root") value(&http_root);
     else if (arg == "--insecure") insecure = true;
     else if (arg == "--new-token") {
       if (i + 2 >= argc) {
@@ -123,6 +132,8 @@ int main(int argc, char** argv) {
   if (!tls_client_ca.empty()) config.set_tls_client_ca(tls_client_ca);
   if (!tokens.empty()) config.set_tokens_file(tokens);
   if (insecure) config.set_insecure(true);
+  if (!http.empty()) config.set_http_listen(http);
+  if (!http_root.empty()) config.set_http_root(http_root);
   config = hyselam::core::WithDefaults(config);
 
   // Block the stop signals in every thread; this one waits for them.
@@ -140,7 +151,10 @@ int main(int argc, char** argv) {
   }
   if (!port_file.empty()) {
     const std::string temporary = port_file + ".tmp";
-    std::ofstream(temporary) << (*server)->port() << "\n";
+    std::ofstream out(temporary);
+    out << (*server)->port() << "\n";
+    if ((*server)->http_port() > 0) out << (*server)->http_port() << "\n";
+    out.close();
     std::rename(temporary.c_str(), port_file.c_str());
   }
   int received = 0;

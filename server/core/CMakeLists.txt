@@ -2,6 +2,7 @@ add_library(hyselam_core STATIC
   event_hub.cc
   localization_registry.cc
   map_registry.cc
+  metrics.cc
   options.cc
   robot_registry.cc
 )

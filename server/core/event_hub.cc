@@ -69,6 +69,11 @@ size_t EventHub::WatcherCount(const std::string& map_id) const {
   return watchers_.count(map_id);
 }
 
+size_t EventHub::TotalWatchers() const {
+  absl::MutexLock lock(&mutex_);
+  return watchers_.size();
+}
+
 void EventHub::Publish(const std::string& map_id, const v1::WatchResponse& event, bool is_pose) {
   auto [begin, end] = watchers_.equal_range(map_id);
   for (auto it = begin; it != end; ++it) {

@@ -67,6 +67,8 @@ class EventHub {
 
   // For tests and the benchmark: how many watchers a map has.
   size_t WatcherCount(const std::string& map_id) const;
+  // Watchers of every map (for /metrics).
+  size_t TotalWatchers() const;
 
  private:
   void OnDelta(const SnapshotPtr& snapshot, const v1::MapDelta& delta);

@@ -1,5 +1,7 @@
 #include "server/core/map_registry.h"
 
+#include <chrono>
+
 #include "absl/strings/str_cat.h"
 #include "server/common/ids.h"
 #include "server/common/status_macros.h"
@@ -9,7 +11,8 @@
 
 namespace hyselam::core {
 
-MapRegistry::MapRegistry(storage::Store* store) : store_(store) {}
+MapRegistry::MapRegistry(storage::Store* store, Metrics* metrics)
+    : store_(store), metrics_(metrics) {}
 
 absl::StatusOr<SnapshotPtr> MapRegistry::BuildSnapshot(
     storage::MapContents contents) const {
@@ -142,8 +145,16 @@ absl::StatusOr<SnapshotPtr> MapRegistry::Mutate(absl::string_view ref,
   }
   std::optional<v1::GridmapInfo> gridmap;
   if (change.gridmap.has_value()) gridmap = change.gridmap->info;
-  ASSIGN_OR_RETURN(v1::MapDelta delta,
-                   store_->CommitMapChange(current->id(), std::move(change)));
+  const auto commit_start = std::chrono::steady_clock::now();
+  absl::StatusOr<v1::MapDelta> committed = store_->CommitMapChange(current->id(), std::move(change));
+  if (metrics_ != nullptr) {
+    metrics_->RecordStage(Stage::kStoreCommit,
+                          std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                                        commit_start)
+                              .count());
+  }
+  if (!committed.ok()) return committed.status();
+  v1::MapDelta delta = *std::move(committed);
   SnapshotPtr next =
       current->Apply(delta, std::move(topology), gridmap ? &*gridmap : nullptr);
   entry->Publish(next);

@@ -18,6 +18,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "absl/synchronization/mutex.h"
+#include "server/core/metrics.h"
 #include "server/map/map_snapshot.h"
 #include "storage/store.h"
 
@@ -35,8 +36,9 @@ class MapRegistry {
   // nothing.
   using Mutation = std::function<absl::StatusOr<storage::MapChange>(const MapSnapshot&)>;
 
-  // REQUIRES: `store` outlives the registry.
-  explicit MapRegistry(storage::Store* store);
+  // REQUIRES: `store` outlives the registry, and so does `metrics` when
+  // given (commit times are recorded there).
+  explicit MapRegistry(storage::Store* store, Metrics* metrics = nullptr);
 
   // Loads every stored map. Call once, before serving.
   absl::Status LoadAll();
@@ -79,6 +81,7 @@ class MapRegistry {
   absl::StatusOr<SnapshotPtr> BuildSnapshot(storage::MapContents contents) const;
 
   storage::Store* const store_;
+  Metrics* const metrics_;
   mutable absl::Mutex mutex_;
   std::map<std::string, std::shared_ptr<Entry>> by_id_ ABSL_GUARDED_BY(mutex_);
   std::map<std::string, std::string> id_by_name_ ABSL_GUARDED_BY(mutex_);

@@ -52,6 +52,8 @@ config::ServerConfig WithDefaults(config::ServerConfig config) {
   Default<int32_t>(1000, &L::watch_history, &L::set_watch_history, limits);
   Default<int32_t>(1024, &L::watch_buffer, &L::set_watch_buffer, limits);
   Default<int32_t>(7, &L::visit_retention_days, &L::set_visit_retention_days, limits);
+  Default<int64_t>(64 << 10, &L::max_http_request_bytes, &L::set_max_http_request_bytes, limits);
+  Default<int32_t>(64, &L::max_http_streams, &L::set_max_http_streams, limits);
   *config.mutable_localization() = localization::WithDefaults(config.localization());
   return config;
 }

@@ -6,6 +6,7 @@
 #include "server/core/event_hub.h"
 #include "server/core/localization_registry.h"
 #include "server/core/map_registry.h"
+#include "server/core/metrics.h"
 #include "server/core/robot_registry.h"
 #include "storage/store.h"
 
@@ -20,6 +21,7 @@ struct ServerContext {
   RobotRegistry* robots = nullptr;
   EventHub* events = nullptr;
   LocalizationRegistry* localization = nullptr;
+  Metrics* metrics = nullptr;  // null: nothing is counted
 };
 
 }  // namespace hyselam::core

@@ -1,6 +1,7 @@
 #include "server/handlers/conversation_handlers.h"
 
 #include <algorithm>
+#include <chrono>
 #include <limits>
 #include <set>
 
@@ -26,6 +27,14 @@
 
 namespace hyselam::handlers {
 namespace {
+
+// Counts the time since `start` as `stage`, when the server counts.
+void RecordStage(const ServerContext& context, core::Stage stage,
+                 std::chrono::steady_clock::time_point start) {
+  if (context.metrics == nullptr) return;
+  context.metrics->RecordStage(
+      stage, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+}
 
 using conversation::Speaker;
 using conversation::StatementResult;
@@ -181,8 +190,10 @@ class Conversation {
     const config::MergeOptions options = merge::WithDefaults(context_.config.merge());
     std::optional<map::DescriptionMerge> merged;
     RETURN_IF_ERROR(Commit([&](const MapSnapshot& snapshot) -> absl::StatusOr<storage::MapChange> {
+      const auto merge_start = std::chrono::steady_clock::now();
       absl::StatusOr<map::DescriptionMerge> result =
           map::MergeDescription(snapshot, request, options);
+      RecordStage(context_, core::Stage::kMerge, merge_start);
       if (absl::IsFailedPrecondition(result.status())) {
         *refused = result.status();
         merged.reset();
@@ -779,7 +790,9 @@ absl::StatusOr<v1::ParseResponse> HandleParse(ServerContext& context,
                                               const v1::ParseRequest& request) {
   RETURN_IF_ERROR(CheckText(context, request.text()));
   v1::ParseResponse response;
+  const auto start = std::chrono::steady_clock::now();
   *response.mutable_result() = language::Parse(request.text());
+  RecordStage(context, core::Stage::kParse, start);
   return response;
 }
 
@@ -820,7 +833,9 @@ absl::StatusOr<v1::ConverseResponse> HandleConverse(ServerContext& context,
   }
 
   v1::ConverseResponse response;
+  const auto parse_start = std::chrono::steady_clock::now();
   const v1::ParseResult parse = language::Parse(request.text(), read_context);
+  RecordStage(context, core::Stage::kParse, parse_start);
   *response.mutable_parse() = parse;
   Conversation conversation(context, std::move(snapshot), std::move(speaker), request, &response,
                             std::move(asked));

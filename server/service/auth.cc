@@ -182,17 +182,24 @@ absl::Status Authorizer::Reload() {
 absl::StatusOr<Principal> Authorizer::Check(const grpc::ServerContext& call,
                                             absl::string_view rpc) const {
   if (!enabled()) return Principal{"local", Role::kOperator};
+  const auto& metadata = call.client_metadata();
+  auto it = metadata.find("authorization");
+  if (it == metadata.end()) return CheckHeader(std::nullopt, rpc);
+  return CheckHeader(absl::string_view(it->second.data(), it->second.size()), rpc);
+}
+
+absl::StatusOr<Principal> Authorizer::CheckHeader(std::optional<absl::string_view> authorization,
+                                                  absl::string_view rpc) const {
+  if (!enabled()) return Principal{"local", Role::kOperator};
   std::shared_ptr<const TokenTable> table;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     table = table_;
   }
-  const auto& metadata = call.client_metadata();
-  auto it = metadata.find("authorization");
-  if (it == metadata.end()) {
+  if (!authorization.has_value()) {
     return absl::UnauthenticatedError("this server needs a token: \"authorization: Bearer TOKEN\"");
   }
-  const absl::string_view header(it->second.data(), it->second.size());
+  const absl::string_view header = *authorization;
   constexpr absl::string_view kBearer = "Bearer ";
   if (!absl::StartsWithIgnoreCase(header, kBearer) || header.size() == kBearer.size()) {
     return absl::UnauthenticatedError("the authorization header is not \"Bearer TOKEN\"");

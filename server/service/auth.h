@@ -16,6 +16,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 
 #include "absl/status/statusor.h"
@@ -82,6 +83,10 @@ class Authorizer {
   // itself is never logged or echoed), PERMISSION_DENIED for a role that
   // may not call `rpc`.
   absl::StatusOr<Principal> Check(const grpc::ServerContext& call, absl::string_view rpc) const;
+  // The same for a caller that is not gRPC (the HTTP port): `authorization`
+  // is the header's value, nullopt when there was none.
+  absl::StatusOr<Principal> CheckHeader(std::optional<absl::string_view> authorization,
+                                        absl::string_view rpc) const;
 
  private:
   std::string tokens_path_;

@@ -17,6 +17,7 @@
 #include "absl/strings/str_cat.h"
 #include "server/common/logging.h"
 #include "server/common/status_macros.h"
+#include "server/http/http_gateway.h"
 #include "server/localization/options.h"
 #include "server/service/services.h"
 
@@ -126,6 +127,7 @@ absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> Credentials(
 }  // namespace
 
 struct HyselamServer::Parts {
+  std::unique_ptr<core::Metrics> metrics;
   std::unique_ptr<storage::Store> store;
   std::unique_ptr<core::MapRegistry> maps;
   std::unique_ptr<core::RobotRegistry> robots;
@@ -138,6 +140,7 @@ struct HyselamServer::Parts {
   std::unique_ptr<ConversationServiceImpl> conversation_service;
   std::unique_ptr<ObjectServiceImpl> object_service;
   std::unique_ptr<LocalizationServiceImpl> localization_service;
+  std::unique_ptr<http::HttpGateway> http;
 };
 
 absl::StatusOr<std::unique_ptr<HyselamServer>> HyselamServer::Start(
@@ -163,16 +166,18 @@ absl::StatusOr<std::unique_ptr<HyselamServer>> HyselamServer::Start(
     LOG_INFO << "tokens: " << tokens.size() << " from " << config.tokens_file();
     parts.authorizer = std::make_unique<Authorizer>(config.tokens_file(), std::move(tokens));
   }
-  if (!IsLoopback(config.listen()) && !(tls && parts.authorizer->enabled())) {
+  for (const std::string& address : {config.listen(), config.http_listen()}) {
+    if (address.empty() || IsLoopback(address) || (tls && parts.authorizer->enabled())) continue;
     if (!config.insecure()) {
       return absl::FailedPreconditionError(absl::StrCat(
-          "refusing to serve ", config.listen(),
+          "refusing to serve ", address,
           " (not loopback) without TLS and tokens: give --tls-cert, --tls-key and --tokens, "
           "or --insecure to accept the risk"));
     }
-    LOG_WARNING << "INSECURE: serving " << config.listen() << " without "
+    LOG_WARNING << "INSECURE: serving " << address << " without "
                 << (tls ? "tokens" : parts.authorizer->enabled() ? "TLS" : "TLS or tokens")
-                << ": anyone who can reach this port can read and change every map";
+                << ": anyone who can reach this port can read"
+                << (address == config.listen() ? " and change" : "") << " every map";
   }
 
   const std::filesystem::path db_path(config.db());
@@ -181,7 +186,8 @@ absl::StatusOr<std::unique_ptr<HyselamServer>> HyselamServer::Start(
     std::filesystem::create_directories(db_path.parent_path(), error);
   }
   ASSIGN_OR_RETURN(parts.store, storage::OpenSqliteStore(config.db()));
-  parts.maps = std::make_unique<core::MapRegistry>(parts.store.get());
+  parts.metrics = std::make_unique<core::Metrics>();
+  parts.maps = std::make_unique<core::MapRegistry>(parts.store.get(), parts.metrics.get());
   RETURN_IF_ERROR(parts.maps->LoadAll());
   parts.robots = std::make_unique<core::RobotRegistry>(parts.store.get(), parts.maps.get());
   RETURN_IF_ERROR(parts.robots->LoadAll());
@@ -213,6 +219,7 @@ absl::StatusOr<std::unique_ptr<HyselamServer>> HyselamServer::Start(
   context.robots = parts.robots.get();
   context.events = parts.events.get();
   context.localization = parts.localization.get();
+  context.metrics = parts.metrics.get();
 
   parts.map_service = std::make_unique<MapServiceImpl>(&context, parts.authorizer.get());
   parts.place_service = std::make_unique<PlaceServiceImpl>(&context, parts.authorizer.get());
@@ -238,12 +245,25 @@ absl::StatusOr<std::unique_ptr<HyselamServer>> HyselamServer::Start(
   if (server->server_ == nullptr || server->port_ == 0) {
     return absl::UnavailableError(absl::StrCat("cannot listen on ", config.listen()));
   }
+  if (!config.http_listen().empty()) {
+    const Authorizer* authorizer = parts.authorizer.get();
+    ASSIGN_OR_RETURN(
+        parts.http,
+        http::HttpGateway::Start(&context, [authorizer](std::optional<absl::string_view> header,
+                                                        absl::string_view rpc) {
+          return authorizer->CheckHeader(header, rpc).status();
+        }));
+  }
   server->StartMaintenance();
   server->server_->GetHealthCheckService()->SetServingStatus(true);
   LOG_INFO << "hyselamd serving on port " << server->port_ << (tls ? " (TLS)" : "")
            << (parts.authorizer->enabled() ? " with tokens" : "") << ", database "
            << config.db();
   return server;
+}
+
+int HyselamServer::http_port() const {
+  return parts_->http != nullptr ? parts_->http->port() : 0;
 }
 
 absl::Status HyselamServer::ReloadTokens() { return parts_->authorizer->Reload(); }
@@ -276,6 +296,7 @@ void HyselamServer::Shutdown() {
   maintenance_wake_.notify_all();
   if (maintenance_.joinable()) maintenance_.join();
   server_->GetHealthCheckService()->SetServingStatus(false);
+  if (parts_->http != nullptr) parts_->http->Stop();
   const auto grace = std::chrono::duration_cast<std::chrono::milliseconds>(
       std::chrono::duration<double>(context_->config.shutdown_grace_seconds()));
   server_->Shutdown(std::chrono::system_clock::now() + grace);

@@ -27,6 +27,8 @@ class HyselamServer {
 
   // The port actually bound.
   int port() const { return port_; }
+  // The HTTP port bound, 0 when HTTP is off.
+  int http_port() const;
   core::ServerContext& context() { return *context_; }
 
   // Reads the tokens file again; on an error the tokens in use stay.

@@ -15,13 +15,14 @@
 namespace hyselam::service {
 namespace {
 
-// Logs the outcome of one call: failures the client caused at debug level,
-// server faults as errors.
-void LogOutcome(const char* rpc, const absl::Status& status,
+// Logs and counts the outcome of one call: failures the client caused at
+// debug level, server faults as errors.
+void LogOutcome(const ServerContext& context, const char* rpc, const absl::Status& status,
                 std::chrono::steady_clock::time_point start) {
   const double millis = std::chrono::duration<double, std::milli>(
                             std::chrono::steady_clock::now() - start)
                             .count();
+  if (context.metrics != nullptr) context.metrics->RecordRpc(rpc, status.code(), millis / 1000);
   if (status.ok()) {
     LOG_DEBUG << rpc << " ok in " << millis << " ms";
     return;
@@ -40,10 +41,11 @@ void LogOutcome(const char* rpc, const absl::Status& status,
 // Checks the caller's token and role for `rpc`; a refusal is returned as
 // it should reach the client, and written to the audit log with the peer
 // (never the token).
-absl::Status Admit(const Authorizer& authorizer, const grpc::ServerContext& call,
-                   const char* rpc, Principal* who) {
+absl::Status Admit(const ServerContext& context, const Authorizer& authorizer,
+                   const grpc::ServerContext& call, const char* rpc, Principal* who) {
   absl::StatusOr<Principal> principal = authorizer.Check(call, rpc);
   if (!principal.ok()) {
+    if (context.metrics != nullptr) context.metrics->RecordRpc(rpc, principal.status().code(), 0);
     LOG_WARNING << "audit: refused " << rpc << " from " << call.peer() << ": "
                 << principal.status().message();
     return principal.status();
@@ -67,12 +69,12 @@ grpc::Status Unary(const char* rpc, grpc::ServerContext* call, ServerContext* co
                    Response* response) {
   const auto start = std::chrono::steady_clock::now();
   Principal who;
-  if (absl::Status admitted = Admit(authorizer, *call, rpc, &who); !admitted.ok()) {
+  if (absl::Status admitted = Admit(*context, authorizer, *call, rpc, &who); !admitted.ok()) {
     return ToGrpcStatus(admitted);
   }
   if (call->IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled");
   absl::StatusOr<Response> result = handler(*context, request);
-  LogOutcome(rpc, result.status(), start);
+  LogOutcome(*context, rpc, result.status(), start);
   Audit(authorizer, who, rpc, result.status());
   if (!result.ok()) return ToGrpcStatus(result.status());
   *response = std::move(*result);
@@ -89,7 +91,8 @@ grpc::Status Unary(const char* rpc, grpc::ServerContext* call, ServerContext* co
 // For the streaming methods: returns the refusal from the enclosing method.
 #define HYSELAM_ADMIT(call, rpc, who)                                             \
   Principal who;                                                                  \
-  if (absl::Status admitted = Admit(*authorizer_, *(call), rpc, &who); !admitted.ok()) { \
+  if (absl::Status admitted = Admit(*context_, *authorizer_, *(call), rpc, &who);  \
+      !admitted.ok()) {                                                            \
     return ToGrpcStatus(admitted);                                                \
   }
 
@@ -153,7 +156,7 @@ grpc::Status MapServiceImpl::UploadGridmap(
         *message.mutable_progress() = progress;
         stream->Write(message);
       });
-  LogOutcome("UploadGridmap", result.status(), start);
+  LogOutcome(*context_, "UploadGridmap", result.status(), start);
   Audit(*authorizer_, who, "UploadGridmap", result.status());
   if (!result.ok()) return ToGrpcStatus(result.status());
   v1::UploadGridmapResponse message;
@@ -169,7 +172,7 @@ grpc::Status MapServiceImpl::DownloadGridmap(
   HYSELAM_ADMIT(call, "DownloadGridmap", who);
   absl::StatusOr<storage::GridmapBlob> blob =
       handlers::HandleDownloadGridmap(*context_, *request);
-  LogOutcome("DownloadGridmap", blob.status(), start);
+  LogOutcome(*context_, "DownloadGridmap", blob.status(), start);
   if (!blob.ok()) return ToGrpcStatus(blob.status());
   v1::DownloadGridmapResponse message;
   *message.mutable_info() = blob->info;
@@ -191,7 +194,7 @@ grpc::Status MapServiceImpl::Watch(grpc::ServerContext* call, const v1::WatchReq
   const auto start_time = std::chrono::steady_clock::now();
   HYSELAM_ADMIT(call, "Watch", who);
   absl::StatusOr<handlers::WatchStart> start = handlers::HandleWatchStart(*context_, *request);
-  LogOutcome("Watch", start.status(), start_time);
+  LogOutcome(*context_, "Watch", start.status(), start_time);
   if (!start.ok()) return ToGrpcStatus(start.status());
   core::EventHub& events = *context_->events;
   const std::shared_ptr<core::EventHub::Subscription> subscription = start->subscription;
@@ -258,12 +261,14 @@ HYSELAM_UNARY(RobotServiceImpl, RobotsInPlace)
 grpc::Status RobotServiceImpl::StreamPoses(grpc::ServerContext* call,
                                            grpc::ServerReader<v1::ReportPoseRequest>* reader,
                                            v1::StreamPosesResponse* response) {
+  const auto start = std::chrono::steady_clock::now();
   HYSELAM_ADMIT(call, "StreamPoses", who);
   v1::ReportPoseRequest request;
   while (reader->Read(&request)) {
     absl::StatusOr<v1::ReportPoseResponse> result =
         handlers::HandleReportPose(*context_, request);
     if (!result.ok()) {
+      LogOutcome(*context_, "StreamPoses", result.status(), start);
       return ToGrpcStatus(absl::Status(
           result.status().code(),
           absl::StrCat("pose ", response->accepted() + 1, ": ", result.status().message())));
@@ -271,6 +276,7 @@ grpc::Status RobotServiceImpl::StreamPoses(grpc::ServerContext* call,
     response->set_accepted(response->accepted() + 1);
     *response->mutable_last() = result->pose();
   }
+  LogOutcome(*context_, "StreamPoses", absl::OkStatus(), start);
   return grpc::Status::OK;
 }
 
@@ -318,7 +324,7 @@ grpc::Status LocalizationServiceImpl::Train(grpc::ServerContext* call,
         *message.mutable_progress() = progress;
         writer->Write(message);
       });
-  LogOutcome("Train", result.status(), start);
+  LogOutcome(*context_, "Train", result.status(), start);
   Audit(*authorizer_, who, "Train", result.status());
   if (!result.ok()) return ToGrpcStatus(result.status());
   v1::TrainResponse message;
