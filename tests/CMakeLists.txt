@@ -26,6 +26,10 @@ hyselam_test(selovis_integration_test
   LIBS hyselam_testing hyselam_proto OpenCVParts::imgcodecs)
 add_dependencies(selovis_integration_test hyselamd hyselam)
 
+hyselam_test(http_integration_test
+  SOURCES integration/http_test.cc
+  LIBS hyselam_service hyselam_testing)
+
 hyselam_test(security_integration_test
   SOURCES integration/security_test.cc
   LIBS hyselam_service hyselam_testing)

@@ -11,7 +11,7 @@ PACKAGES="
   libopencv-ml-dev libgtest-dev libgmock-dev libssl-dev openssl
   python3-grpcio python3-protobuf systemd lintian
   libstrophe-dev prosody python3-slixmpp wordnet-base
-  clang
+  clang libcpp-httplib-dev
 "
 # clang checks the lock annotations (tests: ThreadSafetyAnalysis).
 # Extra groups, asked for by name: "fuzz" adds libFuzzer's runtime.

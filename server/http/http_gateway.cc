@@ -262,15 +262,15 @@ void HttpGateway::Serve(const char* route, const char* rpc, const httplib::Reque
                         httplib::Response& response,
                         const std::function<absl::Status(httplib::Response&)>& serve) {
   const auto start = Clock::now();
+  std::string header;
   std::optional<absl::string_view> authorization;
   if (request.has_header("Authorization")) {
-    authorization = request.get_header_value("Authorization");
-  }
-  // EventSource cannot set headers: the token may come as a parameter.
-  std::string from_query;
-  if (!authorization.has_value() && request.has_param("access_token")) {
-    from_query = absl::StrCat("Bearer ", request.get_param_value("access_token"));
-    authorization = from_query;
+    header = request.get_header_value("Authorization");
+    authorization = header;
+  } else if (request.has_param("access_token")) {
+    // EventSource cannot set headers: the token may come as a parameter.
+    header = absl::StrCat("Bearer ", request.get_param_value("access_token"));
+    authorization = header;
   }
   absl::Status status = admit_(authorization, rpc);
   if (status.ok()) status = serve(response);
