@@ -4,6 +4,8 @@ BUILD_TYPE ?= Release
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 LISTEN ?= 127.0.0.1:50051
 DB ?= var/hyselam.db
+# HTTP=127.0.0.1:8080 also serves the web viewer, JSON and /metrics there.
+HTTP ?=
 CMAKE_FLAGS ?=
 
 .PHONY: all deps configure build run test bench fuzz format clean package
@@ -23,7 +25,7 @@ build: configure
 
 run: build
 	@mkdir -p $(dir $(DB))
-	$(BUILD_DIR)/bin/hyselamd --listen $(LISTEN) --db $(DB)
+	$(BUILD_DIR)/bin/hyselamd --listen $(LISTEN) --db $(DB) $(if $(HTTP),--http $(HTTP))
 
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)

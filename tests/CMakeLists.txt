@@ -30,6 +30,11 @@ hyselam_test(http_integration_test
   SOURCES integration/http_test.cc
   LIBS hyselam_service hyselam_testing)
 
+# The web viewer in Debian's Chromium (playwright-core from npm, pinned).
+add_test(NAME viewer_browser_test
+  COMMAND ${CMAKE_SOURCE_DIR}/clients/web/test/run.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(viewer_browser_test PROPERTIES TIMEOUT 300)
+
 hyselam_test(security_integration_test
   SOURCES integration/security_test.cc
   LIBS hyselam_service hyselam_testing)

@@ -11,9 +11,12 @@ PACKAGES="
   libopencv-ml-dev libgtest-dev libgmock-dev libssl-dev openssl
   python3-grpcio python3-protobuf systemd lintian
   libstrophe-dev prosody python3-slixmpp wordnet-base
-  clang libcpp-httplib-dev
+  clang libcpp-httplib-dev chromium nodejs
 "
 # clang checks the lock annotations (tests: ThreadSafetyAnalysis).
+# chromium and node drive the web viewer (tests: viewer_browser_test); npm
+# comes with some builds of node, else from Debian.
+command -v npm >/dev/null 2>&1 || PACKAGES="$PACKAGES npm"
 # Extra groups, asked for by name: "fuzz" adds libFuzzer's runtime.
 for group in "$@"; do
   case "$group" in

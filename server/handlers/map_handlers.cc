@@ -237,6 +237,14 @@ absl::StatusOr<v1::RenderMapResponse> HandleRenderMap(ServerContext& context,
                                                       const v1::RenderMapRequest& request) {
   ASSIGN_OR_RETURN(core::SnapshotPtr snapshot, context.maps->Get(request.map()));
   ASSIGN_OR_RETURN(gr2to::DecodedGridmap decoded, LoadStoredGridmap(context, *snapshot));
+  v1::RenderMapResponse response;
+  if (request.grid_only()) {
+    cv::Mat grey(decoded.grid.cells.size(), CV_8U, cv::Scalar(205));
+    grey.setTo(254, decoded.grid.cells == gr2to::kFree);
+    grey.setTo(0, decoded.grid.cells == gr2to::kOccupied);
+    response.set_png(gr2to::EncodePng(grey));
+    return response;
+  }
 
   gr2to::RenderInput input;
   input.grid = &decoded.grid;
@@ -289,7 +297,6 @@ absl::StatusOr<v1::RenderMapResponse> HandleRenderMap(ServerContext& context,
     }
     input.voronoi = &voronoi;
   }
-  v1::RenderMapResponse response;
   response.set_png(gr2to::EncodePng(gr2to::Render(input)));
   return response;
 }

@@ -9,7 +9,9 @@
 
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
+#include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "google/protobuf/util/json_util.h"
 #include "server/common/logging.h"
@@ -229,6 +231,9 @@ absl::StatusOr<std::unique_ptr<HttpGateway>> HttpGateway::Start(core::ServerCont
   httplib::Server& server = *gateway->server_;
   const int threads = config.limits().max_http_streams() + 8;
   server.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+  // Headers and body go out in separate writes: without this a small
+  // reply waits for the client's delayed ACK (40 ms).
+  server.set_tcp_nodelay(true);
   server.set_payload_max_length(static_cast<size_t>(config.limits().max_http_request_bytes()));
   server.set_read_timeout(std::chrono::seconds(10));
   // A client that stops reading its event stream is dropped after this.
@@ -374,6 +379,7 @@ void HttpGateway::AddRoutes() {
                        v1::RenderMapRequest render;
                        render.set_map(request.matches[1]);
                        render.set_hide_names(!Flag(request, "names", true));
+                       render.set_grid_only(Flag(request, "grid", false));
                        absl::StatusOr<v1::RenderMapResponse> png =
                            handlers::HandleRenderMap(context, render);
                        if (!png.ok()) return png.status();
@@ -423,6 +429,21 @@ void HttpGateway::AddRoutes() {
   server.Patch(R"(/.*)", refuse);
   server.Delete(R"(/.*)", refuse);
   server.Options(R"(/.*)", refuse);
+  // httplib compresses with brotli at its slowest quality when a browser
+  // offers "br" (a second for a 200 KB map); gzip is as good on a LAN and
+  // a hundred times faster. The request is not otherwise changed.
+  server.set_pre_routing_handler([](const httplib::Request& request, httplib::Response&) {
+    auto& headers = const_cast<httplib::Headers&>(request.headers);
+    for (auto [it, end] = headers.equal_range("Accept-Encoding"); it != end; ++it) {
+      std::vector<std::string> kept;
+      for (absl::string_view coding : absl::StrSplit(it->second, ',')) {
+        coding = absl::StripAsciiWhitespace(coding);
+        if (!absl::StartsWith(coding, "br")) kept.emplace_back(coding);
+      }
+      it->second = absl::StrJoin(kept, ", ");
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
   // httplib's own refusals (413, 414, 400) get a JSON body too.
   server.set_error_handler([](const httplib::Request&, httplib::Response& response) {
     if (!response.body.empty()) return;
