@@ -12,6 +12,11 @@
 //      and another asks questions in English, all on the same map.
 //   4. (in-process only) the queries of 2. against a second server with
 //      TLS and tokens, as a robot over the network would call it.
+//   5. (in-process only) the queries of 2. against a server with the HTTP
+//      port on (calls counted for /metrics, scraped every second, one
+//      event stream open), in turn with one without it;
+//   6. robots reporting to that server, their poses stamped when sent,
+//      and the lag of the HTTP event stream that carries them.
 // Prints QPS and p50/p99 latency per phase, the ratio of query QPS to
 // health-check QPS, the ratio of the query p99 under load to the quiet
 // one, and the cost of TLS and tokens as ratios to phase 2.
@@ -30,6 +35,11 @@
 #include <thread>
 #include <vector>
 
+#include <httplib.h>
+
+#include <mutex>
+
+#include "google/protobuf/util/json_util.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "hyselam/v1/conversation_service.grpc.pb.h"
 #include "hyselam/v1/map_service.grpc.pb.h"
@@ -317,6 +327,165 @@ int main(int argc, char** argv) {
   std::printf("query p99 under load %.3f ms (goal < 10 ms), %.2f x the quiet p99\n",
               loaded.p99_ms, queries.p99_ms > 0 ? loaded.p99_ms / queries.p99_ms : 0.0);
   if (server != nullptr) {
+    // Phase 5: the same queries on a server with the HTTP port on (every
+    // call counted for /metrics), scraped every second and watched over
+    // server-sent events; then phase 6: robots reporting to it, their
+    // poses stamped when sent, the watcher's lag measured.
+    hyselam::config::ServerConfig observed;
+    observed.set_listen("127.0.0.1:0");
+    observed.set_http_listen("127.0.0.1:0");
+    observed.set_db((dir / "observed.db").string());
+    observed.set_log_level("warning");
+    auto with_http = hyselam::service::HyselamServer::Start(hyselam::core::WithDefaults(observed));
+    if (!with_http.ok()) {
+      std::fprintf(stderr, "cannot start the HTTP server: %s\n",
+                   std::string(with_http.status().message()).c_str());
+      return 1;
+    }
+    const std::string observed_address = "127.0.0.1:" + std::to_string((*with_http)->port());
+    const int http_port = (*with_http)->http_port();
+    if (!BuildMap(observed_address, map_name, places)) return 1;
+    std::atomic<bool> http_stop{false};
+    std::atomic<int64_t> scrapes{0}, scrape_errors{0}, pose_events{0};
+    std::mutex lag_mutex;
+    std::vector<double> lags_ms;
+    std::thread scraper([&] {
+      httplib::Client client("127.0.0.1", http_port);
+      while (!http_stop) {
+        auto response = client.Get("/metrics");
+        if (response && response->status == 200) ++scrapes;
+        else ++scrape_errors;
+        for (int i = 0; i < 20 && !http_stop; ++i) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        }
+      }
+    });
+    httplib::Client sse("127.0.0.1", http_port);
+    sse.set_read_timeout(std::chrono::seconds(60));  // quiet while the queries run
+    std::string buffer;
+    std::thread watcher([&] {
+      sse.Get(("/api/v1/maps/" + map_name + "/events").c_str(),
+              [&](const char* data, size_t size) {
+                const auto now = std::chrono::system_clock::now();
+                buffer.append(data, size);
+                for (size_t end; (end = buffer.find("\n\n")) != std::string::npos;) {
+                  const std::string block = buffer.substr(0, end);
+                  buffer.erase(0, end + 2);
+                  if (block.rfind("event: pose\n", 0) != 0) continue;
+                  hyselam::v1::WatchResponse event;
+                  const size_t json = block.find("data: ");
+                  if (json == std::string::npos ||
+                      !google::protobuf::util::JsonStringToMessage(block.substr(json + 6), &event)
+                           .ok()) {
+                    continue;
+                  }
+                  const auto& stamp = event.pose().stamp();
+                  const auto sent = std::chrono::system_clock::time_point(
+                      std::chrono::duration_cast<std::chrono::system_clock::duration>(
+                          std::chrono::seconds(stamp.seconds()) +
+                          std::chrono::nanoseconds(stamp.nanos())));
+                  ++pose_events;
+                  std::lock_guard<std::mutex> lock(lag_mutex);
+                  lags_ms.push_back(std::chrono::duration<double, std::milli>(now - sent).count());
+                }
+                return !http_stop.load();
+              });
+    });
+    // The baseline: a fresh server as phase 2's, without the HTTP port.
+    // The two are queried in turn, six short rounds each, so that the
+    // machine's drift falls on both alike; the median of the per-round
+    // ratios is the figure.
+    hyselam::config::ServerConfig plain = observed;
+    plain.clear_http_listen();
+    plain.set_db((dir / "plain.db").string());
+    auto without_http = hyselam::service::HyselamServer::Start(hyselam::core::WithDefaults(plain));
+    if (!without_http.ok()) return 1;
+    const std::string plain_address = "127.0.0.1:" + std::to_string((*without_http)->port());
+    if (!BuildMap(plain_address, map_name, places)) return 1;
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    std::vector<double> qps_ratios, p99_ratios;
+    Phase observed_queries, plain_queries;
+    for (int round = 0; round < 6; ++round) {
+      const Phase a = RunPhase(clients, seconds / 3, plain_address, query);
+      const Phase b = RunPhase(clients, seconds / 3, observed_address, query);
+      qps_ratios.push_back(a.qps > 0 ? b.qps / a.qps : 0);
+      p99_ratios.push_back(a.p99_ms > 0 ? b.p99_ms / a.p99_ms : 0);
+      plain_queries.calls += a.calls;
+      plain_queries.errors += a.errors;
+      observed_queries.calls += b.calls;
+      observed_queries.errors += b.errors;
+    }
+    (*without_http)->Shutdown();
+    std::sort(qps_ratios.begin(), qps_ratios.end());
+    std::sort(p99_ratios.begin(), p99_ratios.end());
+    const double qps_ratio = 0.5 * (qps_ratios[2] + qps_ratios[3]);
+    const double p99_ratio = 0.5 * (p99_ratios[2] + p99_ratios[3]);
+    std::printf("HTTP port on (metrics counted, /metrics scraped every 1 s: %lld scrapes, %lld "
+                "errors; one event stream open), 6 rounds in turn with a server without it "
+                "(%lld and %lld calls, %lld errors): QPS %.3f x (rounds %.2f-%.2f), p99 %.2f x "
+                "(goal: cost <= 5%%)\n",
+                static_cast<long long>(scrapes.load()), static_cast<long long>(scrape_errors.load()),
+                static_cast<long long>(observed_queries.calls),
+                static_cast<long long>(plain_queries.calls),
+                static_cast<long long>(observed_queries.errors + plain_queries.errors), qps_ratio,
+                qps_ratios.front(), qps_ratios.back(), p99_ratio);
+    {
+      std::atomic<bool> robots_stop{false};
+      std::atomic<int64_t> sent{0};
+      std::vector<std::thread> movers;
+      for (int r = 0; r < robots; ++r) {
+        movers.emplace_back([&, r] {
+          auto ch = grpc::CreateChannel(observed_address, g_credentials);
+          auto stub = hyselam::v1::RobotService::NewStub(ch);
+          std::mt19937 random(700 + r);
+          std::uniform_real_distribution<double> coordinate(0, extent);
+          const auto period = std::chrono::microseconds(static_cast<int64_t>(1e6 / rate));
+          auto next = Clock::now();
+          while (!robots_stop) {
+            grpc::ClientContext context;
+            hyselam::v1::ReportPoseRequest request;
+            request.set_map(map_name);
+            request.set_robot("robot" + std::to_string(r));
+            request.set_register_if_missing(true);
+            request.mutable_pose()->set_x(coordinate(random));
+            request.mutable_pose()->set_y(coordinate(random));
+            const auto now = std::chrono::system_clock::now().time_since_epoch();
+            request.mutable_stamp()->set_seconds(
+                std::chrono::duration_cast<std::chrono::seconds>(now).count());
+            request.mutable_stamp()->set_nanos(static_cast<int32_t>(
+                std::chrono::duration_cast<std::chrono::nanoseconds>(now).count() % 1000000000));
+            hyselam::v1::ReportPoseResponse response;
+            if (stub->ReportPose(&context, request, &response).ok()) ++sent;
+            next += period;
+            std::this_thread::sleep_until(next);
+          }
+        });
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int64_t>(seconds * 1000)));
+      robots_stop = true;
+      for (std::thread& t : movers) t.join();
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the last events
+      std::vector<double> lags;
+      {
+        std::lock_guard<std::mutex> lock(lag_mutex);
+        lags = lags_ms;
+      }
+      std::sort(lags.begin(), lags.end());
+      auto at = [&](double q) {
+        return lags.empty() ? 0.0 : lags[std::min(lags.size() - 1, static_cast<size_t>(q * lags.size()))];
+      };
+      std::printf("event stream: %d robots at %.0f Hz, %lld poses sent, %lld received by the "
+                  "HTTP watcher: lag p50 %.1f ms, p99 %.1f ms, max %.1f ms (goal p99 <= 100 ms)\n",
+                  robots, rate, static_cast<long long>(sent.load()),
+                  static_cast<long long>(pose_events.load()), at(0.5), at(0.99),
+                  lags.empty() ? 0.0 : lags.back());
+    }
+    http_stop = true;
+    sse.stop();
+    scraper.join();
+    watcher.join();
+    (*with_http)->Shutdown();
+
     // Phase 4: the same queries over TLS with a token, on a second server.
     const hyselam::testing::Certificate certificate = hyselam::testing::MakeCertificate({});
     const std::string token = "bench-token";

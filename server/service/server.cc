@@ -186,7 +186,8 @@ absl::StatusOr<std::unique_ptr<HyselamServer>> HyselamServer::Start(
     std::filesystem::create_directories(db_path.parent_path(), error);
   }
   ASSIGN_OR_RETURN(parts.store, storage::OpenSqliteStore(config.db()));
-  parts.metrics = std::make_unique<core::Metrics>();
+  // Calls are counted only when someone can scrape them.
+  if (!config.http_listen().empty()) parts.metrics = std::make_unique<core::Metrics>();
   parts.maps = std::make_unique<core::MapRegistry>(parts.store.get(), parts.metrics.get());
   RETURN_IF_ERROR(parts.maps->LoadAll());
   parts.robots = std::make_unique<core::RobotRegistry>(parts.store.get(), parts.maps.get());
