@@ -50,7 +50,8 @@ echo "the example configuration and tokens file start hyselamd"
 deb=$(ls "$work"/package/hyselam_*.deb)
 dpkg-deb -c "$deb" > "$work/contents"
 for file in ./usr/bin/hyselamd ./usr/bin/hyselam ./usr/lib/systemd/system/hyselamd.service \
-            ./etc/hyselam/hyselamd.conf; do
+            ./etc/hyselam/hyselamd.conf ./usr/share/hyselam/web/index.html \
+            ./usr/share/hyselam/web/viewer.js; do
   grep -q " $file\$" "$work/contents" || { echo "the package lacks $file"; exit 1; }
 done
 echo "the package: $(basename "$deb")"

@@ -9,8 +9,12 @@ if(TARGET hyselam-xmpp)
   install(FILES ${CMAKE_SOURCE_DIR}/docs/chat.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 endif()
 install(FILES ${CMAKE_SOURCE_DIR}/deploy/hyselamd.conf DESTINATION /etc/hyselam)
+# The web viewer (hyselamd.conf's http_root points here); its browser test stays out.
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/clients/web/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hyselam/web
+        PATTERN test EXCLUDE)
 install(FILES ${CMAKE_SOURCE_DIR}/deploy/tokens.example ${CMAKE_SOURCE_DIR}/README.md
               ${CMAKE_SOURCE_DIR}/docs/security.md ${CMAKE_SOURCE_DIR}/docs/cli.md
+              ${CMAKE_SOURCE_DIR}/docs/http.md
         DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(FILES ${CMAKE_SOURCE_DIR}/deploy/copyright DESTINATION ${CMAKE_INSTALL_DOCDIR})
 # Debian wants the changelog (of a native package) compressed, reproducibly (gzip -n).

@@ -381,6 +381,10 @@ TEST_F(HttpTest, BadRequestsGetTheRightStatus) {
   ASSERT_TRUE(oversized);
   EXPECT_EQ(oversized->status, 413);
 
+  auto long_path = http.Get(("/api/v1/maps/" + std::string(9000, 'm')).c_str());
+  ASSERT_TRUE(long_path);
+  EXPECT_EQ(long_path->status, 414);
+
   // Out of the viewer's folder: by "..", encoded or not, or by a link.
   for (const char* path : {"/../secret.txt", "/%2e%2e/secret.txt", "/web/../../secret.txt",
                            "/leak.txt", "/./index.html", "/..%2fsecret.txt"}) {
