@@ -165,7 +165,12 @@ absl::StatusOr<std::string> FormatEvent(const v1::WatchResponse& event) {
 absl::StatusOr<std::pair<std::string, int>> SplitHostPort(absl::string_view address) {
   std::string host;
   absl::string_view port_text;
-  if (absl::StartsWith(address, "[")) {
+  int bare_port = 0;
+  if (absl::SimpleAtoi(address, &bare_port) || absl::StartsWith(address, ":")) {
+    // "8080" or ":8080": this machine only.
+    host = "127.0.0.1";
+    port_text = absl::StartsWith(address, ":") ? address.substr(1) : address;
+  } else if (absl::StartsWith(address, "[")) {
     const size_t close = address.find("]:");
     if (close == absl::string_view::npos) {
       return absl::InvalidArgumentError(absl::StrCat("bad HTTP address '", address, "'"));

@@ -44,8 +44,9 @@ namespace hyselam::http {
 using AdmitFn = std::function<absl::Status(std::optional<absl::string_view> authorization,
                                            absl::string_view rpc)>;
 
-// "127.0.0.1:8080" -> ("127.0.0.1", 8080); "[::1]:0" -> ("::1", 0).
-// INVALID_ARGUMENT for anything else.
+// "127.0.0.1:8080" -> ("127.0.0.1", 8080); "[::1]:0" -> ("::1", 0); a
+// bare port, "8080" or ":8080", is on loopback. INVALID_ARGUMENT for
+// anything else.
 absl::StatusOr<std::pair<std::string, int>> SplitHostPort(absl::string_view address);
 
 // The file under `root` that `path` ("/", "/viewer.js") names, or nullopt

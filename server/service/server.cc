@@ -166,7 +166,14 @@ absl::StatusOr<std::unique_ptr<HyselamServer>> HyselamServer::Start(
     LOG_INFO << "tokens: " << tokens.size() << " from " << config.tokens_file();
     parts.authorizer = std::make_unique<Authorizer>(config.tokens_file(), std::move(tokens));
   }
-  for (const std::string& address : {config.listen(), config.http_listen()}) {
+  std::string http_address;  // as it will be bound ("8080" is loopback)
+  if (!config.http_listen().empty()) {
+    ASSIGN_OR_RETURN(auto host_port, http::SplitHostPort(config.http_listen()));
+    http_address = host_port.first.find(':') != std::string::npos
+                       ? absl::StrCat("[", host_port.first, "]:", host_port.second)
+                       : absl::StrCat(host_port.first, ":", host_port.second);
+  }
+  for (const std::string& address : {config.listen(), http_address}) {
     if (address.empty() || IsLoopback(address) || (tls && parts.authorizer->enabled())) continue;
     if (!config.insecure()) {
       return absl::FailedPreconditionError(absl::StrCat(
@@ -177,7 +184,7 @@ absl::StatusOr<std::unique_ptr<HyselamServer>> HyselamServer::Start(
     LOG_WARNING << "INSECURE: serving " << address << " without "
                 << (tls ? "tokens" : parts.authorizer->enabled() ? "TLS" : "TLS or tokens")
                 << ": anyone who can reach this port can read"
-                << (address == config.listen() ? " and change" : "") << " every map";
+                << (address == http_address ? "" : " and change") << " every map";
   }
 
   const std::filesystem::path db_path(config.db());

@@ -504,6 +504,13 @@ TEST_F(HttpTest, OffByDefaultAndRefusedOnTheNetworkWithoutTlsAndTokens) {
   EXPECT_EQ(refused.status().code(), absl::StatusCode::kFailedPrecondition);
   EXPECT_NE(refused.status().message().find("0.0.0.0:0"), std::string::npos);
 
+  EXPECT_EQ(http::SplitHostPort("8080").value(), std::make_pair(std::string("127.0.0.1"), 8080));
+  EXPECT_EQ(http::SplitHostPort(":0").value(), std::make_pair(std::string("127.0.0.1"), 0));
+  EXPECT_EQ(http::SplitHostPort("[::1]:9").value(), std::make_pair(std::string("::1"), 9));
+  for (const char* bad : {"", "host", "host:", "host:99999", "a:b:c", "[::1]", "host:-1"}) {
+    EXPECT_FALSE(http::SplitHostPort(bad).ok()) << bad;
+  }
+
   config::ServerConfig garbled = Config();
   garbled.set_http_listen("localhost");
   auto bad = service::HyselamServer::Start(garbled);
