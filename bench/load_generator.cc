@@ -154,6 +154,39 @@ bool BuildMap(const std::string& server_address, const std::string& map_name, in
   return true;
 }
 
+// One robot reporting random poses on `map_name` at `rate` Hz until `stop`,
+// each pose stamped with the time it is sent.
+void DriveRobot(const std::string& address, const std::string& map_name, int robot, double rate,
+                double extent, const std::atomic<bool>& stop, std::atomic<int64_t>* sent,
+                std::atomic<int64_t>* failed) {
+  auto channel = grpc::CreateChannel(address, g_credentials);
+  auto stub = hyselam::v1::RobotService::NewStub(channel);
+  std::mt19937 random(500 + robot);
+  std::uniform_real_distribution<double> coordinate(0, extent);
+  const auto period = std::chrono::microseconds(static_cast<int64_t>(1e6 / rate));
+  auto next = Clock::now();
+  while (!stop) {
+    grpc::ClientContext context;
+    Authorize(&context);
+    hyselam::v1::ReportPoseRequest request;
+    request.set_map(map_name);
+    request.set_robot("robot" + std::to_string(robot));
+    request.set_register_if_missing(true);
+    request.mutable_pose()->set_x(coordinate(random));
+    request.mutable_pose()->set_y(coordinate(random));
+    const auto now = std::chrono::system_clock::now().time_since_epoch();
+    request.mutable_stamp()->set_seconds(
+        std::chrono::duration_cast<std::chrono::seconds>(now).count());
+    request.mutable_stamp()->set_nanos(static_cast<int32_t>(
+        std::chrono::duration_cast<std::chrono::nanoseconds>(now).count() % 1000000000));
+    hyselam::v1::ReportPoseResponse response;
+    if (stub->ReportPose(&context, request, &response).ok()) ++*sent;
+    else ++*failed;
+    next += period;
+    std::this_thread::sleep_until(next);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -245,27 +278,7 @@ int main(int argc, char** argv) {
   std::vector<std::thread> background;
   for (int r = 0; r < robots; ++r) {
     background.emplace_back([&, r] {
-      auto ch = grpc::CreateChannel(server_address, g_credentials);
-      auto stub = hyselam::v1::RobotService::NewStub(ch);
-      std::mt19937 random(500 + r);
-      std::uniform_real_distribution<double> coordinate(0, extent);
-      const auto period = std::chrono::microseconds(static_cast<int64_t>(1e6 / rate));
-      auto next = Clock::now();
-      while (!stop) {
-        grpc::ClientContext context;
-        Authorize(&context);
-        hyselam::v1::ReportPoseRequest request;
-        request.set_map(map_name);
-        request.set_robot("robot" + std::to_string(r));
-        request.set_register_if_missing(true);
-        request.mutable_pose()->set_x(coordinate(random));
-        request.mutable_pose()->set_y(coordinate(random));
-        hyselam::v1::ReportPoseResponse response;
-        if (stub->ReportPose(&context, request, &response).ok()) ++poses;
-        else ++pose_errors;
-        next += period;
-        std::this_thread::sleep_until(next);
-      }
+      DriveRobot(server_address, map_name, r, rate, extent, stop, &poses, &pose_errors);
     });
   }
   for (int talker = 0; talker < 2; ++talker) {
@@ -431,34 +444,11 @@ int main(int argc, char** argv) {
                 qps_ratios.front(), qps_ratios.back(), p99_ratio);
     {
       std::atomic<bool> robots_stop{false};
-      std::atomic<int64_t> sent{0};
+      std::atomic<int64_t> sent{0}, unsent{0};
       std::vector<std::thread> movers;
       for (int r = 0; r < robots; ++r) {
         movers.emplace_back([&, r] {
-          auto ch = grpc::CreateChannel(observed_address, g_credentials);
-          auto stub = hyselam::v1::RobotService::NewStub(ch);
-          std::mt19937 random(700 + r);
-          std::uniform_real_distribution<double> coordinate(0, extent);
-          const auto period = std::chrono::microseconds(static_cast<int64_t>(1e6 / rate));
-          auto next = Clock::now();
-          while (!robots_stop) {
-            grpc::ClientContext context;
-            hyselam::v1::ReportPoseRequest request;
-            request.set_map(map_name);
-            request.set_robot("robot" + std::to_string(r));
-            request.set_register_if_missing(true);
-            request.mutable_pose()->set_x(coordinate(random));
-            request.mutable_pose()->set_y(coordinate(random));
-            const auto now = std::chrono::system_clock::now().time_since_epoch();
-            request.mutable_stamp()->set_seconds(
-                std::chrono::duration_cast<std::chrono::seconds>(now).count());
-            request.mutable_stamp()->set_nanos(static_cast<int32_t>(
-                std::chrono::duration_cast<std::chrono::nanoseconds>(now).count() % 1000000000));
-            hyselam::v1::ReportPoseResponse response;
-            if (stub->ReportPose(&context, request, &response).ok()) ++sent;
-            next += period;
-            std::this_thread::sleep_until(next);
-          }
+          DriveRobot(observed_address, map_name, r, rate, extent, robots_stop, &sent, &unsent);
         });
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int64_t>(seconds * 1000)));
@@ -474,9 +464,11 @@ int main(int argc, char** argv) {
       auto at = [&](double q) {
         return lags.empty() ? 0.0 : lags[std::min(lags.size() - 1, static_cast<size_t>(q * lags.size()))];
       };
-      std::printf("event stream: %d robots at %.0f Hz, %lld poses sent, %lld received by the "
-                  "HTTP watcher: lag p50 %.1f ms, p99 %.1f ms, max %.1f ms (goal p99 <= 100 ms)\n",
+      std::printf("event stream: %d robots at %.0f Hz, %lld poses sent (%lld failed), %lld "
+                  "received by the HTTP watcher: lag p50 %.1f ms, p99 %.1f ms, max %.1f ms (goal "
+                  "p99 <= 100 ms)\n",
                   robots, rate, static_cast<long long>(sent.load()),
+                  static_cast<long long>(unsent.load()),
                   static_cast<long long>(pose_events.load()), at(0.5), at(0.99),
                   lags.empty() ? 0.0 : lags.back());
     }

@@ -57,7 +57,8 @@ struct Gauge {
 class Metrics {
  public:
   // One finished gRPC call. `method` is the RPC's name ("GetMap").
-  void RecordRpc(absl::string_view method, absl::StatusCode code, double seconds);
+  void RecordRpc(absl::string_view method, absl::StatusCode code,
+                 double seconds);
   // One finished HTTP request; `route` is the route's pattern
   // ("/api/v1/maps/{map}"), never the raw path, so that the label set
   // stays small whatever clients ask.
@@ -72,10 +73,14 @@ class Metrics {
 
  private:
   mutable absl::Mutex mutex_;
-  std::map<std::pair<std::string, absl::StatusCode>, uint64_t> rpc_calls_ ABSL_GUARDED_BY(mutex_);
-  std::map<std::string, Histogram, std::less<>> rpc_latency_ ABSL_GUARDED_BY(mutex_);
-  std::map<std::pair<std::string, int>, uint64_t> http_requests_ ABSL_GUARDED_BY(mutex_);
-  std::map<std::string, Histogram, std::less<>> http_latency_ ABSL_GUARDED_BY(mutex_);
+  std::map<std::pair<std::string, absl::StatusCode>, uint64_t> rpc_calls_
+      ABSL_GUARDED_BY(mutex_);
+  std::map<std::string, Histogram, std::less<>> rpc_latency_
+      ABSL_GUARDED_BY(mutex_);
+  std::map<std::pair<std::string, int>, uint64_t> http_requests_
+      ABSL_GUARDED_BY(mutex_);
+  std::map<std::string, Histogram, std::less<>> http_latency_
+      ABSL_GUARDED_BY(mutex_);
   std::array<Histogram, 3> stages_ ABSL_GUARDED_BY(mutex_);
 };
 

@@ -41,27 +41,29 @@ namespace hyselam::http {
 // headers), nullopt when it had none; `rpc` the RPC the route mirrors
 // ("GetMap"; "Metrics" for /metrics). UNAUTHENTICATED or PERMISSION_DENIED
 // refuse it.
-using AdmitFn = std::function<absl::Status(std::optional<absl::string_view> authorization,
-                                           absl::string_view rpc)>;
+using AdmitFn = std::function<absl::Status(
+    std::optional<absl::string_view> authorization, absl::string_view rpc)>;
 
 // "127.0.0.1:8080" -> ("127.0.0.1", 8080); "[::1]:0" -> ("::1", 0); a
 // bare port, "8080" or ":8080", is on loopback. INVALID_ARGUMENT for
 // anything else.
-absl::StatusOr<std::pair<std::string, int>> SplitHostPort(absl::string_view address);
+absl::StatusOr<std::pair<std::string, int>> SplitHostPort(
+    absl::string_view address);
 
 // The file under `root` that `path` ("/", "/viewer.js") names, or nullopt
 // when it names none: a ".." or "." segment, a backslash, a NUL, or a
 // resolved path (symbolic links followed) outside `root`. "/" is
 // index.html.
-std::optional<std::string> ResolveStaticPath(const std::string& root, absl::string_view path);
+std::optional<std::string> ResolveStaticPath(const std::string& root,
+                                             absl::string_view path);
 
 class HttpGateway {
  public:
   // Binds context->config.http_listen() and starts serving. HTTPS when the
   // config has TLS files. UNAVAILABLE when the address cannot be bound.
   // REQUIRES: `context` outlives the gateway; its config has defaults.
-  static absl::StatusOr<std::unique_ptr<HttpGateway>> Start(core::ServerContext* context,
-                                                            AdmitFn admit);
+  static absl::StatusOr<std::unique_ptr<HttpGateway>> Start(
+      core::ServerContext* context, AdmitFn admit);
 
   ~HttpGateway();
 
@@ -77,11 +79,13 @@ class HttpGateway {
   HttpGateway() = default;
   void AddRoutes();
   // Admits, times and counts a request to `route`, then runs `serve`.
-  void Serve(const char* route, const char* rpc, const httplib::Request& request,
-             httplib::Response& response,
+  void Serve(const char* route, const char* rpc,
+             const httplib::Request& request, httplib::Response& response,
              const std::function<absl::Status(httplib::Response&)>& serve);
-  absl::Status ServeEvents(const httplib::Request& request, httplib::Response& response);
-  void ServeStatic(const httplib::Request& request, httplib::Response& response);
+  absl::Status ServeEvents(const httplib::Request& request,
+                           httplib::Response& response);
+  void ServeStatic(const httplib::Request& request,
+                   httplib::Response& response);
 
   core::ServerContext* context_ = nullptr;
   AdmitFn admit_;

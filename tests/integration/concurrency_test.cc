@@ -17,6 +17,7 @@
 #include "hyselam/v1/robot_service.grpc.pb.h"
 #include "server/core/options.h"
 #include "server/service/server.h"
+#include "tests/testing/polygons.h"
 #include "tests/testing/temp_dir.h"
 
 namespace hyselam::testing {
@@ -28,16 +29,6 @@ constexpr int kPosesPerRobot = 150;
 constexpr int kWriters = 2;
 constexpr int kNamesPerWriter = 40;
 constexpr int kFacts = 10;
-
-v1::Polygon Square(double x, double y, double size) {
-  v1::Polygon polygon;
-  for (auto [dx, dy] : {std::pair{0.0, 0.0}, {size, 0.0}, {size, size}, {0.0, size}}) {
-    v1::Point2* p = polygon.add_points();
-    p->set_x(x + dx);
-    p->set_y(y + dy);
-  }
-  return polygon;
-}
 
 TEST(ConcurrencyTest, ManyWritersRobotsReadersAndAWatcherLoseNothing) {
   TempDir dir;

@@ -28,6 +28,7 @@
 #include "server/http/http_gateway.h"
 #include "server/service/auth.h"
 #include "server/service/server.h"
+#include "tests/testing/polygons.h"
 #include "tests/testing/process.h"
 #include "tests/testing/temp_dir.h"
 
@@ -38,22 +39,15 @@ using Clock = std::chrono::steady_clock;
 
 constexpr int kRooms = 20;
 
-void Write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
-
-v1::Polygon Square(double x, double y, double size) {
-  v1::Polygon polygon;
-  for (auto [dx, dy] : {std::pair{0.0, 0.0}, {size, 0.0}, {size, size}, {0.0, size}}) {
-    v1::Point2* p = polygon.add_points();
-    p->set_x(x + dx);
-    p->set_y(y + dy);
-  }
-  return polygon;
+void Write(const std::string& path, const std::string& text) {
+  std::ofstream(path) << text;
 }
 
 template <typename Message>
 Message FromJson(const std::string& json) {
   Message message;
-  const auto status = google::protobuf::util::JsonStringToMessage(json, &message);
+  const auto status =
+      google::protobuf::util::JsonStringToMessage(json, &message);
   EXPECT_TRUE(status.ok()) << status << "\n" << json;
   return message;
 }
@@ -92,8 +86,9 @@ class EventReader {
   }
 
   // Waits up to `timeout` for an event that `match` accepts.
-  std::optional<Event> WaitFor(const std::function<bool(const Event&)>& match,
-                               std::chrono::milliseconds timeout = std::chrono::seconds(5)) {
+  std::optional<Event> WaitFor(
+      const std::function<bool(const Event&)>& match,
+      std::chrono::milliseconds timeout = std::chrono::seconds(5)) {
     std::unique_lock<std::mutex> lock(mutex_);
     std::optional<Event> found;
     changed_.wait_for(lock, timeout, [&] {
@@ -120,7 +115,8 @@ class EventReader {
       if (line.rfind("data: ", 0) == 0) data = line.substr(6);
     }
     if (event.name.empty()) return;  // "retry:", keep-alive comments
-    if (event.name != "dropped") event.message = FromJson<v1::WatchResponse>(data);
+    if (event.name != "dropped")
+      event.message = FromJson<v1::WatchResponse>(data);
     events_.push_back(std::move(event));
   }
 
@@ -137,9 +133,11 @@ class HttpTest : public ::testing::Test {
  protected:
   void SetUp() override {
     std::filesystem::create_directories(dir_.File("web"));
-    Write(dir_.File("web/index.html"), "<!doctype html><title>viewer</title>\n");
+    Write(dir_.File("web/index.html"),
+          "<!doctype html><title>viewer</title>\n");
     Write(dir_.File("secret.txt"), "not for the web\n");
-    std::filesystem::create_symlink(dir_.File("secret.txt"), dir_.File("web/leak.txt"));
+    std::filesystem::create_symlink(dir_.File("secret.txt"),
+                                    dir_.File("web/leak.txt"));
   }
 
   config::ServerConfig Config() const {
@@ -156,8 +154,9 @@ class HttpTest : public ::testing::Test {
     auto server = service::HyselamServer::Start(std::move(config));
     ASSERT_TRUE(server.ok()) << server.status();
     server_ = *std::move(server);
-    channel_ = grpc::CreateChannel("127.0.0.1:" + std::to_string(server_->port()),
-                                   grpc::InsecureChannelCredentials());
+    channel_ =
+        grpc::CreateChannel("127.0.0.1:" + std::to_string(server_->port()),
+                            grpc::InsecureChannelCredentials());
   }
 
   // A map "floor" with kRooms rooms of 4 m in a row, named "room 0"...
@@ -166,7 +165,8 @@ class HttpTest : public ::testing::Test {
     auto places = v1::PlaceService::NewStub(channel_);
     {
       grpc::ClientContext context;
-      if (!token.empty()) context.AddMetadata("authorization", "Bearer " + token);
+      if (!token.empty())
+        context.AddMetadata("authorization", "Bearer " + token);
       v1::CreateMapRequest request;
       request.set_name("floor");
       v1::CreateMapResponse response;
@@ -175,7 +175,8 @@ class HttpTest : public ::testing::Test {
     std::vector<std::string> ids;
     for (int k = 0; k < kRooms; ++k) {
       grpc::ClientContext context;
-      if (!token.empty()) context.AddMetadata("authorization", "Bearer " + token);
+      if (!token.empty())
+        context.AddMetadata("authorization", "Bearer " + token);
       v1::AddPlaceRequest request;
       request.set_map("floor");
       request.set_name("room " + std::to_string(k));
@@ -200,7 +201,9 @@ class HttpTest : public ::testing::Test {
     return robots->ReportPose(&context, request, &response);
   }
 
-  httplib::Client Http() const { return httplib::Client("127.0.0.1", server_->http_port()); }
+  httplib::Client Http() const {
+    return httplib::Client("127.0.0.1", server_->http_port());
+  }
 
   TempDir dir_;
   std::unique_ptr<service::HyselamServer> server_;
@@ -229,13 +232,15 @@ TEST_F(HttpTest, TheJsonViewIsTheRpcsOwnMessages) {
     const auto got = FromJson<v1::GetMapResponse>(map->body);
     ASSERT_EQ(got.contents().places_size(), kRooms);
     std::set<std::string> names;
-    for (const v1::Place& place : got.contents().places()) names.insert(place.words(0).text());
+    for (const v1::Place& place : got.contents().places())
+      names.insert(place.words(0).text());
     EXPECT_TRUE(names.count("room 0") && names.count("room 19"));
   }
 
   auto place = http.Get(("/api/v1/maps/floor/places/" + ids[3]).c_str());
   ASSERT_TRUE(place);
-  EXPECT_EQ(FromJson<v1::GetPlaceResponse>(place->body).place().words(0).text(), "room 3");
+  EXPECT_EQ(FromJson<v1::GetPlaceResponse>(place->body).place().words(0).text(),
+            "room 3");
 
   auto robots = http.Get("/api/v1/maps/floor/robots");
   ASSERT_TRUE(robots);
@@ -258,7 +263,8 @@ TEST_F(HttpTest, TheJsonViewIsTheRpcsOwnMessages) {
   auto missing = http.Get("/api/v1/maps/nowhere");
   ASSERT_TRUE(missing);
   EXPECT_EQ(missing->status, 404);
-  EXPECT_NE(missing->body.find("\"code\":\"NOT_FOUND\""), std::string::npos) << missing->body;
+  EXPECT_NE(missing->body.find("\"code\":\"NOT_FOUND\""), std::string::npos)
+      << missing->body;
   auto no_place = http.Get("/api/v1/maps/floor/places/place_000000000000");
   ASSERT_TRUE(no_place);
   EXPECT_EQ(no_place->status, 404);
@@ -269,11 +275,13 @@ TEST_F(HttpTest, TheEventStreamFollowsPosesAndRenamesLive) {
   const std::vector<std::string> ids = MakeFloor();
   EventReader events(server_->http_port(), "/api/v1/maps/floor/events");
   // The stream starts with the map as it is.
-  ASSERT_TRUE(events.WaitFor([](const auto& e) { return e.name == "snapshot"; }));
+  ASSERT_TRUE(
+      events.WaitFor([](const auto& e) { return e.name == "snapshot"; }));
 
   const auto sent = Clock::now();
   ASSERT_TRUE(ReportPose("r1", 10, 2).ok());
-  const auto pose = events.WaitFor([](const auto& e) { return e.name == "pose"; });
+  const auto pose =
+      events.WaitFor([](const auto& e) { return e.name == "pose"; });
   ASSERT_TRUE(pose.has_value());
   EXPECT_EQ(pose->message.pose().place_id(), ids[2]);
   EXPECT_LT(pose->at - sent, std::chrono::milliseconds(500));
@@ -300,7 +308,8 @@ TEST_F(HttpTest, TheEventStreamFollowsPosesAndRenamesLive) {
 
   // A browser that reconnects sends the last id: only what came after.
   EventReader resumed(server_->http_port(), "/api/v1/maps/floor/events",
-                      {{"Last-Event-ID", std::to_string(delta->message.delta().version() - 1)}});
+                      {{"Last-Event-ID",
+                        std::to_string(delta->message.delta().version() - 1)}});
   const auto first = resumed.WaitFor([](const auto&) { return true; });
   ASSERT_TRUE(first.has_value());
   EXPECT_EQ(first->name, "delta");
@@ -329,9 +338,12 @@ TEST_F(HttpTest, AStalledStreamIsDroppedWithoutBlockingWriters) {
   address.sin_family = AF_INET;
   address.sin_port = htons(static_cast<uint16_t>(server_->http_port()));
   inet_pton(AF_INET, "127.0.0.1", &address.sin_addr);
-  ASSERT_EQ(connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof(address)), 0);
-  const std::string request = "GET /api/v1/maps/floor/events HTTP/1.1\r\nHost: x\r\n\r\n";
-  ASSERT_EQ(write(fd, request.data(), request.size()), static_cast<ssize_t>(request.size()));
+  ASSERT_EQ(connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof(address)),
+            0);
+  const std::string request =
+      "GET /api/v1/maps/floor/events HTTP/1.1\r\nHost: x\r\n\r\n";
+  ASSERT_EQ(write(fd, request.data(), request.size()),
+            static_cast<ssize_t>(request.size()));
 
   core::EventHub& hub = *server_->context().events;
   const auto deadline = Clock::now() + std::chrono::seconds(60);
@@ -344,7 +356,8 @@ TEST_F(HttpTest, AStalledStreamIsDroppedWithoutBlockingWriters) {
   while (hub.TotalWatchers() > 0 && Clock::now() < deadline) {
     const auto start = Clock::now();
     ASSERT_TRUE(ReportPose("r1", 1 + (reported % 70), 2).ok());
-    slowest = std::max(slowest, std::chrono::duration<double>(Clock::now() - start).count());
+    slowest = std::max(
+        slowest, std::chrono::duration<double>(Clock::now() - start).count());
     ++reported;
   }
   close(fd);
@@ -359,7 +372,8 @@ TEST_F(HttpTest, BadRequestsGetTheRightStatus) {
   auto index = http.Get("/");
   ASSERT_TRUE(index);
   EXPECT_EQ(index->status, 200);
-  EXPECT_EQ(index->get_header_value("Content-Type"), "text/html; charset=utf-8");
+  EXPECT_EQ(index->get_header_value("Content-Type"),
+            "text/html; charset=utf-8");
   auto head = http.Head("/api/v1/maps");
   ASSERT_TRUE(head);
   EXPECT_EQ(head->status, 200);
@@ -376,7 +390,8 @@ TEST_F(HttpTest, BadRequestsGetTheRightStatus) {
   ASSERT_TRUE(del);
   EXPECT_EQ(del->status, 405);
 
-  const std::string big(server_->context().config.limits().max_http_request_bytes() + 1, 'x');
+  const std::string big(
+      server_->context().config.limits().max_http_request_bytes() + 1, 'x');
   auto oversized = http.Post("/api/v1/maps", big, "text/plain");
   ASSERT_TRUE(oversized);
   EXPECT_EQ(oversized->status, 413);
@@ -386,15 +401,18 @@ TEST_F(HttpTest, BadRequestsGetTheRightStatus) {
   EXPECT_EQ(long_path->status, 414);
 
   // Out of the viewer's folder: by "..", encoded or not, or by a link.
-  for (const char* path : {"/../secret.txt", "/%2e%2e/secret.txt", "/web/../../secret.txt",
-                           "/leak.txt", "/./index.html", "/..%2fsecret.txt"}) {
+  for (const char* path :
+       {"/../secret.txt", "/%2e%2e/secret.txt", "/web/../../secret.txt",
+        "/leak.txt", "/./index.html", "/..%2fsecret.txt"}) {
     auto response = http.Get(path);
     ASSERT_TRUE(response) << path;
     EXPECT_EQ(response->status, 404) << path;
-    EXPECT_EQ(response->body.find("not for the web"), std::string::npos) << path;
+    EXPECT_EQ(response->body.find("not for the web"), std::string::npos)
+        << path;
   }
   const std::string root = dir_.File("web");
-  EXPECT_EQ(http::ResolveStaticPath(root, "/"), std::filesystem::canonical(root) / "index.html");
+  EXPECT_EQ(http::ResolveStaticPath(root, "/"),
+            std::filesystem::canonical(root) / "index.html");
   EXPECT_FALSE(http::ResolveStaticPath(root, "/leak.txt").has_value());
   EXPECT_FALSE(http::ResolveStaticPath(root, "/..").has_value());
   EXPECT_FALSE(http::ResolveStaticPath("", "/index.html").has_value());
@@ -419,18 +437,23 @@ TEST_F(HttpTest, MetricsCountCallsAndPassPromtool) {
   const std::string& text = metrics->body;
   for (const char* line : {
            "hyselam_rpc_requests_total{method=\"GetMap\",code=\"OK\"} 1\n",
-           "hyselam_rpc_requests_total{method=\"GetMap\",code=\"NOT_FOUND\"} 1\n",
+           "hyselam_rpc_requests_total{method=\"GetMap\",code=\"NOT_FOUND\"} "
+           "1\n",
            "hyselam_rpc_requests_total{method=\"AddPlace\",code=\"OK\"} 20\n",
            "hyselam_rpc_duration_seconds_count{method=\"AddPlace\"} 20\n",
-           "hyselam_http_requests_total{route=\"/api/v1/maps/{map}\",status=\"200\"} 1\n",
+           "hyselam_http_requests_total{route=\"/api/v1/maps/"
+           "{map}\",status=\"200\"} 1\n",
            "hyselam_store_commit_duration_seconds_count 20\n",
            "hyselam_maps 1\n",
            "hyselam_places 20\n",
        }) {
-    EXPECT_NE(text.find(line), std::string::npos) << "no line " << line << "in\n" << text;
+    EXPECT_NE(text.find(line), std::string::npos)
+        << "no line " << line << "in\n"
+        << text;
   }
   // Every line is a comment or `name{labels} value`.
-  const std::regex sample(R"(^[a-z_]+(\{[a-z_]+="[^"]*"(,[a-z_]+="[^"]*")*\})? [0-9.e+-]+$)");
+  const std::regex sample(
+      R"(^[a-z_]+(\{[a-z_]+="[^"]*"(,[a-z_]+="[^"]*")*\})? [0-9.e+-]+$)");
   std::istringstream lines(text);
   for (std::string line; std::getline(lines, line);) {
     if (line.rfind("# ", 0) == 0) continue;
@@ -440,19 +463,22 @@ TEST_F(HttpTest, MetricsCountCallsAndPassPromtool) {
   // prometheus package also starts a Prometheus server, so install-deps
   // leaves it out and the parse above is the check on a fresh machine).
   if (!std::filesystem::exists("/usr/bin/promtool")) {
-    std::cout << "[ NOTE     ] promtool not installed: /metrics checked by parsing only\n";
+    std::cout << "[ NOTE     ] promtool not installed: /metrics checked by "
+                 "parsing only\n";
     return;
   }
   Write(dir_.File("metrics.txt"), text);
   const RunResult check = testing::Run(
-      {"/bin/sh", "-c", "/usr/bin/promtool check metrics < " + dir_.File("metrics.txt")});
+      {"/bin/sh", "-c",
+       "/usr/bin/promtool check metrics < " + dir_.File("metrics.txt")});
   EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
 }
 
 TEST_F(HttpTest, WithTokensTheHttpPortNeedsOneToo) {
   Write(dir_.File("tokens"),
-        "sha256:" + service::Sha256Hex("robot-secret") + " r1 robot\n" + "sha256:" +
-            service::Sha256Hex("operator-secret") + " ops operator\n");
+        "sha256:" + service::Sha256Hex("robot-secret") + " r1 robot\n" +
+            "sha256:" + service::Sha256Hex("operator-secret") +
+            " ops operator\n");
   config::ServerConfig config = Config();
   config.set_tokens_file(dir_.File("tokens"));
   StartServer(config);
@@ -468,7 +494,8 @@ TEST_F(HttpTest, WithTokensTheHttpPortNeedsOneToo) {
   EXPECT_EQ(wrong->status, 401);
   EXPECT_EQ(wrong->body.find("guess"), std::string::npos);  // never echoed
 
-  auto robot = http.Get("/api/v1/maps/floor", {{"Authorization", "Bearer robot-secret"}});
+  auto robot = http.Get("/api/v1/maps/floor",
+                        {{"Authorization", "Bearer robot-secret"}});
   ASSERT_TRUE(robot);
   EXPECT_EQ(robot->status, 200);
   // EventSource cannot set headers: the token as a parameter.
@@ -477,10 +504,12 @@ TEST_F(HttpTest, WithTokensTheHttpPortNeedsOneToo) {
   EXPECT_EQ(query->status, 200);
 
   // The metrics are for operators.
-  auto robot_metrics = http.Get("/metrics", {{"Authorization", "Bearer robot-secret"}});
+  auto robot_metrics =
+      http.Get("/metrics", {{"Authorization", "Bearer robot-secret"}});
   ASSERT_TRUE(robot_metrics);
   EXPECT_EQ(robot_metrics->status, 403);
-  auto ops_metrics = http.Get("/metrics", {{"Authorization", "Bearer operator-secret"}});
+  auto ops_metrics =
+      http.Get("/metrics", {{"Authorization", "Bearer operator-secret"}});
   ASSERT_TRUE(ops_metrics);
   EXPECT_EQ(ops_metrics->status, 200);
 
@@ -504,10 +533,14 @@ TEST_F(HttpTest, OffByDefaultAndRefusedOnTheNetworkWithoutTlsAndTokens) {
   EXPECT_EQ(refused.status().code(), absl::StatusCode::kFailedPrecondition);
   EXPECT_NE(refused.status().message().find("0.0.0.0:0"), std::string::npos);
 
-  EXPECT_EQ(http::SplitHostPort("8080").value(), std::make_pair(std::string("127.0.0.1"), 8080));
-  EXPECT_EQ(http::SplitHostPort(":0").value(), std::make_pair(std::string("127.0.0.1"), 0));
-  EXPECT_EQ(http::SplitHostPort("[::1]:9").value(), std::make_pair(std::string("::1"), 9));
-  for (const char* bad : {"", "host", "host:", "host:99999", "a:b:c", "[::1]", "host:-1"}) {
+  EXPECT_EQ(http::SplitHostPort("8080").value(),
+            std::make_pair(std::string("127.0.0.1"), 8080));
+  EXPECT_EQ(http::SplitHostPort(":0").value(),
+            std::make_pair(std::string("127.0.0.1"), 0));
+  EXPECT_EQ(http::SplitHostPort("[::1]:9").value(),
+            std::make_pair(std::string("::1"), 9));
+  for (const char* bad :
+       {"", "host", "host:", "host:99999", "a:b:c", "[::1]", "host:-1"}) {
     EXPECT_FALSE(http::SplitHostPort(bad).ok()) << bad;
   }
 
