@@ -21,6 +21,8 @@ const state = {
   selected: null,
   view: null,              // the SVG viewBox: {x, y, w, h}
   source: null,
+  gridKey: null,           // which gridmap picture is drawn
+  retry: 1000,             // ms before the next reconnection attempt
 };
 // For tests and the curious: what is on screen and when it got there.
 window.hyselamViewer = { state, firstPaintMs: null, events: 0 };
@@ -74,8 +76,12 @@ function placeClass(place) {
 
 function drawGrid() {
   const layer = document.getElementById('grid');
-  layer.replaceChildren();
   const grid = state.info && state.info.gridmap;
+  // The picture is fetched again only when the gridmap itself changed.
+  const key = grid ? `${state.mapId}/${grid.revision || 0}/${grid.width}x${grid.height}` : '';
+  if (key === state.gridKey) return;
+  state.gridKey = key;
+  layer.replaceChildren();
   if (!grid || !(grid.resolution > 0) || !(grid.width > 0)) return;
   const origin = grid.origin || {};
   const w = grid.width * grid.resolution;
@@ -370,8 +376,26 @@ function follow() {
   const source = new EventSource(withToken(`/api/v1/maps/${state.mapId}/events`));
   state.source = source;
   const live = document.getElementById('live');
-  source.onopen = () => { live.textContent = 'live'; live.className = 'live on'; };
-  source.onerror = () => { live.textContent = 'reconnecting'; live.className = 'live off'; };
+  source.onopen = () => {
+    live.textContent = 'live';
+    live.className = 'live on';
+    state.retry = 1000;
+    // The stream sends the asks open now: ones withdrawn while it was
+    // away must not linger.
+    state.asks.clear();
+    scheduleRedraw(['asks']);
+  };
+  source.onerror = () => {
+    live.textContent = 'reconnecting';
+    live.className = 'live off';
+    // The browser retries by itself after a network error, not after an
+    // HTTP refusal (503 when the server is full, 401/403, 404): then try
+    // again, less and less often.
+    if (source.readyState === EventSource.CLOSED && state.source === source) {
+      setTimeout(() => { if (state.source === source) follow(); }, state.retry);
+      state.retry = Math.min(30000, state.retry * 2);
+    }
+  };
   const count = () => { window.hyselamViewer.events += 1; };
   source.addEventListener('snapshot', (event) => {
     count();
@@ -402,7 +426,12 @@ function follow() {
   source.addEventListener('dropped', () => {
     // The server dropped a stream that fell behind: start again cleanly.
     source.close();
-    setTimeout(() => load(state.mapId), 1000);
+    setTimeout(() => loadOrRetry(state.mapId), 1000);
+  });
+  source.addEventListener('deleted', () => {
+    source.close();
+    live.textContent = 'map deleted';
+    document.getElementById('details').textContent = 'This map was deleted.';
   });
 }
 
@@ -410,10 +439,12 @@ async function load(mapRef) {
   const started = performance.now();
   const got = await api(`/api/v1/maps/${encodeURIComponent(mapRef)}`);
   state.mapId = got.map.id;
+  state.gridKey = null;
   applySnapshot({ ...got.contents, info: got.map });
   state.robots = new Map();
   await refreshRobots();
-  const asks = await api(`/api/v1/maps/${state.mapId}/asks`);
+  // The open asks, as Watch, need a role that may watch (not a robot's).
+  const asks = await api(`/api/v1/maps/${state.mapId}/asks`).catch(() => ({ asks: [] }));
   state.asks = new Map((asks.asks || []).map((a) => [a.eventId, a]));
   drawAll();
   fitView();
@@ -422,6 +453,16 @@ async function load(mapRef) {
   }
   follow();
   document.body.dataset.ready = 'true';
+}
+
+// Loads a map; on failure (the server restarting, say) tries again.
+async function loadOrRetry(mapRef, delay = 1000) {
+  try {
+    await load(mapRef);
+  } catch (error) {
+    document.getElementById('details').textContent = `${error.message}; trying again`;
+    setTimeout(() => loadOrRetry(mapRef, Math.min(30000, delay * 2)), delay);
+  }
 }
 
 async function main() {

@@ -309,7 +309,12 @@ absl::StatusOr<WatchStart> HandleWatchStart(ServerContext& context,
   start.map_id = before->id();
   // Subscribe first, then read the map: nothing committed in between is lost.
   start.subscription = context.events->Subscribe(start.map_id, request.include_poses());
-  ASSIGN_OR_RETURN(core::SnapshotPtr current, context.maps->Get(start.map_id));
+  absl::StatusOr<core::SnapshotPtr> now = context.maps->Get(start.map_id);
+  if (!now.ok()) {  // deleted meanwhile
+    context.events->Unsubscribe(start.subscription);
+    return now.status();
+  }
+  const core::SnapshotPtr current = *std::move(now);
   start.version = current->version();
   if (request.from_version() > start.version) {
     context.events->Unsubscribe(start.subscription);

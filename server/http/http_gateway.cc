@@ -68,16 +68,54 @@ int HttpStatus(absl::StatusCode code) {
   }
 }
 
+// The length of the valid UTF-8 sequence at the start of `text`, 0 when
+// it does not start with one.
+size_t Utf8Length(absl::string_view text) {
+  const auto byte = [&](size_t i) {
+    return static_cast<unsigned char>(text[i]);
+  };
+  const unsigned char lead = byte(0);
+  size_t length = lead < 0x80                   ? 1
+                  : lead >= 0xc2 && lead < 0xe0 ? 2
+                  : lead >= 0xe0 && lead < 0xf0 ? 3
+                  : lead >= 0xf0 && lead < 0xf5 ? 4
+                                                : 0;
+  if (length == 0 || length > text.size()) return 0;
+  for (size_t i = 1; i < length; ++i) {
+    if ((byte(i) & 0xc0) != 0x80) return 0;
+  }
+  // Overlong three- and four-byte forms, surrogates, beyond U+10FFFF.
+  if (length == 3 &&
+      ((lead == 0xe0 && byte(1) < 0xa0) || (lead == 0xed && byte(1) >= 0xa0))) {
+    return 0;
+  }
+  if (length == 4 &&
+      ((lead == 0xf0 && byte(1) < 0x90) || (lead == 0xf4 && byte(1) >= 0x90))) {
+    return 0;
+  }
+  return length;
+}
+
+// A JSON string of `text`; bytes that are not UTF-8 (a decoded "%FF" in a
+// path echoed back) become U+FFFD, so the body stays valid JSON.
 std::string JsonString(absl::string_view text) {
   std::string out = "\"";
-  for (unsigned char c : text) {
-    if (c == '"' || c == '\\') {
+  for (size_t i = 0; i < text.size();) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    const size_t length = Utf8Length(text.substr(i));
+    if (length == 0) {
+      out += "\\ufffd";
+      ++i;
+    } else if (c == '"' || c == '\\') {
       out += '\\';
       out += static_cast<char>(c);
+      ++i;
     } else if (c < 0x20) {
       absl::StrAppend(&out, "\\u00", absl::Hex(c, absl::kZeroPad2));
+      ++i;
     } else {
-      out += static_cast<char>(c);
+      out.append(text.data() + i, length);
+      i += length;
     }
   }
   return out + "\"";
@@ -146,6 +184,7 @@ struct EventStream {
   handlers::WatchStart start;
   bool started = false;
   Clock::time_point last_write = Clock::now();
+  Clock::time_point map_checked = Clock::now();
 };
 
 // One WatchResponse as a server-sent event: its kind as the event name,
@@ -266,7 +305,9 @@ absl::StatusOr<std::unique_ptr<HttpGateway>> HttpGateway::Start(
     gateway->server_ = std::make_unique<httplib::Server>();
   }
   httplib::Server& server = *gateway->server_;
-  const int threads = config.limits().max_http_streams() + 8;
+  // A thread per open stream, and spare ones for everything else (an idle
+  // keep-alive connection holds one until it times out).
+  const int threads = config.limits().max_http_streams() + 16;
   server.new_task_queue = [threads] {
     return new httplib::ThreadPool(threads);
   };
@@ -275,7 +316,8 @@ absl::StatusOr<std::unique_ptr<HttpGateway>> HttpGateway::Start(
   server.set_tcp_nodelay(true);
   server.set_payload_max_length(
       static_cast<size_t>(config.limits().max_http_request_bytes()));
-  server.set_read_timeout(std::chrono::seconds(10));
+  server.set_read_timeout(std::chrono::seconds(5));
+  server.set_keep_alive_timeout(2);
   // A client that stops reading its event stream is dropped after this.
   server.set_write_timeout(std::chrono::seconds(5));
   gateway->AddRoutes();
@@ -291,6 +333,17 @@ absl::StatusOr<std::unique_ptr<HttpGateway>> HttpGateway::Start(
   }
   gateway->thread_ =
       std::thread([g = gateway.get()] { g->server_->listen_after_bind(); });
+  // httplib's stop() does nothing until the loop runs: a Stop() right
+  // after Start() would otherwise wait for ever.
+  for (int i = 0; i < 5000 && !server.is_running(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  if (!server.is_running()) {
+    server.stop();
+    gateway->thread_.join();
+    return absl::UnavailableError(absl::StrCat(
+        "the HTTP port on ", config.http_listen(), " did not start"));
+  }
   LOG_INFO << "HTTP on port " << gateway->port_
            << (config.tls_cert().empty() ? "" : " (TLS)")
            << (gateway->root_.empty() ? ", no viewer"
@@ -508,7 +561,9 @@ void HttpGateway::AddRoutes() {
   // offers "br" (a second for a 200 KB map); gzip is as good on a LAN and
   // a hundred times faster. The request is not otherwise changed.
   server.set_pre_routing_handler(
-      [](const httplib::Request& request, httplib::Response&) {
+      [](const httplib::Request& request, httplib::Response& response) {
+        // Paths are echoed in errors: never let a browser sniff them.
+        response.set_header("X-Content-Type-Options", "nosniff");
         auto& headers = const_cast<httplib::Headers&>(request.headers);
         for (auto [it, end] = headers.equal_range("Accept-Encoding"); it != end;
              ++it) {
@@ -542,6 +597,7 @@ absl::Status HttpGateway::ServeEvents(const httplib::Request& request,
   const int limit = context_->config.limits().max_http_streams();
   if (open_streams_.fetch_add(1) >= limit) {
     open_streams_.fetch_sub(1);
+    response.set_header("Retry-After", "5");
     return absl::UnavailableError(absl::StrCat(
         "this server already streams to ", limit, " clients; try again later"));
   }
@@ -588,6 +644,17 @@ absl::Status HttpGateway::ServeEvents(const httplib::Request& request,
         if (stopping_.load()) {
           sink.done();
           return true;
+        }
+        // A deleted map sends nothing more: say so once a second and end.
+        if (Clock::now() - stream->map_checked > std::chrono::seconds(1)) {
+          stream->map_checked = Clock::now();
+          if (!context_->maps->Get(stream->start.map_id).ok()) {
+            write(
+                "event: deleted\ndata: {\"message\":\"the map was "
+                "deleted\"}\n\n");
+            sink.done();
+            return true;
+          }
         }
         std::optional<v1::WatchResponse> event =
             stream->start.subscription->Next(kPollMillis);

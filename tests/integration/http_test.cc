@@ -115,7 +115,7 @@ class EventReader {
       if (line.rfind("data: ", 0) == 0) data = line.substr(6);
     }
     if (event.name.empty()) return;  // "retry:", keep-alive comments
-    if (event.name != "dropped")
+    if (event.name != "dropped" && event.name != "deleted")
       event.message = FromJson<v1::WatchResponse>(data);
     events_.push_back(std::move(event));
   }
@@ -315,6 +315,26 @@ TEST_F(HttpTest, TheEventStreamFollowsPosesAndRenamesLive) {
   EXPECT_EQ(first->name, "delta");
   EXPECT_EQ(first->message.delta().version(), delta->message.delta().version());
 
+  // A deleted map ends its streams, saying why.
+  {
+    auto maps = v1::MapService::NewStub(channel_);
+    grpc::ClientContext context;
+    v1::CreateMapRequest create;
+    create.set_name("doomed");
+    v1::CreateMapResponse created;
+    ASSERT_TRUE(maps->CreateMap(&context, create, &created).ok());
+    EventReader doomed(server_->http_port(), "/api/v1/maps/doomed/events");
+    ASSERT_TRUE(
+        doomed.WaitFor([](const auto& e) { return e.name == "snapshot"; }));
+    grpc::ClientContext delete_context;
+    v1::DeleteMapRequest remove;
+    remove.set_map("doomed");
+    v1::DeleteMapResponse removed;
+    ASSERT_TRUE(maps->DeleteMap(&delete_context, remove, &removed).ok());
+    EXPECT_TRUE(
+        doomed.WaitFor([](const auto& e) { return e.name == "deleted"; }));
+  }
+
   auto bad = Http().Get("/api/v1/maps/floor/events?from_version=soon");
   ASSERT_TRUE(bad);
   EXPECT_EQ(bad->status, 400);
@@ -395,6 +415,14 @@ TEST_F(HttpTest, BadRequestsGetTheRightStatus) {
   auto oversized = http.Post("/api/v1/maps", big, "text/plain");
   ASSERT_TRUE(oversized);
   EXPECT_EQ(oversized->status, 413);
+
+  // A name that is not UTF-8 is echoed as U+FFFD: the body stays JSON.
+  auto binary = http.Get("/api/v1/maps/caf%E9%FF");
+  ASSERT_TRUE(binary);
+  EXPECT_EQ(binary->status, 404);
+  EXPECT_NE(binary->body.find("caf\\ufffd\\ufffd"), std::string::npos)
+      << binary->body;
+  EXPECT_EQ(binary->get_header_value("X-Content-Type-Options"), "nosniff");
 
   auto long_path = http.Get(("/api/v1/maps/" + std::string(9000, 'm')).c_str());
   ASSERT_TRUE(long_path);
@@ -517,6 +545,15 @@ TEST_F(HttpTest, WithTokensTheHttpPortNeedsOneToo) {
   auto page = http.Get("/");
   ASSERT_TRUE(page);
   EXPECT_EQ(page->status, 200);
+}
+
+// httplib's stop() before its loop runs would hang: Start waits for it.
+TEST_F(HttpTest, StoppedRightAfterStartingItDoesNotHang) {
+  for (int i = 0; i < 5; ++i) {
+    auto server = service::HyselamServer::Start(Config());
+    ASSERT_TRUE(server.ok()) << server.status();
+    (*server)->Shutdown();
+  }
 }
 
 TEST_F(HttpTest, OffByDefaultAndRefusedOnTheNetworkWithoutTlsAndTokens) {
