@@ -14,3 +14,7 @@ target_link_libraries(hyselam_handlers PUBLIC
 hyselam_test(handlers_test
   SOURCES handlers_test.cc
   LIBS hyselam_handlers hyselam_testing)
+
+hyselam_test(fault_injection_test
+  SOURCES fault_injection_test.cc
+  LIBS hyselam_handlers hyselam_testing)

@@ -1,6 +1,7 @@
 find_package(OpenSSL REQUIRED)
 add_library(hyselam_testing STATIC
   certificates.cc
+  faulty_store.cc
   process.cc
   synthetic_description.cc
   synthetic_floor.cc

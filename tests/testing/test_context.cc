@@ -12,7 +12,7 @@ TestContext::~TestContext() = default;
 void TestContext::Open() {
   auto store = storage::OpenSqliteStore(dir_.File("test.db"));
   if (!store.ok()) throw std::runtime_error(std::string(store.status().message()));
-  store_ = std::move(*store);
+  store_ = std::make_unique<FaultyStore>(std::move(*store));
   maps_ = std::make_unique<core::MapRegistry>(store_.get());
   robots_ = std::make_unique<core::RobotRegistry>(store_.get(), maps_.get());
   if (!maps_->LoadAll().ok() || !robots_->LoadAll().ok()) {
