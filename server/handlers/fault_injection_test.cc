@@ -34,6 +34,12 @@ std::string Text(const google::protobuf::Message& message) {
   return out;
 }
 
+std::string Png() {
+  cv::Mat image(48, 64, CV_8UC3);
+  cv::randu(image, cv::Scalar::all(0), cv::Scalar::all(255));
+  return imaging::EncodePng(image, 1);
+}
+
 // Everything a call could change, in memory and in the store, as text.
 std::string StateOf(testing::TestContext& t) {
   core::ServerContext& c = t.context();
@@ -64,6 +70,15 @@ std::string StateOf(testing::TestContext& t) {
     auto signatures = c.store->ListSignatures(map->id(), false);
     if (signatures.ok())
       absl::StrAppend(&out, "signatures ", signatures->size(), "\n");
+    // The classifier Classify would use, and the one stored.
+    v1::GetClassifierRequest get;
+    get.set_map(map->id());
+    auto in_use = HandleGetClassifier(c, get);
+    absl::StrAppend(&out, "classifier ",
+                    in_use.ok() ? Text(*in_use) : in_use.status().ToString());
+    auto classifier = c.store->LoadClassifier(map->id());
+    if (classifier.ok())
+      absl::StrAppend(&out, "stored classifier ", Text(classifier->first));
   }
   auto maps = c.store->ListMaps();
   if (maps.ok()) absl::StrAppend(&out, "stored maps ", maps->size(), "\n");
@@ -148,6 +163,17 @@ class FaultInjectionTest : public ::testing::Test {
     // A name from a description: merged, so not confirmed, and undoable.
     auto told = Converse("You are in the corridor. On your right is the lab.");
     ASSERT_TRUE(told.ok()) << told.status();
+    // Camera views of two places, for training.
+    for (int i = 0; i < 10; ++i) {
+      v1::AddSignatureRequest view;
+      view.set_map("office");
+      view.set_image(Png());
+      view.mutable_pose()->set_x(i < 5 ? 1 : 2);
+      view.mutable_pose()->set_y(i < 5 ? 2 : 6);
+      view.mutable_pose()->set_yaw(0.7 * i);
+      auto added = HandleAddSignature(c, view);
+      ASSERT_TRUE(added.ok()) << added.status();
+    }
     floor_.merge_version = told->merge().version();
     ASSERT_GT(floor_.merge_version, 0) << told->DebugString();
     for (const auto& [id, place] : (*c.maps->Get("office"))->places()) {
@@ -200,12 +226,6 @@ struct Case {
 template <typename Response>
 absl::Status StatusOf(const absl::StatusOr<Response>& result) {
   return result.status();
-}
-
-std::string Png() {
-  cv::Mat image(48, 64, CV_8UC3);
-  cv::randu(image, cv::Scalar::all(0), cv::Scalar::all(255));
-  return imaging::EncodePng(image, 1);
 }
 
 const std::vector<Case>& Cases() {
@@ -386,6 +406,12 @@ const std::vector<Case>& Cases() {
          r.mutable_entry()->set_type("theodolite");
          r.mutable_entry()->add_categories("instrument");
          return StatusOf(HandlePutDictionaryEntry(c, r));
+       }},
+      {"Train",
+       [](core::ServerContext& c, const Floor&) {
+         v1::TrainRequest r;
+         r.set_map("office");
+         return StatusOf(HandleTrain(c, r, [](const v1::TrainProgress&) {}));
        }},
       {"AddSignature",
        [](core::ServerContext& c, const Floor&) {
