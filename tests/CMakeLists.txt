@@ -33,7 +33,7 @@ hyselam_test(http_integration_test
 # The web viewer in Debian's Chromium (playwright-core from npm, pinned).
 add_test(NAME viewer_browser_test
   COMMAND ${CMAKE_SOURCE_DIR}/clients/web/test/run.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
-set_tests_properties(viewer_browser_test PROPERTIES TIMEOUT 300)
+set_tests_properties(viewer_browser_test PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 
 hyselam_test(security_integration_test
   SOURCES integration/security_test.cc
