@@ -141,11 +141,31 @@ function drawDoors() {
   }
 }
 
+// Where to draw an object: its own position when it has one, else the
+// place its relations lead to ("on the table", the table "at" the
+// kitchen), a little off the place's centre so its name stays readable.
+function objectPoint(object, depth = 0) {
+  if (object.position) return object.position;
+  if (depth > 8) return null;
+  for (const relation of object.relations || []) {
+    if (relation.placeId && state.places.has(relation.placeId)) {
+      const c = state.places.get(relation.placeId).center || {};
+      return { x: (c.x || 0) + 0.6, y: (c.y || 0) - 0.6 - 0.4 * depth };
+    }
+    if (relation.objectId && state.objects.has(relation.objectId)) {
+      const base = objectPoint(state.objects.get(relation.objectId), depth + 1);
+      if (base) return { x: base.x + 0.35, y: base.y };
+    }
+  }
+  return null;
+}
+
 function drawObjects() {
   const layer = document.getElementById('objects');
   layer.replaceChildren();
   for (const object of state.objects.values()) {
-    const p = object.position || {};
+    const p = objectPoint(object);
+    if (!p) continue;
     const mark = el('rect', {
       x: sx(p) - 0.15, y: sy(p) - 0.15, width: 0.3, height: 0.3, class: 'object',
       'data-object': object.id,

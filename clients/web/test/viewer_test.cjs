@@ -122,6 +122,14 @@ async function main() {
     const version = await page.textContent('#map-version');
     check(version === `version ${ROOMS + 2}`, `the map's version followed without a reload (${version})`);
 
+    // An object told in English appears in its room, live.
+    await hyselam(server, 'tell', 'floor', 'There is a red mug on the table in room 5.');
+    await page.waitForFunction(() => document.querySelectorAll('rect.object').length >= 2, null,
+      { timeout: 2000 });
+    const mugX = await page.$$eval('rect.object', (nodes) =>
+      Math.max(...nodes.map((n) => Number(n.getAttribute('x')))));
+    check(mugX > 20 && mugX < 24, `the mug and its table are drawn in room 5 (x ${mugX.toFixed(1)})`);
+
     // A click shows the place's words and where they came from.
     await page.click(`polygon[data-place="${room3.id}"]`);
     await page.waitForSelector('#details .word');
