@@ -31,6 +31,12 @@ if(HYSELAM_TESTS)
   set_target_properties(load_generator PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
   add_dependencies(benchmarks load_generator)
 
+  add_executable(crash_kills EXCLUDE_FROM_ALL crash_kills.cc)
+  target_link_libraries(crash_kills PRIVATE hyselam_testing)
+  set_target_properties(crash_kills PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+  add_dependencies(crash_kills hyselamd)
+  add_dependencies(benchmarks crash_kills)
+
   add_executable(query_roundtrip EXCLUDE_FROM_ALL query_roundtrip.cc)
   target_link_libraries(query_roundtrip PRIVATE hyselam_proto)
   set_target_properties(query_roundtrip PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

@@ -35,6 +35,11 @@ add_test(NAME viewer_browser_test
   COMMAND ${CMAKE_SOURCE_DIR}/clients/web/test/run.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(viewer_browser_test PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 
+hyselam_test(crash_integration_test
+  SOURCES integration/crash_test.cc
+  LIBS hyselam_testing)
+add_dependencies(crash_integration_test hyselamd)
+
 hyselam_test(security_integration_test
   SOURCES integration/security_test.cc
   LIBS hyselam_service hyselam_testing)

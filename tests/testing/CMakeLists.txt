@@ -1,6 +1,7 @@
 find_package(OpenSSL REQUIRED)
 add_library(hyselam_testing STATIC
   certificates.cc
+  crash_cycles.cc
   faulty_store.cc
   process.cc
   synthetic_description.cc
@@ -10,7 +11,7 @@ add_library(hyselam_testing STATIC
   test_context.cc
 )
 target_link_libraries(hyselam_testing PUBLIC
-  hyselam_core OpenCVParts::OpenCVParts octomap octomath absl::str_format GTest::gtest OpenSSL::Crypto)
+  hyselam_core hyselam_proto SQLite::SQLite3 OpenCVParts::OpenCVParts octomap octomath absl::str_format GTest::gtest OpenSSL::Crypto)
 target_compile_definitions(hyselam_testing PRIVATE
   HYSELAMD_PATH="$<TARGET_FILE:hyselamd>"
   HYSELAM_CLI_PATH="$<TARGET_FILE:hyselam>")
