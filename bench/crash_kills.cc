@@ -35,14 +35,16 @@ int main(int argc, char** argv) {
   std::printf(
       "%d SIGKILLs under load: %lld acknowledged writes, %lld lost, %d "
       "integrity errors, "
-      "%d half-written, %d Watch resumptions wrong\n",
+      "%d half-written, %d Watch resumptions wrong, %d crashes before the "
+      "kill\n",
       report.kills, static_cast<long long>(report.acknowledged),
       static_cast<long long>(report.lost), report.integrity_errors,
-      report.half_written, report.watch_errors);
+      report.half_written, report.watch_errors, report.crashes);
   for (const std::string& problem : report.problems)
     std::printf("  %s\n", problem.c_str());
   return report.lost == 0 && report.integrity_errors == 0 &&
-                 report.half_written == 0 && report.watch_errors == 0
+                 report.half_written == 0 && report.watch_errors == 0 &&
+                 report.crashes == 0
              ? 0
              : 1;
 }

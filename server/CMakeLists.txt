@@ -13,4 +13,4 @@ add_subdirectory(http)
 add_subdirectory(service)
 
 add_executable(hyselamd main.cc)
-target_link_libraries(hyselamd PRIVATE hyselam_service)
+target_link_libraries(hyselamd PRIVATE hyselam_service absl::symbolize)

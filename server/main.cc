@@ -12,6 +12,7 @@
 #include <fstream>
 #include <string>
 
+#include "absl/debugging/symbolize.h"
 #include "server/common/logging.h"
 #include "server/core/options.h"
 #include "server/service/auth.h"
@@ -56,6 +57,7 @@ void Usage() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  absl::InitializeSymbolizer(argv[0]);
   std::string listen, db, config_path, log_level, port_file, tls_cert, tls_key, tls_client_ca,
       tokens, http, http_root;
   bool reflection = false, insecure = false;

@@ -17,20 +17,28 @@ RobotRegistry::RobotRegistry(storage::Store* store, MapRegistry* maps)
 absl::Status RobotRegistry::LoadAll() {
   ASSIGN_OR_RETURN(std::vector<v1::Robot> robots, store_->ListRobots());
   ASSIGN_OR_RETURN(std::vector<v1::RobotPose> poses, store_->ListLastPoses());
-  absl::MutexLock lock(&mutex_);
+  // The entries are filled before they are published, and never under the
+  // registry's lock: ReportPose takes a robot's lock first, then the
+  // registry's, and the two orders together are a deadlock (absl's
+  // detector aborts on it).
+  std::map<std::string, std::shared_ptr<Entry>> loaded;
   for (v1::Robot& robot : robots) {
     auto entry = std::make_shared<Entry>();
-    id_by_name_[robot.name()] = robot.id();
     entry->robot = std::move(robot);
-    by_id_[entry->robot.id()] = entry;
+    loaded[entry->robot.id()] = entry;
   }
   for (v1::RobotPose& pose : poses) {
-    auto it = by_id_.find(pose.robot_id());
-    if (it == by_id_.end()) continue;
+    auto it = loaded.find(pose.robot_id());
+    if (it == loaded.end()) continue;
     Entry& entry = *it->second;
     absl::MutexLock robot_lock(&entry.mutex);  // no one else sees it yet
     entry.sequence = std::max(entry.sequence, pose.sequence());
     entry.poses[pose.map_id()] = std::move(pose);
+  }
+  absl::MutexLock lock(&mutex_);
+  for (auto& [id, entry] : loaded) {
+    id_by_name_[entry->robot.name()] = id;
+    by_id_[id] = std::move(entry);
   }
   return absl::OkStatus();
 }
@@ -119,7 +127,13 @@ absl::StatusOr<PoseOutcome> RobotRegistry::ReportPose(const PoseReport& report) 
     outcome.place = *place;
   }
 
+  // Copied before the robot's lock: the registry's lock is never taken
+  // under a robot's.
   std::vector<PoseListener> listeners;
+  {
+    absl::ReaderMutexLock lock(&mutex_);
+    listeners = listeners_;
+  }
   {
     absl::MutexLock robot_lock(&entry->mutex);
     stored.set_sequence(entry->sequence + 1);
@@ -147,10 +161,6 @@ absl::StatusOr<PoseOutcome> RobotRegistry::ReportPose(const PoseReport& report) 
     RETURN_IF_ERROR(store_->RecordPose(record));
     entry->sequence = stored.sequence();
     entry->poses[snapshot->id()] = stored;
-    {
-      absl::ReaderMutexLock lock(&mutex_);
-      listeners = listeners_;
-    }
     // Still under the robot's lock, so listeners see its poses in order.
     for (const PoseListener& listener : listeners) listener(snapshot, outcome);
   }

@@ -465,3 +465,31 @@ TEST_F(HandlersTest, ObjectsAddLocateMoveAndRefuseCycles) {
 
 }  // namespace
 }  // namespace hyselam::handlers
+
+namespace hyselam::handlers {
+namespace {
+
+// Loading the robots once locked a robot under the registry's lock and
+// ReportPose took them in the other order: absl's deadlock detector killed
+// the server at the first pose after a restart.
+TEST_F(HandlersTest, PosesFlowAfterARestart) {
+  AddSquare("hall", 0, 0, 10);
+  v1::ReportPoseRequest pose;
+  pose.set_map("office");
+  pose.set_robot("r1");
+  pose.set_register_if_missing(true);
+  pose.mutable_pose()->set_x(1);
+  pose.mutable_pose()->set_y(1);
+  ASSERT_TRUE(HandleReportPose(context_.context(), pose).ok());
+  context_.Restart();
+  auto watcher = context_->events->Subscribe(map_id_, /*include_poses=*/true);
+  pose.mutable_pose()->set_x(2);
+  auto moved = HandleReportPose(context_.context(), pose);
+  ASSERT_TRUE(moved.ok()) << moved.status();
+  EXPECT_EQ(moved->pose().sequence(), 2);
+  EXPECT_TRUE(watcher->Next(1000).has_value());
+  context_->events->Unsubscribe(watcher);
+}
+
+}  // namespace
+}  // namespace hyselam::handlers

@@ -29,6 +29,7 @@ TEST(CrashTest, KilledUnderLoadItLosesNoAcknowledgedWrite) {
   EXPECT_EQ(report.integrity_errors, 0);
   EXPECT_EQ(report.half_written, 0);
   EXPECT_EQ(report.watch_errors, 0);
+  EXPECT_EQ(report.crashes, 0);
   EXPECT_TRUE(report.problems.empty()) << absl::StrJoin(report.problems, "\n");
 }
 

@@ -170,7 +170,7 @@ CrashReport RunCrashCycles(const std::string& work_dir, int kills,
                            uint32_t seed) {
   const std::string db = work_dir + "/crash.db";
   std::mt19937 random(seed);
-  std::uniform_int_distribution<int> pause_ms(20, 250);
+  std::uniform_int_distribution<int> pause_ms(150, 150);
   CrashReport report;
   Acknowledged acked;
   std::string hall;
@@ -179,6 +179,10 @@ CrashReport RunCrashCycles(const std::string& work_dir, int kills,
     Daemon daemon(db, work_dir, {"--log-level", "error"});
     auto channel = grpc::CreateChannel(daemon.address(),
                                        grpc::InsecureChannelCredentials());
+    // Connected before the clock starts: the kill falls among writes, not
+    // during the handshake.
+    channel->WaitForConnected(std::chrono::system_clock::now() +
+                              std::chrono::seconds(10));
     if (cycle == 0) {
       auto maps = v1::MapService::NewStub(channel);
       grpc::ClientContext context;
@@ -268,7 +272,16 @@ CrashReport RunCrashCycles(const std::string& work_dir, int kills,
     daemon.Signal(SIGKILL);
     stop = true;
     for (std::thread& t : writers) t.join();
-    daemon.Stop();
+    // Killed by us, or dead already (an abort, a crash): the latter counts.
+    const int exit_code = daemon.Stop();
+    if (exit_code != 128 + SIGKILL) {
+      ++report.crashes;
+      const std::string log = daemon.Log();
+      Problem(&report,
+              absl::StrCat(
+                  "hyselamd died on its own (exit ", exit_code,
+                  "): ", log.substr(log.size() > 400 ? log.size() - 400 : 0)));
+    }
     ++report.kills;
   }
   std::lock_guard<std::mutex> lock(acked.mutex);

@@ -19,6 +19,7 @@ struct CrashReport {
   int integrity_errors = 0;  // PRAGMA integrity_check not "ok"
   int half_written = 0;      // a place without its name or outline, counts off
   int watch_errors = 0;  // Watch did not resume right after the last version
+  int crashes = 0;       // hyselamd died before the kill (an abort, a crash)
   std::vector<std::string> problems;  // the first few, for a failure message
 };
 
