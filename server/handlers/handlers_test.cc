@@ -41,6 +41,17 @@ class HandlersTest : public ::testing::Test {
     return response.ok() ? response->place() : v1::Place();
   }
 
+  // Robot r1 at (x, y) on the office map, registered when new.
+  static v1::ReportPoseRequest PoseOfR1(double x, double y) {
+    v1::ReportPoseRequest pose;
+    pose.set_map("office");
+    pose.set_robot("r1");
+    pose.set_register_if_missing(true);
+    pose.mutable_pose()->set_x(x);
+    pose.mutable_pose()->set_y(y);
+    return pose;
+  }
+
   int64_t Version() {
     v1::GetMapRequest request;
     request.set_map(map_id_);
@@ -221,12 +232,7 @@ TEST_F(HandlersTest, DeletingAPlaceRemovesItsConnections) {
 TEST_F(HandlersTest, PosesGiveTheCurrentPlaceWithoutChangingTheMapVersion) {
   v1::Place room = AddSquare("kitchen", 0, 0, 4);
   const int64_t version = Version();
-  v1::ReportPoseRequest pose;
-  pose.set_map("office");
-  pose.set_robot("r1");
-  pose.set_register_if_missing(true);
-  pose.mutable_pose()->set_x(1);
-  pose.mutable_pose()->set_y(1);
+  v1::ReportPoseRequest pose = PoseOfR1(1, 1);
   auto first = HandleReportPose(context_.context(), pose);
   ASSERT_TRUE(first.ok()) << first.status();
   EXPECT_EQ(first->place().id(), room.id());
@@ -356,12 +362,7 @@ TEST_F(HandlersTest, AskForNameOncePerEntryWithdrawnWhenNamedOrLeft) {
     }
     return std::nullopt;
   };
-  v1::ReportPoseRequest pose;
-  pose.set_map("office");
-  pose.set_robot("r1");
-  pose.set_register_if_missing(true);
-  pose.mutable_pose()->set_x(2);
-  pose.mutable_pose()->set_y(2);
+  v1::ReportPoseRequest pose = PoseOfR1(2, 2);
   ASSERT_TRUE(HandleReportPose(context_.context(), pose).ok());
   auto ask = next_ask();
   ASSERT_TRUE(ask.has_value());
@@ -463,23 +464,12 @@ TEST_F(HandlersTest, ObjectsAddLocateMoveAndRefuseCycles) {
             absl::StatusCode::kNotFound);
 }
 
-}  // namespace
-}  // namespace hyselam::handlers
-
-namespace hyselam::handlers {
-namespace {
-
 // Loading the robots once locked a robot under the registry's lock and
 // ReportPose took them in the other order: absl's deadlock detector killed
 // the server at the first pose after a restart.
 TEST_F(HandlersTest, PosesFlowAfterARestart) {
   AddSquare("hall", 0, 0, 10);
-  v1::ReportPoseRequest pose;
-  pose.set_map("office");
-  pose.set_robot("r1");
-  pose.set_register_if_missing(true);
-  pose.mutable_pose()->set_x(1);
-  pose.mutable_pose()->set_y(1);
+  v1::ReportPoseRequest pose = PoseOfR1(1, 1);
   ASSERT_TRUE(HandleReportPose(context_.context(), pose).ok());
   context_.Restart();
   auto watcher = context_->events->Subscribe(map_id_, /*include_poses=*/true);
@@ -490,6 +480,7 @@ TEST_F(HandlersTest, PosesFlowAfterARestart) {
   EXPECT_TRUE(watcher->Next(1000).has_value());
   context_->events->Unsubscribe(watcher);
 }
+
 
 }  // namespace
 }  // namespace hyselam::handlers
