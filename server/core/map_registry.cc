@@ -147,12 +147,7 @@ absl::StatusOr<SnapshotPtr> MapRegistry::Mutate(absl::string_view ref,
   if (change.gridmap.has_value()) gridmap = change.gridmap->info;
   const auto commit_start = std::chrono::steady_clock::now();
   absl::StatusOr<v1::MapDelta> committed = store_->CommitMapChange(current->id(), std::move(change));
-  if (metrics_ != nullptr) {
-    metrics_->RecordStage(Stage::kStoreCommit,
-                          std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                                        commit_start)
-                              .count());
-  }
+  if (metrics_ != nullptr) metrics_->RecordStageSince(Stage::kStoreCommit, commit_start);
   if (!committed.ok()) return committed.status();
   v1::MapDelta delta = *std::move(committed);
   SnapshotPtr next =

@@ -12,6 +12,7 @@
 #define HYSELAM_SERVER_CORE_METRICS_H_
 
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -64,6 +65,11 @@ class Metrics {
   // stays small whatever clients ask.
   void RecordHttp(absl::string_view route, int status, double seconds);
   void RecordStage(Stage stage, double seconds);
+  // The time from `start` to now, as `stage`.
+  void RecordStageSince(Stage stage, std::chrono::steady_clock::time_point start) {
+    RecordStage(stage, std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+                           .count());
+  }
 
   // For tests: the calls of `method` that ended with `code`.
   uint64_t RpcCount(absl::string_view method, absl::StatusCode code) const;

@@ -121,6 +121,13 @@ cv::Mat Render(const RenderInput& input) {
   return image;
 }
 
+cv::Mat GridPicture(const OccupancyGrid& grid) {
+  cv::Mat grey(grid.cells.size(), CV_8U, cv::Scalar(205));
+  grey.setTo(254, grid.cells == kFree);
+  grey.setTo(0, grid.cells == kOccupied);
+  return grey;
+}
+
 std::string EncodePng(const cv::Mat& image) { return imaging::EncodePng(image, 1); }
 
 }  // namespace hyselam::gr2to

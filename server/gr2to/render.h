@@ -34,6 +34,10 @@ struct RenderInput {
 // A BGR picture, scaled up for small maps so that names stay readable.
 cv::Mat Render(const RenderInput& input);
 
+// The grid alone, one pixel per cell, grey as map_server writes it (free
+// 254, unknown 205, occupied 0), row 0 at the top.
+cv::Mat GridPicture(const OccupancyGrid& grid);
+
 // The render input of a fresh segmentation (places unnamed, "k" shown).
 RenderInput RenderInputOf(const OccupancyGrid& grid, const Result& result, bool voronoi,
                           bool cuts = false);

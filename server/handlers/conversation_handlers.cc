@@ -31,9 +31,7 @@ namespace {
 // Counts the time since `start` as `stage`, when the server counts.
 void RecordStage(const ServerContext& context, core::Stage stage,
                  std::chrono::steady_clock::time_point start) {
-  if (context.metrics == nullptr) return;
-  context.metrics->RecordStage(
-      stage, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  if (context.metrics != nullptr) context.metrics->RecordStageSince(stage, start);
 }
 
 using conversation::Speaker;

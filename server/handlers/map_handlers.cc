@@ -239,10 +239,7 @@ absl::StatusOr<v1::RenderMapResponse> HandleRenderMap(ServerContext& context,
   ASSIGN_OR_RETURN(gr2to::DecodedGridmap decoded, LoadStoredGridmap(context, *snapshot));
   v1::RenderMapResponse response;
   if (request.grid_only()) {
-    cv::Mat grey(decoded.grid.cells.size(), CV_8U, cv::Scalar(205));
-    grey.setTo(254, decoded.grid.cells == gr2to::kFree);
-    grey.setTo(0, decoded.grid.cells == gr2to::kOccupied);
-    response.set_png(gr2to::EncodePng(grey));
+    response.set_png(gr2to::EncodePng(gr2to::GridPicture(decoded.grid)));
     return response;
   }
 
