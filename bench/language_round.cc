@@ -381,7 +381,7 @@ int RunRound(const std::string& dir, bool verbose, bool dialogue) {
       std::fprintf(stderr, "%s: set-up failed: %s\n", text.id.c_str(), step.err.c_str());
       return 1;
     }
-    RunResult told = Cli(daemon, {"--json", "tell", map, "--robot", "r1", text.text});
+    RunResult told = Cli(daemon, {"--json", "tell", map, "--robot", "r1", "--", text.text});
     v1::ConverseResponse reply;
     if (told.exit_code != 0 ||
         !google::protobuf::util::JsonStringToMessage(told.out, &reply).ok()) {
@@ -403,7 +403,7 @@ int RunRound(const std::string& dir, bool verbose, bool dialogue) {
       if (it != answers_json.struct_value().fields().end()) {
         for (const Value& answer : it->second.list_value().values()) {
           RunResult said =
-              Cli(daemon, {"--json", "tell", map, "--robot", "r1", answer.string_value()});
+              Cli(daemon, {"--json", "tell", map, "--robot", "r1", "--", answer.string_value()});
           if (verbose) {
             v1::ConverseResponse r;
             (void)google::protobuf::util::JsonStringToMessage(said.out, &r);

@@ -19,23 +19,30 @@ namespace hyselam::cli {
 namespace {
 
 void PrintUsage() {
-  std::cerr << "usage: hyselam [--server ADDR] [--token T | --token-file F] [--tls-root F]\n"
-               "               [--json] COMMAND ...\n\n"
-               "  --server ADDR  the server (default HYSELAM_SERVER, or 127.0.0.1:50051)\n"
-               "  --token T      the token to call with (or HYSELAM_TOKEN)\n"
-               "  --token-file F read the token from this file (its first line)\n"
-               "  --tls-root F   use TLS, trusting the CA certificate in this PEM file\n"
-               "  --json         print the response as one JSON document\n\ncommands:\n";
+  std::cerr
+      << "usage: hyselam [--server ADDR] [--token T | --token-file F] "
+         "[--tls-root F]\n"
+         "               [--json] COMMAND ...\n\n"
+         "  --server ADDR  the server (default HYSELAM_SERVER, or "
+         "127.0.0.1:50051)\n"
+         "  --token T      the token to call with (or HYSELAM_TOKEN)\n"
+         "  --token-file F read the token from this file (its first line)\n"
+         "  --tls-root F   use TLS, trusting the CA certificate in this PEM "
+         "file\n"
+         "  --json         print the response as one JSON "
+         "document\n\ncommands:\n";
   for (const Command& command : Registry()) {
-    std::fprintf(stderr, "  %-22s %s\n", command.path.c_str(), command.help.c_str());
+    std::fprintf(stderr, "  %-22s %s\n", command.path.c_str(),
+                 command.help.c_str());
   }
-  std::cerr << "\n'hyselam COMMAND --help' shows a command's arguments; docs/cli.md has "
+  std::cerr << "\n'hyselam COMMAND --help' shows a command's arguments; "
+               "docs/cli.md has "
                "examples.\n";
 }
 
 void PrintCommandUsage(const Command& command) {
-  std::cerr << "usage: hyselam " << command.path << " " << command.usage << "\n  "
-            << command.help << "\n";
+  std::cerr << "usage: hyselam " << command.path << " " << command.usage
+            << "\n  " << command.help << "\n";
 }
 
 #ifdef HYSELAM_OFFLINE_ONLY
@@ -43,7 +50,8 @@ int ExecClient(char** argv) {
   std::string self = "/proc/self/exe";
   char path[4096];
   const ssize_t n = readlink(self.c_str(), path, sizeof(path) - 1);
-  std::string dir = n > 0 ? std::string(path, static_cast<size_t>(n)) : std::string(argv[0]);
+  std::string dir =
+      n > 0 ? std::string(path, static_cast<size_t>(n)) : std::string(argv[0]);
   dir = dir.substr(0, dir.find_last_of('/') + 1);
   const std::string client = dir + "hyselam-client";
   execv(client.c_str(), argv);
@@ -75,6 +83,11 @@ int Main(int argc, char** argv) {
       {"tls-root", &connection.tls_root}};
   for (int i = 1; i < argc; ++i) {
     const std::string token = argv[i];
+    if (token == "--") {
+      // Everything after "--" is the command's, even "--help" or "--json".
+      for (; i < argc; ++i) tokens.push_back(argv[i]);
+      break;
+    }
     bool taken = false;
     for (const auto& [name, target] : global) {
       if (token == "--" + name) {
@@ -103,7 +116,8 @@ int Main(int argc, char** argv) {
   size_t words = 0;
   for (const Command& candidate : Registry()) {
     std::vector<std::string> path;
-    for (size_t start = 0, end; start <= candidate.path.size(); start = end + 1) {
+    for (size_t start = 0, end; start <= candidate.path.size();
+         start = end + 1) {
       end = candidate.path.find(' ', start);
       if (end == std::string::npos) end = candidate.path.size();
       path.push_back(candidate.path.substr(start, end - start));
@@ -122,7 +136,8 @@ int Main(int argc, char** argv) {
     // beside this binary has them all.
     return ExecClient(argv);
 #endif
-    if (!tokens.empty() && !help) std::cerr << "error: unknown command '" << tokens[0] << "'\n";
+    if (!tokens.empty() && !help)
+      std::cerr << "error: unknown command '" << tokens[0] << "'\n";
     PrintUsage();
     return tokens.empty() && help ? kOk : kUsage;
   }
@@ -133,7 +148,8 @@ int Main(int argc, char** argv) {
   Args args;
   const std::set<std::string> values(command->value_options.begin(),
                                      command->value_options.end());
-  const std::set<std::string> flags(command->flag_options.begin(), command->flag_options.end());
+  const std::set<std::string> flags(command->flag_options.begin(),
+                                    command->flag_options.end());
   for (size_t i = words; i < tokens.size(); ++i) {
     const std::string& token = tokens[i];
     if (token == "--") {
@@ -163,7 +179,8 @@ int Main(int argc, char** argv) {
       }
       args.options[name].push_back(value);
     } else {
-      std::cerr << "error: unknown option --" << name << " for '" << command->path << "'\n";
+      std::cerr << "error: unknown option --" << name << " for '"
+                << command->path << "'\n";
       PrintCommandUsage(*command);
       return kUsage;
     }
@@ -172,7 +189,8 @@ int Main(int argc, char** argv) {
   const int count = static_cast<int>(args.positional.size());
   if (count < command->min_positional ||
       (command->max_positional >= 0 && count > command->max_positional)) {
-    std::cerr << "error: wrong number of arguments for '" << command->path << "'\n";
+    std::cerr << "error: wrong number of arguments for '" << command->path
+              << "'\n";
     PrintCommandUsage(*command);
     return kUsage;
   }

@@ -139,6 +139,19 @@ TEST_F(CliTest, ErrorsPrintTheServersMessageAndExitNonZero) {
   EXPECT_THAT(unknown_robot.err, HasSubstr("unknown robot"));
 }
 
+TEST_F(CliTest, TextAfterDoubleDashIsNeverTakenForAnOption) {
+  ASSERT_EQ(Hy({"map", "create", "office"}).exit_code, 0);
+  // A list pasted from notes starts with dashes; "--json" and "--help" after
+  // "--" are text, not options.
+  for (const std::string text : {"-- the kitchen is on the left", "--json", "--help"}) {
+    RunResult told = Hy({"--json", "tell", "office", "--", text});
+    EXPECT_EQ(told.exit_code, 0) << text << ": " << told.err;
+    EXPECT_THAT(told.out, HasSubstr("reply")) << text;
+  }
+  RunResult without = Hy({"tell", "office", "--json-ish"});
+  EXPECT_EQ(without.exit_code, 2) << "without --, a dash word is an option";
+}
+
 std::string Slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string((std::istreambuf_iterator<char>(in)), {});
