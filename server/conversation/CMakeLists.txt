@@ -1,8 +1,9 @@
 add_library(hyselam_conversation STATIC
   answers.cc
+  conversation.cc
   dialogue.cc
   statements.cc
 )
 target_link_libraries(hyselam_conversation PUBLIC
-  hyselam_map hyselam_language hyselam_objects hyselam_gr2to hyselam_storage
+  hyselam_map hyselam_language hyselam_merge hyselam_objects hyselam_gr2to hyselam_storage
   absl::strings absl::str_format)

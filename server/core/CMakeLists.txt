@@ -3,9 +3,10 @@ add_library(hyselam_core STATIC
   localization_registry.cc
   map_registry.cc
   metrics.cc
+  object_dictionary.cc
   options.cc
   robot_registry.cc
 )
 target_link_libraries(hyselam_core PUBLIC
   hyselam_map hyselam_storage hyselam_proto hyselam_common hyselam_localization
-  absl::synchronization)
+  hyselam_objects absl::synchronization)

@@ -55,6 +55,23 @@ absl::StatusOr<ClassifierPtr> LocalizationRegistry::Classifier(
   return it->second;
 }
 
+absl::StatusOr<ClassifierPtr> LocalizationRegistry::StoreAndPublish(
+    const std::string& map_id, v1::ClassifierInfo info,
+    localization::PlaceClassifier classifier) {
+  RETURN_IF_ERROR(store_->PutClassifier(map_id, info, classifier.Serialize()));
+  return Publish(map_id, std::move(info), std::move(classifier));
+}
+
+absl::Status LocalizationRegistry::AddSignature(const std::string& map_id,
+                                                const v1::VisualSignature& signature) {
+  return store_->AddSignature(map_id, signature);
+}
+
+absl::StatusOr<std::vector<v1::VisualSignature>> LocalizationRegistry::ListSignatures(
+    const std::string& map_id, bool with_images) const {
+  return store_->ListSignatures(map_id, with_images);
+}
+
 ClassifierPtr LocalizationRegistry::Publish(
     const std::string& map_id, v1::ClassifierInfo info,
     localization::PlaceClassifier classifier) {

@@ -68,9 +68,16 @@ class LocalizationRegistry {
   // when the map has none; INVALID_ARGUMENT when the stored model cannot be
   // read.
   absl::StatusOr<ClassifierPtr> Classifier(const std::string& map_id);
-  // Makes a classifier just stored the map's current one.
-  ClassifierPtr Publish(const std::string& map_id, v1::ClassifierInfo info,
-                        localization::PlaceClassifier classifier);
+  // Stores a trained classifier and makes it the map's current one; on a
+  // store error the one in use stays.
+  absl::StatusOr<ClassifierPtr> StoreAndPublish(const std::string& map_id,
+                                                v1::ClassifierInfo info,
+                                                localization::PlaceClassifier classifier);
+  // A new camera view of a place, and the map's views (without their
+  // images unless `with_images`), in the store.
+  absl::Status AddSignature(const std::string& map_id, const v1::VisualSignature& signature);
+  absl::StatusOr<std::vector<v1::VisualSignature>> ListSignatures(const std::string& map_id,
+                                                                  bool with_images) const;
   // Drops what the registry holds for a deleted map.
   void ForgetMap(const std::string& map_id);
 
@@ -112,6 +119,10 @@ class LocalizationRegistry {
   LocalizationRegistry(storage::Store* store,
                        config::LocalizationOptions options,
                        const localization::DescriptorOptions& descriptor);
+
+  // Makes a classifier just stored the map's current one.
+  ClassifierPtr Publish(const std::string& map_id, v1::ClassifierInfo info,
+                        localization::PlaceClassifier classifier);
 
   storage::Store* const store_;
   const config::LocalizationOptions options_;

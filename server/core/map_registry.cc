@@ -162,4 +162,34 @@ absl::StatusOr<SnapshotPtr> MapRegistry::Mutate(absl::string_view ref,
   return next;
 }
 
+absl::StatusOr<storage::GridmapBlob> MapRegistry::LoadGridmap(absl::string_view ref) const {
+  ASSIGN_OR_RETURN(SnapshotPtr snapshot, Get(ref));
+  return store_->LoadGridmap(snapshot->id());
+}
+
+absl::StatusOr<std::vector<storage::ChangeRecord>> MapRegistry::History(
+    absl::string_view ref, int64_t after_version, int limit) const {
+  ASSIGN_OR_RETURN(SnapshotPtr snapshot, Get(ref));
+  return store_->ListChanges(snapshot->id(), after_version, limit);
+}
+
+absl::StatusOr<std::vector<v1::StoredDescription>> MapRegistry::ListDescriptions(
+    absl::string_view ref) const {
+  ASSIGN_OR_RETURN(SnapshotPtr snapshot, Get(ref));
+  return store_->ListDescriptions(snapshot->id());
+}
+
+absl::Status MapRegistry::PutDescription(absl::string_view ref,
+                                         const v1::StoredDescription& told) {
+  std::shared_ptr<Entry> entry = FindEntry(ref);
+  if (entry == nullptr) {
+    return absl::NotFoundError(absl::StrCat("unknown map '", ref, "'"));
+  }
+  absl::MutexLock write(&entry->write_mutex);
+  if (entry->deleted) {
+    return absl::NotFoundError(absl::StrCat("unknown map '", ref, "'"));
+  }
+  return store_->PutDescription(entry->Current()->id(), told);
+}
+
 }  // namespace hyselam::core

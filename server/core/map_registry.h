@@ -60,6 +60,24 @@ class MapRegistry {
   // was empty). On error nothing changed.
   absl::StatusOr<SnapshotPtr> Mutate(absl::string_view ref, const Mutation& mutation);
 
+  // What the store keeps of a map besides its snapshot; handlers reach it
+  // only through here. NOT_FOUND for an unknown map.
+  //
+  // The gridmap last uploaded; NOT_FOUND when there is none.
+  absl::StatusOr<storage::GridmapBlob> LoadGridmap(absl::string_view ref) const;
+  // Committed changes with a version > `after_version`, oldest first, at
+  // most `limit`. May be called from a Mutation.
+  absl::StatusOr<std::vector<storage::ChangeRecord>> History(absl::string_view ref,
+                                                             int64_t after_version,
+                                                             int limit) const;
+  // The descriptions told on the map, and storing one that changed nothing
+  // on it (its status, reason or open questions), serialised with the map's
+  // commits by its write lock. A description that caused a change is
+  // written with it, by Mutate (MapChange::told).
+  absl::StatusOr<std::vector<v1::StoredDescription>> ListDescriptions(
+      absl::string_view ref) const;
+  absl::Status PutDescription(absl::string_view ref, const v1::StoredDescription& told);
+
  private:
   struct Entry {
     absl::Mutex write_mutex;  // serialises Mutate and Delete of this map

@@ -220,4 +220,11 @@ std::optional<v1::RobotPose> RobotRegistry::LastPose(
   return pose;
 }
 
+absl::StatusOr<std::vector<v1::Visit>> RobotRegistry::ListVisits(const std::string& robot_id,
+                                                                 const std::string& map_id,
+                                                                 int64_t since_nanos,
+                                                                 int limit) const {
+  return store_->ListVisits(robot_id, map_id, since_nanos, limit);
+}
+
 }  // namespace hyselam::core

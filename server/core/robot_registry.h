@@ -72,6 +72,11 @@ class RobotRegistry {
   // The robot's last pose on a map, its place recomputed on `snapshot`.
   std::optional<v1::RobotPose> LastPose(const std::string& robot_id,
                                         const MapSnapshot& snapshot) const;
+  // The robot's visits on the map open at or after `since_nanos`, newest
+  // first, at most `limit` (0: no limit), from the store.
+  absl::StatusOr<std::vector<v1::Visit>> ListVisits(const std::string& robot_id,
+                                                    const std::string& map_id,
+                                                    int64_t since_nanos, int limit) const;
 
  private:
   struct Entry {

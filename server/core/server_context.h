@@ -1,4 +1,6 @@
-// What every handler reaches: the options, the store and the registries.
+// What every handler reaches: the options and the registries. The store is
+// not here: handlers reach it only through the registries (map changes
+// through MapRegistry::Mutate).
 #ifndef HYSELAM_SERVER_CORE_SERVER_CONTEXT_H_
 #define HYSELAM_SERVER_CORE_SERVER_CONTEXT_H_
 
@@ -7,8 +9,8 @@
 #include "server/core/localization_registry.h"
 #include "server/core/map_registry.h"
 #include "server/core/metrics.h"
+#include "server/core/object_dictionary.h"
 #include "server/core/robot_registry.h"
-#include "storage/store.h"
 
 namespace hyselam::core {
 
@@ -16,11 +18,11 @@ namespace hyselam::core {
 // not changed while serving.
 struct ServerContext {
   config::ServerConfig config;  // with defaults filled in
-  storage::Store* store = nullptr;
   MapRegistry* maps = nullptr;
   RobotRegistry* robots = nullptr;
   EventHub* events = nullptr;
   LocalizationRegistry* localization = nullptr;
+  ObjectDictionary* dictionary = nullptr;
   Metrics* metrics = nullptr;  // null: nothing is counted
 };
 

@@ -2,28 +2,14 @@
 
 #include <algorithm>
 #include <chrono>
-#include <limits>
-#include <set>
 
 #include "absl/strings/ascii.h"
-#include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "absl/strings/str_join.h"
-#include "server/common/ids.h"
 #include "server/common/status_macros.h"
 #include "server/common/text.h"
-#include "server/conversation/answers.h"
-#include "server/conversation/dialogue.h"
-#include "server/conversation/statements.h"
+#include "server/conversation/conversation.h"
 #include "server/handlers/map_handlers.h"
-#include "server/handlers/object_handlers.h"
 #include "server/language/parser.h"
-#include "server/map/description_merge.h"
-#include "server/map/edits.h"
-#include "server/map/side_view.h"
-#include "server/map/words.h"
-#include "server/merge/topo_merge.h"
-#include "server/objects/object_map.h"
 
 namespace hyselam::handlers {
 namespace {
@@ -33,17 +19,6 @@ void RecordStage(const ServerContext& context, core::Stage stage,
                  std::chrono::steady_clock::time_point start) {
   if (context.metrics != nullptr) context.metrics->RecordStageSince(stage, start);
 }
-
-using conversation::Speaker;
-using conversation::StatementResult;
-using core::SnapshotPtr;
-using map::MapSnapshot;
-
-constexpr char kMerged[] = "merged";
-constexpr char kApplied[] = "applied";
-constexpr char kPending[] = "pending";
-constexpr char kRefused[] = "refused";
-constexpr char kUndone[] = "undone";
 
 absl::Status CheckText(const ServerContext& context, const std::string& text) {
   if (std::all_of(text.begin(), text.end(),
@@ -58,729 +33,47 @@ absl::Status CheckText(const ServerContext& context, const std::string& text) {
   return ValidateText(text, "the text");
 }
 
-v1::Effect MakeEffect(v1::Effect::Kind kind, std::string message) {
-  v1::Effect effect;
-  effect.set_kind(kind);
-  effect.set_message(std::move(message));
-  return effect;
-}
-
-storage::MapChange NoChange(const MapSnapshot& snapshot) {
-  storage::MapChange change;
-  change.base_version = snapshot.version();
-  return change;
-}
-
-// True when a description says something that can place it on the map: the
-// robot's own place, directions, sizes or connections.
-bool CanBePlaced(const v1::HumanGraph& graph) {
-  if (!graph.robot_place().empty() || graph.connections_size() > 0) return true;
-  for (const v1::HumanPlace& place : graph.places()) {
-    if (place.direction() != v1::DIRECTION_UNSPECIFIED || place.has_size() ||
-        place.robot_is_here()) {
-      return true;
-    }
-  }
-  return false;
-}
-
-std::vector<std::string> PlaceNames(const v1::HumanGraph& graph) {
-  std::vector<std::string> names;
-  for (const v1::HumanPlace& place : graph.places()) names.push_back(place.name());
-  return names;
-}
-
-// One Converse call: the speaker, the map as it evolves, and the response
-// being built.
-class Conversation {
+// The conversation's view of one map, over the registries.
+class RegistryMap : public conversation::MapAccess, public conversation::DescriptionLog {
  public:
-  Conversation(ServerContext& context, SnapshotPtr snapshot, Speaker speaker,
-               const v1::ConverseRequest& request, v1::ConverseResponse* response,
-               std::vector<v1::StoredDescription> asked)
-      : context_(context),
-        map_id_(snapshot->id()),
-        latest_(std::move(snapshot)),
-        speaker_(std::move(speaker)),
-        request_(request),
-        response_(response),
-        asked_(std::move(asked)) {}
+  RegistryMap(ServerContext& context, std::string map_id)
+      : context_(context), map_id_(std::move(map_id)) {}
 
-  absl::Status Run(const v1::ParseResult& parse) {
-    // Answers to what was asked first: the rest of the description is
-    // what they did not cover.
-    v1::HumanGraph rest = parse.description();
-    RETURN_IF_ERROR(TakeAnswers(parse, &rest));
-    if (rest.places_size() > 0) {
-      RETURN_IF_ERROR(Describe(rest));
-      RETURN_IF_ERROR(AskBack(rest));
-    }
-    for (const v1::Naming& naming : parse.namings()) {
-      RETURN_IF_ERROR(ApplyStatement([&](const MapSnapshot& snapshot) {
-        return conversation::NameHere(snapshot, naming, speaker_);
-      }));
-    }
-    for (const v1::VirtualPlaceStatement& statement : parse.virtual_places()) {
-      const std::string id = NewId(kPlaceIdPrefix);
-      RETURN_IF_ERROR(ApplyStatement([&](const MapSnapshot& snapshot) {
-        return conversation::AddVirtualPlace(snapshot, statement, speaker_, id);
-      }));
-    }
-    for (const v1::GlassWallStatement& statement : parse.glass_walls()) {
-      RETURN_IF_ERROR(GlassWall(statement));
-    }
-    if (names_changed_) RETURN_IF_ERROR(RetryPending());
-    if (!parse.objects().empty()) {
-      RETURN_IF_ERROR(Objects({parse.objects().begin(), parse.objects().end()}));
-    }
-    for (const v1::Confirmation& confirmation : parse.confirmations()) {
-      RETURN_IF_ERROR(Confirm(confirmation));
-    }
-    if (!parse.questions().empty()) {
-      conversation::AnswerContext answers;
-      answers.snapshot = latest_.get();
-      const objects::Dictionary& dictionary = Dictionary();
-      answers.dictionary = &dictionary;
-      answers.speaker = speaker_;
-      for (const v1::RobotState& state : context_.robots->List(map_id_)) {
-        for (const v1::RobotPose& pose : state.poses()) {
-          if (pose.map_id() == map_id_) {
-            answers.robots.push_back({state.robot().id(), state.robot().name(), pose});
-          }
-        }
-      }
-      for (const v1::Question& question : parse.questions()) {
-        Add(conversation::Answer(answers, question));
-      }
-    }
-    for (const v1::Mission& mission : parse.missions()) {
-      *response_->add_missions() = mission;
-      Add(MakeEffect(v1::Effect::KIND_NOTE,
-                     absl::StrCat("I passed the mission on to the planners (",
-                                  mission.goals_size(), " goal",
-                                  mission.goals_size() == 1 ? "" : "s", ").")));
-    }
-    Reply(parse);
-    response_->set_map_version(latest_->version());
-    return absl::OkStatus();
+  absl::StatusOr<conversation::SnapshotPtr> Commit(
+      const conversation::Mutation& mutation) override {
+    return context_.maps->Mutate(map_id_, mutation);
   }
-
-  // "No, that is wrong" and UndoMerge: restores what merge `version`
-  // changed.
-  static absl::StatusOr<v1::UndoMergeResponse> Undo(ServerContext& context,
-                                                    const std::string& map,
-                                                    int64_t version);
+  absl::StatusOr<conversation::SnapshotPtr> Current() const override {
+    return context_.maps->Get(map_id_);
+  }
+  absl::StatusOr<std::vector<storage::ChangeRecord>> History(int64_t after_version,
+                                                             int limit) const override {
+    return context_.maps->History(map_id_, after_version, limit);
+  }
+  absl::StatusOr<gr2to::DecodedGridmap> Gridmap(const map::MapSnapshot& snapshot) const override {
+    return LoadStoredGridmap(context_, snapshot);
+  }
+  absl::StatusOr<std::vector<v1::StoredDescription>> List() const override {
+    return context_.maps->ListDescriptions(map_id_);
+  }
+  absl::Status Put(const v1::StoredDescription& told) override {
+    return context_.maps->PutDescription(map_id_, told);
+  }
 
  private:
-  void Add(v1::Effect effect) { *response_->add_effects() = std::move(effect); }
-
-  absl::Status Commit(const core::MapRegistry::Mutation& mutation) {
-    ASSIGN_OR_RETURN(latest_, context_.maps->Mutate(map_id_, mutation));
-    return absl::OkStatus();
-  }
-
-  // Merges `request` on the snapshot current at commit time and commits
-  // the change; `told`, when given, is stored with it as merged. TopoMerg's
-  // refusal (FAILED_PRECONDITION) changes nothing: `refused` says why and
-  // the result is empty.
-  absl::StatusOr<std::optional<map::DescriptionMerge>> CommitMerge(
-      const map::MergeRequest& request, const v1::StoredDescription* told,
-      absl::Status* refused) {
-    const config::MergeOptions options = merge::WithDefaults(context_.config.merge());
-    std::optional<map::DescriptionMerge> merged;
-    RETURN_IF_ERROR(Commit([&](const MapSnapshot& snapshot) -> absl::StatusOr<storage::MapChange> {
-      const auto merge_start = std::chrono::steady_clock::now();
-      absl::StatusOr<map::DescriptionMerge> result =
-          map::MergeDescription(snapshot, request, options);
-      RecordStage(context_, core::Stage::kMerge, merge_start);
-      if (absl::IsFailedPrecondition(result.status())) {
-        *refused = result.status();
-        merged.reset();
-        return NoChange(snapshot);
-      }
-      RETURN_IF_ERROR(result.status());
-      merged = *std::move(result);
-      if (told == nullptr) return merged->change;
-      if (map::IsEmpty(merged->change)) {
-        merged->report.set_version(0);
-        return merged->change;
-      }
-      v1::StoredDescription stored = *told;
-      stored.set_status(kMerged);
-      *stored.mutable_merge() = merged->report;
-      merged->change.told = stored;
-      return merged->change;
-    }));
-    return merged;
-  }
-
-  template <typename Compute>
-  absl::Status ApplyStatement(Compute compute) {
-    StatementResult result;
-    RETURN_IF_ERROR(Commit([&](const MapSnapshot& snapshot) -> absl::StatusOr<storage::MapChange> {
-      result = compute(snapshot);
-      return result.change;
-    }));
-    if (!map::IsEmpty(result.change)) names_changed_ = true;
-    Add(std::move(result.effect));
-    return absl::OkStatus();
-  }
-
-  v1::StoredDescription NewDescription() const {
-    v1::StoredDescription told;
-    told.set_id(NewId(kDescriptionIdPrefix));
-    told.set_text(request_.text());
-    told.set_speaker(speaker_.who);
-    return told;
-  }
-
-  absl::Status Describe(const v1::HumanGraph& graph) {
-    v1::StoredDescription told = NewDescription();
-    *told.mutable_graph() = graph;
-
-    // Places the map already knows by name: only their words change.
-    std::optional<StatementResult> known;
-    RETURN_IF_ERROR(Commit([&](const MapSnapshot& snapshot) -> absl::StatusOr<storage::MapChange> {
-      known = conversation::DescribeKnownPlaces(snapshot, graph, speaker_);
-      return known.has_value() ? known->change : NoChange(snapshot);
-    }));
-    if (known.has_value()) {
-      names_changed_ |= !map::IsEmpty(known->change);
-      Add(std::move(known->effect));
-      told.set_status(kApplied);
-      return context_.store->PutDescription(map_id_, told);
-    }
-    if (!CanBePlaced(graph)) {
-      const std::string reason = absl::StrCat(
-          "I do not know where ", conversation::JoinWords(PlaceNames(graph)),
-          " is on this map yet");
-      Add(MakeEffect(v1::Effect::KIND_PENDING,
-                     absl::StrCat(reason,
-                                  ": I will remember what you said and use it once a place "
-                                  "gets that name (name it where a robot stands in it, or "
-                                  "describe where it is).")));
-      told.set_status(kPending);
-      told.set_reason(reason);
-      return context_.store->PutDescription(map_id_, told);
-    }
-
-    map::MergeRequest merge_request;
-    merge_request.graph = graph;
-    merge_request.pose = speaker_.pose;
-    merge_request.speaker = speaker_.who;
-    merge_request.description_id = told.id();
-    merge_request.text = request_.text();
-    absl::Status refused;
-    ASSIGN_OR_RETURN(std::optional<map::DescriptionMerge> merged,
-                     CommitMerge(merge_request, &told, &refused));
-    if (!refused.ok()) {
-      Add(MakeEffect(v1::Effect::KIND_CONFLICT,
-                     absl::StrCat("I could not merge your description: ", refused.message(),
-                                  ".")));
-      response_->mutable_merge()->add_conflicts(std::string(refused.message()));
-      told.set_status(kRefused);
-      told.set_reason(std::string(refused.message()));
-      return context_.store->PutDescription(map_id_, told);
-    }
-    const v1::MergeReport& report = merged->report;
-    *response_->mutable_merge() = report;
-    unplaced_ = merged->unmatched;
-    unplaced_.insert(unplaced_.end(), merged->ambiguous.begin(), merged->ambiguous.end());
-    if (!map::IsEmpty(merged->change)) told_ = *merged->change.told;
-    std::vector<std::string> named;
-    v1::Effect stored = MakeEffect(v1::Effect::KIND_STORED, "");
-    for (const v1::MergeMatch& match : report.matches()) {
-      if (match.place_ids().empty()) continue;
-      named.push_back(match.human_place());
-      for (const std::string& id : match.place_ids()) stored.add_place_ids(id);
-      for (const std::string& disagreement : match.disagreements()) {
-        Add(MakeEffect(v1::Effect::KIND_NOTE,
-                       absl::StrCat("About ", match.human_place(), ": ", disagreement, ".")));
-      }
-    }
-    if (!named.empty()) {
-      names_changed_ = true;
-      stored.set_message(absl::StrCat(
-          "From your description I named ", named.size(), named.size() == 1 ? " place: " : " places: ",
-          conversation::JoinWords(named),
-          report.anchored() ? "" : " (without knowing where I stand, so with less confidence)",
-          ". Say \"yes, that is right\" to confirm."));
-      Add(std::move(stored));
-    }
-    for (const std::string& conflict : report.conflicts()) {
-      Add(MakeEffect(v1::Effect::KIND_CONFLICT, absl::StrCat(conflict, ".")));
-    }
-    if (!merged->unmatched.empty()) {
-      Add(MakeEffect(v1::Effect::KIND_PENDING,
-                     absl::StrCat("I could not find ", conversation::JoinWords(merged->unmatched),
-                                  " on the map.")));
-    }
-    if (map::IsEmpty(merged->change)) {
-      told.set_status(kPending);
-      told.set_reason("nothing of the description matched the map");
-      *told.mutable_merge() = report;
-      told_ = told;
-      return context_.store->PutDescription(map_id_, told);
-    }
-    return absl::OkStatus();
-  }
-
-  // The questions about what the description left open, asked in the
-  // reply and kept on the description until answered. Questions asked
-  // this speaker before are withdrawn: the newest description is the one
-  // talked about.
-  absl::Status AskBack(const v1::HumanGraph& graph) {
-    if (!told_.has_value()) return absl::OkStatus();
-    std::vector<std::string> ids;
-    for (int i = 0; i < conversation::kMaxQuestions; ++i) ids.push_back(NewId(kQuestionIdPrefix));
-    std::vector<v1::OpenQuestion> questions = conversation::AskAfterDescription(
-        *latest_, graph, unplaced_, speaker_.pose, speaker_.who, ids);
-    for (v1::StoredDescription& before : asked_) {
-      if (before.id() == told_->id() || before.questions().empty()) continue;
-      before.clear_questions();
-      RETURN_IF_ERROR(context_.store->PutDescription(map_id_, before));
-    }
-    asked_.clear();
-    if (questions.empty()) return absl::OkStatus();
-    told_->clear_questions();
-    for (const v1::OpenQuestion& q : questions) *told_->add_questions() = q;
-    if (speaker_.pose.has_value()) *told_->mutable_pose() = *speaker_.pose;
-    RETURN_IF_ERROR(context_.store->PutDescription(map_id_, *told_));
-    for (const v1::OpenQuestion& q : questions) *response_->add_questions() = q;
-    return absl::OkStatus();
-  }
-
-  // Applies the answers the parse found to open questions, and drops the
-  // questions answered or declined from their descriptions. Places that
-  // answered are taken out of `rest`.
-  absl::Status TakeAnswers(const v1::ParseResult& parse, v1::HumanGraph* rest) {
-    const std::set<std::string> answered(parse.answered().begin(), parse.answered().end());
-    const std::set<std::string> declined(parse.declined().begin(), parse.declined().end());
-    if (answered.empty() && declined.empty()) return absl::OkStatus();
-    std::set<std::string> used_places;
-    for (v1::StoredDescription& told : asked_) {
-      bool changed = false;
-      std::vector<v1::OpenQuestion> still_open;
-      for (const v1::OpenQuestion& q : told.questions()) {
-        if (declined.count(q.id())) {
-          Add(MakeEffect(v1::Effect::KIND_NOTE,
-                         absl::StrCat("All right, I leave that open (", q.text(), ").")));
-          changed = true;
-          continue;
-        }
-        if (!answered.count(q.id())) {
-          still_open.push_back(q);
-          continue;
-        }
-        changed = true;
-        const v1::HumanPlace* place = conversation::AnsweringPlace(parse, q);
-        if (place == nullptr) continue;
-        used_places.insert(NameKey(place->name()));
-        RETURN_IF_ERROR(Answer(told, q, *place));
-      }
-      if (!changed) continue;
-      told.clear_questions();
-      for (v1::OpenQuestion& q : still_open) *told.add_questions() = std::move(q);
-      RETURN_IF_ERROR(context_.store->PutDescription(map_id_, told));
-    }
-    v1::HumanGraph kept = *rest;
-    kept.clear_places();
-    for (const v1::HumanPlace& p : rest->places()) {
-      if (!used_places.count(NameKey(p.name())) || p.robot_is_here()) *kept.add_places() = p;
-    }
-    // Only the robot's own place left: nothing more was described.
-    bool described = false;
-    for (const v1::HumanPlace& p : kept.places()) described |= !p.robot_is_here();
-    if (!described) kept.clear_places();
-    *rest = std::move(kept);
-    return absl::OkStatus();
-  }
-
-  absl::Status Answer(const v1::StoredDescription& told, const v1::OpenQuestion& q,
-                      const v1::HumanPlace& place) {
-    const std::string stale = conversation::StaleReason(*latest_, q);
-    if (!stale.empty()) {
-      Add(MakeEffect(v1::Effect::KIND_CONFLICT,
-                     absl::StrCat("Thank you, but ", stale, ", so I left it (", place.name(),
-                                  ").")));
-      return absl::OkStatus();
-    }
-    if (q.kind() == v1::OpenQuestion::KIND_NAME_OF_ROOM) {
-      const v1::Place* target = latest_->FindPlace(q.place_id());
-      if (target == nullptr) return absl::OkStatus();
-      v1::Naming naming;
-      naming.set_name(place.name());
-      for (const std::string& alias : place.aliases()) naming.add_aliases(alias);
-      naming.set_kind(place.kind());
-      std::string what = "that room";
-      if (told.has_pose()) {
-        const std::vector<map::SeenDoor> doors = map::SideView(*latest_, told.pose().pose());
-        int on_side = 0;
-        for (const map::SeenDoor& d : doors) on_side += d.side == q.direction() ? 1 : 0;
-        for (const map::SeenDoor& d : doors) {
-          if (d.place_id == q.place_id()) what = absl::StrCat("the room behind ", map::DoorWords(d, on_side));
-        }
-      }
-      const v1::Place copy = *target;
-      return ApplyStatement([&](const MapSnapshot& snapshot) {
-        return conversation::NamePlace(snapshot, copy, naming, speaker_, what);
-      });
-    }
-    // A name placed by the answer: merged as told from where the robot
-    // stood when it was asked.
-    v1::HumanGraph graph;
-    *graph.add_places() = place;
-    map::MergeRequest merge_request;
-    merge_request.graph = graph;
-    if (told.has_pose()) merge_request.pose = told.pose();
-    else merge_request.pose = speaker_.pose;
-    merge_request.speaker = speaker_.who;
-    merge_request.description_id = told.id();
-    merge_request.text = request_.text();
-    absl::Status refused;
-    ASSIGN_OR_RETURN(std::optional<map::DescriptionMerge> merged,
-                     CommitMerge(merge_request, nullptr, &refused));
-    if (!refused.ok() || !merged.has_value() || map::IsEmpty(merged->change)) {
-      Add(MakeEffect(v1::Effect::KIND_CONFLICT,
-                     absl::StrCat("I still cannot find the ", place.name(), " on the map",
-                                  refused.ok() ? "" : absl::StrCat(": ", refused.message()), ".")));
-      return absl::OkStatus();
-    }
-    names_changed_ = true;
-    v1::Effect effect = MakeEffect(v1::Effect::KIND_STORED,
-                                   absl::StrCat("Thank you: I named the ", place.name(), "."));
-    for (const v1::MergeMatch& match : merged->report.matches()) {
-      for (const std::string& id : match.place_ids()) effect.add_place_ids(id);
-    }
-    Add(std::move(effect));
-    return absl::OkStatus();
-  }
-
-  absl::Status GlassWall(const v1::GlassWallStatement& statement) {
-    if (!speaker_.pose.has_value()) {
-      Add(MakeEffect(v1::Effect::KIND_CONFLICT,
-                     "I cannot place the glass wall: I do not know where I am on this map."));
-      return absl::OkStatus();
-    }
-    absl::StatusOr<gr2to::DecodedGridmap> decoded = LoadStoredGridmap(context_, *latest_);
-    if (absl::IsFailedPrecondition(decoded.status())) {
-      Add(MakeEffect(v1::Effect::KIND_CONFLICT,
-                     absl::StrCat("I cannot place the glass wall: ", decoded.status().message(),
-                                  ".")));
-      return absl::OkStatus();
-    }
-    RETURN_IF_ERROR(decoded.status());
-    const v1::Pose2D& pose = speaker_.pose->pose();
-    const v1::Place* place = latest_->PlaceAt({pose.x(), pose.y()});
-    if (place == nullptr) {
-      Add(MakeEffect(v1::Effect::KIND_CONFLICT,
-                     "I cannot place the glass wall: my pose is outside every place."));
-      return absl::OkStatus();
-    }
-    const gr2to::OccupancyGrid& grid = decoded->grid;
-    const map::TopologyData* topology = latest_->topology();
-    const std::set<int> vertices(place->vertices().begin(), place->vertices().end());
-    const std::vector<Vec2> polygon = map::ToVecs(place->polygon());
-    const bool by_labels = topology != nullptr && !vertices.empty() &&
-                           topology->frame.width == grid.frame.width &&
-                           topology->frame.height == grid.frame.height;
-    auto in_place = [&](GridCell cell) {
-      if (by_labels) {
-        return vertices.count(topology->labels[static_cast<size_t>(cell.row) * grid.frame.width +
-                                               cell.col]) > 0;
-      }
-      return PointInPolygon(polygon, grid.frame.CellCenter(cell));
-    };
-    absl::StatusOr<gr2to::GlassWall> wall = gr2to::FindGlassWall(
-        grid, in_place, {pose.x(), pose.y()},
-        conversation::BearingOf(statement.direction(), pose.yaw()));
-    if (!wall.ok()) {
-      Add(MakeEffect(v1::Effect::KIND_CONFLICT,
-                     absl::StrCat("I looked for the glass wall but ", wall.status().message(),
-                                  ".")));
-      return absl::OkStatus();
-    }
-    const std::string place_id = place->id();
-    return ApplyStatement([&](const MapSnapshot& snapshot) {
-      return conversation::AddGlassWall(snapshot, place_id, *wall);
-    });
-  }
-
-  const objects::Dictionary& Dictionary() {
-    if (!dictionary_.has_value()) dictionary_.emplace(LoadDictionary(context_));
-    return *dictionary_;
-  }
-
-  // FillMap, committed; new dictionary entries stored after the commit.
-  absl::StatusOr<objects::FillResult> FillObjects(const std::vector<v1::ObjectFact>& facts) {
-    const objects::Dictionary& dictionary = Dictionary();
-    objects::FillResult fill;
-    RETURN_IF_ERROR(Commit([&](const MapSnapshot& snapshot) -> absl::StatusOr<storage::MapChange> {
-      fill = objects::FillMap(snapshot, dictionary, facts, speaker_.who,
-                              [] { return NewId(kObjectIdPrefix); });
-      storage::MapChange change = NoChange(snapshot);
-      change.delta.set_cause("objects");
-      for (const v1::ObjectInstance& object : fill.objects) {
-        *change.delta.add_objects_changed() = object;
-      }
-      return change;
-    }));
-    for (const v1::GenericObject& entry : fill.new_entries) {
-      RETURN_IF_ERROR(context_.store->PutDictionaryEntry(entry));
-    }
-    if (!fill.new_entries.empty()) dictionary_.reset();
-    return fill;
-  }
-
-  absl::Status Objects(const std::vector<v1::ObjectFact>& facts) {
-    ASSIGN_OR_RETURN(objects::FillResult fill, FillObjects(facts));
-    if (!fill.stored.empty()) {
-      v1::Effect effect = MakeEffect(
-          v1::Effect::KIND_STORED,
-          absl::StrCat("Noted: ", conversation::JoinWords(fill.stored), "."));
-      for (const v1::ObjectInstance& object : fill.objects) effect.add_object_ids(object.id());
-      Add(std::move(effect));
-    }
-    for (const std::string& conflict : fill.conflicts) {
-      Add(MakeEffect(v1::Effect::KIND_CONFLICT, absl::StrCat("But ", conflict, ".")));
-    }
-    if (!fill.pending.empty()) {
-      std::vector<std::string> places;
-      for (const v1::ObjectFact& fact : fill.pending) {
-        if (fact.target_is_place() &&
-            std::find(places.begin(), places.end(), fact.target()) == places.end()) {
-          places.push_back(fact.target());
-        }
-      }
-      const std::string reason =
-          absl::StrCat("I know no place called ", conversation::JoinWords(places), " yet");
-      Add(MakeEffect(v1::Effect::KIND_PENDING,
-                     absl::StrCat(reason, ": I will put what is there on the map once a place "
-                                          "has that name.")));
-      v1::StoredDescription told = NewDescription();
-      told.set_status(kPending);
-      told.set_reason(reason);
-      for (const v1::ObjectFact& fact : fill.pending) *told.add_pending_objects() = fact;
-      RETURN_IF_ERROR(context_.store->PutDescription(map_id_, told));
-    }
-    return absl::OkStatus();
-  }
-
-  // Pending descriptions and object facts whose place names now exist.
-  absl::Status RetryPending() {
-    ASSIGN_OR_RETURN(std::vector<v1::StoredDescription> told,
-                     context_.store->ListDescriptions(map_id_));
-    for (v1::StoredDescription& description : told) {
-      if (description.status() != kPending) continue;
-      bool changed = false;
-      if (description.graph().places_size() > 0 && !description.has_merge()) {
-        std::optional<StatementResult> known;
-        RETURN_IF_ERROR(
-            Commit([&](const MapSnapshot& snapshot) -> absl::StatusOr<storage::MapChange> {
-              known = conversation::DescribeKnownPlaces(snapshot, description.graph(), speaker_);
-              return known.has_value() ? known->change : NoChange(snapshot);
-            }));
-        if (known.has_value()) {
-          known->effect.set_message(absl::StrCat("And from what I was told before (\"",
-                                                 description.text(), "\"): ",
-                                                 known->effect.message()));
-          Add(std::move(known->effect));
-          description.clear_graph();
-          changed = true;
-        }
-      }
-      if (!description.pending_objects().empty()) {
-        std::vector<v1::ObjectFact> facts(description.pending_objects().begin(),
-                                          description.pending_objects().end());
-        std::vector<v1::ObjectFact> resolvable;
-        for (const v1::ObjectFact& fact : facts) {
-          if (!fact.target_is_place() || !latest_->FindPlacesByName(fact.target()).empty()) {
-            resolvable.push_back(fact);
-          }
-        }
-        const bool any_place = std::any_of(resolvable.begin(), resolvable.end(),
-                                           [](const v1::ObjectFact& f) { return f.target_is_place(); });
-        if (any_place) {
-          ASSIGN_OR_RETURN(objects::FillResult fill, FillObjects(facts));
-          if (fill.pending.size() < facts.size()) {
-            changed = true;
-            description.clear_pending_objects();
-            for (const v1::ObjectFact& fact : fill.pending) *description.add_pending_objects() = fact;
-            if (!fill.stored.empty()) {
-              v1::Effect effect = MakeEffect(
-                  v1::Effect::KIND_STORED,
-                  absl::StrCat("And from what I was told before: ",
-                               conversation::JoinWords(fill.stored), "."));
-              for (const v1::ObjectInstance& object : fill.objects) {
-                effect.add_object_ids(object.id());
-              }
-              Add(std::move(effect));
-            }
-          }
-        }
-      }
-      if (!changed) continue;
-      const bool done = description.pending_objects().empty() &&
-                        description.graph().places_size() == 0;
-      if (done) {
-        description.set_status(kApplied);
-        description.clear_reason();
-      }
-      RETURN_IF_ERROR(context_.store->PutDescription(map_id_, description));
-    }
-    return absl::OkStatus();
-  }
-
-  absl::Status Confirm(const v1::Confirmation& confirmation) {
-    const int64_t version = conversation::LatestUnconfirmedMerge(*latest_);
-    if (version == 0) {
-      Add(MakeEffect(v1::Effect::KIND_NOTE, "There is nothing waiting for confirmation."));
-      return absl::OkStatus();
-    }
-    if (confirmation.affirmative()) {
-      return ApplyStatement([&](const MapSnapshot& snapshot) {
-        return conversation::ConfirmMerge(snapshot, version);
-      });
-    }
-    absl::StatusOr<v1::UndoMergeResponse> undone = Undo(context_, map_id_, version);
-    if (absl::IsFailedPrecondition(undone.status()) || absl::IsNotFound(undone.status())) {
-      Add(MakeEffect(v1::Effect::KIND_CONFLICT,
-                     absl::StrCat("I could not take the names back: ", undone.status().message(),
-                                  ".")));
-      return absl::OkStatus();
-    }
-    RETURN_IF_ERROR(undone.status());
-    ASSIGN_OR_RETURN(latest_, context_.maps->Get(map_id_));
-    v1::Effect effect = MakeEffect(
-        v1::Effect::KIND_STORED,
-        "Sorry: I took back the names of my last merge. Tell me again, or name each place "
-        "where a robot stands in it.");
-    for (const std::string& id : undone->places_restored()) effect.add_place_ids(id);
-    Add(std::move(effect));
-    return absl::OkStatus();
-  }
-
-  void Reply(const v1::ParseResult& parse) {
-    std::vector<std::string> sentences;
-    for (const v1::Effect& effect : response_->effects()) sentences.push_back(effect.message());
-    std::vector<std::string> asking;
-    for (const v1::OpenQuestion& q : response_->questions()) asking.push_back(q.text());
-    if (sentences.empty() && !asking.empty()) {
-      // Nothing stored yet: all of it depends on the answers.
-      sentences.push_back("I could not tell every room apart from that.");
-    }
-    std::vector<std::string> unused;
-    for (const v1::NotUnderstood& part : parse.not_understood()) {
-      unused.push_back(absl::StrCat("\"", part.text(), "\"",
-                                    part.reason().empty() ? "" : " (" + part.reason() + ")"));
-    }
-    if (sentences.empty()) {
-      response_->set_reply(
-          unused.empty()
-              ? "Sorry, I did not understand. You can describe places (\"on your left is the "
-                "kitchen\"), name the place I am in (\"this is room 3\"), tell me where things "
-                "are, or ask me where something is."
-              : absl::StrCat("Sorry, I did not understand ", absl::StrJoin(unused, ", "), "."));
-      return;
-    }
-    if (!unused.empty()) {
-      sentences.push_back(absl::StrCat("I did not understand ", absl::StrJoin(unused, ", "), "."));
-    }
-    sentences.insert(sentences.end(), asking.begin(), asking.end());
-    response_->set_reply(absl::StrJoin(sentences, " "));
-  }
-
   ServerContext& context_;
   const std::string map_id_;
-  SnapshotPtr latest_;
-  const Speaker speaker_;
-  const v1::ConverseRequest& request_;
-  v1::ConverseResponse* const response_;
-  std::optional<objects::Dictionary> dictionary_;
-  bool names_changed_ = false;
-  // The speaker's descriptions with open questions (read before the
-  // message), the description this message stored, and the names its merge
-  // placed nowhere.
-  std::vector<v1::StoredDescription> asked_;
-  std::optional<v1::StoredDescription> told_;
-  std::vector<std::string> unplaced_;
 };
 
-absl::StatusOr<v1::UndoMergeResponse> Conversation::Undo(ServerContext& context,
-                                                         const std::string& map,
-                                                         int64_t version) {
-  if (version <= 0) return absl::InvalidArgumentError("give the version the merge created");
-  const std::string undo_cause = absl::StrCat("undo of version ", version);
-  v1::UndoMergeResponse response;
-  std::string map_id;
-  ASSIGN_OR_RETURN(
-      SnapshotPtr after,
-      context.maps->Mutate(map, [&](const MapSnapshot& snapshot)
-                                    -> absl::StatusOr<storage::MapChange> {
-        map_id = snapshot.id();
-        if (version > snapshot.version()) {
-          return absl::NotFoundError(absl::StrCat("map ", snapshot.info().name(),
-                                                  " has no version ", version, " yet"));
-        }
-        ASSIGN_OR_RETURN(std::vector<storage::ChangeRecord> records,
-                         context.store->ListChanges(snapshot.id(), version - 1,
-                                                    std::numeric_limits<int>::max()));
-        if (records.empty() || records.front().delta.version() != version) {
-          return absl::NotFoundError(absl::StrCat(
-              "version ", version, " is no longer in the map's history: it cannot be undone"));
-        }
-        const storage::ChangeRecord& merge = records.front();
-        if (merge.delta.cause() != "merge" || !merge.undo.has_value()) {
-          return absl::FailedPreconditionError(absl::StrCat(
-              "version ", version, " was not a merge (it was a change of kind '",
-              merge.delta.cause(), "')"));
-        }
-        const std::vector<std::string> touched = map::TouchedIds(merge.delta);
-        const std::set<std::string> mine(touched.begin(), touched.end());
-        std::vector<std::string> later;
-        std::set<std::string> reported;
-        for (size_t i = 1; i < records.size(); ++i) {
-          if (records[i].delta.cause() == undo_cause) {
-            return absl::FailedPreconditionError(
-                absl::StrCat("the merge of version ", version, " was undone already"));
-          }
-          for (const std::string& id : map::TouchedIds(records[i].delta)) {
-            if (!mine.count(id) || !reported.insert(id).second) continue;
-            const v1::Place* place = snapshot.FindPlace(id);
-            std::string what = place != nullptr
-                                   ? absl::StrCat(map::DisplayName(*place), " (", id, ")")
-                                   : id;
-            what += absl::StrCat(" at version ", records[i].delta.version());
-            later.push_back(what);
-          }
-        }
-        if (!later.empty()) {
-          return absl::FailedPreconditionError(absl::StrCat(
-              "later changes touched what the merge of version ", version,
-              " changed: ", absl::StrJoin(later, ", "),
-              "; undo or edit those by hand first"));
-        }
-        storage::MapChange change;
-        change.base_version = snapshot.version();
-        change.delta = *merge.undo;
-        change.delta.set_cause(undo_cause);
-        for (const v1::Place& place : change.delta.places_changed()) {
-          response.add_places_restored(place.id());
-        }
-        return change;
-      }));
-  response.set_version(after->version());
-  // The description that made the merge is marked undone.
-  absl::StatusOr<std::vector<v1::StoredDescription>> told =
-      context.store->ListDescriptions(map_id);
-  if (told.ok()) {
-    for (v1::StoredDescription& description : *told) {
-      if (description.merge().version() != version || description.status() != kMerged) continue;
-      description.set_status(kUndone);
-      RETURN_IF_ERROR(context.store->PutDescription(map_id, description));
-    }
-  }
-  return response;
-}
+class RegistryWords : public conversation::ObjectWords {
+ public:
+  explicit RegistryWords(core::ObjectDictionary* dictionary) : dictionary_(dictionary) {}
+  std::shared_ptr<const objects::Dictionary> Current() override { return dictionary_->Current(); }
+  absl::Status Learn(const v1::GenericObject& entry) override { return dictionary_->Put(entry); }
+
+ private:
+  core::ObjectDictionary* const dictionary_;
+};
 
 }  // namespace
 
@@ -798,8 +91,8 @@ absl::StatusOr<v1::ConverseResponse> HandleConverse(ServerContext& context,
                                                     const v1::ConverseRequest& request) {
   RETURN_IF_ERROR(CheckText(context, request.text()));
   if (request.map().empty()) return absl::InvalidArgumentError("no map given");
-  ASSIGN_OR_RETURN(SnapshotPtr snapshot, context.maps->Get(request.map()));
-  Speaker speaker;
+  ASSIGN_OR_RETURN(core::SnapshotPtr snapshot, context.maps->Get(request.map()));
+  conversation::Speaker speaker;
   if (!request.robot().empty()) {
     ASSIGN_OR_RETURN(v1::Robot robot, context.robots->Resolve(request.robot()));
     speaker.robot_id = robot.id();
@@ -809,49 +102,46 @@ absl::StatusOr<v1::ConverseResponse> HandleConverse(ServerContext& context,
   if (!request.user().empty()) RETURN_IF_ERROR(ValidateName(request.user(), "the user"));
   speaker.who = !request.user().empty() ? request.user() : speaker.robot_name;
 
-  // What this speaker was asked and has not answered yet, and the names
-  // the map knows: the message is read with them.
-  ASSIGN_OR_RETURN(std::vector<v1::StoredDescription> told,
-                   context.store->ListDescriptions(snapshot->id()));
-  std::vector<v1::StoredDescription> asked;
-  language::ReadContext read_context;
-  for (v1::StoredDescription& description : told) {
-    bool mine = false;
-    for (const v1::OpenQuestion& q : description.questions()) {
-      if (q.speaker() != speaker.who) continue;
-      mine = true;
-      read_context.expecting.push_back(conversation::ToExpectation(q));
+  const std::string map_id = snapshot->id();
+  RegistryMap map(context, map_id);
+  RegistryWords words(context.dictionary);
+  conversation::ConversationParts parts;
+  parts.map = &map;
+  parts.descriptions = &map;
+  parts.dictionary = &words;
+  parts.robots = [&context, &map_id] {
+    std::vector<conversation::RobotOnMap> robots;
+    for (const v1::RobotState& state : context.robots->List(map_id)) {
+      for (const v1::RobotPose& pose : state.poses()) {
+        if (pose.map_id() == map_id) {
+          robots.push_back({state.robot().id(), state.robot().name(), pose});
+        }
+      }
     }
-    if (mine) asked.push_back(std::move(description));
-  }
-  for (const auto& [id, place] : snapshot->places()) {
-    if (const v1::Word* name = map::NameWord(place); name != nullptr && !name->text().empty()) {
-      read_context.known_places.push_back(name->text());
-    }
-  }
-
-  v1::ConverseResponse response;
-  const auto parse_start = std::chrono::steady_clock::now();
-  const v1::ParseResult parse = language::Parse(request.text(), read_context);
-  RecordStage(context, core::Stage::kParse, parse_start);
-  *response.mutable_parse() = parse;
-  Conversation conversation(context, std::move(snapshot), std::move(speaker), request, &response,
-                            std::move(asked));
-  RETURN_IF_ERROR(conversation.Run(parse));
-  return response;
+    return robots;
+  };
+  parts.merge_options = context.config.merge();
+  parts.parse_timer = [&context](std::chrono::steady_clock::time_point start) {
+    RecordStage(context, core::Stage::kParse, start);
+  };
+  parts.merge_timer = [&context](std::chrono::steady_clock::time_point start) {
+    RecordStage(context, core::Stage::kMerge, start);
+  };
+  return conversation::Converse(parts, speaker, request.text());
 }
 
 absl::StatusOr<v1::UndoMergeResponse> HandleUndoMerge(ServerContext& context,
                                                       const v1::UndoMergeRequest& request) {
   if (request.map().empty()) return absl::InvalidArgumentError("no map given");
-  return Conversation::Undo(context, request.map(), request.version());
+  ASSIGN_OR_RETURN(core::SnapshotPtr snapshot, context.maps->Get(request.map()));
+  RegistryMap map(context, snapshot->id());
+  return conversation::UndoMerge(map, map, request.version());
 }
 
 absl::StatusOr<v1::ListDescriptionsResponse> HandleListDescriptions(
     ServerContext& context, const v1::ListDescriptionsRequest& request) {
-  ASSIGN_OR_RETURN(SnapshotPtr snapshot, context.maps->Get(request.map()));
   ASSIGN_OR_RETURN(std::vector<v1::StoredDescription> told,
-                   context.store->ListDescriptions(snapshot->id()));
+                   context.maps->ListDescriptions(request.map()));
   v1::ListDescriptionsResponse response;
   for (v1::StoredDescription& description : told) {
     *response.add_descriptions() = std::move(description);

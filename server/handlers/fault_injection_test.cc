@@ -52,7 +52,7 @@ std::string StateOf(testing::TestContext& t) {
       absl::StrAppend(&out, Text(connection));
     for (const auto& [id, object] : map->objects())
       absl::StrAppend(&out, Text(object));
-    auto stored = c.store->LoadMap(map->id());
+    auto stored = t.faults().LoadMap(map->id());
     if (!stored.ok()) {
       absl::StrAppend(&out, "store: ", stored.status().ToString());
       continue;
@@ -61,13 +61,13 @@ std::string StateOf(testing::TestContext& t) {
     for (const auto& p : stored->places) absl::StrAppend(&out, Text(p));
     for (const auto& p : stored->connections) absl::StrAppend(&out, Text(p));
     for (const auto& p : stored->objects) absl::StrAppend(&out, Text(p));
-    auto changes = c.store->ListChanges(map->id(), 0, 100000);
+    auto changes = t.faults().ListChanges(map->id(), 0, 100000);
     if (changes.ok()) absl::StrAppend(&out, "changes ", changes->size(), "\n");
-    auto told = c.store->ListDescriptions(map->id());
+    auto told = t.faults().ListDescriptions(map->id());
     if (told.ok()) {
       for (const auto& d : *told) absl::StrAppend(&out, Text(d));
     }
-    auto signatures = c.store->ListSignatures(map->id(), false);
+    auto signatures = t.faults().ListSignatures(map->id(), false);
     if (signatures.ok())
       absl::StrAppend(&out, "signatures ", signatures->size(), "\n");
     // The classifier Classify would use, and the one stored.
@@ -76,23 +76,23 @@ std::string StateOf(testing::TestContext& t) {
     auto in_use = HandleGetClassifier(c, get);
     absl::StrAppend(&out, "classifier ",
                     in_use.ok() ? Text(*in_use) : in_use.status().ToString());
-    auto classifier = c.store->LoadClassifier(map->id());
+    auto classifier = t.faults().LoadClassifier(map->id());
     if (classifier.ok())
       absl::StrAppend(&out, "stored classifier ", Text(classifier->first));
   }
-  auto maps = c.store->ListMaps();
+  auto maps = t.faults().ListMaps();
   if (maps.ok()) absl::StrAppend(&out, "stored maps ", maps->size(), "\n");
   for (const v1::RobotState& robot : c.robots->List(""))
     absl::StrAppend(&out, Text(robot));
-  auto robots = c.store->ListRobots();
+  auto robots = t.faults().ListRobots();
   if (robots.ok()) {
     for (const auto& r : *robots) absl::StrAppend(&out, Text(r));
   }
-  auto poses = c.store->ListLastPoses();
+  auto poses = t.faults().ListLastPoses();
   if (poses.ok()) {
     for (const auto& p : *poses) absl::StrAppend(&out, Text(p));
   }
-  auto dictionary = c.store->ListDictionary();
+  auto dictionary = t.faults().ListDictionary();
   if (dictionary.ok()) {
     for (const auto& e : *dictionary) absl::StrAppend(&out, Text(e));
   }

@@ -102,7 +102,7 @@ absl::StatusOr<v1::AddSignatureResponse> HandleAddSignature(
     signature.set_has_image(true);
     signature.set_image(request.image());
   }
-  RETURN_IF_ERROR(context.store->AddSignature(snapshot->id(), signature));
+  RETURN_IF_ERROR(context.localization->AddSignature(snapshot->id(), signature));
   v1::AddSignatureResponse response;
   signature.clear_image();
   *response.mutable_signature() = std::move(signature);
@@ -124,7 +124,7 @@ absl::StatusOr<v1::ClassifierInfo> HandleTrain(ServerContext& context,
 
   progress(Progress("loading signatures", 1));
   ASSIGN_OR_RETURN(std::vector<v1::VisualSignature> signatures,
-                   context.store->ListSignatures(map_id, /*with_images=*/false));
+                   registry.ListSignatures(map_id, /*with_images=*/false));
   const localization::DescriptorExtractor& extractor = registry.extractor();
   const std::string kind = localization::DescriptorName(extractor.options());
   std::vector<localization::Sample> samples;
@@ -145,7 +145,7 @@ absl::StatusOr<v1::ClassifierInfo> HandleTrain(ServerContext& context,
   }
   if (!stale.empty()) {
     progress(Progress("recomputing descriptors", 3));
-    ASSIGN_OR_RETURN(signatures, context.store->ListSignatures(map_id, /*with_images=*/true));
+    ASSIGN_OR_RETURN(signatures, registry.ListSignatures(map_id, /*with_images=*/true));
     for (const v1::VisualSignature& signature : signatures) {
       if (stale.count(signature.id()) == 0) continue;
       absl::StatusOr<cv::Mat> image =
@@ -221,8 +221,7 @@ absl::StatusOr<v1::ClassifierInfo> HandleTrain(ServerContext& context,
   progress(Progress("storing", 95));
   info.set_training_seconds(
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  RETURN_IF_ERROR(context.store->PutClassifier(map_id, info, classifier->Serialize()));
-  registry.Publish(map_id, info, *std::move(classifier));
+  RETURN_IF_ERROR(registry.StoreAndPublish(map_id, info, *std::move(classifier)).status());
   progress(Progress("done", 100));
   return info;
 }

@@ -79,7 +79,7 @@ v1::UploadProgress Progress(const char* stage, double percent, std::string messa
 
 absl::StatusOr<gr2to::DecodedGridmap> LoadStoredGridmap(ServerContext& context,
                                                         const map::MapSnapshot& snapshot) {
-  absl::StatusOr<storage::GridmapBlob> blob = context.store->LoadGridmap(snapshot.id());
+  absl::StatusOr<storage::GridmapBlob> blob = context.maps->LoadGridmap(snapshot.id());
   if (absl::IsNotFound(blob.status())) {
     return absl::FailedPreconditionError(absl::StrCat(
         "map ", snapshot.info().name(), " has no gridmap yet: upload one"));
@@ -212,7 +212,7 @@ absl::StatusOr<v1::UploadResult> HandleUploadGridmap(ServerContext& context,
 absl::StatusOr<storage::GridmapBlob> HandleDownloadGridmap(
     ServerContext& context, const v1::DownloadGridmapRequest& request) {
   ASSIGN_OR_RETURN(core::SnapshotPtr snapshot, context.maps->Get(request.map()));
-  return context.store->LoadGridmap(snapshot->id());
+  return context.maps->LoadGridmap(snapshot->id());
 }
 
 absl::StatusOr<v1::GetTopologyResponse> HandleGetTopology(
@@ -321,7 +321,7 @@ absl::StatusOr<WatchStart> HandleWatchStart(ServerContext& context,
   }
   bool replayed = false;
   if (request.from_version() > 0) {
-    absl::StatusOr<std::vector<storage::ChangeRecord>> changes = context.store->ListChanges(
+    absl::StatusOr<std::vector<storage::ChangeRecord>> changes = context.maps->History(
         start.map_id, request.from_version(),
         static_cast<int>(start.version - request.from_version()));
     if (changes.ok()) {

@@ -34,21 +34,6 @@ absl::Status ValidateEntry(const v1::GenericObject& entry) {
 
 }  // namespace
 
-objects::Dictionary LoadDictionary(ServerContext& context) {
-  std::vector<v1::GenericObject> entries = objects::Dictionary::Builtin();
-  absl::StatusOr<std::vector<v1::GenericObject>> stored = context.store->ListDictionary();
-  if (stored.ok()) {
-    for (v1::GenericObject& entry : *stored) {
-      auto same = std::find_if(entries.begin(), entries.end(), [&](const v1::GenericObject& e) {
-        return SameName(e.type(), entry.type());
-      });
-      if (same != entries.end()) *same = std::move(entry);
-      else entries.push_back(std::move(entry));
-    }
-  }
-  return objects::Dictionary(std::move(entries));
-}
-
 absl::StatusOr<v1::AddObjectResponse> HandleAddObject(ServerContext& context,
                                                       const v1::AddObjectRequest& request) {
   v1::ObjectInstance object = request.object();
@@ -61,7 +46,8 @@ absl::StatusOr<v1::AddObjectResponse> HandleAddObject(ServerContext& context,
   if (!(object.movable() >= 0 && object.movable() <= 1)) {
     return absl::InvalidArgumentError("movable must be between 0 and 1");
   }
-  const objects::Dictionary dictionary = LoadDictionary(context);
+  const std::shared_ptr<const objects::Dictionary> current = context.dictionary->Current();
+  const objects::Dictionary& dictionary = *current;
   if (object.type().empty()) {
     v1::ObjectFact fact;
     fact.set_object(object.name());
@@ -89,7 +75,7 @@ absl::StatusOr<v1::AddObjectResponse> HandleAddObject(ServerContext& context,
     entry.set_type(object.type());
     entry.set_learned(false);
     *entry.mutable_created() = NowTimestamp();
-    RETURN_IF_ERROR(context.store->PutDictionaryEntry(entry));
+    RETURN_IF_ERROR(context.dictionary->Put(entry));
     response.set_new_dictionary_entry(true);
   }
   *response.mutable_object() = *after->FindObject(object.id());
@@ -111,7 +97,7 @@ absl::StatusOr<v1::ListObjectsResponse> HandleListObjects(ServerContext& context
   ASSIGN_OR_RETURN(SnapshotPtr snapshot, context.maps->Get(request.map()));
   std::vector<const v1::ObjectInstance*> objects;
   if (!request.type().empty()) {
-    objects = objects::ObjectsOfType(*snapshot, LoadDictionary(context), request.type());
+    objects = objects::ObjectsOfType(*snapshot, *context.dictionary->Current(), request.type());
   } else {
     for (const auto& [id, object] : snapshot->objects()) objects.push_back(&object);
   }
@@ -136,7 +122,7 @@ absl::StatusOr<v1::LocateObjectResponse> HandleLocateObject(
   if (request.object().empty()) return absl::InvalidArgumentError("no object given");
   ASSIGN_OR_RETURN(SnapshotPtr snapshot, context.maps->Get(request.map()));
   const std::vector<objects::Location> found =
-      objects::Locate(*snapshot, LoadDictionary(context), request.object());
+      objects::Locate(*snapshot, *context.dictionary->Current(), request.object());
   if (found.empty()) {
     return absl::NotFoundError(absl::StrCat("no object '", request.object(), "' on map ",
                                             snapshot->info().name()));
@@ -240,7 +226,8 @@ absl::StatusOr<v1::RemoveObjectResponse> HandleRemoveObject(
 
 absl::StatusOr<v1::ListDictionaryResponse> HandleListDictionary(
     ServerContext& context, const v1::ListDictionaryRequest&) {
-  const objects::Dictionary dictionary = LoadDictionary(context);
+  const std::shared_ptr<const objects::Dictionary> current = context.dictionary->Current();
+  const objects::Dictionary& dictionary = *current;
   v1::ListDictionaryResponse response;
   for (const v1::GenericObject& entry : dictionary.entries()) *response.add_entries() = entry;
   return response;
@@ -251,7 +238,7 @@ absl::StatusOr<v1::PutDictionaryEntryResponse> HandlePutDictionaryEntry(
   v1::GenericObject entry = request.entry();
   RETURN_IF_ERROR(ValidateEntry(entry));
   if (!entry.has_created()) *entry.mutable_created() = NowTimestamp();
-  RETURN_IF_ERROR(context.store->PutDictionaryEntry(entry));
+  RETURN_IF_ERROR(context.dictionary->Put(entry));
   v1::PutDictionaryEntryResponse response;
   *response.mutable_entry() = std::move(entry);
   return response;

@@ -11,10 +11,6 @@ namespace hyselam::handlers {
 
 using core::ServerContext;
 
-// The built-in dictionary with the stored entries over it (a stored entry
-// replaces the built-in one of the same type).
-objects::Dictionary LoadDictionary(ServerContext& context);
-
 absl::StatusOr<v1::AddObjectResponse> HandleAddObject(ServerContext&, const v1::AddObjectRequest&);
 absl::StatusOr<v1::GetObjectResponse> HandleGetObject(ServerContext&, const v1::GetObjectRequest&);
 absl::StatusOr<v1::ListObjectsResponse> HandleListObjects(ServerContext&,

@@ -64,9 +64,9 @@ absl::StatusOr<v1::ListVisitsResponse> HandleListVisits(ServerContext& context,
   ASSIGN_OR_RETURN(core::SnapshotPtr snapshot, context.maps->Get(request.map()));
   if (request.limit() < 0) return absl::InvalidArgumentError("limit must be >= 0");
   ASSIGN_OR_RETURN(std::vector<v1::Visit> visits,
-                   context.store->ListVisits(robot.id(), snapshot->id(),
-                                             TimestampToNanos(request.since()),
-                                             request.limit()));
+                   context.robots->ListVisits(robot.id(), snapshot->id(),
+                                              TimestampToNanos(request.since()),
+                                              request.limit()));
   v1::ListVisitsResponse response;
   for (v1::Visit& visit : visits) *response.add_visits() = std::move(visit);
   return response;
@@ -78,7 +78,7 @@ absl::StatusOr<v1::WhereWasResponse> HandleWhereWas(ServerContext& context,
   ASSIGN_OR_RETURN(core::SnapshotPtr snapshot, context.maps->Get(request.map()));
   const int64_t at = TimestampToNanos(request.time());
   ASSIGN_OR_RETURN(std::vector<v1::Visit> visits,
-                   context.store->ListVisits(robot.id(), snapshot->id(), at, 0));
+                   context.robots->ListVisits(robot.id(), snapshot->id(), at, 0));
   v1::WhereWasResponse response;
   for (const v1::Visit& visit : visits) {
     const bool open = !IsSet(visit.left());

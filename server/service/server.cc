@@ -133,6 +133,7 @@ struct HyselamServer::Parts {
   std::unique_ptr<core::RobotRegistry> robots;
   std::unique_ptr<core::EventHub> events;
   std::unique_ptr<core::LocalizationRegistry> localization;
+  std::unique_ptr<core::ObjectDictionary> dictionary;
   std::unique_ptr<Authorizer> authorizer;
   std::unique_ptr<MapServiceImpl> map_service;
   std::unique_ptr<PlaceServiceImpl> place_service;
@@ -218,15 +219,16 @@ absl::StatusOr<std::unique_ptr<HyselamServer>> HyselamServer::Start(
   ASSIGN_OR_RETURN(parts.localization,
                    core::LocalizationRegistry::Create(
                        parts.store.get(), localization::WithDefaults(config.localization())));
+  parts.dictionary = std::make_unique<core::ObjectDictionary>(parts.store.get());
 
   server->context_ = std::make_unique<core::ServerContext>();
   core::ServerContext& context = *server->context_;
   context.config = config;
-  context.store = parts.store.get();
   context.maps = parts.maps.get();
   context.robots = parts.robots.get();
   context.events = parts.events.get();
   context.localization = parts.localization.get();
+  context.dictionary = parts.dictionary.get();
   context.metrics = parts.metrics.get();
 
   parts.map_service = std::make_unique<MapServiceImpl>(&context, parts.authorizer.get());
@@ -285,7 +287,7 @@ void HyselamServer::StartMaintenance() {
       const int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
                               std::chrono::system_clock::now().time_since_epoch())
                               .count();
-      absl::Status pruned = context_->store->PruneVisits(now - retention_nanos);
+      absl::Status pruned = parts_->store->PruneVisits(now - retention_nanos);
       if (!pruned.ok()) {
         LOG_WARNING << "pruning old visits failed: " << pruned;
       }

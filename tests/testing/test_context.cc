@@ -26,13 +26,15 @@ void TestContext::Open() {
       core::LocalizationRegistry::Create(store_.get(), context_.config.localization());
   if (!localization.ok()) throw std::runtime_error("bad default localization options");
   localization_ = std::move(*localization);
-  context_.store = store_.get();
+  dictionary_ = std::make_unique<core::ObjectDictionary>(store_.get());
+  context_.dictionary = dictionary_.get();
   context_.maps = maps_.get();
   context_.robots = robots_.get();
   context_.localization = localization_.get();
 }
 
 void TestContext::Restart() {
+  dictionary_.reset();
   localization_.reset();
   robots_.reset();
   maps_.reset();

@@ -19,6 +19,8 @@ class TestContext {
   core::ServerContext& context() { return context_; }
   core::ServerContext* operator->() { return &context_; }
   const TempDir& dir() const { return dir_; }
+  // The store under the registries, for tests that inject faults or look
+  // at what was written.
   FaultyStore& faults() { return *store_; }
 
   // Closes and reopens everything on the same database, as a restart would.
@@ -33,6 +35,7 @@ class TestContext {
   std::unique_ptr<core::RobotRegistry> robots_;
   std::unique_ptr<core::EventHub> events_;
   std::unique_ptr<core::LocalizationRegistry> localization_;
+  std::unique_ptr<core::ObjectDictionary> dictionary_;
   core::ServerContext context_;
 };
 
