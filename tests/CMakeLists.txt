@@ -1,3 +1,6 @@
+# The fuzz targets build in both modes (a regression test, or libFuzzer).
+add_subdirectory(fuzz)
+
 if(NOT HYSELAM_TESTS)
   return()
 endif()
@@ -69,4 +72,5 @@ add_test(NAME ThreadSafetyAnalysis
           ${CMAKE_SOURCE_DIR}/server/core/map_registry.cc
           ${CMAKE_SOURCE_DIR}/server/core/robot_registry.cc
           ${CMAKE_SOURCE_DIR}/server/core/event_hub.cc
-          ${CMAKE_SOURCE_DIR}/server/core/localization_registry.cc)
+          ${CMAKE_SOURCE_DIR}/server/core/localization_registry.cc
+          ${CMAKE_SOURCE_DIR}/server/core/object_dictionary.cc)
