@@ -40,7 +40,7 @@ fuzz:
 	@tools/install-deps.sh fuzz
 	cmake -S . -B $(BUILD_DIR)-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DHYSELAM_FUZZ=ON
-	cmake --build $(BUILD_DIR)-fuzz -j $(JOBS) --target fuzz_map_decoders
+	cmake --build $(BUILD_DIR)-fuzz -j $(JOBS) --target fuzzers
 
 format:
 	find server storage clients tests bench -name '*.cc' -o -name '*.h' | xargs clang-format -i

@@ -151,8 +151,10 @@ void MapSnapshot::BuildIndexes() {
       for (std::string& key : NameKeys(word.text())) {
         // One entry per (key, place) even when two words share a key.
         auto range = name_index_.equal_range(key);
+        // (C++17 lambdas cannot capture a structured binding.)
+        const std::string& place_id = id;
         const bool present = std::any_of(range.first, range.second,
-                                         [&](const auto& e) { return e.second == id; });
+                                         [&](const auto& e) { return e.second == place_id; });
         if (!present) name_index_.emplace(std::move(key), id);
       }
     }
