@@ -25,11 +25,20 @@ if(HYSELAM_TESTS)
   target_link_libraries(make_example_floor PRIVATE hyselam_testing OpenCVParts::imgcodecs)
   set_target_properties(make_example_floor PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
+  add_library(hyselam_load_common STATIC EXCLUDE_FROM_ALL load_common.cc)
+  target_link_libraries(hyselam_load_common PUBLIC hyselam_proto gRPC::grpc++)
+
   # Makes its TLS certificate with the tests' helper.
   add_executable(load_generator EXCLUDE_FROM_ALL load_generator.cc)
-  target_link_libraries(load_generator PRIVATE hyselam_service hyselam_testing)
+  target_link_libraries(load_generator PRIVATE hyselam_service hyselam_testing hyselam_load_common)
   set_target_properties(load_generator PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
   add_dependencies(benchmarks load_generator)
+
+  add_executable(soak EXCLUDE_FROM_ALL soak.cc)
+  target_link_libraries(soak PRIVATE hyselam_testing hyselam_load_common)
+  set_target_properties(soak PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+  add_dependencies(soak hyselamd)
+  add_dependencies(benchmarks soak)
 
   add_executable(crash_kills EXCLUDE_FROM_ALL crash_kills.cc)
   target_link_libraries(crash_kills PRIVATE hyselam_testing)

@@ -33,6 +33,7 @@ class Daemon {
   ~Daemon();
 
   int port() const { return port_; }
+  pid_t pid() const { return pid_; }
   std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
   bool running() const { return pid_ > 0; }
   // Sends SIGTERM and returns the exit code.
