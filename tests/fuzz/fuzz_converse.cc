@@ -1,3 +1,4 @@
+#include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <string>
@@ -52,6 +53,13 @@ struct Server {
   core::ServerContext context;
 };
 
+// The floor must build: anything else is a bug in this harness.
+void Check(const absl::Status& status, const char* what) {
+  if (status.ok()) return;
+  std::fprintf(stderr, "%s: %s\n", what, status.ToString().c_str());
+  std::abort();
+}
+
 v1::Polygon Rectangle(double x0, double y0, double x1, double y1) {
   v1::Polygon polygon;
   for (auto [x, y] : {std::pair{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}) {
@@ -68,7 +76,7 @@ v1::Polygon Rectangle(double x0, double y0, double x1, double y1) {
 void MakeFloor(core::ServerContext& c, const std::string& map) {
   v1::CreateMapRequest create;
   create.set_name(map);
-  if (!handlers::HandleCreateMap(c, create).ok()) std::abort();
+  Check(handlers::HandleCreateMap(c, create).status(), "CreateMap");
   auto add = [&](const std::string& name, v1::Polygon polygon,
                  v1::PlaceKind kind) {
     v1::AddPlaceRequest request;
@@ -77,7 +85,7 @@ void MakeFloor(core::ServerContext& c, const std::string& map) {
     *request.mutable_polygon() = std::move(polygon);
     request.set_kind(kind);
     auto added = handlers::HandleAddPlace(c, request);
-    if (!added.ok()) std::abort();
+    Check(added.status(), "AddPlace");
     return added->place().id();
   };
   const std::string corridor =
@@ -100,7 +108,7 @@ void MakeFloor(core::ServerContext& c, const std::string& map) {
       remove.set_map(map);
       remove.set_place(id);
       remove.set_text(room.name);
-      if (!handlers::HandleRemoveName(c, remove).ok()) std::abort();
+      Check(handlers::HandleRemoveName(c, remove).status(), "RemoveName");
     }
     v1::ConnectRequest connect;
     connect.set_map(map);
@@ -109,7 +117,7 @@ void MakeFloor(core::ServerContext& c, const std::string& map) {
     connect.mutable_door()->set_x((room.x0 + room.x1) / 2);
     connect.mutable_door()->set_y(room.y0 > 0 ? room.y0 : room.y1);
     connect.set_width(0.9);
-    if (!handlers::HandleConnect(c, connect).ok()) std::abort();
+    Check(handlers::HandleConnect(c, connect).status(), "Connect");
   }
   v1::ReportPoseRequest pose;
   pose.set_map(map);
@@ -117,7 +125,7 @@ void MakeFloor(core::ServerContext& c, const std::string& map) {
   pose.set_register_if_missing(true);
   pose.mutable_pose()->set_x(0.5);
   pose.mutable_pose()->set_y(1);
-  if (!handlers::HandleReportPose(c, pose).ok()) std::abort();
+  Check(handlers::HandleReportPose(c, pose).status(), "ReportPose");
 }
 
 }  // namespace
@@ -141,7 +149,7 @@ void FuzzConverse(const uint8_t* data, size_t size) {
   }
   v1::DeleteMapRequest remove;
   remove.set_map(map);
-  if (!handlers::HandleDeleteMap(c, remove).ok()) std::abort();
+  Check(handlers::HandleDeleteMap(c, remove).status(), "DeleteMap");
 }
 
 }  // namespace hyselam::fuzz
