@@ -11,7 +11,8 @@
 namespace hyselam::testing {
 namespace {
 
-std::unique_ptr<storage::Store> OpenSqlite(const TempDir& dir, const std::string& name) {
+std::unique_ptr<storage::Store> OpenSqlite(const TempDir& dir,
+                                           const std::string& name) {
   auto store = storage::OpenSqliteStore(dir.File(name + ".db"));
   if (!store.ok()) {
     ADD_FAILURE() << store.status();
@@ -46,7 +47,8 @@ TEST(SqliteStoreTest, DatabaseIsInWalModeAtTheCurrentSchemaVersion) {
   sqlite3* db = nullptr;
   sqlite3_open(path.c_str(), &db);
   sqlite3_stmt* stmt = nullptr;
-  sqlite3_prepare_v2(db, "SELECT version FROM schema_version", -1, &stmt, nullptr);
+  sqlite3_prepare_v2(db, "SELECT version FROM schema_version", -1, &stmt,
+                     nullptr);
   ASSERT_EQ(sqlite3_step(stmt), SQLITE_ROW);
   EXPECT_EQ(sqlite3_column_int(stmt, 0), storage::CurrentSchemaVersion());
   sqlite3_finalize(stmt);
@@ -77,19 +79,85 @@ TEST(SqliteStoreTest, DatabaseFromANewerServerIsRefusedClearly) {
   ASSERT_TRUE(storage::OpenSqliteStore(path).ok());
   sqlite3* db = nullptr;
   sqlite3_open(path.c_str(), &db);
-  sqlite3_exec(db, "UPDATE schema_version SET version = 999", nullptr, nullptr, nullptr);
+  sqlite3_exec(db, "UPDATE schema_version SET version = 999", nullptr, nullptr,
+               nullptr);
   sqlite3_close(db);
   auto store = storage::OpenSqliteStore(path);
   ASSERT_FALSE(store.ok());
   EXPECT_EQ(store.status().code(), absl::StatusCode::kFailedPrecondition);
-  EXPECT_THAT(std::string(store.status().message()), ::testing::HasSubstr("newer"));
+  EXPECT_THAT(std::string(store.status().message()),
+              ::testing::HasSubstr("newer"));
+}
+
+// Every query plan of `sql` on the database at `path`, joined.
+std::string QueryPlan(const std::string& path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  sqlite3_open(path.c_str(), &db);
+  sqlite3_stmt* stmt = nullptr;
+  sqlite3_prepare_v2(db, ("EXPLAIN QUERY PLAN " + sql).c_str(), -1, &stmt,
+                     nullptr);
+  std::string plan;
+  while (sqlite3_step(stmt) == SQLITE_ROW) {
+    plan += reinterpret_cast<const char*>(sqlite3_column_text(stmt, 3));
+    plan += "; ";
+  }
+  sqlite3_finalize(stmt);
+  sqlite3_close(db);
+  return plan;
+}
+
+TEST(SqliteStoreTest, ClosingARobotsVisitUsesTheOpenVisitIndex) {
+  TempDir dir;
+  const std::string path = dir.File("a.db");
+  ASSERT_TRUE(storage::OpenSqliteStore(path).ok());
+  // The statement RecordPose runs when a robot leaves a place: without the
+  // partial index it scanned every visit the robot ever made on the map.
+  EXPECT_THAT(
+      QueryPlan(path,
+                "UPDATE visits SET left_ns = 1 WHERE robot_id = 'r' AND "
+                "map_id = 'm' AND left_ns IS NULL"),
+      ::testing::HasSubstr("visits_open"));
+}
+
+TEST(SqliteStoreTest, ADatabaseAtSchemaOneIsMigratedKeepingItsData) {
+  TempDir dir;
+  const std::string path = dir.File("a.db");
+  {
+    auto store = storage::OpenSqliteStore(path);
+    ASSERT_TRUE(store.ok());
+    v1::MapInfo info;
+    info.set_id("map_1");
+    info.set_name("office");
+    ASSERT_TRUE((*store)->CreateMap(info).ok());
+  }
+  // Back to what a server of schema 1 left.
+  sqlite3* db = nullptr;
+  sqlite3_open(path.c_str(), &db);
+  ASSERT_EQ(
+      sqlite3_exec(
+          db, "DROP INDEX visits_open; UPDATE schema_version SET version = 1",
+          nullptr, nullptr, nullptr),
+      SQLITE_OK);
+  sqlite3_close(db);
+  auto store = storage::OpenSqliteStore(path);
+  ASSERT_TRUE(store.ok()) << store.status();
+  auto maps = (*store)->ListMaps();
+  ASSERT_TRUE(maps.ok());
+  EXPECT_EQ(maps->size(), 1u);
+  EXPECT_THAT(
+      QueryPlan(path,
+                "UPDATE visits SET left_ns = 1 WHERE robot_id = 'r' AND "
+                "map_id = 'm' AND left_ns IS NULL"),
+      ::testing::HasSubstr("visits_open"));
 }
 
 TEST(SqliteStoreTest, NotADatabaseIsAnError) {
   TempDir dir;
   const std::string path = dir.File("a.db");
   FILE* file = std::fopen(path.c_str(), "w");
-  std::fputs("this is not a database, just text that is long enough to matter......", file);
+  std::fputs(
+      "this is not a database, just text that is long enough to matter......",
+      file);
   std::fclose(file);
   auto store = storage::OpenSqliteStore(path);
   EXPECT_FALSE(store.ok());

@@ -116,6 +116,12 @@ CREATE TABLE classifiers (
   model BLOB NOT NULL
 );
 )sql",
+      // 1 -> 2: a robot's open visit, found by an index instead of a scan
+      // of all its visits (closing it is part of every pose that changes
+      // place; the scan grew with every visit until pruned).
+      R"sql(
+CREATE INDEX visits_open ON visits(robot_id, map_id) WHERE left_ns IS NULL;
+)sql",
   };
   return steps;
 }
