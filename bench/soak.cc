@@ -6,9 +6,10 @@
 // Starts hyselamd as its own process (so its memory is its own) on a
 // temporary database, builds a map of P places (default 150), then for M
 // minutes (default 10): R robots (default 8) report poses at H Hz (20);
-// C chat users (4) converse once a second: where an object is (a fixed set
-// of objects moving between rooms, so the map does not grow), where it is
-// now, where the robot is, which places have no name; W watchers (2)
+// C chat users (4) converse once a second: where an object is (six objects,
+// each moving between four rooms, so the map stops growing in the first
+// minute), where it is now, where the robot is, which places have no name;
+// W watchers (2)
 // stream the map's changes and poses; two clients query PlaceAt and
 // FindPlaces without pause. Prints one line per minute (the server's RSS,
 // query QPS and p50/p99, Converse p99, poses, events, errors) and at the
@@ -78,6 +79,18 @@ double Since(Clock::time_point start) {
       .count();
 }
 
+// How many objects the map holds: it should stop growing early.
+int ObjectCount(const std::string& address) {
+  auto stub = hyselam::v1::ObjectService::NewStub(
+      grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
+  grpc::ClientContext context;
+  hyselam::v1::ListObjectsRequest request;
+  request.set_map(kMap);
+  hyselam::v1::ListObjectsResponse response;
+  if (!stub->ListObjects(&context, request, &response).ok()) return -1;
+  return response.objects_size();
+}
+
 // VmRSS of a process, in MiB.
 double RssMib(pid_t pid) {
   std::ifstream status("/proc/" + std::to_string(pid) + "/status");
@@ -134,8 +147,15 @@ void Chat(const std::string& address, int user, int places,
   std::mt19937 random(300 + user);
   auto next = Clock::now();
   for (int k = 0; !stop; ++k) {
-    const std::string object = kObjects[random() % 6];
-    const std::string room = "room " + std::to_string(random() % places);
+    // Each object moves between four rooms of its own: an object told in a
+    // room where none of its name is becomes a new instance, so with any
+    // room the map would grow all along, and the soak would measure the
+    // growth of the map rather than of the server.
+    const int which = static_cast<int>(random() % 6);
+    const std::string object = kObjects[which];
+    const std::string room =
+        "room " +
+        std::to_string((which * 25 + static_cast<int>(random() % 4)) % places);
     std::string text;
     switch (k % 4) {
       case 0:
@@ -267,7 +287,8 @@ int main(int argc, char** argv) {
   std::printf("%6s %9s %9s %8s %8s %10s %8s %8s %9s %7s\n", "minute", "rss_mib",
               "query_qps", "p50_ms", "p99_ms", "conv_p99", "poses", "events",
               "dropped", "errors");
-  double first_rss = 0, last_rss = 0, first_p99 = 0, last_p99 = 0, peak_rss = 0;
+  double first_rss = 0, half_rss = 0, last_rss = 0, first_p99 = 0, last_p99 = 0,
+         peak_rss = 0;
   int64_t last_poses = 0, last_events = 0;
   const auto begin = Clock::now();
   for (int minute = 1; minute <= minutes; ++minute) {
@@ -291,6 +312,7 @@ int main(int argc, char** argv) {
       first_rss = rss;
       first_p99 = p99;
     }
+    if (minute == (minutes + 1) / 2) half_rss = rss;
     last_rss = rss;
     last_p99 = p99;
     peak_rss = std::max(peak_rss, rss);
@@ -311,6 +333,8 @@ int main(int argc, char** argv) {
       "%+.1f%%\n",
       first_rss, last_rss, peak_rss,
       100.0 * (last_rss - first_rss) / first_rss);
+  std::printf("RSS growth over the second half (from minute %d): %+.1f%%\n",
+              (minutes + 1) / 2, 100.0 * (last_rss - half_rss) / half_rss);
   std::printf("query p99 last minute / first minute: %.2f (%.2f / %.2f ms)\n",
               last_p99 / first_p99, last_p99, first_p99);
   std::printf(
