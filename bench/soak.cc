@@ -284,9 +284,9 @@ int main(int argc, char** argv) {
                          &watch_contexts, &watch_mutex);
   }
 
-  std::printf("%6s %9s %9s %8s %8s %10s %8s %8s %9s %7s\n", "minute", "rss_mib",
-              "query_qps", "p50_ms", "p99_ms", "conv_p99", "poses", "events",
-              "dropped", "errors");
+  std::printf("%6s %9s %9s %8s %8s %10s %8s %8s %9s %7s %8s\n", "minute",
+              "rss_mib", "query_qps", "p50_ms", "p99_ms", "conv_p99", "poses",
+              "events", "dropped", "errors", "objects");
   double first_rss = 0, half_rss = 0, last_rss = 0, first_p99 = 0, last_p99 = 0,
          peak_rss = 0;
   int64_t last_poses = 0, last_events = 0;
@@ -299,12 +299,13 @@ int main(int argc, char** argv) {
     conversations.Take(&conv_calls, &conv_p50, &conv_p99);
     const double rss = RssMib(daemon.pid());
     const int64_t errors = pose_errors + query_errors + chat_errors;
-    std::printf("%6d %9.1f %9.0f %8.2f %8.2f %10.1f %8lld %8lld %9lld %7lld\n",
-                minute, rss, calls / 60.0, p50, p99, conv_p99,
-                static_cast<long long>(poses - last_poses),
-                static_cast<long long>(events - last_events),
-                static_cast<long long>(dropped.load()),
-                static_cast<long long>(errors));
+    std::printf(
+        "%6d %9.1f %9.0f %8.2f %8.2f %10.1f %8lld %8lld %9lld %7lld %8d\n",
+        minute, rss, calls / 60.0, p50, p99, conv_p99,
+        static_cast<long long>(poses - last_poses),
+        static_cast<long long>(events - last_events),
+        static_cast<long long>(dropped.load()), static_cast<long long>(errors),
+        ObjectCount(address));
     std::fflush(stdout);
     last_poses = poses;
     last_events = events;
