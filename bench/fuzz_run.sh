@@ -24,6 +24,7 @@ for target in $TARGETS; do
   mkdir -p "$corpus" "$crashes"
   [ -d tests/fuzz/corpus/$target ] && cp -n tests/fuzz/corpus/$target/* "$corpus"/ 2>/dev/null || true
   log=$BUILD/fuzz-$target.log
+  : >"$log.start"
   # -timeout: an input slower than 10 s counts as a hang; -rss_limit_mb:
   # more than 2 GiB counts as a leak.
   /usr/bin/time -f '%e %U %S' -o "$log.time" "$binary" "$corpus" -max_total_time="$SECONDS_EACH" -print_final_stats=1 \
@@ -32,11 +33,12 @@ for target in $TARGETS; do
   executions=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
   rss=$(sed -n 's/^stat::peak_rss_mb: *//p' "$log" | tail -1)
-  found=$(find "$crashes" -type f | wc -l)
+  # What this run left: crash-, leak-, timeout- and oom- files.
+  found=$(find "$crashes" -type f -newer "$log.start" | wc -l)
   # CPU seconds, not wall: what a busy machine took away is not counted.
   wall=$(awk 'END { printf "%.0f", $1 }' "$log.time")
   cpu=$(awk 'END { printf "%.0f", $2 + $3 }' "$log.time")
   printf '%-14s %8s %8s %12s %8s %8s %8s\n' "$target" "$wall" "$cpu" \
     "${executions:-?}" "${rate:-?}" "${rss:-?}" "$found"
-  [ "$found" -eq 0 ] || ls "$crashes" | sed 's/^/  /'
+  [ "$found" -eq 0 ] || find "$crashes" -type f -newer "$log.start" | sed 's/^/  /'
 done

@@ -1,4 +1,6 @@
-// Soak: hyselamd under steady mixed load for a long time, as a site runs it.
+// Soak: hyselamd under steady mixed load for a long time. Harder than a
+// site: each robot jumps to a random point with every pose, so nearly every
+// pose enters another place and writes a visit (160 a second).
 //
 //   soak [--minutes M] [--robots R] [--rate H] [--chat C] [--watchers W]
 //        [--places P]
@@ -136,7 +138,7 @@ void Query(const std::string& address, int client, double extent, int places,
   }
 }
 
-void Chat(const std::string& address, int user, int places,
+void Chat(const std::string& address, int user, int places, int robots,
           const std::atomic<bool>& stop, Window* window,
           std::atomic<int64_t>* errors) {
   auto stub = hyselam::v1::ConversationService::NewStub(
@@ -173,7 +175,7 @@ void Chat(const std::string& address, int user, int places,
     grpc::ClientContext context;
     hyselam::v1::ConverseRequest request;
     request.set_map(kMap);
-    request.set_robot("robot" + std::to_string(user));
+    request.set_robot("robot" + std::to_string(user % robots));
     request.set_user("user" + std::to_string(user));
     request.set_text(text);
     hyselam::v1::ConverseResponse response;
@@ -246,6 +248,11 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  if (minutes < 1 || robots < 1 || places < 1) {
+    std::fprintf(stderr,
+                 "--minutes, --robots and --places must be at least 1\n");
+    return 2;
+  }
   signal(SIGPIPE, SIG_IGN);
   hyselam::testing::TempDir dir;
   hyselam::testing::Daemon daemon(dir.File("soak.db"), dir.path());
@@ -276,7 +283,7 @@ int main(int argc, char** argv) {
                          &queries, &query_errors);
   }
   for (int u = 0; u < chat; ++u) {
-    threads.emplace_back(Chat, address, u, places, std::cref(stop),
+    threads.emplace_back(Chat, address, u, places, robots, std::cref(stop),
                          &conversations, &chat_errors);
   }
   for (int w = 0; w < watchers; ++w) {
@@ -337,7 +344,7 @@ int main(int argc, char** argv) {
   std::printf("RSS growth over the second half (from minute %d): %+.1f%%\n",
               (minutes + 1) / 2, 100.0 * (last_rss - half_rss) / half_rss);
   std::printf("query p99 last minute / first minute: %.2f (%.2f / %.2f ms)\n",
-              last_p99 / first_p99, last_p99, first_p99);
+              first_p99 > 0 ? last_p99 / first_p99 : 0.0, last_p99, first_p99);
   std::printf(
       "errors: %lld (poses %lld, queries %lld, chat %lld); watch streams "
       "dropped %lld\n",

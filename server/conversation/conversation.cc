@@ -723,7 +723,7 @@ class Conversation {
 
 }  // namespace
 
-absl::StatusOr<v1::UndoMergeResponse> UndoMerge(MapAccess& map,
+absl::StatusOr<v1::UndoMergeResponse> UndoMerge(MapAccess& map_access,
                                                 DescriptionLog& descriptions,
                                                 int64_t version) {
   if (version <= 0)
@@ -731,8 +731,9 @@ absl::StatusOr<v1::UndoMergeResponse> UndoMerge(MapAccess& map,
   const std::string undo_cause = absl::StrCat("undo of version ", version);
   v1::UndoMergeResponse response;
   ASSIGN_OR_RETURN(
-      SnapshotPtr after, map.Commit([&](const MapSnapshot& snapshot)
-                                        -> absl::StatusOr<storage::MapChange> {
+      SnapshotPtr after,
+      map_access.Commit([&](const MapSnapshot& snapshot)
+                            -> absl::StatusOr<storage::MapChange> {
         if (version > snapshot.version()) {
           return absl::NotFoundError(
               absl::StrCat("map ", snapshot.info().name(), " has no version ",
@@ -740,7 +741,7 @@ absl::StatusOr<v1::UndoMergeResponse> UndoMerge(MapAccess& map,
         }
         ASSIGN_OR_RETURN(
             std::vector<storage::ChangeRecord> records,
-            map.History(version - 1, std::numeric_limits<int>::max()));
+            map_access.History(version - 1, std::numeric_limits<int>::max()));
         if (records.empty() || records.front().delta.version() != version) {
           return absl::NotFoundError(absl::StrCat(
               "version ", version,
@@ -804,9 +805,9 @@ absl::StatusOr<v1::UndoMergeResponse> UndoMerge(MapAccess& map,
 }
 
 absl::StatusOr<v1::ConverseResponse> Converse(const ConversationParts& parts,
+                                              SnapshotPtr snapshot,
                                               const Speaker& speaker,
                                               const std::string& text) {
-  ASSIGN_OR_RETURN(SnapshotPtr snapshot, parts.map->Current());
   // What this speaker was asked and has not answered yet, and the names
   // the map knows: the message is read with them.
   ASSIGN_OR_RETURN(std::vector<v1::StoredDescription> told,

@@ -34,7 +34,8 @@ namespace hyselam::conversation {
 
 using SnapshotPtr = std::shared_ptr<const map::MapSnapshot>;
 // Computes a change on the current snapshot; an empty change commits
-// nothing.
+// nothing. It runs under the map's write lock: it must not call Commit or
+// DescriptionLog::Put (the lock is not reentrant).
 using Mutation =
     std::function<absl::StatusOr<storage::MapChange>(const map::MapSnapshot&)>;
 
@@ -95,7 +96,9 @@ struct ConversationParts {
 // checked (not empty, within limits, valid UTF-8). Errors are the store's
 // (nothing of the failed step was written); what the map or the merge
 // refuses comes back in the reply instead.
+// `snapshot` is the one the speaker's pose was placed on.
 absl::StatusOr<v1::ConverseResponse> Converse(const ConversationParts& parts,
+                                              SnapshotPtr snapshot,
                                               const Speaker& speaker,
                                               const std::string& text);
 
@@ -104,7 +107,7 @@ absl::StatusOr<v1::ConverseResponse> Converse(const ConversationParts& parts,
 // for a version <= 0; NOT_FOUND for a version the map has not reached or
 // no longer keeps; FAILED_PRECONDITION when that version was not a merge,
 // was undone already, or later changes touched what it changed.
-absl::StatusOr<v1::UndoMergeResponse> UndoMerge(MapAccess& map,
+absl::StatusOr<v1::UndoMergeResponse> UndoMerge(MapAccess& map_access,
                                                 DescriptionLog& descriptions,
                                                 int64_t version);
 

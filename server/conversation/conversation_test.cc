@@ -36,7 +36,12 @@ class FakeMap : public MapAccess, public DescriptionLog {
   }
 
   absl::StatusOr<SnapshotPtr> Commit(const Mutation& mutation) override {
+    // The real map runs the mutation under its write lock: committing or
+    // writing a description from inside it would hang there.
+    if (in_commit_) return absl::InternalError("Commit from inside a mutation");
+    in_commit_ = true;
     absl::StatusOr<storage::MapChange> change = mutation(*current_);
+    in_commit_ = false;
     if (!change.ok()) return change.status();
     if (map::IsEmpty(*change)) return current_;
     if (fail_commits > 0) {
@@ -75,6 +80,7 @@ class FakeMap : public MapAccess, public DescriptionLog {
     return out;
   }
   absl::Status Put(const v1::StoredDescription& told) override {
+    if (in_commit_) return absl::InternalError("Put from inside a mutation");
     if (fail_puts > 0) {
       --fail_puts;
       return absl::UnavailableError("database is locked");
@@ -103,6 +109,7 @@ class FakeMap : public MapAccess, public DescriptionLog {
     descriptions_[told.id()] = told;
   }
 
+  bool in_commit_ = false;
   SnapshotPtr current_;
   std::vector<storage::ChangeRecord> history_;
   std::map<std::string, v1::StoredDescription> descriptions_;
@@ -183,7 +190,7 @@ class ConversationTest : public ::testing::Test {
   }
 
   absl::StatusOr<v1::ConverseResponse> Say(const std::string& text) {
-    return Converse(parts_, speaker_, text);
+    return Converse(parts_, *map_.Current(), speaker_, text);
   }
 
   FakeMap map_;

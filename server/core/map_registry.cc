@@ -129,6 +129,8 @@ absl::StatusOr<SnapshotPtr> MapRegistry::Mutate(absl::string_view ref,
   if (entry == nullptr) {
     return absl::NotFoundError(absl::StrCat("unknown map '", ref, "'"));
   }
+  // A Mutation or Listener that mutates would wait for itself.
+  entry->write_mutex.AssertNotHeld();
   absl::MutexLock write(&entry->write_mutex);
   if (entry->deleted) {
     return absl::NotFoundError(absl::StrCat("unknown map '", ref, "'"));
@@ -185,6 +187,8 @@ absl::Status MapRegistry::PutDescription(absl::string_view ref,
   if (entry == nullptr) {
     return absl::NotFoundError(absl::StrCat("unknown map '", ref, "'"));
   }
+  // From a Mutation this would wait for itself.
+  entry->write_mutex.AssertNotHeld();
   absl::MutexLock write(&entry->write_mutex);
   if (entry->deleted) {
     return absl::NotFoundError(absl::StrCat("unknown map '", ref, "'"));

@@ -73,7 +73,8 @@ class MapRegistry {
   // The descriptions told on the map, and storing one that changed nothing
   // on it (its status, reason or open questions), serialised with the map's
   // commits by its write lock. A description that caused a change is
-  // written with it, by Mutate (MapChange::told).
+  // written with it, by Mutate (MapChange::told). REQUIRES: not called from
+  // a Mutation or a Listener of this map (the lock is not reentrant).
   absl::StatusOr<std::vector<v1::StoredDescription>> ListDescriptions(
       absl::string_view ref) const;
   absl::Status PutDescription(absl::string_view ref, const v1::StoredDescription& told);

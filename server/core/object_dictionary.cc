@@ -9,6 +9,10 @@
 namespace hyselam::core {
 
 std::shared_ptr<const objects::Dictionary> ObjectDictionary::Current() {
+  {
+    absl::ReaderMutexLock read(&mutex_);
+    if (current_ != nullptr) return current_;
+  }
   absl::MutexLock lock(&mutex_);
   if (current_ != nullptr) return current_;
   std::vector<v1::GenericObject> entries = objects::Dictionary::Builtin();

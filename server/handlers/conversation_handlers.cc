@@ -103,11 +103,11 @@ absl::StatusOr<v1::ConverseResponse> HandleConverse(ServerContext& context,
   speaker.who = !request.user().empty() ? request.user() : speaker.robot_name;
 
   const std::string map_id = snapshot->id();
-  RegistryMap map(context, map_id);
+  RegistryMap map_access(context, map_id);
   RegistryWords words(context.dictionary);
   conversation::ConversationParts parts;
-  parts.map = &map;
-  parts.descriptions = &map;
+  parts.map = &map_access;
+  parts.descriptions = &map_access;
   parts.dictionary = &words;
   parts.robots = [&context, &map_id] {
     std::vector<conversation::RobotOnMap> robots;
@@ -127,15 +127,15 @@ absl::StatusOr<v1::ConverseResponse> HandleConverse(ServerContext& context,
   parts.merge_timer = [&context](std::chrono::steady_clock::time_point start) {
     RecordStage(context, core::Stage::kMerge, start);
   };
-  return conversation::Converse(parts, speaker, request.text());
+  return conversation::Converse(parts, std::move(snapshot), speaker, request.text());
 }
 
 absl::StatusOr<v1::UndoMergeResponse> HandleUndoMerge(ServerContext& context,
                                                       const v1::UndoMergeRequest& request) {
   if (request.map().empty()) return absl::InvalidArgumentError("no map given");
   ASSIGN_OR_RETURN(core::SnapshotPtr snapshot, context.maps->Get(request.map()));
-  RegistryMap map(context, snapshot->id());
-  return conversation::UndoMerge(map, map, request.version());
+  RegistryMap map_access(context, snapshot->id());
+  return conversation::UndoMerge(map_access, map_access, request.version());
 }
 
 absl::StatusOr<v1::ListDescriptionsResponse> HandleListDescriptions(

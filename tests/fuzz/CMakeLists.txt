@@ -1,6 +1,9 @@
 # Fuzz targets: plain functions in a library, so that the normal build's
 # regression test runs them over the seeds and every crash found, and, with
 # HYSELAM_FUZZ (`make fuzz`, clang), one libFuzzer program per target.
+if(NOT HYSELAM_TESTS AND NOT HYSELAM_FUZZ)
+  return()
+endif()
 add_library(hyselam_fuzz_targets STATIC
   fuzz_config_files.cc
   fuzz_converse.cc

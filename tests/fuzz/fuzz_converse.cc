@@ -18,8 +18,7 @@
 namespace hyselam::fuzz {
 namespace {
 
-// A server's context on an in-memory SQLite database, made once: the maps
-// each input makes are deleted after it.
+// A server's context on an in-memory SQLite database.
 struct Server {
   Server() {
     auto opened = storage::OpenSqliteStore(":memory:");
@@ -131,10 +130,12 @@ void MakeFloor(core::ServerContext& c, const std::string& map) {
 }  // namespace
 
 void FuzzConverse(const uint8_t* data, size_t size) {
-  static Server* server = new Server();
-  static int inputs = 0;
-  core::ServerContext& c = server->context;
-  const std::string map = absl::StrCat("fuzz", ++inputs);
+  // A fresh server per input (an in-memory database is cheap): nothing one
+  // input learns (object types, robot poses, open asks) reaches the next,
+  // so every crash reproduces from its own bytes.
+  Server server;
+  core::ServerContext& c = server.context;
+  const std::string map = "office";
   MakeFloor(c, map);
   const std::string bytes(reinterpret_cast<const char*>(data), size);
   std::vector<std::string> messages = absl::StrSplit(bytes, "\n---\n");
@@ -145,11 +146,13 @@ void FuzzConverse(const uint8_t* data, size_t size) {
     request.set_robot("r1");
     request.set_user("ana");
     request.set_text(message);
-    (void)handlers::HandleConverse(c, request);
+    const absl::Status status = handlers::HandleConverse(c, request).status();
+    // Refusals are answers; these codes mean the server itself went wrong.
+    if (absl::IsInternal(status) || absl::IsUnknown(status) ||
+        absl::IsDataLoss(status)) {
+      Check(status, "Converse");
+    }
   }
-  v1::DeleteMapRequest remove;
-  remove.set_map(map);
-  Check(handlers::HandleDeleteMap(c, remove).status(), "DeleteMap");
 }
 
 }  // namespace hyselam::fuzz

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -22,8 +23,14 @@ std::vector<std::string> Inputs(const std::string& target) {
   std::vector<std::string> inputs;
   const std::filesystem::path dir =
       std::filesystem::path(HYSELAM_FUZZ_CORPUS) / target;
+  // In name order, so the mutations below are the same on every machine.
+  std::vector<std::filesystem::path> files;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-    std::ifstream in(entry.path(), std::ios::binary);
+    files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  for (const std::filesystem::path& file : files) {
+    std::ifstream in(file, std::ios::binary);
     inputs.emplace_back(std::istreambuf_iterator<char>(in),
                         std::istreambuf_iterator<char>());
   }
@@ -53,9 +60,11 @@ void RunCorpus(const std::string& name, const Target& target, int mutations) {
           for (int k = 0; k < 4; ++k)
             mutated[random() % mutated.size()] ^= 1 << (random() % 8);
           break;
-        default:
+        default: {
+          const std::string& next = inputs[(i + 1) % inputs.size()];
           mutated = seed.substr(0, random() % seed.size()) +
-                    inputs[(i + 1) % inputs.size()].substr(random() % 8);
+                    next.substr(std::min<size_t>(random() % 8, next.size()));
+        }
       }
       Run(target, mutated);
     }
