@@ -21,7 +21,9 @@ option(HYSELAM_TESTS "Build the tests" ON)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(HYSELAM_FUZZ)
   # Coverage for libFuzzer and sanitizers in every library the target uses.
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined)
+  # Undefined behaviour stops the fuzzer like a crash does, rather than a
+  # line in its log.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
   set(HYSELAM_TESTS OFF)
 endif()

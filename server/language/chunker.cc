@@ -2416,6 +2416,8 @@ class Chunker {
       if (SV(Lower(end)) == "of" && end > start && IsWord(end + 1)) {
         size_t after = end + 1;
         if (SV(Lower(after)) == "the" || SV(Lower(after)) == "a" || SV(Lower(after)) == "an") ++after;
+        // "... of the" at the end of the text: nothing to take in.
+        if (!IsWord(after)) break;
         const ClassSet before = MatchAt(end - 1).classes;
         const bool capital = tokens_[end + 1].capitalized &&
                              (tokens_[end - 1].capitalized || tokens_[start].capitalized);

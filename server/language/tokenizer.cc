@@ -1,6 +1,7 @@
 #include "server/language/tokenizer.h"
 
 #include <cctype>
+#include <cmath>
 #include <map>
 #include <set>
 #include <unordered_map>
@@ -14,6 +15,10 @@
 
 namespace hyselam::language {
 namespace {
+
+// Digits worth more than a billion are a code ("46744073709551616"), not a
+// count, an ordinal or a size, and would not fit the ints those become.
+bool PlausibleNumber(double value) { return std::isfinite(value) && std::abs(value) < 1e9; }
 
 // One code point of the message and where it is.
 struct CodePoint {
@@ -224,7 +229,8 @@ class Tokenizer {
     double value = 0;
     std::string numeric = token.lower;
     std::replace(numeric.begin(), numeric.end(), ',', '.');
-    if (std::isdigit(static_cast<unsigned char>(numeric[0])) && absl::SimpleAtod(numeric, &value)) {
+    if (std::isdigit(static_cast<unsigned char>(numeric[0])) && absl::SimpleAtod(numeric, &value) &&
+        PlausibleNumber(value)) {
       token.is_number = true;
       token.digits = true;
       token.value = value;
@@ -528,7 +534,7 @@ class Tokenizer {
           std::string numeric = word;
           std::replace(numeric.begin(), numeric.end(), ',', '.');
           if (std::isdigit(static_cast<unsigned char>(word[0])) &&
-              absl::SimpleAtod(numeric, &value)) {
+              absl::SimpleAtod(numeric, &value) && PlausibleNumber(value)) {
             piece.is_number = true;
             piece.digits = true;
             piece.value = value;
