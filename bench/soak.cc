@@ -66,14 +66,30 @@ class Window {
     }
     std::sort(all.begin(), all.end());
     *calls = all.size();
-    *p50 = all.empty() ? 0 : all[all.size() / 2];
-    *p99 =
-        all.empty() ? 0 : all[std::min(all.size() - 1, all.size() * 99 / 100)];
+    *p50 = Percentile(all, 50);
+    *p99 = Percentile(all, 99);
+    minutes_.push_back(std::move(all));
+  }
+  // The p99 of minutes [first, last) taken together: one minute's p99
+  // swings with the chat load, three minutes' less.
+  double PooledP99(size_t first, size_t last) const {
+    std::vector<double> pooled;
+    for (size_t m = first; m < last && m < minutes_.size(); ++m) {
+      pooled.insert(pooled.end(), minutes_[m].begin(), minutes_[m].end());
+    }
+    std::sort(pooled.begin(), pooled.end());
+    return Percentile(pooled, 99);
   }
 
  private:
+  static double Percentile(const std::vector<double>& sorted, int p) {
+    if (sorted.empty()) return 0;
+    return sorted[std::min(sorted.size() - 1, sorted.size() * p / 100)];
+  }
+
   std::mutex mutex_;
   std::vector<double> latencies_;
+  std::vector<std::vector<double>> minutes_;  // sorted, one per Take
 };
 
 double Since(Clock::time_point start) {
@@ -345,6 +361,14 @@ int main(int argc, char** argv) {
               (minutes + 1) / 2, 100.0 * (last_rss - half_rss) / half_rss);
   std::printf("query p99 last minute / first minute: %.2f (%.2f / %.2f ms)\n",
               first_p99 > 0 ? last_p99 / first_p99 : 0.0, last_p99, first_p99);
+  const size_t taken = static_cast<size_t>(minutes);
+  const size_t third = std::max<size_t>(1, taken / 3);
+  const double early = queries.PooledP99(0, third);
+  const double late = queries.PooledP99(taken - third, taken);
+  std::printf(
+      "query p99 of the last %zu minutes / the first %zu: %.2f (%.2f / %.2f "
+      "ms)\n",
+      third, third, early > 0 ? late / early : 0.0, late, early);
   std::printf(
       "errors: %lld (poses %lld, queries %lld, chat %lld); watch streams "
       "dropped %lld\n",
