@@ -160,3 +160,27 @@ TEST(OptionsDefaultsTest, TheDocumentedDefaultsAreTheCodes) {
 
 }  // namespace
 }  // namespace hyselam
+
+namespace hyselam {
+namespace {
+
+TEST(Gr2ToOptionsTest, DefaultsPassAndValuesTheEngineCannotUseAreRefusedByName) {
+  EXPECT_TRUE(gr2to::ValidateOptions(gr2to::WithDefaults(config::Gr2ToOptions())).ok());
+  // Found by the config fuzzer: the engine turned this area into a cell
+  // count that does not fit an int64.
+  absl::StatusOr<config::ServerConfig> huge = core::ParseServerConfig(
+      "gr2to { min_place_area: 1e42 }");
+  ASSERT_FALSE(huge.ok());
+  EXPECT_EQ(huge.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(huge.status().message().find("gr2to.min_place_area"), std::string::npos)
+      << huge.status();
+  for (const char* bad : {"gr2to { door_min: -1 }", "gr2to { door_min: 2 door_max: 1 }",
+                          "gr2to { p_max: 0.9 p_min: 0.2 }", "gr2to { zmin: 2 zmax: 1 }",
+                          "gr2to { door_depth: inf }", "gr2to { max_cells: -5 }"}) {
+    EXPECT_FALSE(core::ParseServerConfig(bad).ok()) << bad;
+  }
+  EXPECT_TRUE(core::ParseServerConfig("gr2to { door_min: 0.7 door_max: 1.2 }").ok());
+}
+
+}  // namespace
+}  // namespace hyselam

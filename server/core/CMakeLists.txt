@@ -9,4 +9,4 @@ add_library(hyselam_core STATIC
 )
 target_link_libraries(hyselam_core PUBLIC
   hyselam_map hyselam_storage hyselam_proto hyselam_common hyselam_localization
-  hyselam_objects absl::synchronization)
+  hyselam_objects hyselam_gr2to absl::synchronization)

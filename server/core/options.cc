@@ -8,6 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "google/protobuf/io/tokenizer.h"
 #include "google/protobuf/text_format.h"
+#include "server/gr2to/options.h"
 #include "server/localization/options.h"
 
 namespace hyselam::core {
@@ -79,6 +80,11 @@ absl::StatusOr<config::ServerConfig> ParseServerConfig(const std::string& text) 
   }
   if (!(merge.min_name_likelihood() >= 0 && merge.min_name_likelihood() <= 1)) {
     return absl::InvalidArgumentError("merge.min_name_likelihood must be in [0, 1]");
+  }
+  // Checked here, at start, rather than at the first upload.
+  absl::Status gr2to = gr2to::ValidateOptions(gr2to::WithDefaults(config.gr2to()));
+  if (!gr2to.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("invalid configuration: ", gr2to.message()));
   }
   return config;
 }
