@@ -55,17 +55,20 @@ TEST(SqliteStoreTest, DatabaseIsInWalModeAtTheCurrentSchemaVersion) {
   sqlite3_close(db);
 }
 
+// A database at `path` holding one map, "office".
+void WriteOneMap(const std::string& path) {
+  auto store = storage::OpenSqliteStore(path);
+  ASSERT_TRUE(store.ok()) << store.status();
+  v1::MapInfo info;
+  info.set_id("map_1");
+  info.set_name("office");
+  ASSERT_TRUE((*store)->CreateMap(info).ok());
+}
+
 TEST(SqliteStoreTest, ReopeningMigratesNothingAndKeepsData) {
   TempDir dir;
   const std::string path = dir.File("a.db");
-  {
-    auto store = storage::OpenSqliteStore(path);
-    ASSERT_TRUE(store.ok());
-    v1::MapInfo info;
-    info.set_id("map_1");
-    info.set_name("office");
-    ASSERT_TRUE((*store)->CreateMap(info).ok());
-  }
+  ASSERT_NO_FATAL_FAILURE(WriteOneMap(path));
   auto store = storage::OpenSqliteStore(path);
   ASSERT_TRUE(store.ok()) << store.status();
   auto maps = (*store)->ListMaps();
@@ -106,30 +109,26 @@ std::string QueryPlan(const std::string& path, const std::string& sql) {
   return plan;
 }
 
+// The statement RecordPose runs when a robot leaves a place (as in
+// sqlite_store.cc, with values).
+constexpr char kCloseOpenVisit[] =
+    "UPDATE visits SET left_ns = 1 WHERE robot_id = 'r' AND map_id = 'm' AND "
+    "left_ns IS NULL";
+
 TEST(SqliteStoreTest, ClosingARobotsVisitUsesTheOpenVisitIndex) {
   TempDir dir;
   const std::string path = dir.File("a.db");
   ASSERT_TRUE(storage::OpenSqliteStore(path).ok());
   // The statement RecordPose runs when a robot leaves a place: without the
   // partial index it scanned every visit the robot ever made on the map.
-  EXPECT_THAT(
-      QueryPlan(path,
-                "UPDATE visits SET left_ns = 1 WHERE robot_id = 'r' AND "
-                "map_id = 'm' AND left_ns IS NULL"),
-      ::testing::HasSubstr("visits_open"));
+  EXPECT_THAT(QueryPlan(path, kCloseOpenVisit),
+              ::testing::HasSubstr("visits_open"));
 }
 
 TEST(SqliteStoreTest, ADatabaseAtSchemaOneIsMigratedKeepingItsData) {
   TempDir dir;
   const std::string path = dir.File("a.db");
-  {
-    auto store = storage::OpenSqliteStore(path);
-    ASSERT_TRUE(store.ok());
-    v1::MapInfo info;
-    info.set_id("map_1");
-    info.set_name("office");
-    ASSERT_TRUE((*store)->CreateMap(info).ok());
-  }
+  ASSERT_NO_FATAL_FAILURE(WriteOneMap(path));
   // Back to what a server of schema 1 left.
   sqlite3* db = nullptr;
   sqlite3_open(path.c_str(), &db);
@@ -144,11 +143,8 @@ TEST(SqliteStoreTest, ADatabaseAtSchemaOneIsMigratedKeepingItsData) {
   auto maps = (*store)->ListMaps();
   ASSERT_TRUE(maps.ok());
   EXPECT_EQ(maps->size(), 1u);
-  EXPECT_THAT(
-      QueryPlan(path,
-                "UPDATE visits SET left_ns = 1 WHERE robot_id = 'r' AND "
-                "map_id = 'm' AND left_ns IS NULL"),
-      ::testing::HasSubstr("visits_open"));
+  EXPECT_THAT(QueryPlan(path, kCloseOpenVisit),
+              ::testing::HasSubstr("visits_open"));
 }
 
 TEST(SqliteStoreTest, NotADatabaseIsAnError) {

@@ -192,6 +192,19 @@ class Conversation {
     return absl::OkStatus();
   }
 
+  // TopoMerg's problem for `graph`, told by this speaker from `pose`.
+  map::MergeRequest MergeRequestFor(
+      const v1::HumanGraph& graph, const std::string& description_id,
+      const std::optional<v1::RobotPose>& pose) const {
+    map::MergeRequest request;
+    request.graph = graph;
+    request.pose = pose;
+    request.speaker = speaker_.who;
+    request.description_id = description_id;
+    request.text = text_;
+    return request;
+  }
+
   v1::StoredDescription NewDescription() const {
     v1::StoredDescription told;
     told.set_id(NewId(kDescriptionIdPrefix));
@@ -233,15 +246,11 @@ class Conversation {
       return parts_.descriptions->Put(told);
     }
 
-    map::MergeRequest merge_request;
-    merge_request.graph = graph;
-    merge_request.pose = speaker_.pose;
-    merge_request.speaker = speaker_.who;
-    merge_request.description_id = told.id();
-    merge_request.text = text_;
     absl::Status refused;
-    ASSIGN_OR_RETURN(std::optional<map::DescriptionMerge> merged,
-                     CommitMerge(merge_request, &told, &refused));
+    ASSIGN_OR_RETURN(
+        std::optional<map::DescriptionMerge> merged,
+        CommitMerge(MergeRequestFor(graph, told.id(), speaker_.pose), &told,
+                    &refused));
     if (!refused.ok()) {
       Add(MakeEffect(v1::Effect::KIND_CONFLICT,
                      absl::StrCat("I could not merge your description: ",
@@ -415,18 +424,13 @@ class Conversation {
     // stood when it was asked.
     v1::HumanGraph graph;
     *graph.add_places() = place;
-    map::MergeRequest merge_request;
-    merge_request.graph = graph;
-    if (told.has_pose())
-      merge_request.pose = told.pose();
-    else
-      merge_request.pose = speaker_.pose;
-    merge_request.speaker = speaker_.who;
-    merge_request.description_id = told.id();
-    merge_request.text = text_;
+    const std::optional<v1::RobotPose> asked_from =
+        told.has_pose() ? std::optional<v1::RobotPose>(told.pose())
+                        : speaker_.pose;
     absl::Status refused;
     ASSIGN_OR_RETURN(std::optional<map::DescriptionMerge> merged,
-                     CommitMerge(merge_request, nullptr, &refused));
+                     CommitMerge(MergeRequestFor(graph, told.id(), asked_from),
+                                 nullptr, &refused));
     if (!refused.ok() || !merged.has_value() || map::IsEmpty(merged->change)) {
       Add(MakeEffect(
           v1::Effect::KIND_CONFLICT,

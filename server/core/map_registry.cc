@@ -18,7 +18,8 @@ absl::StatusOr<SnapshotPtr> MapRegistry::BuildSnapshot(
     storage::MapContents contents) const {
   std::shared_ptr<const map::TopologyData> topology;
   if (contents.topology.has_value()) {
-    ASSIGN_OR_RETURN(topology, map::DecodeTopology(std::move(*contents.topology)));
+    ASSIGN_OR_RETURN(topology,
+                     map::DecodeTopology(std::move(*contents.topology)));
   }
   return std::make_shared<const MapSnapshot>(
       std::move(contents.info), std::move(contents.places),
@@ -45,8 +46,8 @@ void MapRegistry::AddListener(Listener listener) {
   listeners_.push_back(std::move(listener));
 }
 
-absl::StatusOr<SnapshotPtr> MapRegistry::Create(const std::string& name,
-                                                const std::string& description) {
+absl::StatusOr<SnapshotPtr> MapRegistry::Create(
+    const std::string& name, const std::string& description) {
   RETURN_IF_ERROR(ValidateName(name, "the map name"));
   RETURN_IF_ERROR(ValidateText(description, "the map description"));
   v1::MapInfo info;
@@ -123,48 +124,64 @@ absl::Status MapRegistry::Delete(absl::string_view ref) {
   return absl::OkStatus();
 }
 
-absl::StatusOr<SnapshotPtr> MapRegistry::Mutate(absl::string_view ref,
-                                                const Mutation& mutation) {
+absl::Status MapRegistry::UnderWriteLock(
+    absl::string_view ref, absl::FunctionRef<absl::Status(Entry&)> write) {
   std::shared_ptr<Entry> entry = FindEntry(ref);
   if (entry == nullptr) {
     return absl::NotFoundError(absl::StrCat("unknown map '", ref, "'"));
   }
-  // A Mutation or Listener that mutates would wait for itself.
+  // Called from a Mutation or Listener, this would wait for itself.
   entry->write_mutex.AssertNotHeld();
-  absl::MutexLock write(&entry->write_mutex);
+  absl::MutexLock lock(&entry->write_mutex);
   if (entry->deleted) {
     return absl::NotFoundError(absl::StrCat("unknown map '", ref, "'"));
   }
-  const SnapshotPtr current = entry->Current();
-  ASSIGN_OR_RETURN(storage::MapChange change, mutation(*current));
-  if (map::IsEmpty(change)) return current;
-  change.base_version = current->version();
-  std::shared_ptr<const map::TopologyData> topology;
-  if (change.topology.has_value()) {
-    // Decoded before the commit: a topology that cannot be read back is
-    // refused rather than stored.
-    ASSIGN_OR_RETURN(topology, map::DecodeTopology(*change.topology));
-  }
-  std::optional<v1::GridmapInfo> gridmap;
-  if (change.gridmap.has_value()) gridmap = change.gridmap->info;
-  const auto commit_start = std::chrono::steady_clock::now();
-  absl::StatusOr<v1::MapDelta> committed = store_->CommitMapChange(current->id(), std::move(change));
-  if (metrics_ != nullptr) metrics_->RecordStageSince(Stage::kStoreCommit, commit_start);
-  if (!committed.ok()) return committed.status();
-  v1::MapDelta delta = *std::move(committed);
-  SnapshotPtr next =
-      current->Apply(delta, std::move(topology), gridmap ? &*gridmap : nullptr);
-  entry->Publish(next);
-  std::vector<Listener> listeners;
-  {
-    absl::ReaderMutexLock lock(&mutex_);
-    listeners = listeners_;
-  }
-  for (const Listener& listener : listeners) listener(next, delta);
-  return next;
+  return write(*entry);
 }
 
-absl::StatusOr<storage::GridmapBlob> MapRegistry::LoadGridmap(absl::string_view ref) const {
+absl::StatusOr<SnapshotPtr> MapRegistry::Mutate(absl::string_view ref,
+                                                const Mutation& mutation) {
+  SnapshotPtr result;
+  RETURN_IF_ERROR(UnderWriteLock(ref, [&](Entry& entry) -> absl::Status {
+    const SnapshotPtr current = entry.Current();
+    ASSIGN_OR_RETURN(storage::MapChange change, mutation(*current));
+    if (map::IsEmpty(change)) {
+      result = current;
+      return absl::OkStatus();
+    }
+    change.base_version = current->version();
+    std::shared_ptr<const map::TopologyData> topology;
+    if (change.topology.has_value()) {
+      // Decoded before the commit: a topology that cannot be read back is
+      // refused rather than stored.
+      ASSIGN_OR_RETURN(topology, map::DecodeTopology(*change.topology));
+    }
+    std::optional<v1::GridmapInfo> gridmap;
+    if (change.gridmap.has_value()) gridmap = change.gridmap->info;
+    const auto commit_start = std::chrono::steady_clock::now();
+    absl::StatusOr<v1::MapDelta> committed =
+        store_->CommitMapChange(current->id(), std::move(change));
+    if (metrics_ != nullptr)
+      metrics_->RecordStageSince(Stage::kStoreCommit, commit_start);
+    if (!committed.ok()) return committed.status();
+    v1::MapDelta delta = *std::move(committed);
+    SnapshotPtr next = current->Apply(delta, std::move(topology),
+                                      gridmap ? &*gridmap : nullptr);
+    entry.Publish(next);
+    std::vector<Listener> listeners;
+    {
+      absl::ReaderMutexLock lock(&mutex_);
+      listeners = listeners_;
+    }
+    for (const Listener& listener : listeners) listener(next, delta);
+    result = std::move(next);
+    return absl::OkStatus();
+  }));
+  return result;
+}
+
+absl::StatusOr<storage::GridmapBlob> MapRegistry::LoadGridmap(
+    absl::string_view ref) const {
   ASSIGN_OR_RETURN(SnapshotPtr snapshot, Get(ref));
   return store_->LoadGridmap(snapshot->id());
 }
@@ -175,25 +192,17 @@ absl::StatusOr<std::vector<storage::ChangeRecord>> MapRegistry::History(
   return store_->ListChanges(snapshot->id(), after_version, limit);
 }
 
-absl::StatusOr<std::vector<v1::StoredDescription>> MapRegistry::ListDescriptions(
-    absl::string_view ref) const {
+absl::StatusOr<std::vector<v1::StoredDescription>>
+MapRegistry::ListDescriptions(absl::string_view ref) const {
   ASSIGN_OR_RETURN(SnapshotPtr snapshot, Get(ref));
   return store_->ListDescriptions(snapshot->id());
 }
 
 absl::Status MapRegistry::PutDescription(absl::string_view ref,
                                          const v1::StoredDescription& told) {
-  std::shared_ptr<Entry> entry = FindEntry(ref);
-  if (entry == nullptr) {
-    return absl::NotFoundError(absl::StrCat("unknown map '", ref, "'"));
-  }
-  // From a Mutation this would wait for itself.
-  entry->write_mutex.AssertNotHeld();
-  absl::MutexLock write(&entry->write_mutex);
-  if (entry->deleted) {
-    return absl::NotFoundError(absl::StrCat("unknown map '", ref, "'"));
-  }
-  return store_->PutDescription(entry->Current()->id(), told);
+  return UnderWriteLock(ref, [&](Entry& entry) {
+    return store_->PutDescription(entry.Current()->id(), told);
+  });
 }
 
 }  // namespace hyselam::core

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "absl/base/thread_annotations.h"
+#include "absl/functional/function_ref.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "absl/synchronization/mutex.h"
@@ -97,6 +98,10 @@ class MapRegistry {
   };
 
   std::shared_ptr<Entry> FindEntry(absl::string_view ref) const ABSL_LOCKS_EXCLUDED(mutex_);
+  // Runs `write` under the map's write lock; NOT_FOUND for an unknown or
+  // deleted map.
+  absl::Status UnderWriteLock(absl::string_view ref,
+                              absl::FunctionRef<absl::Status(Entry&)> write);
   absl::StatusOr<SnapshotPtr> BuildSnapshot(storage::MapContents contents) const;
 
   storage::Store* const store_;
