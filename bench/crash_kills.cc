@@ -12,12 +12,17 @@
 #include <cstdlib>
 #include <string>
 
+#include "bench/flags.h"
 #include "tests/testing/crash_cycles.h"
 #include "tests/testing/temp_dir.h"
 
 int main(int argc, char** argv) {
   int kills = 200;
   unsigned seed = 1;
+  if (!hyselam::bench::CheckFlags(argc, argv, {"--kills", "--seed"},
+                                   "crash_kills [--kills N] [--seed S]")) {
+    return 2;
+  }
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
     if (flag == "--kills")

@@ -39,6 +39,7 @@
 
 #include <mutex>
 
+#include "bench/flags.h"
 #include "google/protobuf/util/json_util.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "hyselam/v1/conversation_service.grpc.pb.h"
@@ -119,6 +120,10 @@ int main(int argc, char** argv) {
   double rate = 20;
   double seconds = 5;
   std::string server_address;
+  if (!hyselam::bench::CheckFlags(argc, argv, {"--clients", "--seconds", "--places", "--server", "--robots", "--rate"},
+                                   "load_generator [--clients N] [--seconds S] [--places N] [--robots N] [--rate HZ] [--server HOST:PORT]")) {
+    return 2;
+  }
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
     if (flag == "--clients") clients = std::atoi(argv[i + 1]);

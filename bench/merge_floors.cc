@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/flags.h"
 #include "google/protobuf/struct.pb.h"
 #include "google/protobuf/util/json_util.h"
 #include "hyselam/v1/conversation_service.pb.h"
@@ -164,6 +165,10 @@ double Median(std::vector<double> values) {
 
 int main(int argc, char** argv) {
   std::string data = "../shared/data/descriptions/floors";
+  if (!hyselam::bench::CheckFlags(argc, argv, {"--data"},
+                                   "merge_floors [--data DIR]")) {
+    return 2;
+  }
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
     if (flag == "--data") data = argv[i + 1];

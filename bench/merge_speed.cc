@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/flags.h"
 #include "server/merge/topo_merge.h"
 
 namespace {
@@ -183,6 +184,10 @@ void Print(const char* label, int vertices, int places, const Timing& t) {
 
 int main(int argc, char** argv) {
   int runs = 20;
+  if (!hyselam::bench::CheckFlags(argc, argv, {"--runs"},
+                                   "merge_speed [--runs N]")) {
+    return 2;
+  }
   for (int i = 1; i + 1 < argc; i += 2) {
     if (std::string(argv[i]) == "--runs") runs = std::max(1, std::atoi(argv[i + 1]));
   }

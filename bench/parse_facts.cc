@@ -33,6 +33,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "bench/flags.h"
 #include "google/protobuf/struct.pb.h"
 #include "google/protobuf/util/json_util.h"
 #include "server/common/text.h"
@@ -431,6 +432,10 @@ double MedianMicros(int iterations, F f) {
 int main(int argc, char** argv) {
   std::string data = "../shared/data/descriptions";
   int iterations = 2000;
+  if (!hyselam::bench::CheckFlags(argc, argv, {"--data", "--iterations"},
+                                   "parse_facts [--data DIR] [--iterations N]")) {
+    return 2;
+  }
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
     if (flag == "--data") data = argv[i + 1];

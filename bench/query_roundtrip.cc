@@ -14,12 +14,17 @@
 #include <string>
 #include <vector>
 
+#include "bench/flags.h"
 #include "hyselam/v1/place_service.grpc.pb.h"
 
 int main(int argc, char** argv) {
   std::string server = "127.0.0.1:50051", map;
   double x = 0, y = 0;
   int calls = 2000;
+  if (!hyselam::bench::CheckFlags(argc, argv, {"--server", "--map", "--x", "--y", "--calls"},
+                                   "query_roundtrip [--server HOST:PORT] [--map ID] [--x X] [--y Y] [--calls N]")) {
+    return 2;
+  }
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
     if (flag == "--server") server = argv[i + 1];

@@ -34,6 +34,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench/flags.h"
 #include "bench/load_common.h"
 #include "hyselam/v1/conversation_service.grpc.pb.h"
 #include "hyselam/v1/map_service.grpc.pb.h"
@@ -244,6 +245,10 @@ void Watch(const std::string& address, const std::atomic<bool>& stop,
 int main(int argc, char** argv) {
   int minutes = 10, robots = 8, chat = 4, watchers = 2, places = 150;
   double rate = 20;
+  if (!hyselam::bench::CheckFlags(argc, argv, {"--minutes", "--robots", "--rate", "--chat", "--watchers", "--places"},
+                                   "soak [--minutes N] [--robots N] [--rate HZ] [--chat N] [--watchers N] [--places N]")) {
+    return 2;
+  }
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
     const char* value = argv[i + 1];

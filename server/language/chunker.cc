@@ -246,6 +246,7 @@ class Chunker {
       a = b + 1;
     }
     StopPhrasesAtCapitalisedNames();
+    OpenWordsOfCapitalisedNames();
   }
 
   std::vector<Chunk> Run() {
@@ -865,6 +866,42 @@ class Chunker {
           break;
         }
       }
+    }
+  }
+
+  // "the Great Hall of Accounts", "the Hall of Mirrors", "the Big
+  // Kitchen": inside a run of capitalised words, a word whose only
+  // readings are soft ("great!", "mirror image", "big") is a word of the
+  // name. Words that shape a clause (sides, ordinals, numbers, "is") keep
+  // their readings; the name reader decides about those.
+  void OpenWordsOfCapitalisedNames() {
+    auto title_case = [&](size_t k) {
+      if (!CapitalisedInside(k)) return false;
+      for (char ch : tokens_[k].text) {
+        if (std::islower(static_cast<unsigned char>(ch))) return true;
+      }
+      return false;  // "LEFT": emphasis, not a name
+    };
+    // A capitalised word of the run before k, across "of" and "of the".
+    auto run_before = [&](size_t k) {
+      if (k >= 1 && IsWord(k - 1) && title_case(k - 1)) return true;
+      size_t j = k;
+      if (j >= 1 && IsWord(j - 1) && SV(tokens_[j - 1].lower) == "the") --j;
+      return j >= 2 && IsWord(j - 1) && SV(tokens_[j - 1].lower) == "of" && IsWord(j - 2) &&
+             title_case(j - 2);
+    };
+    for (size_t k = 0; k < tokens_.size(); ++k) {
+      if (!IsWord(k) || single_[k].Empty() || matches_[k].length > 1 || !title_case(k)) continue;
+      if (!run_before(k) && !(IsWord(k + 1) && title_case(k + 1))) continue;
+      ClassSet soft = single_[k];
+      for (WC w : {WC::kYes, WC::kNo, WC::kOpposite, WC::kInterjection, WC::kHedge, WC::kFiller,
+                   WC::kVerb, WC::kLook, WC::kImperative, WC::kPraise, WC::kApprox, WC::kSizeWord,
+                   WC::kNotName}) {
+        soft.Remove(w);
+      }
+      if (!soft.Empty()) continue;
+      single_[k] = ClassSet();
+      matches_[k] = Lexicon::Match();
     }
   }
 
@@ -2419,7 +2456,8 @@ class Chunker {
         // "... of the" at the end of the text: nothing to take in.
         if (!IsWord(after)) break;
         const ClassSet before = MatchAt(end - 1).classes;
-        const bool capital = tokens_[end + 1].capitalized &&
+        // "Room of the Three Printers": capitals on both sides of "of the".
+        const bool capital = (tokens_[end + 1].capitalized || tokens_[after].capitalized) &&
                              (tokens_[end - 1].capitalized || tokens_[start].capitalized);
         const ClassSet next = MatchAt(after).classes;
         // "the door of room X", "the end of the corridor": no name.
@@ -2434,6 +2472,13 @@ class Chunker {
              (tokens_[after].capitalized && !before.Has(WC::kPlaceHead)));
         const bool frame = !OpenWord(after) && !next.Has(WC::kPlaceHead) &&
                            !next.Has(WC::kFurniture) && !tokens_[after].capitalized;
+        // "Room of the Three Printers": a number word in capitals is the
+        // name's, not a count.
+        if (capital && tokens_[after].is_number && !tokens_[after].digits &&
+            tokens_[after].capitalized && IsWord(after + 1) && CapitalisedInside(after + 1)) {
+          end = after + 1;
+          continue;
+        }
         if (capital || (!furniture_in_place && !frame && !door_of && IsWord(after) &&
                         !ClassesAt(end - 1).Has(WC::kCorridor) &&
                         !ClassesAt(end - 1).Has(WC::kBuilding) && !next.Has(WC::kCorridor))) {
@@ -2452,6 +2497,27 @@ class Chunker {
           tokens_[end - 1].is_number && IsWord(end + 1) && tokens_[end + 1].is_number) {
         end += 2;
         continue;
+      }
+      // "Paint and Glue Corner", "Mail and Copy", "Storage and Returns":
+      // "and" between capitalised words joins one name, unless both sides
+      // are places of their own ("Kitchen and Library") or the name is an
+      // item of a list ("Finance, Payroll and Legal").
+      if (SV(Lower(end)) == "and" && Written(end) == "and" && end > start &&
+          tokens_[end - 1].capitalized && CapitalisedInside(end + 1)) {
+        bool left_head = false, right_head = false;
+        for (size_t k = start; k < end; ++k) left_head |= MatchAt(k).classes.Has(WC::kPlaceHead);
+        for (size_t r = end + 1; IsWord(r) && CapitalisedInside(r); ++r) {
+          right_head |= MatchAt(r).classes.Has(WC::kPlaceHead);
+        }
+        const size_t n = chunks_.size();
+        const bool in_list = n >= 2 && chunks_[n - 1].kind == ChunkKind::kPunct &&
+                             chunks_[n - 1].punct == Punct::kComma &&
+                             chunks_[n - 2].kind == ChunkKind::kName;
+        bool code = false;
+        if (!(left_head && right_head) && !in_list && NameWordAt(end + 1, end + 1, &code)) {
+          ++end;
+          continue;
+        }
       }
       // "R & D lab", "Okafor & Lindqvist's office": an ampersand (as
       // written: the lexicon reads it as "and") between capitalised words

@@ -640,6 +640,9 @@ absl::string_view StripComment(absl::string_view line) {
 
 // "key = value", "key: value", "- key: value", "- value", "key:".
 struct KeyValue {
+  // A section header of INI or TOML: "[corridor]" (1) or, one item of a
+  // list, "[[corridor.left]]" (2); `key` is its path.
+  int section = 0;
   bool dash = false;
   std::string key;
   std::string value;
@@ -650,6 +653,21 @@ std::optional<KeyValue> ParseKeyValue(absl::string_view raw) {
   absl::string_view line = absl::StripAsciiWhitespace(StripComment(raw));
   if (line.empty()) return std::nullopt;
   KeyValue kv;
+  if (line.size() >= 3 && line.front() == '[' && line.back() == ']') {
+    const bool list = absl::StartsWith(line, "[[") && absl::EndsWith(line, "]]");
+    absl::string_view path = line.substr(list ? 2 : 1, line.size() - (list ? 4 : 2));
+    path = absl::StripAsciiWhitespace(path);
+    const bool plain = !path.empty() && path.size() <= 32 &&
+                       std::all_of(path.begin(), path.end(), [](char c) {
+                         return std::isalnum(static_cast<unsigned char>(c)) || c == '.' ||
+                                c == '_' || c == '-' || c == ' ';
+                       });
+    // "[x]" of a checklist is not a section.
+    if (!plain || path.size() < 2) return std::nullopt;
+    kv.section = list ? 2 : 1;
+    kv.key = std::string(path);
+    return kv;
+  }
   if (absl::StartsWith(line, "- ") || line == "-") {
     kv.dash = true;
     line = absl::StripAsciiWhitespace(line.substr(1));
@@ -1129,10 +1147,19 @@ class Normaliser {
   size_t TryKeyValues(size_t i) {
     std::vector<std::pair<size_t, KeyValue>> kvs;
     size_t k = i;
-    bool structural = false;
+    bool structural = false, sections = false;
     for (; k < lines_.size(); ++k) {
       absl::string_view t = absl::StripAsciiWhitespace(lines_[k].text);
-      if (t.empty()) break;
+      if (t.empty()) {
+        // Blank lines between the sections of one file.
+        size_t next = k + 1;
+        while (next < lines_.size() && absl::StripAsciiWhitespace(lines_[next].text).empty()) ++next;
+        if (sections && next < lines_.size() && ParseKeyValue(lines_[next].text).has_value()) {
+          k = next - 1;
+          continue;
+        }
+        break;
+      }
       // Whole comment lines inside the data.
       if (absl::StartsWith(t, "#") || absl::StartsWith(t, "//")) {
         if (kvs.empty()) break;
@@ -1143,13 +1170,14 @@ class Normaliser {
       // A value that is a sentence is prose ("Note: the pen is on the desk").
       if (!kv->dash && kv->has_value && std::count(kv->value.begin(), kv->value.end(), ' ') > 8) break;
       structural |= !kv->key.empty() && IsStructuralKey(kv->key);
+      sections |= kv->section != 0;
       kvs.emplace_back(k, *kv);
     }
     if (kvs.size() < 2 || !structural) return 0;
     // Flat "key: value" lines are prose the reader reads as they are
     // ("Left: the kitchen, the lab", "Alias: room A is the den"); data has
     // paths, keyed list items or nesting.
-    bool data = false;
+    bool data = sections;
     for (const auto& [line, kv] : kvs) {
       // "[x] Door L-1: ..." is a checklist's line, not a path.
       const bool checkbox = kv.key.size() >= 3 && kv.key[0] == '[' &&
@@ -1168,6 +1196,19 @@ class Normaliser {
     };
     std::vector<Frame> stack = {{-1, &root}};
     for (const auto& [line, kv] : kvs) {
+      if (kv.section != 0) {
+        // The keys that follow are the section's.
+        Node* node = &root;
+        for (absl::string_view part : absl::StrSplit(kv.key, '.', absl::SkipEmpty())) {
+          node = node->Field(std::string(absl::StripAsciiWhitespace(part)));
+        }
+        if (kv.section == 2) {
+          node->items.emplace_back();
+          node = &node->items.back();
+        }
+        stack = {{-1, node}};
+        continue;
+      }
       const int indent = lines_[line].indent;
       while (stack.size() > 1 && stack.back().indent >= indent) stack.pop_back();
       Node* parent = stack.back().node;
@@ -1289,15 +1330,157 @@ class Normaliser {
 
 }  // namespace
 
+// ---------------------------------------------------------------------------
+// Markup pasted from a document: LaTeX lists and HTML. Its commands and
+// tags are dropped (list items start lines with "- ", headings and blocks
+// end lines); the words are kept, each byte traced to the message.
+
+class MarkupStripper {
+ public:
+  explicit MarkupStripper(absl::string_view message) : in_(message) {}
+
+  Normalized Run() {
+    const bool latex = absl::StrContains(in_, "\\item") || absl::StrContains(in_, "\\begin{") ||
+                       absl::StrContains(in_, "\\section");
+    const bool html = HasHtml();
+    if (!latex && !html) return out_;
+    size_t i = 0;
+    while (i < in_.size()) {
+      const char c = in_[i];
+      if (latex && c == '\\') {
+        i = LatexCommand(i);
+      } else if (latex && (c == '$' || c == '{' || c == '}')) {
+        ++i;
+      } else if (latex && c == '~') {
+        Emit(' ', static_cast<int>(i++));
+      } else if (latex && c == '%' && (i == 0 || in_[i - 1] == '\n')) {
+        ++i;  // a comment line: its words are the writer's, read as prose
+      } else if (html && c == '<') {
+        i = HtmlTag(i);
+      } else if (html && c == '&') {
+        i = HtmlEntity(i);
+      } else {
+        Emit(c, static_cast<int>(i++));
+      }
+    }
+    out_.changed = true;
+    return out_;
+  }
+
+ private:
+  bool HasHtml() const {
+    for (absl::string_view tag : {"<li", "<dt", "<dd", "<td", "<tr", "<p>", "<ul", "<ol", "<dl",
+                                  "<br", "<h1", "<h2", "<h3", "<div", "<table", "<span"}) {
+      if (absl::StrContains(in_, tag)) return true;
+    }
+    return false;
+  }
+  void Emit(char c, int origin) {
+    out_.text += c;
+    out_.origin.push_back(origin);
+  }
+  void Emit(absl::string_view text, int origin) {
+    for (char c : text) Emit(c, origin);
+  }
+  // "\item", "\section*{", "\times", "\,": returns the index after it.
+  size_t LatexCommand(size_t i) {
+    size_t j = i + 1;
+    while (j < in_.size() && std::isalpha(static_cast<unsigned char>(in_[j]))) ++j;
+    const absl::string_view name = in_.substr(i + 1, j - i - 1);
+    const int at = static_cast<int>(i);
+    if (name.empty()) {
+      // "\," "\ " "\;": a space; "\%" "\&" "\_": the character.
+      if (j < in_.size() && (in_[j] == '%' || in_[j] == '&' || in_[j] == '_' || in_[j] == '#')) {
+        Emit(in_[j], at);
+      } else {
+        Emit(' ', at);
+      }
+      return std::min(j + 1, in_.size());
+    }
+    if (j < in_.size() && in_[j] == '*') ++j;
+    if (name == "item") {
+      Emit("\n- ", at);
+    } else if (name == "begin" || name == "end") {
+      // "\begin{enumerate}": the environment's name is no text.
+      const size_t close = in_.find('}', j);
+      j = close == absl::string_view::npos ? j : close + 1;
+      Emit('\n', at);
+    } else if (name == "times") {
+      Emit(" x ", at);
+    } else if (name == "section" || name == "subsection" || name == "paragraph" ||
+               name == "chapter" || name == "caption") {
+      Emit('\n', at);
+    } else if (name == "newline" || name == "par") {
+      Emit('\n', at);
+    }
+    return j;
+  }
+  size_t HtmlTag(size_t i) {
+    const size_t close = in_.find('>', i);
+    if (close == absl::string_view::npos || close - i > 200) {
+      Emit('<', static_cast<int>(i));
+      return i + 1;
+    }
+    absl::string_view tag = in_.substr(i + 1, close - i - 1);
+    const bool end_tag = absl::StartsWith(tag, "/");
+    if (end_tag) tag.remove_prefix(1);
+    size_t n = 0;
+    while (n < tag.size() && std::isalnum(static_cast<unsigned char>(tag[n]))) ++n;
+    const std::string name = absl::AsciiStrToLower(tag.substr(0, n));
+    const int at = static_cast<int>(i);
+    if (!end_tag && name == "li") {
+      Emit("\n- ", at);
+    } else if (end_tag && name == "dt") {
+      Emit(": ", at);
+    } else if (name == "td" || name == "th") {
+      Emit(end_tag ? " " : " | ", at);
+    } else if (name == "dt" || name == "dd" || name == "tr" || name == "p" || name == "br" ||
+               name == "div" || name == "ul" || name == "ol" || name == "dl" || name == "li" ||
+               name == "table" || (name.size() == 2 && name[0] == 'h' && std::isdigit(static_cast<unsigned char>(name[1])))) {
+      Emit('\n', at);
+    } else {
+      Emit(' ', at);  // other tags ("<b>", "<span class=...>") separate words at most
+    }
+    return close + 1;
+  }
+  size_t HtmlEntity(size_t i) {
+    static const std::pair<absl::string_view, char> kEntities[] = {
+        {"&amp;", '&'}, {"&lt;", '<'}, {"&gt;", '>'}, {"&nbsp;", ' '}, {"&quot;", '"'},
+        {"&#39;", '\''}, {"&apos;", '\''}};
+    for (const auto& [entity, c] : kEntities) {
+      if (in_.substr(i, entity.size()) == entity) {
+        Emit(c, static_cast<int>(i));
+        return i + entity.size();
+      }
+    }
+    Emit('&', static_cast<int>(i));
+    return i + 1;
+  }
+
+  absl::string_view in_;
+  Normalized out_;
+};
+
 Normalized NormalizeNotation(absl::string_view message) {
-  Normalized normalized = Normaliser(message).Run();
+  const Normalized markup = MarkupStripper(message).Run();
+  const absl::string_view text = markup.changed ? absl::string_view(markup.text) : message;
+  Normalized normalized = Normaliser(text).Run();
   if (!normalized.changed) {
-    normalized.text = std::string(message);
+    normalized.text = std::string(text);
     normalized.origin.clear();
   } else if (!normalized.text.empty() && normalized.text.back() == '\n' &&
-             (message.empty() || message.back() != '\n')) {
+             (text.empty() || text.back() != '\n')) {
     normalized.text.pop_back();
     normalized.origin.pop_back();
+  }
+  if (markup.changed) {
+    // Origins of the notation's text are bytes of the stripped text.
+    if (normalized.origin.empty()) {
+      normalized.origin = markup.origin;
+    } else {
+      for (int& o : normalized.origin) o = o >= 0 ? markup.origin[static_cast<size_t>(o)] : -1;
+    }
+    normalized.changed = true;
   }
   return normalized;
 }

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -20,6 +21,11 @@ std::vector<char*> Argv(const std::vector<std::string>& args) {
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   return argv;
+}
+
+std::string PathOr(const char* variable, const char* built) {
+  const char* path = std::getenv(variable);
+  return path != nullptr && *path != '\0' ? path : built;
 }
 
 int ExitCode(int status) {
@@ -37,8 +43,8 @@ std::string ReadAll(const std::string& path) {
 
 }  // namespace
 
-std::string DaemonPath() { return HYSELAMD_PATH; }
-std::string CliPath() { return HYSELAM_CLI_PATH; }
+std::string DaemonPath() { return PathOr("HYSELAM_DAEMON_BIN", HYSELAMD_PATH); }
+std::string CliPath() { return PathOr("HYSELAM_CLI_BIN", HYSELAM_CLI_PATH); }
 
 RunResult Run(const std::vector<std::string>& args, double timeout_seconds) {
   int out_pipe[2], err_pipe[2];

@@ -20,7 +20,9 @@ struct RunResult {
 // output. Gives up (killing it) after `timeout_seconds`.
 RunResult Run(const std::vector<std::string>& argv, double timeout_seconds = 120);
 
-// The paths of the built binaries (set by CMake).
+// The paths of the built binaries (set by CMake). HYSELAM_DAEMON_BIN and
+// HYSELAM_CLI_BIN override them, so a benchmark can run an earlier build's
+// binaries as a baseline in the same run.
 std::string DaemonPath();
 std::string CliPath();
 
