@@ -1423,7 +1423,23 @@ class Chunker {
 
   // "I left a pen on the desk".
   bool VerbLeft(size_t k) const {
-    if (SV(Lower(k)) != "left" || k == 0) return false;
+    if (SV(Lower(k)) != "left") return false;
+    // "Left the spare key ring hanging on the hook": a note's "I left",
+    // the thing left, and where it is.
+    if (IsWord(k + 1) && (ClassesAt(k + 1).Has(WC::kDet) || ClassesAt(k + 1).Has(WC::kPossessive)) &&
+        (k == 0 || !IsWord(k - 1))) {
+      for (size_t a = k + 2; a < k + 7 && IsWord(a); ++a) {
+        const std::string& w = Lower(a);
+        const bool participle = w.size() > 5 && absl::EndsWith(w, "ing") && !tokens_[a].capitalized &&
+                                !ClassesAt(a).Has(WC::kPlaceHead) &&
+                                !(IsWord(a + 1) && MatchAt(a + 1).classes.Has(WC::kPlaceHead));
+        if (participle ||
+            SV(w) == "on" || SV(w) == "under" || SV(w) == "inside" || SV(w) == "behind") {
+          return true;
+        }
+      }
+    }
+    if (k == 0) return false;
     static const std::set<std::string> kBefore = {
         "i", "we", "you", "he", "she", "they", "someone", "somebody", "who", "that", "which",
         "was", "were", "been", "has", "have", "had", "just", "also", "is", "are", "be",

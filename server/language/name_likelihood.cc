@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -162,6 +163,25 @@ double NameLikelihood(absl::string_view name) {
   }
   const Lexicon& lexicon = Lexicon::Get();
   const std::string head_word = absl::AsciiStrToLower(words[head]);
+  // "big room", "same room", "compact little space": a generic room word
+  // with words of size or praise only describes a room (written in lower
+  // case; "the Big Room" may be its name).
+  static const auto* kGeneric =
+      new std::set<std::string>{"room", "rooms", "space", "place", "area", "spot"};
+  static const auto* kDescribing = new std::set<std::string>{
+      "small", "little", "compact", "tiny", "huge", "same", "other", "whole", "entire", "noble",
+      "nice", "good", "empty", "modest", "decent-sized", "medium", "medium-sized", "biggish",
+      "largish", "smallish", "very", "quite", "rather", "pretty", "really", "super"};
+  if (kGeneric->count(head_word) && head > 0 && head + 1 == words.size()) {
+    bool describes = true;
+    for (size_t i = 0; i < head && describes; ++i) {
+      const std::string word = absl::AsciiStrToLower(words[i]);
+      describes = !HasUpper(words[i]) &&
+                  (kDescribing->count(word) || lexicon.Is(word, WordClass::kSizeWord) ||
+                   lexicon.Is(word, WordClass::kPraise));
+    }
+    if (describes) return 0.1;
+  }
   double likelihood;
   const WordSense sense = SenseOf(head_word);
   const bool place_word =

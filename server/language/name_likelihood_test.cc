@@ -45,6 +45,18 @@ TEST(NameLikelihoodTest, WordsThatNameNothingAreUnlikely) {
   EXPECT_EQ(NameLikelihood("  , "), 0);
 }
 
+// "Marketing Den - big room, lots of space": a room described, not named.
+TEST(NameLikelihoodTest, ARoomWordWithWordsOfSizeOnlyDescribes) {
+  EXPECT_LT(NameLikelihood("big room"), kNoName);
+  EXPECT_LT(NameLikelihood("same room"), kNoName);
+  EXPECT_LT(NameLikelihood("compact little space"), kNoName);
+  // Words that name: a quality of its own, capitals, a place word.
+  EXPECT_GE(NameLikelihood("quiet room"), kNoName);
+  EXPECT_GE(NameLikelihood("dark room"), kNoName);
+  EXPECT_GE(NameLikelihood("Big Room"), kNoName);
+  EXPECT_GE(NameLikelihood("big kitchen"), kNoName);
+}
+
 TEST(NameLikelihoodTest, ThingsAndPeopleRankBelowPlaces) {
   const double place = NameLikelihood("the pantry");
   const double thing = NameLikelihood("the seedling tray");

@@ -478,6 +478,8 @@ void ReadFloor(const Node& root, FloorNote* floor, int depth = 0) {
       case Role::kHere:
         if (value.has_scalar) floor->here = Trim(value.scalar);
         floor->any |= value.has_scalar;
+        // "[[corridor.left]]": the corridor's sides, one level down.
+        if (!value.fields.empty()) ReadFloor(value, floor, depth + 1);
         break;
       case Role::kAlias:
         for (const auto& [name, alias] : value.fields) {

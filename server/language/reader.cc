@@ -682,7 +682,12 @@ class Reader {
     }
     ReadHere(c, &used);
     ReadObjects(c, &used);
+    const Discourse before_items = d_;
+    const std::vector<bool> used_before_items = used;
     ReadItems(c, &used, s);
+    if (Produced() == produced_before) {
+      ReadListItemWithoutRemark(s, before_items, used_before_items);
+    }
     if (Produced() > produced_before) d_.correcting = false;
     const bool unnamed_count = UnclearReason(c).rfind("places without names", 0) == 0;
     if (object_without_place_.end > 0 && Produced() == produced_before) {
@@ -695,6 +700,41 @@ class Reader {
       NotUnderstood(s, UnclearReason(c));
     }
     object_without_place_ = {};
+  }
+
+  // "* Garden Study - quiet, leafy outlook", "3. Office 4B - a generous
+  // 25 sq m": a list item whose remark the clause readers could not use is
+  // read again as its room alone (a size in the remark stays with it).
+  void ReadListItemWithoutRemark(const Sentence& s, const Discourse& before,
+                                 const std::vector<bool>& used_before) {
+    const Chunks& c = s.chunks;
+    const bool marker_line =
+        s.bulleted || (!c.empty() && Is(c[0], K::kPosition) && c[0].item_marker);
+    if (!marker_line) return;
+    size_t name = 0;
+    while (name < c.size() && !(Is(c[name], K::kName) && !c[name].generic)) {
+      if (!(Is(c[name], K::kPunct) || Is(c[name], K::kPosition) || Is(c[name], K::kSide))) return;
+      ++name;
+    }
+    size_t cut = name + 1;
+    if (cut >= c.size() || !(IsPunct(c[cut], Punct::kDash) || IsPunct(c[cut], Punct::kComma) ||
+                             IsPunct(c[cut], Punct::kColon))) {
+      return;
+    }
+    Sentence item = s;
+    item.chunks.assign(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(cut));
+    for (size_t k = cut + 1; k < c.size(); ++k) {
+      if (Is(c[k], K::kSize) && !used_before[k]) {
+        item.chunks.push_back(c[cut]);
+        item.chunks.push_back(c[k]);
+        break;
+      }
+    }
+    d_ = before;
+    std::vector<bool> used(used_before.begin(),
+                           used_before.begin() + static_cast<std::ptrdiff_t>(cut));
+    used.resize(item.chunks.size(), false);
+    ReadItems(item.chunks, &used, item);
   }
 
   // "no wait, sorry, I got those two backwards", "scratch that": the
@@ -2606,9 +2646,18 @@ class Reader {
     // side." then "The kitchen." "The lab.").
     bool only_names = !items.empty();
     for (size_t i = 0; i < c.size(); ++i) {
+      // "* Office 4B - perfect for a team of four": after a list item's one
+      // room and a dash, a remark.
+      if (marker_line && items.size() == 1 && IsPunct(c[i], Punct::kDash) && i > 0 &&
+          Is(c[i - 1], K::kName)) {
+        break;
+      }
       if ((*used)[i]) continue;
       const bool remark = i > 0 && (IsPunct(c[i - 1], Punct::kOpen) ||
-                                    IsPunct(c[i - 1], Punct::kComma));
+                                    IsPunct(c[i - 1], Punct::kComma) ||
+                                    IsPunct(c[i - 1], Punct::kDash) ||
+                                    // "Office 4B - a generous 25 sq m"
+                                    (Is(c[i - 1], K::kName) && c[i - 1].indefinite));
       const bool parenthesised = i > 0 && IsPunct(c[i - 1], Punct::kOpen);
       if (!(Is(c[i], K::kName) || Is(c[i], K::kPunct) || Is(c[i], K::kConj) ||
             Is(c[i], K::kPosition) || (Is(c[i], K::kOther) && c[i].count > 0) ||
