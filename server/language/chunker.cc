@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <map>
 #include <set>
 
 #include "absl/strings/ascii.h"
@@ -531,11 +532,50 @@ class Chunker {
   // "Door L-1: Plant Room 6A", "Door B - the lab": a door's label before
   // the name of the room behind it names no room; the list's order places
   // the room. (A door number, "Door 3:", is a position already.)
+  // "WP1 - Hangar Bay", "WP2 - Battery Lab": codes of one prefix that open
+  // list lines before a name are the list's labels (waypoints, asset tags),
+  // not rooms. Returns the chunks that are such labels.
+  std::vector<bool> ListLabels() const {
+    std::vector<bool> label(chunks_.size(), false);
+    std::map<std::string, std::vector<size_t>> by_prefix;
+    for (size_t i = 0; i + 2 < chunks_.size(); ++i) {
+      const Chunk& c = chunks_[i];
+      if (c.kind != ChunkKind::kName || c.words != 1 || !c.code || c.has_article) continue;
+      const bool line_start = i == 0 || (chunks_[i - 1].kind == ChunkKind::kPunct &&
+                                         (chunks_[i - 1].punct == Punct::kNewline ||
+                                          chunks_[i - 1].punct == Punct::kBullet));
+      if (!line_start || chunks_[i + 1].kind != ChunkKind::kPunct ||
+          !(chunks_[i + 1].punct == Punct::kColon || chunks_[i + 1].punct == Punct::kDash) ||
+          chunks_[i + 2].kind != ChunkKind::kName) {
+        continue;
+      }
+      size_t digits = 0;
+      while (digits < c.lower.size() && !std::isdigit(static_cast<unsigned char>(c.lower[digits]))) {
+        ++digits;
+      }
+      if (digits == 0 || digits == c.lower.size()) continue;
+      std::string prefix = c.lower.substr(0, digits);
+      while (!prefix.empty() && (prefix.back() == '-' || prefix.back() == '.')) prefix.pop_back();
+      if (prefix.empty() || DoorCodeNumber(c.lower) > 0) continue;
+      by_prefix[prefix].push_back(i);
+    }
+    for (const auto& [prefix, at] : by_prefix) {
+      if (at.size() < 3) continue;  // a run of them, not one room's code
+      for (size_t i : at) label[i] = true;
+    }
+    return label;
+  }
+
   void DropDoorLabels() {
+    const std::vector<bool> list_label = ListLabels();
     std::vector<Chunk> out;
     out.reserve(chunks_.size());
     for (size_t i = 0; i < chunks_.size(); ++i) {
       const Chunk& c = chunks_[i];
+      if (list_label[i]) {
+        ++i;  // the label and its dash
+        continue;
+      }
       const bool label = c.kind == ChunkKind::kName && c.words == 2 && !c.has_article &&
                          (absl::StartsWith(c.lower, "door ") ||
                           absl::StartsWith(c.lower, "doorway ")) &&
@@ -890,10 +930,22 @@ class Chunker {
       return j >= 2 && IsWord(j - 1) && SV(tokens_[j - 1].lower) == "of" && IsWord(j - 2) &&
              title_case(j - 2);
     };
+    // "IT Helpdesk", "HR Office": an acronym opening a capitalised name.
+    auto acronym = [&](size_t k) {
+      const std::string& t = tokens_[k].text;
+      if (t.size() < 2 || t.size() > 4 || caps_line_[k]) return false;
+      for (char ch : t) {
+        if (!std::isupper(static_cast<unsigned char>(ch))) return false;
+      }
+      return IsWord(k + 1) && title_case(k + 1);
+    };
     for (size_t k = 0; k < tokens_.size(); ++k) {
-      if (!IsWord(k) || single_[k].Empty() || matches_[k].length > 1 || !title_case(k)) continue;
-      if (!run_before(k) && !(IsWord(k + 1) && title_case(k + 1))) continue;
+      if (!IsWord(k) || single_[k].Empty() || matches_[k].length > 1) continue;
+      const bool opens_name = acronym(k);
+      if (!title_case(k) && !opens_name) continue;
+      if (!opens_name && !run_before(k) && !(IsWord(k + 1) && title_case(k + 1))) continue;
       ClassSet soft = single_[k];
+      if (opens_name) soft.Remove(WC::kPronoun);
       for (WC w : {WC::kYes, WC::kNo, WC::kOpposite, WC::kInterjection, WC::kHedge, WC::kFiller,
                    WC::kVerb, WC::kLook, WC::kImperative, WC::kPraise, WC::kApprox, WC::kSizeWord,
                    WC::kNotName}) {
@@ -1066,6 +1118,11 @@ class Chunker {
         continue;
       }
       if (!small_int(k) || !marker_punct(k + 1)) continue;
+      // "Right side (4), nearest first": how many rooms the side has.
+      if (k >= 2 && IsPunct(k - 1, Punct::kOpen) && IsPunct(k + 1, Punct::kClose) && IsWord(k - 2) &&
+          (ClassesAt(k - 2).Has(WC::kSide) || ClassesAt(k - 2).Has(WC::kSideNoun))) {
+        continue;
+      }
       const bool starts = tokens_[k].line_start ||
                           (k > 0 && (IsPunct(k - 1, Punct::kBullet) ||
                                      IsPunct(k - 1, Punct::kNewline) ||
@@ -1506,6 +1563,12 @@ class Chunker {
     bool determiner = false;
     if (IsWord(k) && (ClassesAt(k).Has(WC::kPossessive) || SV(Lower(k)) == "the")) {
       ++k;
+      determiner = true;
+    }
+    // "along the ROBOT's left", "on the bot's right": the robot's own side.
+    if (IsWord(k) && (SV(Lower(k)) == "robot" || SV(Lower(k)) == "bot") && IsWord(k + 1) &&
+        SV(Lower(k + 1)) == "'s" && IsWord(k + 2) && ClassesAt(k + 2).Has(WC::kSide)) {
+      k += 2;
       determiner = true;
     }
     if (!IsWord(k)) return 0;
@@ -2516,8 +2579,7 @@ class Chunker {
       }
       // "Paint and Glue Corner", "Mail and Copy", "Storage and Returns":
       // "and" between capitalised words joins one name, unless both sides
-      // are places of their own ("Kitchen and Library") or the name is an
-      // item of a list ("Finance, Payroll and Legal").
+      // are places of their own ("Kitchen and Library").
       if (SV(Lower(end)) == "and" && Written(end) == "and" && end > start &&
           tokens_[end - 1].capitalized && CapitalisedInside(end + 1)) {
         bool left_head = false, right_head = false;
@@ -2530,7 +2592,10 @@ class Chunker {
                              chunks_[n - 1].punct == Punct::kComma &&
                              chunks_[n - 2].kind == ChunkKind::kName;
         bool code = false;
-        if (!(left_head && right_head) && !in_list && NameWordAt(end + 1, end + 1, &code)) {
+        // In a list, "Ellis and Grant Room" is one room; "Payroll and
+        // Legal" two.
+        if (!(left_head && right_head) && !(in_list && !right_head) &&
+            NameWordAt(end + 1, end + 1, &code)) {
           ++end;
           continue;
         }

@@ -734,4 +734,13 @@ const Case kCases[] = {
     {"On the right is the Post Room. Left the spare keys hanging on the hook in the Post Room.",
      "description { places { name: \"Post Room\" kind: \"post room\" direction: DIRECTION_RIGHT order: 1 } } objects { object: \"hook\" type: \"hook\" count: 1 relation: RELATION_AT target: \"Post Room\" target_is_place: true } objects { object: \"spare keys\" type: \"key\" attributes: \"spare\" count: 1 relation: RELATION_OVER target: \"hook\" } sentences: 2"},
 
+    {"Right side (3), nearest first:\n- Mailroom (roughly 5x5, way too big for what it is)\n- Wellness Pod\n- Quiet Room, aka \"the Aquarium\" bc glass walls",
+     "description { places { name: \"Mailroom\" kind: \"mailroom\" direction: DIRECTION_RIGHT order: 1 has_size: true width_m: 5 length_m: 5 area_m2: 25 size_approximate: true } places { name: \"Wellness Pod\" kind: \"pod\" direction: DIRECTION_RIGHT order: 2 } places { name: \"Quiet Room\" aliases: \"Aquarium\" kind: \"quiet room\" direction: DIRECTION_RIGHT order: 3 } } sentences: 4"},
+    {"Left side, in order of passing:\nWP1 - Hangar Bay\nWP2 - Battery Lab\nRight side:\nWP3 - Flight Ops Room\nWP4 - Map Room",
+     "description { places { name: \"Hangar Bay\" kind: \"bay\" direction: DIRECTION_LEFT order: 1 } places { name: \"Battery Lab\" kind: \"lab\" direction: DIRECTION_LEFT order: 2 } places { name: \"Flight Ops Room\" kind: \"room\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Map Room\" kind: \"room\" direction: DIRECTION_RIGHT order: 2 } } sentences: 6"},
+    {"Along the ROBOT's left, two doors: the Counting House, then the Scullery. The ROBOT stands at the mouth of the corridor.",
+     "description { places { name: \"Counting House\" direction: DIRECTION_LEFT order: 1 } places { name: \"Scullery\" kind: \"scullery\" direction: DIRECTION_LEFT order: 2 } } not_understood { text: \"The ROBOT stands at the mouth of the corridor\" reason: \"not a statement about places, objects or missions that I know\" } sentences: 2"},
+    {"Left: IT Helpdesk, HR Office. Right, nearest first: First Aid Room, Ellis and Grant Room, Payroll and Legal.",
+     "description { places { name: \"IT Helpdesk\" kind: \"helpdesk\" direction: DIRECTION_LEFT order: 1 } places { name: \"HR Office\" kind: \"office\" direction: DIRECTION_LEFT order: 2 } places { name: \"First Aid Room\" kind: \"room\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Ellis and Grant Room\" kind: \"room\" direction: DIRECTION_RIGHT order: 2 } places { name: \"Payroll\" direction: DIRECTION_RIGHT order: 3 } places { name: \"Legal\" direction: DIRECTION_RIGHT order: 4 } } sentences: 2"},
+
 };

@@ -399,6 +399,15 @@ class Reader {
         LooksLikeVerb(words[0]) && (!c.has_article || absl::EndsWith(words[0], "ed"))) {
       return Plausible::kJunk;
     }
+    // "The ROBOT stands at the mouth of it": the listener, not a room.
+    if (words.size() == 1 && (words[0] == "robot" || words[0] == "bot" || words[0] == "droid")) {
+      return Plausible::kJunk;
+    }
+    // "ledgers stacked (to the ceiling)": a clause about things, no room.
+    if (words.size() >= 2 && !c.capitalized && !c.quoted && !c.code && !c.place_head &&
+        absl::EndsWith(words.back(), "ed") && LooksLikeVerb(words.back())) {
+      return Plausible::kJunk;
+    }
     if (c.text.size() == 1) return Plausible::kJunk;
     // "a long corridor" is where the robot is, not a room beside it.
     if (c.corridor && !lexicon.Is(c.head, WordClass::kPlaceHead) && words.size() <= 3 && !c.capitalized && !c.code) {
@@ -2645,11 +2654,21 @@ class Reader {
     // A sentence of names alone continues the list told before ("Left
     // side." then "The kitchen." "The lab.").
     bool only_names = !items.empty();
+    int remark_depth = 0;  // inside brackets: a remark about the item
     for (size_t i = 0; i < c.size(); ++i) {
+      if (IsPunct(c[i], Punct::kOpen)) ++remark_depth;
+      if (IsPunct(c[i], Punct::kClose) && remark_depth > 0) --remark_depth;
+      if (remark_depth > 0 && !items.empty() && !Is(c[i], K::kSide) && !Is(c[i], K::kPosition)) {
+        continue;
+      }
       // "* Office 4B - perfect for a team of four": after a list item's one
       // room and a dash, a remark.
-      if (marker_line && items.size() == 1 && IsPunct(c[i], Punct::kDash) && i > 0 &&
-          Is(c[i - 1], K::kName)) {
+      if (marker_line && items.size() == 1 && i > 0 && Is(c[i - 1], K::kName) &&
+          (IsPunct(c[i], Punct::kDash) ||
+           (IsPunct(c[i], Punct::kComma) &&
+            std::none_of(c.begin() + static_cast<std::ptrdiff_t>(i), c.end(), [](const Chunk& k) {
+              return Is(k, K::kSide) || Is(k, K::kPosition);
+            })))) {
         break;
       }
       if ((*used)[i]) continue;
