@@ -945,7 +945,10 @@ class Chunker {
       if (!title_case(k) && !opens_name) continue;
       if (!opens_name && !run_before(k) && !(IsWord(k + 1) && title_case(k + 1))) continue;
       ClassSet soft = single_[k];
-      if (opens_name) soft.Remove(WC::kPronoun);
+      // "the People Team room": after "the", no pronoun.
+      if (opens_name || (k > 0 && IsWord(k - 1) && SV(tokens_[k - 1].lower) == "the")) {
+        soft.Remove(WC::kPronoun);
+      }
       for (WC w : {WC::kYes, WC::kNo, WC::kOpposite, WC::kInterjection, WC::kHedge, WC::kFiller,
                    WC::kVerb, WC::kLook, WC::kImperative, WC::kPraise, WC::kApprox, WC::kSizeWord,
                    WC::kNotName}) {
