@@ -2574,6 +2574,14 @@ class Chunker {
         end += 1;
         continue;
       }
+      // "Reading Room No. 2", "Lab Nr. 4": a capitalised number word after
+      // a capitalised name, and its number, are the name's.
+      if ((SV(Lower(end)) == "no" || SV(Lower(end)) == "nr" || SV(Lower(end)) == "no.") &&
+          end > start && tokens_[end].capitalized && tokens_[end - 1].capitalized &&
+          IsWord(end + 1) && tokens_[end + 1].digits) {
+        end += 2;
+        continue;
+      }
       // "room twelve oh three": "oh" between number words is a zero.
       if ((SV(Lower(end)) == "oh" || SV(Lower(end)) == "o") && end > start &&
           tokens_[end - 1].is_number && IsWord(end + 1) && tokens_[end + 1].is_number) {

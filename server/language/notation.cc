@@ -1296,6 +1296,9 @@ class Normaliser {
     }
     flush();
     std::string after(absl::StripAsciiWhitespace(t.substr(close + 1)));
+    // "Contents (left side, nearest first): 1. ...": a heading with a
+    // remark in brackets, not a call (a call ends the line, or "= value").
+    if (!after.empty() && after[0] != '=' && after[0] != ';') return 0;
     if (!after.empty() && after[0] == '=') after = Trim(after.substr(1));
     const Role role = MeaningOf(function).role;
     const auto quote = [](const std::string& s) { return absl::StrCat("\"", s, "\""); };

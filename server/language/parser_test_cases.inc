@@ -743,4 +743,7 @@ const Case kCases[] = {
     {"Left: IT Helpdesk, HR Office. Right, nearest first: First Aid Room, Ellis and Grant Room, Payroll and Legal.",
      "description { places { name: \"IT Helpdesk\" kind: \"helpdesk\" direction: DIRECTION_LEFT order: 1 } places { name: \"HR Office\" kind: \"office\" direction: DIRECTION_LEFT order: 2 } places { name: \"First Aid Room\" kind: \"room\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Ellis and Grant Room\" kind: \"room\" direction: DIRECTION_RIGHT order: 2 } places { name: \"Payroll\" direction: DIRECTION_RIGHT order: 3 } places { name: \"Legal\" direction: DIRECTION_RIGHT order: 4 } } sentences: 2"},
 
+    {"Contents (left side, nearest first): 1. Periodicals Room -- 2. Reading Room No. 2 (see also: the Quiet Room) -- 3. Bindery.",
+     "description { places { name: \"Periodicals Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Reading Room No. 2\" aliases: \"Quiet Room\" direction: DIRECTION_LEFT order: 2 } places { name: \"Bindery\" direction: DIRECTION_LEFT order: 3 } } sentences: 1"},
+
 };
