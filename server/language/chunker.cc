@@ -2464,8 +2464,10 @@ class Chunker {
       bool code = false;
       // "the gym John's office": a capitalised possessive after a word in
       // lower case starts another name.
+      // ("the Dean's Parlour's last": one name owned twice.)
       if (end > start && tokens_[end].capitalized && SV(Lower(end + 1)) == "'s" &&
           !tokens_[end - 1].capitalized && !tokens_[end - 1].is_number &&
+          SV(Lower(end - 1)) != "'s" &&
           !IsTitle(Lower(end - 1)) && Written(end - 1) != "&") {
         break;
       }

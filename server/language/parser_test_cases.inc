@@ -746,4 +746,7 @@ const Case kCases[] = {
     {"Contents (left side, nearest first): 1. Periodicals Room -- 2. Reading Room No. 2 (see also: the Quiet Room) -- 3. Bindery.",
      "description { places { name: \"Periodicals Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Reading Room No. 2\" aliases: \"Quiet Room\" direction: DIRECTION_LEFT order: 2 } places { name: \"Bindery\" direction: DIRECTION_LEFT order: 3 } } sentences: 1"},
 
+    {"On the right there are three in a row:\nFirst the Post Room, and next, as you go,\nCopper Kettle Cafe,\nStudio Three (some folks say\n\"Echo Chamber\"), you know.\nOn the left the Dean's Parlour's the last.",
+     "description { places { name: \"Post Room\" kind: \"post room\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Copper Kettle Cafe\" kind: \"cafe\" direction: DIRECTION_RIGHT order: 2 } places { name: \"Studio Three\" aliases: \"Echo Chamber\" kind: \"studio\" direction: DIRECTION_RIGHT order: 3 } places { name: \"Dean\\'s Parlour\" kind: \"parlour\" direction: DIRECTION_LEFT order: -1 } } sentences: 3"},
+
 };

@@ -169,9 +169,21 @@ class Reader {
       }
       current = Sentence();
     };
+    int open_brackets = 0;
     for (Chunk& c : chunks) {
+      if (IsPunct(c, Punct::kOpen)) ++open_brackets;
+      if (IsPunct(c, Punct::kClose) && open_brackets > 0) --open_brackets;
+      // Verse and wrapped lines: a line that ends with a comma, "and then"
+      // or inside brackets goes on in the next ("Copper Kettle Café,\n
+      // Studio Three (some folks say\n"Echo Chamber"), then ...").
+      if (IsPunct(c, Punct::kNewline) && !current.chunks.empty() &&
+          (IsPunct(current.chunks.back(), Punct::kComma) || open_brackets > 0 ||
+           Is(current.chunks.back(), K::kSequence))) {
+        continue;
+      }
       if (c.kind == K::kPunct && (c.punct == Punct::kPeriod || c.punct == Punct::kNewline ||
                                   c.punct == Punct::kSemicolon)) {
+        open_brackets = 0;
         boundary = c.begin;
         flush(false);
         own_line = c.punct == Punct::kNewline || c.punct == Punct::kSemicolon;
