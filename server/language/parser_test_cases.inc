@@ -749,4 +749,9 @@ const Case kCases[] = {
     {"On the right there are three in a row:\nFirst the Post Room, and next, as you go,\nCopper Kettle Cafe,\nStudio Three (some folks say\n\"Echo Chamber\"), you know.\nOn the left the Dean's Parlour's the last.",
      "description { places { name: \"Post Room\" kind: \"post room\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Copper Kettle Cafe\" kind: \"cafe\" direction: DIRECTION_RIGHT order: 2 } places { name: \"Studio Three\" aliases: \"Echo Chamber\" kind: \"studio\" direction: DIRECTION_RIGHT order: 3 } places { name: \"Dean\\'s Parlour\" kind: \"parlour\" direction: DIRECTION_LEFT order: -1 } } sentences: 3"},
 
+    {"Right side:\n- Reading Room\n- Robotics Workshop; the soldering iron sits on its stand in here\n- Supply Closet",
+     "description { places { name: \"Reading Room\" kind: \"reading room\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Robotics Workshop\" kind: \"workshop\" direction: DIRECTION_RIGHT order: 2 } places { name: \"Supply Closet\" kind: \"supply closet\" direction: DIRECTION_RIGHT order: 3 } } objects { object: \"soldering iron\" type: \"iron\" attributes: \"soldering\" count: 1 relation: RELATION_AT target: \"Robotics Workshop\" target_is_place: true } sentences: 5"},
+    {"Next one on the left is Room 1.12, decent space, five by five give or take.",
+     "description { places { name: \"Room 1.12\" kind: \"room\" direction: DIRECTION_LEFT order: 1 has_size: true width_m: 5 length_m: 5 area_m2: 25 size_approximate: true } } sentences: 1"},
+
 };

@@ -453,8 +453,20 @@ class Reader {
         describing &= cs.Has(WordClass::kNotName) || cs.Has(WordClass::kSizeWord) ||
                       cs.Has(WordClass::kDet) || cs.Has(WordClass::kPraise);
       }
-      // "lovely space" praises a room, it names none.
+      // "lovely space" praises a room, "decent space" describes it: neither
+      // names one.
       if (describing && (praising || c.indefinite)) return Plausible::kJunk;
+      // "decent space", "small room": words of size or worth only.
+      bool sizing = true;
+      for (size_t w = 0; w + 1 < words.size() && sizing; ++w) {
+        const ClassSet cs = lexicon.ClassesOf(words[w]);
+        static const std::set<std::string> kSizing = {"decent", "small", "little", "compact",
+                                                      "tiny", "huge", "nice", "good", "same",
+                                                      "other", "modest"};
+        sizing = cs.Has(WordClass::kSizeWord) || cs.Has(WordClass::kPraise) ||
+                 cs.Has(WordClass::kDet) || kSizing.count(words[w]) > 0;
+      }
+      if (describing && sizing) return Plausible::kJunk;
       if (describing) return Plausible::kWeak;
     }
     if ((c.place_head && !c.generic) || c.code || c.number || c.capitalized ||
@@ -702,12 +714,21 @@ class Reader {
       return;
     }
     ReadHere(c, &used);
+    const bool list_was_open = d_.list_open;
+    const size_t places_before = reading_.places.size();
+    const size_t objects_before = reading_.objects.size();
     ReadObjects(c, &used);
     const Discourse before_items = d_;
     const std::vector<bool> used_before_items = used;
     ReadItems(c, &used, s);
     if (Produced() == produced_before) {
       ReadListItemWithoutRemark(s, before_items, used_before_items);
+    }
+    // "\item Workshop; the soldering iron sits on its stand in here" then
+    // "\item Supply Closet": a sentence about an object only leaves the
+    // list open.
+    if (reading_.objects.size() > objects_before && reading_.places.size() == places_before) {
+      d_.list_open = list_was_open;
     }
     if (Produced() > produced_before) d_.correcting = false;
     const bool unnamed_count = UnclearReason(c).rfind("places without names", 0) == 0;
