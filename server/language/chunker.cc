@@ -954,6 +954,12 @@ class Chunker {
                    WC::kNotName}) {
         soft.Remove(w);
       }
+      // "Then Number Eleven", "Room Number Nine": "Number" in capitals with
+      // a number spelt out in capitals is a name's ("number 11" is a door's).
+      if (SV(tokens_[k].lower) == "number" && title_case(k) && IsWord(k + 1) &&
+          tokens_[k + 1].is_number && !tokens_[k + 1].digits && tokens_[k + 1].capitalized) {
+        soft.Remove(WC::kNumberWord);
+      }
       if (!soft.Empty()) continue;
       single_[k] = ClassSet();
       matches_[k] = Lexicon::Match();

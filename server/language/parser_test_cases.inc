@@ -754,4 +754,7 @@ const Case kCases[] = {
     {"Next one on the left is Room 1.12, decent space, five by five give or take.",
      "description { places { name: \"Room 1.12\" kind: \"room\" direction: DIRECTION_LEFT order: 1 has_size: true width_m: 5 length_m: 5 area_m2: 25 size_approximate: true } } sentences: 1"},
 
+    {"On the right there are three. First is the Sunroom. Then Number Eleven, that's the little one. And the last one is Room Number Nine.",
+     "description { places { name: \"Sunroom\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Number Eleven\" direction: DIRECTION_RIGHT order: 2 } places { name: \"Room Number Nine\" direction: DIRECTION_RIGHT order: -1 } } sentences: 4"},
+
 };
