@@ -1595,7 +1595,10 @@ class Chunker {
     // room.
     const bool item_start = !chunks_.empty() && chunks_.back().kind == ChunkKind::kPosition &&
                             chunks_.back().item_marker;
-    if (((determiner && SV(Lower(k - 1)) == "the") || (preps == 0 && item_start) ||
+    // Not "last on the left Dr. Haldane's Clinic": a side in lower case, then
+    // a capitalised name.
+    const bool name_follows = !tokens_[k].capitalized && IsWord(k + 1) && CapitalisedInside(k + 1);
+    if (((determiner && SV(Lower(k - 1)) == "the" && !name_follows) || (preps == 0 && item_start) ||
                        (tokens_[k].capitalized && !caps_line_[k] && IsWord(k + 1) &&
                         tokens_[k + 1].capitalized && !tokens_[k + 1].line_start)) &&
         (OpenWord(k + 1) || (IsWord(k + 1) && MatchAt(k + 1).classes.Has(WC::kPlaceHead))) &&

@@ -757,4 +757,7 @@ const Case kCases[] = {
     {"On the right there are three. First is the Sunroom. Then Number Eleven, that's the little one. And the last one is Room Number Nine.",
      "description { places { name: \"Sunroom\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Number Eleven\" direction: DIRECTION_RIGHT order: 2 } places { name: \"Room Number Nine\" direction: DIRECTION_RIGHT order: -1 } } sentences: 4"},
 
+    {"Left side in order: the Sluice, aka dirty utility, bins need emptying, and last on the left Dr. Haldane's Clinic.",
+     "description { places { name: \"Sluice\" aliases: \"dirty utility\" direction: DIRECTION_LEFT order: 1 } places { name: \"Dr. Haldane\\'s Clinic\" kind: \"clinic\" direction: DIRECTION_LEFT order: -1 } } sentences: 1"},
+
 };
