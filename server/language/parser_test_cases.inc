@@ -760,4 +760,7 @@ const Case kCases[] = {
     {"Left side in order: the Sluice, aka dirty utility, bins need emptying, and last on the left Dr. Haldane's Clinic.",
      "description { places { name: \"Sluice\" aliases: \"dirty utility\" direction: DIRECTION_LEFT order: 1 } places { name: \"Dr. Haldane\\'s Clinic\" kind: \"clinic\" direction: DIRECTION_LEFT order: -1 } } sentences: 1"},
 
+    {"Upon thy right: first, the Hall of Props, which some do name the Armoury - and lo, a noble room; and second and last, the Fly Loft Office (10,3).",
+     "description { places { name: \"Hall of Props\" aliases: \"Armoury\" kind: \"hall\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Fly Loft Office\" kind: \"office\" direction: DIRECTION_RIGHT order: 2 } } sentences: 2"},
+
 };

@@ -405,6 +405,8 @@ class Reader {
     // "1", "12": a count or a list's number, not a room's ("204" is one);
     // "J." under a note is a signature.
     if (c.number && c.text.size() <= 2) return Plausible::kJunk;
+    // "(10,3)": a crossword's letter counts, a list of numbers; no room's.
+    if (c.number && absl::StrContains(c.text, ',')) return Plausible::kJunk;
     // "numbered", "laughed", "learnt", "keeping": one word in lower case
     // that reads as a verb names no room.
     if (words.size() == 1 && !c.capitalized && !c.quoted && !c.code && !c.place_head &&
