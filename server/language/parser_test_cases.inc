@@ -763,4 +763,7 @@ const Case kCases[] = {
     {"Upon thy right: first, the Hall of Props, which some do name the Armoury - and lo, a noble room; and second and last, the Fly Loft Office (10,3).",
      "description { places { name: \"Hall of Props\" aliases: \"Armoury\" kind: \"hall\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Fly Loft Office\" kind: \"office\" direction: DIRECTION_RIGHT order: 2 } } sentences: 2"},
 
+    {"On your right, two doors. The first, a heavy iron-banded door, is the Vault of Whispers; the old maps name it the Quiet Cell.\nLEFT\n- Print Room B\n- Kiosk 4 / aka \"snack hatch\"",
+     "description { places { name: \"Vault of Whispers\" aliases: \"Quiet Cell\" kind: \"vault\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Print Room B\" kind: \"print room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Kiosk 4\" aliases: \"snack hatch\" kind: \"kiosk\" direction: DIRECTION_LEFT order: 2 } } sentences: 6"},
+
 };

@@ -405,6 +405,11 @@ class Reader {
     // "1", "12": a count or a list's number, not a room's ("204" is one);
     // "J." under a note is a signature.
     if (c.number && c.text.size() <= 2) return Plausible::kJunk;
+    // "a heavy iron-banded door", "the blue door": a door, not a room's name.
+    if (!c.capitalized && !c.code && !c.quoted &&
+        (c.head == "door" || c.head == "doors" || c.head == "doorway")) {
+      return Plausible::kJunk;
+    }
     // "(10,3)": a crossword's letter counts, a list of numbers; no room's.
     if (c.number && absl::StrContains(c.text, ',')) return Plausible::kJunk;
     // "numbered", "laughed", "learnt", "keeping": one word in lower case
@@ -2715,7 +2720,9 @@ class Reader {
       const bool parenthesised = i > 0 && IsPunct(c[i - 1], Punct::kOpen);
       if (!(Is(c[i], K::kName) || Is(c[i], K::kPunct) || Is(c[i], K::kConj) ||
             Is(c[i], K::kPosition) || (Is(c[i], K::kOther) && c[i].count > 0) ||
-            (Is(c[i], K::kSize) && remark) || (Is(c[i], K::kAlias) && parenthesised))) {
+            (Is(c[i], K::kSize) && remark) ||
+            // "- Kiosk 4 / aka "snack hatch"": a list item's other name.
+            (Is(c[i], K::kAlias) && (parenthesised || (marker_line && items.size() == 1))))) {
         only_names = false;
       }
     }
