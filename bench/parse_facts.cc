@@ -504,8 +504,10 @@ int main(int argc, char** argv) {
   }
   double worst_hostile_ms = 0;
   std::string worst_hostile;
+  std::vector<std::pair<std::string, double>> hostile_ms;
   for (const auto& [what, text] : hostile) {
     const double ms = MedianMicros(5, [&] { hyselam::language::Parse(text); }) / 1000;
+    hostile_ms.emplace_back(what, ms);
     if (ms > worst_hostile_ms) {
       worst_hostile_ms = ms;
       worst_hostile = what;
@@ -525,6 +527,7 @@ int main(int argc, char** argv) {
               tokenize_us > 0 ? parse_us / tokenize_us : 0.0);
   std::printf("64 KiB hostile inputs (%zu kinds): slowest %.1f ms median (%s; goal <= 50 ms)\n",
               hostile.size(), worst_hostile_ms, worst_hostile.c_str());
+  for (const auto& [what, ms] : hostile_ms) std::printf("    %-36s %7.1f ms\n", what.c_str(), ms);
   const bool all = floor_tally.recovered == floor_tally.facts &&
                    sentence_tally.recovered == sentence_tally.facts;
   return all && parse_us < 1000 && worst_hostile_ms <= 50 ? 0 : 1;
