@@ -5,9 +5,11 @@
 //            [--tls-client-ca F] [--tokens F] [--insecure]
 //   hyselamd --new-token SUBJECT ROLE
 
+#include <malloc.h>
 #include <signal.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <string>
@@ -58,6 +60,12 @@ void Usage() {
 
 int main(int argc, char** argv) {
   absl::InitializeSymbolizer(argv[0]);
+  // gRPC serves calls on a pool of threads, and glibc gives each thread that
+  // allocates an arena of its own, which keeps what it frees: the server's
+  // RSS crept up by 6% in the ten-minute soak and 8% in twenty. Two arenas
+  // hold it within 2% and cost no throughput there (docs/benchmarks.md).
+  // MALLOC_ARENA_MAX in the environment still decides when set.
+  if (std::getenv("MALLOC_ARENA_MAX") == nullptr) mallopt(M_ARENA_MAX, 2);
   std::string listen, db, config_path, log_level, port_file, tls_cert, tls_key, tls_client_ca,
       tokens, http, http_root;
   bool reflection = false, insecure = false;
