@@ -1483,7 +1483,13 @@ Normalized NormalizeNotation(absl::string_view message) {
     if (normalized.origin.empty()) {
       normalized.origin = markup.origin;
     } else {
-      for (int& o : normalized.origin) o = o >= 0 ? markup.origin[static_cast<size_t>(o)] : -1;
+      // (A line's end maps to the byte after it, which may be the end.)
+      const size_t stripped = markup.origin.size();
+      for (int& o : normalized.origin) {
+        if (o < 0) continue;
+        o = static_cast<size_t>(o) < stripped ? markup.origin[static_cast<size_t>(o)]
+                                              : static_cast<int>(message.size());
+      }
     }
     normalized.changed = true;
   }
