@@ -130,6 +130,16 @@ WordSense SenseOf(absl::string_view word) {
   return static_cast<WordSense>(sense);
 }
 
+bool DescribesSizeOrWorth(absl::string_view word) {
+  static const auto* kDescribing = new std::set<std::string, std::less<>>{
+      "small", "little", "compact", "tiny", "huge", "same", "other", "whole", "entire", "noble",
+      "nice", "good", "empty", "modest", "decent", "decent-sized", "medium", "medium-sized",
+      "biggish", "largish", "smallish", "very", "quite", "rather", "pretty", "really", "super"};
+  const Lexicon& lexicon = Lexicon::Get();
+  return kDescribing->count(word) > 0 || lexicon.Is(word, WordClass::kSizeWord) ||
+         lexicon.Is(word, WordClass::kPraise);
+}
+
 double NameLikelihood(absl::string_view name) {
   std::vector<absl::string_view> words;
   for (absl::string_view word :
@@ -168,17 +178,11 @@ double NameLikelihood(absl::string_view name) {
   // case; "the Big Room" may be its name).
   static const auto* kGeneric =
       new std::set<std::string>{"room", "rooms", "space", "place", "area", "spot"};
-  static const auto* kDescribing = new std::set<std::string>{
-      "small", "little", "compact", "tiny", "huge", "same", "other", "whole", "entire", "noble",
-      "nice", "good", "empty", "modest", "decent-sized", "medium", "medium-sized", "biggish",
-      "largish", "smallish", "very", "quite", "rather", "pretty", "really", "super"};
   if (kGeneric->count(head_word) && head > 0 && head + 1 == words.size()) {
     bool describes = true;
     for (size_t i = 0; i < head && describes; ++i) {
       const std::string word = absl::AsciiStrToLower(words[i]);
-      describes = !HasUpper(words[i]) &&
-                  (kDescribing->count(word) || lexicon.Is(word, WordClass::kSizeWord) ||
-                   lexicon.Is(word, WordClass::kPraise));
+      describes = !HasUpper(words[i]) && DescribesSizeOrWorth(word);
     }
     if (describes) return 0.1;
   }

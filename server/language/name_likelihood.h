@@ -34,6 +34,11 @@ enum class WordSense : char {
 // `word` in lower case; plural nouns are read as their singular.
 WordSense SenseOf(absl::string_view word);
 
+// Whether a word (lower case) only tells a room's size or worth: "big",
+// "small", "decent", "lovely". With a generic room word ("big room",
+// "decent space") it describes a room and names none.
+bool DescribesSizeOrWorth(absl::string_view word);
+
 // In (0, 1]; 0 for an empty phrase. Below kNoName the phrase names no place.
 double NameLikelihood(absl::string_view name);
 inline constexpr double kNoName = 0.2;

@@ -16,6 +16,7 @@
 #include "server/common/text.h"
 #include "server/language/chunker.h"
 #include "server/language/lexicon.h"
+#include "server/language/name_likelihood.h"
 #include "server/language/notation.h"
 #include "server/language/tokenizer.h"
 
@@ -466,12 +467,7 @@ class Reader {
       // "decent space", "small room": words of size or worth only.
       bool sizing = true;
       for (size_t w = 0; w + 1 < words.size() && sizing; ++w) {
-        const ClassSet cs = lexicon.ClassesOf(words[w]);
-        static const std::set<std::string> kSizing = {"decent", "small", "little", "compact",
-                                                      "tiny", "huge", "nice", "good", "same",
-                                                      "other", "modest"};
-        sizing = cs.Has(WordClass::kSizeWord) || cs.Has(WordClass::kPraise) ||
-                 cs.Has(WordClass::kDet) || kSizing.count(words[w]) > 0;
+        sizing = lexicon.ClassesOf(words[w]).Has(WordClass::kDet) || DescribesSizeOrWorth(words[w]);
       }
       if (describing && sizing) return Plausible::kJunk;
       if (describing) return Plausible::kWeak;
