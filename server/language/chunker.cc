@@ -2318,7 +2318,13 @@ class Chunker {
       const bool prev_code = prev.digits || IsRoomCode(prev.text) ||
                              (prev.text.size() == 1 && std::isalpha(static_cast<unsigned char>(prev.text[0])) &&
                               k - 1 > start);
-      if (prev_code && !c.Has(WC::kPlaceHead)) return false;
+      // "Tier 2 Support", "Studio 5 East": a capitalised name goes on
+      // across its number ("Room 4 Anna's office" is two names).
+      const bool capitalised_across = prev_code && tokens_[k - 2].capitalized &&
+                                      CapitalisedInside(k) && t.capitalized && !IsStructural(c) &&
+                                      !c.Has(WC::kDoor) &&
+                                      !(k + 1 < tokens_.size() && SV(Lower(k + 1)) == "'s");
+      if (prev_code && !c.Has(WC::kPlaceHead) && !capitalised_across) return false;
     }
     // "the count shed", "the drop zone": after "the", a word that could be
     // a verb is a name's word when a place word follows it, or a noun

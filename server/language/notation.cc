@@ -5,6 +5,7 @@
 #include <map>
 #include <optional>
 
+#include "absl/container/flat_hash_map.h"
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
@@ -129,7 +130,8 @@ KeyMeaning MeaningOf(absl::string_view raw) {
     m.role = Role::kSide;
   } else if (has("notes") || has("note") || has("remarks") || has("remark") || has("comment") ||
              has("comments") || has("details") || has("info") || has("description") ||
-             has("misc")) {
+             has("misc") || has("finding") || has("findings") || has("observation") ||
+             has("observations")) {
     m.role = Role::kNotes;
   } else if (has("floor") || has("level") || has("building") || has("map") || has("version")) {
     m.role = Role::kIgnore;
@@ -173,9 +175,19 @@ class JsonReader {
  private:
   static constexpr int kMaxDepth = 32;
 
+  // Spaces, and the comments of Python, YAML and JavaScript ("# metres",
+  // "// nearest first"): notes pasted from code carry them.
   void SkipSpace() {
-    while (at_ < text_.size() && absl::ascii_isspace(static_cast<unsigned char>(text_[at_]))) {
-      ++at_;
+    while (at_ < text_.size()) {
+      const char c = text_[at_];
+      if (absl::ascii_isspace(static_cast<unsigned char>(c))) {
+        ++at_;
+      } else if (c == '#' || (c == '/' && at_ + 1 < text_.size() && text_[at_ + 1] == '/')) {
+        const size_t end = text_.find('\n', at_);
+        at_ = end == absl::string_view::npos ? text_.size() : end;
+      } else {
+        break;
+      }
     }
   }
   bool Eat(char c) {
@@ -202,18 +214,23 @@ class JsonReader {
       }
       return true;
     }
-    if (c == '[') {
+    if (c == '[' || c == '(') {
+      // A Python tuple, "(4, 5)", is a list too.
+      const char close = c == '[' ? ']' : ')';
       ++at_;
-      while (!Eat(']')) {
+      while (!Eat(close)) {
         node->items.emplace_back();
         if (!Value(&node->items.back(), depth + 1)) return false;
-        if (!Eat(',') && !(SkipSpace(), at_ < text_.size() && text_[at_] == ']')) return false;
+        if (!Eat(',') && !(SkipSpace(), at_ < text_.size() && text_[at_] == close)) return false;
       }
       return true;
     }
     std::string scalar;
     if (String(&scalar) || Bare(&scalar)) {
-      if (scalar == "null" || scalar == "true" || scalar == "false") return true;
+      if (scalar == "null" || scalar == "true" || scalar == "false" || scalar == "None" ||
+          scalar == "True" || scalar == "False") {
+        return true;
+      }
       node->scalar = std::move(scalar);
       node->has_scalar = true;
       return true;
@@ -700,6 +717,19 @@ std::optional<KeyValue> ParseKeyValue(absl::string_view raw) {
   return kv;
 }
 
+// "floor_7", "const floor", "let note", "self.layout": a variable.
+bool IsCodeName(absl::string_view key) {
+  for (absl::string_view keyword : {"const ", "let ", "var ", "auto "}) {
+    if (absl::StartsWith(key, keyword)) key.remove_prefix(keyword.size());
+  }
+  if (key.empty() || key.size() > 40 || absl::ascii_isdigit(static_cast<unsigned char>(key[0]))) {
+    return false;
+  }
+  return std::all_of(key.begin(), key.end(), [](char c) {
+    return absl::ascii_isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.';
+  });
+}
+
 bool IsStructuralKey(const std::string& key) {
   const Role r = MeaningOf(key).role;
   return r == Role::kLeft || r == Role::kRight || r == Role::kAlias || r == Role::kSize ||
@@ -880,7 +910,12 @@ class Normaliser {
       absl::string_view rest = absl::StripLeadingAsciiWhitespace(first.substr(eq + 1));
       if (rest.empty() || (rest[0] != '[' && rest[0] != '{')) return 0;
       prefix_key = std::string(absl::StripAsciiWhitespace(first.substr(0, eq)));
-      if (!IsStructuralKey(prefix_key)) return 0;
+      if (!IsStructuralKey(prefix_key)) {
+        // "floor_7 = {", "const floor = {": a whole note given a name in
+        // code; the name says nothing of the floor.
+        if (rest[0] != '{' || first[eq] != '=' || !IsCodeName(prefix_key)) return 0;
+        prefix_key.clear();
+      }
       open = static_cast<size_t>(rest.data() - lines_[i].text.data());
     } else {
       open = static_cast<size_t>(first.data() - lines_[i].text.data());
@@ -906,6 +941,11 @@ class Normaliser {
           continue;
         }
         if (ch == '"') in_string = true;
+        // A comment's brackets are no structure.
+        if (ch == '#' && (c == 0 || absl::ascii_isspace(static_cast<unsigned char>(text[c - 1])))) {
+          block.append(text.data() + c + 1, text.size() - c - 1);
+          break;
+        }
         if (ch == '{' || ch == '[') ++depth;
         if (ch == '}' || ch == ']') {
           if (--depth == 0) {
@@ -989,6 +1029,7 @@ class Normaliser {
     if (header.size() > kMaxColumns) return 0;
     for (std::string& h : header) {
       h = WithoutBrackets(h);
+      if (absl::EndsWith(h, ".")) h.pop_back();  // "Pos.", "No."
       if (std::count(h.begin(), h.end(), ' ') > 2 || h.find_first_of(".;:!?()") != std::string::npos) {
         return 0;
       }
@@ -1007,6 +1048,17 @@ class Normaliser {
       roles.push_back(r);
       name_column |= r == Role::kName;
       side_column |= r == Role::kSide;
+    }
+    // "| ID | Room |": a code column beside the name column is a label,
+    // not the room's name.
+    if (std::count(roles.begin(), roles.end(), Role::kName) > 1) {
+      for (size_t c = 0; c < roles.size(); ++c) {
+        const std::string key = NormaliseKey(header[c]);
+        if (roles[c] == Role::kName && !absl::StrContains(key, "room") &&
+            !absl::StrContains(key, "name")) {
+          roles[c] = Role::kIgnore;
+        }
+      }
     }
     // Wide: the sides' own columns hold the names.
     const bool wide = !name_column && left_column >= 0 && right_column >= 0;
@@ -1348,11 +1400,15 @@ class MarkupStripper {
     const bool latex = absl::StrContains(in_, "\\item") || absl::StrContains(in_, "\\begin{") ||
                        absl::StrContains(in_, "\\section");
     const bool html = HasHtml();
-    if (!latex && !html) return out_;
+    const std::vector<std::pair<size_t, size_t>> speakers = SpeakerLabels();
+    if (!latex && !html && speakers.empty()) return out_;
     size_t i = 0;
+    size_t next_speaker = 0;
     while (i < in_.size()) {
       const char c = in_[i];
-      if (latex && c == '\\') {
+      if (next_speaker < speakers.size() && i == speakers[next_speaker].first) {
+        i = speakers[next_speaker++].second;
+      } else if (latex && c == '\\') {
         i = LatexCommand(i);
       } else if (latex && (c == '$' || c == '{' || c == '}')) {
         ++i;
@@ -1373,6 +1429,78 @@ class MarkupStripper {
   }
 
  private:
+  // A transcript ("[09:14] Sam: then the lab", "DISPATCH: Second left,
+  // ..."): a speaker's label that opens two lines or more says who speaks,
+  // not what was said. Timestamps go too. The spans to drop, in order.
+  std::vector<std::pair<size_t, size_t>> SpeakerLabels() const {
+    struct Label {
+      size_t begin, stamp_end, end;
+      std::string key;
+    };
+    std::vector<Label> labels;
+    absl::flat_hash_map<std::string, int> counts;
+    int stamps = 0;
+    size_t line = 0;
+    while (line < in_.size() && labels.size() < 10000) {
+      size_t eol = in_.find('\n', line);
+      if (eol == absl::string_view::npos) eol = in_.size();
+      const absl::string_view text = in_.substr(line, eol - line);
+      size_t at = 0;
+      while (at < text.size() && text[at] == ' ') ++at;
+      // "[09:14]", "09:14", "(10:02 am)"
+      size_t stamp_end = at;
+      if (at < text.size() && (text[at] == '[' || text[at] == '(')) {
+        const size_t close = text.find(text[at] == '[' ? ']' : ')', at);
+        if (close != absl::string_view::npos && close - at <= 24 &&
+            absl::StrContains(text.substr(at, close - at), ':') &&
+            absl::ascii_isdigit(static_cast<unsigned char>(text[at + 1]))) {
+          stamp_end = close + 1;
+        }
+      } else {
+        size_t d = at;
+        while (d < text.size() && (absl::ascii_isdigit(static_cast<unsigned char>(text[d])) || text[d] == ':')) ++d;
+        if (d - at >= 4 && d < text.size() && text[d] == ' ' && text.substr(at, d - at).find(':') != absl::string_view::npos) {
+          stamp_end = d;
+        }
+      }
+      size_t label_begin = stamp_end;
+      while (label_begin < text.size() && text[label_begin] == ' ') ++label_begin;
+      const size_t colon = text.find(':', label_begin);
+      std::string key;
+      size_t label_end = stamp_end;
+      if (colon != absl::string_view::npos && colon > label_begin && colon - label_begin <= 24 &&
+          colon + 1 < text.size() && text[colon + 1] == ' ') {
+        const absl::string_view label = text.substr(label_begin, colon - label_begin);
+        const bool word_like = std::all_of(label.begin(), label.end(), [](char c) {
+          return absl::ascii_isalnum(static_cast<unsigned char>(c)) || c == ' ' || c == '-' ||
+                 c == '.' || c == '\'' || c == '_' || c == '(' || c == ')';
+        });
+        const int words = 1 + static_cast<int>(std::count(label.begin(), label.end(), ' '));
+        // Not a key of a note ("Left: ...", "Aliases: ..."), nor "Q:".
+        if (word_like && words <= 4 && label.size() >= 2 &&
+            MeaningOf(label).role == Role::kUnknown) {
+          key = absl::AsciiStrToLower(label);
+          label_end = colon + 2;
+        }
+      }
+      if (stamp_end > at) ++stamps;
+      if (stamp_end > at || !key.empty()) {
+        labels.push_back({line + at, line + stamp_end, line + label_end, key});
+        if (!key.empty()) ++counts[key];
+      }
+      line = eol + 1;
+    }
+    std::vector<std::pair<size_t, size_t>> spans;
+    for (const Label& l : labels) {
+      const bool speaker = !l.key.empty() && counts[l.key] >= 2;
+      if (stamps >= 2 || speaker) {
+        // A stamp without a repeated speaker drops the stamp alone.
+        const size_t end = speaker ? l.end : l.stamp_end;
+        if (end > l.begin) spans.emplace_back(l.begin, end);
+      }
+    }
+    return spans;
+  }
   bool HasHtml() const {
     for (absl::string_view tag : {"<li", "<dt", "<dd", "<td", "<tr", "<p>", "<ul", "<ol", "<dl",
                                   "<br", "<h1", "<h2", "<h3", "<div", "<table", "<span"}) {

@@ -766,4 +766,20 @@ const Case kCases[] = {
     {"On your right, two doors. The first, a heavy iron-banded door, is the Vault of Whispers; the old maps name it the Quiet Cell.\nLEFT\n- Print Room B\n- Kiosk 4 / aka \"snack hatch\"",
      "description { places { name: \"Vault of Whispers\" aliases: \"Quiet Cell\" kind: \"vault\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Print Room B\" kind: \"print room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Kiosk 4\" aliases: \"snack hatch\" kind: \"kiosk\" direction: DIRECTION_LEFT order: 2 } } sentences: 6"},
 
+
+    // Code literals, tables with label columns, transcripts, names said
+    // short, remarks' labels, numbers inside capitalised names.
+    {"layout = {\n    \"left\": [\"Kiln Room\", \"Mara's Den\"],  # nearest first\n    \"right\": [\"Glaze Store\"],\n    \"sizes\": {\"Kiln Room\": (3, 4)},\n}",
+     "description { places { name: \"Kiln Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 has_size: true width_m: 3 length_m: 4 area_m2: 12 } places { name: \"Mara\\'s Den\" kind: \"den\" direction: DIRECTION_LEFT order: 2 } places { name: \"Glaze Store\" kind: \"store\" direction: DIRECTION_RIGHT order: 1 } } sentences: 3"},
+    {"| Code | Side | Pos. | Room | Remark |\n|---|---|---|---|---|\n| X-1 | Left | 1 | Weaving Shed | looms oiled |\n| X-2 | Right | 1 | Dye Kitchen | fine |",
+     "description { places { name: \"Weaving Shed\" kind: \"shed\" direction: DIRECTION_LEFT order: 1 } places { name: \"Dye Kitchen\" kind: \"kitchen\" direction: DIRECTION_RIGHT order: 1 } } sentences: 4"},
+    {"[10:02] Lou: the robot is at the start of the corridor facing down it\n[10:03] Lou: on the left the Pickle Room then the Map Cave\n[10:03] Kit: and on the right the Bell Tower",
+     "description { places { name: \"Pickle Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Map Cave\" kind: \"cave\" direction: DIRECTION_LEFT order: 2 } places { name: \"Bell Tower\" kind: \"tower\" direction: DIRECTION_RIGHT order: 1 } places { name: \"corridor\" kind: \"corridor\" robot_is_here: true } robot_place: \"corridor\" } sentences: 3"},
+    {"On the left, first, Drafting Room North, then the Ink Office. Drafting North is about 4 by 6 metres.",
+     "description { places { name: \"Drafting Room North\" direction: DIRECTION_LEFT order: 1 has_size: true width_m: 4 length_m: 6 area_m2: 24 size_approximate: true } places { name: \"Ink Office\" kind: \"office\" direction: DIRECTION_LEFT order: 2 } } sentences: 2"},
+    {"Left side:\n1. Fern Office - window sticks (W4).\n2. Moss Office (the Green Den) - fine.",
+     "description { places { name: \"Fern Office\" kind: \"office\" direction: DIRECTION_LEFT order: 1 } places { name: \"Moss Office\" aliases: \"Green Den\" kind: \"office\" direction: DIRECTION_LEFT order: 2 } } sentences: 3"},
+    {"On the right: Tier 3 Archive, then Pod 7 East.",
+     "description { places { name: \"Tier 3 Archive\" kind: \"archive\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Pod 7 East\" direction: DIRECTION_RIGHT order: 2 } } sentences: 1"},
+
 };

@@ -1925,6 +1925,7 @@ class Reader {
     int pronoun_item = -1;      // "it": the last place
     bool in_parens = false;
     int parens_item = -1;
+    bool parens_after_name = false;
     bool sequence_next = false;
     bool placing = false;       // the sentence says where places are
     bool equation_pending = false;
@@ -2055,6 +2056,10 @@ class Reader {
         if (IsPunct(k, Punct::kOpen)) {
           in_parens = true;
           parens_item = last_item(false);
+          // "Boardroom East (the Annex)" names it again; "Boardroom East
+          // - door slams (D2)" tells a remark's label.
+          parens_after_name = parens_item >= 0 && i > 0 && Is(c[i - 1], K::kName) &&
+                              c[i - 1].end == items[parens_item].span.end;
         }
         if (IsPunct(k, Punct::kClose)) in_parens = false;
         if (Is(k, K::kSequence)) {
@@ -2167,9 +2172,11 @@ class Reader {
             // "(John's office)" is another name; "(long story)" is not, nor
             // the things of a remark ("(we keep the fridge there)").
             bool opens = prev != nullptr && (Is(*prev, K::kAlias) || Is(*prev, K::kCalled));
-            for (size_t b = i; !opens && b-- > 0;) {
+            for (size_t b = i; !opens && parens_after_name && b-- > 0;) {
               if (IsPunct(c[b], Punct::kOpen)) {
                 opens = true;
+              } else if (c[b].lower == "not" || c[b].lower == "never") {
+                break;  // "(not 10.02 as on the plan)"
               } else if (Is(c[b], K::kName) || Is(c[b], K::kVerb) || Is(c[b], K::kPronoun) ||
                          Is(c[b], K::kExist) || Is(c[b], K::kCopula) || Is(c[b], K::kYes)) {
                 break;
@@ -2915,7 +2922,9 @@ class Reader {
 
   // The place of this name (or alias), added when new.
   int AddPlace(const std::string& name, Span span) {
-    if (const int i = FindPlace(name); i >= 0) {
+    int i = FindPlace(name);
+    if (i < 0) i = ShortFormOf(name);
+    if (i >= 0) {
       PlaceFact& p = reading_.places[i];
       // The first mention orders the places.
       if (span.end > 0 && (p.span.end == 0 || span.begin < p.span.begin)) p.span = span;
@@ -3196,6 +3205,50 @@ class Reader {
         reading_.namings.push_back(naming);
       }
     }
+  }
+
+  // "Interview One" after "Interview Room One", "Diaz's office" after
+  // "Sergeant Diaz's Office": a name said short, the words it drops head
+  // words or titles, never a number or a letter that tells rooms apart
+  // ("Lab" is not "Lab 2"). The one earlier place it fits, or -1.
+  int ShortFormOf(const std::string& name) const {
+    const std::vector<std::string> short_words = ContentWords(name);
+    const bool possessive = absl::StrContains(name, "'s") || absl::StrContains(name, "s'");
+    if (short_words.empty() || (short_words.size() < 2 && !possessive)) return -1;
+    const Lexicon& lexicon = Lexicon::Get();
+    int found = -1;
+    for (size_t p = 0; p < reading_.places.size(); ++p) {
+      const std::vector<std::string> long_words = ContentWords(reading_.places[p].name);
+      if (long_words.size() <= short_words.size()) continue;
+      size_t k = 0;
+      bool fits = true;
+      for (const std::string& w : long_words) {
+        if (k < short_words.size() && w == short_words[k]) {
+          ++k;
+          continue;
+        }
+        // A dropped word that tells rooms apart.
+        const ClassSet cs = lexicon.ClassesOf(w);
+        if (w.size() == 1 || std::any_of(w.begin(), w.end(), ::isdigit) ||
+            cs.Has(WordClass::kNumberWord) || cs.Has(WordClass::kOrdinal) ||
+            cs.Has(WordClass::kSide) || cs.Has(WordClass::kSizeWord)) {
+          fits = false;
+          break;
+        }
+      }
+      if (!fits || k != short_words.size()) continue;
+      if (found >= 0) return -1;  // fits two: say which
+      found = static_cast<int>(p);
+    }
+    return found;
+  }
+  static std::vector<std::string> ContentWords(const std::string& name) {
+    std::vector<std::string> words = absl::StrSplit(ToLower(StripArticle(name)), ' ', absl::SkipEmpty());
+    for (std::string& w : words) {
+      const std::string curly = "\xE2\x80\x99";
+      if (const size_t at = w.find(curly); at != std::string::npos) w.replace(at, curly.size(), "'");
+    }
+    return words;
   }
 
   int FindPlace(const std::string& name) const {
