@@ -772,7 +772,7 @@ class Chunker {
   void JoinWhoCallsIt() {
     auto calls = [](const Chunk& c) {
       if (c.kind == ChunkKind::kName || c.kind == ChunkKind::kPunct) return false;
-      for (absl::string_view verb : {"call", "calls", "calling"}) {
+      for (absl::string_view verb : {"call", "calls", "calling", "called"}) {
         if (absl::EndsWith(c.lower, verb) || absl::EndsWith(c.lower, absl::StrCat(verb, " it"))) {
           return true;
         }
@@ -796,7 +796,17 @@ class Chunker {
       // Back over who calls it, to "which", a comma or the place named.
       size_t start = j;
       bool bounded = false;
-      for (size_t back = 0; back < 6 && start > 0; ++back) {
+      // "Grandpa Teodor called it the Tinkering Place": "it" is the room,
+      // so the name before the verb is who calls it, not what is named.
+      const bool calls_it = absl::EndsWith(chunks_[j].lower, " it");
+      if (calls_it && j >= 1 && chunks_[j - 1].kind == ChunkKind::kName &&
+          !chunks_[j - 1].place_head && !chunks_[j - 1].code && !chunks_[j - 1].quoted &&
+          !absl::StrContains(chunks_[j - 1].lower, "'s") &&
+          (j == 1 || opens(chunks_[j - 2]))) {
+        start = j - 1;
+        bounded = true;
+      }
+      for (size_t back = 0; back < 6 && start > 0 && !bounded; ++back) {
         const Chunk& b = chunks_[start - 1];
         if (opens(b) || (b.kind == ChunkKind::kName && (b.place_head || b.quoted || b.code ||
                                                         b.capitalized || b.words > 3))) {
@@ -1451,7 +1461,7 @@ class Chunker {
         "at", "by", "beside", "past", "beyond", "around", "outside", "inside", "up", "down",
         "into", "where", "as", "when", "under", "over", "away", "after", "before", "next",
         "there", "here", "now", "then", "in", "behind", "opposite", "across", "through", "off",
-        "until", "till", "along", "towards", "toward"};
+        "until", "till", "along", "towards", "toward", "for"};
     if (SV(Lower(k)) != "right") return false;
     if (IsWord(k + 1) && kNext.count(Lower(k + 1))) {
       // "right in front of you" is a side (a longer phrase matched first).
@@ -1577,6 +1587,15 @@ class Chunker {
     // "along the ROBOT's left", "on the bot's right": the robot's own side.
     if (IsWord(k) && (SV(Lower(k)) == "robot" || SV(Lower(k)) == "bot") && IsWord(k + 1) &&
         SV(Lower(k + 1)) == "'s" && IsWord(k + 2) && ClassesAt(k + 2).Has(WC::kSide)) {
+      k += 2;
+      determiner = true;
+    }
+    // "on Pim's left", "to Sam's right": someone's own side, the robot's
+    // or the person's who walks with it.
+    if (preps > 0 && !determiner && IsWord(k) && tokens_[k].capitalized &&
+        ClassesAt(k).Empty() && IsWord(k + 1) && SV(Lower(k + 1)) == "'s" && IsWord(k + 2) &&
+        ClassesAt(k + 2).Has(WC::kSide) &&
+        !(IsWord(k + 3) && MatchAt(k + 3).classes.Has(WC::kPlaceHead))) {
       k += 2;
       determiner = true;
     }

@@ -1431,7 +1431,8 @@ class MarkupStripper {
  private:
   // A transcript ("[09:14] Sam: then the lab", "DISPATCH: Second left,
   // ..."): a speaker's label that opens two lines or more says who speaks,
-  // not what was said. Timestamps go too. The spans to drop, in order.
+  // not what was said; so do numbered labels ("Clue 4: Fourth to port is
+  // ..."). Timestamps go too. The spans to drop, in order.
   std::vector<std::pair<size_t, size_t>> SpeakerLabels() const {
     struct Label {
       size_t begin, stamp_end, end;
@@ -1479,7 +1480,8 @@ class MarkupStripper {
         // Not a key of a note ("Left: ...", "Aliases: ..."), nor "Q:".
         if (word_like && words <= 4 && label.size() >= 2 &&
             MeaningOf(label).role == Role::kUnknown) {
-          key = absl::AsciiStrToLower(label);
+          // "Clue 4:", "Stop 2:": numbered labels count as one.
+          for (char ch : label) key += absl::ascii_isdigit(static_cast<unsigned char>(ch)) ? '#' : absl::ascii_tolower(static_cast<unsigned char>(ch));
           label_end = colon + 2;
         }
       }

@@ -782,4 +782,12 @@ const Case kCases[] = {
     {"On the right: Tier 3 Archive, then Pod 7 East.",
      "description { places { name: \"Tier 3 Archive\" kind: \"archive\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Pod 7 East\" direction: DIRECTION_RIGHT order: 2 } } sentences: 1"},
 
+    // Numbered line labels, who calls it, the robot's own name and sides.
+    {"Clue 1: The first door on the left is the Lantern Room.\nClue 2: The second door on the left is the Rope Loft.\nClue 3: On the right, the Anchor Hall.",
+     "description { places { name: \"Lantern Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Rope Loft\" kind: \"loft\" direction: DIRECTION_LEFT order: 2 } places { name: \"Anchor Hall\" kind: \"hall\" direction: DIRECTION_RIGHT order: 1 } } sentences: 3"},
+    {"On the right is the Salt Store. Old Bert called it the Pickle Jar, and so did we.",
+     "description { places { name: \"Salt Store\" aliases: \"Pickle Jar\" kind: \"store\" direction: DIRECTION_RIGHT order: 1 } } sentences: 2"},
+    {"There lived a small robot named Tup. On Tup's left was the Hay Loft, and on Tup's right the Milk Shed.",
+     "description { places { name: \"Hay Loft\" kind: \"loft\" direction: DIRECTION_LEFT order: 1 } places { name: \"Milk Shed\" kind: \"shed\" direction: DIRECTION_RIGHT order: 1 } } not_understood { text: \"There lived a small robot named Tup\" reason: \"not a statement about places, objects or missions that I know\" } sentences: 2"},
+
 };

@@ -121,6 +121,7 @@ class Reader {
     const std::vector<Token> tokens = Tokenize(text_);
     std::vector<Sentence> sentences = Split(ChunkTokens(text_, tokens));
     MergeAnsweredQuestions(&sentences);
+    CollectRobotNames(sentences);
     CollectPlaceNames(sentences);
     KeyPlaceNames();
     for (Sentence& sentence : sentences) ReadSentence(sentence);
@@ -319,6 +320,29 @@ class Reader {
   // Names that are places: named with a side, a position, as the robot's
   // place, with an alias, or said by the map already. Object frames use
   // them to tell a room from a desk.
+  // "a little robot named Pim", "our robot, called Rolo": the robot's own
+  // name, never a room's.
+  void CollectRobotNames(const std::vector<Sentence>& sentences) {
+    for (const Sentence& s : sentences) {
+      const Chunks& c = s.chunks;
+      for (size_t i = 0; i + 2 < c.size(); ++i) {
+        size_t called = i + 1;
+        if (IsPunct(c[called], Punct::kComma)) ++called;
+        // The words before "named", those the chunker dropped too.
+        const std::string robot = ToLower(
+            std::string(absl::StripAsciiWhitespace(text_.substr(c[i].begin, c[called].begin - c[i].begin))));
+        const bool is_robot = absl::EndsWith(robot, "robot") || absl::EndsWith(robot, " bot") ||
+                              robot == "bot" || absl::EndsWith(robot, "droid") ||
+                              absl::EndsWith(robot, "robot,");
+        if (!is_robot || called + 1 >= c.size() || !Is(c[called], K::kCalled) ||
+            !Is(c[called + 1], K::kName) || c[called + 1].place_head || c[called + 1].code) {
+          continue;
+        }
+        robot_names_.insert(ToLower(StripArticle(c[called + 1].text)));
+      }
+    }
+  }
+
   void CollectPlaceNames(const std::vector<Sentence>& sentences) {
     for (const std::string& name : context_.known_places) place_names_.push_back(name);
     for (const Sentence& s : sentences) {
@@ -423,6 +447,7 @@ class Reader {
     if (words.size() == 1 && (words[0] == "robot" || words[0] == "bot" || words[0] == "droid")) {
       return Plausible::kJunk;
     }
+    if (robot_names_.count(ToLower(StripArticle(c.text)))) return Plausible::kJunk;
     // "ledgers stacked (to the ceiling)": a clause about things, no room.
     if (words.size() >= 2 && !c.capitalized && !c.quoted && !c.code && !c.place_head &&
         absl::EndsWith(words.back(), "ed") && LooksLikeVerb(words.back())) {
@@ -3384,6 +3409,7 @@ class Reader {
   Discourse d_;
   std::vector<std::string> place_names_;
   std::set<std::string> place_keys_;            // NameKeys of place_names_
+  std::set<std::string> robot_names_;           // "a robot named Pim", lower case
   std::unordered_map<std::string, int> place_index_;  // NameKeys -> places
   mutable absl::flat_hash_map<std::string, std::vector<std::string>> keys_;
   std::vector<std::pair<Naming, bool>> here_;  // the naming, and whether "you are in"
