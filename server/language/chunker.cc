@@ -267,6 +267,8 @@ class Chunker {
     JoinWhoCallsIt();
     DropDoorLabels();
     DropWhereRemarks();
+    DropListItemRemarks();
+    ContainsWithoutSubject();
     DropReasons();
     DropPeople();
     DropWhoCallsItBy();
@@ -510,6 +512,95 @@ class Chunker {
                  k.kind == ChunkKind::kSize;
         },
         /*lone=*/false);
+  }
+
+  // "Houses the HR business partners.", "Contains the old servers.": a
+  // verb of holding with no subject says what the room before holds, not
+  // that another room is there (unless the sentence places it).
+  void ContainsWithoutSubject() {
+    for (size_t i = 0; i < chunks_.size(); ++i) {
+      Chunk& c = chunks_[i];
+      if (c.kind != ChunkKind::kExist) continue;
+      const bool starts = i == 0 || (chunks_[i - 1].kind == ChunkKind::kPunct &&
+                                     (chunks_[i - 1].punct == Punct::kPeriod ||
+                                      chunks_[i - 1].punct == Punct::kNewline));
+      if (!starts || !tokens_[c.first].capitalized) continue;
+      const absl::string_view w = c.lower;
+      if (w != "houses" && w != "contains" && w != "holds" && w != "hosts" && w != "has" &&
+          w != "features" && w != "includes" && w != "is home to") {
+        continue;
+      }
+      bool places = false;
+      for (size_t k = i + 1; k < chunks_.size(); ++k) {
+        if (chunks_[k].kind == ChunkKind::kPunct && (chunks_[k].punct == Punct::kPeriod ||
+                                                     chunks_[k].punct == Punct::kNewline)) {
+          break;
+        }
+        places |= chunks_[k].kind == ChunkKind::kSide || chunks_[k].kind == ChunkKind::kPosition;
+      }
+      if (!places) c.kind = ChunkKind::kVerb;
+    }
+  }
+
+  // "- Position 1: People & Culture - reports to the COO.", "3. Room
+  // 4.02 - podcast booth + green screen": on a list line, after its one
+  // room and a dash, a remark to the sentence's end; its names are no
+  // rooms unless it places something, names the room again or gives its
+  // size ("- Lab 3 - also called the Den", "- Kitchen - 5 x 4").
+  void DropListItemRemarks() {
+    auto line_item = [&](size_t name) {
+      for (size_t b = name; b-- > 0;) {
+        const Chunk& c = chunks_[b];
+        if (c.kind == ChunkKind::kPunct && c.punct == Punct::kNewline) return true;
+        if (c.kind == ChunkKind::kPunct || c.kind == ChunkKind::kPosition) continue;
+        return false;
+      }
+      return true;
+    };
+    std::vector<bool> drop(chunks_.size(), false);
+    bool any = false;
+    for (size_t i = 1; i + 1 < chunks_.size(); ++i) {
+      const Chunk& dash = chunks_[i];
+      if (dash.kind != ChunkKind::kPunct || dash.punct != Punct::kDash ||
+          chunks_[i - 1].kind != ChunkKind::kName || !line_item(i - 1)) {
+        continue;
+      }
+      // The line must start with a marker: a bullet, "1.", "Position 2:".
+      size_t start = i - 1;
+      while (start > 0 && !(chunks_[start - 1].kind == ChunkKind::kPunct &&
+                            chunks_[start - 1].punct == Punct::kNewline)) {
+        --start;
+      }
+      if (start == i - 1) continue;
+      size_t end = i + 1;
+      bool kept = false, words = false;
+      for (; end < chunks_.size(); ++end) {
+        const Chunk& k = chunks_[end];
+        if (k.kind == ChunkKind::kPunct &&
+            (k.punct == Punct::kPeriod || k.punct == Punct::kNewline ||
+             k.punct == Punct::kSemicolon || k.punct == Punct::kDash)) {
+          break;
+        }
+        kept |= k.kind == ChunkKind::kSide || k.kind == ChunkKind::kPosition ||
+                k.kind == ChunkKind::kAlias || k.kind == ChunkKind::kCalled ||
+                k.kind == ChunkKind::kSize || k.kind == ChunkKind::kRelation ||
+                k.kind == ChunkKind::kHere || k.kind == ChunkKind::kSequence ||
+                k.kind == ChunkKind::kExist;
+        words |= k.kind != ChunkKind::kName && k.kind != ChunkKind::kPunct;
+      }
+      // "- Kitchen - the Den": a name alone may be another name.
+      if (kept || (!words && end == i + 2)) continue;
+      for (size_t k = i; k < end; ++k) drop[k] = true;
+      any = true;
+      i = end;
+    }
+    if (!any) return;
+    std::vector<Chunk> out;
+    out.reserve(chunks_.size());
+    for (size_t i = 0; i < chunks_.size(); ++i) {
+      if (!drop[i]) out.push_back(std::move(chunks_[i]));
+    }
+    chunks_ = std::move(out);
   }
 
   // "second the Orchard, where the plants lean toward the glass; third
@@ -949,9 +1040,15 @@ class Chunker {
       }
       return IsWord(k + 1) && title_case(k + 1);
     };
+    // "People & Culture": capitalised words joined by an ampersand.
+    auto ampersand = [&](size_t k) {
+      return IsWord(k + 1) && Written(k + 1) == "&" && IsWord(k + 2) && title_case(k + 2);
+    };
     for (size_t k = 0; k < tokens_.size(); ++k) {
       if (!IsWord(k) || single_[k].Empty() || matches_[k].length > 1) continue;
-      const bool opens_name = acronym(k);
+      // (At a sentence's start too: its capital is the name's.)
+      const bool opens_name =
+          acronym(k) || (tokens_[k].capitalized && !caps_line_[k] && ampersand(k));
       if (!title_case(k) && !opens_name) continue;
       if (!opens_name && !run_before(k) && !(IsWord(k + 1) && title_case(k + 1))) continue;
       ClassSet soft = single_[k];
@@ -1762,7 +1859,8 @@ class Chunker {
       if (IsPunct(a, Punct::kHash)) ++a;
       if (IsWord(a) && tokens_[a].is_number && !markers_[a] &&
           (SV(Lower(k)) == "door" || SV(Lower(k)) == "doors" || SV(Lower(k)) == "entrance" ||
-           SV(Lower(k)) == "doorway" || SV(Lower(k)) == "pair" || a > k + 1)) {
+           SV(Lower(k)) == "doorway" || SV(Lower(k)) == "pair" || SV(Lower(k)) == "position" ||
+           SV(Lower(k)) == "slot" || a > k + 1)) {
         Chunk c = Make(ChunkKind::kPosition, i, a + 1);
         if (SV(Lower(k)) == "pair") c.value = "pair";
         // A door number no floor has ("door 2147483647") places nothing.
@@ -2719,6 +2817,18 @@ class Chunker {
                   !is_code;
     c.place_head = head.Has(WC::kPlaceHead) || c.code || TakesCode(Lower(start));
     c.corridor = corridor || head.Has(WC::kCorridor);
+    // "Vat Hall", "the Great Hall", "Hall of Records": a hall with a name
+    // of its own is a room; "the main hall", "the hall" is the corridor.
+    if (c.corridor && (SV(c.head) == "hall" || SV(c.head) == "gallery") && end >= start + 2 && tokens_[end - 2].capitalized &&
+        tokens_[end - 1].capitalized) {
+      static const std::set<std::string> kCorridorHalls = {
+          "main", "central", "entrance", "front", "long", "lower", "upper", "east", "west",
+          "north", "south", "middle", "ground", "first", "second", "top", "back"};
+      if (!kCorridorHalls.count(Lower(end - 2))) {
+        c.corridor = false;
+        c.place_head = true;
+      }
+    }
     // A code names a room when it is the name's last word ("room 3D" but
     // not "3D printer").
     c.code = is_code && (IsRoomCode(tokens_[end - 1].text) || tokens_[end - 1].digits ||

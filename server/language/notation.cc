@@ -480,6 +480,7 @@ void ReadFloor(const Node& root, FloorNote* floor, int depth = 0) {
       case Role::kLeft:
       case Role::kRight: {
         std::vector<NoteRoom>* side = m.role == Role::kLeft ? &floor->left : &floor->right;
+        const size_t before = side->size();
         if (m.index >= 0) {
           // "left.2 = Marlowe Room"
           NoteRoom room = ReadRoom(value, floor);
@@ -489,7 +490,9 @@ void ReadFloor(const Node& root, FloorNote* floor, int depth = 0) {
         } else {
           ReadSide(value, side, floor);
         }
-        floor->any = true;
+        // A side with no room read ("Left side:" over lines the data
+        // cannot hold) leaves the lines to the reader.
+        floor->any |= side->size() > before;
         break;
       }
       case Role::kHere:
@@ -1400,14 +1403,19 @@ class MarkupStripper {
     const bool latex = absl::StrContains(in_, "\\item") || absl::StrContains(in_, "\\begin{") ||
                        absl::StrContains(in_, "\\section");
     const bool html = HasHtml();
-    const std::vector<std::pair<size_t, size_t>> speakers = SpeakerLabels();
-    if (!latex && !html && speakers.empty()) return out_;
+    std::vector<Cut> cuts;
+    for (const auto& [begin, end] : SpeakerLabels()) cuts.push_back({begin, end, ""});
+    for (const Cut& cut : NestedRemarks()) cuts.push_back(cut);
+    if (!latex && !html && cuts.empty()) return out_;
+    std::sort(cuts.begin(), cuts.end(), [](const Cut& a, const Cut& b) { return a.begin < b.begin; });
     size_t i = 0;
-    size_t next_speaker = 0;
+    size_t next_cut = 0;
     while (i < in_.size()) {
       const char c = in_[i];
-      if (next_speaker < speakers.size() && i == speakers[next_speaker].first) {
-        i = speakers[next_speaker++].second;
+      while (next_cut < cuts.size() && cuts[next_cut].begin < i) ++next_cut;  // overlapped
+      if (next_cut < cuts.size() && i == cuts[next_cut].begin) {
+        Emit(cuts[next_cut].with, static_cast<int>(i));
+        i = cuts[next_cut++].end;
       } else if (latex && c == '\\') {
         i = LatexCommand(i);
       } else if (latex && (c == '$' || c == '{' || c == '}')) {
@@ -1429,6 +1437,75 @@ class MarkupStripper {
   }
 
  private:
+  struct Cut {
+    size_t begin, end;  // bytes of the message
+    std::string with;   // what stands for them
+  };
+
+  // Nested bullets ("- Studio Alpha" over "  - podcast booth + green
+  // screen"): a leaf under a room's line is a remark on that room, so it
+  // joins the room's line after a dash, where the reader takes remarks.
+  // Leaves under a side's heading ("- Left side" over "  - Studio Alpha")
+  // are the rooms themselves and stay.
+  std::vector<Cut> NestedRemarks() const {
+    struct Line {
+      size_t begin, content;
+      int indent;
+      bool bullet, side, colon;  // a bullet's line; a side's heading; ends in ':'
+    };
+    std::vector<Line> lines;
+    for (size_t at = 0; at <= in_.size() && lines.size() < 20000;) {
+      size_t eol = in_.find('\n', at);
+      if (eol == absl::string_view::npos) eol = in_.size();
+      const absl::string_view text = in_.substr(at, eol - at);
+      Line l{at, at, 0, false, false, false};
+      size_t k = 0;
+      while (k < text.size() && (text[k] == ' ' || text[k] == '\t')) ++k;
+      l.indent = static_cast<int>(k);
+      if (k + 1 < text.size() && (text[k] == '-' || text[k] == '*' || text[k] == '+') &&
+          text[k + 1] == ' ') {
+        l.bullet = true;
+        k += 2;
+        while (k < text.size() && text[k] == ' ') ++k;
+      }
+      l.content = at + k;
+      const std::string lower = absl::AsciiStrToLower(absl::StripAsciiWhitespace(text.substr(k)));
+      std::string words;
+      for (char ch : lower.substr(0, 40)) words += absl::ascii_isalpha(static_cast<unsigned char>(ch)) ? ch : ' ';
+      const std::vector<absl::string_view> first = absl::StrSplit(words, ' ', absl::SkipEmpty());
+      for (size_t w = 0; w < first.size() && w < 3; ++w) {
+        for (absl::string_view side : {"left", "right", "port", "starboard", "lhs", "rhs"}) {
+          l.side |= first[w] == side;
+        }
+      }
+      l.colon = !lower.empty() && lower.back() == ':';
+      lines.push_back(l);
+      at = eol + 1;
+    }
+    std::vector<Cut> cuts;
+    for (size_t n = 1; n < lines.size(); ++n) {
+      const Line& l = lines[n];
+      if (!l.bullet) continue;
+      // A leaf: the next line is no deeper bullet.
+      if (n + 1 < lines.size() && lines[n + 1].bullet && lines[n + 1].indent > l.indent) continue;
+      // Its parent: the bullet above with less indent, within the block.
+      size_t parent = n;
+      for (size_t b = n; b-- > 0;) {
+        if (!lines[b].bullet) break;  // so does a blank line
+        if (lines[b].indent < l.indent) {
+          parent = b;
+          break;
+        }
+      }
+      if (parent == n || lines[parent].side || lines[parent].colon) continue;
+      // The line break before this leaf, and its indent and bullet, become
+      // " - ".
+      if (l.begin == 0) continue;
+      cuts.push_back({l.begin - 1, l.content, " - "});
+    }
+    return cuts;
+  }
+
   // A transcript ("[09:14] Sam: then the lab", "DISPATCH: Second left,
   // ..."): a speaker's label that opens two lines or more says who speaks,
   // not what was said; so do numbered labels ("Clue 4: Fourth to port is

@@ -790,4 +790,12 @@ const Case kCases[] = {
     {"There lived a small robot named Tup. On Tup's left was the Hay Loft, and on Tup's right the Milk Shed.",
      "description { places { name: \"Hay Loft\" kind: \"loft\" direction: DIRECTION_LEFT order: 1 } places { name: \"Milk Shed\" kind: \"shed\" direction: DIRECTION_RIGHT order: 1 } } not_understood { text: \"There lived a small robot named Tup\" reason: \"not a statement about places, objects or missions that I know\" } sentences: 2"},
 
+    // Position keys, list-item remarks, nested bullets, ampersand names, halls.
+    {"Left side:\n- Position 1 (nearest): Sales & Service - reports to the CFO.\n- Position 2: Mail Room - sub-unit of Logistics.\nHouses the franking machine.",
+     "description { places { name: \"Sales & Service\" direction: DIRECTION_LEFT order: 1 } places { name: \"Mail Room\" kind: \"mail room\" direction: DIRECTION_LEFT order: 2 } } not_understood { text: \"Houses the franking machine\" reason: \"not a statement about places, objects or missions that I know\" } sentences: 4"},
+    {"- Left side\n  - Loom Room\n    - three looms and a spinning wheel\n  - Room 2.11\n    - aka the Cupboard\n- Right side\n  - Vat Hall",
+     "description { places { name: \"Loom Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Room 2.11\" aliases: \"Cupboard\" kind: \"room\" direction: DIRECTION_LEFT order: 2 } places { name: \"Vat Hall\" kind: \"hall\" direction: DIRECTION_RIGHT order: 1 } } sentences: 5"},
+    {"Rights & Permits is on the right.",
+     "description { places { name: \"Rights & Permits\" direction: DIRECTION_RIGHT } } sentences: 1"},
+
 };
