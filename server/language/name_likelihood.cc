@@ -153,6 +153,11 @@ double NameLikelihood(absl::string_view name) {
   for (absl::string_view word : words) {
     if (HasDigit(word)) return 1;
   }
+  // A number word after a place word: "lab two", "Studio Eleven".
+  if (words.size() > 1 && Lexicon::Get().Is(absl::AsciiStrToLower(words.back()), WordClass::kNumberWord) &&
+      IsPlaceWord(Lexicon::Get(), absl::AsciiStrToLower(words[words.size() - 2]))) {
+    return 1;
+  }
   // A label letter after a word: "Bay A", "Meeting Room B".
   if (words.size() > 1 && words.back().size() == 1 &&
       std::isupper(static_cast<unsigned char>(words.back()[0]))) {
@@ -222,8 +227,11 @@ double NameLikelihood(absl::string_view name) {
   }
   // A verb or an adverb before the head ("smells like toner", "just
   // past the lab") makes it a clause more than a name.
+  // Not in capitals: "Think Tank", "Merge Conflict Room", "IT Helpdesk"
+  // are names.
   for (size_t i = 0; i < head; ++i) {
     const std::string word = absl::AsciiStrToLower(words[i]);
+    if (HasUpper(words[i]) && HasUpper(words[head])) continue;
     if (lexicon.Is(word, WordClass::kVerb) ||
         SenseOf(word) == WordSense::kAdverbOrVerb ||
         (IsGrammarWord(word) && !IsNameParticle(word))) {

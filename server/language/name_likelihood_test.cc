@@ -45,6 +45,18 @@ TEST(NameLikelihoodTest, WordsThatNameNothingAreUnlikely) {
   EXPECT_EQ(NameLikelihood("  , "), 0);
 }
 
+// "Think Tank", "IT Helpdesk": capitals make a name even of a verb or a
+// grammar word; in lower case they make a clause.
+TEST(NameLikelihoodTest, CapitalisedWordsBeforeTheHeadAreTheName) {
+  for (const char* name : {"Think Tank", "IT Helpdesk", "Merge Conflict Room", "Podcast Booth",
+                           "lab two", "Studio Eleven"}) {
+    EXPECT_GE(NameLikelihood(name), kPlainWord) << name;
+  }
+  EXPECT_LT(NameLikelihood("smells like toner"), kPlainWord);
+  EXPECT_LT(NameLikelihood("tiptoe"), kPlainWord);
+  EXPECT_LT(NameLikelihood("meeting"), kPlainWord);
+}
+
 // "Marketing Den - big room, lots of space": a room described, not named.
 TEST(NameLikelihoodTest, ARoomWordWithWordsOfSizeOnlyDescribes) {
   EXPECT_LT(NameLikelihood("big room"), kNoName);

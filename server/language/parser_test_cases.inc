@@ -798,4 +798,8 @@ const Case kCases[] = {
     {"Rights & Permits is on the right.",
      "description { places { name: \"Rights & Permits\" direction: DIRECTION_RIGHT } } sentences: 1"},
 
+    // A plain word in a side's list keeps no place in its order.
+    {"Left side: report, then the Glue Room, then the Tape Store.",
+     "description { places { name: \"Glue Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Tape Store\" kind: \"store\" direction: DIRECTION_LEFT order: 2 } } not_understood { text: \"report\" reason: \"a word that names no room here\" } sentences: 1"},
+
 };

@@ -3169,6 +3169,71 @@ class Reader {
     }
   }
 
+  // "tiptoe", "the report", "Monday planning session" read as a side's
+  // room: a word that names no room keeps no place in the side's order
+  // (the rooms after it move up one), and is said not understood, so it
+  // is asked about rather than put on a room.
+  // Whether the name at `span` follows "the", "a", "our"...
+  bool ArticleBefore(Span span) const {
+    if (span.begin <= 0 || span.begin > static_cast<int>(text_.size())) return false;
+    size_t b = static_cast<size_t>(span.begin);
+    while (b > 0 && text_[b - 1] == ' ') --b;
+    size_t a = b;
+    while (a > 0 && absl::ascii_isalpha(static_cast<unsigned char>(text_[a - 1]))) --a;
+    const std::string word = ToLower(std::string(text_.substr(a, b - a)));
+    static const std::set<std::string> kArticles = {"the", "a", "an", "our", "my", "your",
+                                                    "their", "his", "her", "its"};
+    return kArticles.count(word) > 0;
+  }
+
+  void DropPlainWords() {
+    std::vector<PlaceFact> kept;
+    bool dropped = false;
+    // What the text holds as things: "the kettle" on a shelf is no room.
+    std::set<std::string> things;
+    for (const ObjectStatement& o : reading_.objects) {
+      things.insert(ToLower(o.object));
+      things.insert(ToLower(o.type));
+      if (!o.target_is_place) things.insert(ToLower(o.target));
+    }
+    for (const PlaceFact& p : reading_.places) {
+      const double likelihood = NameLikelihood(p.name);
+      // With an article a plain word may be a room's homely name ("the
+      // pickle jar", "the bilge"), unless it is a thing of the text.
+      const bool plain_word =
+          likelihood < kPlainWord && p.kind.empty() &&
+          std::none_of(p.name.begin(), p.name.end(), [](char ch) { return absl::ascii_isupper(static_cast<unsigned char>(ch)); }) &&
+          (!ArticleBefore(p.span) || (likelihood < 0.5 && things.count(ToLower(p.name))));
+      const bool plain = p.side != Side::kNone && !p.robot_here && p.aliases.empty() &&
+                         !p.has_size && plain_word;
+      if (!plain) {
+        kept.push_back(p);
+        continue;
+      }
+      dropped = true;
+      if (p.order > 0 && p.order_source == OrderSource::kSequence) {
+        for (PlaceFact& q : reading_.places) {
+          if (q.side == p.side && q.order > p.order && q.order_source == OrderSource::kSequence) {
+            --q.order;
+          }
+        }
+        for (PlaceFact& q : kept) {
+          if (q.side == p.side && q.order > p.order && q.order_source == OrderSource::kSequence) {
+            --q.order;
+          }
+        }
+      }
+      Unclear u;
+      u.span = p.span;
+      u.text = p.name;
+      u.reason = "a word that names no room here";
+      reading_.not_understood.push_back(u);
+    }
+    if (!dropped) return;
+    reading_.places = std::move(kept);
+    Reindex();
+  }
+
   void Resolve() {
     OrderDoorNumbers();
     ResolveRelations();
@@ -3186,6 +3251,7 @@ class Reader {
       side_first_[static_cast<int>(i)] = ordered[i].second;
     }
     Reindex();
+    DropPlainWords();
     // "The middle one": the side's count.
     for (PlaceFact& p : reading_.places) {
       if (!p.middle || p.side == Side::kNone) continue;
