@@ -154,8 +154,13 @@ double NameLikelihood(absl::string_view name) {
     if (HasDigit(word)) return 1;
   }
   // A number word after a place word: "lab two", "Studio Eleven".
-  if (words.size() > 1 && Lexicon::Get().Is(absl::AsciiStrToLower(words.back()), WordClass::kNumberWord) &&
-      IsPlaceWord(Lexicon::Get(), absl::AsciiStrToLower(words[words.size() - 2]))) {
+  static const auto* kSpelled = new absl::flat_hash_set<std::string>{
+      "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten",
+      "eleven", "twelve", "thirteen", "fourteen", "fifteen", "sixteen", "seventeen",
+      "eighteen", "nineteen", "twenty"};
+  if (words.size() > 1 && kSpelled->contains(absl::AsciiStrToLower(words.back())) &&
+      (IsPlaceWord(Lexicon::Get(), absl::AsciiStrToLower(words[words.size() - 2])) ||
+       HasUpper(words.back()))) {
     return 1;
   }
   // A label letter after a word: "Bay A", "Meeting Room B".
