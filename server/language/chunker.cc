@@ -606,6 +606,20 @@ class Chunker {
   // "second the Orchard, where the plants lean toward the glass; third
   // ...": a remark on the place before, up to the next comma or stop.
   void DropWhereRemarks() {
+    // "Turing is where the leadership team holds its planning session,
+    // so ...": what happens there, up to the comma, unless it places a
+    // thing ("is where the mop lives, on the hook").
+    DropRemarks(
+        [&](size_t i) {
+          return i >= 1 && chunks_[i].kind == ChunkKind::kCopula &&
+                 (SV(chunks_[i].lower) == "is where" || SV(chunks_[i].lower) == "was where") &&
+                 chunks_[i - 1].kind == ChunkKind::kName;
+        },
+        [](const Chunk& k) {
+          return k.kind == ChunkKind::kRelation || k.kind == ChunkKind::kSide ||
+                 k.kind == ChunkKind::kPosition;
+        },
+        /*lone=*/true);
     DropRemarks(
         [&](size_t i) {
           return i > 1 && chunks_[i].kind != ChunkKind::kPunct && SV(chunks_[i].lower) == "where" &&
@@ -1191,6 +1205,21 @@ class Chunker {
 
   // "1." / "2)" / "3 -" / "(4)" at a line start or in a run 1, 2, 3 on a
   // line: positions of list items, not names.
+  // "i" to "xii" (either case, not mixed), or 0.
+  int RomanNumeral(size_t k) const {
+    if (!IsWord(k)) return 0;
+    static const char* const kNumerals[] = {"i", "ii", "iii", "iv", "v", "vi",
+                                            "vii", "viii", "ix", "x", "xi", "xii"};
+    const std::string& t = tokens_[k].text;
+    const bool lower = std::all_of(t.begin(), t.end(), [](char c) { return std::islower(static_cast<unsigned char>(c)); });
+    const bool upper = std::all_of(t.begin(), t.end(), [](char c) { return std::isupper(static_cast<unsigned char>(c)); });
+    if (!lower && !upper) return 0;
+    for (int n = 0; n < 12; ++n) {
+      if (SV(tokens_[k].lower) == kNumerals[n]) return n + 1;
+    }
+    return 0;
+  }
+
   void MarkItemMarkers() {
     markers_.assign(tokens_.size(), false);
     letter_markers_.assign(tokens_.size(), 0);
@@ -1209,6 +1238,16 @@ class Chunker {
           (IsPunct(k - 1, Punct::kOpen) || tokens_[k].line_start)) {
         markers_[k] = true;
         letter_markers_[k] = tokens_[k].lower[0] - 'a' + 1;
+        continue;
+      }
+      // "(i) Workshop 3", "(ii) Paint Store", "iii. the Snug": roman
+      // numerals number items too.
+      if (const int roman = RomanNumeral(k);
+          roman > 0 && ((IsPunct(k - 1, Punct::kOpen) && IsPunct(k + 1, Punct::kClose)) ||
+                        (tokens_[k].line_start && tokens_[k].text != "I" &&
+                         (IsPunct(k + 1, Punct::kPeriod) || IsPunct(k + 1, Punct::kClose))))) {
+        markers_[k] = true;
+        letter_markers_[k] = roman;
         continue;
       }
       // "   a. Room 3.51\n   b. the Snug": letters of sub-items, in a run
@@ -2191,6 +2230,18 @@ class Chunker {
     // "On your left side have 4 room.": above one, a singular room word
     // that nothing names counts rooms (a writer whose language has no
     // plural).
+    // "1 room on LH side, 4 rooms on RH side": one, and its side.
+    if (value == 1 && IsWord(a) && (SV(Lower(a)) == "room" || SV(Lower(a)) == "door") &&
+        IsWord(a + 1) && ClassesAt(a + 1).Has(WC::kSidePrep) && !IsRoomNumberContext(i)) {
+      size_t s = a + 2;
+      if (IsWord(s) && (SV(Lower(s)) == "the" || ClassesAt(s).Has(WC::kPossessive))) ++s;
+      if (IsWord(s) && ClassesAt(s).Has(WC::kSide)) {
+        Chunk c = Make(ChunkKind::kCount, k, a + 1);
+        c.count = 1;
+        chunks_.push_back(std::move(c));
+        return a + 1 - i;
+      }
+    }
     if (value > 1 && IsWord(a) &&
         (SV(Lower(a)) == "room" || SV(Lower(a)) == "door" || SV(Lower(a)) == "office") &&
         (!IsWord(a + 1) || MatchAt(a + 1).classes.Has(WC::kSidePrep)) &&
@@ -2733,13 +2784,24 @@ class Chunker {
           right_head |= MatchAt(r).classes.Has(WC::kPlaceHead);
         }
         const size_t n = chunks_.size();
-        const bool in_list = n >= 2 && chunks_[n - 1].kind == ChunkKind::kPunct &&
-                             chunks_[n - 1].punct == Punct::kComma &&
-                             chunks_[n - 2].kind == ChunkKind::kName;
+        // After a plural ("On the left are Turing and Babbage") the names
+        // are a list too.
+        const bool plural_before =
+            n >= 1 && (chunks_[n - 1].kind == ChunkKind::kCopula ||
+                       chunks_[n - 1].kind == ChunkKind::kExist) &&
+            (absl::EndsWith(chunks_[n - 1].lower, "are") ||
+             absl::EndsWith(chunks_[n - 1].lower, "were"));
+        const bool in_list = plural_before || (n >= 2 && chunks_[n - 1].kind == ChunkKind::kPunct &&
+                                               chunks_[n - 1].punct == Punct::kComma &&
+                                               chunks_[n - 2].kind == ChunkKind::kName);
         bool code = false;
         // In a list, "Ellis and Grant Room" is one room; "Payroll and
         // Legal" two.
-        if (!(left_head && right_head) && !(in_list && !right_head) &&
+        // "Paint and Glue Corner": one word, then a name of its own words.
+        size_t right_words = 0;
+        for (size_t r = end + 1; IsWord(r) && CapitalisedInside(r); ++r) ++right_words;
+        const bool one_name = end == start + 1 && right_words >= 2;
+        if (!(left_head && right_head) && !(in_list && !right_head && !one_name) &&
             NameWordAt(end + 1, end + 1, &code)) {
           ++end;
           continue;
@@ -2816,6 +2878,13 @@ class Chunker {
     c.furniture = (furniture || head.Has(WC::kFurniture)) && !head.Has(WC::kPlaceHead) &&
                   !is_code;
     c.place_head = head.Has(WC::kPlaceHead) || c.code || TakesCode(Lower(start));
+    // "IT Help Desk", "the Front Desk": a place word of two words whose
+    // last is furniture.
+    if (!c.place_head && end >= start + 2 &&
+        lexicon_.ClassesOf(absl::StrCat(Lower(end - 2), " ", Lower(end - 1))).Has(WC::kPlaceHead)) {
+      c.place_head = true;
+      c.furniture = false;
+    }
     c.corridor = corridor || head.Has(WC::kCorridor);
     // "Vat Hall", "the Great Hall", "Hall of Records": a hall with a name
     // of its own is a room; "the main hall", "the hall" is the corridor.

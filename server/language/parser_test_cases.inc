@@ -802,4 +802,14 @@ const Case kCases[] = {
     {"Left side: report, then the Glue Room, then the Tape Store.",
      "description { places { name: \"Glue Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Tape Store\" kind: \"store\" direction: DIRECTION_LEFT order: 2 } } not_understood { text: \"report\" reason: \"a word that names no room here\" } sentences: 1"},
 
+    // Roman numerals, LH/RH, 'they are' lists, 'X is where ...', desks that are places, one room counted.
+    {"Left-hand side:\n  (i)  Kiln Yard\n  (ii) Glaze Hut\nRH SIDE\n1. Clay Store\n2. Wheel Room",
+     "description { places { name: \"Kiln Yard\" kind: \"yard\" direction: DIRECTION_LEFT order: 1 } places { name: \"Glaze Hut\" kind: \"hut\" direction: DIRECTION_LEFT order: 2 } places { name: \"Clay Store\" kind: \"store\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Wheel Room\" kind: \"room\" direction: DIRECTION_RIGHT order: 2 } } sentences: 6"},
+    {"On the left are Hoyle and Lamb. Hoyle is where the board meets, so you will hear it called the Board Den.",
+     "description { places { name: \"Hoyle\" aliases: \"Board Den\" direction: DIRECTION_LEFT order: 1 } places { name: \"Lamb\" direction: DIRECTION_LEFT order: 2 } } sentences: 2"},
+    {"On the right:\n(a) Open Plan - hot desks, first come, first served.\n(b) Front Desk - loan keys sit on the hook behind the counter.",
+     "description { places { name: \"Open Plan\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Front Desk\" kind: \"front desk\" direction: DIRECTION_RIGHT order: 2 } } objects { object: \"hook\" type: \"hook\" count: 1 relation: RELATION_AT target: \"Front Desk\" target_is_place: true } objects { object: \"loan keys\" type: \"key\" attributes: \"loan\" count: 1 relation: RELATION_ON target: \"hook\" } objects { object: \"counter\" type: \"counter\" count: 1 relation: RELATION_AT target: \"Front Desk\" target_is_place: true } objects { object: \"hook\" type: \"hook\" count: 1 relation: RELATION_BEHIND target: \"counter\" } sentences: 3"},
+    {"1 room on the left, 2 rooms on the right.\nLeft: the Brew Room. Right: the Bottle Store, then the Cask Hall.",
+     "description { places { name: \"Brew Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Bottle Store\" kind: \"store\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Cask Hall\" kind: \"hall\" direction: DIRECTION_RIGHT order: 2 } } sentences: 3"},
+
 };

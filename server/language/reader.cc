@@ -360,10 +360,13 @@ class Reader {
         if (!Is(c, K::kName) || c.generic) continue;
         const bool after_relation = i > 0 && Is(s.chunks[i - 1], K::kRelation);
         // "(projector on the trolley)": what stands on something is an object.
-        const bool before_relation = i + 1 < s.chunks.size() &&
-                                     (Is(s.chunks[i + 1], K::kRelation) ||
-                                      (i + 2 < s.chunks.size() && Is(s.chunks[i + 1], K::kCopula) &&
-                                       Is(s.chunks[i + 2], K::kRelation)));
+        // ("loan laptops sit on the rack": a verb of standing between.)
+        const bool before_relation =
+            i + 1 < s.chunks.size() &&
+            (Is(s.chunks[i + 1], K::kRelation) ||
+             (i + 2 < s.chunks.size() &&
+              (Is(s.chunks[i + 1], K::kCopula) || Is(s.chunks[i + 1], K::kExist)) &&
+              Is(s.chunks[i + 2], K::kRelation)));
         if (c.furniture || (parens && !c.place_head) || (before_relation && !c.place_head)) continue;
         // "a soldering station on the workbench": a thing, not a place.
         if (c.indefinite && (before_relation || !placing)) continue;
@@ -439,8 +442,12 @@ class Reader {
     if (c.number && absl::StrContains(c.text, ',')) return Plausible::kJunk;
     // "numbered", "laughed", "learnt", "keeping": one word in lower case
     // that reads as a verb names no room.
+    // ("Turing is also called ..." opens a sentence with a room named
+    // elsewhere.)
     if (words.size() == 1 && !c.capitalized && !c.quoted && !c.code && !c.place_head &&
-        LooksLikeVerb(words[0]) && (!c.has_article || absl::EndsWith(words[0], "ed"))) {
+        LooksLikeVerb(words[0]) && (!c.has_article || absl::EndsWith(words[0], "ed")) &&
+        !(as_place && !c.text.empty() && absl::ascii_isupper(static_cast<unsigned char>(c.text[0])) &&
+          KnownPlaceName(c.text))) {
       return Plausible::kJunk;
     }
     // "The ROBOT stands at the mouth of it": the listener, not a room.
@@ -499,6 +506,12 @@ class Reader {
     }
     if ((c.place_head && !c.generic) || c.code || c.number || c.capitalized ||
         absl::StrContains(c.text, "'s ") || absl::StrContains(c.text, "s' ")) {
+      return Plausible::kStrong;
+    }
+    // "Turing is also called the War Room": a sentence's first word, its
+    // capital no sign, but named a place elsewhere in the message.
+    if (as_place && !c.text.empty() && absl::ascii_isupper(static_cast<unsigned char>(c.text[0])) &&
+        KnownPlaceName(c.text)) {
       return Plausible::kStrong;
     }
     if (words.size() >= 2 || c.has_article) return Plausible::kMedium;
@@ -583,6 +596,11 @@ class Reader {
         if (subject == nullptr) return true;
         if (Is(*subject, K::kPronoun)) {
           const std::string& w = subject->lower;
+          // "In order, they are Lovelace, Hopper and Babbage": rooms
+          // listed, when their names are names.
+          if ((SV(w) == "they" || SV(w) == "these" || SV(w) == "those") && p >= Plausible::kMedium) {
+            return true;
+          }
           if (SV(w) == "you" || SV(w) == "we" || SV(w) == "i" || SV(w) == "they" || SV(w) == "he" || SV(w) == "she" ||
               SV(w) == "people" || SV(w) == "someone" || SV(w) == "everyone" || SV(w) == "somebody") {
             return false;
@@ -1997,6 +2015,13 @@ class Reader {
                              (!c.empty() && Is(c[0], K::kPosition) && c[0].item_marker) ||
                              (c.size() > 1 && Is(c[0], K::kSide) && Is(c[1], K::kPosition) &&
                               c[0].first == c[1].first);
+    // "- Right-hand side: Severn, Tamar, Wye": a side and its list on a
+    // bullet's line; its commas separate rooms, not remarks.
+    bool side_list_line = false;
+    for (size_t n = 0, side = 0; n < c.size() && !Is(c[n], K::kName); ++n) {
+      if (Is(c[n], K::kSide)) side = 1;
+      if (side && IsPunct(c[n], Punct::kColon)) side_list_line = true;
+    }
     int pair_position = 0;      // "pair two": the second on both sides
     // Which segment each chunk is in.
     std::vector<int> segment_of(c.size(), 0);
@@ -2259,8 +2284,8 @@ class Reader {
           // In a list line with a marker ("L-01 Plant Room 2B - HVAC,
           // restricted access"), what follows the room after a dash or a
           // comma is a remark.
-          if (marker_line && !items.empty() && pending_position == nullptr && !sequence_next &&
-              prev != nullptr &&
+          if (marker_line && !side_list_line && !items.empty() && pending_position == nullptr &&
+              !sequence_next && prev != nullptr &&
               (IsPunct(*prev, Punct::kDash) || IsPunct(*prev, Punct::kComma) ||
                IsPunct(*prev, Punct::kColon))) {
             break;
@@ -2745,6 +2770,8 @@ class Reader {
                                     IsPunct(c[i - 1], Punct::kDash) ||
                                     // "Office 4B - a generous 25 sq m"
                                     (Is(c[i - 1], K::kName) && c[i - 1].indefinite));
+      // "Clear your desk.": a thing of the listener's, no room of the list.
+      if (Is(c[i], K::kName) && c[i].owned) only_names = false;
       const bool parenthesised = i > 0 && IsPunct(c[i - 1], Punct::kOpen);
       if (!(Is(c[i], K::kName) || Is(c[i], K::kPunct) || Is(c[i], K::kConj) ||
             Is(c[i], K::kPosition) || (Is(c[i], K::kOther) && c[i].count > 0) ||

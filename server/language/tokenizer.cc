@@ -678,6 +678,18 @@ class Tokenizer {
     std::vector<absl::string_view> words;
     words.reserve(tokens_.size());
     for (const Token& token : tokens_) words.push_back(token.lower);
+    // Words written with a capital inside a line ("Hopper, Turing and
+    // Babbage"): the same word opening a sentence is that name too
+    // ("Turing is where ..."), not a typo of "turning".
+    std::set<std::string> names;
+    for (size_t i = 1; i < tokens_.size(); ++i) {
+      const Token& t = tokens_[i];
+      const Token& before = tokens_[i - 1];
+      if (t.punct == Punct::kNone && t.capitalized && !t.line_start && !before.is_number &&
+          (before.punct == Punct::kNone || before.punct == Punct::kComma)) {
+        names.insert(t.lower);
+      }
+    }
     size_t run_end = 0;
     for (size_t i = 0; i < tokens_.size(); ++i) {
       Token& token = tokens_[i];
@@ -686,8 +698,12 @@ class Tokenizer {
         continue;
       }
       // A capitalised word inside a line is a name's: no rewrite, no typo.
-      const bool name_like = token.capitalized && !token.line_start && !out.empty() &&
-                             out.back().punct == Punct::kNone && !out.back().is_number;
+      // So is one after a comma ("Hopper, Turing and Babbage"): only a
+      // sentence's or a line's first word has a capital of its own.
+      const bool name_like =
+          token.capitalized && !token.line_start && !out.empty() && !out.back().is_number &&
+          (out.back().punct == Punct::kNone || out.back().punct == Punct::kComma ||
+           out.back().punct == Punct::kSemicolon);
       // A phrase does not run over punctuation (an apostrophe's word is
       // one token already).
       if (run_end <= i) {
@@ -724,7 +740,8 @@ class Tokenizer {
         i += match.length - 1;
         continue;
       }
-      if (!name_like && lexicon.Find(token.lower) == nullptr && !token.is_number) {
+      if (!name_like && lexicon.Find(token.lower) == nullptr && !token.is_number &&
+          !(token.capitalized && names.count(token.lower))) {
         // The same word again: its correction is known.
         auto known = typos.find(token.lower);
         if (known == typos.end()) {
