@@ -268,6 +268,7 @@ class Chunker {
     DropDoorLabels();
     DropWhereRemarks();
     DropListItemRemarks();
+    DropAppositiveDescriptions();
     ContainsWithoutSubject();
     DropReasons();
     DropPeople();
@@ -512,6 +513,41 @@ class Chunker {
                  k.kind == ChunkKind::kSize;
         },
         /*lone=*/false);
+  }
+
+  // "Room 9B, the new interns' room.", "Ikoyi Hall, our big conference
+  // room.": after a proper name and a comma, a room word in lower case
+  // with words before it describes the room named, and names no other.
+  void DropAppositiveDescriptions() {
+    static const std::set<std::string> kGenericHeads = {"room", "space", "office", "area",
+                                                        "one", "place", "spot"};
+    for (size_t i = 0; i + 2 < chunks_.size(); ++i) {
+      const Chunk& name = chunks_[i];
+      const Chunk& comma = chunks_[i + 1];
+      Chunk& description = chunks_[i + 2];
+      if (name.kind != ChunkKind::kName || !(name.capitalized || name.code || name.quoted ||
+                                             tokens_[name.first].capitalized)) {
+        continue;
+      }
+      if (comma.kind != ChunkKind::kPunct || comma.punct != Punct::kComma) continue;
+      if (description.kind != ChunkKind::kName || description.capitalized || description.code ||
+          description.quoted || !(description.owned || description.has_article) ||
+          description.words < 2 || !kGenericHeads.count(description.head)) {
+        continue;
+      }
+      // Not a list of such names: "Room 9B, the big room, the small room",
+      // "the bilge, Lab 2, the map room, and the archive".
+      auto comma_at = [&](size_t k) {
+        return k < chunks_.size() && chunks_[k].kind == ChunkKind::kPunct &&
+               chunks_[k].punct == Punct::kComma;
+      };
+      if ((i >= 1 && comma_at(i - 1)) || comma_at(i + 3) ||
+          (i + 3 < chunks_.size() && (chunks_[i + 3].kind == ChunkKind::kConj ||
+                                      chunks_[i + 3].kind == ChunkKind::kSequence))) {
+        continue;
+      }
+      description.kind = ChunkKind::kOther;
+    }
   }
 
   // "Houses the HR business partners.", "Contains the old servers.": a
@@ -847,8 +883,20 @@ class Chunker {
   }
 
   // "after the cat who slept on the bed", "Mr Lee, who": someone, not a
-  // room ("the office who" is no English).
+  // room ("the office who" is no English). "Kunle measured it": a name
+  // that did something to "it" is someone's.
   void DropPeople() {
+    for (size_t i = 0; i + 2 < chunks_.size(); ++i) {
+      Chunk& who = chunks_[i];
+      if (who.kind != ChunkKind::kName || who.place_head || who.code || who.quoted || who.words != 1 ||
+          !tokens_[who.first].capitalized) {
+        continue;
+      }
+      if (chunks_[i + 1].kind == ChunkKind::kVerb && chunks_[i + 2].kind == ChunkKind::kPronoun &&
+          (SV(chunks_[i + 2].lower) == "it" || SV(chunks_[i + 2].lower) == "them")) {
+        who.kind = ChunkKind::kOther;
+      }
+    }
     for (size_t i = 0; i + 1 < chunks_.size(); ++i) {
       if (chunks_[i].kind != ChunkKind::kName || chunks_[i].place_head || chunks_[i].code) continue;
       size_t next = i + 1;
@@ -921,6 +969,11 @@ class Chunker {
         if (b.kind == ChunkKind::kPronoun &&
             (SV(b.lower) == "which" || SV(b.lower) == "that" || SV(b.lower) == "who")) {
           --start;
+          bounded = true;
+          break;
+        }
+        // "..., but everybody is calling it Buka".
+        if (b.kind == ChunkKind::kConj) {
           bounded = true;
           break;
         }

@@ -148,6 +148,26 @@ double NameLikelihood(absl::string_view name) {
     if (!word.empty()) words.push_back(word);
   }
   if (words.empty()) return 0;
+  // Dates and days ("Thursday 7 December", "Monday planning session",
+  // "3 March 2024") name no room; "the Monday Room" does.
+  {
+    static const auto* kDays = new absl::flat_hash_set<std::string>{
+        "monday", "tuesday", "wednesday", "thursday", "friday", "saturday", "sunday",
+        "mondays", "tuesdays", "wednesdays", "thursdays", "fridays", "saturdays", "sundays"};
+    static const auto* kMonths = new absl::flat_hash_set<std::string>{
+        "january", "february", "march", "april", "may", "june", "july", "august",
+        "september", "october", "november", "december", "jan", "feb", "mar", "apr",
+        "jun", "jul", "aug", "sep", "sept", "oct", "nov", "dec"};
+    bool day = false, month = false, number = false, place = false;
+    for (absl::string_view word : words) {
+      const std::string lower = absl::AsciiStrToLower(word);
+      day |= kDays->contains(lower);
+      month |= kMonths->contains(lower);
+      number |= HasDigit(word);
+      place |= IsPlaceWord(Lexicon::Get(), lower);
+    }
+    if (!place && (day || (month && number))) return 0.1;
+  }
   // Codes and numbers ("B-214", "Lab 2", "3.04") and possessives ("Dr.
   // Ito's office") are names whatever their words.
   for (absl::string_view word : words) {

@@ -812,4 +812,12 @@ const Case kCases[] = {
     {"1 room on the left, 2 rooms on the right.\nLeft: the Brew Room. Right: the Bottle Store, then the Cask Hall.",
      "description { places { name: \"Brew Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Bottle Store\" kind: \"store\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Cask Hall\" kind: \"hall\" direction: DIRECTION_RIGHT order: 2 } } sentences: 3"},
 
+    // Appositive descriptions, callers with 'is calling it', people who did things, headings, dates.
+    {"On the left, three rooms. First is Room 7C, the new starters' room. Second is Ashby Hall, our big meeting room. Third is the Lamp Store.",
+     "description { places { name: \"Room 7C\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Ashby Hall\" kind: \"hall\" direction: DIRECTION_LEFT order: 2 } places { name: \"Lamp Store\" kind: \"store\" direction: DIRECTION_LEFT order: 3 } } sentences: 4"},
+    {"On the right is the Snack Bar, but everybody is calling it Crumbs. Pavel measured it last week.",
+     "description { places { name: \"Snack Bar\" aliases: \"Crumbs\" kind: \"bar\" direction: DIRECTION_RIGHT order: 1 } } not_understood { text: \"Pavel measured it last week\" reason: \"not a statement about places, objects or missions that I know\" } sentences: 2"},
+    {"Right: Tamar, Wye and Trent.\n3. SPACE ALLOCATION\nThe meeting on Thursday 7 December is in Wye.",
+     "description { places { name: \"Tamar\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Wye\" direction: DIRECTION_RIGHT order: 2 } places { name: \"Trent\" direction: DIRECTION_RIGHT order: 3 } } not_understood { text: \"3. SPACE ALLOCATION\" reason: \"a heading\" } not_understood { text: \"The meeting on Thursday 7 December is in Wye\" reason: \"not a statement about places, objects or missions that I know\" } sentences: 3"},
+
 };

@@ -684,6 +684,37 @@ class Reader {
     return false;
   }
 
+  // A numbered line in capitals ("3. SPACE ALLOCATION", "5. ANY OTHER
+  // BUSINESS") in a message written in mixed case, that names no side,
+  // position or room word: a section's heading.
+  // Returns the number of its chunks (the line's), or 0.
+  size_t SectionHeading(const Sentence& s) const {
+    const Chunks& c = s.chunks;
+    if (!s.own_line || c.size() < 2 || !Is(c[0], K::kPosition) || !c[0].item_marker) return 0;
+    size_t end = 1;
+    while (end < c.size() && !IsPunct(c[end], Punct::kNewline)) ++end;
+    if (end == 1) return 0;
+    const absl::string_view line = text_.substr(c[1].begin, c[end - 1].end - c[1].begin);
+    int upper = 0;
+    for (char ch : line) {
+      if (absl::ascii_islower(static_cast<unsigned char>(ch))) return 0;
+      upper += absl::ascii_isupper(static_cast<unsigned char>(ch)) ? 1 : 0;
+    }
+    if (upper < 4) return 0;
+    for (size_t i = 1; i < end; ++i) {
+      // (A room's word: "3. SERVER ROOM" may be a room in capitals.)
+      if (Is(c[i], K::kSide) || Is(c[i], K::kPosition) || Is(c[i], K::kSize) ||
+          (Is(c[i], K::kName) && (!c[i].kind_word.empty() || c[i].code))) {
+        return 0;
+      }
+    }
+    // The writer uses lower case elsewhere: capitals here are a heading's.
+    const bool mixed = std::any_of(text_.begin(), text_.end(), [](char ch) {
+      return absl::ascii_islower(static_cast<unsigned char>(ch));
+    });
+    return mixed ? end : 0;
+  }
+
   bool IsPlaceName(const Chunk& c) const {
     if (!Is(c, K::kName)) return false;
     if (KnownPlaceName(c.text)) return true;
@@ -738,6 +769,20 @@ class Reader {
     if (ReadMission(s, start)) return;
     if (ReadVirtualPlace(s)) return;
     if (ReadGlassWall(s)) return;
+    const size_t heading = start == 0 ? SectionHeading(s) : 0;
+    if (heading > 0) {
+      // "3. SPACE ALLOCATION" in minutes written in mixed case: a section
+      // of the document starts; the list before it ends. The lines after
+      // it are read on their own.
+      d_.list_open = false;
+      if (heading >= c.size()) {
+        NotUnderstood(s, "a heading");
+        return;
+      }
+      c.erase(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(heading) + 1);
+      used.assign(c.size(), false);
+      s.own_line = true;
+    }
     for (size_t i = 0; i < start; ++i) used[i] = true;
     // Notes with a key: "Object: pen, desk, room A", "Alias: room A = the
     // den", "Size: room B 5 by 4 m".
@@ -1508,6 +1553,8 @@ class Reader {
         if (Is(k, K::kName) && k.generic && SV(k.lower) != "one") continue;
         // "In what order?": words that name nothing are no objects.
         if (Is(k, K::kName) && Plausibility(k, /*as_place=*/false) == Plausible::kJunk) continue;
+        // "on Thursday 7 December": a date, no thing.
+        if (Is(k, K::kName) && NameLikelihood(k.text) <= 0.1 && !k.quoted) continue;
         Np np;
         np.at = i;
         np.pronoun = Is(k, K::kPronoun);
@@ -3227,10 +3274,15 @@ class Reader {
       const double likelihood = NameLikelihood(p.name);
       // With an article a plain word may be a room's homely name ("the
       // pickle jar", "the bilge"), unless it is a thing of the text.
+      // (A date, a title alone, a word of grammar, in capitals or not.)
+      const bool lower_case = std::none_of(p.name.begin(), p.name.end(), [](char ch) {
+        return absl::ascii_isupper(static_cast<unsigned char>(ch));
+      });
       const bool plain_word =
           likelihood < kPlainWord && p.kind.empty() &&
-          std::none_of(p.name.begin(), p.name.end(), [](char ch) { return absl::ascii_isupper(static_cast<unsigned char>(ch)); }) &&
-          (!ArticleBefore(p.span) || (likelihood < 0.5 && things.count(ToLower(p.name))));
+          (likelihood < 0.3 ||
+           (lower_case &&
+            (!ArticleBefore(p.span) || (likelihood < 0.5 && things.count(ToLower(p.name))))));
       const bool plain = p.side != Side::kNone && !p.robot_here && p.aliases.empty() &&
                          !p.has_size && plain_word;
       if (!plain) {
