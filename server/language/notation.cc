@@ -1406,6 +1406,7 @@ class MarkupStripper {
     std::vector<Cut> cuts;
     for (const auto& [begin, end] : SpeakerLabels()) cuts.push_back({begin, end, ""});
     for (const Cut& cut : NestedRemarks()) cuts.push_back(cut);
+    for (const Cut& cut : SongLines()) cuts.push_back(cut);
     if (!latex && !html && cuts.empty()) return out_;
     std::sort(cuts.begin(), cuts.end(), [](const Cut& a, const Cut& b) { return a.begin < b.begin; });
     size_t i = 0;
@@ -1441,6 +1442,47 @@ class MarkupStripper {
     size_t begin, end;  // bytes of the message
     std::string with;   // what stands for them
   };
+
+  // A song's or a poem's parts: labels on their own lines ("Verse 2",
+  // "(Chorus)", "Refrain") and a refrain's lines, said again and again
+  // ("Early in the morning!"), tell no room.
+  std::vector<Cut> SongLines() const {
+    struct Line {
+      size_t begin, end;
+      std::string key;
+    };
+    std::vector<Line> lines;
+    absl::flat_hash_map<std::string, int> seen;
+    for (size_t at = 0; at < in_.size() && lines.size() < 20000;) {
+      size_t eol = in_.find('\n', at);
+      if (eol == absl::string_view::npos) eol = in_.size();
+      const std::string lower = absl::AsciiStrToLower(absl::StripAsciiWhitespace(in_.substr(at, eol - at)));
+      lines.push_back({at, eol, lower});
+      if (!lower.empty()) ++seen[lower];
+      at = eol + 1;
+    }
+    auto label = [](absl::string_view t) {
+      t = absl::StripPrefix(t, "(");
+      for (absl::string_view word : {"verse", "chorus", "refrain", "stanza"}) {
+        if (!absl::StartsWith(t, word)) continue;
+        absl::string_view rest = absl::StripAsciiWhitespace(t.substr(word.size()));
+        rest = absl::StripSuffix(rest, ")");
+        rest = absl::StripSuffix(rest, ":");
+        // "Verse 1", "(Chorus)", "(Chorus, loud, then ...)".
+        return rest.empty() || std::all_of(rest.begin(), rest.end(), ::isdigit) ||
+               (t.size() > word.size() && (t[word.size()] == ',' || t[word.size()] == ')'));
+      }
+      return false;
+    };
+    std::vector<Cut> cuts;
+    for (const Line& l : lines) {
+      const int words = 1 + static_cast<int>(std::count(l.key.begin(), l.key.end(), ' '));
+      const bool refrain = seen[l.key] >= 3 && words >= 3 &&
+                           std::none_of(l.key.begin(), l.key.end(), ::isdigit);
+      if (!l.key.empty() && (label(l.key) || refrain)) cuts.push_back({l.begin, l.end, ""});
+    }
+    return cuts;
+  }
 
   // Nested bullets ("- Studio Alpha" over "  - podcast booth + green
   // screen"): a leaf under a room's line is a remark on that room, so it

@@ -820,4 +820,10 @@ const Case kCases[] = {
     {"Right: Tamar, Wye and Trent.\n3. SPACE ALLOCATION\nThe meeting on Thursday 7 December is in Wye.",
      "description { places { name: \"Tamar\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Wye\" direction: DIRECTION_RIGHT order: 2 } places { name: \"Trent\" direction: DIRECTION_RIGHT order: 3 } } not_understood { text: \"3. SPACE ALLOCATION\" reason: \"a heading\" } not_understood { text: \"The meeting on Thursday 7 December is in Wye\" reason: \"not a statement about places, objects or missions that I know\" } sentences: 3"},
 
+    // Scots words, remarks on the name, songs: labels and refrains.
+    {"On yer left there's two doors. First yin's the Peat Shed. Next yin's the Byre. Ower on yer right, the Still House - posh name, but everybody cries it the Dram Room.",
+     "description { places { name: \"Peat Shed\" kind: \"shed\" direction: DIRECTION_LEFT order: 1 } places { name: \"Byre\" direction: DIRECTION_LEFT order: 2 } places { name: \"Still House\" aliases: \"Dram Room\" direction: DIRECTION_RIGHT order: 1 } } sentences: 4"},
+    {"Verse 1\nOh, first to port lies the Net Loft,\nEarly in the morning!\nChorus\nWay-hey and down the passage,\nEarly in the morning!\nVerse 2\nAnd second to port the Salt House, where the old lamp hangs from the hook,\nEarly in the morning!",
+     "description { places { name: \"Net Loft\" kind: \"loft\" direction: DIRECTION_LEFT order: 1 } places { name: \"Salt House\" direction: DIRECTION_LEFT order: 2 } } objects { object: \"hook\" type: \"hook\" count: 1 relation: RELATION_AT target: \"Salt House\" target_is_place: true } objects { object: \"old lamp\" type: \"lamp\" attributes: \"old\" count: 1 relation: RELATION_ON target: \"hook\" } sentences: 1"},
+
 };

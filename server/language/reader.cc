@@ -450,6 +450,11 @@ class Reader {
           KnownPlaceName(c.text))) {
       return Plausible::kJunk;
     }
+    // "posh name, but everybody calls it ...": a remark on the name.
+    if (!c.capitalized && !c.quoted && !c.code &&
+        (words.back() == "name" || words.back() == "names" || words.back() == "nickname")) {
+      return Plausible::kJunk;
+    }
     // "The ROBOT stands at the mouth of it": the listener, not a room.
     if (words.size() == 1 && (words[0] == "robot" || words[0] == "bot" || words[0] == "droid")) {
       return Plausible::kJunk;
