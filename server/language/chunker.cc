@@ -263,12 +263,14 @@ class Chunker {
     JoinOrdinalAndLast();
     DropCompassNames();
     JoinKindWithOwner();
+    JoinOwnersWithAnd();
     MarkAsTheyCallIt();
     JoinWhoCallsIt();
     DropDoorLabels();
     DropWhereRemarks();
     DropListItemRemarks();
     DropAppositiveDescriptions();
+    DropDeniedNames();
     ContainsWithoutSubject();
     DropReasons();
     DropPeople();
@@ -513,6 +515,23 @@ class Chunker {
                  k.kind == ChunkKind::kSize;
         },
         /*lone=*/false);
+  }
+
+  // "Nobody on this floor calls it Lambda Lab", "we never call it the
+  // Cave": another name denied is none.
+  void DropDeniedNames() {
+    for (size_t i = 1; i + 1 < chunks_.size(); ++i) {
+      if (chunks_[i].kind != ChunkKind::kAlias && chunks_[i].kind != ChunkKind::kCalled) continue;
+      bool denied = false;
+      for (size_t b = i; b-- > 0;) {
+        const Chunk& k = chunks_[b];
+        if (k.kind == ChunkKind::kPunct || k.kind == ChunkKind::kName) break;
+        denied |= k.kind == ChunkKind::kNegation;
+      }
+      if (!denied || chunks_[i + 1].kind != ChunkKind::kName) continue;
+      chunks_[i].kind = ChunkKind::kOther;
+      chunks_[i + 1].kind = ChunkKind::kOther;
+    }
   }
 
   // "Room 9B, the new interns' room.", "Ikoyi Hall, our big conference
@@ -782,6 +801,30 @@ class Chunker {
   // "the second office on the left is Dr. Lee's (office)": the kind after
   // an ordinal says what the position holds, no name of its own; an owner
   // with nothing after ("is the bursar's") owns a place of that kind.
+  // "Gwen and Tom's Office": two owners of one room, read as "Gwen and"
+  // and "Tom's Office".
+  void JoinOwnersWithAnd() {
+    for (size_t i = 0; i + 1 < chunks_.size(); ++i) {
+      Chunk& first = chunks_[i];
+      const Chunk& second = chunks_[i + 1];
+      if (first.kind != ChunkKind::kName || second.kind != ChunkKind::kName ||
+          !absl::EndsWith(first.lower, " and") || first.end > second.begin ||
+          !absl::StrContains(second.lower, "'s ")) {
+        continue;
+      }
+      first.last = second.last;
+      first.end = second.end;
+      first.text = CollapseSpaces(text_.substr(first.name_begin, first.end - first.name_begin));
+      first.lower = absl::AsciiStrToLower(first.text);
+      first.words += second.words;
+      first.place_head = second.place_head;
+      first.head = second.head;
+      first.kind_word = second.kind_word;
+      first.capitalized = first.capitalized || second.capitalized;
+      chunks_.erase(chunks_.begin() + static_cast<std::ptrdiff_t>(i) + 1);
+    }
+  }
+
   void JoinKindWithOwner() {
     for (size_t i = 0; i + 1 < chunks_.size(); ++i) {
       if (chunks_[i].kind != ChunkKind::kPosition || chunks_[i].door_number) continue;
@@ -990,6 +1033,15 @@ class Chunker {
       alias.last = chunks_[name - 1].last;
       alias.end = chunks_[name - 1].end;
       alias.lower = absl::AsciiStrToLower(text_.substr(alias.begin, alias.end - alias.begin));
+      // "Nobody on this floor calls it Lambda Lab": a name denied.
+      const std::vector<std::string> said = absl::StrSplit(alias.lower, ' ', absl::SkipEmpty());
+      if (std::any_of(said.begin(), said.end(), [](const std::string& w) {
+            return w == "nobody" || w == "never" || w == "not" || w == "no-one" ||
+                   w == "don't" || w == "doesn't" || w == "noone";
+          })) {
+        alias.kind = ChunkKind::kOther;
+        chunks_[name].kind = ChunkKind::kOther;
+      }
       chunks_.erase(chunks_.begin() + start, chunks_.begin() + name);
       chunks_.insert(chunks_.begin() + start, std::move(alias));
       j = start;

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <map>
 #include <optional>
+#include <set>
 
 #include "absl/container/flat_hash_map.h"
 #include "absl/strings/ascii.h"
@@ -761,7 +762,7 @@ class Normaliser {
     std::vector<size_t> prose;
     while (i < lines_.size()) {
       size_t used = 0;
-      if ((used = TryJson(i)) || (used = TryTable(i)) || (used = TryKeyValues(i)) ||
+      if ((used = TryJson(i)) || (used = TryLisp(i)) || (used = TryTable(i)) || (used = TryKeyValues(i)) ||
           (used = TryCalls(i)) || (used = TryHereLine(i)) || (used = TryRecordLine(i))) {
         i += used;
         continue;
@@ -898,6 +899,141 @@ class Normaliser {
     out_.text += '\n';
     out_.origin.push_back(-1);
     changed_ = true;
+  }
+
+  // Lisp's forms: "(defparameter *left-side* '("Room 9.01" "Hypatia
+  // Room"))", "(setq aliases '(("Paren Pit" . "Lambda Lab")))", property
+  // lists "(:thing "toaster" :on "counter" :in "Kitchenette")".
+  size_t TryLisp(size_t i) {
+    const absl::string_view first = absl::StripAsciiWhitespace(lines_[i].text);
+    bool head = false;
+    for (absl::string_view form : {"(defparameter ", "(defvar ", "(defconst ", "(setq ", "(setf ",
+                                   "(define ", "(def "}) {
+      head |= absl::StartsWith(first, form);
+    }
+    if (!head) return 0;
+    // The form: parentheses balanced, strings and ";" comments respected.
+    std::string block;
+    int depth = 0;
+    bool in_string = false, done = false;
+    size_t k = i;
+    for (; k < lines_.size() && k < i + 400 && !done; ++k) {
+      const absl::string_view text = lines_[k].text;
+      for (size_t c = 0; c < text.size(); ++c) {
+        const char ch = text[c];
+        if (in_string) {
+          block += ch;
+          if (ch == '\\' && c + 1 < text.size()) block += text[++c];
+          else if (ch == '"') in_string = false;
+          continue;
+        }
+        if (ch == ';') break;  // a comment to the line's end
+        block += ch;
+        if (ch == '"') in_string = true;
+        if (ch == '(') ++depth;
+        if (ch == ')' && --depth == 0) {
+          done = true;
+          break;
+        }
+      }
+      block += '\n';
+    }
+    if (!done) return 0;
+    size_t at = 0;
+    int budget = static_cast<int>(kMaxNodes);
+    std::optional<Sexp> form = ReadSexp(block, &at, 0, &budget);
+    if (!form.has_value() || form->items.size() < 3 || !form->items[1].atom) return 0;
+    std::string name = form->items[1].text;
+    name.erase(std::remove(name.begin(), name.end(), '*'), name.end());
+    Node root;
+    *root.Field(name) = SexpNode(form->items[2]);
+    FloorNote floor;
+    ReadFloor(root, &floor);
+    if (!floor.any) return 0;
+    for (const auto* side : {&floor.left, &floor.right}) {
+      for (const NoteRoom& r : *side) lisp_rooms_.insert(absl::AsciiStrToLower(r.name));
+    }
+    // An alist's pairs may give the other name first.
+    for (auto& [room, alias] : floor.aliases) {
+      if (!lisp_rooms_.count(absl::AsciiStrToLower(room)) &&
+          lisp_rooms_.count(absl::AsciiStrToLower(alias))) {
+        std::swap(room, alias);
+      }
+    }
+    Write(Render(floor), lines_[i].begin);
+    return k - i;
+  }
+  struct Sexp {
+    bool atom = false;
+    bool string = false;
+    std::string text;
+    std::vector<Sexp> items;
+  };
+  static std::optional<Sexp> ReadSexp(absl::string_view in, size_t* at, int depth, int* budget) {
+    auto skip = [&] {
+      while (*at < in.size() && (absl::ascii_isspace(static_cast<unsigned char>(in[*at])) ||
+                                 in[*at] == '\'' || in[*at] == '`')) {
+        ++*at;
+      }
+    };
+    skip();
+    if (*at >= in.size() || depth > 32 || --*budget < 0) return std::nullopt;
+    Sexp out;
+    if (in[*at] == '(') {
+      ++*at;
+      while (true) {
+        skip();
+        if (*at >= in.size()) return std::nullopt;
+        if (in[*at] == ')') {
+          ++*at;
+          return out;
+        }
+        std::optional<Sexp> item = ReadSexp(in, at, depth + 1, budget);
+        if (!item.has_value()) return std::nullopt;
+        out.items.push_back(std::move(*item));
+      }
+    }
+    out.atom = true;
+    if (in[*at] == '"') {
+      out.string = true;
+      for (++*at; *at < in.size() && in[*at] != '"'; ++*at) {
+        if (in[*at] == '\\' && *at + 1 < in.size()) ++*at;
+        out.text += in[*at];
+      }
+      if (*at >= in.size()) return std::nullopt;
+      ++*at;
+      return out;
+    }
+    while (*at < in.size() && !absl::ascii_isspace(static_cast<unsigned char>(in[*at])) &&
+           in[*at] != '(' && in[*at] != ')' && in[*at] != '"') {
+      out.text += in[*at];
+      ++*at;
+    }
+    if (out.text.empty()) return std::nullopt;
+    return out;
+  }
+  // A property list (":thing "toaster" :on ...") is an object's fields; a
+  // dotted pair ("A" . "B") two items; any other list, items.
+  static Node SexpNode(const Sexp& e) {
+    Node n;
+    if (e.atom) {
+      n.scalar = e.text;
+      n.has_scalar = true;
+      return n;
+    }
+    const bool plist = !e.items.empty() && e.items[0].atom && !e.items[0].string &&
+                       absl::StartsWith(e.items[0].text, ":");
+    if (plist) {
+      for (size_t k = 0; k + 1 < e.items.size(); k += 2) {
+        *n.Field(std::string(absl::StripPrefix(e.items[k].text, ":"))) = SexpNode(e.items[k + 1]);
+      }
+      return n;
+    }
+    for (const Sexp& item : e.items) {
+      if (item.atom && !item.string && item.text == ".") continue;
+      n.items.push_back(SexpNode(item));
+    }
+    return n;
   }
 
   // A JSON object or list, over one or more lines; also "left = [...]".
@@ -1384,6 +1520,7 @@ class Normaliser {
 
   absl::string_view message_;
   std::vector<Line> lines_;
+  std::set<std::string> lisp_rooms_;  // rooms Lisp forms named so far
   Normalized out_;
   bool changed_ = false;
 };

@@ -826,4 +826,12 @@ const Case kCases[] = {
     {"Verse 1\nOh, first to port lies the Net Loft,\nEarly in the morning!\nChorus\nWay-hey and down the passage,\nEarly in the morning!\nVerse 2\nAnd second to port the Salt House, where the old lamp hangs from the hook,\nEarly in the morning!",
      "description { places { name: \"Net Loft\" kind: \"loft\" direction: DIRECTION_LEFT order: 1 } places { name: \"Salt House\" direction: DIRECTION_LEFT order: 2 } } objects { object: \"hook\" type: \"hook\" count: 1 relation: RELATION_AT target: \"Salt House\" target_is_place: true } objects { object: \"old lamp\" type: \"lamp\" attributes: \"old\" count: 1 relation: RELATION_ON target: \"hook\" } sentences: 1"},
 
+    // Two owners, 'how do you say', Lisp forms, a denied name.
+    {"Third on the left is Ann and Raj's Office, that's us.",
+     "description { places { name: \"Ann and Raj\\'s Office\" kind: \"office\" direction: DIRECTION_LEFT order: 3 } } sentences: 1"},
+    {"Second on the right is the Stilteruimte - how do you say, the quiet room.",
+     "description { places { name: \"Stilteruimte\" aliases: \"quiet room\" direction: DIRECTION_RIGHT order: 2 } } sentences: 1"},
+    {"(defparameter *left-side*\n  '(\"Room 4.01\"     ; nearest\n    \"Kiln Room\"))\n(defparameter *right-side* '(\"Dock\"))\n;; Nobody here calls it the Dock Room.\n(defparameter *aliases* '((\"Boat Shed\" . \"Dock\")))\n(defparameter *objects* '((:thing \"oar\" :on \"rack\" :in \"Dock\")))",
+     "description { places { name: \"Room 4.01\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Kiln Room\" kind: \"room\" direction: DIRECTION_LEFT order: 2 } places { name: \"Dock\" aliases: \"Boat Shed\" kind: \"dock\" direction: DIRECTION_RIGHT order: 1 } } objects { object: \"rack\" type: \"rack\" count: 1 relation: RELATION_AT target: \"Dock\" target_is_place: true } objects { object: \"oar\" type: \"oar\" count: 1 relation: RELATION_ON target: \"rack\" } not_understood { text: \"Nobody here calls it the Dock Room\" reason: \"not a statement about places, objects or missions that I know\" } sentences: 5"},
+
 };
