@@ -549,9 +549,14 @@ class Chunker {
         continue;
       }
       if (comma.kind != ChunkKind::kPunct || comma.punct != Punct::kComma) continue;
-      if (description.kind != ChunkKind::kName || description.capitalized || description.code ||
-          description.quoted || !(description.owned || description.has_article) ||
-          description.words < 2 || !kGenericHeads.count(description.head)) {
+      // ("the Centre's flagship space": capitals in the owner only.)
+      const bool lower_head = description.last >= 2 &&
+                              !tokens_[description.last - 1].capitalized &&
+                              !tokens_[description.last - 2].capitalized;
+      if (description.kind != ChunkKind::kName || (description.capitalized && !lower_head) ||
+          description.code || description.quoted ||
+          !(description.owned || description.has_article) || description.words < 2 ||
+          !kGenericHeads.count(description.head)) {
         continue;
       }
       // Not a list of such names: "Room 9B, the big room, the small room",
@@ -1985,6 +1990,8 @@ class Chunker {
       return 0;
     }
     const std::string phrase = Joined(k, m.length);
+    // "the Centre's flagship space": an owner, not the middle.
+    if (IsWord(k + m.length) && SV(Lower(k + m.length)) == "'s") return 0;
     int position = 0;
     bool middle = false;
     if (m.classes.Has(WC::kBeforeLast)) {

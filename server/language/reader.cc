@@ -2284,7 +2284,21 @@ class Reader {
                 break;
               }
             }
-            if (opens && Plausibility(k) >= Plausible::kMedium) {
+            // "(our big square rehearsal room, 5 x 5)" describes it.
+            static const std::set<std::string> kGenericHeads = {"room", "space", "area", "place",
+                                                                "one", "spot"};
+            bool owned = k.owned || k.indefinite;
+            for (size_t b = i; b-- > 0 && !owned;) {
+              if (!IsPunct(c[b], Punct::kOpen)) continue;
+              const std::string before = ToLower(std::string(text_.substr(c[b].end, k.begin - c[b].end)));
+              for (absl::string_view det : {"our ", "my ", "a ", "an ", "their ", "your "}) {
+                owned |= absl::StartsWith(absl::StripLeadingAsciiWhitespace(before), det);
+              }
+              break;
+            }
+            const bool describes = !k.quoted && !k.capitalized && !k.code && owned &&
+                                   kGenericHeads.count(k.head) > 0;
+            if (opens && !describes && Plausibility(k) >= Plausible::kMedium) {
               items[parens_item].aliases.push_back(k.text);
               ++facts_;
             }
