@@ -3309,7 +3309,14 @@ class Reader {
         continue;
       }
       dropped = true;
-      if (p.order > 0 && p.order_source == OrderSource::kSequence) {
+      // It held a slot of the side's order only if no other place holds it
+      // ("planted closer together: the pantry first, then the den").
+      bool slot_shared = false;
+      for (const PlaceFact& q : reading_.places) {
+        slot_shared |= &q != &p && q.side == p.side && q.order == p.order &&
+                       NameLikelihood(q.name) >= kPlainWord;
+      }
+      if (p.order > 0 && p.order_source == OrderSource::kSequence && !slot_shared) {
         for (PlaceFact& q : reading_.places) {
           if (q.side == p.side && q.order > p.order && q.order_source == OrderSource::kSequence) {
             --q.order;
