@@ -194,6 +194,16 @@ double NameLikelihood(absl::string_view name) {
       return 0.95;
     }
   }
+  // "incident-room", "snack-hatch": the last part of a hyphened word is
+  // its head.
+  {
+    const std::string last = absl::AsciiStrToLower(words.back());
+    const size_t hyphen = last.rfind('-');
+    if (hyphen != std::string::npos && hyphen + 1 < last.size() &&
+        IsPlaceWord(Lexicon::Get(), last.substr(hyphen + 1))) {
+      return 1;
+    }
+  }
   size_t head = words.size() - 1;
   for (size_t i = 1; i + 1 < words.size(); ++i) {
     if (absl::AsciiStrToLower(words[i]) == "of") {
