@@ -834,4 +834,8 @@ const Case kCases[] = {
     {"(defparameter *left-side*\n  '(\"Room 4.01\"     ; nearest\n    \"Kiln Room\"))\n(defparameter *right-side* '(\"Dock\"))\n;; Nobody here calls it the Dock Room.\n(defparameter *aliases* '((\"Boat Shed\" . \"Dock\")))\n(defparameter *objects* '((:thing \"oar\" :on \"rack\" :in \"Dock\")))",
      "description { places { name: \"Room 4.01\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Kiln Room\" kind: \"room\" direction: DIRECTION_LEFT order: 2 } places { name: \"Dock\" aliases: \"Boat Shed\" kind: \"dock\" direction: DIRECTION_RIGHT order: 1 } } objects { object: \"rack\" type: \"rack\" count: 1 relation: RELATION_AT target: \"Dock\" target_is_place: true } objects { object: \"oar\" type: \"oar\" count: 1 relation: RELATION_ON target: \"rack\" } not_understood { text: \"Nobody here calls it the Dock Room\" reason: \"not a statement about places, objects or missions that I know\" } sentences: 5"},
 
+    // A bare kind in brackets describes the room.
+    {"Left side:\n1. Oslo (meeting room)\n2. Bergen (the Fjord)",
+     "description { places { name: \"Oslo\" direction: DIRECTION_LEFT order: 1 } places { name: \"Bergen\" aliases: \"Fjord\" direction: DIRECTION_LEFT order: 2 } } sentences: 3"},
+
 };

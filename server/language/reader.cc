@@ -2296,8 +2296,10 @@ class Reader {
               }
               break;
             }
-            const bool describes = !k.quoted && !k.capitalized && !k.code && owned &&
-                                   kGenericHeads.count(k.head) > 0;
+            // "Helsinki (meeting room)": a bare kind in lower case, too.
+            const bool bare_kind = !k.has_article && k.words >= 2 && SV(k.head) == "room";
+            const bool describes = !k.quoted && !k.capitalized && !k.code &&
+                                   (owned || bare_kind) && kGenericHeads.count(k.head) > 0;
             if (opens && !describes && Plausibility(k) >= Plausible::kMedium) {
               items[parens_item].aliases.push_back(k.text);
               ++facts_;
@@ -3028,7 +3030,7 @@ class Reader {
   }
 
   void AddAliasToPlace(int index, const std::string& alias) {
-    if (index < 0) return;
+    if (index < 0 || IsFloorLabel(alias)) return;
     PlaceFact& p = reading_.places[index];
     for (const std::string& a : p.aliases) {
       if (SameName(a, alias)) return;
@@ -3266,6 +3268,18 @@ class Reader {
   // room: a word that names no room keeps no place in the side's order
   // (the rooms after it move up one), and is said not understood, so it
   // is asked about rather than put on a room.
+  // "Level 2", "Floor 3", "2nd floor": which floor, never a room's other
+  // name ("Osprey Room, Level 2").
+  static bool IsFloorLabel(const std::string& name) {
+    const std::vector<std::string> words = absl::StrSplit(ToLower(name), ' ', absl::SkipEmpty());
+    if (words.size() != 2) return false;
+    const Lexicon& lexicon = Lexicon::Get();
+    return (lexicon.Is(words[0], WordClass::kBuilding) &&
+            std::any_of(words[1].begin(), words[1].end(), ::isdigit)) ||
+           (lexicon.Is(words[1], WordClass::kBuilding) &&
+            std::any_of(words[0].begin(), words[0].end(), ::isdigit));
+  }
+
   // Whether the name at `span` follows "the", "a", "our"...
   bool ArticleBefore(Span span) const {
     if (span.begin <= 0 || span.begin > static_cast<int>(text_.size())) return false;
