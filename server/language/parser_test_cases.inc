@@ -838,4 +838,8 @@ const Case kCases[] = {
     {"Left side:\n1. Oslo (meeting room)\n2. Bergen (the Fjord)",
      "description { places { name: \"Oslo\" direction: DIRECTION_LEFT order: 1 } places { name: \"Bergen\" aliases: \"Fjord\" direction: DIRECTION_LEFT order: 2 } } sentences: 3"},
 
+    // A plain word in brackets with no naming word is a remark.
+    {"On the right: the Map Room (grey carpet), then the Ink Room (aka the Well).",
+     "description { places { name: \"Map Room\" kind: \"room\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Ink Room\" aliases: \"Well\" kind: \"room\" direction: DIRECTION_RIGHT order: 2 } } sentences: 1"},
+
 };

@@ -2300,7 +2300,13 @@ class Reader {
             const bool bare_kind = !k.has_article && k.words >= 2 && SV(k.head) == "room";
             const bool describes = !k.quoted && !k.capitalized && !k.code &&
                                    (owned || bare_kind) && kGenericHeads.count(k.head) > 0;
-            if (opens && !describes && Plausibility(k) >= Plausible::kMedium) {
+            // With no word that names ("aka", "we call it"), brackets hold a
+            // remark as often as a name: a plain word in lower case there
+            // ("(grey carpet)", "(older nameplate ...)") is the remark.
+            const bool marked = prev != nullptr && (Is(*prev, K::kAlias) || Is(*prev, K::kCalled));
+            const bool plain = !marked && !k.quoted && !k.capitalized && !k.code &&
+                               NameLikelihood(k.text) < kPlainWord;
+            if (opens && !describes && !plain && Plausibility(k) >= Plausible::kMedium) {
               items[parens_item].aliases.push_back(k.text);
               ++facts_;
             }
@@ -2310,7 +2316,9 @@ class Reader {
           if (prev != nullptr && Is(*prev, K::kCopula) && !pending_position &&
               !pending_placeholder && last_item(true) >= 0 &&
               items[last_item(true)].position == 0 && !saw_side_in_segment(segment_side, segment) &&
-              !k.indefinite && Plausibility(k) >= Plausible::kMedium) {
+              !k.indefinite && Plausibility(k) >= Plausible::kMedium &&
+              // ("the lab is cosy": a plain word says what it is like.)
+              !(!k.quoted && !k.capitalized && !k.code && NameLikelihood(k.text) < kPlainWord)) {
             Item& first = items[last_item(true)];
             // "Anna's office is room A": the code is the room's name.
             if (LooksLikeCode(k.text) && !LooksLikeCode(first.name)) {
