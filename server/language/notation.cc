@@ -1590,13 +1590,11 @@ class MarkupStripper {
     };
     std::vector<Line> lines;
     absl::flat_hash_map<std::string, int> seen;
-    for (size_t at = 0; at < in_.size() && lines.size() < 20000;) {
-      size_t eol = in_.find('\n', at);
-      if (eol == absl::string_view::npos) eol = in_.size();
-      const std::string lower = absl::AsciiStrToLower(absl::StripAsciiWhitespace(in_.substr(at, eol - at)));
-      lines.push_back({at, eol, lower});
+    for (const auto& line : Lines(in_)) {
+      const std::string lower = absl::AsciiStrToLower(absl::StripAsciiWhitespace(line.text));
+      const size_t begin = static_cast<size_t>(line.begin);
+      lines.push_back({begin, begin + line.text.size(), lower});
       if (!lower.empty()) ++seen[lower];
-      at = eol + 1;
     }
     auto label = [](absl::string_view t) {
       t = absl::StripPrefix(t, "(");
@@ -1633,14 +1631,11 @@ class MarkupStripper {
       bool bullet, side, colon;  // a bullet's line; a side's heading; ends in ':'
     };
     std::vector<Line> lines;
-    for (size_t at = 0; at <= in_.size() && lines.size() < 20000;) {
-      size_t eol = in_.find('\n', at);
-      if (eol == absl::string_view::npos) eol = in_.size();
-      const absl::string_view text = in_.substr(at, eol - at);
-      Line l{at, at, 0, false, false, false};
-      size_t k = 0;
-      while (k < text.size() && (text[k] == ' ' || text[k] == '\t')) ++k;
-      l.indent = static_cast<int>(k);
+    for (const auto& line : Lines(in_)) {
+      const absl::string_view text = line.text;
+      const size_t at = static_cast<size_t>(line.begin);
+      Line l{at, at, line.indent, false, false, false};
+      size_t k = static_cast<size_t>(line.indent);
       if (k + 1 < text.size() && (text[k] == '-' || text[k] == '*' || text[k] == '+') &&
           text[k + 1] == ' ') {
         l.bullet = true;
@@ -1659,7 +1654,6 @@ class MarkupStripper {
       }
       l.colon = !lower.empty() && lower.back() == ':';
       lines.push_back(l);
-      at = eol + 1;
     }
     std::vector<Cut> cuts;
     for (size_t n = 1; n < lines.size(); ++n) {
@@ -1697,11 +1691,10 @@ class MarkupStripper {
     std::vector<Label> labels;
     absl::flat_hash_map<std::string, int> counts;
     int stamps = 0;
-    size_t line = 0;
-    while (line < in_.size() && labels.size() < 10000) {
-      size_t eol = in_.find('\n', line);
-      if (eol == absl::string_view::npos) eol = in_.size();
-      const absl::string_view text = in_.substr(line, eol - line);
+    for (const auto& message_line : Lines(in_)) {
+      if (labels.size() >= 10000) break;
+      const absl::string_view text = message_line.text;
+      const size_t line = static_cast<size_t>(message_line.begin);
       size_t at = 0;
       while (at < text.size() && text[at] == ' ') ++at;
       // "[09:14]", "09:14", "(10:02 am)"
@@ -1746,7 +1739,6 @@ class MarkupStripper {
         labels.push_back({line + at, line + stamp_end, line + label_end, key});
         if (!key.empty()) ++counts[key];
       }
-      line = eol + 1;
     }
     std::vector<std::pair<size_t, size_t>> spans;
     for (const Label& l : labels) {
