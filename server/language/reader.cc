@@ -400,6 +400,14 @@ class Reader {
     return KnownPlaceName(text) || IsRoomCode(text) || !KindOfName(text).empty();
   }
 
+  // A name written with a capital that the message names as a place
+  // elsewhere ("Turing" opening a sentence after "Hopper, Turing and
+  // Babbage").
+  bool NamedElsewhereInCapitals(const Chunk& c) const {
+    return !c.text.empty() && absl::ascii_isupper(static_cast<unsigned char>(c.text[0])) &&
+           KnownPlaceName(c.text);
+  }
+
   // How much a chunk looks like a room's name: strong (a place word, a
   // code, a possessive, a capital, quotes), medium (an article and more
   // than a word, or two words), weak (one word in lower case), junk (words
@@ -446,8 +454,7 @@ class Reader {
     // elsewhere.)
     if (words.size() == 1 && !c.capitalized && !c.quoted && !c.code && !c.place_head &&
         LooksLikeVerb(words[0]) && (!c.has_article || absl::EndsWith(words[0], "ed")) &&
-        !(as_place && !c.text.empty() && absl::ascii_isupper(static_cast<unsigned char>(c.text[0])) &&
-          KnownPlaceName(c.text))) {
+        !(as_place && NamedElsewhereInCapitals(c))) {
       return Plausible::kJunk;
     }
     // "posh name, but everybody calls it ...": a remark on the name.
@@ -515,10 +522,7 @@ class Reader {
     }
     // "Turing is also called the War Room": a sentence's first word, its
     // capital no sign, but named a place elsewhere in the message.
-    if (as_place && !c.text.empty() && absl::ascii_isupper(static_cast<unsigned char>(c.text[0])) &&
-        KnownPlaceName(c.text)) {
-      return Plausible::kStrong;
-    }
+    if (as_place && NamedElsewhereInCapitals(c)) return Plausible::kStrong;
     if (words.size() >= 2 || c.has_article) return Plausible::kMedium;
     return Plausible::kWeak;
   }
