@@ -15,6 +15,7 @@
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
 #include "server/language/lexicon.h"
+#include "server/language/name_likelihood.h"
 
 namespace hyselam::language {
 namespace {
@@ -355,11 +356,69 @@ std::string ScalarOf(const Node& n) {
 
 void ReadObjects(const Node& n, const std::string& room, FloorNote* floor);
 
+// The name a cell or a value starts with: up to a remark after it
+// ("Compass Room (the juniors call it the Big Tent). Biggest one").
+std::string CellName(const std::string& cell) {
+  size_t end = cell.size();
+  for (absl::string_view stop : {". ", "; ", ", ", " (", " - ", " \xe2\x80\x94 ", " \xe2\x80\x93 "}) {
+    end = std::min(end, cell.find(std::string(stop)));
+  }
+  // "Dr. Okafor's Office", "St. Anne's Room": a title's stop.
+  while (end < cell.size() && cell[end] == '.') {
+    size_t word = end;
+    while (word > 0 && absl::ascii_isalpha(static_cast<unsigned char>(cell[word - 1]))) --word;
+    if (end - word == 0 || end - word > 3 ||
+        !absl::ascii_isupper(static_cast<unsigned char>(cell[word]))) {
+      break;
+    }
+    end = std::min(cell.find(". ", end + 1), cell.size());
+    for (const char* stop : {"; ", ", ", " (", " - "}) end = std::min(end, cell.find(stop));
+  }
+  return cell.substr(0, end);
+}
+
+// A cell's name, and the remarks after it: words in brackets after the
+// name, and sentences after it ("the den (aka the cave)", "Map Archive.
+// Last on the left").
+std::string NameAndNotes(const std::string& cell, std::vector<std::string>* notes) {
+  const std::string head = CellName(cell);
+  std::string name;
+  int depth = 0;
+  for (char c : head) {  // "(none)" names none
+    if (c == '(') ++depth;
+    else if (c == ')' && depth > 0) --depth;
+    else if (depth == 0) name += c;
+  }
+  name = Trim(name);
+  const size_t open = cell.find('(', head.size());
+  const size_t close = cell.find(')', open == std::string::npos ? cell.size() : open);
+  size_t after = head.size();
+  if (open != std::string::npos && close != std::string::npos &&
+      absl::StripAsciiWhitespace(cell.substr(head.size(), open - head.size())).empty()) {
+    const std::string note = Trim(cell.substr(open + 1, close - open - 1));
+    if (!note.empty()) notes->push_back(note);
+    after = close + 1;
+  }
+  if (after < cell.size()) {
+    std::string rest(absl::StripAsciiWhitespace(cell.substr(after)));
+    while (!rest.empty() && (rest[0] == '.' || rest[0] == ';' || rest[0] == '-' || rest[0] == ',')) {
+      rest = std::string(absl::StripAsciiWhitespace(rest.substr(1)));
+    }
+    if (absl::StartsWith(rest, "\xe2\x80\x94") || absl::StartsWith(rest, "\xe2\x80\x93")) {
+      rest = std::string(absl::StripAsciiWhitespace(rest.substr(3)));
+    }
+    if (!rest.empty() && rest.back() == '.') rest.pop_back();
+    if (!rest.empty()) notes->push_back(rest);
+  }
+  return name;
+}
+
 NoteRoom ReadRoom(const Node& n, FloorNote* floor) {
   NoteRoom room;
   // "left.2 = Marlowe Room" with "left.2.aka = The Library": a name and
   // fields.
-  if (n.has_scalar) room.name = Trim(n.scalar);
+  std::vector<std::string> notes;
+  if (n.has_scalar) room.name = NameAndNotes(Trim(n.scalar), &notes);
   for (const auto& [key, value] : n.fields) {
     const KeyMeaning m = MeaningOf(key);
     switch (m.role) {
@@ -376,6 +435,9 @@ NoteRoom ReadRoom(const Node& n, FloorNote* floor) {
       }
       default: break;
     }
+  }
+  if (!room.name.empty()) {
+    for (std::string& note : notes) floor->notes.emplace_back(room.name, std::move(note));
   }
   for (const auto& [key, value] : n.fields) {
     const KeyMeaning m = MeaningOf(key);
@@ -1201,6 +1263,20 @@ class Normaliser {
     }
     // Wide: the sides' own columns hold the names.
     const bool wide = !name_column && left_column >= 0 && right_column >= 0;
+    // A long table's names are in the column whose cells read as names,
+    // whatever its header says ("| Ctrl | Code | Side | Door | Feature |":
+    // "Code" holds control numbers, "Feature" the rooms). A column headed
+    // "Room" or "Name" keeps its cells unless they are no names at all.
+    if (!wide && side_column) {
+      const int chosen = NameColumnByContent(i, split, header, roles);
+      if (chosen >= 0) {
+        for (Role& r : roles) {
+          if (r == Role::kName) r = Role::kIgnore;
+        }
+        roles[static_cast<size_t>(chosen)] = Role::kName;
+        name_column = true;
+      }
+    }
     if (!wide && (!name_column || !side_column)) return 0;
     // Aligned text: only a column per side ("#  LEFT  RIGHT") is safe to
     // tell from a line of a list ("L-01  Conference Room Alder").
@@ -1226,7 +1302,7 @@ class Normaliser {
       if (wide) {
         int index = -1;
         for (size_t c = 0; c < std::min(values.size(), roles.size()); ++c) {
-          if (roles[c] == Role::kIndex) absl::SimpleAtoi(values[c], &index);
+          if (roles[c] == Role::kIndex) index = LeadingNumber(values[c]);
         }
         for (const int c : {left_column, right_column}) {
           if (c >= static_cast<int>(values.size())) continue;
@@ -1248,7 +1324,7 @@ class Normaliser {
           case Role::kName: room = CellRoom(values[c], &floor); break;
           case Role::kAlias: room.alias = values[c]; break;
           case Role::kSize: room.size = values[c]; break;
-          case Role::kIndex: absl::SimpleAtoi(values[c], &room.index); break;
+          case Role::kIndex: room.index = LeadingNumber(values[c]); break;
           case Role::kNotes:
             if (!values[c].empty()) floor.notes.emplace_back("", values[c]);
             break;
@@ -1268,6 +1344,87 @@ class Normaliser {
     if (!floor.any) return 0;
     Write(Render(floor), lines_[i].begin);
     return k - i;
+  }
+
+  // "3", "3rd", "#3", "No. 3": the number a position cell gives; -1 for
+  // none.
+  static int LeadingNumber(absl::string_view cell) {
+    size_t d = 0;
+    while (d < cell.size() && !absl::ascii_isdigit(static_cast<unsigned char>(cell[d]))) {
+      if (absl::ascii_isalpha(static_cast<unsigned char>(cell[d])) && d >= 3) return -1;
+      ++d;
+    }
+    size_t e = d;
+    while (e < cell.size() && e - d < 4 && absl::ascii_isdigit(static_cast<unsigned char>(cell[e]))) ++e;
+    int n = -1;
+    if (e == d || !absl::SimpleAtoi(cell.substr(d, e - d), &n)) return -1;
+    return n;
+  }
+
+  // Whether a cell's words can name a room: a word of three letters or
+  // more, and not a clause ("Kestrel Room", "Room 1.14"; not "31", "L",
+  // "1st", "yes").
+  static bool NameLikeCell(const std::string& cell) {
+    std::vector<std::string> notes;
+    const std::string name = NameAndNotes(cell, &notes);
+    bool word = false;
+    size_t run = 0;
+    for (char c : name) {
+      run = absl::ascii_isalpha(static_cast<unsigned char>(c)) ? run + 1 : 0;
+      word |= run >= 3;
+    }
+    return word && NameLikelihood(name) >= kPlainWord;
+  }
+
+  // The column of the rows under header line `i` whose cells read as
+  // rooms' names, when that is not the column the header calls the name;
+  // -1 to keep the header's choice.
+  template <typename Split>
+  int NameColumnByContent(size_t i, const Split& split, const std::vector<std::string>& header,
+                          const std::vector<Role>& roles) const {
+    const size_t columns = header.size();
+    std::vector<int> named(columns, 0);
+    int rows = 0;
+    for (size_t k = i + 1; k < lines_.size() && rows < 200; ++k) {
+      absl::string_view row = absl::StripAsciiWhitespace(lines_[k].text);
+      if (row.empty()) break;
+      if (std::all_of(row.begin(), row.end(),
+                      [](char c) { return c == '|' || c == '-' || c == ':' || c == ' '; })) {
+        continue;
+      }
+      const std::vector<std::string> values = split(lines_[k].text);
+      if (values.size() + 1 < columns || values.size() > columns + 1) break;
+      ++rows;
+      for (size_t c = 0; c < std::min(values.size(), columns); ++c) {
+        named[c] += NameLikeCell(values[c]) ? 1 : 0;
+      }
+    }
+    if (rows == 0) return -1;
+    auto share = [&](size_t c) { return static_cast<double>(named[c]) / rows; };
+    int header_name = -1;
+    for (size_t c = 0; c < columns; ++c) {
+      if (roles[c] == Role::kName) {
+        header_name = static_cast<int>(c);
+        break;
+      }
+    }
+    if (header_name >= 0) {
+      const std::string key = NormaliseKey(header[static_cast<size_t>(header_name)]);
+      const bool said = key == "room" || key == "name" || key == "room name" || key == "rooms";
+      if (share(static_cast<size_t>(header_name)) >= (said ? 0.3 : 0.6)) return -1;
+    }
+    int best = -1;
+    for (size_t c = 0; c < columns; ++c) {
+      if (roles[c] != Role::kUnknown && roles[c] != Role::kName && roles[c] != Role::kIndex &&
+          roles[c] != Role::kNotes) {
+        continue;
+      }
+      if (static_cast<int>(c) == header_name) continue;
+      if (share(c) >= 0.6 && (best < 0 || named[c] > named[static_cast<size_t>(best)])) {
+        best = static_cast<int>(c);
+      }
+    }
+    return best;
   }
 
   // Where the columns of an aligned header start: each label after a gap
@@ -1302,11 +1459,10 @@ class Normaliser {
     return true;
   }
 
-  // A cell that names a room: "-", "n/a" or "(none)" name none; words in
-  // brackets after the name are a note about it ("the den (aka the cave)").
   static NoteRoom CellRoom(const std::string& cell, FloorNote* floor) {
     NoteRoom room;
-    room.name = Trim(WithoutBrackets(cell));
+    std::vector<std::string> notes;
+    room.name = NameAndNotes(cell, &notes);
     const std::string lower = absl::AsciiStrToLower(room.name);
     if (lower.empty() || lower == "n/a" || lower == "none" || lower == "empty" ||
         std::all_of(lower.begin(), lower.end(), [](char c) { return c == '-' || c == '_'; }) ||
@@ -1314,12 +1470,7 @@ class Normaliser {
       room.name.clear();
       return room;
     }
-    const size_t open = cell.find('(');
-    const size_t close = cell.rfind(')');
-    if (open != std::string::npos && close != std::string::npos && close > open) {
-      const std::string note = Trim(cell.substr(open + 1, close - open - 1));
-      if (!note.empty()) floor->notes.emplace_back(room.name, note);
-    }
+    for (std::string& note : notes) floor->notes.emplace_back(room.name, std::move(note));
     return room;
   }
 
@@ -1544,6 +1695,7 @@ class MarkupStripper {
     for (const auto& [begin, end] : SpeakerLabels()) cuts.push_back({begin, end, ""});
     for (const Cut& cut : NestedRemarks()) cuts.push_back(cut);
     for (const Cut& cut : SongLines()) cuts.push_back(cut);
+    for (const Cut& cut : SequenceLabels()) cuts.push_back(cut);
     if (!latex && !html && cuts.empty()) return out_;
     std::sort(cuts.begin(), cuts.end(), [](const Cut& a, const Cut& b) { return a.begin < b.begin; });
     size_t i = 0;
@@ -1675,6 +1827,111 @@ class MarkupStripper {
       // " - ".
       if (l.begin == 0) continue;
       cuts.push_back({l.begin - 1, l.content, " - "});
+    }
+    return cuts;
+  }
+
+  // Lines opened by labels of a sequence with no stop after them ("1
+  // Sauna", "2 UPS Room"; "L-a  Wellbeing Room", "L-b  Library Lounge"):
+  // the labels number a list, like "1." and "2.", and are no part of the
+  // names. Two lines or more, counting up from 1 (or "a") with one prefix.
+  std::vector<Cut> SequenceLabels() const {
+    struct Label {
+      size_t begin, end;
+      std::string prefix;  // "L-", "" ; with the kind: '1' numbers, 'a' letters
+      int value;
+    };
+    auto parse = [](absl::string_view token, Label* label) {
+      if (token.empty() || token.size() > 6) return false;
+      size_t p = 0;
+      while (p < token.size() && absl::ascii_isalpha(static_cast<unsigned char>(token[p]))) ++p;
+      std::string prefix(token.substr(0, p));
+      absl::string_view rest = token.substr(p);
+      if (!rest.empty() && (rest[0] == '-' || rest[0] == '.') && p > 0) {
+        prefix += rest[0];
+        rest.remove_prefix(1);
+      }
+      if (!rest.empty() && std::all_of(rest.begin(), rest.end(), [](char c) {
+            return absl::ascii_isdigit(static_cast<unsigned char>(c));
+          })) {
+        if (rest.size() > 2 || p > 3) return false;
+        label->prefix = prefix + "#";
+        return absl::SimpleAtoi(rest, &label->value);
+      }
+      // "a", "L-a", "Rb": one letter after the prefix (a prefix of one
+      // letter and a separator, or none).
+      if (rest.empty() && p == 1) {
+        label->prefix = "@";
+        label->value = absl::ascii_tolower(static_cast<unsigned char>(token[0])) - 'a' + 1;
+        return true;
+      }
+      if (rest.size() == 1 && absl::ascii_islower(static_cast<unsigned char>(rest[0])) &&
+          prefix.size() == 2 && !absl::ascii_isalpha(static_cast<unsigned char>(prefix[1]))) {
+        label->prefix = prefix + "@";
+        label->value = rest[0] - 'a' + 1;
+        return true;
+      }
+      return false;
+    };
+    // "L-a", "L-b" then "R-a" alone: a run of one label counts when a run of
+    // the same shape but another side's letter has two or more.
+    auto side_of = [](const std::string& prefix) {
+      std::string side = absl::AsciiStrToLower(prefix);
+      while (!side.empty() && !absl::ascii_isalpha(static_cast<unsigned char>(side.back()))) {
+        side.pop_back();
+      }
+      return side == "l" || side == "lh" ? 'l' : side == "r" || side == "rh" ? 'r' : 0;
+    };
+    auto shape = [](const std::string& prefix) {
+      std::string out;
+      for (char c : prefix) out += absl::ascii_isalpha(static_cast<unsigned char>(c)) ? 'x' : c;
+      return out;
+    };
+    std::vector<std::vector<Label>> runs;
+    std::vector<Label> run;
+    auto commit = [&] {
+      if (!run.empty()) runs.push_back(std::move(run));
+      run.clear();
+    };
+    for (const auto& line : Lines(in_)) {
+      if (runs.size() >= 10000) break;
+      const absl::string_view text = line.text;
+      size_t at = 0;
+      while (at < text.size() && text[at] == ' ') ++at;
+      const size_t space = text.find(' ', at);
+      if (space == absl::string_view::npos) continue;
+      size_t next = space;
+      while (next < text.size() && text[next] == ' ') ++next;
+      if (next >= text.size()) continue;
+      const unsigned char first = static_cast<unsigned char>(text[next]);
+      Label label;
+      if (!(absl::ascii_isupper(first) || first == '"') ||
+          !parse(text.substr(at, space - at), &label)) {
+        continue;
+      }
+      label.begin = static_cast<size_t>(line.begin) + at;
+      label.end = static_cast<size_t>(line.begin) + space;
+      if (!run.empty() && run.back().prefix == label.prefix && run.back().value + 1 == label.value) {
+        run.push_back(label);
+      } else {
+        commit();
+        if (label.value == 1) run.push_back(label);
+      }
+    }
+    commit();
+    std::set<std::string> counted;
+    for (const auto& r : runs) {
+      if (r.size() >= 2 && side_of(r[0].prefix) != 0) counted.insert(shape(r[0].prefix));
+    }
+    std::vector<Cut> cuts;
+    for (const auto& r : runs) {
+      const char side = side_of(r[0].prefix);
+      if (r.size() < 2 && !(side != 0 && counted.count(shape(r[0].prefix)))) continue;
+      for (const Label& l : r) {
+        // "L-a", "R2": the side's letter stays, as a key of the list.
+        const char* key = side == 'l' ? "Left " : side == 'r' ? "Right " : "";
+        cuts.push_back({l.begin, l.end, absl::StrCat(key, l.value, *key ? ":" : ".")});
+      }
     }
     return cuts;
   }

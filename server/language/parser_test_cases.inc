@@ -841,5 +841,17 @@ const Case kCases[] = {
     // A plain word in brackets with no naming word is a remark.
     {"On the right: the Map Room (grey carpet), then the Ink Room (aka the Well).",
      "description { places { name: \"Map Room\" kind: \"room\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Ink Room\" aliases: \"Well\" kind: \"room\" direction: DIRECTION_RIGHT order: 2 } } sentences: 1"},
+    // Labels of a sequence with no stop number a list ("1 Boiler Room").
+    {"Right side, nearest first:\n1 Boiler Room\n2 Print Shop\n3 Quiet Study",
+     "description { places { name: \"Boiler Room\" kind: \"boiler room\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Print Shop\" kind: \"shop\" direction: DIRECTION_RIGHT order: 2 } places { name: \"Quiet Study\" kind: \"study\" direction: DIRECTION_RIGHT order: 3 } } sentences: 4"},
+    // Side-letter labels ("L-a", "R-a") keep their side.
+    {"LEFT\nL-a  Orchid Room (nearest)\n  Carpet: grey.\nL-b  Pottery Studio\nRIGHT\nR-a  Room 4.12",
+     "description { places { name: \"Orchid Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Pottery Studio\" kind: \"studio\" direction: DIRECTION_LEFT order: 2 } places { name: \"Room 4.12\" kind: \"room\" direction: DIRECTION_RIGHT order: 1 } } sentences: 5"},
+    // A table's names are in the column whose cells read as names.
+    {"Leg | Ref | Side | Door | Stop\n1 | 52 | L | 1st | Heron Room\n2 | 53 | R | 1st | Room 3.10\n3 | 54 | L | 2nd | Plotter Bay (people call it the Noise Box), about 4 m x 3 m",
+     "description { places { name: \"Heron Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Plotter Bay\" aliases: \"Noise Box\" kind: \"bay\" direction: DIRECTION_LEFT order: 2 has_size: true width_m: 4 length_m: 3 area_m2: 12 size_approximate: true } places { name: \"Room 3.10\" kind: \"room\" direction: DIRECTION_RIGHT order: 1 } } sentences: 4"},
+    // A bracket that says the position again raises no question.
+    {"1. Kiln Room (first on the left)\n2. Glaze Store (second on the left)",
+     "description { places { name: \"Kiln Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Glaze Store\" kind: \"store\" direction: DIRECTION_LEFT order: 2 } } sentences: 2"},
 
 };

@@ -2809,7 +2809,10 @@ class Reader {
       items.back().position = pending_position->position;
       items.back().from_robot = FromRobot(*pending_position);
       items.back().position_stated = true;
-    } else if (pending_position != nullptr && !pending_position->item_marker && !items.empty()) {
+    } else if (pending_position != nullptr && !pending_position->item_marker && !items.empty() &&
+               !(items.back().position_stated &&
+                 items.back().position == pending_position->position)) {
+      // ("2. Library Lounge (second left)" says the place's position twice.)
       Unclear u;
       u.span = {pending_position->begin, pending_position->end};
       u.text = std::string(text_.substr(u.span.begin, u.span.end - u.span.begin));
