@@ -14,6 +14,7 @@
 #include "absl/strings/str_replace.h"
 #include "absl/strings/str_split.h"
 #include "server/common/text.h"
+#include "server/language/name_likelihood.h"
 
 namespace hyselam::language {
 namespace {
@@ -943,6 +944,14 @@ class Chunker {
       if (chunks_[i + 1].kind == ChunkKind::kVerb && chunks_[i + 2].kind == ChunkKind::kPronoun &&
           (SV(chunks_[i + 2].lower) == "it" || SV(chunks_[i + 2].lower) == "them")) {
         who.kind = ChunkKind::kOther;
+      }
+      // "Maureen says the kiln is hot": a person speaks (a sign or a door
+      // that says something names: "the door says Staff Only").
+      if (chunks_[i + 1].kind == ChunkKind::kCalled &&
+          (SV(chunks_[i + 1].lower) == "says" || SV(chunks_[i + 1].lower) == "said") &&
+          SenseOf(who.lower) != WordSense::kThing) {
+        who.kind = ChunkKind::kOther;
+        chunks_[i + 1].kind = ChunkKind::kVerb;
       }
     }
     for (size_t i = 0; i + 1 < chunks_.size(); ++i) {

@@ -109,6 +109,18 @@ bool IsTitle(absl::string_view word) {
   return words->contains(word);
 }
 
+// Words that open what one calls a person, or greets one with: "Uncle
+// Mike", "Ma'am Connie", "Dad", "Hi Priya", "welcome Kemi". Before a name
+// without a place's head word they tell a person, not a room.
+bool OpensPerson(absl::string_view word) {
+  static const auto* words = new absl::flat_hash_set<std::string>{
+      "ma'am", "madam", "sir",   "miss",   "mister", "missus",  "uncle", "aunt",  "auntie",
+      "aunty", "grandma", "grandpa", "granny", "grandad", "nan", "nana", "gran", "dad",
+      "daddy", "mum",   "mummy", "mom",    "mommy",  "mam",     "mamma", "mama",  "papa",
+      "god",   "hi",    "hello", "hey",    "dear",   "welcome", "thanks", "cheers", "bye"};
+  return words->contains(word) || IsTitle(word);
+}
+
 bool IsPlaceWord(const Lexicon& lexicon, absl::string_view phrase) {
   const ClassSet classes = lexicon.ClassesOf(phrase);
   return classes.Has(WordClass::kPlaceHead) ||
@@ -138,6 +150,29 @@ bool DescribesSizeOrWorth(absl::string_view word) {
   const Lexicon& lexicon = Lexicon::Get();
   return kDescribing->count(word) > 0 || lexicon.Is(word, WordClass::kSizeWord) ||
          lexicon.Is(word, WordClass::kPraise);
+}
+
+bool NamesPerson(absl::string_view name) {
+  std::vector<std::string> words;
+  for (absl::string_view word :
+       absl::StrSplit(name, absl::ByAnyChar(" \t\n"), absl::SkipEmpty())) {
+    word = StripPunctuation(word);
+    if (!word.empty()) words.push_back(absl::AsciiStrToLower(word));
+  }
+  if (words.empty()) return false;
+  std::string first = words[0];
+  if (!first.empty() && first.back() == '.') first.pop_back();
+  const size_t curly = first.find("\xE2\x80\x99");  // "ma’am"
+  if (curly != std::string::npos) first.replace(curly, 3, "'");
+  // "Dr. Ito's office", "Dad's Den", "Uncle Mike's": a place of the person.
+  for (const std::string& word : words) {
+    if (absl::EndsWith(word, "'s") || absl::EndsWith(word, "s'") ||
+        absl::EndsWith(word, "\xE2\x80\x99s")) {
+      return false;
+    }
+  }
+  return OpensPerson(first) && !IsPlaceWord(Lexicon::Get(), words.back()) &&
+         SenseOf(words.back()) != WordSense::kPlace;
 }
 
 double NameLikelihood(absl::string_view name) {
@@ -203,6 +238,10 @@ double NameLikelihood(absl::string_view name) {
         IsPlaceWord(Lexicon::Get(), last.substr(hyphen + 1))) {
       return 1;
     }
+  }
+  if (NamesPerson(name)) {
+    // A title alone ("Cmdr") opens a name and ends none.
+    return words.size() == 1 && IsTitle(absl::AsciiStrToLower(words[0])) ? 0.15 : 0.25;
   }
   size_t head = words.size() - 1;
   for (size_t i = 1; i + 1 < words.size(); ++i) {

@@ -39,6 +39,10 @@ WordSense SenseOf(absl::string_view word);
 // "decent space") it describes a room and names none.
 bool DescribesSizeOrWorth(absl::string_view word);
 
+// Whether the phrase calls a person, or greets one: "Uncle Mike", "Dr.
+// Varga", "Dad", "Hi Priya" (not "Dr. Ito's office").
+bool NamesPerson(absl::string_view name);
+
 // In (0, 1]; 0 for an empty phrase. Below kNoName the phrase names no place.
 double NameLikelihood(absl::string_view name);
 inline constexpr double kNoName = 0.2;

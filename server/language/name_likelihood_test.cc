@@ -45,6 +45,19 @@ TEST(NameLikelihoodTest, WordsThatNameNothingAreUnlikely) {
   EXPECT_EQ(NameLikelihood("  , "), 0);
 }
 
+// Whom one calls or greets is a person: "Uncle Mike", "Hi Priya"; a place
+// of theirs, or a place named after one, is a room.
+TEST(NameLikelihoodTest, PeopleAreNoRooms) {
+  for (const char* person : {"Uncle Mike", "Dr. Varga", "Dad", "Hi Priya", "Ma'am Connie"}) {
+    EXPECT_TRUE(NamesPerson(person)) << person;
+    EXPECT_LT(NameLikelihood(person), 0.3) << person;
+  }
+  for (const char* place : {"Dr. Ito's office", "Dad's Den", "Turing", "Mr Fox Room"}) {
+    EXPECT_FALSE(NamesPerson(place)) << place;
+    EXPECT_GE(NameLikelihood(place), kPlainWord) << place;
+  }
+}
+
 // "Think Tank", "IT Helpdesk": capitals make a name even of a verb or a
 // grammar word; in lower case they make a clause.
 TEST(NameLikelihoodTest, CapitalisedWordsBeforeTheHeadAreTheName) {

@@ -853,5 +853,10 @@ const Case kCases[] = {
     // A bracket that says the position again raises no question.
     {"1. Kiln Room (first on the left)\n2. Glaze Store (second on the left)",
      "description { places { name: \"Kiln Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Glaze Store\" kind: \"store\" direction: DIRECTION_LEFT order: 2 } } sentences: 2"},
+    // A person where a room is told keeps the door's slot and is asked about.
+    {"On the left: the Kiln Room, then Maureen, then the Glaze Store. Maureen says the kiln is hot.",
+     "description { places { name: \"Kiln Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Glaze Store\" kind: \"store\" direction: DIRECTION_LEFT order: 3 } } not_understood { text: \"Maureen says the kiln is hot\" reason: \"not a statement about places, objects or missions that I know\" } not_understood { text: \"Maureen\" reason: \"a person, not the name of a room: what is the room called?\" } sentences: 2"},
+    {"On your right is Uncle Mike, then the Quiet Room.",
+     "description { places { name: \"Quiet Room\" kind: \"quiet room\" direction: DIRECTION_RIGHT order: 2 } } not_understood { text: \"Uncle Mike\" reason: \"a person, not the name of a room: what is the room called?\" } sentences: 1"},
 
 };

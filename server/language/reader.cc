@@ -3308,6 +3308,40 @@ class Reader {
     return kArticles.count(word) > 0;
   }
 
+  // Whether the text speaks of the one word `name` as a person elsewhere:
+  // "Maureen's desk", "Maureen says", "ask Tom" (so "then Maureen" is
+  // whom one meets there, not the room's name).
+  bool NamedAsPerson(const PlaceFact& p) const {
+    if (p.name.empty() || absl::StrContains(p.name, ' ') ||
+        !absl::ascii_isupper(static_cast<unsigned char>(p.name[0])) ||
+        NameLikelihood(p.name) >= 1) {
+      return false;
+    }
+    static const std::vector<std::string> kAfter = {
+        "'s ",     "\xE2\x80\x99s ", " said",  " says",     " told",  " tells", " reckons",
+        " thinks", " wants",      " asked", " asks", " mentioned", " knows", " will ", " is off",
+        " sits ",  " works "};
+    static const std::vector<std::string> kBefore = {"ask ", "tell ", "thanks ", "thank ",
+                                                     "with ", "hi ", "hello ", "by "};
+    const std::string lower = ToLower(std::string(text_));
+    const std::string word = ToLower(p.name);
+    for (size_t at = lower.find(word); at != std::string::npos; at = lower.find(word, at + 1)) {
+      const size_t end = at + word.size();
+      if (static_cast<int>(at) == p.span.begin) continue;
+      if ((at > 0 && absl::ascii_isalnum(static_cast<unsigned char>(lower[at - 1]))) ||
+          (end < lower.size() && absl::ascii_isalnum(static_cast<unsigned char>(lower[end])))) {
+        continue;
+      }
+      for (const std::string& a : kAfter) {
+        if (lower.compare(end, a.size(), a) == 0) return true;
+      }
+      for (const std::string& b : kBefore) {
+        if (at >= b.size() && lower.compare(at - b.size(), b.size(), b) == 0) return true;
+      }
+    }
+    return false;
+  }
+
   void DropPlainWords() {
     std::vector<PlaceFact> kept;
     bool dropped = false;
@@ -3331,8 +3365,11 @@ class Reader {
           (likelihood < 0.3 ||
            (lower_case &&
             (!ArticleBefore(p.span) || (likelihood < 0.5 && things.count(ToLower(p.name))))));
+      // A person ("then Dr. Varga", "Maureen" of "Maureen says") is whom one
+      // meets behind a door, so the door keeps its slot and is asked about.
+      const bool person = p.kind.empty() && (NamesPerson(p.name) || NamedAsPerson(p));
       const bool plain = p.side != Side::kNone && !p.robot_here && p.aliases.empty() &&
-                         !p.has_size && plain_word;
+                         !p.has_size && (plain_word || person);
       if (!plain) {
         kept.push_back(p);
         continue;
@@ -3345,7 +3382,7 @@ class Reader {
         slot_shared |= &q != &p && q.side == p.side && q.order == p.order &&
                        NameLikelihood(q.name) >= kPlainWord;
       }
-      if (p.order > 0 && p.order_source == OrderSource::kSequence && !slot_shared) {
+      if (p.order > 0 && p.order_source == OrderSource::kSequence && !slot_shared && !person) {
         for (PlaceFact& q : reading_.places) {
           if (q.side == p.side && q.order > p.order && q.order_source == OrderSource::kSequence) {
             --q.order;
@@ -3360,7 +3397,8 @@ class Reader {
       Unclear u;
       u.span = p.span;
       u.text = p.name;
-      u.reason = "a word that names no room here";
+      u.reason = person ? "a person, not the name of a room: what is the room called?"
+                        : "a word that names no room here";
       reading_.not_understood.push_back(u);
     }
     if (!dropped) return;
