@@ -1893,10 +1893,20 @@ class MarkupStripper {
       if (!run.empty()) runs.push_back(std::move(run));
       run.clear();
     };
+    // Lines of a transcript are read after the speaker's label.
+    const std::vector<std::pair<size_t, size_t>> speakers = SpeakerLabels();
+    size_t speaker = 0;
     for (const auto& line : Lines(in_)) {
       if (runs.size() >= 10000) break;
       const absl::string_view text = line.text;
       size_t at = 0;
+      while (speaker < speakers.size() && speakers[speaker].first < static_cast<size_t>(line.begin)) {
+        ++speaker;
+      }
+      if (speaker < speakers.size() &&
+          speakers[speaker].first < static_cast<size_t>(line.begin) + text.size()) {
+        at = speakers[speaker].second - static_cast<size_t>(line.begin);
+      }
       while (at < text.size() && text[at] == ' ') ++at;
       const size_t space = text.find(' ', at);
       if (space == absl::string_view::npos) continue;
@@ -1975,7 +1985,20 @@ class MarkupStripper {
       const size_t colon = text.find(':', label_begin);
       std::string key;
       size_t label_end = stamp_end;
-      if (colon != absl::string_view::npos && colon > label_begin && colon - label_begin <= 24 &&
+      // A chat log's nick: "<tuomas> ok robot layout".
+      if (label_begin < text.size() && text[label_begin] == '<') {
+        const size_t close = text.find('>', label_begin);
+        if (close != absl::string_view::npos && close - label_begin >= 2 && close - label_begin <= 24 &&
+            close + 1 < text.size() && text[close + 1] == ' ' &&
+            std::all_of(text.begin() + label_begin + 1, text.begin() + close, [](char c) {
+              return absl::ascii_isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' ||
+                     c == '.' || c == '@' || c == '|';
+            })) {
+          key = absl::AsciiStrToLower(text.substr(label_begin, close + 1 - label_begin));
+          label_end = close + 2;
+        }
+      }
+      if (key.empty() && colon != absl::string_view::npos && colon > label_begin && colon - label_begin <= 24 &&
           colon + 1 < text.size() && text[colon + 1] == ' ') {
         const absl::string_view label = text.substr(label_begin, colon - label_begin);
         const bool word_like = std::all_of(label.begin(), label.end(), [](char c) {

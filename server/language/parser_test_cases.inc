@@ -858,5 +858,8 @@ const Case kCases[] = {
      "description { places { name: \"Kiln Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Glaze Store\" kind: \"store\" direction: DIRECTION_LEFT order: 3 } } not_understood { text: \"Maureen says the kiln is hot\" reason: \"not a statement about places, objects or missions that I know\" } not_understood { text: \"Maureen\" reason: \"a person, not the name of a room: what is the room called?\" } sentences: 2"},
     {"On your right is Uncle Mike, then the Quiet Room.",
      "description { places { name: \"Quiet Room\" kind: \"quiet room\" direction: DIRECTION_RIGHT order: 2 } } not_understood { text: \"Uncle Mike\" reason: \"a person, not the name of a room: what is the room called?\" } sentences: 1"},
+    // A chat log's nicks are speakers; the numbers after them number a list.
+    {"<ana> ok the layout for the 3rd floor\n<ana> right: 3 rooms, in order\n<ana> 1 Boiler Room\n<ana> 2 Print Shop (yes really)\n<ana> 3 Quiet Study\n<ben> thx",
+     "description { places { name: \"Boiler Room\" kind: \"boiler room\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Print Shop\" kind: \"shop\" direction: DIRECTION_RIGHT order: 2 } places { name: \"Quiet Study\" kind: \"study\" direction: DIRECTION_RIGHT order: 3 } } not_understood { text: \"the layout for the 3rd floor\" reason: \"not a statement about places, objects or missions that I know\" } not_understood { text: \"ben\" reason: \"a word that names no room here\" } sentences: 6"},
 
 };
