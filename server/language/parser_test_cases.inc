@@ -861,5 +861,13 @@ const Case kCases[] = {
     // A chat log's nicks are speakers; the numbers after them number a list.
     {"<ana> ok the layout for the 3rd floor\n<ana> right: 3 rooms, in order\n<ana> 1 Boiler Room\n<ana> 2 Print Shop (yes really)\n<ana> 3 Quiet Study\n<ben> thx",
      "description { places { name: \"Boiler Room\" kind: \"boiler room\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Print Shop\" kind: \"shop\" direction: DIRECTION_RIGHT order: 2 } places { name: \"Quiet Study\" kind: \"study\" direction: DIRECTION_RIGHT order: 3 } } not_understood { text: \"the layout for the 3rd floor\" reason: \"not a statement about places, objects or missions that I know\" } not_understood { text: \"ben\" reason: \"a word that names no room here\" } sentences: 6"},
+    // Two names joined by a bare "and" are one room when the side has a name too many,
+    // or when the name after "and" takes a slot another name is told to have.
+    {"There are two rooms on the right: Brushes and Paints, then the Head of Finance.",
+     "description { places { name: \"Brushes and Paints\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Head of Finance\" direction: DIRECTION_RIGHT order: 2 } } sentences: 1"},
+    {"First left is Boots and Coats, second left is the Quiet Room.",
+     "description { places { name: \"Boots and Coats\" direction: DIRECTION_LEFT order: 1 } places { name: \"Quiet Room\" kind: \"quiet room\" direction: DIRECTION_LEFT order: 2 } } sentences: 1"},
+    {"Three doors on the left: the Kitchen and Lounge, the Print Room and the Map Room.",
+     "description { places { name: \"Kitchen and Lounge\" kind: \"lounge\" direction: DIRECTION_LEFT order: 1 } places { name: \"Print Room\" kind: \"print room\" direction: DIRECTION_LEFT order: 2 } places { name: \"Map Room\" kind: \"room\" direction: DIRECTION_LEFT order: 3 } } sentences: 1"},
 
 };

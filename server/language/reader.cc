@@ -3406,6 +3406,96 @@ class Reader {
     Reindex();
   }
 
+  // "Two rooms on the right: Lockers and Showers, then Head of
+  // Operations": when a side has more names in order than the text says it
+  // has rooms, and as many pairs of them are joined by a bare "and" as
+  // there are names too many, each such pair is one room's name.
+  void JoinNamesSplitAtAnd() {
+    for (const Side side : {Side::kLeft, Side::kRight}) {
+      const int stated = reading_.side_counts[static_cast<int>(side)];
+      std::vector<size_t> in_order;
+      for (size_t i = 0; i < reading_.places.size(); ++i) {
+        const PlaceFact& p = reading_.places[i];
+        if (p.side == side && p.order > 0 && p.order_source != OrderSource::kRelation) {
+          in_order.push_back(i);
+        }
+      }
+      // "First right is Lockers and Showers, second right is Head of
+      // Operations": the name after "and" takes the slot another name is
+      // told to have, so the two are one.
+      auto slot_told = [&](const PlaceFact& b) {
+        for (const PlaceFact& c : reading_.places) {
+          if (&c != &b && c.side == side && c.order == b.order &&
+              c.order_source == OrderSource::kStated) {
+            return true;
+          }
+        }
+        return false;
+      };
+      const int extra = stated > 0 ? static_cast<int>(in_order.size()) - stated : 0;
+      std::sort(in_order.begin(), in_order.end(), [&](size_t a, size_t b) {
+        return reading_.places[a].order < reading_.places[b].order;
+      });
+      std::vector<std::pair<size_t, size_t>> pairs;
+      for (size_t k = 0; k + 1 < in_order.size(); ++k) {
+        const PlaceFact& a = reading_.places[in_order[k]];
+        const PlaceFact& b = reading_.places[in_order[k + 1]];
+        if (b.order != a.order + 1 || b.order_source != OrderSource::kSequence ||
+            a.span.end <= 0 || b.span.begin < a.span.end ||
+            b.span.begin > static_cast<int>(text_.size()) || !a.aliases.empty() || a.has_size) {
+          continue;
+        }
+        const std::string between = ToLower(std::string(absl::StripAsciiWhitespace(
+            text_.substr(static_cast<size_t>(a.span.end),
+                         static_cast<size_t>(b.span.begin - a.span.end)))));
+        if (between == "and" || between == "&") pairs.emplace_back(in_order[k], in_order[k + 1]);
+      }
+      std::vector<std::pair<size_t, size_t>> told;
+      for (const auto& pair : pairs) {
+        if (slot_told(reading_.places[pair.second])) told.push_back(pair);
+      }
+      if (!told.empty()) {
+        pairs = told;
+      } else if (extra <= 0 || static_cast<int>(pairs.size()) != extra) {
+        continue;  // no names too many, or which ones is unclear
+      }
+      const bool shift = told.empty();
+      std::vector<bool> gone(reading_.places.size(), false);
+      for (auto it = pairs.rbegin(); it != pairs.rend(); ++it) {
+        PlaceFact& a = reading_.places[it->first];
+        const PlaceFact& b = reading_.places[it->second];
+        a.name = std::string(text_.substr(static_cast<size_t>(a.span.begin),
+                                          static_cast<size_t>(b.span.end - a.span.begin)));
+        a.span.end = b.span.end;
+        a.kind = b.kind;
+        for (const std::string& alias : b.aliases) a.aliases.push_back(alias);
+        if (b.has_size) {
+          a.has_size = true;
+          a.width = b.width, a.length = b.length, a.area = b.area;
+          a.size_approximate = b.size_approximate;
+        }
+        if (shift) {
+          for (PlaceFact& q : reading_.places) {
+            if (q.side == side && q.order_source == OrderSource::kSequence && q.order > b.order) {
+              --q.order;
+            }
+          }
+        }
+        gone[it->second] = true;
+      }
+      std::vector<PlaceFact> kept;
+      decltype(side_first_) side_first;
+      for (size_t i = 0; i < reading_.places.size(); ++i) {
+        if (gone[i]) continue;
+        side_first[static_cast<int>(kept.size())] = side_first_[static_cast<int>(i)];
+        kept.push_back(std::move(reading_.places[i]));
+      }
+      reading_.places = std::move(kept);
+      side_first_ = std::move(side_first);
+      Reindex();
+    }
+  }
+
   void Resolve() {
     OrderDoorNumbers();
     ResolveRelations();
@@ -3423,6 +3513,7 @@ class Reader {
       side_first_[static_cast<int>(i)] = ordered[i].second;
     }
     Reindex();
+    JoinNamesSplitAtAnd();
     DropPlainWords();
     // "The middle one": the side's count.
     for (PlaceFact& p : reading_.places) {
