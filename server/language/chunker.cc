@@ -1194,6 +1194,14 @@ class Chunker {
                    WC::kNotName}) {
         soft.Remove(w);
       }
+      // "Goods In", "Walk In Freezer", "Hall of Holds": a preposition or a
+      // verb in capitals after a capitalised word of the name is the
+      // name's.
+      if (title_case(k) && run_before(k)) {
+        soft.Remove(WC::kRelation);
+        soft.Remove(WC::kSidePrep);
+        soft.Remove(WC::kExist);
+      }
       // "Then Number Eleven", "Room Number Nine": "Number" in capitals with
       // a number spelt out in capitals is a name's ("number 11" is a door's).
       if (SV(tokens_[k].lower) == "number" && title_case(k) && IsWord(k + 1) &&
