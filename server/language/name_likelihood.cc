@@ -274,6 +274,9 @@ double NameLikelihood(absl::string_view name) {
                                 words[head - 1], " ", words[head]))));
   if (place_word || sense == WordSense::kPlace) {
     likelihood = 1;
+  } else if (IsGrammarWord(head_word) && head > 0 && HasUpper(words[head]) &&
+             HasUpper(words[head - 1])) {
+    likelihood = 0.9;  // in capitals, a name's: "Goods In", "Drop In"
   } else if (IsGrammarWord(head_word) ||
              (words.size() == 1 && IsTitle(head_word))) {
     likelihood = 0.15;

@@ -39,6 +39,7 @@ TEST(NameLikelihoodTest, WordsThatNameNothingAreUnlikely) {
   EXPECT_LT(NameLikelihood("planted closer together"), kNoName);
   EXPECT_LT(NameLikelihood("likewise"), kNoName);
   EXPECT_LT(NameLikelihood("known unto"), kNoName);
+  EXPECT_GE(NameLikelihood("Goods In"), kPlainWord);  // in capitals, a name
   EXPECT_LT(NameLikelihood("i.e."), kNoName);
   EXPECT_LT(NameLikelihood("Cmdr"), kNoName);  // a title alone
   EXPECT_EQ(NameLikelihood(""), 0);

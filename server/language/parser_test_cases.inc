@@ -871,7 +871,7 @@ const Case kCases[] = {
      "description { places { name: \"Kitchen and Lounge\" kind: \"lounge\" direction: DIRECTION_LEFT order: 1 } places { name: \"Print Room\" kind: \"print room\" direction: DIRECTION_LEFT order: 2 } places { name: \"Map Room\" kind: \"room\" direction: DIRECTION_LEFT order: 3 } } sentences: 1"},
     // A preposition or a verb in capitals after a capitalised word is the name's.
     {"Left: Goods In, then the Lab.",
-     "description { places { name: \"Lab\" kind: \"lab\" direction: DIRECTION_LEFT order: 1 } } not_understood { text: \"Goods In\" reason: \"a word that names no room here\" } sentences: 1"},
+     "description { places { name: \"Goods In\" direction: DIRECTION_LEFT order: 1 } places { name: \"Lab\" kind: \"lab\" direction: DIRECTION_LEFT order: 2 } } sentences: 1"},
     {"The first on the right is the Hall of Holds, then the Walk In Freezer.",
      "description { places { name: \"Hall of Holds\" kind: \"hall\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Walk In Freezer\" direction: DIRECTION_RIGHT order: 2 } } sentences: 1"},
 
