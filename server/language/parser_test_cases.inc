@@ -874,5 +874,10 @@ const Case kCases[] = {
      "description { places { name: \"Goods In\" direction: DIRECTION_LEFT order: 1 } places { name: \"Lab\" kind: \"lab\" direction: DIRECTION_LEFT order: 2 } } sentences: 1"},
     {"The first on the right is the Hall of Holds, then the Walk In Freezer.",
      "description { places { name: \"Hall of Holds\" kind: \"hall\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Walk In Freezer\" direction: DIRECTION_RIGHT order: 2 } } sentences: 1"},
+    // The lift, the stairs, the corridor on a side are landmarks: no room, no slot.
+    {"You have come out of the lift. On the left: nearest the lift is the Seminar Room, then the Evidence Store.",
+     "description { places { name: \"Seminar Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Evidence Store\" kind: \"store\" direction: DIRECTION_LEFT order: 2 } } not_understood { text: \"lift\" reason: \"a landmark of the corridor, not a room\" } sentences: 2"},
+    {"First on the right is the stairwell, then the Print Room.",
+     "description { places { name: \"Print Room\" kind: \"print room\" direction: DIRECTION_RIGHT order: 1 } } not_understood { text: \"stairwell\" reason: \"a landmark of the corridor, not a room\" } sentences: 1"},
 
 };

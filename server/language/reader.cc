@@ -3368,8 +3368,22 @@ class Reader {
       // A person ("then Dr. Varga", "Maureen" of "Maureen says") is whom one
       // meets behind a door, so the door keeps its slot and is asked about.
       const bool person = p.kind.empty() && (NamesPerson(p.name) || NamedAsPerson(p));
+      // "Nearest the lift is Interview Room A", "face down the hall": the
+      // lift, the stairs, the corridor itself are what one counts from,
+      // never a room of the side (in lower case; "the Lift Lobby" is one).
+      bool landmark = false;
+      if (lower_case && p.kind != "lobby" && (p.side == Side::kLeft || p.side == Side::kRight)) {
+        static const std::set<std::string> kLandmarks = {
+            "lift",     "lifts",     "elevator", "elevators", "stairs",    "stairwell", "staircase",
+            "stairway", "escalator", "fire exit", "fire door", "fire doors", "wall",     "walls"};
+        std::string head = ToLower(p.name);
+        landmark = kLandmarks.count(head) > 0 ||
+                   Lexicon::Get().Is(head, WordClass::kCorridor);
+        const size_t space = head.rfind(' ');
+        if (!landmark && space != std::string::npos) landmark = kLandmarks.count(head.substr(space + 1)) > 0;
+      }
       const bool plain = p.side != Side::kNone && !p.robot_here && p.aliases.empty() &&
-                         !p.has_size && (plain_word || person);
+                         !p.has_size && (plain_word || person || landmark);
       if (!plain) {
         kept.push_back(p);
         continue;
@@ -3382,7 +3396,9 @@ class Reader {
         slot_shared |= &q != &p && q.side == p.side && q.order == p.order &&
                        NameLikelihood(q.name) >= kPlainWord;
       }
-      if (p.order > 0 && p.order_source == OrderSource::kSequence && !slot_shared && !person) {
+      // (A landmark told first, "nearest the lift is X", counts no room.)
+      if (p.order > 0 && (p.order_source == OrderSource::kSequence || landmark) && !slot_shared &&
+          !person) {
         for (PlaceFact& q : reading_.places) {
           if (q.side == p.side && q.order > p.order && q.order_source == OrderSource::kSequence) {
             --q.order;
@@ -3397,8 +3413,9 @@ class Reader {
       Unclear u;
       u.span = p.span;
       u.text = p.name;
-      u.reason = person ? "a person, not the name of a room: what is the room called?"
-                        : "a word that names no room here";
+      u.reason = person     ? "a person, not the name of a room: what is the room called?"
+                 : landmark ? "a landmark of the corridor, not a room"
+                            : "a word that names no room here";
       reading_.not_understood.push_back(u);
     }
     if (!dropped) return;
