@@ -2749,6 +2749,13 @@ class Chunker {
       article = true;
       ++k;
     }
+    // Caribbean and West African English: "de Sewing Room" is "the Sewing
+    // Room" (a "de" inside a name stays: "Maison de Thé").
+    if (!article && IsWord(k) && tokens_[k].text == "de" && IsWord(k + 1) &&
+        tokens_[k + 1].capitalized && !tokens_[k + 1].line_start) {
+      article = true;
+      ++k;
+    }
     // "this floor", "the building": the whole, not a place of it.
     if (article && IsWord(k) && ClassesAt(k).Has(WC::kBuilding) && !OpenWord(k + 1) &&
         !(IsWord(k + 1) && (tokens_[k + 1].is_number || IsRoomCode(tokens_[k + 1].text) ||

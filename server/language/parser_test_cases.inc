@@ -879,5 +879,10 @@ const Case kCases[] = {
      "description { places { name: \"Seminar Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Evidence Store\" kind: \"store\" direction: DIRECTION_LEFT order: 2 } } not_understood { text: \"lift\" reason: \"a landmark of the corridor, not a room\" } sentences: 2"},
     {"First on the right is the stairwell, then the Print Room.",
      "description { places { name: \"Print Room\" kind: \"print room\" direction: DIRECTION_RIGHT order: 1 } } not_understood { text: \"stairwell\" reason: \"a landmark of the corridor, not a room\" } sentences: 1"},
+    // "de" before a capitalised name is the article "the"; inside a name it stays.
+    {"First on the left is de Sewing Room, then de Band Leader's Room.",
+     "description { places { name: \"Sewing Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Band Leader\\'s Room\" kind: \"room\" direction: DIRECTION_LEFT order: 2 } } sentences: 1"},
+    {"On the left is the Maison de Th\u00c3\u00a9.",
+     "description { places { name: \"Maison de Th\\303\\203\" direction: DIRECTION_LEFT order: 1 } } sentences: 1"},
 
 };
