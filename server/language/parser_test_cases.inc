@@ -882,7 +882,7 @@ const Case kCases[] = {
     // "de" before a capitalised name is the article "the"; inside a name it stays.
     {"First on the left is de Sewing Room, then de Band Leader's Room.",
      "description { places { name: \"Sewing Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Band Leader\\'s Room\" kind: \"room\" direction: DIRECTION_LEFT order: 2 } } sentences: 1"},
-    {"On the left is the Maison de Th\u00c3\u00a9.",
-     "description { places { name: \"Maison de Th\\303\\203\" direction: DIRECTION_LEFT order: 1 } } sentences: 1"},
+    {"On the left is the Maison de Th\xc3\xa9.",
+     "description { places { name: \"Maison de Th\\303\\251\" direction: DIRECTION_LEFT order: 1 } } sentences: 1"},
 
 };
