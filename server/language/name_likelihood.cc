@@ -145,6 +145,7 @@ WordSense SenseOf(absl::string_view word) {
 bool DescribesSizeOrWorth(absl::string_view word) {
   static const auto* kDescribing = new std::set<std::string, std::less<>>{
       "small", "little", "compact", "tiny", "huge", "same", "other", "whole", "entire", "noble",
+      "wee", "best", "biggest", "smallest", "largest", "bigger", "smaller", "separate",
       "nice", "good", "empty", "modest", "decent", "decent-sized", "medium", "medium-sized",
       "biggish", "largish", "smallish", "very", "quite", "rather", "pretty", "really", "super"};
   const Lexicon& lexicon = Lexicon::Get();
@@ -264,6 +265,22 @@ double NameLikelihood(absl::string_view name) {
       describes = !HasUpper(words[i]) && DescribesSizeOrWorth(word);
     }
     if (describes) return 0.1;
+  }
+  // "big meeting room", "separate waiting rooms", "wee office": a kind of
+  // room with words of size or praise only, in lower case, describes a
+  // room more than it names one; a name the text gives it ranks above.
+  if (head > 0 && head + 1 == words.size() && !HasUpper(words[head])) {
+    size_t kind_start = head;
+    if (head > 1 && IsPlaceWord(lexicon, absl::AsciiStrToLower(absl::StrCat(
+                                             words[head - 1], " ", words[head])))) {
+      kind_start = head - 1;
+    }
+    bool describes = kind_start > 0 && IsPlaceWord(lexicon, head_word);
+    for (size_t i = 0; i < kind_start && describes; ++i) {
+      const std::string word = absl::AsciiStrToLower(words[i]);
+      describes = !HasUpper(words[i]) && DescribesSizeOrWorth(word);
+    }
+    if (describes) return 0.6;
   }
   double likelihood;
   const WordSense sense = SenseOf(head_word);

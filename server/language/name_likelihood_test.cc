@@ -81,6 +81,11 @@ TEST(NameLikelihoodTest, ARoomWordWithWordsOfSizeOnlyDescribes) {
   EXPECT_GE(NameLikelihood("dark room"), kNoName);
   EXPECT_GE(NameLikelihood("Big Room"), kNoName);
   EXPECT_GE(NameLikelihood("big kitchen"), kNoName);
+  // A kind of room with words of size only ranks below a name.
+  EXPECT_LT(NameLikelihood("big meeting room"), kPlainWord);
+  EXPECT_LT(NameLikelihood("wee office"), kPlainWord);
+  EXPECT_GE(NameLikelihood("Big Meeting Room"), kPlainWord);
+  EXPECT_GE(NameLikelihood("quiet meeting room"), kPlainWord);
 }
 
 TEST(NameLikelihoodTest, ThingsAndPeopleRankBelowPlaces) {
