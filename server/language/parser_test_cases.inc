@@ -884,5 +884,10 @@ const Case kCases[] = {
      "description { places { name: \"Sewing Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Band Leader\\'s Room\" kind: \"room\" direction: DIRECTION_LEFT order: 2 } } sentences: 1"},
     {"On the left is the Maison de Th\xc3\xa9.",
      "description { places { name: \"Maison de Th\\303\\251\" direction: DIRECTION_LEFT order: 1 } } sentences: 1"},
+    // After a naming word, a word for a door is the other name; "cos" is "because".
+    {"On the right is the Servery, we call it the hatch cos the food comes through it.",
+     "description { places { name: \"Servery\" aliases: \"hatch\" direction: DIRECTION_RIGHT order: 1 } } sentences: 1"},
+    {"On the left is the Lab, we call it the room.",
+     "description { places { name: \"Lab\" kind: \"lab\" direction: DIRECTION_LEFT order: 1 } } sentences: 1"},
 
 };

@@ -2179,7 +2179,16 @@ class Reader {
       }
       switch (k.kind) {
         case K::kName: {
-          if (k.generic) {
+          // "we call it the hatch", "aka the office": after a naming word a
+          // word for a door or a room is the other name ("we call it the
+          // room" is none).
+          static const std::set<std::string> kBare = {"room", "rooms", "door", "doors", "one",
+                                                      "ones", "place", "space", "area", "bit"};
+          const Chunk* named_by = previous_significant(i);
+          const bool named = k.generic && !kBare.count(ToLower(k.text)) &&
+                             (alias_pending || (named_by != nullptr && (Is(*named_by, K::kAlias) ||
+                                                                        Is(*named_by, K::kCalled))));
+          if (k.generic && !named) {
             // "the room on the left is ...", "the next one".
             pending_placeholder = true;
             break;
