@@ -210,9 +210,17 @@ class JsonReader {
       while (!Eat('}')) {
         std::string key;
         if (!String(&key) && !Bare(&key)) return false;
-        if (!Eat(':')) return false;
+        // HCL and TOML write "key = value", and a block as "key { ... }".
+        SkipSpace();
+        const bool block = at_ < text_.size() && text_[at_] == '{';
+        if (!block && !Eat(':') && !Eat('=')) return false;
         if (!Value(node->Field(key), depth + 1)) return false;
-        if (!Eat(',') && !(SkipSpace(), at_ < text_.size() && text_[at_] == '}')) return false;
+        // Between fields a comma, or (HCL) the end of the line.
+        const size_t before = at_;
+        if (Eat(',') || Eat(';')) continue;
+        SkipSpace();
+        const bool new_line = text_.substr(before, at_ - before).find('\n') != absl::string_view::npos;
+        if (!new_line && !(at_ < text_.size() && text_[at_] == '}')) return false;
       }
       return true;
     }
@@ -350,6 +358,15 @@ std::string ScalarOf(const Node& n) {
   // A size as [5, 4].
   if (n.items.size() == 2 && n.items[0].has_scalar && n.items[1].has_scalar) {
     return absl::StrCat(n.items[0].scalar, " by ", n.items[1].scalar, " meters");
+  }
+  // A size as {width = 5, depth = 4}: two numbers, in the order given.
+  std::vector<std::string> numbers;
+  for (const auto& [key, value] : n.fields) {
+    double number = 0;
+    if (value.has_scalar && absl::SimpleAtod(value.scalar, &number)) numbers.push_back(value.scalar);
+  }
+  if (numbers.size() == 2 && n.fields.size() == 2) {
+    return absl::StrCat(numbers[0], " by ", numbers[1], " meters");
   }
   return "";
 }
@@ -824,7 +841,7 @@ class Normaliser {
     std::vector<size_t> prose;
     while (i < lines_.size()) {
       size_t used = 0;
-      if ((used = TryJson(i)) || (used = TryLisp(i)) || (used = TryTable(i)) || (used = TryKeyValues(i)) ||
+      if ((used = TryJson(i)) || (used = TryHcl(i)) || (used = TryLisp(i)) || (used = TryTable(i)) || (used = TryKeyValues(i)) ||
           (used = TryCalls(i)) || (used = TryHereLine(i)) || (used = TryRecordLine(i))) {
         i += used;
         continue;
@@ -1099,6 +1116,77 @@ class Normaliser {
   }
 
   // A JSON object or list, over one or more lines; also "left = [...]".
+  // "resource "room" "kestrel" {", "room {": a block of HCL opens the line.
+  static bool HclBlockHeader(absl::string_view line) {
+    line = absl::StripAsciiWhitespace(line);
+    if (line.size() < 3 || line.back() != '{' || !absl::ascii_isalpha(static_cast<unsigned char>(line[0]))) {
+      return false;
+    }
+    line.remove_suffix(1);
+    for (char c : line) {
+      if (c == '=' || c == ':' || c == '{' || c == '}' || c == '[' || c == ',') return false;
+    }
+    const std::vector<absl::string_view> words = absl::StrSplit(line, ' ', absl::SkipEmpty());
+    return !words.empty() && words.size() <= 4;
+  }
+
+  // Blocks of HCL one after another (a Terraform file of rooms): read as a
+  // list of objects.
+  size_t TryHcl(size_t i) {
+    if (!HclBlockHeader(lines_[i].text)) return 0;
+    std::string list = "[";
+    size_t k = i;
+    size_t end = i;
+    int blocks = 0;
+    while (k < lines_.size() && blocks < 200) {
+      absl::string_view line = absl::StripAsciiWhitespace(lines_[k].text);
+      if (line.empty() || line[0] == '#' || absl::StartsWith(line, "//")) {
+        ++k;
+        continue;
+      }
+      if (!HclBlockHeader(line)) break;
+      int depth = 0;
+      std::string block;
+      size_t j = k;
+      bool closed = false;
+      for (; j < lines_.size() && j < k + 400 && !closed; ++j) {
+        absl::string_view text = lines_[j].text;
+        if (j == k) text = text.substr(text.find('{'));
+        bool in_string = false;
+        for (size_t c = 0; c < text.size(); ++c) {
+          const char ch = text[c];
+          if (in_string) {
+            block += ch;
+            if (ch == '"') in_string = false;
+            continue;
+          }
+          if (ch == '#' || (ch == '/' && c + 1 < text.size() && text[c + 1] == '/')) break;
+          block += ch;
+          if (ch == '"') in_string = true;
+          if (ch == '{' || ch == '[') ++depth;
+          if ((ch == '}' || ch == ']') && --depth == 0) {
+            closed = true;
+            break;
+          }
+        }
+        block += '\n';
+      }
+      if (!closed) return 0;
+      absl::StrAppend(&list, blocks > 0 ? ",\n" : "", block);
+      ++blocks;
+      k = j;
+      end = j;
+    }
+    list += "]";
+    std::optional<Node> node = ParseJson(list);
+    if (!node.has_value()) return 0;
+    FloorNote floor;
+    ReadFloor(*node, &floor);
+    if (!floor.any) return 0;
+    Write(Render(floor), lines_[i].begin);
+    return end - i;
+  }
+
   size_t TryJson(size_t i) {
     absl::string_view first = absl::StripAsciiWhitespace(lines_[i].text);
     std::string prefix_key;
