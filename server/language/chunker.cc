@@ -2607,6 +2607,9 @@ class Chunker {
     if (markers_[k]) return false;
     const ClassSet c = MatchAt(k).classes;
     const bool first = k == start;
+    // "Sharma Ji's office I think": after a word in lower case "I" is the
+    // speaker ("Meeting Room I" is a name's numeral).
+    if (!first && t.text == "I" && !tokens_[k - 1].capitalized) return false;
     // After a code ("room A", "lab 3") a name goes on only with a place
     // word: "room D 5x4 m" is room D and a size, "room A John's office" two
     // names.
@@ -2978,6 +2981,27 @@ class Chunker {
     if (praise > start) {
       start = praise;
       article = true;  // "charming morning room" reads as "the morning room"
+    }
+    // "the paper-strewn Reprographics", "the tiny Print Bay": words in lower
+    // case that only describe, before a name in capitals, are no part of it.
+    {
+      size_t described = start;
+      while (described + 1 < end && IsWord(described) && !tokens_[described].capitalized &&
+             !tokens_[described].digits &&
+             (absl::StrContains(tokens_[described].text, '-') ||
+              SenseOf(tokens_[described].lower) == WordSense::kAdjective ||
+              DescribesSizeOrWorth(tokens_[described].lower))) {
+        ++described;
+      }
+      bool capitals = described > start;
+      for (size_t w = described; w < end && capitals; ++w) {
+        capitals = !IsWord(w) || tokens_[w].capitalized || tokens_[w].digits ||
+                   SV(tokens_[w].lower) == "of" || SV(tokens_[w].lower) == "and";
+      }
+      if (capitals && IsWord(described) && tokens_[described].capitalized) {
+        start = described;
+        article = true;
+      }
     }
     is_code = any_code;
     Chunk c = Make(ChunkKind::kName, i, end);

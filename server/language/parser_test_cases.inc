@@ -892,5 +892,9 @@ const Case kCases[] = {
     // HCL blocks (a Terraform file of rooms) read as a list of records.
     {"resource \"room\" \"heron\" {\n  name  = \"Heron Room\"\n  side  = \"right\"\n  order = 1\n}\n\nresource \"room\" \"b12\" {\n  name    = \"Lab B12\"   # the wet lab\n  side    = \"right\"\n  order   = 2\n  aliases = [\"the Wet Lab\"]\n  size_m = {\n    width = 5\n    depth = 4\n  }\n  contents {\n    item = \"pipette rack\"\n    on   = \"bench\"\n  }\n}",
      "description { places { name: \"Heron Room\" kind: \"room\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Lab B12\" aliases: \"Wet Lab\" kind: \"lab\" direction: DIRECTION_RIGHT order: 2 has_size: true width_m: 5 length_m: 4 area_m2: 20 } } objects { object: \"bench\" type: \"bench\" count: 1 relation: RELATION_AT target: \"Lab B12\" target_is_place: true } objects { object: \"pipette rack\" type: \"rack\" attributes: \"pipette\" count: 1 relation: RELATION_ON target: \"bench\" } sentences: 4"},
+    // "I" after a lower-case word is the speaker; lower-case describing words before a
+    // capitalised name are no part of it.
+    {"Second on the left is Sharma Ji's office I think, then the paper-strewn Reprographics.",
+     "description { places { name: \"Sharma Ji\\'s office\" kind: \"office\" direction: DIRECTION_LEFT order: 2 } places { name: \"Reprographics\" direction: DIRECTION_LEFT order: 3 } } sentences: 1"},
 
 };
