@@ -259,6 +259,7 @@ class Chunker {
       i += std::max<size_t>(used, 1);
     }
     SplitSideKeys();
+    SideHeadingsOfRelations();
     JoinOrdinalNames();
     JoinOrdinalsInsideNames();
     JoinOrdinalAndLast();
@@ -280,6 +281,40 @@ class Chunker {
   }
 
  private:
+  // "LEFT of the line of sight:", "To the right of the corridor:": a
+  // line that opens with a side's relation and ends in a colon heads the
+  // side's list; what the side is taken from is no place.
+  void SideHeadingsOfRelations() {
+    for (size_t i = 0; i < chunks_.size(); ++i) {
+      Chunk& c = chunks_[i];
+      if (c.kind != ChunkKind::kRelation) continue;
+      const absl::string_view words = absl::StripPrefix(absl::StripPrefix(c.lower, "to "), "the ");
+      Side side = Side::kNone;
+      if (words == "left of") side = Side::kLeft;
+      if (words == "right of") side = Side::kRight;
+      if (side == Side::kNone) continue;
+      const bool line_start = i == 0 || (chunks_[i - 1].kind == ChunkKind::kPunct &&
+                                         (chunks_[i - 1].punct == Punct::kNewline ||
+                                          chunks_[i - 1].punct == Punct::kBullet));
+      if (!line_start) continue;
+      size_t end = i + 1;
+      while (end < chunks_.size() && end < i + 8 &&
+             !(chunks_[end].kind == ChunkKind::kPunct &&
+               (chunks_[end].punct == Punct::kNewline || chunks_[end].punct == Punct::kColon ||
+                chunks_[end].punct == Punct::kPeriod))) {
+        ++end;
+      }
+      if (end >= chunks_.size() || chunks_[end].punct != Punct::kColon) continue;
+      if (end + 1 < chunks_.size() && !(chunks_[end + 1].kind == ChunkKind::kPunct &&
+                                         chunks_[end + 1].punct == Punct::kNewline)) {
+        continue;
+      }
+      c.kind = ChunkKind::kSide;
+      c.side = side;
+      for (size_t k = i + 1; k < end; ++k) chunks_[k].kind = ChunkKind::kOther;
+    }
+  }
+
   // "(4) Left room 1: Electrical Riser ER-6.", "Right door 2: the lab":
   // a side, a room word and a number before a colon and a name are a key
   // (the side and the position), not a name.

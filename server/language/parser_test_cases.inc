@@ -896,5 +896,8 @@ const Case kCases[] = {
     // capitalised name are no part of it.
     {"Second on the left is Sharma Ji's office I think, then the paper-strewn Reprographics.",
      "description { places { name: \"Sharma Ji\\'s office\" kind: \"office\" direction: DIRECTION_LEFT order: 2 } places { name: \"Reprographics\" direction: DIRECTION_LEFT order: 3 } } sentences: 1"},
+    // A line that opens with "left of ..." and ends in a colon heads the side's list.
+    {"LEFT of the aisle:\n 1. Heron Room\n 2. Map Store\n\nRIGHT of the aisle:\n 1. Dr Singh's Office",
+     "description { places { name: \"Heron Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Map Store\" kind: \"store\" direction: DIRECTION_LEFT order: 2 } places { name: \"Dr Singh\\'s Office\" kind: \"office\" direction: DIRECTION_RIGHT order: 1 } } sentences: 5"},
 
 };
