@@ -1784,6 +1784,7 @@ class MarkupStripper {
     for (const Cut& cut : NestedRemarks()) cuts.push_back(cut);
     for (const Cut& cut : SongLines()) cuts.push_back(cut);
     for (const Cut& cut : SequenceLabels()) cuts.push_back(cut);
+    for (const Cut& cut : SideFractions()) cuts.push_back(cut);
     if (!latex && !html && cuts.empty()) return out_;
     std::sort(cuts.begin(), cuts.end(), [](const Cut& a, const Cut& b) { return a.begin < b.begin; });
     size_t i = 0;
@@ -1915,6 +1916,43 @@ class MarkupStripper {
       // " - ".
       if (l.begin == 0) continue;
       cuts.push_back({l.begin - 1, l.content, " - "});
+    }
+    return cuts;
+  }
+
+  // "Left 1/2", "Right 3/5": the door's place of the side's count; the
+  // count goes ("Left 1" is read as the first on the left).
+  std::vector<Cut> SideFractions() const {
+    std::vector<Cut> cuts;
+    auto digits_at = [&](size_t at, int* value) {
+      size_t e = at;
+      while (e < in_.size() && e - at < 3 && absl::ascii_isdigit(static_cast<unsigned char>(in_[e]))) ++e;
+      if (e == at || !absl::SimpleAtoi(in_.substr(at, e - at), value)) return at;
+      return e;
+    };
+    for (size_t i = 0; i + 4 < in_.size() && cuts.size() < 10000; ++i) {
+      if (i > 0 && absl::ascii_isalpha(static_cast<unsigned char>(in_[i - 1]))) continue;
+      size_t w = i;
+      while (w < in_.size() && absl::ascii_isalpha(static_cast<unsigned char>(in_[w]))) ++w;
+      if (w == i) continue;
+      const std::string word = absl::AsciiStrToLower(in_.substr(i, w - i));
+      if (word != "left" && word != "right" && word != "l" && word != "r" && word != "lhs" &&
+          word != "rhs") {
+        i = w;
+        continue;
+      }
+      size_t at = w;
+      while (at < in_.size() && in_[at] == ' ') ++at;
+      int n = 0, m = 0;
+      const size_t slash = digits_at(at, &n);
+      if (slash == at || slash >= in_.size() || in_[slash] != '/') continue;
+      const size_t end = digits_at(slash + 1, &m);
+      if (end == slash + 1 || n < 1 || n > m || m > 30) continue;
+      if (end < in_.size() && (in_[end] == '/' || absl::ascii_isalnum(static_cast<unsigned char>(in_[end])))) {
+        continue;  // "14/10/2024", a date
+      }
+      cuts.push_back({slash, end, ""});
+      i = end;
     }
     return cuts;
   }

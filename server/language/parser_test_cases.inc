@@ -899,5 +899,8 @@ const Case kCases[] = {
     // A line that opens with "left of ..." and ends in a colon heads the side's list.
     {"LEFT of the aisle:\n 1. Heron Room\n 2. Map Store\n\nRIGHT of the aisle:\n 1. Dr Singh's Office",
      "description { places { name: \"Heron Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Map Store\" kind: \"store\" direction: DIRECTION_LEFT order: 2 } places { name: \"Dr Singh\\'s Office\" kind: \"office\" direction: DIRECTION_RIGHT order: 1 } } sentences: 5"},
+    // "Left 1/2": the first of the two on the left.
+    {"Kiln Room - Left 1/2\nGlaze Store - Left 2/2\nPacking Bay - Right 1/1",
+     "description { places { name: \"Kiln Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Glaze Store\" kind: \"store\" direction: DIRECTION_LEFT order: 2 } places { name: \"Packing Bay\" kind: \"bay\" direction: DIRECTION_RIGHT order: 1 } } sentences: 3"},
 
 };
