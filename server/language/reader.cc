@@ -3332,9 +3332,12 @@ class Reader {
         " sits ",  " works "};
     static const std::vector<std::string> kBefore = {"ask ", "tell ", "thanks ", "thank ",
                                                      "with ", "hi ", "hello ", "by "};
-    const std::string lower = ToLower(std::string(text_));
+    if (lower_text_.empty()) lower_text_ = ToLower(std::string(text_));
+    const std::string& lower = lower_text_;
     const std::string word = ToLower(p.name);
-    for (size_t at = lower.find(word); at != std::string::npos; at = lower.find(word, at + 1)) {
+    int seen = 0;
+    for (size_t at = lower.find(word); at != std::string::npos && ++seen <= 64;
+         at = lower.find(word, at + 1)) {
       const size_t end = at + word.size();
       if (static_cast<int>(at) == p.span.begin) continue;
       if ((at > 0 && absl::ascii_isalnum(static_cast<unsigned char>(lower[at - 1]))) ||
@@ -3449,14 +3452,12 @@ class Reader {
       // "First right is Lockers and Showers, second right is Head of
       // Operations": the name after "and" takes the slot another name is
       // told to have, so the two are one.
+      std::set<int> stated_slots;
+      for (const PlaceFact& c : reading_.places) {
+        if (c.side == side && c.order_source == OrderSource::kStated) stated_slots.insert(c.order);
+      }
       auto slot_told = [&](const PlaceFact& b) {
-        for (const PlaceFact& c : reading_.places) {
-          if (&c != &b && c.side == side && c.order == b.order &&
-              c.order_source == OrderSource::kStated) {
-            return true;
-          }
-        }
-        return false;
+        return b.order_source != OrderSource::kStated && stated_slots.count(b.order) > 0;
       };
       const int extra = stated > 0 ? static_cast<int>(in_order.size()) - stated : 0;
       std::sort(in_order.begin(), in_order.end(), [&](size_t a, size_t b) {
@@ -3769,6 +3770,7 @@ class Reader {
   mutable absl::flat_hash_map<std::string, std::vector<std::string>> keys_;
   std::vector<std::pair<Naming, bool>> here_;  // the naming, and whether "you are in"
   std::map<int, bool> side_first_;
+  mutable std::string lower_text_;  // the text in lower case, made when first needed
   std::map<int, int> door_numbers_;  // place -> its door's number
   int committed_place_ = -1;  // the last place the current sentence told
   int line_place_ = -1;       // ... the previous sentence on the same line
