@@ -37,7 +37,10 @@
 #include "google/protobuf/struct.pb.h"
 #include "google/protobuf/util/json_util.h"
 #include "server/common/text.h"
+#include "server/language/chunker.h"
+#include "server/language/notation.h"
 #include "server/language/parser.h"
+#include "server/language/tokenizer.h"
 #include "server/language/tokenizer.h"
 
 namespace {
@@ -505,9 +508,24 @@ int main(int argc, char** argv) {
   double worst_hostile_ms = 0;
   std::string worst_hostile;
   std::vector<std::pair<std::string, double>> hostile_ms;
+  // Where the time goes: the notation reader, the tokenizer and the
+  // chunker on the notation's text; the rest is the reading.
+  std::vector<std::string> hostile_stages;
   for (const auto& [what, text] : hostile) {
     const double ms = MedianMicros(5, [&] { hyselam::language::Parse(text); }) / 1000;
     hostile_ms.emplace_back(what, ms);
+    const std::string normal = hyselam::language::NormalizeNotation(text).text;
+    const auto tokens = hyselam::language::Tokenize(normal);
+    const double notation_ms =
+        MedianMicros(3, [&] { hyselam::language::NormalizeNotation(text); }) / 1000;
+    const double tokens_ms = MedianMicros(3, [&] { hyselam::language::Tokenize(normal); }) / 1000;
+    const double chunks_ms =
+        MedianMicros(3, [&] { hyselam::language::ChunkTokens(normal, tokens); }) / 1000;
+    char line[160];
+    std::snprintf(line, sizeof(line), "notation %.1f, tokens %.1f, chunks %.1f, reading %.1f ms",
+                  notation_ms, tokens_ms, chunks_ms,
+                  std::max(0.0, ms - notation_ms - tokens_ms - chunks_ms));
+    hostile_stages.push_back(line);
     if (ms > worst_hostile_ms) {
       worst_hostile_ms = ms;
       worst_hostile = what;
@@ -527,7 +545,10 @@ int main(int argc, char** argv) {
               tokenize_us > 0 ? parse_us / tokenize_us : 0.0);
   std::printf("64 KiB hostile inputs (%zu kinds): slowest %.1f ms median (%s; goal <= 50 ms)\n",
               hostile.size(), worst_hostile_ms, worst_hostile.c_str());
-  for (const auto& [what, ms] : hostile_ms) std::printf("    %-36s %7.1f ms\n", what.c_str(), ms);
+  for (size_t h = 0; h < hostile_ms.size(); ++h) {
+    std::printf("    %-36s %7.1f ms  (%s)\n", hostile_ms[h].first.c_str(), hostile_ms[h].second,
+                hostile_stages[h].c_str());
+  }
   const bool all = floor_tally.recovered == floor_tally.facts &&
                    sentence_tally.recovered == sentence_tally.facts;
   return all && parse_us < 1000 && worst_hostile_ms <= 50 ? 0 : 1;
