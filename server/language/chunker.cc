@@ -315,24 +315,39 @@ class Chunker {
     }
   }
 
+  // Whether a chunk of kind `a` is followed by one of kind `b` somewhere.
+  bool PairExists(ChunkKind a, ChunkKind b) const {
+    for (size_t i = 0; i + 1 < chunks_.size(); ++i) {
+      if (chunks_[i].kind == a && chunks_[i + 1].kind == b) return true;
+    }
+    return false;
+  }
+
   // "(4) Left room 1: Electrical Riser ER-6.", "Right door 2: the lab":
   // a side, a room word and a number before a colon and a name are a key
   // (the side and the position), not a name.
   void SplitSideKeys() {
-    std::vector<Chunk> out;
-    out.reserve(chunks_.size());
-    for (size_t i = 0; i < chunks_.size(); ++i) {
+    auto is_key = [&](size_t i) {
       const Chunk& c = chunks_[i];
       const size_t a = static_cast<size_t>(c.first);
-      const bool key = c.kind == ChunkKind::kName && !c.quoted && c.last - c.first == 3 &&
-                       i + 2 < chunks_.size() && chunks_[i + 1].kind == ChunkKind::kPunct &&
-                       chunks_[i + 1].punct == Punct::kColon &&
-                       chunks_[i + 2].kind == ChunkKind::kName &&
-                       (SV(Lower(a)) == "left" || SV(Lower(a)) == "right") &&
-                       (SV(Lower(a + 1)) == "room" || SV(Lower(a + 1)) == "door") &&
-                       tokens_[a + 2].is_number && tokens_[a + 2].value >= 1 &&
-                       tokens_[a + 2].value <= 50 &&
-                       tokens_[a + 2].value == std::floor(tokens_[a + 2].value);
+      return c.kind == ChunkKind::kName && !c.quoted && c.last - c.first == 3 &&
+             i + 2 < chunks_.size() && chunks_[i + 1].kind == ChunkKind::kPunct &&
+             chunks_[i + 1].punct == Punct::kColon && chunks_[i + 2].kind == ChunkKind::kName &&
+             (SV(Lower(a)) == "left" || SV(Lower(a)) == "right") &&
+             (SV(Lower(a + 1)) == "room" || SV(Lower(a + 1)) == "door") &&
+             tokens_[a + 2].is_number && tokens_[a + 2].value >= 1 &&
+             tokens_[a + 2].value <= 50 &&
+             tokens_[a + 2].value == std::floor(tokens_[a + 2].value);
+    };
+    // (Most texts have no such key: the chunks stay where they are.)
+    size_t first_key = 0;
+    while (first_key < chunks_.size() && !is_key(first_key)) ++first_key;
+    if (first_key == chunks_.size()) return;
+    std::vector<Chunk> out;
+    out.reserve(chunks_.size() + 1);
+    for (size_t i = 0; i < chunks_.size(); ++i) {
+      const size_t a = static_cast<size_t>(chunks_[i].first);
+      const bool key = i >= first_key && is_key(i);
       if (!key) {
         out.push_back(std::move(chunks_[i]));
         continue;
@@ -352,6 +367,8 @@ class Chunker {
   // make a position ("the second office on the left is Dr. Lee's", "the
   // second kitchen is the tea hatch") is part of the name.
   void JoinOrdinalNames() {
+    // Only a position before a name can join it (most chunks stay).
+    if (!PairExists(ChunkKind::kPosition, ChunkKind::kName)) return;
     std::vector<Chunk> out;
     out.reserve(chunks_.size());
     for (size_t i = 0; i < chunks_.size(); ++i) {
@@ -396,6 +413,12 @@ class Chunker {
     auto ordinal_word = [&](int token) {
       return ClassesAt(static_cast<size_t>(token)).Has(WC::kOrdinal);
     };
+    // Only a word of another kind before a name, or a name before "of", can
+    // join (most chunks stay).
+    if (!PairExists(ChunkKind::kOther, ChunkKind::kName) &&
+        !PairExists(ChunkKind::kName, ChunkKind::kOther)) {
+      return;
+    }
     std::vector<Chunk> out;
     out.reserve(chunks_.size());
     for (size_t i = 0; i < chunks_.size(); ++i) {
