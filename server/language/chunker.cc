@@ -492,15 +492,18 @@ class Chunker {
   // "Left (east) side", "facing south": a compass point alone names no
   // room here.
   void DropCompassNames() {
+    auto is_compass = [](const Chunk& c) {
+      if (c.kind != ChunkKind::kName || c.quoted || c.words != 1) return false;
+      const std::string w = absl::AsciiStrToLower(c.text);
+      return w == "north" || w == "south" || w == "east" || w == "west" || w == "northeast" ||
+             w == "northwest" || w == "southeast" || w == "southwest" || w == "north-east" ||
+             w == "north-west" || w == "south-east" || w == "south-west";
+    };
+    if (std::none_of(chunks_.begin(), chunks_.end(), is_compass)) return;
     std::vector<Chunk> out;
     out.reserve(chunks_.size());
     for (Chunk& c : chunks_) {
-      std::string w = absl::AsciiStrToLower(c.text);
-      const bool compass =
-          c.kind == ChunkKind::kName && !c.quoted && c.words == 1 &&
-          (w == "north" || w == "south" || w == "east" || w == "west" || w == "northeast" ||
-           w == "northwest" || w == "southeast" || w == "southwest" || w == "north-east" ||
-           w == "north-west" || w == "south-east" || w == "south-west");
+      const bool compass = is_compass(c);
       if (!compass) {
         out.push_back(std::move(c));
         continue;
@@ -791,6 +794,12 @@ class Chunker {
   }
 
   void DropDoorLabels() {
+    // Every label here is a name two chunks before another name.
+    bool any = false;
+    for (size_t i = 0; i + 2 < chunks_.size() && !any; ++i) {
+      any = chunks_[i].kind == ChunkKind::kName && chunks_[i + 2].kind == ChunkKind::kName;
+    }
+    if (!any) return;
     const std::vector<bool> list_label = ListLabels();
     std::vector<Chunk> out;
     out.reserve(chunks_.size());

@@ -171,8 +171,21 @@ class Reader {
       }
       current = Sentence();
     };
+    // Where each sentence would end at the latest stop, so a sentence's
+    // chunks are moved once (a long one grew by doubling, moving every
+    // chunk each time).
+    std::vector<size_t> next_stop(chunks.size() + 1, chunks.size());
+    for (size_t k = chunks.size(); k-- > 0;) {
+      const Chunk& c = chunks[k];
+      const bool stop = c.kind == K::kPunct &&
+                        (c.punct == Punct::kPeriod || c.punct == Punct::kNewline ||
+                         c.punct == Punct::kSemicolon || c.punct == Punct::kQuestion);
+      next_stop[k] = stop ? k : next_stop[k + 1];
+    }
     int open_brackets = 0;
-    for (Chunk& c : chunks) {
+    for (size_t index = 0; index < chunks.size(); ++index) {
+      Chunk& c = chunks[index];
+      if (current.chunks.empty()) current.chunks.reserve(next_stop[index] - index);
       if (IsPunct(c, Punct::kOpen)) ++open_brackets;
       if (IsPunct(c, Punct::kClose) && open_brackets > 0) --open_brackets;
       // Verse and wrapped lines: a line that ends with a comma, "and then"

@@ -161,7 +161,7 @@ std::string Lower(absl::string_view text) {
 class Tokenizer {
  public:
   explicit Tokenizer(absl::string_view text) : text_(text), points_(Decode(text)) {
-    tokens_.reserve(text.size() / 2 + 8);
+    tokens_.reserve(text.size() + 8);  // ",,,," is a token a byte; untouched room costs nothing
   }
 
   std::vector<Token> Run() {
