@@ -1969,6 +1969,17 @@ class MarkupStripper {
     };
     auto parse = [](absl::string_view token, Label* label) {
       if (token.empty() || token.size() > 6) return false;
+      // "6.2", "6.4": a document's section numbers, one section's items
+      // (the minor number goes up, not always by one).
+      const size_t dot = token.find('.');
+      if (dot != absl::string_view::npos && dot > 0 && dot + 1 < token.size() &&
+          dot <= 2 && token.size() - dot - 1 <= 2 &&
+          std::all_of(token.begin(), token.end(),
+                      [](char c) { return c == '.' || absl::ascii_isdigit(static_cast<unsigned char>(c)); }) &&
+          std::count(token.begin(), token.end(), '.') == 1) {
+        label->prefix = absl::StrCat("section ", token.substr(0, dot));
+        return absl::SimpleAtoi(token.substr(dot + 1), &label->value);
+      }
       size_t p = 0;
       while (p < token.size() && absl::ascii_isalpha(static_cast<unsigned char>(token[p]))) ++p;
       std::string prefix(token.substr(0, p));
@@ -2047,11 +2058,13 @@ class MarkupStripper {
       }
       label.begin = static_cast<size_t>(line.begin) + at;
       label.end = static_cast<size_t>(line.begin) + space;
-      if (!run.empty() && run.back().prefix == label.prefix && run.back().value + 1 == label.value) {
+      const bool section = absl::StartsWith(label.prefix, "section ");
+      if (!run.empty() && run.back().prefix == label.prefix &&
+          (run.back().value + 1 == label.value || (section && run.back().value < label.value))) {
         run.push_back(label);
       } else {
         commit();
-        if (label.value == 1) run.push_back(label);
+        if (label.value == 1 || section) run.push_back(label);
       }
     }
     commit();
@@ -2066,6 +2079,12 @@ class MarkupStripper {
       for (const Label& l : r) {
         // "L-a", "R2": the side's letter stays, as a key of the list.
         const char* key = side == 'l' ? "Left " : side == 'r' ? "Right " : "";
+        // A section's number says nothing of the door's: the line is a
+        // list's item.
+        if (absl::StartsWith(l.prefix, "section ")) {
+          cuts.push_back({l.begin, l.end, "-"});
+          continue;
+        }
         cuts.push_back({l.begin, l.end, absl::StrCat(key, l.value, *key ? ":" : ".")});
       }
     }

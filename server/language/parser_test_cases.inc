@@ -902,5 +902,8 @@ const Case kCases[] = {
     // "Left 1/2": the first of the two on the left.
     {"Kiln Room - Left 1/2\nGlaze Store - Left 2/2\nPacking Bay - Right 1/1",
      "description { places { name: \"Kiln Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Glaze Store\" kind: \"store\" direction: DIRECTION_LEFT order: 2 } places { name: \"Packing Bay\" kind: \"bay\" direction: DIRECTION_RIGHT order: 1 } } sentences: 3"},
+    // A document's section numbers ("6.2", "6.4") opening lines are no part of the names.
+    {"6. ROOMS\nLeft side, nearest first:\n6.2 Incident Room (the Gold Room)\n6.3 Quiet Room\nRight side:\n6.4 Room 5.21\n6.5 Wellbeing Room",
+     "description { places { name: \"Incident Room\" aliases: \"Gold Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Quiet Room\" kind: \"quiet room\" direction: DIRECTION_LEFT order: 2 } places { name: \"Room 5.21\" kind: \"room\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Wellbeing Room\" kind: \"room\" direction: DIRECTION_RIGHT order: 2 } } not_understood { text: \"6. ROOMS\" reason: \"not a statement about places, objects or missions that I know\" } sentences: 7"},
 
 };
