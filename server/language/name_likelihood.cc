@@ -121,6 +121,23 @@ bool OpensPerson(absl::string_view word) {
   return words->contains(word) || IsTitle(word);
 }
 
+// The words of a phrase without the punctuation around them.
+std::vector<absl::string_view> WordsOf(absl::string_view name) {
+  std::vector<absl::string_view> words;
+  for (absl::string_view word :
+       absl::StrSplit(name, absl::ByAnyChar(" \t\n"), absl::SkipEmpty())) {
+    word = StripPunctuation(word);
+    if (!word.empty()) words.push_back(word);
+  }
+  return words;
+}
+
+// "Ito's", "the twins'", "Ito’s".
+bool IsPossessive(absl::string_view word) {
+  return absl::EndsWith(word, "'s") || absl::EndsWith(word, "s'") ||
+         absl::EndsWith(word, "\xE2\x80\x99s");
+}
+
 bool IsPlaceWord(const Lexicon& lexicon, absl::string_view phrase) {
   const ClassSet classes = lexicon.ClassesOf(phrase);
   return classes.Has(WordClass::kPlaceHead) ||
@@ -154,35 +171,34 @@ bool DescribesSizeOrWorth(absl::string_view word) {
 }
 
 bool NamesPerson(absl::string_view name) {
-  std::vector<std::string> words;
-  for (absl::string_view word :
-       absl::StrSplit(name, absl::ByAnyChar(" \t\n"), absl::SkipEmpty())) {
-    word = StripPunctuation(word);
-    if (!word.empty()) words.push_back(absl::AsciiStrToLower(word));
-  }
+  const std::vector<absl::string_view> words = WordsOf(name);
   if (words.empty()) return false;
-  std::string first = words[0];
+  std::string first = absl::AsciiStrToLower(words[0]);
   if (!first.empty() && first.back() == '.') first.pop_back();
   const size_t curly = first.find("\xE2\x80\x99");  // "ma’am"
   if (curly != std::string::npos) first.replace(curly, 3, "'");
   // "Dr. Ito's office", "Dad's Den", "Uncle Mike's": a place of the person.
-  for (const std::string& word : words) {
-    if (absl::EndsWith(word, "'s") || absl::EndsWith(word, "s'") ||
-        absl::EndsWith(word, "\xE2\x80\x99s")) {
-      return false;
-    }
+  if (std::any_of(words.begin(), words.end(), [](absl::string_view w) {
+        return IsPossessive(absl::AsciiStrToLower(w));  // "UNCLE BOB'S" too
+      })) {
+    return false;
   }
-  return OpensPerson(first) && !IsPlaceWord(Lexicon::Get(), words.back()) &&
-         SenseOf(words.back()) != WordSense::kPlace;
+  const std::string last = absl::AsciiStrToLower(words.back());
+  return OpensPerson(first) && !IsPlaceWord(Lexicon::Get(), last) &&
+         SenseOf(last) != WordSense::kPlace;
+}
+
+// Whether the first `count` words only tell a size or a worth, in lower
+// case ("big", "wee", "lovely").
+static bool OnlyDescribe(const std::vector<absl::string_view>& words, size_t count) {
+  for (size_t i = 0; i < count; ++i) {
+    if (HasUpper(words[i]) || !DescribesSizeOrWorth(absl::AsciiStrToLower(words[i]))) return false;
+  }
+  return true;
 }
 
 double NameLikelihood(absl::string_view name) {
-  std::vector<absl::string_view> words;
-  for (absl::string_view word :
-       absl::StrSplit(name, absl::ByAnyChar(" \t\n"), absl::SkipEmpty())) {
-    word = StripPunctuation(word);
-    if (!word.empty()) words.push_back(word);
-  }
+  const std::vector<absl::string_view> words = WordsOf(name);
   if (words.empty()) return 0;
   // Dates and days ("Thursday 7 December", "Monday planning session",
   // "3 March 2024") name no room; "the Monday Room" does.
@@ -224,12 +240,7 @@ double NameLikelihood(absl::string_view name) {
       std::isupper(static_cast<unsigned char>(words.back()[0]))) {
     return 1;
   }
-  for (absl::string_view word : words) {
-    if (absl::EndsWith(word, "'s") || absl::EndsWith(word, "s'") ||
-        absl::EndsWith(word, "\xE2\x80\x99s")) {
-      return 0.95;
-    }
-  }
+  if (std::any_of(words.begin(), words.end(), IsPossessive)) return 0.95;
   // "incident-room", "snack-hatch": the last part of a hyphened word is
   // its head.
   {
@@ -259,12 +270,7 @@ double NameLikelihood(absl::string_view name) {
   static const auto* kGeneric =
       new std::set<std::string>{"room", "rooms", "space", "place", "area", "spot"};
   if (kGeneric->count(head_word) && head > 0 && head + 1 == words.size()) {
-    bool describes = true;
-    for (size_t i = 0; i < head && describes; ++i) {
-      const std::string word = absl::AsciiStrToLower(words[i]);
-      describes = !HasUpper(words[i]) && DescribesSizeOrWorth(word);
-    }
-    if (describes) return 0.1;
+    if (OnlyDescribe(words, head)) return 0.1;
   }
   // "big meeting room", "separate waiting rooms", "wee office": a kind of
   // room with words of size or praise only, in lower case, describes a
@@ -275,12 +281,9 @@ double NameLikelihood(absl::string_view name) {
                                              words[head - 1], " ", words[head])))) {
       kind_start = head - 1;
     }
-    bool describes = kind_start > 0 && IsPlaceWord(lexicon, head_word);
-    for (size_t i = 0; i < kind_start && describes; ++i) {
-      const std::string word = absl::AsciiStrToLower(words[i]);
-      describes = !HasUpper(words[i]) && DescribesSizeOrWorth(word);
+    if (kind_start > 0 && IsPlaceWord(lexicon, head_word) && OnlyDescribe(words, kind_start)) {
+      return 0.6;
     }
-    if (describes) return 0.6;
   }
   double likelihood;
   const WordSense sense = SenseOf(head_word);

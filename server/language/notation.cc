@@ -373,6 +373,18 @@ std::string ScalarOf(const Node& n) {
 
 void ReadObjects(const Node& n, const std::string& room, FloorNote* floor);
 
+// "Door order (nearest first)" -> "Door order".
+std::string WithoutBrackets(absl::string_view s) {
+  std::string out;
+  int depth = 0;
+  for (char c : s) {
+    if (c == '(') ++depth;
+    else if (c == ')' && depth > 0) --depth;
+    else if (depth == 0) out += c;
+  }
+  return std::string(absl::StripAsciiWhitespace(out));
+}
+
 // The name a cell or a value starts with: up to a remark after it
 // ("Compass Room (the juniors call it the Big Tent). Biggest one").
 std::string CellName(const std::string& cell) {
@@ -399,14 +411,7 @@ std::string CellName(const std::string& cell) {
 // Last on the left").
 std::string NameAndNotes(const std::string& cell, std::vector<std::string>* notes) {
   const std::string head = CellName(cell);
-  std::string name;
-  int depth = 0;
-  for (char c : head) {  // "(none)" names none
-    if (c == '(') ++depth;
-    else if (c == ')' && depth > 0) --depth;
-    else if (depth == 0) name += c;
-  }
-  name = Trim(name);
+  const std::string name = Trim(WithoutBrackets(head));  // "(none)" names none
   const size_t open = cell.find('(', head.size());
   const size_t close = cell.find(')', open == std::string::npos ? cell.size() : open);
   size_t after = head.size();
@@ -1560,18 +1565,6 @@ class Normaliser {
     }
     for (std::string& note : notes) floor->notes.emplace_back(room.name, std::move(note));
     return room;
-  }
-
-  // "Door order (nearest first)" -> "Door order".
-  static std::string WithoutBrackets(absl::string_view s) {
-    std::string out;
-    int depth = 0;
-    for (char c : s) {
-      if (c == '(') ++depth;
-      else if (c == ')' && depth > 0) --depth;
-      else if (depth == 0) out += c;
-    }
-    return std::string(absl::StripAsciiWhitespace(out));
   }
 
   // Lines of keys and values (YAML, "key = value", dotted paths), two or
