@@ -51,6 +51,9 @@ inline constexpr double kNoName = 0.2;
 // put it in a side's order. Measured on four rounds of testers' texts:
 // every placed phrase below it but one was no room's name (101 of 102).
 inline constexpr double kPlainWord = 0.7;
+// What a name the reading doubts (PlaceFact::weak_name) is given: below
+// the merge's minimum, so it goes on no room and is asked about.
+inline constexpr double kWeakName = 0.5;
 
 }  // namespace hyselam::language
 

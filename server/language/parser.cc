@@ -62,7 +62,8 @@ v1::ParseResult ToProto(const Reading& reading) {
     for (const PlaceFact& p : reading.places) {
       v1::HumanPlace* place = graph->add_places();
       place->set_name(p.name);
-      place->set_name_likelihood(NameLikelihood(p.name));
+      const double likelihood = NameLikelihood(p.name);
+      place->set_name_likelihood(p.weak_name ? std::min(likelihood, kWeakName) : likelihood);
       // Another name is a noun phrase at least ("i.e.", "likewise" are not).
       for (const std::string& alias : p.aliases) {
         if (NameLikelihood(alias) >= kNoName) place->add_aliases(alias);

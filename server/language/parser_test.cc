@@ -6,6 +6,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include "google/protobuf/text_format.h"
 #include "google/protobuf/util/message_differencer.h"
 
@@ -73,6 +75,32 @@ TEST(ParserTest, NotUnderstoodPartsAreReportedNotDropped) {
   EXPECT_EQ(text.substr(span.begin(), span.end() - span.begin()), "Flibber the jabberwock");
   EXPECT_FALSE(result.not_understood(0).reason().empty());
   EXPECT_EQ(result.missions_size(), 1);
+}
+
+// Names the reading doubts keep their slot and get a likelihood below the
+// merge's minimum: a number alone, and lower case among capitalised names.
+TEST(ParserTest, DoubtedNamesKeepTheirSlotWithALowLikelihood) {
+  const v1::ParseResult capitals = Parse(
+      "On the left: first the Kestrel Room, then the meeting room, then 207. On the right: "
+      "Payroll, then Room 2.11.");
+  ASSERT_EQ(capitals.description().places_size(), 5);
+  std::map<std::string, const v1::HumanPlace*> by_name;
+  for (const v1::HumanPlace& place : capitals.description().places()) by_name[place.name()] = &place;
+  ASSERT_EQ(by_name.count("meeting room"), 1u);
+  ASSERT_EQ(by_name.count("207"), 1u);
+  EXPECT_EQ(by_name["meeting room"]->order(), 2);
+  EXPECT_EQ(by_name["207"]->order(), 3);
+  EXPECT_LT(by_name["meeting room"]->name_likelihood(), 0.7);
+  EXPECT_LT(by_name["207"]->name_likelihood(), 0.7);
+  EXPECT_GE(by_name["Kestrel Room"]->name_likelihood(), 0.7);
+  EXPECT_GE(by_name["Room 2.11"]->name_likelihood(), 0.7);
+  // A writer who writes every name in lower case names rooms so.
+  const v1::ParseResult lower =
+      Parse("on the left the kitchen then the mail room. on the right the snack cave");
+  ASSERT_EQ(lower.description().places_size(), 3);
+  for (const v1::HumanPlace& place : lower.description().places()) {
+    EXPECT_GE(place.name_likelihood(), 0.7) << place.name();
+  }
 }
 
 TEST(ParserTest, EmptyAndGreetingOnlyMessagesSayNothing) {

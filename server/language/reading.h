@@ -45,6 +45,10 @@ struct PlaceFact {
   double confidence = 0;
   // A side or an order said twice differently.
   bool contradicted = false;
+  // The words hold the place's slot but may not be its name: a number
+  // alone, or lower case where the writer capitalises the rooms' names.
+  // The merge puts such a name on no room and asks.
+  bool weak_name = false;
 };
 
 enum class RelationKind : uint8_t {

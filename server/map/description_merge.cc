@@ -146,10 +146,25 @@ absl::StatusOr<DescriptionMerge> MergeDescription(const MapSnapshot& snapshot,
     here.name = "";
     problem.human.push_back(here);
   }
+  // Words that name nothing ("planted closer together", a number alone)
+  // go on no room (below), and take no part in the order, the sizes or the
+  // connections either: they would only water down the terms of the places
+  // that do name rooms.
+  std::vector<bool> names_nothing(problem.human.size(), false);
   for (int i = 0; i < graph.places_size(); ++i) {
-    const v1::HumanPlace& place = graph.places(i);
+    if (i == robot_human || graph.places(i).robot_is_here() ||
+        !(problem.human[i].prior < options.min_name_likelihood())) {
+      continue;
+    }
+    names_nothing[i] = true;
+    merge::HumanVertex& human = problem.human[i];
+    human.direction = v1::DIRECTION_UNSPECIFIED;
+    human.order = 0;
+    human.has_area = false;
+  }
+  for (int i = 0; i < graph.places_size(); ++i) {
     if (robot_human >= 0 && i != robot_human &&
-        place.direction() != v1::DIRECTION_UNSPECIFIED) {
+        problem.human[i].direction != v1::DIRECTION_UNSPECIFIED) {
       problem.human_edges.push_back({robot_human, i});
     }
   }
@@ -161,6 +176,10 @@ absl::StatusOr<DescriptionMerge> MergeDescription(const MapSnapshot& snapshot,
         "at the end of"};
     auto a = human_index.find(NameKey(connection.place_a()));
     auto b = human_index.find(NameKey(connection.place_b()));
+    if ((a != human_index.end() && names_nothing[a->second]) ||
+        (b != human_index.end() && names_nothing[b->second])) {
+      continue;
+    }
     if (connection.relation() == "opposite" && a != human_index.end() &&
         b != human_index.end() && a->second != b->second) {
       problem.opposite.push_back({a->second, b->second});

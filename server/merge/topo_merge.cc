@@ -611,7 +611,7 @@ config::MergeOptions WithDefaults(config::MergeOptions o) {
   if (o.max_millis() == 0) o.set_max_millis(200);
   if (!o.has_area_tolerance()) o.set_area_tolerance(0.2);
   if (!o.has_ambiguity_margin()) o.set_ambiguity_margin(0.004);
-  if (!o.has_min_name_likelihood()) o.set_min_name_likelihood(0.2);
+  if (!o.has_min_name_likelihood()) o.set_min_name_likelihood(0.7);
   return o;
 }
 

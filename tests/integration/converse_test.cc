@@ -444,6 +444,25 @@ TEST_F(ConverseTest, WordsThatNameNothingGetNoRoom) {
   EXPECT_FALSE(map::HasWord(second, "planted closer together")) << told.reply();
 }
 
+// A writer who capitalises the rooms' names and then writes "the meeting
+// room" describes a room rather than naming it: the words keep their slot
+// in the order, go on no room, and are asked about.
+TEST_F(ConverseTest, ALowerCaseNameAmongCapitalisedOnesIsAskedAboutNotPutOnARoom) {
+  const std::vector<Vec2> left = TwoRoomsOnTheLeft(37);
+  ASSERT_EQ(left.size(), 2u);
+  const v1::ConverseResponse told =
+      Tell("office", "r1",
+           "You are in the corridor. On your left: first the meeting room, then the Kestrel "
+           "Room. On your right, nothing but Payroll at the far end.");
+  const v1::Place first = PlaceAt("office", left[0]);
+  const v1::Place second = PlaceAt("office", left[1]);
+  EXPECT_FALSE(map::HasWord(first, "meeting room")) << told.reply();
+  EXPECT_TRUE(map::HasWord(second, "Kestrel Room")) << told.reply();
+  bool asked = false;
+  for (const v1::OpenQuestion& q : told.questions()) asked |= q.subject() == "meeting room";
+  EXPECT_TRUE(asked) << told.reply();
+}
+
 TEST_F(ConverseTest, StaleAndDeclinedAnswersAreSaidAndChangeNothing) {
   FloorSpec spec;
   spec.seed = 32;
