@@ -94,6 +94,13 @@ TEST(ParserTest, DoubtedNamesKeepTheirSlotWithALowLikelihood) {
   EXPECT_LT(by_name["207"]->name_likelihood(), 0.7);
   EXPECT_GE(by_name["Kestrel Room"]->name_likelihood(), 0.7);
   EXPECT_GE(by_name["Room 2.11"]->name_likelihood(), 0.7);
+  // Sentence case among title case: "Lab coats" hang in a room.
+  const v1::ParseResult sentence =
+      Parse("On the left: the Kestrel Room, then Lab coats. On the right: Payroll.");
+  ASSERT_EQ(sentence.description().places_size(), 3);
+  EXPECT_EQ(sentence.description().places(1).name(), "Lab coats");
+  EXPECT_LT(sentence.description().places(1).name_likelihood(), 0.7);
+  EXPECT_GE(sentence.description().places(2).name_likelihood(), 0.7);
   // A writer who writes every name in lower case names rooms so.
   const v1::ParseResult lower =
       Parse("on the left the kitchen then the mail room. on the right the snack cave");

@@ -3367,31 +3367,44 @@ class Reader {
     return false;
   }
 
-  // A writer who gives the rooms' names in capitals ("Kestrel", "Room
-  // 2.11") does not write one in lower case: "the meeting room", "the
-  // lobby", "heaps of space" of such a text describe or pass a room (on ten
-  // rounds of testers' texts, 151 such phrases and not one room's name). A
-  // number alone ("206", "07.43") is a door's number, an extension, a count
-  // or a date of another column ("Room 206" names). Either keeps its slot,
-  // and is asked about rather than put on a room.
-  void MarkWeakNames() {
-    const auto is_upper = [](char ch) { return absl::ascii_isupper(static_cast<unsigned char>(ch)); };
-    const auto is_alpha = [](char ch) { return absl::ascii_isalpha(static_cast<unsigned char>(ch)); };
-    int capitalised = 0, lower_cased = 0;
-    for (const PlaceFact& p : reading_.places) {
-      if (p.side == Side::kNone) continue;
-      if (std::any_of(p.name.begin(), p.name.end(), is_upper)) {
-        ++capitalised;
-      } else if (std::any_of(p.name.begin(), p.name.end(), is_alpha)) {
-        ++lower_cased;
+  // Whether every word of a name that title case capitalises starts with a
+  // capital or a digit: "Kestrel", "Room 2.11", "Hall of the Ninth Lantern"
+  // (not "the meeting room", "Nice panelling", "Lab coats").
+  static bool TitleCased(const std::string& name) {
+    static const std::set<std::string> kMinorWords = {
+        "a", "an", "the", "of", "and", "or", "in", "on", "at", "for", "to", "by", "with", "de",
+        "du", "la", "le", "van", "von", "&", "+", "-", "/"};
+    bool any = false;
+    for (absl::string_view word : absl::StrSplit(name, ' ', absl::SkipEmpty())) {
+      const unsigned char first = static_cast<unsigned char>(word[0]);
+      if (absl::ascii_isupper(first) || absl::ascii_isdigit(first)) {
+        any = true;
+      } else if (kMinorWords.count(ToLower(std::string(word))) == 0 && absl::ascii_isalpha(first)) {
+        return false;
       }
     }
-    const bool writer_capitalises = capitalised >= 2 && capitalised > lower_cased;
+    return any;
+  }
+
+  // A writer who gives the rooms' names in title case ("Kestrel", "Room
+  // 2.11") does not write one otherwise: "the meeting room", "the lobby",
+  // "Nice panelling", "Lab coats" of such a text describe or pass a room
+  // (on ten rounds of testers' texts, 194 such phrases and not one room's
+  // name). A number alone ("206", "07.43") is a door's number, an
+  // extension, a count or a date of another column ("Room 206" names).
+  // Either keeps its slot, and is asked about rather than put on a room.
+  void MarkWeakNames() {
+    const auto is_alpha = [](char ch) { return absl::ascii_isalpha(static_cast<unsigned char>(ch)); };
+    int titled = 0, untitled = 0;
+    for (const PlaceFact& p : reading_.places) {
+      if (p.side == Side::kNone || std::none_of(p.name.begin(), p.name.end(), is_alpha)) continue;
+      ++(TitleCased(p.name) ? titled : untitled);
+    }
+    const bool writer_capitalises = titled >= 2 && titled > untitled;
     for (PlaceFact& p : reading_.places) {
       if (p.side == Side::kNone || p.robot_here || p.name.empty()) continue;
       const bool has_letter = std::any_of(p.name.begin(), p.name.end(), is_alpha);
-      const bool lower_case = std::none_of(p.name.begin(), p.name.end(), is_upper);
-      p.weak_name = !has_letter || (writer_capitalises && lower_case);
+      p.weak_name = !has_letter || (writer_capitalises && !TitleCased(p.name));
     }
   }
 
