@@ -110,6 +110,21 @@ TEST(ParserTest, DoubtedNamesKeepTheirSlotWithALowLikelihood) {
   }
 }
 
+// Another name is kept only when it could name a place.
+TEST(ParserTest, AliasesThatNameNoPlaceAreLeftOut) {
+  for (const std::string alias : {"12", "cancel", "Mrs Achterberg"}) {
+    const v1::ParseResult result =
+        Parse("First on the left is the Kestrel Room, also known as " + alias + ".");
+    ASSERT_EQ(result.description().places_size(), 1) << alias;
+    EXPECT_EQ(result.description().places(0).aliases_size(), 0) << alias;
+  }
+  const v1::ParseResult hall =
+      Parse("First on the left is the Kestrel Room, also known as the big hall.");
+  ASSERT_EQ(hall.description().places_size(), 1);
+  ASSERT_EQ(hall.description().places(0).aliases_size(), 1);
+  EXPECT_EQ(hall.description().places(0).aliases(0), "big hall");
+}
+
 TEST(ParserTest, EmptyAndGreetingOnlyMessagesSayNothing) {
   EXPECT_EQ(Parse("").sentences(), 0);
   const v1::ParseResult hello = Parse("Hi robot!");

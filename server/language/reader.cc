@@ -3402,10 +3402,42 @@ class Reader {
     }
     const bool writer_capitalises = titled >= 2 && titled > untitled;
     for (PlaceFact& p : reading_.places) {
+      // Another name is dropped, not doubted: a person ("Mrs Achterberg"),
+      // a number alone ("12"), or one plain word that no article makes a
+      // noun anywhere in the text ("cancel", "requests"; "we call it the
+      // hatch" stays). A wrong word on a room misleads as much as a wrong
+      // name.
+      p.aliases.erase(std::remove_if(p.aliases.begin(), p.aliases.end(),
+                                     [&](const std::string& alias) {
+                                       return std::none_of(alias.begin(), alias.end(), is_alpha) ||
+                                              NamesPerson(alias) ||
+                                              (!absl::StrContains(alias, ' ') &&
+                                               NameLikelihood(alias) < kPlainWord &&
+                                               !WithArticleSomewhere(alias));
+                                     }),
+                      p.aliases.end());
       if (p.side == Side::kNone || p.robot_here || p.name.empty()) continue;
       const bool has_letter = std::any_of(p.name.begin(), p.name.end(), is_alpha);
       p.weak_name = !has_letter || (writer_capitalises && !TitleCased(p.name));
     }
+  }
+
+  // Whether the one word `word` follows an article somewhere in the text.
+  bool WithArticleSomewhere(const std::string& word) const {
+    if (lower_text_.empty()) lower_text_ = ToLower(std::string(text_));
+    const std::string lower = ToLower(word);
+    int seen = 0;
+    for (size_t at = lower_text_.find(lower); at != std::string::npos && ++seen <= 64;
+         at = lower_text_.find(lower, at + 1)) {
+      const size_t end = at + lower.size();
+      if ((at > 0 && absl::ascii_isalnum(static_cast<unsigned char>(lower_text_[at - 1]))) ||
+          (end < lower_text_.size() &&
+           absl::ascii_isalnum(static_cast<unsigned char>(lower_text_[end])))) {
+        continue;
+      }
+      if (ArticleBefore({static_cast<int>(at), static_cast<int>(end)})) return true;
+    }
+    return false;
   }
 
   void DropPlainWords() {
