@@ -299,7 +299,7 @@ void Print(const char* what, const Score& s) {
               s.objects_right, s.objects, pct(s.objects_right, s.objects), s.questions);
 }
 
-int RunRound(const std::string& dir, bool verbose, bool dialogue) {
+int RunRound(const std::string& dir, bool verbose, bool dialogue, bool replies) {
   Value floors_json, texts_json, answers_json;
   if (!ReadJson(fs::path(dir) / "floors.json", &floors_json) ||
       !ReadJson(fs::path(dir) / "texts.json", &texts_json)) {
@@ -397,6 +397,7 @@ int RunRound(const std::string& dir, bool verbose, bool dialogue) {
     if (verbose) {
       for (const std::string& miss : score.misses) std::printf("  %s\n", miss.c_str());
     }
+    if (replies) std::printf("  %s reply: %s\n", text.id.c_str(), reply.reply().c_str());
     first.Add(score);
     if (dialogue) {
       auto it = answers_json.struct_value().fields().find(text.id);
@@ -434,7 +435,7 @@ int RunRound(const std::string& dir, bool verbose, bool dialogue) {
 int main(int argc, char** argv) {
   const std::string usage =
       "usage: language_round floors --out DIR [--floors N] [--seed S]\n"
-      "       language_round run DIR [--verbose] [--dialogue]\n";
+      "       language_round run DIR [--verbose] [--replies] [--dialogue]\n";
   if (argc < 2) {
     std::fputs(usage.c_str(), stderr);
     return 2;
@@ -461,17 +462,18 @@ int main(int argc, char** argv) {
     return MakeFloors(out, count, seed);
   }
   if (command == "run" && argc >= 3) {
-    bool verbose = false, dialogue = false;
+    bool verbose = false, dialogue = false, replies = false;
     for (int i = 3; i < argc; ++i) {
       const std::string arg = argv[i];
       if (arg == "--verbose") verbose = true;
+      else if (arg == "--replies") replies = true;
       else if (arg == "--dialogue") dialogue = true;
       else {
         std::fputs(usage.c_str(), stderr);
         return 2;
       }
     }
-    return RunRound(argv[2], verbose, dialogue);
+    return RunRound(argv[2], verbose, dialogue, replies);
   }
   std::fputs(usage.c_str(), stderr);
   return 2;

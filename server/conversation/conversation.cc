@@ -108,7 +108,12 @@ class Conversation {
       RETURN_IF_ERROR(
           Objects({parse.objects().begin(), parse.objects().end()}));
     }
+    // A "no" or "yes" said with a description of its own ("No, Dave, no:
+    // I'll tell you myself. Left-hand side, ...") is the speaker's manner,
+    // not a verdict on the merge the message itself just made.
+    const bool described = rest.places_size() > 0;
     for (const v1::Confirmation& confirmation : parse.confirmations()) {
+      if (described) break;
       RETURN_IF_ERROR(Confirm(confirmation));
     }
     if (!parse.questions().empty()) {

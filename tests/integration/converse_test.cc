@@ -463,6 +463,20 @@ TEST_F(ConverseTest, ALowerCaseNameAmongCapitalisedOnesIsAskedAboutNotPutOnARoom
   EXPECT_TRUE(asked) << told.reply();
 }
 
+// "No, no, listen" opening a description is the speaker's manner: the
+// message's own merge stays.
+TEST_F(ConverseTest, ANoThatOpensADescriptionKeepsItsOwnMerge) {
+  const std::vector<Vec2> left = TwoRoomsOnTheLeft(39);
+  ASSERT_EQ(left.size(), 2u);
+  const v1::ConverseResponse told =
+      Tell("office", "r1",
+           "No, Dave, no, I'll tell you myself. You are in the corridor. On your left, the "
+           "first door is the lab, the second the Kestrel Room.");
+  EXPECT_TRUE(map::HasWord(PlaceAt("office", left[0]), "lab")) << told.reply();
+  EXPECT_TRUE(map::HasWord(PlaceAt("office", left[1]), "Kestrel Room")) << told.reply();
+  EXPECT_THAT(told.reply(), Not(HasSubstr("took back"))) << told.reply();
+}
+
 TEST_F(ConverseTest, StaleAndDeclinedAnswersAreSaidAndChangeNothing) {
   FloorSpec spec;
   spec.seed = 32;
