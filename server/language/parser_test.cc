@@ -101,6 +101,15 @@ TEST(ParserTest, DoubtedNamesKeepTheirSlotWithALowLikelihood) {
   EXPECT_EQ(sentence.description().places(1).name(), "Lab coats");
   EXPECT_LT(sentence.description().places(1).name_likelihood(), 0.7);
   EXPECT_GE(sentence.description().places(2).name_likelihood(), 0.7);
+  // Capitals among title case are a caption or a shout; "HR" is a name.
+  const v1::ParseResult shout =
+      Parse("On the left: the Kestrel Room, then HAZARDS IDENTIFIED, then HR. On the right: "
+            "Payroll.");
+  ASSERT_EQ(shout.description().places_size(), 4);
+  EXPECT_EQ(shout.description().places(1).name(), "HAZARDS IDENTIFIED");
+  EXPECT_LT(shout.description().places(1).name_likelihood(), 0.7);
+  EXPECT_EQ(shout.description().places(2).name(), "HR");
+  EXPECT_GE(shout.description().places(2).name_likelihood(), 0.7);
   // A writer who writes every name in lower case names rooms so.
   const v1::ParseResult lower =
       Parse("on the left the kitchen then the mail room. on the right the snack cave");

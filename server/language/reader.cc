@@ -3386,11 +3386,25 @@ class Reader {
     return any;
   }
 
+  // Whether a name shouts: four letters or more, all capitals ("FINISH",
+  // "HAZARDS IDENTIFIED"; not "HR").
+  static bool AllCapitals(const std::string& name) {
+    int letters = 0;
+    for (char ch : name) {
+      if (!absl::ascii_isalpha(static_cast<unsigned char>(ch))) continue;
+      if (!absl::ascii_isupper(static_cast<unsigned char>(ch))) return false;
+      ++letters;
+    }
+    return letters >= 4;
+  }
+
   // A writer who gives the rooms' names in title case ("Kestrel", "Room
   // 2.11") does not write one otherwise: "the meeting room", "the lobby",
-  // "Nice panelling", "Lab coats" of such a text describe or pass a room
-  // (on ten rounds of testers' texts, 194 such phrases and not one room's
-  // name). A number alone ("206", "07.43") is a door's number, an
+  // "Nice panelling", "Lab coats" of such a text describe or pass a room,
+  // and words in capitals there are a form's captions or a shout
+  // ("HAZARDS IDENTIFIED", "FINISH"). On ten rounds of testers' texts,
+  // 194 phrases in lower or sentence case and 23 in capitals were placed
+  // so, and not one of them was a room's name. A number alone ("206", "07.43") is a door's number, an
   // extension, a count or a date of another column ("Room 206" names).
   // Either keeps its slot, and is asked about rather than put on a room.
   void MarkWeakNames() {
@@ -3398,7 +3412,7 @@ class Reader {
     int titled = 0, untitled = 0;
     for (const PlaceFact& p : reading_.places) {
       if (p.side == Side::kNone || std::none_of(p.name.begin(), p.name.end(), is_alpha)) continue;
-      ++(TitleCased(p.name) ? titled : untitled);
+      ++(TitleCased(p.name) && !AllCapitals(p.name) ? titled : untitled);
     }
     const bool writer_capitalises = titled >= 2 && titled > untitled;
     for (PlaceFact& p : reading_.places) {
@@ -3418,7 +3432,8 @@ class Reader {
                       p.aliases.end());
       if (p.side == Side::kNone || p.robot_here || p.name.empty()) continue;
       const bool has_letter = std::any_of(p.name.begin(), p.name.end(), is_alpha);
-      p.weak_name = !has_letter || (writer_capitalises && !TitleCased(p.name));
+      p.weak_name =
+          !has_letter || (writer_capitalises && (!TitleCased(p.name) || AllCapitals(p.name)));
     }
   }
 
