@@ -110,6 +110,14 @@ TEST(ParserTest, DoubtedNamesKeepTheirSlotWithALowLikelihood) {
   EXPECT_LT(shout.description().places(1).name_likelihood(), 0.7);
   EXPECT_EQ(shout.description().places(2).name(), "HR");
   EXPECT_GE(shout.description().places(2).name_likelihood(), 0.7);
+  // A number before words is a count or a label; a code may name a door.
+  const v1::ParseResult counted =
+      Parse("On the left: the Kestrel Room, then 2 pcs, then 4-A. On the right: Payroll.");
+  ASSERT_EQ(counted.description().places_size(), 4);
+  EXPECT_EQ(counted.description().places(1).name(), "2 pcs");
+  EXPECT_LT(counted.description().places(1).name_likelihood(), 0.7);
+  EXPECT_EQ(counted.description().places(2).name(), "4-A");
+  EXPECT_GE(counted.description().places(2).name_likelihood(), 0.7);
   // A writer who writes every name in lower case names rooms so.
   const v1::ParseResult lower =
       Parse("on the left the kitchen then the mail room. on the right the snack cave");

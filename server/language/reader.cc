@@ -3432,8 +3432,16 @@ class Reader {
                       p.aliases.end());
       if (p.side == Side::kNone || p.robot_here || p.name.empty()) continue;
       const bool has_letter = std::any_of(p.name.begin(), p.name.end(), is_alpha);
-      p.weak_name =
-          !has_letter || (writer_capitalises && (!TitleCased(p.name) || AllCapitals(p.name)));
+      // (A number before words, "2 pcs", "5.1.1 Sample Receipt", "10
+      // FILLER PIC", or with a unit, "4am", "2kg", "5x4ish", is a count, a
+      // label or a measure; "4-A" may be a door's code.)
+      const bool number_first =
+          absl::ascii_isdigit(static_cast<unsigned char>(p.name[0])) &&
+          (absl::StrContains(p.name, ' ') ||
+           std::any_of(p.name.begin(), p.name.end(),
+                       [](char ch) { return absl::ascii_islower(static_cast<unsigned char>(ch)); }));
+      p.weak_name = !has_letter || number_first ||
+                    (writer_capitalises && (!TitleCased(p.name) || AllCapitals(p.name)));
     }
   }
 
