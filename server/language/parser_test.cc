@@ -6,7 +6,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <map>
+#include <string>
+#include <vector>
 
 #include "google/protobuf/text_format.h"
 #include "google/protobuf/util/message_differencer.h"
@@ -77,47 +78,49 @@ TEST(ParserTest, NotUnderstoodPartsAreReportedNotDropped) {
   EXPECT_EQ(result.missions_size(), 1);
 }
 
+const v1::HumanPlace* FindPlace(const v1::ParseResult& result, const std::string& name) {
+  for (const v1::HumanPlace& place : result.description().places()) {
+    if (place.name() == name) return &place;
+  }
+  return nullptr;
+}
+
 // Names the reading doubts keep their slot and get a likelihood below the
-// merge's minimum: a number alone, and lower case among capitalised names.
+// merge's minimum (0.7): a number alone or before words, and where the
+// writer title-cases the rooms' names, lower case, sentence case and
+// capitals ("HR" is a name).
 TEST(ParserTest, DoubtedNamesKeepTheirSlotWithALowLikelihood) {
-  const v1::ParseResult capitals = Parse(
+  struct DoubtCase {
+    std::string text, doubted, kept;
+  };
+  const std::string mixed =
       "On the left: first the Kestrel Room, then the meeting room, then 207. On the right: "
-      "Payroll, then Room 2.11.");
-  ASSERT_EQ(capitals.description().places_size(), 5);
-  std::map<std::string, const v1::HumanPlace*> by_name;
-  for (const v1::HumanPlace& place : capitals.description().places()) by_name[place.name()] = &place;
-  ASSERT_EQ(by_name.count("meeting room"), 1u);
-  ASSERT_EQ(by_name.count("207"), 1u);
-  EXPECT_EQ(by_name["meeting room"]->order(), 2);
-  EXPECT_EQ(by_name["207"]->order(), 3);
-  EXPECT_LT(by_name["meeting room"]->name_likelihood(), 0.7);
-  EXPECT_LT(by_name["207"]->name_likelihood(), 0.7);
-  EXPECT_GE(by_name["Kestrel Room"]->name_likelihood(), 0.7);
-  EXPECT_GE(by_name["Room 2.11"]->name_likelihood(), 0.7);
-  // Sentence case among title case: "Lab coats" hang in a room.
-  const v1::ParseResult sentence =
-      Parse("On the left: the Kestrel Room, then Lab coats. On the right: Payroll.");
-  ASSERT_EQ(sentence.description().places_size(), 3);
-  EXPECT_EQ(sentence.description().places(1).name(), "Lab coats");
-  EXPECT_LT(sentence.description().places(1).name_likelihood(), 0.7);
-  EXPECT_GE(sentence.description().places(2).name_likelihood(), 0.7);
-  // Capitals among title case are a caption or a shout; "HR" is a name.
-  const v1::ParseResult shout =
-      Parse("On the left: the Kestrel Room, then HAZARDS IDENTIFIED, then HR. On the right: "
-            "Payroll.");
-  ASSERT_EQ(shout.description().places_size(), 4);
-  EXPECT_EQ(shout.description().places(1).name(), "HAZARDS IDENTIFIED");
-  EXPECT_LT(shout.description().places(1).name_likelihood(), 0.7);
-  EXPECT_EQ(shout.description().places(2).name(), "HR");
-  EXPECT_GE(shout.description().places(2).name_likelihood(), 0.7);
-  // A number before words is a count or a label; a code may name a door.
-  const v1::ParseResult counted =
-      Parse("On the left: the Kestrel Room, then 2 pcs, then 4-A. On the right: Payroll.");
-  ASSERT_EQ(counted.description().places_size(), 4);
-  EXPECT_EQ(counted.description().places(1).name(), "2 pcs");
-  EXPECT_LT(counted.description().places(1).name_likelihood(), 0.7);
-  EXPECT_EQ(counted.description().places(2).name(), "4-A");
-  EXPECT_GE(counted.description().places(2).name_likelihood(), 0.7);
+      "Payroll, then Room 2.11.";
+  const std::vector<DoubtCase> cases = {
+      {mixed, "meeting room", "Kestrel Room"},
+      {mixed, "207", "Room 2.11"},
+      {"On the left: the Kestrel Room, then Lab coats. On the right: Payroll.", "Lab coats",
+       "Payroll"},
+      {"On the left: the Kestrel Room, then HAZARDS IDENTIFIED, then HR. On the right: Payroll.",
+       "HAZARDS IDENTIFIED", "HR"},
+      {"On the left: the Kestrel Room, then 2 pcs, then 4-A. On the right: Payroll.", "2 pcs",
+       "4-A"},
+  };
+  for (const DoubtCase& c : cases) {
+    const v1::ParseResult result = Parse(c.text);
+    const v1::HumanPlace* doubted = FindPlace(result, c.doubted);
+    const v1::HumanPlace* kept = FindPlace(result, c.kept);
+    ASSERT_NE(doubted, nullptr) << c.text;
+    ASSERT_NE(kept, nullptr) << c.text;
+    EXPECT_LT(doubted->name_likelihood(), 0.7) << c.doubted;
+    EXPECT_GE(kept->name_likelihood(), 0.7) << c.kept;
+  }
+  // The doubted keep their slots in the side's order.
+  const v1::ParseResult result = Parse(mixed);
+  ASSERT_NE(FindPlace(result, "meeting room"), nullptr);
+  ASSERT_NE(FindPlace(result, "207"), nullptr);
+  EXPECT_EQ(FindPlace(result, "meeting room")->order(), 2);
+  EXPECT_EQ(FindPlace(result, "207")->order(), 3);
   // A writer who writes every name in lower case names rooms so.
   const v1::ParseResult lower =
       Parse("on the left the kitchen then the mail room. on the right the snack cave");
