@@ -3398,29 +3398,13 @@ class Reader {
     return letters >= 4;
   }
 
-  // A writer who gives the rooms' names in title case ("Kestrel", "Room
-  // 2.11") does not write one otherwise: "the meeting room", "the lobby",
-  // "Nice panelling", "Lab coats" of such a text describe or pass a room,
-  // and words in capitals there are a form's captions or a shout
-  // ("HAZARDS IDENTIFIED", "FINISH"). On ten rounds of testers' texts,
-  // 194 phrases in lower or sentence case and 23 in capitals were placed
-  // so, and not one of them was a room's name. A number alone ("206", "07.43") is a door's number, an
-  // extension, a count or a date of another column ("Room 206" names).
-  // Either keeps its slot, and is asked about rather than put on a room.
-  void MarkWeakNames() {
+  // Another name is dropped: a person ("Mrs Achterberg"), a number alone
+  // ("12"), or one plain word that no article makes a noun anywhere in the
+  // text ("cancel", "requests"; "we call it the hatch" stays). A wrong word
+  // on a room misleads as much as a wrong name.
+  void DropUnlikelyAliases() {
     const auto is_alpha = [](char ch) { return absl::ascii_isalpha(static_cast<unsigned char>(ch)); };
-    int titled = 0, untitled = 0;
-    for (const PlaceFact& p : reading_.places) {
-      if (p.side == Side::kNone || std::none_of(p.name.begin(), p.name.end(), is_alpha)) continue;
-      ++(TitleCased(p.name) && !AllCapitals(p.name) ? titled : untitled);
-    }
-    const bool writer_capitalises = titled >= 2 && titled > untitled;
     for (PlaceFact& p : reading_.places) {
-      // Another name is dropped, not doubted: a person ("Mrs Achterberg"),
-      // a number alone ("12"), or one plain word that no article makes a
-      // noun anywhere in the text ("cancel", "requests"; "we call it the
-      // hatch" stays). A wrong word on a room misleads as much as a wrong
-      // name.
       p.aliases.erase(std::remove_if(p.aliases.begin(), p.aliases.end(),
                                      [&](const std::string& alias) {
                                        return std::none_of(alias.begin(), alias.end(), is_alpha) ||
@@ -3430,16 +3414,36 @@ class Reader {
                                                !WithArticleSomewhere(alias));
                                      }),
                       p.aliases.end());
+    }
+  }
+
+  // Names the reading doubts keep their slot and are asked about rather
+  // than put on a room (PlaceFact::weak_name):
+  // - a number alone ("206", "07.43": a door's number, an extension, a
+  //   count or a date of another column; "Room 206" names), or before
+  //   words or with a unit ("2 pcs", "5.1.1 Sample Receipt", "4am"; "4-A"
+  //   may be a door's code);
+  // - where the writer gives the rooms' names in title case ("Kestrel",
+  //   "Room 2.11"), a name in lower or sentence case ("the meeting room",
+  //   "Lab coats": they describe or pass a room) or in capitals (a form's
+  //   caption or a shout: "HAZARDS IDENTIFIED", "FINISH"). On ten rounds of
+  //   testers' texts, 194 phrases in lower or sentence case and 23 in
+  //   capitals were placed so, and not one of them was a room's name.
+  void MarkWeakNames() {
+    const auto is_alpha = [](char ch) { return absl::ascii_isalpha(static_cast<unsigned char>(ch)); };
+    const auto is_lower = [](char ch) { return absl::ascii_islower(static_cast<unsigned char>(ch)); };
+    int titled = 0, untitled = 0;
+    for (const PlaceFact& p : reading_.places) {
+      if (p.side == Side::kNone || std::none_of(p.name.begin(), p.name.end(), is_alpha)) continue;
+      ++(TitleCased(p.name) && !AllCapitals(p.name) ? titled : untitled);
+    }
+    const bool writer_capitalises = titled >= 2 && titled > untitled;
+    for (PlaceFact& p : reading_.places) {
       if (p.side == Side::kNone || p.robot_here || p.name.empty()) continue;
       const bool has_letter = std::any_of(p.name.begin(), p.name.end(), is_alpha);
-      // (A number before words, "2 pcs", "5.1.1 Sample Receipt", "10
-      // FILLER PIC", or with a unit, "4am", "2kg", "5x4ish", is a count, a
-      // label or a measure; "4-A" may be a door's code.)
       const bool number_first =
           absl::ascii_isdigit(static_cast<unsigned char>(p.name[0])) &&
-          (absl::StrContains(p.name, ' ') ||
-           std::any_of(p.name.begin(), p.name.end(),
-                       [](char ch) { return absl::ascii_islower(static_cast<unsigned char>(ch)); }));
+          (absl::StrContains(p.name, ' ') || std::any_of(p.name.begin(), p.name.end(), is_lower));
       p.weak_name = !has_letter || number_first ||
                     (writer_capitalises && (!TitleCased(p.name) || AllCapitals(p.name)));
     }
@@ -3651,6 +3655,7 @@ class Reader {
     Reindex();
     JoinNamesSplitAtAnd();
     DropPlainWords();
+    DropUnlikelyAliases();
     MarkWeakNames();
     // "The middle one": the side's count.
     for (PlaceFact& p : reading_.places) {
