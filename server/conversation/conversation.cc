@@ -322,8 +322,9 @@ class Conversation {
     std::vector<std::string> ids;
     for (int i = 0; i < kMaxQuestions; ++i)
       ids.push_back(NewId(kQuestionIdPrefix));
-    std::vector<v1::OpenQuestion> questions = AskAfterDescription(
-        *latest_, graph, unplaced_, speaker_.pose, speaker_.who, ids);
+    std::vector<v1::OpenQuestion> questions =
+        AskAfterDescription(*latest_, graph, unplaced_, speaker_.pose, speaker_.who, ids,
+                            merge::WithDefaults(parts_.merge_options).min_name_likelihood());
     for (v1::StoredDescription& before : asked_) {
       if (before.id() == told_->id() || before.questions().empty()) continue;
       before.clear_questions();

@@ -59,7 +59,8 @@ bool Named(const v1::Place& place) {
 std::vector<v1::OpenQuestion> AskAfterDescription(
     const map::MapSnapshot& after, const v1::HumanGraph& graph,
     const std::vector<std::string>& unplaced, const std::optional<v1::RobotPose>& pose,
-    const std::string& speaker, const std::vector<std::string>& fresh_ids) {
+    const std::string& speaker, const std::vector<std::string>& fresh_ids,
+    double min_name_likelihood) {
   std::vector<v1::OpenQuestion> questions;
   auto add = [&](v1::OpenQuestion q) {
     if (questions.size() >= fresh_ids.size() || questions.size() >= kMaxQuestions) return;
@@ -76,6 +77,8 @@ std::vector<v1::OpenQuestion> AskAfterDescription(
       if (SameName(p.name(), name)) said = &p;
     }
     if (!WorthAsking(said)) continue;
+    const double likelihood = said->name_likelihood();
+    if (likelihood > 0 && likelihood < min_name_likelihood) continue;
     v1::OpenQuestion q;
     q.set_kind(v1::OpenQuestion::KIND_PLACE_OF_NAME);
     q.set_subject(name);

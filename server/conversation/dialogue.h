@@ -30,12 +30,16 @@ inline constexpr int kMaxQuestions = 3;
 // The questions to ask about a description, once merged into `after`:
 // first the names it placed nowhere (`unplaced`, in the order said), then
 // the doors without a name on the sides it told, nearest first. No NAME_OF_ROOM
-// question without the robot's pose (there is no "your left" then).
-// REQUIRES: `id_for(n)` gives a fresh id for the n-th question.
+// question without the robot's pose (there is no "your left" then). Words
+// that look less like a name than `min_name_likelihood` ("HAZARDS
+// IDENTIFIED", "the meeting room" among capitalised names) are not asked
+// where they are: the door they stood for is asked its name instead.
+// REQUIRES: `fresh_ids[n]` is a fresh id for the n-th question.
 std::vector<v1::OpenQuestion> AskAfterDescription(
     const map::MapSnapshot& after, const v1::HumanGraph& graph,
     const std::vector<std::string>& unplaced, const std::optional<v1::RobotPose>& pose,
-    const std::string& speaker, const std::vector<std::string>& fresh_ids);
+    const std::string& speaker, const std::vector<std::string>& fresh_ids,
+    double min_name_likelihood);
 
 // What the reader expects from the answer to `question`.
 language::Expectation ToExpectation(const v1::OpenQuestion& question);

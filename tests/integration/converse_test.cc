@@ -446,20 +446,35 @@ TEST_F(ConverseTest, WordsThatNameNothingGetNoRoom) {
 
 // A writer who capitalises the rooms' names and then writes "the meeting
 // room" describes a room rather than naming it: the words keep their slot
-// in the order, go on no room, and are asked about.
+// in the order, go on no room, and the door they stood for is asked its
+// name.
 TEST_F(ConverseTest, ALowerCaseNameAmongCapitalisedOnesIsAskedAboutNotPutOnARoom) {
-  const std::vector<Vec2> left = TwoRoomsOnTheLeft(37);
+  FloorSpec spec;
+  spec.seed = 37;
+  spec.rooms_above = 2;
+  spec.rooms_below = 1;
+  const SyntheticFloor floor = Upload("office", spec);
+  const FloorDescription description = DescribeFloor(floor, spec.seed, 0, false);
+  Pose("office", "r1", description.x, description.y, description.yaw);
+  const std::vector<int> left = SideRooms(floor, true), right = SideRooms(floor, false);
   ASSERT_EQ(left.size(), 2u);
+  ASSERT_EQ(right.size(), 1u);
   const v1::ConverseResponse told =
       Tell("office", "r1",
-           "You are in the corridor. On your left: first the meeting room, then the Kestrel "
-           "Room. On your right, nothing but Payroll at the far end.");
-  const v1::Place first = PlaceAt("office", left[0]);
-  const v1::Place second = PlaceAt("office", left[1]);
-  EXPECT_FALSE(map::HasWord(first, "meeting room")) << told.reply();
-  EXPECT_TRUE(map::HasWord(second, "Kestrel Room")) << told.reply();
+           "On your left: first the meeting room, then the Kestrel Room. On your right, "
+           "Payroll.");
+  EXPECT_FALSE(map::HasWord(PlaceAt("office", floor.rooms[left[0]].Center()), "meeting room"))
+      << told.reply();
+  EXPECT_TRUE(map::HasWord(PlaceAt("office", floor.rooms[left[1]].Center()), "Kestrel Room"))
+      << told.reply();
+  EXPECT_TRUE(map::HasWord(PlaceAt("office", floor.rooms[right[0]].Center()), "Payroll"))
+      << told.reply();
   bool asked = false;
-  for (const v1::OpenQuestion& q : told.questions()) asked |= q.subject() == "meeting room";
+  for (const v1::OpenQuestion& q : told.questions()) {
+    EXPECT_NE(q.subject(), "meeting room") << q.text();
+    asked |= q.kind() == v1::OpenQuestion::KIND_NAME_OF_ROOM &&
+             q.direction() == v1::DIRECTION_LEFT && q.order() == 1;
+  }
   EXPECT_TRUE(asked) << told.reply();
 }
 
