@@ -105,6 +105,8 @@ TEST(ParserTest, DoubtedNamesKeepTheirSlotWithALowLikelihood) {
        "HAZARDS IDENTIFIED", "HR"},
       {"On the left: the Kestrel Room, then 2 pcs, then 4-A. On the right: Payroll.", "2 pcs",
        "4-A"},
+      {"On the left: the Kestrel Room, then Exhale. On the right: Payroll.", "Exhale",
+       "Payroll"},
   };
   for (const DoubtCase& c : cases) {
     const v1::ParseResult result = Parse(c.text);

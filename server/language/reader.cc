@@ -3444,7 +3444,11 @@ class Reader {
       const bool number_first =
           absl::ascii_isdigit(static_cast<unsigned char>(p.name[0])) &&
           (absl::StrContains(p.name, ' ') || std::any_of(p.name.begin(), p.name.end(), is_lower));
-      p.weak_name = !has_letter || number_first ||
+      // (One capitalised word that is no noun at all, "Ask", "Exhale",
+      // "Adjust", opens an instruction; "Legal" is the one department
+      // among 13 such on the testers' rounds.)
+      const bool no_noun = !absl::StrContains(p.name, ' ') && NameLikelihood(ToLower(p.name)) < kNoName;
+      p.weak_name = !has_letter || number_first || no_noun ||
                     (writer_capitalises && (!TitleCased(p.name) || AllCapitals(p.name)));
     }
   }
