@@ -1354,6 +1354,15 @@ class Normaliser {
         }
       }
     }
+    // "| Door / room | Position |" with cells "left, 1st": a column whose
+    // cells open with a side is the side column, whatever its header.
+    if (!side_column && left_column < 0 && right_column < 0) {
+      const int chosen = SideColumnByContent(i, split, header.size());
+      if (chosen >= 0) {
+        roles[static_cast<size_t>(chosen)] = Role::kSide;
+        side_column = true;
+      }
+    }
     // Wide: the sides' own columns hold the names.
     const bool wide = !name_column && left_column >= 0 && right_column >= 0;
     // A long table's names are in the column whose cells read as names,
@@ -1413,7 +1422,7 @@ class Normaliser {
       std::string side;
       for (size_t c = 0; c < std::min(values.size(), roles.size()); ++c) {
         switch (roles[c]) {
-          case Role::kSide: side = NormaliseKey(values[c]); break;
+          case Role::kSide: side = SideOfCell(values[c]); break;
           case Role::kName: room = CellRoom(values[c], &floor); break;
           case Role::kAlias: room.alias = values[c]; break;
           case Role::kSize: room.size = values[c]; break;
@@ -1437,6 +1446,48 @@ class Normaliser {
     if (!floor.any) return 0;
     Write(Render(floor), lines_[i].begin);
     return k - i;
+  }
+
+  // "left", "l", "right" or "r" when the cell opens with a side ("left,
+  // 1st", "Right side", "L"); "" otherwise.
+  static std::string SideOfCell(absl::string_view cell) {
+    size_t end = 0;
+    while (end < cell.size() && absl::ascii_isalpha(static_cast<unsigned char>(cell[end]))) ++end;
+    const std::string word = absl::AsciiStrToLower(cell.substr(0, end));
+    if (word == "left" || word == "l" || word == "lhs") return "left";
+    if (word == "right" || word == "r" || word == "rhs") return "right";
+    return "";
+  }
+
+  // The column whose cells open with a side, in every row but one at most
+  // and two rows at least; -1 for none.
+  template <typename Split>
+  int SideColumnByContent(size_t i, const Split& split, size_t columns) const {
+    std::vector<int> sided(columns, 0);
+    int rows = 0;
+    for (size_t k = i + 1; k < lines_.size() && rows < 200; ++k) {
+      absl::string_view row = absl::StripAsciiWhitespace(lines_[k].text);
+      if (row.empty()) break;
+      if (std::all_of(row.begin(), row.end(),
+                      [](char c) { return c == '|' || c == '-' || c == ':' || c == ' '; })) {
+        continue;
+      }
+      const std::vector<std::string> values = split(lines_[k].text);
+      if (values.size() + 1 < columns || values.size() > columns + 1) break;
+      ++rows;
+      for (size_t c = 0; c < std::min(values.size(), columns); ++c) {
+        // A side and a position at most ("left, 3rd (last)"); "Left side,
+        // first room: Dispatch Office" holds the name too.
+        const std::string bare = WithoutBrackets(values[c]);
+        const bool short_cell = std::count(bare.begin(), bare.end(), ' ') <= 2 &&
+                                bare.find(':') == std::string::npos;
+        sided[c] += short_cell && !SideOfCell(values[c]).empty() ? 1 : 0;
+      }
+    }
+    for (size_t c = 0; c < columns; ++c) {
+      if (sided[c] >= 2 && sided[c] >= rows - 1) return static_cast<int>(c);
+    }
+    return -1;
   }
 
   // "3", "3rd", "#3", "No. 3": the number a position cell gives; -1 for

@@ -906,4 +906,8 @@ const Case kCases[] = {
     {"6. ROOMS\nLeft side, nearest first:\n6.2 Incident Room (the Gold Room)\n6.3 Quiet Room\nRight side:\n6.4 Room 5.21\n6.5 Wellbeing Room",
      "description { places { name: \"Incident Room\" aliases: \"Gold Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Quiet Room\" kind: \"quiet room\" direction: DIRECTION_LEFT order: 2 } places { name: \"Room 5.21\" kind: \"room\" direction: DIRECTION_RIGHT order: 1 } places { name: \"Wellbeing Room\" kind: \"room\" direction: DIRECTION_RIGHT order: 2 } } not_understood { text: \"6. ROOMS\" reason: \"not a statement about places, objects or missions that I know\" } sentences: 7"},
 
+    // A table's side column is found by its cells ("left, 1st") whatever its header says.
+    {"Badge | Door / room | Where | Access\n01 | Kiln Room | left, 1st | Potters, FM\n02 | Glaze Store | left, 2nd (last) | Technicians only\n03 | Packing Bay | right, 1st | All staff",
+     "description { places { name: \"Kiln Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Glaze Store\" kind: \"store\" direction: DIRECTION_LEFT order: 2 } places { name: \"Packing Bay\" kind: \"bay\" direction: DIRECTION_RIGHT order: 1 } } sentences: 2"},
+
 };
