@@ -1459,11 +1459,12 @@ class Normaliser {
     return "";
   }
 
-  // The column whose cells open with a side, in every row but one at most
-  // and two rows at least; -1 for none.
-  template <typename Split>
-  int SideColumnByContent(size_t i, const Split& split, size_t columns) const {
-    std::vector<int> sided(columns, 0);
+  // Over the rows under header line `i` (up to 200, to the first blank
+  // line or a row of another width; "|---|" rules skipped), counts per
+  // column the cells for which `pred` holds; returns the rows read.
+  template <typename Split, typename Pred>
+  int CountCells(size_t i, const Split& split, size_t columns, std::vector<int>* counts,
+                 Pred pred) const {
     int rows = 0;
     for (size_t k = i + 1; k < lines_.size() && rows < 200; ++k) {
       absl::string_view row = absl::StripAsciiWhitespace(lines_[k].text);
@@ -1476,14 +1477,24 @@ class Normaliser {
       if (values.size() + 1 < columns || values.size() > columns + 1) break;
       ++rows;
       for (size_t c = 0; c < std::min(values.size(), columns); ++c) {
-        // A side and a position at most ("left, 3rd (last)"); "Left side,
-        // first room: Dispatch Office" holds the name too.
-        const std::string bare = WithoutBrackets(values[c]);
-        const bool short_cell = std::count(bare.begin(), bare.end(), ' ') <= 2 &&
-                                bare.find(':') == std::string::npos;
-        sided[c] += short_cell && !SideOfCell(values[c]).empty() ? 1 : 0;
+        (*counts)[c] += pred(values[c]) ? 1 : 0;
       }
     }
+    return rows;
+  }
+
+  // The column whose cells open with a side, in every row but one at most
+  // and two rows at least; -1 for none.
+  template <typename Split>
+  int SideColumnByContent(size_t i, const Split& split, size_t columns) const {
+    std::vector<int> sided(columns, 0);
+    const int rows = CountCells(i, split, columns, &sided, [](const std::string& cell) {
+      // A side and a position at most ("left, 3rd (last)"); "Left side,
+      // first room: Dispatch Office" holds the name too.
+      const std::string bare = WithoutBrackets(cell);
+      return std::count(bare.begin(), bare.end(), ' ') <= 2 &&
+             bare.find(':') == std::string::npos && !SideOfCell(cell).empty();
+    });
     for (size_t c = 0; c < columns; ++c) {
       if (sided[c] >= 2 && sided[c] >= rows - 1) return static_cast<int>(c);
     }
@@ -1528,21 +1539,7 @@ class Normaliser {
                           const std::vector<Role>& roles) const {
     const size_t columns = header.size();
     std::vector<int> named(columns, 0);
-    int rows = 0;
-    for (size_t k = i + 1; k < lines_.size() && rows < 200; ++k) {
-      absl::string_view row = absl::StripAsciiWhitespace(lines_[k].text);
-      if (row.empty()) break;
-      if (std::all_of(row.begin(), row.end(),
-                      [](char c) { return c == '|' || c == '-' || c == ':' || c == ' '; })) {
-        continue;
-      }
-      const std::vector<std::string> values = split(lines_[k].text);
-      if (values.size() + 1 < columns || values.size() > columns + 1) break;
-      ++rows;
-      for (size_t c = 0; c < std::min(values.size(), columns); ++c) {
-        named[c] += NameLikeCell(values[c]) ? 1 : 0;
-      }
-    }
+    const int rows = CountCells(i, split, columns, &named, NameLikeCell);
     if (rows == 0) return -1;
     auto share = [&](size_t c) { return static_cast<double>(named[c]) / rows; };
     int header_name = -1;
