@@ -1453,10 +1453,8 @@ class Normaliser {
   static std::string SideOfCell(absl::string_view cell) {
     size_t end = 0;
     while (end < cell.size() && absl::ascii_isalpha(static_cast<unsigned char>(cell[end]))) ++end;
-    const std::string word = absl::AsciiStrToLower(cell.substr(0, end));
-    if (word == "left" || word == "l" || word == "lhs") return "left";
-    if (word == "right" || word == "r" || word == "rhs") return "right";
-    return "";
+    const Role role = end > 0 ? MeaningOf(cell.substr(0, end)).role : Role::kUnknown;
+    return role == Role::kLeft ? "left" : role == Role::kRight ? "right" : "";
   }
 
   // Over the rows under header line `i` (up to 200, to the first blank

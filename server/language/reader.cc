@@ -3345,24 +3345,36 @@ class Reader {
         " sits ",  " works "};
     static const std::vector<std::string> kBefore = {"ask ", "tell ", "thanks ", "thank ",
                                                      "with ", "hi ", "hello ", "by "};
-    if (lower_text_.empty()) lower_text_ = ToLower(std::string(text_));
-    const std::string& lower = lower_text_;
-    const std::string word = ToLower(p.name);
-    int seen = 0;
-    for (size_t at = lower.find(word); at != std::string::npos && ++seen <= 64;
-         at = lower.find(word, at + 1)) {
-      const size_t end = at + word.size();
-      if (static_cast<int>(at) == p.span.begin) continue;
-      if ((at > 0 && absl::ascii_isalnum(static_cast<unsigned char>(lower[at - 1]))) ||
-          (end < lower.size() && absl::ascii_isalnum(static_cast<unsigned char>(lower[end])))) {
-        continue;
-      }
+    return AnyOccurrence(p.name, [&](size_t at, size_t end) {
+      if (static_cast<int>(at) == p.span.begin) return false;
+      const std::string& lower = lower_text_;
       for (const std::string& a : kAfter) {
         if (lower.compare(end, a.size(), a) == 0) return true;
       }
       for (const std::string& b : kBefore) {
         if (at >= b.size() && lower.compare(at - b.size(), b.size(), b) == 0) return true;
       }
+      return false;
+    });
+  }
+
+  // Whether `test(at, end)` holds for one of the first 64 places the text
+  // (in lower case, `lower_text_`) has `word` as a whole word.
+  template <typename Test>
+  bool AnyOccurrence(const std::string& word, Test test) const {
+    if (lower_text_.empty()) lower_text_ = ToLower(std::string(text_));
+    const std::string& lower = lower_text_;
+    const std::string needle = ToLower(word);
+    if (needle.empty()) return false;
+    int seen = 0;
+    for (size_t at = lower.find(needle); at != std::string::npos && ++seen <= 64;
+         at = lower.find(needle, at + 1)) {
+      const size_t end = at + needle.size();
+      if ((at > 0 && absl::ascii_isalnum(static_cast<unsigned char>(lower[at - 1]))) ||
+          (end < lower.size() && absl::ascii_isalnum(static_cast<unsigned char>(lower[end])))) {
+        continue;
+      }
+      if (test(at, end)) return true;
     }
     return false;
   }
@@ -3455,20 +3467,9 @@ class Reader {
 
   // Whether the one word `word` follows an article somewhere in the text.
   bool WithArticleSomewhere(const std::string& word) const {
-    if (lower_text_.empty()) lower_text_ = ToLower(std::string(text_));
-    const std::string lower = ToLower(word);
-    int seen = 0;
-    for (size_t at = lower_text_.find(lower); at != std::string::npos && ++seen <= 64;
-         at = lower_text_.find(lower, at + 1)) {
-      const size_t end = at + lower.size();
-      if ((at > 0 && absl::ascii_isalnum(static_cast<unsigned char>(lower_text_[at - 1]))) ||
-          (end < lower_text_.size() &&
-           absl::ascii_isalnum(static_cast<unsigned char>(lower_text_[end])))) {
-        continue;
-      }
-      if (ArticleBefore({static_cast<int>(at), static_cast<int>(end)})) return true;
-    }
-    return false;
+    return AnyOccurrence(word, [&](size_t at, size_t end) {
+      return ArticleBefore({static_cast<int>(at), static_cast<int>(end)});
+    });
   }
 
   void DropPlainWords() {

@@ -65,6 +65,9 @@ class ConverseTest : public ::testing::Test {
     return FromJson<v1::PlaceAtResponse>(at).place();
   }
 
+  // Uploads "office" from a generated floor and poses robot r1 at its
+  // corridor's start, facing along it.
+  SyntheticFloor PosedFloor(uint32_t seed, int rooms_above, int rooms_below);
   std::vector<Vec2> TwoRoomsOnTheLeft(uint32_t seed);
 
   int64_t Version(const std::string& map) {
@@ -396,14 +399,19 @@ TEST_F(ConverseTest, TheServerAsksAboutWhatItCouldNotPlaceAndTakesTheAnswers) {
 
 // Map "office": a corridor with two rooms on the robot's left, robot r1 at
 // the corridor's start; returns the rooms' centres, nearest first.
-std::vector<Vec2> ConverseTest::TwoRoomsOnTheLeft(uint32_t seed) {
+SyntheticFloor ConverseTest::PosedFloor(uint32_t seed, int rooms_above, int rooms_below) {
   FloorSpec spec;
   spec.seed = seed;
-  spec.rooms_above = 2;
-  spec.rooms_below = 0;
-  const SyntheticFloor floor = Upload("office", spec);
+  spec.rooms_above = rooms_above;
+  spec.rooms_below = rooms_below;
+  SyntheticFloor floor = Upload("office", spec);
   const FloorDescription description = DescribeFloor(floor, seed, 0, false);
   Pose("office", "r1", description.x, description.y, description.yaw);
+  return floor;
+}
+
+std::vector<Vec2> ConverseTest::TwoRoomsOnTheLeft(uint32_t seed) {
+  const SyntheticFloor floor = PosedFloor(seed, 2, 0);
   std::vector<Vec2> centres;
   for (int room : SideRooms(floor, true)) centres.push_back(floor.rooms[room].Center());
   return centres;
@@ -449,13 +457,7 @@ TEST_F(ConverseTest, WordsThatNameNothingGetNoRoom) {
 // in the order, go on no room, and the door they stood for is asked its
 // name.
 TEST_F(ConverseTest, ALowerCaseNameAmongCapitalisedOnesIsAskedAboutNotPutOnARoom) {
-  FloorSpec spec;
-  spec.seed = 37;
-  spec.rooms_above = 2;
-  spec.rooms_below = 1;
-  const SyntheticFloor floor = Upload("office", spec);
-  const FloorDescription description = DescribeFloor(floor, spec.seed, 0, false);
-  Pose("office", "r1", description.x, description.y, description.yaw);
+  const SyntheticFloor floor = PosedFloor(37, 2, 1);
   const std::vector<int> left = SideRooms(floor, true), right = SideRooms(floor, false);
   ASSERT_EQ(left.size(), 2u);
   ASSERT_EQ(right.size(), 1u);
