@@ -24,7 +24,9 @@
 // OBJECT?", and prints the totals: rooms named right (the name, and the
 // alias where there is one), rooms named wrong (the place carries a name
 // that is not the room's), aliases, objects found with their room. It
-// writes DIR/questions.json: per text, the questions the server asked.
+// writes DIR/questions.json (per text, the questions the server asked) and
+// DIR/replies.json (per text, the whole reply), which are what a tester
+// sees to write the answers.
 // With --dialogue it also reads DIR/answers.json ({"t01": ["answer 1",
 // "answer 2"], ...}: what the writer says back, one message per question)
 // and tells those answers after the text, then scores again. --verbose
@@ -365,7 +367,7 @@ int RunRound(const std::string& dir, bool verbose, bool dialogue, bool replies) 
     return 1;
   }
   Score first, after;
-  Struct questions_out;
+  Struct questions_out, replies_out;
   std::vector<double> tell_ms;
   int n = 0;
   for (const Text& text : texts) {
@@ -388,6 +390,7 @@ int RunRound(const std::string& dir, bool verbose, bool dialogue, bool replies) 
       std::fprintf(stderr, "%s: tell failed (%d): %s\n", text.id.c_str(), told.exit_code,
                    told.err.c_str());
     }
+    (*replies_out.mutable_fields())[text.id].set_string_value(reply.reply());
     auto* asked = (*questions_out.mutable_fields())[text.id].mutable_list_value();
     for (const v1::OpenQuestion& question : reply.questions()) {
       asked->add_values()->set_string_value(question.text());
@@ -425,6 +428,9 @@ int RunRound(const std::string& dir, bool verbose, bool dialogue, bool replies) 
   options.add_whitespace = true;
   (void)google::protobuf::util::MessageToJsonString(questions_out, &json, options);
   std::ofstream(fs::path(dir) / "questions.json") << json;
+  json.clear();
+  (void)google::protobuf::util::MessageToJsonString(replies_out, &json, options);
+  std::ofstream(fs::path(dir) / "replies.json") << json;
   Print("first read", first);
   if (dialogue) Print("dialogue", after);
   return 0;

@@ -271,11 +271,17 @@ class Conversation {
     unplaced_.insert(unplaced_.end(), merged->ambiguous.begin(),
                      merged->ambiguous.end());
     if (!map::IsEmpty(merged->change)) told_ = *merged->change.told;
-    std::vector<std::string> named;
+    std::vector<std::string> named, named_elsewhere;
+    std::set<std::string> beside;  // the places behind the robot's doors
+    if (speaker_.pose.has_value()) {
+      for (const map::SeenDoor& door : map::SideView(*latest_, speaker_.pose->pose()))
+        beside.insert(door.place_id);
+    }
     v1::Effect stored = MakeEffect(v1::Effect::KIND_STORED, "");
     for (const v1::MergeMatch& match : report.matches()) {
       if (match.place_ids().empty()) continue;
       named.push_back(match.human_place());
+      if (!beside.count(match.place_ids(0))) named_elsewhere.push_back(match.human_place());
       for (const std::string& id : match.place_ids()) stored.add_place_ids(id);
       for (const std::string& disagreement : match.disagreements()) {
         Add(MakeEffect(v1::Effect::KIND_NOTE,
@@ -285,13 +291,20 @@ class Conversation {
     }
     if (!named.empty()) {
       names_changed_ = true;
+      // Door by door from where the robot stands, when it stands somewhere:
+      // a name on the wrong door shows at once.
+      const std::string sides =
+          speaker_.pose.has_value() ? SidesInWords(*latest_, speaker_.pose->pose()) : "";
       stored.set_message(absl::StrCat(
-          "From your description I named ", named.size(),
-          named.size() == 1 ? " place: " : " places: ", JoinWords(named),
-          report.anchored()
-              ? ""
-              : " (without knowing where I stand, so with less confidence)",
-          ". Say \"yes, that is right\" to confirm."));
+          "From your description I named ", named.size(), named.size() == 1 ? " place" : " places",
+          sides.empty() ? absl::StrCat(": ", JoinWords(named))
+                        : absl::StrCat(". Seen from where I stand, ", sides,
+                                       named_elsewhere.empty()
+                                           ? ""
+                                           : absl::StrCat("; and ", JoinWords(named_elsewhere))),
+          report.anchored() ? "" : " (without knowing where I stand, so with less confidence)",
+          ". Say \"yes, that is right\" to confirm, or correct me (\"no, the second on the "
+          "left is ...\")."));
       Add(std::move(stored));
     }
     for (const std::string& conflict : report.conflicts()) {
@@ -691,11 +704,32 @@ class Conversation {
       // Nothing stored yet: all of it depends on the answers.
       sentences.push_back("I could not tell every room apart from that.");
     }
+    // Every part is quoted, unless the message also told something and
+    // more than one of its sentences was about nothing: those are counted,
+    // not quoted (a letter or a report has many).
+    auto about_nothing = [](const v1::NotUnderstood& part) {
+      return part.reason() == language::kNoStatementReason ||
+             part.reason() == language::kHeadingReason;
+    };
+    const bool count_them =
+        !sentences.empty() && std::count_if(parse.not_understood().begin(),
+                                            parse.not_understood().end(), about_nothing) > 1;
     std::vector<std::string> unused;
+    int skipped = 0;
     for (const v1::NotUnderstood& part : parse.not_understood()) {
+      if (count_them && about_nothing(part)) {
+        ++skipped;
+        continue;
+      }
       unused.push_back(absl::StrCat(
           "\"", part.text(), "\"",
           part.reason().empty() ? "" : " (" + part.reason() + ")"));
+    }
+    constexpr size_t kQuoted = 3;
+    if (unused.size() > kQuoted) {
+      const size_t more = unused.size() - kQuoted;
+      unused.resize(kQuoted);
+      unused.push_back(absl::StrCat("and ", more, " more"));
     }
     if (sentences.empty()) {
       response_->set_reply(
@@ -711,6 +745,10 @@ class Conversation {
     if (!unused.empty()) {
       sentences.push_back(absl::StrCat("I did not understand ",
                                        absl::StrJoin(unused, ", "), "."));
+    }
+    if (skipped > 0) {
+      sentences.push_back(absl::StrCat("I left out ", skipped,
+                                       " sentences that say nothing I can put on the map."));
     }
     sentences.insert(sentences.end(), asking.begin(), asking.end());
     response_->set_reply(absl::StrJoin(sentences, " "));

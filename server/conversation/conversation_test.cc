@@ -18,6 +18,7 @@ namespace {
 
 using ::testing::HasSubstr;
 using ::testing::IsEmpty;
+using ::testing::Not;
 using ::testing::SizeIs;
 
 // A map in memory: commits apply the change at the next version, keep it
@@ -216,6 +217,27 @@ TEST_F(ConversationTest, ADescriptionIsOneMergeWrittenWithItsDescription) {
   EXPECT_EQ(told.merge().version(), before + 1);
   EXPECT_EQ(reply->map_version(), before + 1);
   EXPECT_THAT(reply->reply(), HasSubstr("named 3 places"));
+}
+
+TEST_F(ConversationTest, TheReplyShowsEachSideDoorByDoor) {
+  absl::StatusOr<v1::ConverseResponse> reply = Say("The first room on your left is the lab.");
+  ASSERT_TRUE(reply.ok()) << reply.status();
+  EXPECT_THAT(reply->reply(),
+              HasSubstr("Seen from where I stand, on your left: 1 lab, 2 no name yet, "
+                        "3 no name yet"));
+}
+
+TEST_F(ConversationTest, SentencesAboutNothingAreCountedNotQuoted) {
+  absl::StatusOr<v1::ConverseResponse> reply =
+      Say("Dear all. On your left are the lab, the library and the archive. The weather is "
+          "nice today. Colourless green ideas sleep furiously.");
+  ASSERT_TRUE(reply.ok()) << reply.status();
+  EXPECT_THAT(reply->reply(), HasSubstr("I left out 3 sentences that say nothing"));
+  EXPECT_THAT(reply->reply(), Not(HasSubstr("weather")));
+  // Alone, a sentence that says nothing is quoted back.
+  absl::StatusOr<v1::ConverseResponse> alone = Say("Colourless green ideas sleep furiously.");
+  ASSERT_TRUE(alone.ok()) << alone.status();
+  EXPECT_THAT(alone->reply(), HasSubstr("Colourless green ideas"));
 }
 
 TEST_F(ConversationTest, NamesItCannotPlaceWaitAsAPendingDescription) {

@@ -4,6 +4,7 @@
 #include <set>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "server/common/text.h"
 #include "server/language/parser.h"
@@ -115,6 +116,26 @@ std::vector<v1::OpenQuestion> AskAfterDescription(
     add(std::move(q));
   }
   return questions;
+}
+
+std::string SidesInWords(const map::MapSnapshot& snapshot, const v1::Pose2D& pose) {
+  const std::vector<map::SeenDoor> doors = map::SideView(snapshot, pose);
+  std::vector<std::string> sides;
+  for (v1::Direction side : {v1::DIRECTION_LEFT, v1::DIRECTION_RIGHT}) {
+    std::vector<std::string> rooms;
+    for (const map::SeenDoor& door : doors) {
+      if (door.side != side) continue;
+      const v1::Place* place = snapshot.FindPlace(door.place_id);
+      const v1::Word* name = place == nullptr ? nullptr : map::NameWord(*place);
+      rooms.push_back(absl::StrCat(door.order, " ",
+                                   name != nullptr && !name->text().empty() ? name->text()
+                                                                            : "no name yet"));
+    }
+    if (!rooms.empty()) {
+      sides.push_back(absl::StrCat("on your ", SideWord(side), ": ", absl::StrJoin(rooms, ", ")));
+    }
+  }
+  return absl::StrJoin(sides, "; ");
 }
 
 language::Expectation ToExpectation(const v1::OpenQuestion& question) {

@@ -41,6 +41,12 @@ std::vector<v1::OpenQuestion> AskAfterDescription(
     const std::string& speaker, const std::vector<std::string>& fresh_ids,
     double min_name_likelihood);
 
+// The doors of the place a robot at `pose` stands in, as named now, so a
+// person sees at once what went where: "on your left: 1 Wages Office, 2 no
+// name yet; on your right: 1 Room 2.14". "" when the pose is in no place
+// with doors.
+std::string SidesInWords(const map::MapSnapshot& snapshot, const v1::Pose2D& pose);
+
 // What the reader expects from the answer to `question`.
 language::Expectation ToExpectation(const v1::OpenQuestion& question);
 

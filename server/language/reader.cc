@@ -798,7 +798,7 @@ class Reader {
       // it are read on their own.
       d_.list_open = false;
       if (heading >= c.size()) {
-        NotUnderstood(s, "a heading");
+        NotUnderstood(s, kHeadingReason);
         return;
       }
       c.erase(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(heading) + 1);
@@ -959,7 +959,7 @@ class Reader {
     if (count && side && names == 0 && kind) {
       return "places without names: tell me what they are called";
     }
-    return "not a statement about places, objects or missions that I know";
+    return kNoStatementReason;
   }
 
   void NotUnderstood(const Sentence& s, const std::string& reason) {

@@ -16,6 +16,12 @@
 
 namespace hyselam::language {
 
+// The reasons of not-understood spans that say only that nothing in them was
+// about places: a reply counts these rather than quoting each.
+inline constexpr char kNoStatementReason[] =
+    "not a statement about places, objects or missions that I know";
+inline constexpr char kHeadingReason[] = "a heading";
+
 // A question the speaker was asked and may be answering.
 struct Expectation {
   enum class Kind : uint8_t { kPlaceOfName, kNameOfRoom, kPlaceOfObject };
