@@ -10,6 +10,7 @@
 #include "server/common/ids.h"
 #include "server/common/status_macros.h"
 #include "server/common/text.h"
+#include "server/common/time_util.h"
 #include "server/conversation/answers.h"
 #include "server/conversation/dialogue.h"
 #include "server/conversation/statements.h"
@@ -65,6 +66,70 @@ std::vector<std::string> PlaceNames(const v1::HumanGraph& graph) {
   return names;
 }
 
+// The door at `order` on `side` (negative counts from the far end; 0 for
+// the only door of a side), or null.
+const map::SeenDoor* DoorAt(const std::vector<map::SeenDoor>& doors, v1::Direction side,
+                            int order) {
+  if (side != v1::DIRECTION_LEFT && side != v1::DIRECTION_RIGHT) return nullptr;
+  const map::SeenDoor* only = nullptr;
+  int on_side = 0;
+  for (const map::SeenDoor& door : doors) {
+    if (door.side != side) continue;
+    if (order != 0 && (door.order == order || door.order_from_end == order)) return &door;
+    only = &door;
+    ++on_side;
+  }
+  // "the one on your right", where there is one.
+  return order == 0 && on_side == 1 ? only : nullptr;
+}
+
+// "the first door on your right" for a place behind one of `doors`, else
+// the place in words.
+std::string DoorOrPlaceInWords(const std::vector<map::SeenDoor>& doors, const v1::Place& place) {
+  for (const map::SeenDoor& door : doors) {
+    if (door.place_id != place.id()) continue;
+    int on_side = 0;
+    for (const map::SeenDoor& d : doors) on_side += d.side == door.side ? 1 : 0;
+    return map::DoorWords(door, on_side);
+  }
+  return map::PlaceInWords(place);
+}
+
+bool SaidAs(const v1::HumanPlace& said, absl::string_view text) {
+  if (SameName(said.name(), text)) return true;
+  for (const std::string& alias : said.aliases()) {
+    if (SameName(alias, text)) return true;
+  }
+  return false;
+}
+
+// True when `said` at the door of `place_id` changes what the map has: the
+// room has another name, or a merge put the name on another room.
+bool CorrectsDoor(const MapSnapshot& snapshot, const std::string& place_id,
+                  const v1::HumanPlace& said) {
+  const v1::Place* place = snapshot.FindPlace(place_id);
+  if (place == nullptr) return false;
+  const v1::Word* name = map::NameWord(*place);
+  if (name != nullptr && !name->text().empty() && !SaidAs(said, name->text())) return true;
+  for (const v1::Place* other : snapshot.FindPlacesByName(said.name())) {
+    if (other->id() != place_id) return true;
+  }
+  return false;
+}
+
+// `place` without the words a merge guessed for it that the person did not
+// say again: they are what the correction replaces.
+v1::Place WithoutMergedWords(const v1::Place& place, const v1::HumanPlace& said) {
+  v1::Place kept = place;
+  kept.clear_words();
+  for (const v1::Word& word : place.words()) {
+    if (word.source() == v1::WORD_SOURCE_MERGE && !word.confirmed() && !SaidAs(said, word.text()))
+      continue;
+    *kept.add_words() = word;
+  }
+  return kept;
+}
+
 // One Converse call: the speaker, the map as it evolves, and the response
 // being built.
 class Conversation {
@@ -85,9 +150,16 @@ class Conversation {
     // what they did not cover.
     v1::HumanGraph rest = parse.description();
     RETURN_IF_ERROR(TakeAnswers(parse, &rest));
+    for (const v1::HumanPlace& denied : parse.denied()) RETURN_IF_ERROR(Deny(denied));
+    RETURN_IF_ERROR(CorrectDoors(&rest));
     if (rest.places_size() > 0) {
       RETURN_IF_ERROR(Describe(rest));
       RETURN_IF_ERROR(AskBack(rest));
+    }
+    if (doors_corrected_ && !doors_listed_) {
+      Add(MakeEffect(v1::Effect::KIND_NOTE,
+                     absl::StrCat("Now, seen from where I stand, ",
+                                  SidesInWords(*latest_, speaker_.pose->pose()), ".")));
     }
     for (const v1::Naming& naming : parse.namings()) {
       RETURN_IF_ERROR(ApplyStatement([&](const MapSnapshot& snapshot) {
@@ -108,10 +180,10 @@ class Conversation {
       RETURN_IF_ERROR(
           Objects({parse.objects().begin(), parse.objects().end()}));
     }
-    // A "no" or "yes" said with a description of its own ("No, Dave, no:
+    // A "no" or "yes" said with a description or a denial of its own ("No, Dave, no:
     // I'll tell you myself. Left-hand side, ...") is the speaker's manner,
     // not a verdict on the merge the message itself just made.
-    const bool described = rest.places_size() > 0;
+    const bool described = parse.description().places_size() > 0 || parse.denied_size() > 0;
     for (const v1::Confirmation& confirmation : parse.confirmations()) {
       if (described) break;
       RETURN_IF_ERROR(Confirm(confirmation));
@@ -295,6 +367,7 @@ class Conversation {
       // a name on the wrong door shows at once.
       const std::string sides =
           speaker_.pose.has_value() ? SidesInWords(*latest_, speaker_.pose->pose()) : "";
+      doors_listed_ = !sides.empty();
       stored.set_message(absl::StrCat(
           "From your description I named ", named.size(), named.size() == 1 ? " place" : " places",
           sides.empty() ? absl::StrCat(": ", JoinWords(named))
@@ -401,6 +474,123 @@ class Conversation {
     for (const v1::HumanPlace& p : kept.places())
       described |= !p.robot_is_here();
     if (!described) kept.clear_places();
+    *rest = std::move(kept);
+    return absl::OkStatus();
+  }
+
+  // "Shubb is not a room", "the first on the right is not the lift": the
+  // name comes off the rooms a merge put it on (on that side, at that
+  // door, when said), and questions about where it is are withdrawn. A
+  // name a person confirmed stays, and the reply says so.
+  absl::Status Deny(const v1::HumanPlace& denied) {
+    std::vector<map::SeenDoor> doors;
+    if (speaker_.pose.has_value()) doors = map::SideView(*latest_, speaker_.pose->pose());
+    const map::SeenDoor* door = DoorAt(doors, denied.direction(), denied.order());
+    std::vector<std::string> took_from, kept_on;
+    RETURN_IF_ERROR(Commit([&](const MapSnapshot& snapshot) -> absl::StatusOr<storage::MapChange> {
+      took_from.clear();
+      kept_on.clear();
+      storage::MapChange change = map::ChangeOn(snapshot, "description");
+      for (const v1::Place* place : snapshot.FindPlacesByName(denied.name())) {
+        const bool on_side =
+            std::any_of(doors.begin(), doors.end(), [&](const map::SeenDoor& d) {
+              return d.place_id == place->id() && d.side == denied.direction();
+            });
+        if (door != nullptr ? door->place_id != place->id()
+                            : (denied.direction() == v1::DIRECTION_LEFT ||
+                               denied.direction() == v1::DIRECTION_RIGHT) &&
+                                  !on_side) {
+          continue;
+        }
+        const v1::Word* word = map::FindWord(*place, denied.name());
+        if (word == nullptr) continue;
+        if (word->confirmed()) {
+          kept_on.push_back(DoorOrPlaceInWords(doors, *place));
+          continue;
+        }
+        v1::Place edited = *place;
+        map::RemoveWord(&edited, denied.name());
+        *edited.mutable_updated() = NowTimestamp();
+        *change.delta.add_places_changed() = std::move(edited);
+        took_from.push_back(DoorOrPlaceInWords(doors, *place));
+      }
+      return change;
+    }));
+    std::string message = absl::StrCat("All right: ", denied.name(), " is not a room here");
+    if (!took_from.empty()) {
+      names_changed_ = true;
+      absl::StrAppend(&message, "; I took the name off ", JoinWords(took_from));
+    }
+    if (!kept_on.empty()) {
+      absl::StrAppend(&message, "; but a person named ", JoinWords(kept_on), " so, and I kept it");
+    }
+    Add(MakeEffect(v1::Effect::KIND_STORED, message + "."));
+    doors_corrected_ |= !took_from.empty();
+    // Nothing left to ask about it.
+    for (v1::StoredDescription& told : asked_) {
+      const int before = told.questions_size();
+      auto* questions = told.mutable_questions();
+      questions->erase(std::remove_if(questions->begin(), questions->end(),
+                                      [&](const v1::OpenQuestion& q) {
+                                        return q.kind() == v1::OpenQuestion::KIND_PLACE_OF_NAME &&
+                                               SameName(q.subject(), denied.name());
+                                      }),
+                       questions->end());
+      if (told.questions_size() != before) RETURN_IF_ERROR(parts_.descriptions->Put(told));
+    }
+    return absl::OkStatus();
+  }
+
+  // A place said at a door by side and position, where that door has
+  // another name or the name is on another room ("no, the second on the
+  // left is the People Team Office"), corrects the doors the reply listed:
+  // the door takes the name and loses the names a merge gave it, and the
+  // name leaves the room a merge put it on. The position counts the doors
+  // as the reply listed them, from where the robot stands, so it is applied
+  // as said, not merged. Corrected places are taken out of `rest`. A long
+  // message is a description of its own and is merged as one.
+  absl::Status CorrectDoors(v1::HumanGraph* rest) {
+    constexpr int kMaxCorrections = 4;
+    if (!speaker_.pose.has_value() || rest->places_size() == 0 ||
+        rest->places_size() > kMaxCorrections) {
+      return absl::OkStatus();
+    }
+    const double min_likelihood =
+        merge::WithDefaults(parts_.merge_options).min_name_likelihood();
+    const std::vector<map::SeenDoor> doors = map::SideView(*latest_, speaker_.pose->pose());
+    v1::HumanGraph kept = *rest;
+    kept.clear_places();
+    bool corrected = false;
+    for (const v1::HumanPlace& said : rest->places()) {
+      const map::SeenDoor* door = DoorAt(doors, said.direction(), said.order());
+      const bool likely = said.name_likelihood() == 0 || said.name_likelihood() >= min_likelihood;
+      if (door == nullptr || said.robot_is_here() || !likely ||
+          !CorrectsDoor(*latest_, door->place_id, said)) {
+        *kept.add_places() = said;
+        continue;
+      }
+      v1::Naming naming;
+      naming.set_name(said.name());
+      for (const std::string& alias : said.aliases()) naming.add_aliases(alias);
+      naming.set_kind(said.kind());
+      int on_side = 0;
+      for (const map::SeenDoor& d : doors) on_side += d.side == door->side ? 1 : 0;
+      const std::string what = map::DoorWords(*door, on_side);
+      const std::string id = door->place_id;
+      RETURN_IF_ERROR(ApplyStatement([&](const MapSnapshot& snapshot) {
+        const v1::Place* place = snapshot.FindPlace(id);
+        if (place == nullptr) {
+          StatementResult gone;
+          gone.change = NoChange(snapshot);
+          gone.effect = MakeEffect(v1::Effect::KIND_CONFLICT,
+                                   absl::StrCat("Thank you, but ", what, " is gone from the map."));
+          return gone;
+        }
+        return NamePlace(snapshot, WithoutMergedWords(*place, said), naming, speaker_, what);
+      }));
+      corrected = true;
+    }
+    doors_corrected_ |= corrected;
     *rest = std::move(kept);
     return absl::OkStatus();
   }
@@ -761,6 +951,10 @@ class Conversation {
   v1::ConverseResponse* const response_;
   std::shared_ptr<const objects::Dictionary> dictionary_;
   bool names_changed_ = false;
+  // This message corrected doors the reply had listed; a reply of this
+  // message lists them again.
+  bool doors_corrected_ = false;
+  bool doors_listed_ = false;
   // The speaker's descriptions with open questions (read before the
   // message), the description this message stored, and the names its merge
   // placed nowhere.

@@ -240,6 +240,42 @@ TEST_F(ConversationTest, SentencesAboutNothingAreCountedNotQuoted) {
   EXPECT_THAT(alone->reply(), HasSubstr("Colourless green ideas"));
 }
 
+TEST_F(ConversationTest, ACorrectionMovesNamesToTheDoorsTheReplyListed) {
+  ASSERT_TRUE(Say("On your left are the lab, the library and the archive.").ok());
+  absl::StatusOr<v1::ConverseResponse> reply =
+      Say("No, the archive is the second on the left and the library is the third on the left.");
+  ASSERT_TRUE(reply.ok()) << reply.status();
+  EXPECT_EQ(map_.NameAt(2, 4), "lab") << "the no is the correction's, not an undo";
+  EXPECT_EQ(map_.NameAt(6, 4), "archive") << reply->reply();
+  EXPECT_EQ(map_.NameAt(10, 4), "library") << reply->reply();
+  EXPECT_FALSE(map::HasWord(*map_.snapshot().PlaceAt({6, 4}), "library"))
+      << "the name the merge guessed for that door is gone, not kept as an alias";
+  EXPECT_THAT(reply->reply(), HasSubstr("on your left: 1 lab, 2 archive, 3 library"));
+}
+
+TEST_F(ConversationTest, ADeniedNameComesOffItsRoomUnlessAPersonGaveIt) {
+  ASSERT_TRUE(Say("On your left are the lab, the library and the archive.").ok());
+  absl::StatusOr<v1::ConverseResponse> reply = Say("The archive is not a room.");
+  ASSERT_TRUE(reply.ok()) << reply.status();
+  EXPECT_EQ(map_.NameAt(10, 4), "") << reply->reply();
+  EXPECT_EQ(map_.NameAt(2, 4), "lab") << "a denial is no undo of the merge";
+  EXPECT_THAT(reply->reply(), HasSubstr("took the name off the last door on your left"));
+  absl::StatusOr<v1::ConverseResponse> kept = Say("The kitchen is not a room.");
+  ASSERT_TRUE(kept.ok()) << kept.status();
+  EXPECT_EQ(map_.NameAt(3, -2), "kitchen");
+  EXPECT_THAT(kept->reply(), HasSubstr("I kept it"));
+}
+
+TEST_F(ConversationTest, AStatementOfItsOwnIsNoAnswerToTheQuestionAsked) {
+  absl::StatusOr<v1::ConverseResponse> first = Say("The first room on your left is the lab.");
+  ASSERT_TRUE(first.ok()) << first.status();
+  ASSERT_FALSE(first->questions().empty()) << first->reply();
+  absl::StatusOr<v1::ConverseResponse> reply = Say("The archive is the third on the left.");
+  ASSERT_TRUE(reply.ok()) << reply.status();
+  EXPECT_EQ(map_.NameAt(10, 4), "archive") << reply->reply();
+  EXPECT_EQ(map_.NameAt(6, 4), "") << reply->reply();
+}
+
 TEST_F(ConversationTest, NamesItCannotPlaceWaitAsAPendingDescription) {
   const int64_t before = map_.snapshot().version();
   absl::StatusOr<v1::ConverseResponse> reply =

@@ -16,6 +16,7 @@ namespace {
 
 Vec2 PoseXY(const v1::Pose2D& pose) { return {pose.x(), pose.y()}; }
 
+using map::ChangeOn;
 using map::MapSnapshot;
 using map::PlaceInWords;
 
@@ -40,13 +41,6 @@ StatementResult Conflict(std::string message) {
   StatementResult result;
   result.effect = MakeEffect(v1::Effect::KIND_CONFLICT, std::move(message));
   return result;
-}
-
-storage::MapChange ChangeOn(const MapSnapshot& snapshot, const char* cause) {
-  storage::MapChange change;
-  change.base_version = snapshot.version();
-  change.delta.set_cause(cause);
-  return change;
 }
 
 v1::Word HumanWord(const std::string& text, v1::WordRole role, const Speaker& speaker) {

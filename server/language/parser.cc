@@ -147,6 +147,13 @@ v1::ParseResult ToProto(const Reading& reading) {
       *c->mutable_span() = ToSpan(reading.confirmation_spans[i]);
     }
   }
+  for (const Denial& d : reading.denied) {
+    v1::HumanPlace* place = out.add_denied();
+    place->set_name(d.name);
+    place->set_direction(ToDirection(d.side));
+    place->set_order(d.order);
+    *place->mutable_span() = ToSpan(d.span);
+  }
   for (const Unclear& u : reading.not_understood) {
     v1::NotUnderstood* n = out.add_not_understood();
     n->set_text(u.text);
@@ -187,6 +194,7 @@ void ClearSpans(v1::ParseResult* result) {
   for (v1::Mission& m : *result->mutable_missions()) m.clear_span();
   for (v1::Confirmation& c : *result->mutable_confirmations()) c.clear_span();
   for (v1::NotUnderstood& n : *result->mutable_not_understood()) n.clear_span();
+  for (v1::HumanPlace& d : *result->mutable_denied()) d.clear_span();
 }
 
 }  // namespace hyselam::language

@@ -910,4 +910,21 @@ const Case kCases[] = {
     {"Badge | Door / room | Where | Access\n01 | Kiln Room | left, 1st | Potters, FM\n02 | Glaze Store | left, 2nd (last) | Technicians only\n03 | Packing Bay | right, 1st | All staff",
      "description { places { name: \"Kiln Room\" kind: \"room\" direction: DIRECTION_LEFT order: 1 } places { name: \"Glaze Store\" kind: \"store\" direction: DIRECTION_LEFT order: 2 } places { name: \"Packing Bay\" kind: \"bay\" direction: DIRECTION_RIGHT order: 1 } } sentences: 2"},
 
+    // Names said not to be there are denied, and read as nothing else.
+    {"the first on the right is not the lift",
+     "sentences: 1 denied { name: \"lift\" direction: DIRECTION_RIGHT order: 1 }"},
+    {"Shubb ain't a room, that's my capo",
+     "sentences: 1 denied { name: \"Shubb\" }"},
+    {"the one on right is not English, is the canteen",
+     "description { places { name: \"canteen\" kind: \"canteen\" direction: DIRECTION_RIGHT order: 1 } } sentences: 1 denied { name: \"English\" direction: DIRECTION_RIGHT }"},
+    {"The lift isn't one of the rooms.",
+     "sentences: 1 denied { name: \"lift\" }"},
+    {"No - the Atrium is behind you, it's not a door.",
+     "confirmations { } sentences: 1 denied { name: \"Atrium\" }"},
+    {"There is no Parlour here.",
+     "sentences: 1 denied { name: \"Parlour\" }"},
+    {"The kitchen is on the left. It is not big.",
+     "description { places { name: \"kitchen\" kind: \"kitchen\" direction: DIRECTION_LEFT } } not_understood { text: \"It is not big\" reason: \"not a statement about places, objects or missions that I know\" } sentences: 2"},
+    {"The Records Vault, to which the robot will have no access, is on the right.",
+     "description { places { name: \"Records Vault\" kind: \"vault\" direction: DIRECTION_RIGHT } } sentences: 1"},
 };

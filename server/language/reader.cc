@@ -826,6 +826,7 @@ class Reader {
       for (bool& side : d_.corrected_side) side = false;
       return;
     }
+    ReadDenials(c, &used);
     ReadHere(c, &used);
     const bool list_was_open = d_.list_open;
     const size_t places_before = reading_.places.size();
@@ -923,7 +924,7 @@ class Reader {
     return static_cast<int>(reading_.places.size() + reading_.objects.size() +
                             reading_.namings.size() + reading_.relations.size() +
                             reading_.questions.size() + reading_.missions.size() +
-                            reading_.confirmations.size()) +
+                            reading_.confirmations.size() + reading_.denied.size()) +
            reading_.room_count + (reading_.robot_place.empty() ? 0 : 1) + facts_;
   }
 
@@ -1357,6 +1358,90 @@ class Reader {
 
   // ---------------------------------------------------------------------
   // The robot's place and namings of it.
+
+  // "the first on the right is not the lift", "Shubb ain't a room", "the
+  // lobby is not a room on the left", "there is no Parlour here", "the
+  // Parlour isn't on this floor": a name said not to be there is denied
+  // (the server takes it off the room a merge put it on) and read as
+  // nothing else. "The kitchen is not big" denies nothing.
+  // "it", "that": the name said just before.
+  static bool Pointer(const Chunk& k) {
+    return Is(k, K::kPronoun) && (k.lower == "it" || k.lower == "that" || k.lower == "this");
+  }
+
+  void ReadDenials(const Chunks& c, std::vector<bool>* used) {
+    auto clause_end = [](const Chunk& k) { return Is(k, K::kPunct) || Is(k, K::kConj); };
+    for (size_t i = 1; i + 1 < c.size(); ++i) {
+      if (!Is(c[i], K::kNegation) || (*used)[i]) continue;
+      size_t from = i;
+      while (from > 0 && !clause_end(c[from - 1])) --from;
+      size_t to = i + 1;
+      while (to < c.size() && !clause_end(c[to])) ++to;
+      const bool copula = Is(c[i - 1], K::kCopula);
+      const Chunk& after = c[i + 1];
+      Denial denial;
+      size_t denied = c.size();
+      // The subject: a door by side and position, or a name.
+      Side side = Side::kNone;
+      int order = 0;
+      size_t subject = c.size();
+      for (size_t k = from; k + 1 < i; ++k) {
+        if (Is(c[k], K::kSide)) side = c[k].side;
+        if (Is(c[k], K::kPosition)) order = c[k].position;
+        if (Is(c[k], K::kName) && subject == c.size()) subject = k;
+      }
+      const bool subject_is_door = side != Side::kNone && subject == c.size();
+      if (copula && Is(after, K::kName) && !after.generic && subject_is_door) {
+        // "the first on the right is not the lift"
+        denied = i + 1;
+        denial.side = side;
+        denial.order = order;
+      } else if (Is(c[i - 1], K::kExist) && absl::StartsWith(c[i - 1].lower, "there") &&
+                 Is(after, K::kName) && !after.generic && c[i].lower == "no") {
+        // "there is no Parlour here"
+        denied = i + 1;
+      } else if (copula && i >= 2 && (subject + 2 == i || Pointer(c[i - 2]))) {
+        // "Shubb is not a room", "the lobby is not a room on the left",
+        // "the Parlour isn't on this floor", "the Atrium is not on the left",
+        // "the lift isn't one of the rooms", "the Atrium is behind you,
+        // it's not a door".
+        if (Pointer(c[i - 2])) {
+          subject = c.size();
+          for (size_t k = i - 2; k-- > 0;) {
+            if (Is(c[k], K::kName) && !c[k].corridor) {
+              subject = k;
+              break;
+            }
+          }
+          if (subject == c.size()) continue;
+        }
+        if (c[subject].generic) continue;
+        bool place_denied = (Is(after, K::kName) && after.generic && after.indefinite) ||
+                            (Is(after, K::kCount) && i + 3 < c.size() && c[i + 2].lower == "of" &&
+                             Is(c[i + 3], K::kName) && c[i + 3].generic);
+        for (size_t k = i + 1; k < to && !place_denied; ++k) {
+          place_denied = Is(c[k], K::kSide) ||
+                         (Is(c[k], K::kOther) &&
+                          (absl::StrContains(c[k].lower, "floor") || c[k].lower == "here"));
+          if (!Is(c[k], K::kRelation) && !Is(c[k], K::kSide) && !Is(c[k], K::kOther)) break;
+        }
+        if (place_denied) {
+          denied = subject;
+          for (size_t k = i + 1; k < to; ++k) {
+            if (Is(c[k], K::kSide)) denial.side = c[k].side;
+          }
+        }
+      }
+      if (denied == c.size()) continue;
+      denial.name = c[denied].text;
+      denial.span = {c[denied].begin, c[denied].end};
+      reading_.denied.push_back(denial);
+      // The door said before the negation stays free for what follows
+      // ("... is not English, is the canteen").
+      (*used)[denied] = true;
+      for (size_t k = i - 1; k < to; ++k) (*used)[k] = true;
+    }
+  }
 
   void ReadHere(const Chunks& c, std::vector<bool>* used) {
     // "Corridor." as a note: where the robot is.
@@ -4152,6 +4237,13 @@ static Reading ReadAnswering(absl::string_view text, const ReadContext& context)
                                             false) != reading.confirmations.end()) {
       break;
     }
+    // "Medical Room is the third on the left" places a room of its own: it
+    // is no completion of "where is the stair lobby?".
+    const bool places_its_own = std::any_of(
+        reading.places.begin(), reading.places.end(), [](const PlaceFact& p) {
+          return !p.robot_here && p.side != Side::kNone && p.order != 0 && NamesARoom(p.name);
+        });
+    if (places_its_own) break;
     const std::string completed = CompleteAnswer(text, e);
     if (completed.empty()) continue;
     ReadContext plain = context;

@@ -126,6 +126,15 @@ struct MissionStatement {
   Span span;
 };
 
+// A name said not to be there: "the first on the right is not the lift"
+// (side and order set), "Shubb is not a room" (neither).
+struct Denial {
+  std::string name;
+  Side side = Side::kNone;
+  int order = 0;
+  Span span;
+};
+
 struct Unclear {
   std::string text;
   std::string reason;
@@ -148,6 +157,7 @@ struct Reading {
   std::vector<MissionStatement> missions;
   std::vector<bool> confirmations;  // true: yes
   std::vector<Span> confirmation_spans;
+  std::vector<Denial> denied;
   std::vector<Unclear> not_understood;
   int sentences = 0;
   // The open questions (ReadContext) the message answers, and those it

@@ -9,7 +9,6 @@
 #include "server/map/words.h"
 
 namespace hyselam::map {
-namespace {
 
 storage::MapChange ChangeOn(const MapSnapshot& snapshot, const char* cause) {
   storage::MapChange change;
@@ -17,6 +16,8 @@ storage::MapChange ChangeOn(const MapSnapshot& snapshot, const char* cause) {
   change.delta.set_cause(cause);
   return change;
 }
+
+namespace {
 
 absl::StatusOr<v1::Place> CopyPlace(const MapSnapshot& snapshot,
                                     const std::string& place_id) {

@@ -64,6 +64,10 @@ absl::StatusOr<storage::MapChange> SetDoorState(const MapSnapshot& snapshot,
                                                 const std::string& connection_id,
                                                 v1::DoorState state);
 
+// An empty change on `snapshot`, for the caller to fill; `cause` is the
+// delta's cause ("merge", "naming", ...).
+storage::MapChange ChangeOn(const MapSnapshot& snapshot, const char* cause);
+
 // True when the change has nothing to write.
 bool IsEmpty(const storage::MapChange& change);
 
