@@ -66,6 +66,20 @@ std::vector<std::string> PlaceNames(const v1::HumanGraph& graph) {
   return names;
 }
 
+bool UnderstoodNothing(const v1::ParseResult& parse) {
+  return parse.description().places().empty() && parse.namings().empty() &&
+         parse.virtual_places().empty() && parse.glass_walls().empty() &&
+         parse.objects().empty() && parse.questions().empty() && parse.missions().empty() &&
+         parse.confirmations().empty() && parse.denied().empty() && parse.answered().empty() &&
+         parse.declined().empty();
+}
+
+// Long enough to be a description rather than a greeting or a remark.
+bool LongMessage(const std::string& text) {
+  constexpr int kWords = 20;
+  return std::count(text.begin(), text.end(), ' ') >= kWords;
+}
+
 // The door at `order` on `side` (negative counts from the far end; 0 for
 // the only door of a side), or null.
 const map::SeenDoor* DoorAt(const std::vector<map::SeenDoor>& doors, v1::Direction side,
@@ -155,6 +169,13 @@ class Conversation {
     if (rest.places_size() > 0) {
       RETURN_IF_ERROR(Describe(rest));
       RETURN_IF_ERROR(AskBack(rest));
+    } else if (UnderstoodNothing(parse) && LongMessage(text_) && speaker_.pose.has_value()) {
+      // A long message of which nothing was understood was most likely a
+      // description: the rooms of each side are asked for instead.
+      told_ = NewDescription();
+      told_->set_status(kPending);
+      told_->set_reason("nothing of it was understood");
+      RETURN_IF_ERROR(AskBack(v1::HumanGraph()));
     }
     if (doors_corrected_ && !doors_listed_) {
       Add(MakeEffect(v1::Effect::KIND_NOTE,
@@ -452,6 +473,10 @@ class Conversation {
           continue;
         }
         changed = true;
+        if (q.kind() == v1::OpenQuestion::KIND_NAMES_OF_SIDE) {
+          RETURN_IF_ERROR(AnswerSide(told, q, parse, &used_places));
+          continue;
+        }
         const v1::HumanPlace* place = AnsweringPlace(parse, q);
         if (place == nullptr) continue;
         used_places.insert(NameKey(place->name()));
@@ -592,6 +617,75 @@ class Conversation {
     }
     doors_corrected_ |= corrected;
     *rest = std::move(kept);
+    return absl::OkStatus();
+  }
+
+  // The rooms of a side, answering "which rooms are on your left?": a list
+  // as long as the side's doors names them all in order; a shorter one
+  // names the doors without a name, nearest first ("the rest area and the
+  // medical room" for the second and third); positions said otherwise
+  // ("the third is ...") place each. The doors are seen from where the
+  // robot stood when asked.
+  absl::Status AnswerSide(const v1::StoredDescription& told, const v1::OpenQuestion& q,
+                          const v1::ParseResult& parse, std::set<std::string>* used) {
+    if (!told.has_pose() && !speaker_.pose.has_value()) return absl::OkStatus();
+    const v1::Pose2D pose = told.has_pose() ? told.pose().pose() : speaker_.pose->pose();
+    std::vector<map::SeenDoor> doors;
+    for (const map::SeenDoor& door : map::SideView(*latest_, pose)) {
+      const v1::Place* place = latest_->FindPlace(door.place_id);
+      if (door.side == q.direction() && place != nullptr &&
+          place->kind() != v1::PLACE_KIND_CORRIDOR) {
+        doors.push_back(door);
+      }
+    }
+    std::vector<const v1::HumanPlace*> said;
+    for (const v1::HumanPlace& p : parse.description().places()) {
+      if (p.direction() == q.direction() && !p.robot_is_here()) said.push_back(&p);
+    }
+    std::vector<const map::SeenDoor*> unnamed;
+    for (const map::SeenDoor& door : doors) {
+      const v1::Word* name = map::NameWord(*latest_->FindPlace(door.place_id));
+      if (name == nullptr || name->text().empty()) unnamed.push_back(&door);
+    }
+    bool counted_from_one = true;  // orders 1, 2, ... as a list gives them
+    for (size_t i = 0; i < said.size(); ++i) {
+      counted_from_one &= said[i]->order() == static_cast<int>(i) + 1;
+    }
+    std::vector<std::pair<const map::SeenDoor*, const v1::HumanPlace*>> named;
+    for (size_t i = 0; i < said.size(); ++i) {
+      const map::SeenDoor* door = nullptr;
+      if (said.size() == doors.size()) {
+        door = &doors[i];
+      } else if (counted_from_one && said.size() <= unnamed.size()) {
+        door = unnamed[i];
+      } else {
+        door = DoorAt(doors, q.direction(), said[i]->order());
+      }
+      if (door != nullptr) named.emplace_back(door, said[i]);
+    }
+    for (const auto& [door, place] : named) {
+      used->insert(NameKey(place->name()));
+      if (map::HasWord(*latest_->FindPlace(door->place_id), place->name())) continue;
+      v1::Naming naming;
+      naming.set_name(place->name());
+      for (const std::string& alias : place->aliases()) naming.add_aliases(alias);
+      naming.set_kind(place->kind());
+      const std::string what =
+          map::DoorWords(*door, static_cast<int>(doors.size()));
+      const std::string id = door->place_id;
+      const v1::HumanPlace& answer = *place;
+      RETURN_IF_ERROR(ApplyStatement([&](const MapSnapshot& snapshot) {
+        const v1::Place* target = snapshot.FindPlace(id);
+        if (target == nullptr) {
+          StatementResult gone;
+          gone.change = NoChange(snapshot);
+          gone.effect = MakeEffect(v1::Effect::KIND_CONFLICT,
+                                   absl::StrCat("Thank you, but ", what, " is gone from the map."));
+          return gone;
+        }
+        return NamePlace(snapshot, WithoutMergedWords(*target, answer), naming, speaker_, what);
+      }));
+    }
     return absl::OkStatus();
   }
 

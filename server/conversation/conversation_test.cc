@@ -276,6 +276,36 @@ TEST_F(ConversationTest, AStatementOfItsOwnIsNoAnswerToTheQuestionAsked) {
   EXPECT_EQ(map_.NameAt(6, 4), "") << reply->reply();
 }
 
+TEST_F(ConversationTest, ASideWithSeveralRoomsWithoutANameIsAskedWhole) {
+  absl::StatusOr<v1::ConverseResponse> first = Say("The first room on your left is the lab.");
+  ASSERT_TRUE(first.ok()) << first.status();
+  ASSERT_EQ(first->questions_size(), 1) << first->reply();
+  EXPECT_EQ(first->questions(0).kind(), v1::OpenQuestion::KIND_NAMES_OF_SIDE);
+  EXPECT_EQ(first->questions(0).direction(), v1::DIRECTION_LEFT);
+  EXPECT_THAT(first->reply(), HasSubstr("I see 3 doors there; I have no name for the second and "
+                                        "third."));
+  // The rooms without a name, nearest first.
+  absl::StatusOr<v1::ConverseResponse> answer = Say("the library and then the archive");
+  ASSERT_TRUE(answer.ok()) << answer.status();
+  EXPECT_EQ(map_.NameAt(2, 4), "lab");
+  EXPECT_EQ(map_.NameAt(6, 4), "library") << answer->reply();
+  EXPECT_EQ(map_.NameAt(10, 4), "archive") << answer->reply();
+}
+
+TEST_F(ConversationTest, ALongMessageUnderstoodNotAtAllAsksForTheRoomsOfEachSide) {
+  absl::StatusOr<v1::ConverseResponse> reply =
+      Say("Hello robot, nice to meet you. I am going to tell you all about this floor of ours, "
+          "which has been the home of our team for a long while, so listen well.");
+  ASSERT_TRUE(reply.ok()) << reply.status();
+  ASSERT_GE(reply->questions_size(), 1) << reply->reply();
+  EXPECT_EQ(reply->questions(0).kind(), v1::OpenQuestion::KIND_NAMES_OF_SIDE);
+  EXPECT_THAT(reply->reply(), HasSubstr("none of them has a name yet"));
+  // A greeting is no description: nothing is asked.
+  absl::StatusOr<v1::ConverseResponse> hello = Say("Hello robot!");
+  ASSERT_TRUE(hello.ok()) << hello.status();
+  EXPECT_EQ(hello->questions_size(), 0) << hello->reply();
+}
+
 TEST_F(ConversationTest, NamesItCannotPlaceWaitAsAPendingDescription) {
   const int64_t before = map_.snapshot().version();
   absl::StatusOr<v1::ConverseResponse> reply =

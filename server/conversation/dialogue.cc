@@ -1,12 +1,14 @@
 #include "server/conversation/dialogue.h"
 
 #include <cctype>
+#include <map>
 #include <set>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "server/common/text.h"
+#include "server/conversation/answers.h"
 #include "server/language/parser.h"
 #include "server/map/side_view.h"
 #include "server/map/words.h"
@@ -70,6 +72,61 @@ std::vector<v1::OpenQuestion> AskAfterDescription(
     q.set_map_version(after.version());
     questions.push_back(std::move(q));
   };
+  // The doors seen from the pose, and those without a name per side.
+  std::vector<map::SeenDoor> doors;
+  if (pose.has_value()) doors = map::SideView(after, pose->pose());
+  std::map<v1::Direction, std::vector<const map::SeenDoor*>> unnamed;
+  std::map<v1::Direction, int> on_side;
+  bool any_named = false;
+  for (const map::SeenDoor& door : doors) {
+    const v1::Place* place = after.FindPlace(door.place_id);
+    if (place == nullptr || place->kind() == v1::PLACE_KIND_CORRIDOR) continue;
+    ++on_side[door.side];
+    if (Named(*place)) {
+      any_named = true;
+    } else {
+      unnamed[door.side].push_back(&door);
+    }
+  }
+  // The sides told; every side when the text put no name on any door or
+  // told no place at all (then its sides were not understood either).
+  std::set<v1::Direction> told;
+  for (const v1::HumanPlace& p : graph.places()) told.insert(p.direction());
+  auto asked_about = [&](v1::Direction side) {
+    return told.count(side) > 0 || !any_named || graph.places().empty();
+  };
+
+  // The sides of the names said there but put on no room: those are asked
+  // about by name.
+  std::set<v1::Direction> with_unplaced;
+  for (const std::string& name : unplaced) {
+    for (const v1::HumanPlace& p : graph.places()) {
+      if (SameName(p.name(), name) && WorthAsking(&p)) with_unplaced.insert(p.direction());
+    }
+  }
+  // A side with several rooms without a name, and no name said there to
+  // ask about, is asked whole: one answer names them all ("Reception, then
+  // the rest area, then ...").
+  std::set<v1::Direction> whole;
+  for (v1::Direction side : {v1::DIRECTION_LEFT, v1::DIRECTION_RIGHT}) {
+    const std::vector<const map::SeenDoor*>& gaps = unnamed[side];
+    if (!asked_about(side) || gaps.size() < 2 || with_unplaced.count(side)) continue;
+    whole.insert(side);
+    v1::OpenQuestion q;
+    q.set_kind(v1::OpenQuestion::KIND_NAMES_OF_SIDE);
+    q.set_direction(side);
+    std::string which;
+    if (static_cast<int>(gaps.size()) == on_side[side]) {
+      which = "none of them has a name yet";
+    } else {
+      std::vector<std::string> orders;
+      for (const map::SeenDoor* door : gaps) orders.push_back(map::OrdinalInWords(door->order));
+      which = absl::StrCat("I have no name for the ", JoinWords(orders));
+    }
+    q.set_text(absl::StrCat("Which rooms are on your ", SideWord(side), ", from the nearest? I see ",
+                            on_side[side], " doors there; ", which, "."));
+    add(std::move(q));
+  }
   // Names said but put on no room.
   for (const std::string& name : unplaced) {
     if (name.empty()) continue;
@@ -95,23 +152,16 @@ std::vector<v1::OpenQuestion> AskAfterDescription(
     }
     add(std::move(q));
   }
-  // Rooms of the sides told that have no name.
-  if (!pose.has_value()) return questions;
-  std::set<v1::Direction> told;
-  for (const v1::HumanPlace& p : graph.places()) told.insert(p.direction());
-  const std::vector<map::SeenDoor> doors = map::SideView(after, pose->pose());
-  for (const map::SeenDoor& door : doors) {
-    if (!told.count(door.side)) continue;
-    const v1::Place* place = after.FindPlace(door.place_id);
-    if (place == nullptr || Named(*place) || place->kind() == v1::PLACE_KIND_CORRIDOR) continue;
-    int on_side = 0;
-    for (const map::SeenDoor& d : doors) on_side += d.side == door.side ? 1 : 0;
+  // The one room without a name on a side told.
+  for (v1::Direction side : {v1::DIRECTION_LEFT, v1::DIRECTION_RIGHT}) {
+    if (!asked_about(side) || whole.count(side) || unnamed[side].empty()) continue;
+    const map::SeenDoor& door = *unnamed[side].front();
     v1::OpenQuestion q;
     q.set_kind(v1::OpenQuestion::KIND_NAME_OF_ROOM);
     q.set_direction(door.side);
     q.set_order(door.order);
     q.set_place_id(door.place_id);
-    q.set_text(absl::StrCat("What is the room behind ", map::DoorWords(door, on_side),
+    q.set_text(absl::StrCat("What is the room behind ", map::DoorWords(door, on_side[side]),
                             " called?"));
     add(std::move(q));
   }
@@ -152,6 +202,9 @@ language::Expectation ToExpectation(const v1::OpenQuestion& question) {
       break;
     case v1::OpenQuestion::KIND_PLACE_OF_OBJECT:
       e.kind = language::Expectation::Kind::kPlaceOfObject;
+      break;
+    case v1::OpenQuestion::KIND_NAMES_OF_SIDE:
+      e.kind = language::Expectation::Kind::kNamesOfSide;
       break;
     default:
       e.kind = language::Expectation::Kind::kPlaceOfName;

@@ -1,8 +1,9 @@
 // The server asks back: after a description it asks about what it could
 // not place ("Which door on your left is the library?") and about rooms of
-// the sides it was told that got no name ("What is the room behind the
-// third door on your left called?"); the speaker's next message is read as
-// the answer (language::ReadContext) and applied here.
+// the sides it was told that got no name ("Which rooms are on your left,
+// from the nearest?", "What is the room behind the third door on your left
+// called?"); the speaker's next message is read as the answer
+// (language::ReadContext) and applied by Converse.
 //
 // Questions stay open on the description they are about; "your left" is
 // seen from where the robot stood when it was told. An answer that comes
@@ -27,13 +28,18 @@ namespace hyselam::conversation {
 // At most this many questions a message: more would drown the reply.
 inline constexpr int kMaxQuestions = 3;
 
-// The questions to ask about a description, once merged into `after`:
-// first the names it placed nowhere (`unplaced`, in the order said), then
-// the doors without a name on the sides it told, nearest first. No NAME_OF_ROOM
-// question without the robot's pose (there is no "your left" then). Words
-// that look less like a name than `min_name_likelihood` ("HAZARDS
-// IDENTIFIED", "the meeting room" among capitalised names) are not asked
-// where they are: the door they stood for is asked its name instead.
+// The questions to ask about a description, once merged into `after`, at
+// most kMaxQuestions: first each side with two rooms or more without a
+// name and no name said there that was placed nowhere, asked whole ("Which
+// rooms are on your left, from the nearest?"); then the names placed
+// nowhere (`unplaced`, in the order said); then the one room without a
+// name of a side. Sides are those the text told, or all when it named no
+// door or told no place (an empty `graph`: nothing of it was understood).
+// No question about doors without the robot's pose (there is no "your
+// left" then). Words that look less like a name than
+// `min_name_likelihood` ("HAZARDS IDENTIFIED", "the meeting room" among
+// capitalised names) are not asked where they are: the door they stood
+// for is asked about instead.
 // REQUIRES: `fresh_ids[n]` is a fresh id for the n-th question.
 std::vector<v1::OpenQuestion> AskAfterDescription(
     const map::MapSnapshot& after, const v1::HumanGraph& graph,

@@ -4066,6 +4066,11 @@ bool Answers(const Reading& r, const Expectation& e) {
         if (SameName(o.object, e.subject) || SameName(o.target, e.subject)) return true;
       }
       return false;
+    case Expectation::Kind::kNamesOfSide:
+      for (const PlaceFact& p : r.places) {
+        if (p.side == e.side && !p.robot_here && NamesARoom(p.name)) return true;
+      }
+      return false;
   }
   return false;
 }
@@ -4144,6 +4149,10 @@ std::string CompleteAnswer(absl::string_view answer, const Expectation& e) {
     }
     case Expectation::Kind::kPlaceOfObject:
       return absl::StrCat("The ", e.subject, " is ", a);
+    case Expectation::Kind::kNamesOfSide:
+      // "Reception, then the Family Rest Area" to "which rooms are on your
+      // left?"
+      return absl::StrCat(e.side == Side::kLeft ? "On your left: " : "On your right: ", a);
   }
   return "";
 }
@@ -4229,9 +4238,11 @@ static Reading ReadAnswering(absl::string_view text, const ReadContext& context)
       reading.not_understood.clear();
       return reading;
     }
-    // A short answer is completed; a long message says what it says, and
-    // "no, wrong" is about the last merge.
-    if (std::count(trimmed.begin(), trimmed.end(), ' ') >= 8) break;
+    // A short answer is completed (a list of a side's rooms may be
+    // longer); a long message says what it says, and "no, wrong" is about
+    // the last merge.
+    const long words_at_most = e.kind == Expectation::Kind::kNamesOfSide ? 40 : 8;
+    if (std::count(trimmed.begin(), trimmed.end(), ' ') >= words_at_most) continue;
     if (reading.places.empty() && std::find(reading.confirmations.begin(),
                                             reading.confirmations.end(),
                                             false) != reading.confirmations.end()) {

@@ -61,6 +61,11 @@ std::vector<SeenDoor> SideView(const MapSnapshot& snapshot, const v1::Pose2D& po
   return doors;
 }
 
+std::string OrdinalInWords(int n) {
+  if (const char* word = OrdinalWord(n)) return word;
+  return absl::StrCat(n, "th");
+}
+
 std::string DoorWords(const SeenDoor& door, int doors_on_side) {
   const char* side = door.side == v1::DIRECTION_LEFT ? "left" : "right";
   if (doors_on_side == 1) return absl::StrCat("the only door on your ", side);

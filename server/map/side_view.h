@@ -26,6 +26,9 @@ struct SeenDoor {
 // place of the map.
 std::vector<SeenDoor> SideView(const MapSnapshot& snapshot, const v1::Pose2D& pose);
 
+// "first", "second", ... "tenth", then "11th".
+std::string OrdinalInWords(int n);
+
 // "the second door on your left", "the last door on your right".
 std::string DoorWords(const SeenDoor& door, int doors_on_side);
 

@@ -243,7 +243,7 @@ class BridgeTest(unittest.TestCase):
         self.assertIn("You are with r1", self.ask("bo", "I am with r1"))
         reply = self.ask("bo", "You are in the corridor. On your left is the kitchen.",
                          containing="named")
-        self.assertIn("second door on your left called?", reply)
+        self.assertIn("Which rooms are on your left, from the nearest?", reply)
         answer = self.ask("bo", "that's the pantry", containing="pantry")
         self.assertIn("Thank you", answer)
 
