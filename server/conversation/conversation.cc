@@ -5,6 +5,8 @@
 #include <optional>
 #include <set>
 
+#include "absl/strings/ascii.h"
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "server/common/ids.h"
@@ -109,6 +111,24 @@ std::string DoorOrPlaceInWords(const std::vector<map::SeenDoor>& doors, const v1
   return map::PlaceInWords(place);
 }
 
+// True when the words of `part` come in `whole` in a row ("reception" in
+// "Reception 9").
+bool ContainsWords(absl::string_view whole, absl::string_view part) {
+  const std::string w = absl::StrCat(" ", absl::AsciiStrToLower(StripArticle(whole)), " ");
+  const std::string p = absl::StrCat(" ", absl::AsciiStrToLower(StripArticle(part)), " ");
+  return p.size() > 2 && absl::StrContains(w, p);
+}
+
+// True when `said` at `door` is the door's name said in part ("reception"
+// for Reception 9).
+bool SaidShort(const MapSnapshot& snapshot, const map::SeenDoor& door,
+               const v1::HumanPlace& said) {
+  const v1::Place* place = snapshot.FindPlace(door.place_id);
+  const v1::Word* name = place == nullptr ? nullptr : map::NameWord(*place);
+  return name != nullptr && !SameName(name->text(), said.name()) &&
+         ContainsWords(name->text(), said.name());
+}
+
 bool SaidAs(const v1::HumanPlace& said, absl::string_view text) {
   if (SameName(said.name(), text)) return true;
   for (const std::string& alias : said.aliases()) {
@@ -124,11 +144,45 @@ bool CorrectsDoor(const MapSnapshot& snapshot, const std::string& place_id,
   const v1::Place* place = snapshot.FindPlace(place_id);
   if (place == nullptr) return false;
   const v1::Word* name = map::NameWord(*place);
-  if (name != nullptr && !name->text().empty() && !SaidAs(said, name->text())) return true;
+  // "reception" for the door of "Reception 9" is the same room said short.
+  if (name != nullptr && !name->text().empty() && !SaidAs(said, name->text()) &&
+      !ContainsWords(name->text(), said.name())) {
+    return true;
+  }
   for (const v1::Place* other : snapshot.FindPlacesByName(said.name())) {
     if (other->id() != place_id) return true;
   }
   return false;
+}
+
+// The sides `graph` lists again whole: one name per door, at positions 1 to
+// n in order, where some door of the side has a name already (a side named
+// for the first time is merged).
+std::set<v1::Direction> SidesListedWhole(const MapSnapshot& snapshot,
+                                         const std::vector<map::SeenDoor>& doors,
+                                         const v1::HumanGraph& graph) {
+  std::set<v1::Direction> whole;
+  for (v1::Direction side : {v1::DIRECTION_LEFT, v1::DIRECTION_RIGHT}) {
+    std::vector<int> orders;
+    for (const v1::HumanPlace& p : graph.places()) {
+      if (p.direction() == side && !p.robot_is_here()) orders.push_back(p.order());
+    }
+    int on_side = 0;
+    bool named = false;
+    for (const map::SeenDoor& door : doors) {
+      if (door.side != side) continue;
+      ++on_side;
+      const v1::Place* place = snapshot.FindPlace(door.place_id);
+      const v1::Word* name = place == nullptr ? nullptr : map::NameWord(*place);
+      named |= name != nullptr && !name->text().empty();
+    }
+    bool in_order = static_cast<int>(orders.size()) == on_side && on_side > 0;
+    for (size_t i = 0; in_order && i < orders.size(); ++i) {
+      in_order = orders[i] == static_cast<int>(i) + 1;
+    }
+    if (in_order && named) whole.insert(side);
+  }
+  return whole;
 }
 
 // `place` without the words a merge guessed for it that the person did not
@@ -541,7 +595,17 @@ class Conversation {
       }
       return change;
     }));
-    std::string message = absl::StrCat("All right: ", denied.name(), " is not a room here");
+    const bool sided =
+        denied.direction() == v1::DIRECTION_LEFT || denied.direction() == v1::DIRECTION_RIGHT;
+    std::string message = absl::StrCat(
+        "All right: ", denied.name(), " is not ",
+        door != nullptr ? map::DoorWords(*door, static_cast<int>(std::count_if(
+                                                    doors.begin(), doors.end(),
+                                                    [&](const map::SeenDoor& d) {
+                                                      return d.side == door->side;
+                                                    })))
+        : sided ? absl::StrCat("on your ", denied.direction() == v1::DIRECTION_LEFT ? "left" : "right")
+                : "a room here");
     if (!took_from.empty()) {
       names_changed_ = true;
       absl::StrAppend(&message, "; I took the name off ", JoinWords(took_from));
@@ -566,31 +630,57 @@ class Conversation {
     return absl::OkStatus();
   }
 
-  // A place said at a door by side and position, where that door has
-  // another name or the name is on another room ("no, the second on the
-  // left is the People Team Office"), corrects the doors the reply listed:
-  // the door takes the name and loses the names a merge gave it, and the
-  // name leaves the room a merge put it on. The position counts the doors
-  // as the reply listed them, from where the robot stands, so it is applied
-  // as said, not merged. Corrected places are taken out of `rest`. A long
-  // message is a description of its own and is merged as one.
+  // Corrections of the doors the reply listed, applied as said (the
+  // positions count the doors as the reply listed them, from where the
+  // robot stands), not merged; corrected places are taken out of `rest`:
+  // - In a short message, a place said at a door by side and position,
+  //   where that door has another name or the name is on another room ("no,
+  //   the second on the left is the People Team Office"): the door takes
+  //   the name and loses the names a merge gave it, and the name leaves the
+  //   room a merge put it on.
+  // - In a longer one, a side listed again whole, one name per door in
+  //   order, where some door of it has a name already: the list is the
+  //   side, and the names a merge guessed there and the list does not say
+  //   go.
+  // Anything else is a description of its own and is merged as one.
   absl::Status CorrectDoors(v1::HumanGraph* rest) {
     constexpr int kMaxCorrections = 4;
-    if (!speaker_.pose.has_value() || rest->places_size() == 0 ||
-        rest->places_size() > kMaxCorrections) {
-      return absl::OkStatus();
-    }
+    if (!speaker_.pose.has_value() || rest->places_size() == 0) return absl::OkStatus();
     const double min_likelihood =
         merge::WithDefaults(parts_.merge_options).min_name_likelihood();
     const std::vector<map::SeenDoor> doors = map::SideView(*latest_, speaker_.pose->pose());
+    const bool short_message = rest->places_size() <= kMaxCorrections;
+    std::set<v1::Direction> relisted;
+    if (!short_message) {
+      // Only a side told before, whose doors the reply listed, is counted
+      // on: a first description's count may be off by a misread name.
+      for (v1::Direction side : {v1::DIRECTION_LEFT, v1::DIRECTION_RIGHT}) {
+        long on_side = 0;
+        bool named = false;
+        for (const map::SeenDoor& d : doors) {
+          if (d.side != side) continue;
+          ++on_side;
+          const v1::Word* name = map::NameWord(*latest_->FindPlace(d.place_id));
+          named |= name != nullptr && !name->text().empty();
+        }
+        if (named) JoinNamesSplitAtAnd(side, static_cast<size_t>(on_side), rest);
+      }
+      relisted = SidesListedWhole(*latest_, doors, *rest);
+    }
     v1::HumanGraph kept = *rest;
     kept.clear_places();
     bool corrected = false;
     for (const v1::HumanPlace& said : rest->places()) {
       const map::SeenDoor* door = DoorAt(doors, said.direction(), said.order());
       const bool likely = said.name_likelihood() == 0 || said.name_likelihood() >= min_likelihood;
-      if (door == nullptr || said.robot_is_here() || !likely ||
-          !CorrectsDoor(*latest_, door->place_id, said)) {
+      const bool correction =
+          door != nullptr && !said.robot_is_here() && likely &&
+          (relisted.count(said.direction()) ||
+           (short_message && CorrectsDoor(*latest_, door->place_id, said)));
+      if (!correction && door != nullptr && short_message && SaidShort(*latest_, *door, said)) {
+        continue;  // "reception" at the door of Reception 9: nothing new
+      }
+      if (!correction) {
         *kept.add_places() = said;
         continue;
       }
@@ -620,6 +710,50 @@ class Conversation {
     return absl::OkStatus();
   }
 
+  // "Finance and Payroll" read as two names where `side` has room for one
+  // name fewer than were listed on it (`expected`): the two said with only
+  // "and" between them are one name again.
+  void JoinNamesSplitAtAnd(v1::Direction side, size_t expected, v1::HumanGraph* graph) const {
+    {
+      std::vector<int> listed;
+      for (int i = 0; i < graph->places_size(); ++i) {
+        if (graph->places(i).direction() == side && !graph->places(i).robot_is_here())
+          listed.push_back(i);
+      }
+      if (listed.size() != expected + 1) return;
+      int joined = -1;
+      for (size_t k = 0; k + 1 < listed.size(); ++k) {
+        const v1::HumanPlace& a = graph->places(listed[k]);
+        const v1::HumanPlace& b = graph->places(listed[k + 1]);
+        const int gap_begin = a.span().end(), gap_end = b.span().begin();
+        if (gap_begin <= 0 || gap_end <= gap_begin ||
+            gap_end > static_cast<int>(text_.size())) {
+          continue;
+        }
+        const std::string gap(absl::StripAsciiWhitespace(
+            absl::string_view(text_).substr(gap_begin, gap_end - gap_begin)));
+        if (absl::AsciiStrToLower(gap) != "and" && gap != "&") continue;
+        if (joined >= 0) {  // two such pairs: which one is a single name is unclear
+          joined = -1;
+          break;
+        }
+        joined = static_cast<int>(k);
+      }
+      if (joined < 0) return;
+      v1::HumanPlace& first = *graph->mutable_places(listed[joined]);
+      const v1::HumanPlace& second = graph->places(listed[joined + 1]);
+      first.set_name(std::string(absl::string_view(text_).substr(
+          first.span().begin(), second.span().end() - first.span().begin())));
+      first.mutable_span()->set_end(second.span().end());
+      // The names after it move up one door.
+      for (size_t k = joined + 2; k < listed.size(); ++k) {
+        v1::HumanPlace& p = *graph->mutable_places(listed[k]);
+        if (p.order() > 0) p.set_order(p.order() - 1);
+      }
+      graph->mutable_places()->DeleteSubrange(listed[joined + 1], 1);
+    }
+  }
+
   // The rooms of a side, answering "which rooms are on your left?": a list
   // as long as the side's doors names them all in order; a shorter one
   // names the doors without a name, nearest first ("the rest area and the
@@ -638,14 +772,24 @@ class Conversation {
         doors.push_back(door);
       }
     }
-    std::vector<const v1::HumanPlace*> said;
-    for (const v1::HumanPlace& p : parse.description().places()) {
-      if (p.direction() == q.direction() && !p.robot_is_here()) said.push_back(&p);
-    }
     std::vector<const map::SeenDoor*> unnamed;
     for (const map::SeenDoor& door : doors) {
       const v1::Word* name = map::NameWord(*latest_->FindPlace(door.place_id));
       if (name == nullptr || name->text().empty()) unnamed.push_back(&door);
+    }
+    v1::HumanGraph listed = parse.description();
+    size_t on_side_said = 0;
+    for (const v1::HumanPlace& p : listed.places()) {
+      if (p.direction() == q.direction() && !p.robot_is_here()) {
+        ++on_side_said;
+        used->insert(NameKey(p.name()));  // the side's answer, whatever becomes of it
+      }
+    }
+    JoinNamesSplitAtAnd(q.direction(),
+                        on_side_said == doors.size() + 1 ? doors.size() : unnamed.size(), &listed);
+    std::vector<const v1::HumanPlace*> said;
+    for (const v1::HumanPlace& p : listed.places()) {
+      if (p.direction() == q.direction() && !p.robot_is_here()) said.push_back(&p);
     }
     bool counted_from_one = true;  // orders 1, 2, ... as a list gives them
     for (size_t i = 0; i < said.size(); ++i) {

@@ -306,6 +306,33 @@ TEST_F(ConversationTest, ALongMessageUnderstoodNotAtAllAsksForTheRoomsOfEachSide
   EXPECT_EQ(hello->questions_size(), 0) << hello->reply();
 }
 
+TEST_F(ConversationTest, ASideListedAgainWholeIsTheSide) {
+  ASSERT_TRUE(Say("On your left are the lab, the library and the archive.").ok());
+  absl::StatusOr<v1::ConverseResponse> reply =
+      Say("You are in the corridor. Your list is not right. Left side: the lab, the study, the "
+          "archive. Right side: the kitchen.");
+  ASSERT_TRUE(reply.ok()) << reply.status();
+  EXPECT_EQ(map_.NameAt(6, 4), "study") << reply->reply();
+  EXPECT_FALSE(map::HasWord(*map_.snapshot().PlaceAt({6, 4}), "library")) << reply->reply();
+  EXPECT_EQ(map_.NameAt(2, 4), "lab");
+  EXPECT_EQ(map_.NameAt(10, 4), "archive");
+}
+
+TEST_F(ConversationTest, TheDoorListShowsEveryWordOfARoom) {
+  absl::StatusOr<v1::ConverseResponse> reply =
+      Say("On your left are the lab, which we call the den, the library and the archive.");
+  ASSERT_TRUE(reply.ok()) << reply.status();
+  EXPECT_THAT(reply->reply(), HasSubstr("1 lab (also den)"));
+}
+
+TEST_F(ConversationTest, ASideAnswerKeepsANameWithAndWhole) {
+  ASSERT_TRUE(Say("The first room on your left is the lab.").ok());
+  absl::StatusOr<v1::ConverseResponse> answer = Say("Bread and Butter, then the archive");
+  ASSERT_TRUE(answer.ok()) << answer.status();
+  EXPECT_EQ(map_.NameAt(6, 4), "Bread and Butter") << answer->reply();
+  EXPECT_EQ(map_.NameAt(10, 4), "archive") << answer->reply();
+}
+
 TEST_F(ConversationTest, NamesItCannotPlaceWaitAsAPendingDescription) {
   const int64_t before = map_.snapshot().version();
   absl::StatusOr<v1::ConverseResponse> reply =

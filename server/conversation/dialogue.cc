@@ -177,9 +177,20 @@ std::string SidesInWords(const map::MapSnapshot& snapshot, const v1::Pose2D& pos
       if (door.side != side) continue;
       const v1::Place* place = snapshot.FindPlace(door.place_id);
       const v1::Word* name = place == nullptr ? nullptr : map::NameWord(*place);
-      rooms.push_back(absl::StrCat(door.order, " ",
-                                   name != nullptr && !name->text().empty() ? name->text()
-                                                                            : "no name yet"));
+      if (name == nullptr || name->text().empty()) {
+        rooms.push_back(absl::StrCat(door.order, " no name yet"));
+        continue;
+      }
+      // Every other word it goes by, so that a wrong one shows too.
+      std::vector<std::string> others;
+      for (const v1::Word& word : place->words()) {
+        if (!word.text().empty() && !SameName(word.text(), name->text())) {
+          others.push_back(word.text());
+        }
+      }
+      rooms.push_back(absl::StrCat(
+          door.order, " ", name->text(),
+          others.empty() ? "" : absl::StrCat(" (also ", absl::StrJoin(others, ", "), ")")));
     }
     if (!rooms.empty()) {
       sides.push_back(absl::StrCat("on your ", SideWord(side), ": ", absl::StrJoin(rooms, ", ")));

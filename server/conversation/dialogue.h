@@ -48,9 +48,9 @@ std::vector<v1::OpenQuestion> AskAfterDescription(
     double min_name_likelihood);
 
 // The doors of the place a robot at `pose` stands in, as named now, so a
-// person sees at once what went where: "on your left: 1 Wages Office, 2 no
-// name yet; on your right: 1 Room 2.14". "" when the pose is in no place
-// with doors.
+// person sees at once what went where: "on your left: 1 Wages Office (also
+// the pay window), 2 no name yet; on your right: 1 Room 2.14". "" when the
+// pose is in no place with doors.
 std::string SidesInWords(const map::MapSnapshot& snapshot, const v1::Pose2D& pose);
 
 // What the reader expects from the answer to `question`.

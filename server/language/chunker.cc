@@ -2473,6 +2473,18 @@ class Chunker {
           const bool side = MatchAt(b).classes.Has(WC::kSidePrep) ||
                             MatchAt(b).classes.Has(WC::kSide);
           if (!side) return 0;
+          // "4 on the left is the Isolation Ward": one room, the fourth.
+          if (!next.Has(WC::kCopula) && value >= 1 && tokens_[k].digits) {
+            size_t s = b;
+            for (int n = 0; n < 4 && IsWord(s) && !ClassesAt(s).Has(WC::kSide); ++n) ++s;
+            if (IsWord(s) && ClassesAt(s).Has(WC::kSide) && IsWord(s + 1) &&
+                SV(Lower(s + 1)) == "is") {
+              Chunk c = Make(ChunkKind::kPosition, k, k + 1);
+              c.position = static_cast<int>(value);
+              chunks_.push_back(std::move(c));
+              return k + 1 - i;
+            }
+          }
         }
         Chunk c = Make(ChunkKind::kCount, k, a);
         c.count = static_cast<int>(value);

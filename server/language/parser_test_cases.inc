@@ -927,4 +927,7 @@ const Case kCases[] = {
      "description { places { name: \"kitchen\" kind: \"kitchen\" direction: DIRECTION_LEFT } } not_understood { text: \"It is not big\" reason: \"not a statement about places, objects or missions that I know\" } sentences: 2"},
     {"The Records Vault, to which the robot will have no access, is on the right.",
      "description { places { name: \"Records Vault\" kind: \"vault\" direction: DIRECTION_RIGHT } } sentences: 1"},
+    // A number before a side and "is" is a position, not a count.
+    {"4 on the left is the Isolation Ward.",
+     "description { places { name: \"Isolation Ward\" kind: \"ward\" direction: DIRECTION_LEFT order: 4 } } sentences: 1"},
 };
