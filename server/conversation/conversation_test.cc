@@ -333,6 +333,19 @@ TEST_F(ConversationTest, ASideAnswerKeepsANameWithAndWhole) {
   EXPECT_EQ(map_.NameAt(10, 4), "archive") << answer->reply();
 }
 
+TEST_F(ConversationTest, ADoorAskedAboutIsAnsweredByItsPositionAlone) {
+  ASSERT_TRUE(Say("On your left are the lab and the library.").ok());
+  // The archive's door is the one asked about: "third is ..." answers it.
+  std::string question;
+  for (const auto& [id, told] : map_.descriptions()) {
+    for (const v1::OpenQuestion& q : told.questions()) question = q.text();
+  }
+  ASSERT_THAT(question, HasSubstr("last door on your left"));
+  absl::StatusOr<v1::ConverseResponse> answer = Say("Third is the archive");
+  ASSERT_TRUE(answer.ok()) << answer.status();
+  EXPECT_EQ(map_.NameAt(10, 4), "archive") << answer->reply();
+}
+
 TEST_F(ConversationTest, NamesItCannotPlaceWaitAsAPendingDescription) {
   const int64_t before = map_.snapshot().version();
   absl::StatusOr<v1::ConverseResponse> reply =

@@ -237,8 +237,10 @@ const v1::HumanPlace* AnsweringPlace(const v1::ParseResult& parse,
         break;
       }
       case v1::OpenQuestion::KIND_NAME_OF_ROOM:
-        if (p.direction() == question.direction() &&
-            (p.order() == question.order() || p.order() == 0)) {
+        if ((p.direction() == question.direction() &&
+             (p.order() == question.order() || p.order() == 0)) ||
+            (p.direction() == v1::DIRECTION_UNSPECIFIED && question.order() != 0 &&
+             p.order() == question.order())) {
           return &p;
         }
         break;

@@ -930,4 +930,7 @@ const Case kCases[] = {
     // A number before a side and "is" is a position, not a count.
     {"4 on the left is the Isolation Ward.",
      "description { places { name: \"Isolation Ward\" kind: \"ward\" direction: DIRECTION_LEFT order: 4 } } sentences: 1"},
+    // The numbers of a list like the server's own door list mark it; they are no part of the names.
+    {"On your left: 1 QA Lab, 2 Armoury, 3 Room 11-C.",
+     "description { places { name: \"QA Lab\" kind: \"lab\" direction: DIRECTION_LEFT order: 1 } places { name: \"Armoury\" kind: \"armoury\" direction: DIRECTION_LEFT order: 2 } places { name: \"Room 11-C\" kind: \"room\" direction: DIRECTION_LEFT order: 3 } } sentences: 1"},
 };

@@ -3526,6 +3526,35 @@ class Reader {
   //   caption or a shout: "HAZARDS IDENTIFIED", "FINISH"). On ten rounds of
   //   testers' texts, 194 phrases in lower or sentence case and 23 in
   //   capitals were placed so, and not one of them was a room's name.
+  // "left: 1 QA Lab, 2 Armoury, 3 Room 11-C", as the server lists doors:
+  // where two or more names of a side open with the number of their own
+  // position, the numbers mark the list and are no part of the names.
+  void DropListNumbers() {
+    for (Side side : {Side::kLeft, Side::kRight}) {
+      std::vector<PlaceFact*> numbered;
+      bool all = true;
+      for (PlaceFact& p : reading_.places) {
+        if (p.side != side || p.robot_here) continue;
+        const size_t space = p.name.find(' ');
+        const std::string first = p.name.substr(0, space);
+        const bool marked = space != std::string::npos && p.order > 0 &&
+                            first == std::to_string(p.order);
+        if (marked) numbered.push_back(&p);
+        all &= marked;
+      }
+      if (numbered.size() < 2 || !all) continue;
+      for (PlaceFact* p : numbered) {
+        const size_t number = p->name.find(' ');
+        p->name = std::string(absl::StripAsciiWhitespace(p->name.substr(number)));
+        p->kind = KindOfName(p->name);
+        const size_t at = text_.find(p->name, static_cast<size_t>(p->span.begin));
+        if (at != std::string::npos && at < static_cast<size_t>(p->span.end)) {
+          p->span.begin = static_cast<int>(at);
+        }
+      }
+    }
+  }
+
   void MarkWeakNames() {
     const auto is_alpha = [](char ch) { return absl::ascii_isalpha(static_cast<unsigned char>(ch)); };
     const auto is_lower = [](char ch) { return absl::ascii_islower(static_cast<unsigned char>(ch)); };
@@ -3744,6 +3773,7 @@ class Reader {
     }
     Reindex();
     JoinNamesSplitAtAnd();
+    DropListNumbers();
     DropPlainWords();
     DropUnlikelyAliases();
     MarkWeakNames();
@@ -4055,10 +4085,10 @@ bool Answers(const Reading& r, const Expectation& e) {
       return false;
     case Expectation::Kind::kNameOfRoom:
       for (const PlaceFact& p : r.places) {
-        if (p.side == e.side && !p.robot_here && (e.order == 0 || p.order == e.order) &&
-            NamesARoom(p.name)) {
-          return true;
-        }
+        // "Fourth is Ms Lin's office" to "the fourth door on your right?"
+        const bool that_door = (p.side == e.side && (e.order == 0 || p.order == e.order)) ||
+                               (p.side == Side::kNone && e.order != 0 && p.order == e.order);
+        if (that_door && !p.robot_here && NamesARoom(p.name)) return true;
       }
       return false;
     case Expectation::Kind::kPlaceOfObject:
@@ -4142,8 +4172,25 @@ std::string CompleteAnswer(absl::string_view answer, const Expectation& e) {
       if (e.order > 0 && e.order <= 10) room = absl::StrCat("The ", kOrdinalWords[e.order - 1], " room");
       if (e.order == -1) room = "The last room";
       const char* side = e.side == Side::kLeft ? " on your left" : e.side == Side::kRight ? " on your right" : "";
-      // A name in quotes is taken whole.
+      // A name in quotes is taken whole; "Fourth is Ms Lin's office", "the
+      // third one is the archive" say the door again first.
       std::string name = a;
+      {
+        std::vector<std::string> words = absl::StrSplit(Lowered(name), ' ', absl::SkipEmpty());
+        size_t w = 0, skip = 0;
+        if (w < words.size() && words[w] == "the") skip += words[w++].size() + 1;
+        if (w < words.size() &&
+            Lexicon::Get().ClassesOf(words[w]).Has(WordClass::kOrdinal)) {
+          skip += words[w++].size() + 1;
+          if (w < words.size() && (words[w] == "one" || words[w] == "door")) {
+            skip += words[w++].size() + 1;
+          }
+          if (w < words.size() && words[w] == "is") {
+            skip += words[w++].size() + 1;
+            if (skip < name.size()) name = name.substr(skip);
+          }
+        }
+      }
       while (!name.empty() && (name.back() == '.' || name.back() == '!')) name.pop_back();
       return absl::StrCat(room, side, " is \"", name, "\".");
     }
