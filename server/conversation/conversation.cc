@@ -99,14 +99,17 @@ const map::SeenDoor* DoorAt(const std::vector<map::SeenDoor>& doors, v1::Directi
   return order == 0 && on_side == 1 ? only : nullptr;
 }
 
+int DoorsOn(const std::vector<map::SeenDoor>& doors, v1::Direction side) {
+  return static_cast<int>(std::count_if(doors.begin(), doors.end(),
+                                        [&](const map::SeenDoor& d) { return d.side == side; }));
+}
+
 // "the first door on your right" for a place behind one of `doors`, else
 // the place in words.
 std::string DoorOrPlaceInWords(const std::vector<map::SeenDoor>& doors, const v1::Place& place) {
   for (const map::SeenDoor& door : doors) {
     if (door.place_id != place.id()) continue;
-    int on_side = 0;
-    for (const map::SeenDoor& d : doors) on_side += d.side == door.side ? 1 : 0;
-    return map::DoorWords(door, on_side);
+    return map::DoorWords(door, DoorsOn(doors, door.side));
   }
   return map::PlaceInWords(place);
 }
@@ -599,11 +602,7 @@ class Conversation {
         denied.direction() == v1::DIRECTION_LEFT || denied.direction() == v1::DIRECTION_RIGHT;
     std::string message = absl::StrCat(
         "All right: ", denied.name(), " is not ",
-        door != nullptr ? map::DoorWords(*door, static_cast<int>(std::count_if(
-                                                    doors.begin(), doors.end(),
-                                                    [&](const map::SeenDoor& d) {
-                                                      return d.side == door->side;
-                                                    })))
+        door != nullptr ? map::DoorWords(*door, DoorsOn(doors, door->side))
         : sided ? absl::StrCat("on your ", denied.direction() == v1::DIRECTION_LEFT ? "left" : "right")
                 : "a room here");
     if (!took_from.empty()) {
@@ -684,30 +683,34 @@ class Conversation {
         *kept.add_places() = said;
         continue;
       }
-      v1::Naming naming;
-      naming.set_name(said.name());
-      for (const std::string& alias : said.aliases()) naming.add_aliases(alias);
-      naming.set_kind(said.kind());
-      int on_side = 0;
-      for (const map::SeenDoor& d : doors) on_side += d.side == door->side ? 1 : 0;
-      const std::string what = map::DoorWords(*door, on_side);
-      const std::string id = door->place_id;
-      RETURN_IF_ERROR(ApplyStatement([&](const MapSnapshot& snapshot) {
-        const v1::Place* place = snapshot.FindPlace(id);
-        if (place == nullptr) {
-          StatementResult gone;
-          gone.change = NoChange(snapshot);
-          gone.effect = MakeEffect(v1::Effect::KIND_CONFLICT,
-                                   absl::StrCat("Thank you, but ", what, " is gone from the map."));
-          return gone;
-        }
-        return NamePlace(snapshot, WithoutMergedWords(*place, said), naming, speaker_, what);
-      }));
+      RETURN_IF_ERROR(NameDoor(door->place_id, said, map::DoorWords(*door, DoorsOn(doors, door->side))));
       corrected = true;
     }
     doors_corrected_ |= corrected;
     *rest = std::move(kept);
     return absl::OkStatus();
+  }
+
+  // The room behind a door the person named (`what` says which, "the
+  // second door on your left"): it takes the name, and the names a merge
+  // guessed for it that `said` does not repeat go.
+  absl::Status NameDoor(const std::string& place_id, const v1::HumanPlace& said,
+                        const std::string& what) {
+    v1::Naming naming;
+    naming.set_name(said.name());
+    for (const std::string& alias : said.aliases()) naming.add_aliases(alias);
+    naming.set_kind(said.kind());
+    return ApplyStatement([&](const MapSnapshot& snapshot) {
+      const v1::Place* place = snapshot.FindPlace(place_id);
+      if (place == nullptr) {
+        StatementResult gone;
+        gone.change = NoChange(snapshot);
+        gone.effect = MakeEffect(v1::Effect::KIND_CONFLICT,
+                                 absl::StrCat("Thank you, but ", what, " is gone from the map."));
+        return gone;
+      }
+      return NamePlace(snapshot, WithoutMergedWords(*place, said), naming, speaker_, what);
+    });
   }
 
   // "Finance and Payroll" read as two names where `side` has room for one
@@ -810,25 +813,8 @@ class Conversation {
     for (const auto& [door, place] : named) {
       used->insert(NameKey(place->name()));
       if (map::HasWord(*latest_->FindPlace(door->place_id), place->name())) continue;
-      v1::Naming naming;
-      naming.set_name(place->name());
-      for (const std::string& alias : place->aliases()) naming.add_aliases(alias);
-      naming.set_kind(place->kind());
-      const std::string what =
-          map::DoorWords(*door, static_cast<int>(doors.size()));
-      const std::string id = door->place_id;
-      const v1::HumanPlace& answer = *place;
-      RETURN_IF_ERROR(ApplyStatement([&](const MapSnapshot& snapshot) {
-        const v1::Place* target = snapshot.FindPlace(id);
-        if (target == nullptr) {
-          StatementResult gone;
-          gone.change = NoChange(snapshot);
-          gone.effect = MakeEffect(v1::Effect::KIND_CONFLICT,
-                                   absl::StrCat("Thank you, but ", what, " is gone from the map."));
-          return gone;
-        }
-        return NamePlace(snapshot, WithoutMergedWords(*target, answer), naming, speaker_, what);
-      }));
+      RETURN_IF_ERROR(NameDoor(door->place_id, *place,
+                               map::DoorWords(*door, static_cast<int>(doors.size()))));
     }
     return absl::OkStatus();
   }
