@@ -429,7 +429,8 @@ int RunRound(const std::string& dir, bool verbose, bool dialogue, bool replies) 
   (void)google::protobuf::util::MessageToJsonString(questions_out, &json, options);
   std::ofstream(fs::path(dir) / "questions.json") << json;
   json.clear();
-  (void)google::protobuf::util::MessageToJsonString(replies_out, &json, options);
+  (void)google::protobuf::util::MessageToJsonString(replies_out, &json,
+                                                    options);
   std::ofstream(fs::path(dir) / "replies.json") << json;
   Print("first read", first);
   if (dialogue) Print("dialogue", after);

@@ -71,8 +71,9 @@ std::vector<std::string> PlaceNames(const v1::HumanGraph& graph) {
 bool UnderstoodNothing(const v1::ParseResult& parse) {
   return parse.description().places().empty() && parse.namings().empty() &&
          parse.virtual_places().empty() && parse.glass_walls().empty() &&
-         parse.objects().empty() && parse.questions().empty() && parse.missions().empty() &&
-         parse.confirmations().empty() && parse.denied().empty() && parse.answered().empty() &&
+         parse.objects().empty() && parse.questions().empty() &&
+         parse.missions().empty() && parse.confirmations().empty() &&
+         parse.denied().empty() && parse.answered().empty() &&
          parse.declined().empty();
 }
 
@@ -84,14 +85,15 @@ bool LongMessage(const std::string& text) {
 
 // The door at `order` on `side` (negative counts from the far end; 0 for
 // the only door of a side), or null.
-const map::SeenDoor* DoorAt(const std::vector<map::SeenDoor>& doors, v1::Direction side,
-                            int order) {
+const map::SeenDoor* DoorAt(const std::vector<map::SeenDoor>& doors,
+                            v1::Direction side, int order) {
   if (side != v1::DIRECTION_LEFT && side != v1::DIRECTION_RIGHT) return nullptr;
   const map::SeenDoor* only = nullptr;
   int on_side = 0;
   for (const map::SeenDoor& door : doors) {
     if (door.side != side) continue;
-    if (order != 0 && (door.order == order || door.order_from_end == order)) return &door;
+    if (order != 0 && (door.order == order || door.order_from_end == order))
+      return &door;
     only = &door;
     ++on_side;
   }
@@ -100,13 +102,15 @@ const map::SeenDoor* DoorAt(const std::vector<map::SeenDoor>& doors, v1::Directi
 }
 
 int DoorsOn(const std::vector<map::SeenDoor>& doors, v1::Direction side) {
-  return static_cast<int>(std::count_if(doors.begin(), doors.end(),
-                                        [&](const map::SeenDoor& d) { return d.side == side; }));
+  return static_cast<int>(
+      std::count_if(doors.begin(), doors.end(),
+                    [&](const map::SeenDoor& d) { return d.side == side; }));
 }
 
 // "the first door on your right" for a place behind one of `doors`, else
 // the place in words.
-std::string DoorOrPlaceInWords(const std::vector<map::SeenDoor>& doors, const v1::Place& place) {
+std::string DoorOrPlaceInWords(const std::vector<map::SeenDoor>& doors,
+                               const v1::Place& place) {
   for (const map::SeenDoor& door : doors) {
     if (door.place_id != place.id()) continue;
     return map::DoorWords(door, DoorsOn(doors, door.side));
@@ -117,8 +121,10 @@ std::string DoorOrPlaceInWords(const std::vector<map::SeenDoor>& doors, const v1
 // True when the words of `part` come in `whole` in a row ("reception" in
 // "Reception 9").
 bool ContainsWords(absl::string_view whole, absl::string_view part) {
-  const std::string w = absl::StrCat(" ", absl::AsciiStrToLower(StripArticle(whole)), " ");
-  const std::string p = absl::StrCat(" ", absl::AsciiStrToLower(StripArticle(part)), " ");
+  const std::string w =
+      absl::StrCat(" ", absl::AsciiStrToLower(StripArticle(whole)), " ");
+  const std::string p =
+      absl::StrCat(" ", absl::AsciiStrToLower(StripArticle(part)), " ");
   return p.size() > 2 && absl::StrContains(w, p);
 }
 
@@ -161,14 +167,15 @@ bool CorrectsDoor(const MapSnapshot& snapshot, const std::string& place_id,
 // The sides `graph` lists again whole: one name per door, at positions 1 to
 // n in order, where some door of the side has a name already (a side named
 // for the first time is merged).
-std::set<v1::Direction> SidesListedWhole(const MapSnapshot& snapshot,
-                                         const std::vector<map::SeenDoor>& doors,
-                                         const v1::HumanGraph& graph) {
+std::set<v1::Direction> SidesListedWhole(
+    const MapSnapshot& snapshot, const std::vector<map::SeenDoor>& doors,
+    const v1::HumanGraph& graph) {
   std::set<v1::Direction> whole;
   for (v1::Direction side : {v1::DIRECTION_LEFT, v1::DIRECTION_RIGHT}) {
     std::vector<int> orders;
     for (const v1::HumanPlace& p : graph.places()) {
-      if (p.direction() == side && !p.robot_is_here()) orders.push_back(p.order());
+      if (p.direction() == side && !p.robot_is_here())
+        orders.push_back(p.order());
     }
     int on_side = 0;
     bool named = false;
@@ -190,11 +197,13 @@ std::set<v1::Direction> SidesListedWhole(const MapSnapshot& snapshot,
 
 // `place` without the words a merge guessed for it that the person did not
 // say again: they are what the correction replaces.
-v1::Place WithoutMergedWords(const v1::Place& place, const v1::HumanPlace& said) {
+v1::Place WithoutMergedWords(const v1::Place& place,
+                             const v1::HumanPlace& said) {
   v1::Place kept = place;
   kept.clear_words();
   for (const v1::Word& word : place.words()) {
-    if (word.source() == v1::WORD_SOURCE_MERGE && !word.confirmed() && !SaidAs(said, word.text()))
+    if (word.source() == v1::WORD_SOURCE_MERGE && !word.confirmed() &&
+        !SaidAs(said, word.text()))
       continue;
     *kept.add_words() = word;
   }
@@ -221,12 +230,14 @@ class Conversation {
     // what they did not cover.
     v1::HumanGraph rest = parse.description();
     RETURN_IF_ERROR(TakeAnswers(parse, &rest));
-    for (const v1::HumanPlace& denied : parse.denied()) RETURN_IF_ERROR(Deny(denied));
+    for (const v1::HumanPlace& denied : parse.denied())
+      RETURN_IF_ERROR(Deny(denied));
     RETURN_IF_ERROR(CorrectDoors(&rest));
     if (rest.places_size() > 0) {
       RETURN_IF_ERROR(Describe(rest));
       RETURN_IF_ERROR(AskBack(rest));
-    } else if (UnderstoodNothing(parse) && LongMessage(text_) && speaker_.pose.has_value()) {
+    } else if (UnderstoodNothing(parse) && LongMessage(text_) &&
+               speaker_.pose.has_value()) {
       // A long message of which nothing was understood was most likely a
       // description: the rooms of each side are asked for instead.
       told_ = NewDescription();
@@ -235,9 +246,10 @@ class Conversation {
       RETURN_IF_ERROR(AskBack(v1::HumanGraph()));
     }
     if (doors_corrected_ && !doors_listed_) {
-      Add(MakeEffect(v1::Effect::KIND_NOTE,
-                     absl::StrCat("Now, seen from where I stand, ",
-                                  SidesInWords(*latest_, speaker_.pose->pose()), ".")));
+      Add(MakeEffect(
+          v1::Effect::KIND_NOTE,
+          absl::StrCat("Now, seen from where I stand, ",
+                       SidesInWords(*latest_, speaker_.pose->pose()), ".")));
     }
     for (const v1::Naming& naming : parse.namings()) {
       RETURN_IF_ERROR(ApplyStatement([&](const MapSnapshot& snapshot) {
@@ -258,10 +270,11 @@ class Conversation {
       RETURN_IF_ERROR(
           Objects({parse.objects().begin(), parse.objects().end()}));
     }
-    // A "no" or "yes" said with a description or a denial of its own ("No, Dave, no:
-    // I'll tell you myself. Left-hand side, ...") is the speaker's manner,
-    // not a verdict on the merge the message itself just made.
-    const bool described = parse.description().places_size() > 0 || parse.denied_size() > 0;
+    // A "no" or "yes" said with a description or a denial of its own ("No,
+    // Dave, no: I'll tell you myself. Left-hand side, ...") is the speaker's
+    // manner, not a verdict on the merge the message itself just made.
+    const bool described =
+        parse.description().places_size() > 0 || parse.denied_size() > 0;
     for (const v1::Confirmation& confirmation : parse.confirmations()) {
       if (described) break;
       RETURN_IF_ERROR(Confirm(confirmation));
@@ -424,14 +437,16 @@ class Conversation {
     std::vector<std::string> named, named_elsewhere;
     std::set<std::string> beside;  // the places behind the robot's doors
     if (speaker_.pose.has_value()) {
-      for (const map::SeenDoor& door : map::SideView(*latest_, speaker_.pose->pose()))
+      for (const map::SeenDoor& door :
+           map::SideView(*latest_, speaker_.pose->pose()))
         beside.insert(door.place_id);
     }
     v1::Effect stored = MakeEffect(v1::Effect::KIND_STORED, "");
     for (const v1::MergeMatch& match : report.matches()) {
       if (match.place_ids().empty()) continue;
       named.push_back(match.human_place());
-      if (!beside.count(match.place_ids(0))) named_elsewhere.push_back(match.human_place());
+      if (!beside.count(match.place_ids(0)))
+        named_elsewhere.push_back(match.human_place());
       for (const std::string& id : match.place_ids()) stored.add_place_ids(id);
       for (const std::string& disagreement : match.disagreements()) {
         Add(MakeEffect(v1::Effect::KIND_NOTE,
@@ -444,17 +459,25 @@ class Conversation {
       // Door by door from where the robot stands, when it stands somewhere:
       // a name on the wrong door shows at once.
       const std::string sides =
-          speaker_.pose.has_value() ? SidesInWords(*latest_, speaker_.pose->pose()) : "";
+          speaker_.pose.has_value()
+              ? SidesInWords(*latest_, speaker_.pose->pose())
+              : "";
       doors_listed_ = !sides.empty();
       stored.set_message(absl::StrCat(
-          "From your description I named ", named.size(), named.size() == 1 ? " place" : " places",
-          sides.empty() ? absl::StrCat(": ", JoinWords(named))
-                        : absl::StrCat(". Seen from where I stand, ", sides,
-                                       named_elsewhere.empty()
-                                           ? ""
-                                           : absl::StrCat("; and ", JoinWords(named_elsewhere))),
-          report.anchored() ? "" : " (without knowing where I stand, so with less confidence)",
-          ". Say \"yes, that is right\" to confirm, or correct me (\"no, the second on the "
+          "From your description I named ", named.size(),
+          named.size() == 1 ? " place" : " places",
+          sides.empty()
+              ? absl::StrCat(": ", JoinWords(named))
+              : absl::StrCat(
+                    ". Seen from where I stand, ", sides,
+                    named_elsewhere.empty()
+                        ? ""
+                        : absl::StrCat("; and ", JoinWords(named_elsewhere))),
+          report.anchored()
+              ? ""
+              : " (without knowing where I stand, so with less confidence)",
+          ". Say \"yes, that is right\" to confirm, or correct me (\"no, the "
+          "second on the "
           "left is ...\")."));
       Add(std::move(stored));
     }
@@ -566,16 +589,19 @@ class Conversation {
   // name a person confirmed stays, and the reply says so.
   absl::Status Deny(const v1::HumanPlace& denied) {
     std::vector<map::SeenDoor> doors;
-    if (speaker_.pose.has_value()) doors = map::SideView(*latest_, speaker_.pose->pose());
-    const map::SeenDoor* door = DoorAt(doors, denied.direction(), denied.order());
+    if (speaker_.pose.has_value())
+      doors = map::SideView(*latest_, speaker_.pose->pose());
+    const map::SeenDoor* door =
+        DoorAt(doors, denied.direction(), denied.order());
     std::vector<std::string> took_from, kept_on;
-    RETURN_IF_ERROR(Commit([&](const MapSnapshot& snapshot) -> absl::StatusOr<storage::MapChange> {
+    RETURN_IF_ERROR(Commit([&](const MapSnapshot& snapshot)
+                               -> absl::StatusOr<storage::MapChange> {
       took_from.clear();
       kept_on.clear();
       storage::MapChange change = map::ChangeOn(snapshot, "description");
       for (const v1::Place* place : snapshot.FindPlacesByName(denied.name())) {
-        const bool on_side =
-            std::any_of(doors.begin(), doors.end(), [&](const map::SeenDoor& d) {
+        const bool on_side = std::any_of(
+            doors.begin(), doors.end(), [&](const map::SeenDoor& d) {
               return d.place_id == place->id() && d.side == denied.direction();
             });
         if (door != nullptr ? door->place_id != place->id()
@@ -598,19 +624,23 @@ class Conversation {
       }
       return change;
     }));
-    const bool sided =
-        denied.direction() == v1::DIRECTION_LEFT || denied.direction() == v1::DIRECTION_RIGHT;
+    const bool sided = denied.direction() == v1::DIRECTION_LEFT ||
+                       denied.direction() == v1::DIRECTION_RIGHT;
     std::string message = absl::StrCat(
         "All right: ", denied.name(), " is not ",
         door != nullptr ? map::DoorWords(*door, DoorsOn(doors, door->side))
-        : sided ? absl::StrCat("on your ", denied.direction() == v1::DIRECTION_LEFT ? "left" : "right")
-                : "a room here");
+        : sided
+            ? absl::StrCat("on your ", denied.direction() == v1::DIRECTION_LEFT
+                                           ? "left"
+                                           : "right")
+            : "a room here");
     if (!took_from.empty()) {
       names_changed_ = true;
       absl::StrAppend(&message, "; I took the name off ", JoinWords(took_from));
     }
     if (!kept_on.empty()) {
-      absl::StrAppend(&message, "; but a person named ", JoinWords(kept_on), " so, and I kept it");
+      absl::StrAppend(&message, "; but a person named ", JoinWords(kept_on),
+                      " so, and I kept it");
     }
     Add(MakeEffect(v1::Effect::KIND_STORED, message + "."));
     doors_corrected_ |= !took_from.empty();
@@ -618,13 +648,16 @@ class Conversation {
     for (v1::StoredDescription& told : asked_) {
       const int before = told.questions_size();
       auto* questions = told.mutable_questions();
-      questions->erase(std::remove_if(questions->begin(), questions->end(),
-                                      [&](const v1::OpenQuestion& q) {
-                                        return q.kind() == v1::OpenQuestion::KIND_PLACE_OF_NAME &&
-                                               SameName(q.subject(), denied.name());
-                                      }),
-                       questions->end());
-      if (told.questions_size() != before) RETURN_IF_ERROR(parts_.descriptions->Put(told));
+      questions->erase(
+          std::remove_if(questions->begin(), questions->end(),
+                         [&](const v1::OpenQuestion& q) {
+                           return q.kind() ==
+                                      v1::OpenQuestion::KIND_PLACE_OF_NAME &&
+                                  SameName(q.subject(), denied.name());
+                         }),
+          questions->end());
+      if (told.questions_size() != before)
+        RETURN_IF_ERROR(parts_.descriptions->Put(told));
     }
     return absl::OkStatus();
   }
@@ -644,10 +677,12 @@ class Conversation {
   // Anything else is a description of its own and is merged as one.
   absl::Status CorrectDoors(v1::HumanGraph* rest) {
     constexpr int kMaxCorrections = 4;
-    if (!speaker_.pose.has_value() || rest->places_size() == 0) return absl::OkStatus();
+    if (!speaker_.pose.has_value() || rest->places_size() == 0)
+      return absl::OkStatus();
     const double min_likelihood =
         merge::WithDefaults(parts_.merge_options).min_name_likelihood();
-    const std::vector<map::SeenDoor> doors = map::SideView(*latest_, speaker_.pose->pose());
+    const std::vector<map::SeenDoor> doors =
+        map::SideView(*latest_, speaker_.pose->pose());
     const bool short_message = rest->places_size() <= kMaxCorrections;
     std::set<v1::Direction> relisted;
     if (!short_message) {
@@ -662,7 +697,8 @@ class Conversation {
           const v1::Word* name = map::NameWord(*latest_->FindPlace(d.place_id));
           named |= name != nullptr && !name->text().empty();
         }
-        if (named) JoinNamesSplitAtAnd(side, static_cast<size_t>(on_side), rest);
+        if (named)
+          JoinNamesSplitAtAnd(side, static_cast<size_t>(on_side), rest);
       }
       relisted = SidesListedWhole(*latest_, doors, *rest);
     }
@@ -671,19 +707,23 @@ class Conversation {
     bool corrected = false;
     for (const v1::HumanPlace& said : rest->places()) {
       const map::SeenDoor* door = DoorAt(doors, said.direction(), said.order());
-      const bool likely = said.name_likelihood() == 0 || said.name_likelihood() >= min_likelihood;
+      const bool likely = said.name_likelihood() == 0 ||
+                          said.name_likelihood() >= min_likelihood;
       const bool correction =
           door != nullptr && !said.robot_is_here() && likely &&
           (relisted.count(said.direction()) ||
            (short_message && CorrectsDoor(*latest_, door->place_id, said)));
-      if (!correction && door != nullptr && short_message && SaidShort(*latest_, *door, said)) {
+      if (!correction && door != nullptr && short_message &&
+          SaidShort(*latest_, *door, said)) {
         continue;  // "reception" at the door of Reception 9: nothing new
       }
       if (!correction) {
         *kept.add_places() = said;
         continue;
       }
-      RETURN_IF_ERROR(NameDoor(door->place_id, said, map::DoorWords(*door, DoorsOn(doors, door->side))));
+      RETURN_IF_ERROR(
+          NameDoor(door->place_id, said,
+                   map::DoorWords(*door, DoorsOn(doors, door->side))));
       corrected = true;
     }
     doors_corrected_ |= corrected;
@@ -705,22 +745,26 @@ class Conversation {
       if (place == nullptr) {
         StatementResult gone;
         gone.change = NoChange(snapshot);
-        gone.effect = MakeEffect(v1::Effect::KIND_CONFLICT,
-                                 absl::StrCat("Thank you, but ", what, " is gone from the map."));
+        gone.effect = MakeEffect(
+            v1::Effect::KIND_CONFLICT,
+            absl::StrCat("Thank you, but ", what, " is gone from the map."));
         return gone;
       }
-      return NamePlace(snapshot, WithoutMergedWords(*place, said), naming, speaker_, what);
+      return NamePlace(snapshot, WithoutMergedWords(*place, said), naming,
+                       speaker_, what);
     });
   }
 
   // "Finance and Payroll" read as two names where `side` has room for one
   // name fewer than were listed on it (`expected`): the two said with only
   // "and" between them are one name again.
-  void JoinNamesSplitAtAnd(v1::Direction side, size_t expected, v1::HumanGraph* graph) const {
+  void JoinNamesSplitAtAnd(v1::Direction side, size_t expected,
+                           v1::HumanGraph* graph) const {
     {
       std::vector<int> listed;
       for (int i = 0; i < graph->places_size(); ++i) {
-        if (graph->places(i).direction() == side && !graph->places(i).robot_is_here())
+        if (graph->places(i).direction() == side &&
+            !graph->places(i).robot_is_here())
           listed.push_back(i);
       }
       if (listed.size() != expected + 1) return;
@@ -736,7 +780,8 @@ class Conversation {
         const std::string gap(absl::StripAsciiWhitespace(
             absl::string_view(text_).substr(gap_begin, gap_end - gap_begin)));
         if (absl::AsciiStrToLower(gap) != "and" && gap != "&") continue;
-        if (joined >= 0) {  // two such pairs: which one is a single name is unclear
+        if (joined >=
+            0) {  // two such pairs: which one is a single name is unclear
           joined = -1;
           break;
         }
@@ -763,10 +808,13 @@ class Conversation {
   // medical room" for the second and third); positions said otherwise
   // ("the third is ...") place each. The doors are seen from where the
   // robot stood when asked.
-  absl::Status AnswerSide(const v1::StoredDescription& told, const v1::OpenQuestion& q,
-                          const v1::ParseResult& parse, std::set<std::string>* used) {
+  absl::Status AnswerSide(const v1::StoredDescription& told,
+                          const v1::OpenQuestion& q,
+                          const v1::ParseResult& parse,
+                          std::set<std::string>* used) {
     if (!told.has_pose() && !speaker_.pose.has_value()) return absl::OkStatus();
-    const v1::Pose2D pose = told.has_pose() ? told.pose().pose() : speaker_.pose->pose();
+    const v1::Pose2D pose =
+        told.has_pose() ? told.pose().pose() : speaker_.pose->pose();
     std::vector<map::SeenDoor> doors;
     for (const map::SeenDoor& door : map::SideView(*latest_, pose)) {
       const v1::Place* place = latest_->FindPlace(door.place_id);
@@ -785,14 +833,18 @@ class Conversation {
     for (const v1::HumanPlace& p : listed.places()) {
       if (p.direction() == q.direction() && !p.robot_is_here()) {
         ++on_side_said;
-        used->insert(NameKey(p.name()));  // the side's answer, whatever becomes of it
+        used->insert(
+            NameKey(p.name()));  // the side's answer, whatever becomes of it
       }
     }
-    JoinNamesSplitAtAnd(q.direction(),
-                        on_side_said == doors.size() + 1 ? doors.size() : unnamed.size(), &listed);
+    JoinNamesSplitAtAnd(
+        q.direction(),
+        on_side_said == doors.size() + 1 ? doors.size() : unnamed.size(),
+        &listed);
     std::vector<const v1::HumanPlace*> said;
     for (const v1::HumanPlace& p : listed.places()) {
-      if (p.direction() == q.direction() && !p.robot_is_here()) said.push_back(&p);
+      if (p.direction() == q.direction() && !p.robot_is_here())
+        said.push_back(&p);
     }
     bool counted_from_one = true;  // orders 1, 2, ... as a list gives them
     for (size_t i = 0; i < said.size(); ++i) {
@@ -812,9 +864,11 @@ class Conversation {
     }
     for (const auto& [door, place] : named) {
       used->insert(NameKey(place->name()));
-      if (map::HasWord(*latest_->FindPlace(door->place_id), place->name())) continue;
-      RETURN_IF_ERROR(NameDoor(door->place_id, *place,
-                               map::DoorWords(*door, static_cast<int>(doors.size()))));
+      if (map::HasWord(*latest_->FindPlace(door->place_id), place->name()))
+        continue;
+      RETURN_IF_ERROR(
+          NameDoor(door->place_id, *place,
+                   map::DoorWords(*door, static_cast<int>(doors.size()))));
     }
     return absl::OkStatus();
   }
@@ -1126,8 +1180,9 @@ class Conversation {
              part.reason() == language::kHeadingReason;
     };
     const bool count_them =
-        !sentences.empty() && std::count_if(parse.not_understood().begin(),
-                                            parse.not_understood().end(), about_nothing) > 1;
+        !sentences.empty() &&
+        std::count_if(parse.not_understood().begin(),
+                      parse.not_understood().end(), about_nothing) > 1;
     std::vector<std::string> unused;
     int skipped = 0;
     for (const v1::NotUnderstood& part : parse.not_understood()) {
@@ -1161,8 +1216,9 @@ class Conversation {
                                        absl::StrJoin(unused, ", "), "."));
     }
     if (skipped > 0) {
-      sentences.push_back(absl::StrCat("I left out ", skipped,
-                                       " sentences that say nothing I can put on the map."));
+      sentences.push_back(
+          absl::StrCat("I left out ", skipped,
+                       " sentences that say nothing I can put on the map."));
     }
     sentences.insert(sentences.end(), asking.begin(), asking.end());
     response_->set_reply(absl::StrJoin(sentences, " "));

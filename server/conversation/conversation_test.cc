@@ -220,46 +220,59 @@ TEST_F(ConversationTest, ADescriptionIsOneMergeWrittenWithItsDescription) {
 }
 
 TEST_F(ConversationTest, TheReplyShowsEachSideDoorByDoor) {
-  absl::StatusOr<v1::ConverseResponse> reply = Say("The first room on your left is the lab.");
+  absl::StatusOr<v1::ConverseResponse> reply =
+      Say("The first room on your left is the lab.");
   ASSERT_TRUE(reply.ok()) << reply.status();
-  EXPECT_THAT(reply->reply(),
-              HasSubstr("Seen from where I stand, on your left: 1 lab, 2 no name yet, "
-                        "3 no name yet"));
+  EXPECT_THAT(
+      reply->reply(),
+      HasSubstr("Seen from where I stand, on your left: 1 lab, 2 no name yet, "
+                "3 no name yet"));
 }
 
 TEST_F(ConversationTest, SentencesAboutNothingAreCountedNotQuoted) {
   absl::StatusOr<v1::ConverseResponse> reply =
-      Say("Dear all. On your left are the lab, the library and the archive. The weather is "
+      Say("Dear all. On your left are the lab, the library and the archive. "
+          "The weather is "
           "nice today. Colourless green ideas sleep furiously.");
   ASSERT_TRUE(reply.ok()) << reply.status();
-  EXPECT_THAT(reply->reply(), HasSubstr("I left out 3 sentences that say nothing"));
+  EXPECT_THAT(reply->reply(),
+              HasSubstr("I left out 3 sentences that say nothing"));
   EXPECT_THAT(reply->reply(), Not(HasSubstr("weather")));
   // Alone, a sentence that says nothing is quoted back.
-  absl::StatusOr<v1::ConverseResponse> alone = Say("Colourless green ideas sleep furiously.");
+  absl::StatusOr<v1::ConverseResponse> alone =
+      Say("Colourless green ideas sleep furiously.");
   ASSERT_TRUE(alone.ok()) << alone.status();
   EXPECT_THAT(alone->reply(), HasSubstr("Colourless green ideas"));
 }
 
 TEST_F(ConversationTest, ACorrectionMovesNamesToTheDoorsTheReplyListed) {
-  ASSERT_TRUE(Say("On your left are the lab, the library and the archive.").ok());
+  ASSERT_TRUE(
+      Say("On your left are the lab, the library and the archive.").ok());
   absl::StatusOr<v1::ConverseResponse> reply =
-      Say("No, the archive is the second on the left and the library is the third on the left.");
+      Say("No, the archive is the second on the left and the library is the "
+          "third on the left.");
   ASSERT_TRUE(reply.ok()) << reply.status();
-  EXPECT_EQ(map_.NameAt(2, 4), "lab") << "the no is the correction's, not an undo";
+  EXPECT_EQ(map_.NameAt(2, 4), "lab")
+      << "the no is the correction's, not an undo";
   EXPECT_EQ(map_.NameAt(6, 4), "archive") << reply->reply();
   EXPECT_EQ(map_.NameAt(10, 4), "library") << reply->reply();
   EXPECT_FALSE(map::HasWord(*map_.snapshot().PlaceAt({6, 4}), "library"))
-      << "the name the merge guessed for that door is gone, not kept as an alias";
-  EXPECT_THAT(reply->reply(), HasSubstr("on your left: 1 lab, 2 archive, 3 library"));
+      << "the name the merge guessed for that door is gone, not kept as an "
+         "alias";
+  EXPECT_THAT(reply->reply(),
+              HasSubstr("on your left: 1 lab, 2 archive, 3 library"));
 }
 
 TEST_F(ConversationTest, ADeniedNameComesOffItsRoomUnlessAPersonGaveIt) {
-  ASSERT_TRUE(Say("On your left are the lab, the library and the archive.").ok());
-  absl::StatusOr<v1::ConverseResponse> reply = Say("The archive is not a room.");
+  ASSERT_TRUE(
+      Say("On your left are the lab, the library and the archive.").ok());
+  absl::StatusOr<v1::ConverseResponse> reply =
+      Say("The archive is not a room.");
   ASSERT_TRUE(reply.ok()) << reply.status();
   EXPECT_EQ(map_.NameAt(10, 4), "") << reply->reply();
   EXPECT_EQ(map_.NameAt(2, 4), "lab") << "a denial is no undo of the merge";
-  EXPECT_THAT(reply->reply(), HasSubstr("took the name off the last door on your left"));
+  EXPECT_THAT(reply->reply(),
+              HasSubstr("took the name off the last door on your left"));
   absl::StatusOr<v1::ConverseResponse> kept = Say("The kitchen is not a room.");
   ASSERT_TRUE(kept.ok()) << kept.status();
   EXPECT_EQ(map_.NameAt(3, -2), "kitchen");
@@ -267,35 +280,43 @@ TEST_F(ConversationTest, ADeniedNameComesOffItsRoomUnlessAPersonGaveIt) {
 }
 
 TEST_F(ConversationTest, AStatementOfItsOwnIsNoAnswerToTheQuestionAsked) {
-  absl::StatusOr<v1::ConverseResponse> first = Say("The first room on your left is the lab.");
+  absl::StatusOr<v1::ConverseResponse> first =
+      Say("The first room on your left is the lab.");
   ASSERT_TRUE(first.ok()) << first.status();
   ASSERT_FALSE(first->questions().empty()) << first->reply();
-  absl::StatusOr<v1::ConverseResponse> reply = Say("The archive is the third on the left.");
+  absl::StatusOr<v1::ConverseResponse> reply =
+      Say("The archive is the third on the left.");
   ASSERT_TRUE(reply.ok()) << reply.status();
   EXPECT_EQ(map_.NameAt(10, 4), "archive") << reply->reply();
   EXPECT_EQ(map_.NameAt(6, 4), "") << reply->reply();
 }
 
 TEST_F(ConversationTest, ASideWithSeveralRoomsWithoutANameIsAskedWhole) {
-  absl::StatusOr<v1::ConverseResponse> first = Say("The first room on your left is the lab.");
+  absl::StatusOr<v1::ConverseResponse> first =
+      Say("The first room on your left is the lab.");
   ASSERT_TRUE(first.ok()) << first.status();
   ASSERT_EQ(first->questions_size(), 1) << first->reply();
   EXPECT_EQ(first->questions(0).kind(), v1::OpenQuestion::KIND_NAMES_OF_SIDE);
   EXPECT_EQ(first->questions(0).direction(), v1::DIRECTION_LEFT);
-  EXPECT_THAT(first->reply(), HasSubstr("I see 3 doors there; I have no name for the second and "
-                                        "third."));
+  EXPECT_THAT(
+      first->reply(),
+      HasSubstr("I see 3 doors there; I have no name for the second and "
+                "third."));
   // The rooms without a name, nearest first.
-  absl::StatusOr<v1::ConverseResponse> answer = Say("the library and then the archive");
+  absl::StatusOr<v1::ConverseResponse> answer =
+      Say("the library and then the archive");
   ASSERT_TRUE(answer.ok()) << answer.status();
   EXPECT_EQ(map_.NameAt(2, 4), "lab");
   EXPECT_EQ(map_.NameAt(6, 4), "library") << answer->reply();
   EXPECT_EQ(map_.NameAt(10, 4), "archive") << answer->reply();
 }
 
-TEST_F(ConversationTest, ALongMessageUnderstoodNotAtAllAsksForTheRoomsOfEachSide) {
-  absl::StatusOr<v1::ConverseResponse> reply =
-      Say("Hello robot, nice to meet you. I am going to tell you all about this floor of ours, "
-          "which has been the home of our team for a long while, so listen well.");
+TEST_F(ConversationTest,
+       ALongMessageUnderstoodNotAtAllAsksForTheRoomsOfEachSide) {
+  absl::StatusOr<v1::ConverseResponse> reply = Say(
+      "Hello robot, nice to meet you. I am going to tell you all about this "
+      "floor of ours, "
+      "which has been the home of our team for a long while, so listen well.");
   ASSERT_TRUE(reply.ok()) << reply.status();
   ASSERT_GE(reply->questions_size(), 1) << reply->reply();
   EXPECT_EQ(reply->questions(0).kind(), v1::OpenQuestion::KIND_NAMES_OF_SIDE);
@@ -307,27 +328,32 @@ TEST_F(ConversationTest, ALongMessageUnderstoodNotAtAllAsksForTheRoomsOfEachSide
 }
 
 TEST_F(ConversationTest, ASideListedAgainWholeIsTheSide) {
-  ASSERT_TRUE(Say("On your left are the lab, the library and the archive.").ok());
+  ASSERT_TRUE(
+      Say("On your left are the lab, the library and the archive.").ok());
   absl::StatusOr<v1::ConverseResponse> reply =
-      Say("You are in the corridor. Your list is not right. Left side: the lab, the study, the "
+      Say("You are in the corridor. Your list is not right. Left side: the "
+          "lab, the study, the "
           "archive. Right side: the kitchen.");
   ASSERT_TRUE(reply.ok()) << reply.status();
   EXPECT_EQ(map_.NameAt(6, 4), "study") << reply->reply();
-  EXPECT_FALSE(map::HasWord(*map_.snapshot().PlaceAt({6, 4}), "library")) << reply->reply();
+  EXPECT_FALSE(map::HasWord(*map_.snapshot().PlaceAt({6, 4}), "library"))
+      << reply->reply();
   EXPECT_EQ(map_.NameAt(2, 4), "lab");
   EXPECT_EQ(map_.NameAt(10, 4), "archive");
 }
 
 TEST_F(ConversationTest, TheDoorListShowsEveryWordOfARoom) {
   absl::StatusOr<v1::ConverseResponse> reply =
-      Say("On your left are the lab, which we call the den, the library and the archive.");
+      Say("On your left are the lab, which we call the den, the library and "
+          "the archive.");
   ASSERT_TRUE(reply.ok()) << reply.status();
   EXPECT_THAT(reply->reply(), HasSubstr("1 lab (also den)"));
 }
 
 TEST_F(ConversationTest, ASideAnswerKeepsANameWithAndWhole) {
   ASSERT_TRUE(Say("The first room on your left is the lab.").ok());
-  absl::StatusOr<v1::ConverseResponse> answer = Say("Bread and Butter, then the archive");
+  absl::StatusOr<v1::ConverseResponse> answer =
+      Say("Bread and Butter, then the archive");
   ASSERT_TRUE(answer.ok()) << answer.status();
   EXPECT_EQ(map_.NameAt(6, 4), "Bread and Butter") << answer->reply();
   EXPECT_EQ(map_.NameAt(10, 4), "archive") << answer->reply();

@@ -101,7 +101,8 @@ std::vector<v1::OpenQuestion> AskAfterDescription(
   std::set<v1::Direction> with_unplaced;
   for (const std::string& name : unplaced) {
     for (const v1::HumanPlace& p : graph.places()) {
-      if (SameName(p.name(), name) && WorthAsking(&p)) with_unplaced.insert(p.direction());
+      if (SameName(p.name(), name) && WorthAsking(&p))
+        with_unplaced.insert(p.direction());
     }
   }
   // A side with several rooms without a name, and no name said there to
@@ -110,7 +111,8 @@ std::vector<v1::OpenQuestion> AskAfterDescription(
   std::set<v1::Direction> whole;
   for (v1::Direction side : {v1::DIRECTION_LEFT, v1::DIRECTION_RIGHT}) {
     const std::vector<const map::SeenDoor*>& gaps = unnamed[side];
-    if (!asked_about(side) || gaps.size() < 2 || with_unplaced.count(side)) continue;
+    if (!asked_about(side) || gaps.size() < 2 || with_unplaced.count(side))
+      continue;
     whole.insert(side);
     v1::OpenQuestion q;
     q.set_kind(v1::OpenQuestion::KIND_NAMES_OF_SIDE);
@@ -120,11 +122,13 @@ std::vector<v1::OpenQuestion> AskAfterDescription(
       which = "none of them has a name yet";
     } else {
       std::vector<std::string> orders;
-      for (const map::SeenDoor* door : gaps) orders.push_back(map::OrdinalInWords(door->order));
+      for (const map::SeenDoor* door : gaps)
+        orders.push_back(map::OrdinalInWords(door->order));
       which = absl::StrCat("I have no name for the ", JoinWords(orders));
     }
-    q.set_text(absl::StrCat("Which rooms are on your ", SideWord(side), ", from the nearest? I see ",
-                            on_side[side], " doors there; ", which, "."));
+    q.set_text(absl::StrCat("Which rooms are on your ", SideWord(side),
+                            ", from the nearest? I see ", on_side[side],
+                            " doors there; ", which, "."));
     add(std::move(q));
   }
   // Names said but put on no room.
@@ -154,21 +158,23 @@ std::vector<v1::OpenQuestion> AskAfterDescription(
   }
   // The one room without a name on a side told.
   for (v1::Direction side : {v1::DIRECTION_LEFT, v1::DIRECTION_RIGHT}) {
-    if (!asked_about(side) || whole.count(side) || unnamed[side].empty()) continue;
+    if (!asked_about(side) || whole.count(side) || unnamed[side].empty())
+      continue;
     const map::SeenDoor& door = *unnamed[side].front();
     v1::OpenQuestion q;
     q.set_kind(v1::OpenQuestion::KIND_NAME_OF_ROOM);
     q.set_direction(door.side);
     q.set_order(door.order);
     q.set_place_id(door.place_id);
-    q.set_text(absl::StrCat("What is the room behind ", map::DoorWords(door, on_side[side]),
-                            " called?"));
+    q.set_text(absl::StrCat("What is the room behind ",
+                            map::DoorWords(door, on_side[side]), " called?"));
     add(std::move(q));
   }
   return questions;
 }
 
-std::string SidesInWords(const map::MapSnapshot& snapshot, const v1::Pose2D& pose) {
+std::string SidesInWords(const map::MapSnapshot& snapshot,
+                         const v1::Pose2D& pose) {
   const std::vector<map::SeenDoor> doors = map::SideView(snapshot, pose);
   std::vector<std::string> sides;
   for (v1::Direction side : {v1::DIRECTION_LEFT, v1::DIRECTION_RIGHT}) {
@@ -190,10 +196,13 @@ std::string SidesInWords(const map::MapSnapshot& snapshot, const v1::Pose2D& pos
       }
       rooms.push_back(absl::StrCat(
           door.order, " ", name->text(),
-          others.empty() ? "" : absl::StrCat(" (also ", absl::StrJoin(others, ", "), ")")));
+          others.empty()
+              ? ""
+              : absl::StrCat(" (also ", absl::StrJoin(others, ", "), ")")));
     }
     if (!rooms.empty()) {
-      sides.push_back(absl::StrCat("on your ", SideWord(side), ": ", absl::StrJoin(rooms, ", ")));
+      sides.push_back(absl::StrCat("on your ", SideWord(side), ": ",
+                                   absl::StrJoin(rooms, ", ")));
     }
   }
   return absl::StrJoin(sides, "; ");
@@ -239,8 +248,8 @@ const v1::HumanPlace* AnsweringPlace(const v1::ParseResult& parse,
       case v1::OpenQuestion::KIND_NAME_OF_ROOM:
         if ((p.direction() == question.direction() &&
              (p.order() == question.order() || p.order() == 0)) ||
-            (p.direction() == v1::DIRECTION_UNSPECIFIED && question.order() != 0 &&
-             p.order() == question.order())) {
+            (p.direction() == v1::DIRECTION_UNSPECIFIED &&
+             question.order() != 0 && p.order() == question.order())) {
           return &p;
         }
         break;

@@ -51,7 +51,8 @@ std::vector<v1::OpenQuestion> AskAfterDescription(
 // person sees at once what went where: "on your left: 1 Wages Office (also
 // the pay window), 2 no name yet; on your right: 1 Room 2.14". "" when the
 // pose is in no place with doors.
-std::string SidesInWords(const map::MapSnapshot& snapshot, const v1::Pose2D& pose);
+std::string SidesInWords(const map::MapSnapshot& snapshot,
+                         const v1::Pose2D& pose);
 
 // What the reader expects from the answer to `question`.
 language::Expectation ToExpectation(const v1::OpenQuestion& question);

@@ -2476,7 +2476,9 @@ class Chunker {
           // "4 on the left is the Isolation Ward": one room, the fourth.
           if (!next.Has(WC::kCopula) && value >= 1 && tokens_[k].digits) {
             size_t s = b;
-            for (int n = 0; n < 4 && IsWord(s) && !ClassesAt(s).Has(WC::kSide); ++n) ++s;
+            for (int n = 0; n < 4 && IsWord(s) && !ClassesAt(s).Has(WC::kSide);
+                 ++n)
+              ++s;
             if (IsWord(s) && ClassesAt(s).Has(WC::kSide) && IsWord(s + 1) &&
                 SV(Lower(s + 1)) == "is") {
               Chunk c = Make(ChunkKind::kPosition, k, k + 1);

@@ -921,11 +921,13 @@ class Reader {
   }
 
   int Produced() const {
-    return static_cast<int>(reading_.places.size() + reading_.objects.size() +
-                            reading_.namings.size() + reading_.relations.size() +
-                            reading_.questions.size() + reading_.missions.size() +
-                            reading_.confirmations.size() + reading_.denied.size()) +
-           reading_.room_count + (reading_.robot_place.empty() ? 0 : 1) + facts_;
+    return static_cast<int>(
+               reading_.places.size() + reading_.objects.size() +
+               reading_.namings.size() + reading_.relations.size() +
+               reading_.questions.size() + reading_.missions.size() +
+               reading_.confirmations.size() + reading_.denied.size()) +
+           reading_.room_count + (reading_.robot_place.empty() ? 0 : 1) +
+           facts_;
   }
 
   bool OnlyAgreement(const Chunks& c, size_t from) const {
@@ -1366,11 +1368,14 @@ class Reader {
   // nothing else. "The kitchen is not big" denies nothing.
   // "it", "that": the name said just before.
   static bool Pointer(const Chunk& k) {
-    return Is(k, K::kPronoun) && (k.lower == "it" || k.lower == "that" || k.lower == "this");
+    return Is(k, K::kPronoun) &&
+           (k.lower == "it" || k.lower == "that" || k.lower == "this");
   }
 
   void ReadDenials(const Chunks& c, std::vector<bool>* used) {
-    auto clause_end = [](const Chunk& k) { return Is(k, K::kPunct) || Is(k, K::kConj); };
+    auto clause_end = [](const Chunk& k) {
+      return Is(k, K::kPunct) || Is(k, K::kConj);
+    };
     for (size_t i = 1; i + 1 < c.size(); ++i) {
       if (!Is(c[i], K::kNegation) || (*used)[i]) continue;
       size_t from = i;
@@ -1396,7 +1401,8 @@ class Reader {
         denied = i + 1;
         denial.side = side;
         denial.order = order;
-      } else if (Is(c[i - 1], K::kExist) && absl::StartsWith(c[i - 1].lower, "there") &&
+      } else if (Is(c[i - 1], K::kExist) &&
+                 absl::StartsWith(c[i - 1].lower, "there") &&
                  Is(after, K::kName) && !after.generic && c[i].lower == "no") {
         // "there is no Parlour here"
         denied = i + 1;
@@ -1416,14 +1422,19 @@ class Reader {
           if (subject == c.size()) continue;
         }
         if (c[subject].generic) continue;
-        bool place_denied = (Is(after, K::kName) && after.generic && after.indefinite) ||
-                            (Is(after, K::kCount) && i + 3 < c.size() && c[i + 2].lower == "of" &&
-                             Is(c[i + 3], K::kName) && c[i + 3].generic);
+        bool place_denied =
+            (Is(after, K::kName) && after.generic && after.indefinite) ||
+            (Is(after, K::kCount) && i + 3 < c.size() &&
+             c[i + 2].lower == "of" && Is(c[i + 3], K::kName) &&
+             c[i + 3].generic);
         for (size_t k = i + 1; k < to && !place_denied; ++k) {
-          place_denied = Is(c[k], K::kSide) ||
-                         (Is(c[k], K::kOther) &&
-                          (absl::StrContains(c[k].lower, "floor") || c[k].lower == "here"));
-          if (!Is(c[k], K::kRelation) && !Is(c[k], K::kSide) && !Is(c[k], K::kOther)) break;
+          place_denied =
+              Is(c[k], K::kSide) ||
+              (Is(c[k], K::kOther) && (absl::StrContains(c[k].lower, "floor") ||
+                                       c[k].lower == "here"));
+          if (!Is(c[k], K::kRelation) && !Is(c[k], K::kSide) &&
+              !Is(c[k], K::kOther))
+            break;
         }
         if (place_denied) {
           denied = subject;
@@ -3545,9 +3556,11 @@ class Reader {
       if (numbered.size() < 2 || !all) continue;
       for (PlaceFact* p : numbered) {
         const size_t number = p->name.find(' ');
-        p->name = std::string(absl::StripAsciiWhitespace(p->name.substr(number)));
+        p->name =
+            std::string(absl::StripAsciiWhitespace(p->name.substr(number)));
         p->kind = KindOfName(p->name);
-        const size_t at = text_.find(p->name, static_cast<size_t>(p->span.begin));
+        const size_t at =
+            text_.find(p->name, static_cast<size_t>(p->span.begin));
         if (at != std::string::npos && at < static_cast<size_t>(p->span.end)) {
           p->span.begin = static_cast<int>(at);
         }
@@ -4086,8 +4099,9 @@ bool Answers(const Reading& r, const Expectation& e) {
     case Expectation::Kind::kNameOfRoom:
       for (const PlaceFact& p : r.places) {
         // "Fourth is Ms Lin's office" to "the fourth door on your right?"
-        const bool that_door = (p.side == e.side && (e.order == 0 || p.order == e.order)) ||
-                               (p.side == Side::kNone && e.order != 0 && p.order == e.order);
+        const bool that_door =
+            (p.side == e.side && (e.order == 0 || p.order == e.order)) ||
+            (p.side == Side::kNone && e.order != 0 && p.order == e.order);
         if (that_door && !p.robot_here && NamesARoom(p.name)) return true;
       }
       return false;
@@ -4098,7 +4112,8 @@ bool Answers(const Reading& r, const Expectation& e) {
       return false;
     case Expectation::Kind::kNamesOfSide:
       for (const PlaceFact& p : r.places) {
-        if (p.side == e.side && !p.robot_here && NamesARoom(p.name)) return true;
+        if (p.side == e.side && !p.robot_here && NamesARoom(p.name))
+          return true;
       }
       return false;
   }
@@ -4176,9 +4191,11 @@ std::string CompleteAnswer(absl::string_view answer, const Expectation& e) {
       // third one is the archive" say the door again first.
       std::string name = a;
       {
-        std::vector<std::string> words = absl::StrSplit(Lowered(name), ' ', absl::SkipEmpty());
+        std::vector<std::string> words =
+            absl::StrSplit(Lowered(name), ' ', absl::SkipEmpty());
         size_t w = 0, skip = 0;
-        if (w < words.size() && words[w] == "the") skip += words[w++].size() + 1;
+        if (w < words.size() && words[w] == "the")
+          skip += words[w++].size() + 1;
         if (w < words.size() &&
             Lexicon::Get().ClassesOf(words[w]).Has(WordClass::kOrdinal)) {
           skip += words[w++].size() + 1;
@@ -4199,7 +4216,8 @@ std::string CompleteAnswer(absl::string_view answer, const Expectation& e) {
     case Expectation::Kind::kNamesOfSide:
       // "Reception, then the Family Rest Area" to "which rooms are on your
       // left?"
-      return absl::StrCat(e.side == Side::kLeft ? "On your left: " : "On your right: ", a);
+      return absl::StrCat(
+          e.side == Side::kLeft ? "On your left: " : "On your right: ", a);
   }
   return "";
 }
@@ -4288,8 +4306,10 @@ static Reading ReadAnswering(absl::string_view text, const ReadContext& context)
     // A short answer is completed (a list of a side's rooms may be
     // longer); a long message says what it says, and "no, wrong" is about
     // the last merge.
-    const long words_at_most = e.kind == Expectation::Kind::kNamesOfSide ? 40 : 8;
-    if (std::count(trimmed.begin(), trimmed.end(), ' ') >= words_at_most) continue;
+    const long words_at_most =
+        e.kind == Expectation::Kind::kNamesOfSide ? 40 : 8;
+    if (std::count(trimmed.begin(), trimmed.end(), ' ') >= words_at_most)
+      continue;
     if (reading.places.empty() && std::find(reading.confirmations.begin(),
                                             reading.confirmations.end(),
                                             false) != reading.confirmations.end()) {
@@ -4299,7 +4319,8 @@ static Reading ReadAnswering(absl::string_view text, const ReadContext& context)
     // is no completion of "where is the stair lobby?".
     const bool places_its_own = std::any_of(
         reading.places.begin(), reading.places.end(), [](const PlaceFact& p) {
-          return !p.robot_here && p.side != Side::kNone && p.order != 0 && NamesARoom(p.name);
+          return !p.robot_here && p.side != Side::kNone && p.order != 0 &&
+                 NamesARoom(p.name);
         });
     if (places_its_own) break;
     const std::string completed = CompleteAnswer(text, e);

@@ -24,12 +24,17 @@ inline constexpr char kHeadingReason[] = "a heading";
 
 // A question the speaker was asked and may be answering.
 struct Expectation {
-  enum class Kind : uint8_t { kPlaceOfName, kNameOfRoom, kPlaceOfObject, kNamesOfSide };
+  enum class Kind : uint8_t {
+    kPlaceOfName,
+    kNameOfRoom,
+    kPlaceOfObject,
+    kNamesOfSide
+  };
   Kind kind = Kind::kPlaceOfName;
   std::string id;       // the question's id
   std::string subject;  // kPlaceOfName, kPlaceOfObject: what was asked about
   Side side = Side::kNone;  // kNameOfRoom: the room asked about; kPlaceOfName:
-  int order = 0;            // the side, when it is known; kNamesOfSide: the side
+  int order = 0;  // the side, when it is known; kNamesOfSide: the side
 };
 
 // What the reader may know before it reads: names the map already has
