@@ -245,7 +245,7 @@ class Conversation {
       told_->set_reason("nothing of it was understood");
       RETURN_IF_ERROR(AskBack(v1::HumanGraph()));
     }
-    if (doors_corrected_ && !doors_listed_) {
+    if (doors_corrected_ && !doors_listed_ && speaker_.pose.has_value()) {
       Add(MakeEffect(
           v1::Effect::KIND_NOTE,
           absl::StrCat("Now, seen from where I stand, ",
@@ -593,6 +593,14 @@ class Conversation {
       doors = map::SideView(*latest_, speaker_.pose->pose());
     const map::SeenDoor* door =
         DoorAt(doors, denied.direction(), denied.order());
+    // "The fifth on the right is not the lift" where there is no fifth
+    // door: nothing is taken off the other doors of that side.
+    if (denied.order() != 0 && door == nullptr) {
+      Add(MakeEffect(v1::Effect::KIND_NOTE,
+                     absl::StrCat("I see no such door, so I changed nothing about ",
+                                  denied.name(), ".")));
+      return absl::OkStatus();
+    }
     std::vector<std::string> took_from, kept_on;
     RETURN_IF_ERROR(Commit([&](const MapSnapshot& snapshot)
                                -> absl::StatusOr<storage::MapChange> {
@@ -864,8 +872,8 @@ class Conversation {
     }
     for (const auto& [door, place] : named) {
       used->insert(NameKey(place->name()));
-      if (map::HasWord(*latest_->FindPlace(door->place_id), place->name()))
-        continue;
+      const v1::Place* now = latest_->FindPlace(door->place_id);
+      if (now == nullptr || map::HasWord(*now, place->name())) continue;
       RETURN_IF_ERROR(
           NameDoor(door->place_id, *place,
                    map::DoorWords(*door, static_cast<int>(doors.size()))));

@@ -279,6 +279,18 @@ TEST_F(ConversationTest, ADeniedNameComesOffItsRoomUnlessAPersonGaveIt) {
   EXPECT_THAT(kept->reply(), HasSubstr("I kept it"));
 }
 
+TEST_F(ConversationTest, ADenialAtADoorThatIsNotThereOrWithoutAPoseIsSafe) {
+  ASSERT_TRUE(Say("On your left are the lab, the library and the archive.").ok());
+  absl::StatusOr<v1::ConverseResponse> no_door = Say("The fifth on the left is not the lab.");
+  ASSERT_TRUE(no_door.ok()) << no_door.status();
+  EXPECT_EQ(map_.NameAt(2, 4), "lab") << no_door->reply();
+  // A speaker with no pose on the map: the name still comes off.
+  speaker_.pose.reset();
+  absl::StatusOr<v1::ConverseResponse> unposed = Say("The lab is not a room.");
+  ASSERT_TRUE(unposed.ok()) << unposed.status();
+  EXPECT_EQ(map_.NameAt(2, 4), "") << unposed->reply();
+}
+
 TEST_F(ConversationTest, AStatementOfItsOwnIsNoAnswerToTheQuestionAsked) {
   absl::StatusOr<v1::ConverseResponse> first =
       Say("The first room on your left is the lab.");

@@ -88,8 +88,8 @@ std::vector<v1::OpenQuestion> AskAfterDescription(
       unnamed[door.side].push_back(&door);
     }
   }
-  // The sides told; every side when the text put no name on any door or
-  // told no place at all (then its sides were not understood either).
+  // The sides told; every side when no door seen has a name yet, or the
+  // text told no place at all (then its sides were not understood either).
   std::set<v1::Direction> told;
   for (const v1::HumanPlace& p : graph.places()) told.insert(p.direction());
   auto asked_about = [&](v1::Direction side) {

@@ -33,8 +33,9 @@ inline constexpr int kMaxQuestions = 3;
 // name and no name said there that was placed nowhere, asked whole ("Which
 // rooms are on your left, from the nearest?"); then the names placed
 // nowhere (`unplaced`, in the order said); then the one room without a
-// name of a side. Sides are those the text told, or all when it named no
-// door or told no place (an empty `graph`: nothing of it was understood).
+// name of a side. Sides are those the text told, or all when no door seen
+// has a name yet or it told no place (an empty `graph`: nothing of it was
+// understood).
 // No question about doors without the robot's pose (there is no "your
 // left" then). Words that look less like a name than
 // `min_name_likelihood` ("HAZARDS IDENTIFIED", "the meeting room" among

@@ -4133,6 +4133,7 @@ void ShiftSpans(Reading* r, int prefix, int length) {
   for (QuestionStatement& q : r->questions) shift(q.span);
   for (MissionStatement& m : r->missions) shift(m.span);
   for (Span& s : r->confirmation_spans) shift(s);
+  for (Denial& d : r->denied) shift(d.span);
 }
 
 Reading ReadData(absl::string_view text, const ReadContext& context);
@@ -4189,7 +4190,7 @@ std::string CompleteAnswer(absl::string_view answer, const Expectation& e) {
       const char* side = e.side == Side::kLeft ? " on your left" : e.side == Side::kRight ? " on your right" : "";
       // A name in quotes is taken whole; "Fourth is Ms Lin's office", "the
       // third one is the archive" say the door again first.
-      std::string name = a;
+      std::string name = CollapseSpaces(a);
       {
         std::vector<std::string> words =
             absl::StrSplit(Lowered(name), ' ', absl::SkipEmpty());
