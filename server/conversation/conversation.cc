@@ -596,9 +596,10 @@ class Conversation {
     // "The fifth on the right is not the lift" where there is no fifth
     // door: nothing is taken off the other doors of that side.
     if (denied.order() != 0 && door == nullptr) {
-      Add(MakeEffect(v1::Effect::KIND_NOTE,
-                     absl::StrCat("I see no such door, so I changed nothing about ",
-                                  denied.name(), ".")));
+      Add(MakeEffect(
+          v1::Effect::KIND_NOTE,
+          absl::StrCat("I see no such door, so I changed nothing about ",
+                       denied.name(), ".")));
       return absl::OkStatus();
     }
     std::vector<std::string> took_from, kept_on;

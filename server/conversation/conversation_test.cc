@@ -280,8 +280,10 @@ TEST_F(ConversationTest, ADeniedNameComesOffItsRoomUnlessAPersonGaveIt) {
 }
 
 TEST_F(ConversationTest, ADenialAtADoorThatIsNotThereOrWithoutAPoseIsSafe) {
-  ASSERT_TRUE(Say("On your left are the lab, the library and the archive.").ok());
-  absl::StatusOr<v1::ConverseResponse> no_door = Say("The fifth on the left is not the lab.");
+  ASSERT_TRUE(
+      Say("On your left are the lab, the library and the archive.").ok());
+  absl::StatusOr<v1::ConverseResponse> no_door =
+      Say("The fifth on the left is not the lab.");
   ASSERT_TRUE(no_door.ok()) << no_door.status();
   EXPECT_EQ(map_.NameAt(2, 4), "lab") << no_door->reply();
   // A speaker with no pose on the map: the name still comes off.
