@@ -824,17 +824,17 @@ class Conversation {
     if (!told.has_pose() && !speaker_.pose.has_value()) return absl::OkStatus();
     const v1::Pose2D pose =
         told.has_pose() ? told.pose().pose() : speaker_.pose->pose();
+    // The side's doors as the reply listed them (a corridor's opening
+    // too); only rooms are named by the answer.
     std::vector<map::SeenDoor> doors;
     for (const map::SeenDoor& door : map::SideView(*latest_, pose)) {
-      const v1::Place* place = latest_->FindPlace(door.place_id);
-      if (door.side == q.direction() && place != nullptr &&
-          place->kind() != v1::PLACE_KIND_CORRIDOR) {
-        doors.push_back(door);
-      }
+      if (door.side == q.direction()) doors.push_back(door);
     }
     std::vector<const map::SeenDoor*> unnamed;
     for (const map::SeenDoor& door : doors) {
-      const v1::Word* name = map::NameWord(*latest_->FindPlace(door.place_id));
+      const v1::Place* place = latest_->FindPlace(door.place_id);
+      if (place == nullptr || place->kind() == v1::PLACE_KIND_CORRIDOR) continue;
+      const v1::Word* name = map::NameWord(*place);
       if (name == nullptr || name->text().empty()) unnamed.push_back(&door);
     }
     v1::HumanGraph listed = parse.description();
@@ -874,7 +874,10 @@ class Conversation {
     for (const auto& [door, place] : named) {
       used->insert(NameKey(place->name()));
       const v1::Place* now = latest_->FindPlace(door->place_id);
-      if (now == nullptr || map::HasWord(*now, place->name())) continue;
+      if (now == nullptr || now->kind() == v1::PLACE_KIND_CORRIDOR ||
+          map::HasWord(*now, place->name())) {
+        continue;
+      }
       RETURN_IF_ERROR(
           NameDoor(door->place_id, *place,
                    map::DoorWords(*door, static_cast<int>(doors.size()))));

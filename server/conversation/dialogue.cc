@@ -72,16 +72,17 @@ std::vector<v1::OpenQuestion> AskAfterDescription(
     q.set_map_version(after.version());
     questions.push_back(std::move(q));
   };
-  // The doors seen from the pose, and those without a name per side.
+  // The doors seen from the pose, counted as the reply lists them (a
+  // corridor's opening too), and the rooms without a name per side.
   std::vector<map::SeenDoor> doors;
   if (pose.has_value()) doors = map::SideView(after, pose->pose());
   std::map<v1::Direction, std::vector<const map::SeenDoor*>> unnamed;
   std::map<v1::Direction, int> on_side;
   bool any_named = false;
   for (const map::SeenDoor& door : doors) {
+    ++on_side[door.side];
     const v1::Place* place = after.FindPlace(door.place_id);
     if (place == nullptr || place->kind() == v1::PLACE_KIND_CORRIDOR) continue;
-    ++on_side[door.side];
     if (Named(*place)) {
       any_named = true;
     } else {
