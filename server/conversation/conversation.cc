@@ -833,7 +833,8 @@ class Conversation {
     std::vector<const map::SeenDoor*> unnamed;
     for (const map::SeenDoor& door : doors) {
       const v1::Place* place = latest_->FindPlace(door.place_id);
-      if (place == nullptr || place->kind() == v1::PLACE_KIND_CORRIDOR) continue;
+      if (place == nullptr || place->kind() == v1::PLACE_KIND_CORRIDOR)
+        continue;
       const v1::Word* name = map::NameWord(*place);
       if (name == nullptr || name->text().empty()) unnamed.push_back(&door);
     }
