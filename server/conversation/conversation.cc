@@ -107,6 +107,15 @@ int DoorsOn(const std::vector<map::SeenDoor>& doors, v1::Direction side) {
                     [&](const map::SeenDoor& d) { return d.side == side; }));
 }
 
+// True when some door of `side` leads to a place with a name.
+bool SideHasName(const MapSnapshot& snapshot,
+                 const std::vector<map::SeenDoor>& doors, v1::Direction side) {
+  return std::any_of(doors.begin(), doors.end(), [&](const map::SeenDoor& d) {
+    const v1::Place* place = snapshot.FindPlace(d.place_id);
+    return d.side == side && place != nullptr && map::IsNamed(*place);
+  });
+}
+
 // "the first door on your right" for a place behind one of `doors`, else
 // the place in words.
 std::string DoorOrPlaceInWords(const std::vector<map::SeenDoor>& doors,
@@ -177,15 +186,8 @@ std::set<v1::Direction> SidesListedWhole(
       if (p.direction() == side && !p.robot_is_here())
         orders.push_back(p.order());
     }
-    int on_side = 0;
-    bool named = false;
-    for (const map::SeenDoor& door : doors) {
-      if (door.side != side) continue;
-      ++on_side;
-      const v1::Place* place = snapshot.FindPlace(door.place_id);
-      const v1::Word* name = place == nullptr ? nullptr : map::NameWord(*place);
-      named |= name != nullptr && !name->text().empty();
-    }
+    const int on_side = DoorsOn(doors, side);
+    const bool named = SideHasName(snapshot, doors, side);
     bool in_order = static_cast<int>(orders.size()) == on_side && on_side > 0;
     for (size_t i = 0; in_order && i < orders.size(); ++i) {
       in_order = orders[i] == static_cast<int>(i) + 1;
@@ -698,16 +700,10 @@ class Conversation {
       // Only a side told before, whose doors the reply listed, is counted
       // on: a first description's count may be off by a misread name.
       for (v1::Direction side : {v1::DIRECTION_LEFT, v1::DIRECTION_RIGHT}) {
-        long on_side = 0;
-        bool named = false;
-        for (const map::SeenDoor& d : doors) {
-          if (d.side != side) continue;
-          ++on_side;
-          const v1::Word* name = map::NameWord(*latest_->FindPlace(d.place_id));
-          named |= name != nullptr && !name->text().empty();
+        if (SideHasName(*latest_, doors, side)) {
+          JoinNamesSplitAtAnd(side, static_cast<size_t>(DoorsOn(doors, side)),
+                              rest);
         }
-        if (named)
-          JoinNamesSplitAtAnd(side, static_cast<size_t>(on_side), rest);
       }
       relisted = SidesListedWhole(*latest_, doors, *rest);
     }
@@ -835,8 +831,7 @@ class Conversation {
       const v1::Place* place = latest_->FindPlace(door.place_id);
       if (place == nullptr || place->kind() == v1::PLACE_KIND_CORRIDOR)
         continue;
-      const v1::Word* name = map::NameWord(*place);
-      if (name == nullptr || name->text().empty()) unnamed.push_back(&door);
+      if (!map::IsNamed(*place)) unnamed.push_back(&door);
     }
     v1::HumanGraph listed = parse.description();
     size_t on_side_said = 0;

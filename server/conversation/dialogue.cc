@@ -52,10 +52,6 @@ bool WorthAsking(const v1::HumanPlace* said) {
          !kind.empty();
 }
 
-bool Named(const v1::Place& place) {
-  const v1::Word* name = map::NameWord(place);
-  return name != nullptr && !name->text().empty();
-}
 
 }  // namespace
 
@@ -83,7 +79,7 @@ std::vector<v1::OpenQuestion> AskAfterDescription(
     ++on_side[door.side];
     const v1::Place* place = after.FindPlace(door.place_id);
     if (place == nullptr || place->kind() == v1::PLACE_KIND_CORRIDOR) continue;
-    if (Named(*place)) {
+    if (map::IsNamed(*place)) {
       any_named = true;
     } else {
       unnamed[door.side].push_back(&door);

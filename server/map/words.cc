@@ -29,6 +29,11 @@ const v1::Word* NameWord(const v1::Place& place) {
   return unconfirmed;
 }
 
+bool IsNamed(const v1::Place& place) {
+  const v1::Word* name = NameWord(place);
+  return name != nullptr && !name->text().empty();
+}
+
 bool AddWord(v1::Place* place, const v1::Word& word) {
   if (v1::Word* existing = FindWord(place, word.text())) {
     bool changed = false;

@@ -17,6 +17,9 @@ inline bool HasWord(const v1::Place& place, absl::string_view text) {
 // The place's name word (confirmed first), or null.
 const v1::Word* NameWord(const v1::Place& place);
 
+// True when the place has a name word with some text.
+bool IsNamed(const v1::Place& place);
+
 // Adds `word` to the place. A word already there under another spelling is
 // updated instead (confirmed wins over unconfirmed, NAME over ALIAS). A new
 // NAME turns the previous name into an alias. Returns false when nothing
