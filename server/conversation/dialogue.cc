@@ -52,7 +52,6 @@ bool WorthAsking(const v1::HumanPlace* said) {
          !kind.empty();
 }
 
-
 }  // namespace
 
 std::vector<v1::OpenQuestion> AskAfterDescription(
